@@ -27,7 +27,7 @@ gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 # load Mesa run with AddressSanitizer's other checks but without leak detection; every other
 # test keeps it.
 set(NPR_GL_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-add_executable(npr_gl_tests render/renderer_test.cpp render/golden_test.cpp)
+add_executable(npr_gl_tests render/renderer_test.cpp render/golden_test.cpp render/tile_exact_test.cpp)
 target_include_directories(npr_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_gl_tests PRIVATE NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warnings)

@@ -18,6 +18,8 @@ namespace {
 
 constexpr int kStrokeSize = 256;
 constexpr int kImageSize = 128;
+/// Target pixels the viewport reaches beyond each edge of the target.
+constexpr int kViewportMargin = 512;
 
 void GLAPIENTRY onGlMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message, const void*) {
     if (severity == GL_DEBUG_SEVERITY_NOTIFICATION) return;
@@ -44,24 +46,33 @@ std::vector<uint8_t> toBytes(const Image& image, int side, int channels) {
 
 } // namespace
 
+Renderer::ViewUniforms Renderer::viewUniforms(unsigned program) {
+    return {glGetUniformLocation(program, "uView"), glGetUniformLocation(program, "uTarget"),
+            glGetUniformLocation(program, "uInvHalfSpan"), glGetUniformLocation(program, "uMargin")};
+}
+
 Renderer::Renderer() {
     glEnable(GL_DEBUG_OUTPUT);
     glDebugMessageCallback(onGlMessage, nullptr);
     for (int kind = 0; kind < kPrimitiveKindCount; ++kind) {
         const std::string header = "#version 450 core\n#define KIND " + std::to_string(kind) + "\n";
-        const std::string vsSource = header + shaders::kPrimitiveVertex, fsSource = header + shaders::kPrimitiveFragment;
+        const std::string vsSource = header + "#define NPR_VERTEX\n" + shaders::kViewCommon + shaders::kPrimitiveVertex;
+        const std::string fsSource = header + shaders::kViewCommon + shaders::kPrimitiveFragment;
         Program& p = programs_[size_t(kind)];
         p.id = buildProgram(std::string(toString(PrimitiveKind(kind))) + " program",
                             {{GL_VERTEX_SHADER, vsSource}, {GL_FRAGMENT_SHADER, fsSource}});
-        p.uView = glGetUniformLocation(p.id, "uView");
+        p.view = viewUniforms(p.id);
         p.uOpacity = glGetUniformLocation(p.id, "uOpacity");
         p.uStrokeCount = glGetUniformLocation(p.id, "uStrokeCount");
         p.uImageCount = glGetUniformLocation(p.id, "uImageCount");
     }
 
-    backgroundProgram_ = buildProgram("background", {{GL_VERTEX_SHADER, shaders::kBackgroundVertex},
-                                                      {GL_FRAGMENT_SHADER, shaders::kBackgroundFragment}});
-    uBackgroundView_ = glGetUniformLocation(backgroundProgram_, "uView");
+    const std::string version = "#version 450 core\n";
+    backgroundProgram_ = buildProgram(
+        "background", {{GL_VERTEX_SHADER, version + "#define NPR_VERTEX\n" + shaders::kViewCommon + shaders::kBackgroundVertex},
+                       {GL_FRAGMENT_SHADER, version + shaders::kViewCommon + shaders::kBackgroundFragment}});
+    backgroundView_ = viewUniforms(backgroundProgram_);
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport_);
     uBackgroundRect_ = glGetUniformLocation(backgroundProgram_, "uRect");
 
     // One vertex array; each kind's instance buffer is bound to binding 0 before its draw. The
@@ -187,7 +198,22 @@ void Renderer::draw(std::span<const RenderLayer> layers, const RenderView& view,
 
 void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view, int w, int h, glm::vec3 background) {
     if (texturesDirty_) uploadTextures();
-    glViewport(0, 0, w, h);
+    // A power-of-two viewport anchored at the target's top-left corner: see shaders.h for why
+    // this makes tiles bit-exact crops of the whole canvas.
+    // It reaches a margin beyond every edge so a primitive crossing the target's edge is not
+    // clipped (clipping would move its vertices differently in different tiles).
+    const int largest = std::max(w, h), limit = std::min(maxViewport_[0], maxViewport_[1]);
+    int span = 1;
+    while (span < largest + 2 * kViewportMargin && span < limit) span *= 2;
+    span = std::min(span, limit);
+    const int margin = std::clamp((span - largest) / 2, 0, kViewportMargin);
+    glViewport(-margin, h - span + margin, span, span);
+    const auto setView = [&](unsigned program, const ViewUniforms& u) {
+        glProgramUniform4f(program, u.view, view.x, view.y, view.width, view.height);
+        glProgramUniform2f(program, u.target, float(w), float(h));
+        glProgramUniform1f(program, u.invHalfSpan, 2.0f / float(span));
+        glProgramUniform1f(program, u.margin, float(margin));
+    };
     glClearColor(background.x, background.y, background.z, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     glEnable(GL_BLEND);
@@ -195,7 +221,7 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
     glBindVertexArray(vao_);
     if (backgroundTexture_) {
         glUseProgram(backgroundProgram_);
-        glUniform4f(uBackgroundView_, view.x, view.y, view.width, view.height);
+        setView(backgroundProgram_, backgroundView_);
         glUniform2f(uBackgroundRect_, backgroundWidth_, backgroundHeight_);
         glBindTextureUnit(0, backgroundTexture_);
         glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
@@ -203,7 +229,7 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
     glBindTextureUnit(0, strokeArray_);
     glBindTextureUnit(1, imageArray_);
     for (const Program& p : programs_) {
-        glProgramUniform4f(p.id, p.uView, view.x, view.y, view.width, view.height);
+        setView(p.id, p.view);
         if (p.uStrokeCount >= 0) glProgramUniform1i(p.id, p.uStrokeCount, int(strokeImages_.size()));
         if (p.uImageCount >= 0) glProgramUniform1i(p.id, p.uImageCount, int(imageImages_.size()));
     }

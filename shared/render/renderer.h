@@ -71,14 +71,21 @@ public:
 private:
     void uploadTextures();
 
+    struct ViewUniforms {
+        int view = -1, target = -1, invHalfSpan = -1, margin = -1;
+    };
+    static ViewUniforms viewUniforms(unsigned program);
     struct Program {
         unsigned id = 0;
-        int uView = -1, uOpacity = -1, uStrokeCount = -1, uImageCount = -1;
+        ViewUniforms view;
+        int uOpacity = -1, uStrokeCount = -1, uImageCount = -1;
     };
     std::array<Program, kPrimitiveKindCount> programs_{};
     unsigned vao_ = 0;
     unsigned backgroundProgram_ = 0, backgroundTexture_ = 0;
-    int uBackgroundView_ = -1, uBackgroundRect_ = -1;
+    ViewUniforms backgroundView_;
+    int uBackgroundRect_ = -1;
+    int maxViewport_[2] = {16384, 16384};
     float backgroundWidth_ = 0, backgroundHeight_ = 0;
     std::vector<std::unique_ptr<GpuLayer>> scratchLayers_; ///< for draws of plain records
     unsigned strokeArray_ = 0, imageArray_ = 0;

@@ -8,6 +8,31 @@ namespace npr::shaders {
 ///
 /// Per instance: the 32-byte Primitive record. A quad from gl_VertexID, rotated by the angle,
 /// sized by kind: strokes stretched by shape, dots squashed by shape, tiles and images square.
+///
+/// Tiles must be seamless: a tile drawn with its own view equals the same rectangle of a
+/// full-canvas render, bit for bit. So nothing a fragment computes depends on where the
+/// target starts: corners are snapped to 1/256 canvas pixel (the rasteriser's own grid) and
+/// mapped through a power-of-two viewport, which keeps every step exact at unit scale; and
+/// each fragment finds its texture coordinate and its derivatives from its own canvas position
+/// and the primitive's flat attributes, not from interpolation or 2x2-quad differences.
+inline constexpr const char* kViewCommon = R"(
+uniform vec4 uView;          // the canvas rectangle drawn into the target
+uniform vec2 uTarget;        // target size, pixels
+uniform float uInvHalfSpan;  // 2 / the power-of-two viewport span
+uniform float uMargin;       // how far the viewport reaches left of and above the target
+vec2 viewScale() { return uTarget / uView.zw; }
+#ifdef NPR_VERTEX
+vec4 toClip(vec2 canvas) {
+    vec2 c = (round(canvas * 256.0) / 256.0 - uView.xy) * viewScale() + uMargin;
+    return vec4(c.x * uInvHalfSpan - 1.0, 1.0 - c.y * uInvHalfSpan, 0.0, 1.0);
+}
+#else
+vec2 fragmentCanvas() {
+    return uView.xy + vec2(gl_FragCoord.x, uTarget.y - gl_FragCoord.y) / viewScale();
+}
+#endif
+)";
+
 inline constexpr const char* kPrimitiveVertex = R"(
 layout(location = 0) in vec2 aPos;
 layout(location = 1) in float aSize;
@@ -15,12 +40,13 @@ layout(location = 2) in float aAngle;
 layout(location = 3) in float aShape;
 layout(location = 4) in vec4 aColour;
 layout(location = 5) in uint aTexture;
-uniform vec4 uView;
 uniform int uStrokeCount;
 uniform int uImageCount;
-out vec2 vUv;
-out vec4 vColour;
-out float vShape;
+flat out vec2 vPos;
+flat out vec2 vHalf;
+flat out vec2 vCosSin;
+flat out vec4 vColour;
+flat out float vShape;
 flat out float vLayer;
 void main() {
     vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1));
@@ -32,11 +58,13 @@ void main() {
 #else
     halfSize = vec2(0.5 * aSize);
 #endif
+    halfSize = max(halfSize, vec2(1e-3));
     vec2 local = (corner * 2.0 - 1.0) * halfSize;
     float c = cos(aAngle), s = sin(aAngle);
-    vec2 p = aPos + vec2(c * local.x - s * local.y, s * local.x + c * local.y);
-    gl_Position = vec4((p.x - uView.x) / uView.z * 2.0 - 1.0, 1.0 - (p.y - uView.y) / uView.w * 2.0, 0.0, 1.0);
-    vUv = corner;
+    gl_Position = toClip(aPos + vec2(c * local.x - s * local.y, s * local.x + c * local.y));
+    vPos = aPos;
+    vHalf = halfSize;
+    vCosSin = vec2(c, s);
     vColour = aColour;
     vShape = aShape;
 #if KIND == 0
@@ -51,26 +79,39 @@ void main() {
 
 /// Premultiplied output, blended ONE, ONE_MINUS_SRC_ALPHA.
 inline constexpr const char* kPrimitiveFragment = R"(
-in vec2 vUv;
-in vec4 vColour;
-in float vShape;
+flat in vec2 vPos;
+flat in vec2 vHalf;
+flat in vec2 vCosSin;
+flat in vec4 vColour;
+flat in float vShape;
 flat in float vLayer;
 uniform float uOpacity;
 layout(binding = 0) uniform sampler2DArray uStrokes;
 layout(binding = 1) uniform sampler2DArray uImages;
 out vec4 fragColour;
 void main() {
-    vec4 c;
+    // The fragment in the primitive's frame: uv 0..1 over the quad, and how uv changes from
+    // one target pixel to the next (for filtering and anti-aliasing).
+    vec2 d = fragmentCanvas() - vPos;
+    float c = vCosSin.x, s = vCosSin.y;
+    vec2 local = vec2(c * d.x + s * d.y, c * d.y - s * d.x);
+    vec2 vUv = local / vHalf * 0.5 + 0.5;
+    vec2 step = 1.0 / viewScale();
+    vec2 dUvdx = vec2(c, -s) * step.x / (2.0 * vHalf);
+    vec2 dUvdy = vec2(s, c) * step.y / (2.0 * vHalf);
+    vec4 colour;
 #if KIND == 0
     {
-        float a = texture(uStrokes, vec3(vUv, vLayer)).r;
-        c = vec4(vColour.rgb, vColour.a * a);
+        float a = textureGrad(uStrokes, vec3(vUv, vLayer), dUvdx, dUvdy).r;
+        colour = vec4(vColour.rgb, vColour.a * a);
     }
 #elif KIND == 1
     {
-        float r = length(vUv * 2.0 - 1.0);
-        float soft = 0.15 + 1.5 * fwidth(r);
-        c = vec4(vColour.rgb, vColour.a * (1.0 - smoothstep(1.0 - soft, 1.0, r)));
+        vec2 q = vUv * 2.0 - 1.0;
+        float r = length(q);
+        float w = (abs(dot(q, dUvdx)) + abs(dot(q, dUvdy))) * 2.0 / max(r, 1e-6);
+        float soft = 0.15 + 1.5 * w;
+        colour = vec4(vColour.rgb, vColour.a * (1.0 - smoothstep(1.0 - soft, 1.0, r)));
     }
 #elif KIND == 2
     {
@@ -78,6 +119,8 @@ void main() {
         float left = vUv.x - grout, right = 1.0 - grout - vUv.x;
         float top = vUv.y - grout, bottom = 1.0 - grout - vUv.y;
         float edge = min(min(left, right), min(top, bottom));
+        bool alongX = min(left, right) <= min(top, bottom);
+        float w = alongX ? abs(dUvdx.x) + abs(dUvdy.x) : abs(dUvdx.y) + abs(dUvdy.y);
         float bevel = mix(0.03, 0.22, vShape);
         float shade = 1.0;
         if (edge < bevel) {
@@ -85,38 +128,36 @@ void main() {
             float t = 1.0 - edge / bevel;
             shade = (min(left, top) <= min(right, bottom)) ? 1.0 + 0.35 * t : 1.0 - 0.35 * t;
         }
-        float inside = clamp(edge / max(fwidth(edge), 1e-4) + 0.5, 0.0, 1.0);
-        c = vec4(clamp(vColour.rgb * shade, 0.0, 1.0), vColour.a * inside);
+        float inside = clamp(edge / max(w, 1e-4) + 0.5, 0.0, 1.0);
+        colour = vec4(clamp(vColour.rgb * shade, 0.0, 1.0), vColour.a * inside);
     }
 #else
     {
-        vec4 t = texture(uImages, vec3(vUv, vLayer));
-        c = vec4(t.rgb * mix(vec3(1.0), vColour.rgb, 0.6), t.a * vColour.a);
+        vec4 t = textureGrad(uImages, vec3(vUv, vLayer), dUvdx, dUvdy);
+        colour = vec4(t.rgb * mix(vec3(1.0), vColour.rgb, 0.6), t.a * vColour.a);
     }
 #endif
-    c.a *= uOpacity;
-    fragColour = vec4(c.rgb * c.a, c.a);
+    colour.a *= uOpacity;
+    fragColour = vec4(colour.rgb * colour.a, colour.a);
 }
 )";
 
 /// The background picture: one quad over the canvas rectangle, through the same view.
-inline constexpr const char* kBackgroundVertex = R"(#version 450 core
-uniform vec4 uView;
+inline constexpr const char* kBackgroundVertex = R"(
 uniform vec2 uRect;
-out vec2 vUv;
 void main() {
     vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1));
-    vec2 p = corner * uRect;
-    gl_Position = vec4((p.x - uView.x) / uView.z * 2.0 - 1.0, 1.0 - (p.y - uView.y) / uView.w * 2.0, 0.0, 1.0);
-    vUv = corner;
+    gl_Position = toClip(corner * uRect);
 }
 )";
-inline constexpr const char* kBackgroundFragment = R"(#version 450 core
-in vec2 vUv;
+inline constexpr const char* kBackgroundFragment = R"(
+uniform vec2 uRect;
 layout(binding = 0) uniform sampler2D uImage;
 out vec4 fragColour;
 void main() {
-    vec4 t = texture(uImage, vUv);
+    vec2 step = 1.0 / viewScale();
+    vec2 uv = fragmentCanvas() / uRect;
+    vec4 t = textureGrad(uImage, uv, vec2(step.x / uRect.x, 0.0), vec2(0.0, step.y / uRect.y));
     fragColour = vec4(t.rgb * t.a, t.a);
 }
 )";
