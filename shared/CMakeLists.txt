@@ -5,7 +5,9 @@ add_library(npr_shared STATIC
   image/image_io.cpp
   primitives/primitive.cpp
   primitives/primitive_table.cpp
+  protocol/delta.cpp
   protocol/message.cpp
+  protocol/snapshot.cpp
 )
 target_include_directories(npr_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -24,4 +26,4 @@ target_link_libraries(npr_render PUBLIC npr_shared PRIVATE npr_warnings PkgConfi
 target_link_libraries(npr_shared
   PUBLIC OpenMP::OpenMP_CXX
   PUBLIC glm::glm spdlog::spdlog
-  PRIVATE npr_warnings OpenImageIO::OpenImageIO PkgConfig::XXHASH)
+  PRIVATE npr_warnings OpenImageIO::OpenImageIO PkgConfig::XXHASH PkgConfig::ZSTD)

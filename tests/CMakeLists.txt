@@ -8,6 +8,7 @@ add_executable(npr_tests
   shared/ryb_test.cpp
   shared/primitive_table_test.cpp
   shared/message_test.cpp
+  shared/delta_test.cpp
   master/tools_test.cpp
   master/step_test.cpp
   master/layer_test.cpp
@@ -34,7 +35,7 @@ target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warn
 gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
-foreach(target primitive_table parameter_buffer session document message)
+foreach(target primitive_table parameter_buffer session document message delta snapshot)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_canvas)
   if(NPR_FUZZ)

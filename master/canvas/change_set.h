@@ -8,11 +8,6 @@
 
 namespace npr {
 
-struct PrimitiveUpdate {
-    uint8_t mask;    ///< PrimitiveField bits that changed
-    Primitive state; ///< the record after the step
-};
-
 struct ChangeSet {
     uint64_t frame = 0;
     uint32_t layer = 0;                 ///< id of the layer that was stepped (updates, removals)

@@ -44,6 +44,12 @@ struct Primitive {
 };
 static_assert(sizeof(Primitive) == 32, "one primitive is half a cache line");
 
+/// A changed primitive: which fields changed and the whole record after the change.
+struct PrimitiveUpdate {
+    uint8_t mask;    ///< PrimitiveField bits that changed
+    Primitive state; ///< the record after the step
+};
+
 inline constexpr uint8_t kPrimitiveAlive = 1;
 /// Set between creation and the end of the step that first reports it.
 inline constexpr uint8_t kPrimitiveNew = 2;

@@ -17,6 +17,7 @@ const char* toString(MessageType type) {
     case MessageType::Swap: return "swap";
     case MessageType::Heartbeat: return "heartbeat";
     case MessageType::Stats: return "stats";
+    case MessageType::Bye: return "bye";
     }
     return "unknown";
 }
@@ -34,6 +35,19 @@ std::vector<uint8_t> frameMessage(MessageType type, std::span<const uint8_t> pay
     return out;
 }
 
+void sealMessage(MessageType type, std::span<uint8_t> message) {
+    const auto payload = message.subspan(kWireHeaderSize);
+    std::vector<uint8_t> header;
+    header.reserve(kWireHeaderSize);
+    ByteWriter w(header);
+    w.u32(kWireMagic);
+    w.u16(kWireVersion);
+    w.u16(uint16_t(type));
+    w.u32(uint32_t(payload.size()));
+    w.u32(XXH32(payload.data(), payload.size(), 0));
+    std::copy(header.begin(), header.end(), message.begin());
+}
+
 bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& error) {
     if (bytes.size() < kWireHeaderSize) return error = "message of " + std::to_string(bytes.size()) + " bytes is shorter than its header", false;
     ByteReader r(bytes);
@@ -42,7 +56,7 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
     const uint32_t size = r.u32(), checksum = r.u32();
     if (magic != kWireMagic) return error = "not an npr wire message (bad magic)", false;
     if (version != kWireVersion) return error = "protocol version " + std::to_string(version) + ", this build speaks " + std::to_string(kWireVersion), false;
-    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Stats)) return error = "unknown message type " + std::to_string(type), false;
+    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Bye)) return error = "unknown message type " + std::to_string(type), false;
     if (size > kWireMaxPayload) return error = "payload of " + std::to_string(size) + " bytes exceeds the limit", false;
     if (size != bytes.size() - kWireHeaderSize)
         return error = "payload size " + std::to_string(size) + " does not match the " + std::to_string(bytes.size() - kWireHeaderSize) + " bytes received", false;
@@ -83,7 +97,7 @@ std::vector<uint8_t> encode(const ReadyMessage& m) {
     return build(MessageType::Ready, [&](ByteWriter& w) { w.u64(m.frame), w.u32(m.node); });
 }
 std::vector<uint8_t> encode(const SwapMessage& m) {
-    return build(MessageType::Swap, [&](ByteWriter& w) { w.u64(m.frame); });
+    return build(MessageType::Swap, [&](ByteWriter& w) { w.u64(m.frame), w.u64(m.inputMicros); });
 }
 std::vector<uint8_t> encode(const HeartbeatMessage& m) {
     return build(MessageType::Heartbeat, [&](ByteWriter& w) { w.u32(m.node), w.u64(m.microseconds); });
@@ -103,13 +117,44 @@ bool decode(std::span<const uint8_t> b, ReadyMessage& o, std::string& e) {
 }
 bool decode(std::span<const uint8_t> b, SwapMessage& o, std::string& e) {
     SwapMessage m;
-    if (!parse(b, MessageType::Swap, 8, e, [&](ByteReader& r) { m.frame = r.u64(); })) return false;
+    if (!parse(b, MessageType::Swap, 16, e, [&](ByteReader& r) { m.frame = r.u64(), m.inputMicros = r.u64(); })) return false;
     o = m;
     return true;
 }
 bool decode(std::span<const uint8_t> b, HeartbeatMessage& o, std::string& e) {
     HeartbeatMessage m;
     if (!parse(b, MessageType::Heartbeat, 12, e, [&](ByteReader& r) { m.node = r.u32(), m.microseconds = r.u64(); })) return false;
+    o = m;
+    return true;
+}
+std::vector<uint8_t> encode(const StatsMessage& m) {
+    return build(MessageType::Stats, [&](ByteWriter& w) { w.u32(m.node), w.raw(m.json.data(), m.json.size()); });
+}
+std::vector<uint8_t> encode(const ByeMessage& m) {
+    return build(MessageType::Bye, [&](ByteWriter& w) { w.u64(m.frame); });
+}
+std::vector<uint8_t> encode(const SnapshotRequestMessage& m) {
+    return build(MessageType::SnapshotRequest, [&](ByteWriter& w) { w.u32(m.node); });
+}
+bool decode(std::span<const uint8_t> b, StatsMessage& o, std::string& e) {
+    Message m;
+    if (!decodeMessage(b, m, e)) return false;
+    if (m.type != MessageType::Stats) return e = std::string("expected a stats message, got ") + toString(m.type), false;
+    if (m.payload.size() < 4) return e = "stats payload shorter than its node id", false;
+    ByteReader r(m.payload);
+    o.node = r.u32();
+    o.json.assign(reinterpret_cast<const char*>(m.payload.data()) + 4, m.payload.size() - 4);
+    return true;
+}
+bool decode(std::span<const uint8_t> b, ByeMessage& o, std::string& e) {
+    ByeMessage m;
+    if (!parse(b, MessageType::Bye, 8, e, [&](ByteReader& r) { m.frame = r.u64(); })) return false;
+    o = m;
+    return true;
+}
+bool decode(std::span<const uint8_t> b, SnapshotRequestMessage& o, std::string& e) {
+    SnapshotRequestMessage m;
+    if (!parse(b, MessageType::SnapshotRequest, 4, e, [&](ByteReader& r) { m.node = r.u32(); })) return false;
     o = m;
     return true;
 }

@@ -24,12 +24,16 @@ enum class MessageType : uint16_t {
     Swap = 6,
     Heartbeat = 7,
     Stats = 8,
+    Bye = 9, ///< the master is stopping: nodes write what they were asked to and exit
 };
 const char* toString(MessageType type);
 
 /// Header (little-endian): magic u32, version u16, type u16, payload size u32, XXH32 of the
 /// payload u32; then the payload.
 std::vector<uint8_t> frameMessage(MessageType type, std::span<const uint8_t> payload);
+/// Writes the header into the first kWireHeaderSize bytes of `message`, whose payload follows
+/// them (for encoders that write the payload in place).
+void sealMessage(MessageType type, std::span<uint8_t> message);
 
 struct Message {
     MessageType type{};
@@ -49,12 +53,34 @@ struct ReadyMessage {
 };
 struct SwapMessage {
     uint64_t frame = 0;
+    /// When the oldest input event first shown by this frame was read (master's monotonic
+    /// clock, microseconds; 0: no new input).
+    uint64_t inputMicros = 0;
 };
 struct HeartbeatMessage {
     uint32_t node = 0;
     uint64_t microseconds = 0; ///< sender's monotonic clock
 };
 
+/// A node's report to the master (and npr-wall --stats): JSON text.
+struct StatsMessage {
+    uint32_t node = 0;
+    std::string json;
+};
+struct ByeMessage {
+    uint64_t frame = 0; ///< the last frame the master swapped
+};
+/// An empty request; the node is known by its connection.
+struct SnapshotRequestMessage {
+    uint32_t node = 0;
+};
+
+std::vector<uint8_t> encode(const StatsMessage& m);
+std::vector<uint8_t> encode(const ByeMessage& m);
+std::vector<uint8_t> encode(const SnapshotRequestMessage& m);
+bool decode(std::span<const uint8_t> bytes, StatsMessage& out, std::string& error);
+bool decode(std::span<const uint8_t> bytes, ByeMessage& out, std::string& error);
+bool decode(std::span<const uint8_t> bytes, SnapshotRequestMessage& out, std::string& error);
 std::vector<uint8_t> encode(const HelloMessage& m);
 std::vector<uint8_t> encode(const ReadyMessage& m);
 std::vector<uint8_t> encode(const SwapMessage& m);

@@ -15,6 +15,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     npr::ReadyMessage r;
     npr::SwapMessage s;
     npr::HeartbeatMessage b;
+    npr::StatsMessage st;
+    npr::ByeMessage by;
+    npr::SnapshotRequestMessage rq;
+    if (npr::decode(bytes, st, error) && npr::encode(st).size() != size) std::abort();
+    if (npr::decode(bytes, by, error) && npr::encode(by).size() != size) std::abort();
+    if (npr::decode(bytes, rq, error) && npr::encode(rq).size() != size) std::abort();
     if (npr::decode(bytes, h, error) && npr::encode(h).size() != size) std::abort();
     if (npr::decode(bytes, r, error) && npr::encode(r).size() != size) std::abort();
     if (npr::decode(bytes, s, error) && npr::encode(s).size() != size) std::abort();

@@ -15,9 +15,20 @@ TEST(Message, FixedMessagesRoundTrip) {
     ASSERT_TRUE(decode(encode(ready), r2, error)) << error;
     EXPECT_EQ(r2.frame, 123456789012ull);
     EXPECT_EQ(r2.node, 3u);
-    SwapMessage swap{42}, s2;
+    SwapMessage swap{42, 1234567}, s2;
     ASSERT_TRUE(decode(encode(swap), s2, error)) << error;
     EXPECT_EQ(s2.frame, 42u);
+    EXPECT_EQ(s2.inputMicros, 1234567u);
+    StatsMessage stats{3, R"({"presented": 12})"}, st2;
+    ASSERT_TRUE(decode(encode(stats), st2, error)) << error;
+    EXPECT_EQ(st2.node, 3u);
+    EXPECT_EQ(st2.json, stats.json);
+    ByeMessage bye{900}, by2;
+    ASSERT_TRUE(decode(encode(bye), by2, error)) << error;
+    EXPECT_EQ(by2.frame, 900u);
+    SnapshotRequestMessage request{4}, rq2;
+    ASSERT_TRUE(decode(encode(request), rq2, error)) << error;
+    EXPECT_EQ(rq2.node, 4u);
     HeartbeatMessage beat{2, 99}, b2;
     ASSERT_TRUE(decode(encode(beat), b2, error)) << error;
     EXPECT_EQ(b2.microseconds, 99u);
@@ -44,7 +55,8 @@ TEST(Message, BrokenMessagesAreRefusedWithAReason) {
     badType[6] = 99;
     expectRefused(badType, "unknown message type 99");
     auto corrupt = good;
-    corrupt.back() ^= 0x40;
+    ASSERT_GT(corrupt.size(), kWireHeaderSize);
+    corrupt[kWireHeaderSize] ^= 0x40;
     expectRefused(corrupt, "checksum");
     expectRefused(encode(SwapMessage{5}), "expected a ready message, got swap");
 }

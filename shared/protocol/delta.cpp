@@ -1,0 +1,177 @@
+// The delta frame codec.
+#include "protocol/delta.h"
+
+#include "protocol/message.h"
+#include "protocol/wire_codec.h"
+
+#include <bit>
+
+namespace npr {
+
+static_assert(std::endian::native == std::endian::little, "the wire codecs copy little-endian words as they are");
+
+namespace {
+
+enum : uint8_t { kHasLayers = 1, kHasParameters = 2 };
+constexpr size_t kHeader = 8 + 8 + 8 + 1;
+
+} // namespace
+
+void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
+    using namespace wire;
+    const size_t layers = d.layers ? d.layers->size() : 0;
+    const size_t worst = kWireHeaderSize + kHeader + 5 + layers * 10 + 5 + d.parameters.size() + 5 +
+                         d.created.size() * kMaxCreated + 10 + d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5;
+    out.resize(worst);
+    Writer w{out.data() + kWireHeaderSize};
+    w.u64(d.session);
+    w.u64(d.frame);
+    w.u64(d.stateHash);
+    w.u8(uint8_t((d.layers ? kHasLayers : 0) | (d.parameters.empty() ? 0 : kHasParameters)));
+    if (d.layers) {
+        w.varint(uint32_t(layers));
+        for (const WireLayer& l : *d.layers) {
+            w.varint(l.id);
+            w.u8(l.visible ? 1 : 0);
+            w.f32(l.opacity);
+        }
+    }
+    if (!d.parameters.empty()) {
+        w.varint(uint32_t(d.parameters.size()));
+        std::memcpy(w.p, d.parameters.data(), d.parameters.size());
+        w.p += d.parameters.size();
+    }
+    w.varint(uint32_t(d.created.size()));
+    uint32_t previous = 0;
+    for (size_t i = 0; i < d.created.size(); ++i) {
+        w.varint(i < d.createdLayer.size() ? d.createdLayer[i] : d.layer);
+        writeRecord(w, d.created[i], previous);
+    }
+    w.varint(d.layer);
+    w.varint(uint32_t(d.updated.size()));
+    previous = 0;
+    for (const PrimitiveUpdate& u : d.updated) {
+        const Primitive& p = u.state;
+        const uint8_t mask = u.mask & kFieldAll;
+        w.idDelta(p.id, previous);
+        w.u8(mask);
+        if (mask & kFieldPosition) w.position(p.x, p.y);
+        if (mask & kFieldSize) w.u16(quantizeSize(p.size));
+        if (mask & kFieldAngle) w.u16(quantizeAngle(p.angle));
+        if (mask & kFieldShape) w.u16(quantizeShape(p.shape));
+        if (mask & kFieldColour) w.u32(p.rgba);
+        if (mask & kFieldStyle) w.u8(uint8_t(p.kind)), w.u16(p.texture);
+    }
+    w.varint(uint32_t(d.removed.size()));
+    previous = 0;
+    for (uint32_t id : d.removed) w.idDelta(id, previous);
+
+    const size_t payload = size_t(w.p - out.data()) - kWireHeaderSize;
+    out.resize(kWireHeaderSize + payload);
+    sealMessage(MessageType::Delta, out);
+}
+
+bool decodeDelta(std::span<const uint8_t> bytes, DeltaFrame& out, std::string& error) {
+    Message m;
+    if (!decodeMessage(bytes, m, error)) return false;
+    if (m.type != MessageType::Delta) return error = std::string("expected a delta message, got ") + toString(m.type), false;
+    return decodeDeltaPayload(m.payload, out, error);
+}
+
+bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::string& error) {
+    using namespace wire;
+    Reader r{payload.data(), payload.data() + payload.size()};
+    const auto fail = [&](const std::string& what) {
+        error = "delta frame: " + what;
+        return false;
+    };
+    // A count can be no larger than the bytes left could hold, so a lying count cannot make
+    // the decoder allocate more than the message's own size.
+    const auto count = [&](size_t minBytes, const char* what, size_t& n) {
+        n = r.varint();
+        if (!r.ok) return fail(std::string("truncated before the ") + what + " count");
+        if (n > r.left() / minBytes) return fail(std::string(what) + " count " + std::to_string(n) + " exceeds what the message holds");
+        return true;
+    };
+    out.session = r.u64();
+    out.frame = r.u64();
+    out.stateHash = r.u64();
+    const uint8_t flags = r.u8();
+    if (!r.ok) return fail("shorter than its header");
+    if (flags & ~(kHasLayers | kHasParameters)) return fail("unknown flags " + std::to_string(flags));
+    out.hasLayers = flags & kHasLayers;
+    out.hasParameters = flags & kHasParameters;
+    size_t n = 0;
+    out.layers.clear();
+    if (out.hasLayers) {
+        if (!count(6, "layer", n)) return false;
+        out.layers.resize(n);
+        for (WireLayer& l : out.layers) {
+            l.id = r.varint();
+            const uint8_t v = r.u8();
+            l.opacity = r.f32();
+            if (v > 1) return fail("layer visibility " + std::to_string(v) + " is not 0 or 1");
+            if (!(l.opacity >= 0.0f && l.opacity <= 1.0f)) return fail("layer opacity out of 0..1");
+            l.visible = v == 1;
+        }
+        if (!r.ok) return fail("truncated in the layer list");
+    }
+    out.parameters.clear();
+    if (out.hasParameters) {
+        if (!count(1, "parameter byte", n)) return false;
+        out.parameters.assign(r.p, r.p + n);
+        r.p += n;
+    }
+    if (!count(20, "created primitive", n)) return false;
+    out.created.resize(n);
+    out.createdLayer.resize(n);
+    uint32_t previous = 0;
+    for (size_t i = 0; i < n; ++i) {
+        out.createdLayer[i] = r.varint();
+        if (!readRecord(r, out.created[i], previous)) return fail("created primitive " + std::to_string(i) + " has an unknown kind");
+    }
+    if (!r.ok) return fail("truncated in the created primitives");
+    out.layer = r.varint();
+    if (!count(2, "update", n)) return false;
+    out.updated.resize(n);
+    previous = 0;
+    for (size_t i = 0; i < n; ++i) {
+        PrimitiveUpdate& u = out.updated[i];
+        Primitive& p = u.state;
+        p.id = r.idDelta(previous);
+        const uint8_t mask = r.u8();
+        if (mask & ~kFieldAll) return fail("update " + std::to_string(i) + " has unknown field bits");
+        u.mask = mask;
+        if (mask & kFieldPosition) p.x = r.coordinate(), p.y = r.coordinate();
+        if (mask & kFieldSize) p.size = dequantizeSize(r.u16());
+        if (mask & kFieldAngle) p.angle = dequantizeAngle(r.u16());
+        if (mask & kFieldShape) p.shape = dequantizeShape(r.u16());
+        if (mask & kFieldColour) p.rgba = r.u32();
+        if (mask & kFieldStyle) {
+            const uint8_t kind = r.u8();
+            if (kind >= kPrimitiveKindCount) return fail("update " + std::to_string(i) + " has an unknown kind");
+            p.kind = PrimitiveKind(kind);
+            p.texture = r.u16();
+        }
+    }
+    if (!r.ok) return fail("truncated in the updates");
+    if (!count(1, "removal", n)) return false;
+    out.removed.resize(n);
+    previous = 0;
+    for (uint32_t& id : out.removed) id = r.idDelta(previous);
+    if (!r.ok) return fail("truncated in the removals");
+    if (r.left()) return fail(std::to_string(r.left()) + " bytes after the end");
+    return true;
+}
+
+void applyUpdate(Primitive& record, const PrimitiveUpdate& u) {
+    const Primitive& p = u.state;
+    if (u.mask & kFieldPosition) record.x = p.x, record.y = p.y;
+    if (u.mask & kFieldSize) record.size = p.size;
+    if (u.mask & kFieldAngle) record.angle = p.angle;
+    if (u.mask & kFieldShape) record.shape = p.shape;
+    if (u.mask & kFieldColour) record.rgba = p.rgba;
+    if (u.mask & kFieldStyle) record.kind = p.kind, record.texture = p.texture;
+}
+
+} // namespace npr

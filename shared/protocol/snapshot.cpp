@@ -1,0 +1,163 @@
+// The snapshot codec and the replicated-state hash.
+#include "protocol/snapshot.h"
+
+#include "protocol/message.h"
+#include "protocol/wire_codec.h"
+
+#include <xxhash.h>
+#include <zstd.h>
+
+#include <cstring>
+#include <stdexcept>
+
+namespace npr {
+
+namespace {
+
+constexpr size_t kSnapshotHeader = 8 + 8 + 4;
+
+} // namespace
+
+std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
+    using namespace wire;
+    size_t records = 0;
+    for (const auto& layer : s.records) records += layer.size();
+    std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 5 + s.parameters.size() +
+                              s.records.size() * 5 + records * (kMaxCreated - 5));
+    Writer w{body.data()};
+    w.u32(uint32_t(s.canvasWidth));
+    w.u32(uint32_t(s.canvasHeight));
+    w.varint(uint32_t(s.scene.size()));
+    std::memcpy(w.p, s.scene.data(), s.scene.size());
+    w.p += s.scene.size();
+    w.varint(uint32_t(s.layers.size()));
+    for (const WireLayer& l : s.layers) {
+        w.varint(l.id);
+        w.u8(l.visible ? 1 : 0);
+        w.f32(l.opacity);
+    }
+    w.varint(uint32_t(s.parameters.size()));
+    std::memcpy(w.p, s.parameters.data(), s.parameters.size());
+    w.p += s.parameters.size();
+    for (size_t i = 0; i < s.layers.size(); ++i) {
+        const auto& layer = i < s.records.size() ? s.records[i] : std::vector<Primitive>{};
+        w.varint(uint32_t(layer.size()));
+        uint32_t previous = 0;
+        for (const Primitive& p : layer) writeRecord(w, p, previous);
+    }
+    body.resize(size_t(w.p - body.data()));
+
+    std::vector<uint8_t> out(kWireHeaderSize + kSnapshotHeader + ZSTD_compressBound(body.size()));
+    Writer h{out.data() + kWireHeaderSize};
+    h.u64(s.session);
+    h.u64(s.frame);
+    h.u32(uint32_t(body.size()));
+    const size_t packed = ZSTD_compress(out.data() + kWireHeaderSize + kSnapshotHeader, out.size() - kWireHeaderSize - kSnapshotHeader,
+                                        body.data(), body.size(), zstdLevel);
+    if (ZSTD_isError(packed)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(packed));
+    out.resize(kWireHeaderSize + kSnapshotHeader + packed);
+    sealMessage(MessageType::Snapshot, out);
+    return out;
+}
+
+bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& error) {
+    using namespace wire;
+    const auto fail = [&](const std::string& what) {
+        error = "snapshot: " + what;
+        return false;
+    };
+    Message m;
+    if (!decodeMessage(bytes, m, error)) return false;
+    if (m.type != MessageType::Snapshot) return fail(std::string("expected a snapshot message, got ") + toString(m.type));
+    Reader h{m.payload.data(), m.payload.data() + m.payload.size()};
+    Snapshot s;
+    s.session = h.u64();
+    s.frame = h.u64();
+    const uint32_t rawSize = h.u32();
+    if (!h.ok) return fail("shorter than its header");
+    if (rawSize > kWireMaxPayload) return fail("body of " + std::to_string(rawSize) + " bytes exceeds the limit");
+    const unsigned long long declared = ZSTD_getFrameContentSize(h.p, h.left());
+    if (declared != rawSize) return fail("compressed body does not declare its size of " + std::to_string(rawSize) + " bytes");
+    std::vector<uint8_t> body(rawSize);
+    const size_t got = ZSTD_decompress(body.data(), body.size(), h.p, h.left());
+    if (ZSTD_isError(got)) return fail(std::string("zstd: ") + ZSTD_getErrorName(got));
+    if (got != rawSize) return fail("body decompressed to " + std::to_string(got) + " bytes, not " + std::to_string(rawSize));
+
+    Reader r{body.data(), body.data() + body.size()};
+    s.canvasWidth = int(r.u32());
+    s.canvasHeight = int(r.u32());
+    if (!r.ok || s.canvasWidth <= 0 || s.canvasHeight <= 0 || s.canvasWidth > 65536 || s.canvasHeight > 65536)
+        return fail("canvas size out of range");
+    size_t n = r.varint();
+    if (!r.ok || n > r.left()) return fail("scene text runs past the end");
+    s.scene.assign(reinterpret_cast<const char*>(r.p), n);
+    r.p += n;
+    n = r.varint();
+    if (!r.ok || n > r.left() / 6) return fail("layer count exceeds what the body holds");
+    s.layers.resize(n);
+    for (WireLayer& l : s.layers) {
+        l.id = r.varint();
+        const uint8_t v = r.u8();
+        l.opacity = r.f32();
+        if (v > 1 || !(l.opacity >= 0.0f && l.opacity <= 1.0f)) return fail("layer visibility or opacity out of range");
+        l.visible = v == 1;
+    }
+    n = r.varint();
+    if (!r.ok || n > r.left()) return fail("parameter bytes run past the end");
+    s.parameters.assign(r.p, r.p + n);
+    r.p += n;
+    s.records.resize(s.layers.size());
+    for (size_t i = 0; i < s.layers.size(); ++i) {
+        n = r.varint();
+        if (!r.ok || n > r.left() / 19) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
+        auto& records = s.records[i];
+        records.resize(n);
+        uint32_t previous = 0;
+        for (size_t k = 0; k < n; ++k) {
+            const uint32_t before = previous;
+            if (!readRecord(r, records[k], previous)) return fail("layer " + std::to_string(s.layers[i].id) + ": unknown primitive kind");
+            if (k > 0 && records[k].id <= before) return fail("layer " + std::to_string(s.layers[i].id) + ": ids not increasing");
+        }
+        if (!r.ok) return fail("truncated in layer " + std::to_string(s.layers[i].id));
+    }
+    if (r.left()) return fail(std::to_string(r.left()) + " bytes after the end");
+    out = std::move(s);
+    return true;
+}
+
+ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers, std::span<const uint8_t> parameters)
+    : state_(XXH3_createState()) {
+    auto* st = static_cast<XXH3_state_t*>(state_);
+    XXH3_64bits_reset(st);
+    XXH3_64bits_update(st, &frame, sizeof frame);
+    for (const WireLayer& l : layers) {
+        const uint8_t v = l.visible;
+        XXH3_64bits_update(st, &l.id, 4);
+        XXH3_64bits_update(st, &v, 1);
+        XXH3_64bits_update(st, &l.opacity, 4);
+    }
+    const uint64_t n = parameters.size();
+    XXH3_64bits_update(st, &n, 8);
+    XXH3_64bits_update(st, parameters.data(), parameters.size());
+}
+
+ReplicatedHasher::~ReplicatedHasher() { XXH3_freeState(static_cast<XXH3_state_t*>(state_)); }
+
+void ReplicatedHasher::addRecord(const Primitive& p) {
+    Primitive c = p;
+    c.flags = kPrimitiveAlive;
+    XXH3_64bits_update(static_cast<XXH3_state_t*>(state_), &c, sizeof c);
+}
+
+void ReplicatedHasher::addRecords(std::span<const Primitive> records) {
+    for (const Primitive& p : records) addRecord(p);
+}
+
+void ReplicatedHasher::endLayer() {
+    static constexpr uint8_t kEnd[4] = {0xff, 0xff, 0xff, 0xff};
+    XXH3_64bits_update(static_cast<XXH3_state_t*>(state_), kEnd, sizeof kEnd);
+}
+
+uint64_t ReplicatedHasher::digest() { return XXH3_64bits_digest(static_cast<XXH3_state_t*>(state_)); }
+
+} // namespace npr
