@@ -45,6 +45,7 @@ endif()
 
 add_subdirectory(shared)
 add_subdirectory(master)
+add_subdirectory(render_node)
 
 if(NPR_BUILD_TESTS)
   enable_testing()

@@ -16,11 +16,12 @@ add_executable(npr_tests
   master/parameter_buffer_test.cpp
   master/session_test.cpp
   master/source_image_test.cpp
+  master/replication_test.cpp
 )
 target_include_directories(npr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_tests PRIVATE
   NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_SHARED_DIR="${NPR_SHARED_DIR}")
-target_link_libraries(npr_tests PRIVATE npr_canvas GTest::gtest_main npr_warnings)
+target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # GL tests: a headless EGL context on Mesa (llvmpipe in CI). LeakSanitizer's stop-the-world
