@@ -31,7 +31,7 @@ public:
     };
 
     bool valid() const { return valid_; }
-    uint64_t session() const { return session_; }
+    uint32_t session() const { return session_; }
     uint64_t frame() const { return frame_; }
     int canvasWidth() const { return width_; }
     int canvasHeight() const { return height_; }
@@ -52,7 +52,8 @@ public:
 
 private:
     bool valid_ = false;
-    uint64_t session_ = 0, frame_ = 0;
+    uint32_t session_ = 0;
+    uint64_t frame_ = 0;
     int width_ = 0, height_ = 0;
     std::string scene_;
     std::vector<ReplicaLayer> layers_;

@@ -15,7 +15,7 @@ std::vector<WireLayer> wireLayers(const Canvas& canvas) {
     return out;
 }
 
-DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint64_t session, uint64_t stateHash) {
+DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t session, uint64_t stateHash) {
     DeltaView d;
     d.session = session;
     d.frame = canvas.frame();
@@ -36,7 +36,7 @@ DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint64_t
     return d;
 }
 
-Snapshot makeSnapshot(const Canvas& canvas, uint64_t session, std::string scene) {
+Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene) {
     Snapshot s;
     s.session = session;
     s.frame = canvas.frame();

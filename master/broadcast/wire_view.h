@@ -20,7 +20,7 @@ std::vector<WireLayer> wireLayers(const Canvas& canvas);
 class DeltaBuilder {
 public:
     /// The delta of the step that just ran (canvas.frame() is its frame number).
-    DeltaView build(const Canvas& canvas, const ChangeSet& changes, uint64_t session, uint64_t stateHash = 0);
+    DeltaView build(const Canvas& canvas, const ChangeSet& changes, uint32_t session, uint64_t stateHash = 0);
 
 private:
     std::vector<WireLayer> layers_;
@@ -28,7 +28,7 @@ private:
 };
 
 /// The whole replicated state now (between steps: nothing may be pending).
-Snapshot makeSnapshot(const Canvas& canvas, uint64_t session, std::string scene);
+Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene);
 
 /// What a replica that applied every delta so far hashes to.
 uint64_t replicatedHash(const Canvas& canvas);

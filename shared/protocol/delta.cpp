@@ -12,8 +12,15 @@ static_assert(std::endian::native == std::endian::little, "the wire codecs copy 
 
 namespace {
 
-enum : uint8_t { kHasLayers = 1, kHasParameters = 2 };
-constexpr size_t kHeader = 8 + 8 + 8 + 1;
+/// Header flags: which optional parts follow (absent lists cost nothing).
+enum : uint8_t { kHasLayers = 1, kHasParameters = 2, kHasHash = 4, kHasCreated = 8, kHasChanges = 16, kHasRemoved = 32 };
+constexpr uint8_t kKnownFlags = 63;
+constexpr size_t kHeader = 4 + 10 + 8 + 1;
+
+void finish(const wire::Writer& w, std::vector<uint8_t>& out) {
+    out.resize(size_t(w.p - out.data()));
+    sealMessage(MessageType::Delta, out);
+}
 
 } // namespace
 
@@ -24,10 +31,12 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
                          d.created.size() * kMaxCreated + 10 + d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5;
     out.resize(worst);
     Writer w{out.data() + kWireHeaderSize};
-    w.u64(d.session);
-    w.u64(d.frame);
-    w.u64(d.stateHash);
-    w.u8(uint8_t((d.layers ? kHasLayers : 0) | (d.parameters.empty() ? 0 : kHasParameters)));
+    w.u32(d.session);
+    w.varint64(d.frame);
+    w.u8(uint8_t((d.layers ? kHasLayers : 0) | (d.parameters.empty() ? 0 : kHasParameters) | (d.stateHash ? kHasHash : 0) |
+                 (d.created.empty() ? 0 : kHasCreated) | (d.updated.empty() && d.removed.empty() ? 0 : kHasChanges) |
+                 (d.removed.empty() ? 0 : kHasRemoved)));
+    if (d.stateHash) w.u64(d.stateHash);
     if (d.layers) {
         w.varint(uint32_t(layers));
         for (const WireLayer& l : *d.layers) {
@@ -41,15 +50,14 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
         std::memcpy(w.p, d.parameters.data(), d.parameters.size());
         w.p += d.parameters.size();
     }
-    w.varint(uint32_t(d.created.size()));
-    uint32_t previous = 0;
-    for (size_t i = 0; i < d.created.size(); ++i) {
-        w.varint(i < d.createdLayer.size() ? d.createdLayer[i] : d.layer);
-        writeRecord(w, d.created[i], previous);
-    }
+    if (!d.created.empty()) w.varint(uint32_t(d.created.size()));
+    RecordPredictor predictor;
+    for (size_t i = 0; i < d.created.size(); ++i)
+        writePredicted(w, d.created[i], i < d.createdLayer.size() ? d.createdLayer[i] : d.layer, predictor);
+    if (d.updated.empty() && d.removed.empty()) return finish(w, out);
     w.varint(d.layer);
     w.varint(uint32_t(d.updated.size()));
-    previous = 0;
+    uint32_t previous = 0;
     for (const PrimitiveUpdate& u : d.updated) {
         const Primitive& p = u.state;
         const uint8_t mask = u.mask & kFieldAll;
@@ -62,13 +70,12 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
         if (mask & kFieldColour) w.u32(p.rgba);
         if (mask & kFieldStyle) w.u8(uint8_t(p.kind)), w.u16(p.texture);
     }
-    w.varint(uint32_t(d.removed.size()));
-    previous = 0;
-    for (uint32_t id : d.removed) w.idDelta(id, previous);
-
-    const size_t payload = size_t(w.p - out.data()) - kWireHeaderSize;
-    out.resize(kWireHeaderSize + payload);
-    sealMessage(MessageType::Delta, out);
+    if (!d.removed.empty()) {
+        w.varint(uint32_t(d.removed.size()));
+        previous = 0;
+        for (uint32_t id : d.removed) w.idDelta(id, previous);
+    }
+    finish(w, out);
 }
 
 bool decodeDelta(std::span<const uint8_t> bytes, DeltaFrame& out, std::string& error) {
@@ -93,12 +100,13 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
         if (n > r.left() / minBytes) return fail(std::string(what) + " count " + std::to_string(n) + " exceeds what the message holds");
         return true;
     };
-    out.session = r.u64();
-    out.frame = r.u64();
-    out.stateHash = r.u64();
+    out.session = r.u32();
+    out.frame = r.varint64();
     const uint8_t flags = r.u8();
+    out.stateHash = flags & kHasHash ? r.u64() : 0;
     if (!r.ok) return fail("shorter than its header");
-    if (flags & ~(kHasLayers | kHasParameters)) return fail("unknown flags " + std::to_string(flags));
+    if (flags & ~kKnownFlags) return fail("unknown flags " + std::to_string(flags));
+    if ((flags & kHasRemoved) && !(flags & kHasChanges)) return fail("removals without the changes part");
     out.hasLayers = flags & kHasLayers;
     out.hasParameters = flags & kHasParameters;
     size_t n = 0;
@@ -122,19 +130,23 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
         out.parameters.assign(r.p, r.p + n);
         r.p += n;
     }
-    if (!count(20, "created primitive", n)) return false;
+    n = 0;
+    if ((flags & kHasCreated) && !count(6, "created primitive", n)) return false;
     out.created.resize(n);
     out.createdLayer.resize(n);
-    uint32_t previous = 0;
-    for (size_t i = 0; i < n; ++i) {
-        out.createdLayer[i] = r.varint();
-        if (!readRecord(r, out.created[i], previous)) return fail("created primitive " + std::to_string(i) + " has an unknown kind");
-    }
+    RecordPredictor predictor;
+    for (size_t i = 0; i < n; ++i)
+        if (!readPredicted(r, out.created[i], out.createdLayer[i], predictor))
+            return fail("created primitive " + std::to_string(i) + " has an unknown kind");
     if (!r.ok) return fail("truncated in the created primitives");
+    out.layer = 0;
+    out.updated.clear();
+    out.removed.clear();
+    if (!(flags & kHasChanges)) return r.left() ? fail(std::to_string(r.left()) + " bytes after the end") : true;
     out.layer = r.varint();
     if (!count(2, "update", n)) return false;
     out.updated.resize(n);
-    previous = 0;
+    uint32_t previous = 0;
     for (size_t i = 0; i < n; ++i) {
         PrimitiveUpdate& u = out.updated[i];
         Primitive& p = u.state;
@@ -155,7 +167,8 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
         }
     }
     if (!r.ok) return fail("truncated in the updates");
-    if (!count(1, "removal", n)) return false;
+    n = 0;
+    if ((flags & kHasRemoved) && !count(1, "removal", n)) return false;
     out.removed.resize(n);
     previous = 0;
     for (uint32_t& id : out.removed) id = r.idDelta(previous);

@@ -23,7 +23,7 @@ struct WireLayer {
 
 /// What an encoder reads: views into the master's change set, nothing copied.
 struct DeltaView {
-    uint64_t session = 0; ///< the master's run: a node that sees another one resynchronises
+    uint32_t session = 0; ///< the master's run: a node that sees another one resynchronises
     uint64_t frame = 0;   ///< consecutive: a node that misses one asks for a snapshot
     uint64_t stateHash = 0; ///< the replicated state after this frame, when the master sent it (0: not)
     const std::vector<WireLayer>* layers = nullptr; ///< the whole list, when it changed
@@ -37,7 +37,8 @@ struct DeltaView {
 
 /// A decoded frame; reused from frame to frame so decoding allocates nothing once warm.
 struct DeltaFrame {
-    uint64_t session = 0, frame = 0, stateHash = 0;
+    uint32_t session = 0;
+    uint64_t frame = 0, stateHash = 0;
     bool hasLayers = false, hasParameters = false;
     std::vector<WireLayer> layers;
     std::vector<uint8_t> parameters;

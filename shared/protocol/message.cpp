@@ -128,7 +128,11 @@ bool decode(std::span<const uint8_t> b, HeartbeatMessage& o, std::string& e) {
     return true;
 }
 std::vector<uint8_t> encode(const StatsMessage& m) {
-    return build(MessageType::Stats, [&](ByteWriter& w) { w.u32(m.node), w.raw(m.json.data(), m.json.size()); });
+    std::vector<uint8_t> message(kWireHeaderSize + 4 + m.json.size());
+    for (int i = 0; i < 4; ++i) message[kWireHeaderSize + size_t(i)] = uint8_t(m.node >> (8 * i));
+    std::copy(m.json.begin(), m.json.end(), message.begin() + kWireHeaderSize + 4);
+    sealMessage(MessageType::Stats, message);
+    return message;
 }
 std::vector<uint8_t> encode(const ByeMessage& m) {
     return build(MessageType::Bye, [&](ByteWriter& w) { w.u64(m.frame); });

@@ -1,9 +1,10 @@
 // Wire quantisation of primitive fields: what a render node receives is these values exactly,
 // and the master hashes the same values, so a replica's state hash can equal the master's.
 //
-//   position  1/256 canvas pixel (the rasteriser's own grid), 24-bit signed: +-32768 px
-//   size      1/32 pixel, 16-bit: up to 2048 px
-//   angle     1/65536 turn, 16-bit (angles only reach the screen through cos and sin)
+//   position  1/16 canvas pixel, 24-bit signed: +-524288 px
+//   size      1/8 pixel, 16-bit: up to 8192 px
+//   angle     1/4096 turn (0.09 degrees: 0.07 px at the tip of a 200 px stroke), as 16 bits;
+//             angles only reach the screen through cos and sin
 //   shape     1/65535, 16-bit
 //   colour    RGBA8 as it is
 #pragma once
@@ -15,8 +16,9 @@
 
 namespace npr::wire {
 
-inline constexpr float kPositionScale = 256.0f;
-inline constexpr float kSizeScale = 32.0f;
+inline constexpr float kPositionScale = 16.0f;
+inline constexpr float kSizeScale = 8.0f;
+inline constexpr float kAngleSteps = 4096.0f;
 inline constexpr float kTurn = 6.28318530717958647692f;
 
 /// round(v * scale) clamped to [lo, hi]; NaN goes to 0.
@@ -36,9 +38,9 @@ inline uint16_t quantizeAngle(float radians) {
     if (!(radians == radians) || std::abs(radians) > 1e6f) return 0;
     float turns = radians / kTurn;
     turns -= std::floor(turns);
-    return uint16_t(uint32_t(std::lrintf(turns * 65536.0f)) & 0xffffu);
+    return uint16_t(uint32_t(std::lrintf(turns * kAngleSteps)) % uint32_t(kAngleSteps));
 }
-inline float dequantizeAngle(uint16_t q) { return float(q) * (kTurn / 65536.0f); }
+inline float dequantizeAngle(uint16_t q) { return float(q % uint32_t(kAngleSteps)) * (kTurn / kAngleSteps); }
 inline uint16_t quantizeShape(float v) { return uint16_t(quantizeClamped(v, 65535.0f, 0, 65535)); }
 inline float dequantizeShape(uint16_t q) { return float(q) / 65535.0f; }
 

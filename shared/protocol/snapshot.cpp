@@ -14,7 +14,7 @@ namespace npr {
 
 namespace {
 
-constexpr size_t kSnapshotHeader = 8 + 8 + 4;
+constexpr size_t kSnapshotHeader = 4 + 8 + 4;
 
 } // namespace
 
@@ -23,7 +23,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     size_t records = 0;
     for (const auto& layer : s.records) records += layer.size();
     std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 5 + s.parameters.size() +
-                              s.records.size() * 5 + records * (kMaxCreated - 5));
+                              s.records.size() * 5 + records * kMaxCreated);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
     w.u32(uint32_t(s.canvasHeight));
@@ -42,14 +42,14 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     for (size_t i = 0; i < s.layers.size(); ++i) {
         const auto& layer = i < s.records.size() ? s.records[i] : std::vector<Primitive>{};
         w.varint(uint32_t(layer.size()));
-        uint32_t previous = 0;
-        for (const Primitive& p : layer) writeRecord(w, p, previous);
+        RecordPredictor predictor;
+        for (const Primitive& p : layer) writePredicted(w, p, 0, predictor);
     }
     body.resize(size_t(w.p - body.data()));
 
     std::vector<uint8_t> out(kWireHeaderSize + kSnapshotHeader + ZSTD_compressBound(body.size()));
     Writer h{out.data() + kWireHeaderSize};
-    h.u64(s.session);
+    h.u32(s.session);
     h.u64(s.frame);
     h.u32(uint32_t(body.size()));
     const size_t packed = ZSTD_compress(out.data() + kWireHeaderSize + kSnapshotHeader, out.size() - kWireHeaderSize - kSnapshotHeader,
@@ -71,7 +71,7 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     if (m.type != MessageType::Snapshot) return fail(std::string("expected a snapshot message, got ") + toString(m.type));
     Reader h{m.payload.data(), m.payload.data() + m.payload.size()};
     Snapshot s;
-    s.session = h.u64();
+    s.session = h.u32();
     s.frame = h.u64();
     const uint32_t rawSize = h.u32();
     if (!h.ok) return fail("shorter than its header");
@@ -109,13 +109,15 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     s.records.resize(s.layers.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
         n = r.varint();
-        if (!r.ok || n > r.left() / 19) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
+        if (!r.ok || n > r.left() / 6) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
         auto& records = s.records[i];
         records.resize(n);
-        uint32_t previous = 0;
+        RecordPredictor predictor;
         for (size_t k = 0; k < n; ++k) {
-            const uint32_t before = previous;
-            if (!readRecord(r, records[k], previous)) return fail("layer " + std::to_string(s.layers[i].id) + ": unknown primitive kind");
+            const uint32_t before = predictor.id;
+            uint32_t layer = 0;
+            if (!readPredicted(r, records[k], layer, predictor) || layer != 0)
+                return fail("layer " + std::to_string(s.layers[i].id) + ": unknown primitive kind");
             if (k > 0 && records[k].id <= before) return fail("layer " + std::to_string(s.layers[i].id) + ": ids not increasing");
         }
         if (!r.ok) return fail("truncated in layer " + std::to_string(s.layers[i].id));

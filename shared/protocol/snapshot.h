@@ -12,7 +12,7 @@
 namespace npr {
 
 struct Snapshot {
-    uint64_t session = 0;
+    uint32_t session = 0;
     uint64_t frame = 0; ///< the state after this frame's delta
     int canvasWidth = 0, canvasHeight = 0;
     /// What the nodes load before drawing (textures, background picture), as JSON text; the

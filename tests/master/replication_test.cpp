@@ -73,7 +73,7 @@ TEST(Replication, AMissedOrForeignDeltaAsksForASnapshot) {
         runner.applyFrame(f);
         const ChangeSet& changes = canvas.step();
         encodeDelta(builder.build(canvas, changes, 7), bytes);
-        ASSERT_TRUE(decodeDelta(bytes, frame, error));
+        ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
         if (f == 2) continue; // lost on the way
         const Replica::Result r = replica.apply(frame, error);
         if (f < 2) {
@@ -107,7 +107,7 @@ TEST(Replication, AHashMismatchIsCaught) {
     encodeDelta(builder.build(canvas, changes, 1, replicatedHash(canvas) ^ 1), bytes);
     DeltaFrame frame;
     std::string error;
-    ASSERT_TRUE(decodeDelta(bytes, frame, error));
+    ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
     EXPECT_EQ(replica.apply(frame, error), Replica::Result::Inconsistent);
     EXPECT_NE(error.find("state hash"), std::string::npos) << error;
 }

@@ -34,10 +34,10 @@ TEST(Quantize, ErrorsStayWithinHalfAStepAndQuantizingTwiceChangesNothing) {
     std::mt19937 rng(3);
     for (uint32_t i = 1; i < 2000; ++i) {
         const Primitive p = randomPrimitive(rng, i), q = wire::quantize(p);
-        EXPECT_LE(std::abs(q.x - p.x), 0.5f / 256.0f + 1e-4f);
-        EXPECT_LE(std::abs(q.size - p.size), 0.5f / 32.0f + 1e-5f);
-        EXPECT_NEAR(std::cos(q.angle), std::cos(p.angle), 1e-3f);
-        EXPECT_NEAR(std::sin(q.angle), std::sin(p.angle), 1e-3f);
+        EXPECT_LE(std::abs(q.x - p.x), 0.5f / wire::kPositionScale + 1e-4f);
+        EXPECT_LE(std::abs(q.size - p.size), 0.5f / wire::kSizeScale + 1e-5f);
+        EXPECT_NEAR(std::cos(q.angle), std::cos(p.angle), 0.5f * wire::kTurn / wire::kAngleSteps + 1e-5f);
+        EXPECT_NEAR(std::sin(q.angle), std::sin(p.angle), 0.5f * wire::kTurn / wire::kAngleSteps + 1e-5f);
         EXPECT_NEAR(q.shape, p.shape, 1e-4f);
         const Primitive qq = wire::quantize(q);
         EXPECT_EQ(std::memcmp(&qq, &q, sizeof q), 0);
@@ -49,7 +49,7 @@ TEST(Quantize, ErrorsStayWithinHalfAStepAndQuantizingTwiceChangesNothing) {
     wild.angle = std::numeric_limits<float>::infinity();
     const Primitive q = wire::quantize(wild);
     EXPECT_EQ(q.x, 0.0f);
-    EXPECT_EQ(q.y, 32768.0f - 1.0f / 256.0f);
+    EXPECT_EQ(q.y, float((1 << 23) - 1) / wire::kPositionScale);
     EXPECT_EQ(q.size, 0.0f);
     EXPECT_EQ(q.angle, 0.0f);
 }
@@ -143,8 +143,8 @@ TEST_F(DeltaFixture, EveryTruncationIsRefusedWithAReason) {
 }
 
 TEST_F(DeltaFixture, LyingCountsCannotMakeTheDecoderAllocate) {
-    std::vector<uint8_t> payload(25, 0);
-    for (uint8_t b : {0xff, 0xff, 0xff, 0xff, 0x0f}) payload.push_back(b); // 4 billion created primitives
+    std::vector<uint8_t> payload{1, 0, 0, 0, 5, 8}; // session 1, frame 5, flags: created primitives follow
+    for (uint8_t b : {0xff, 0xff, 0xff, 0xff, 0x0f}) payload.push_back(b);           // 4 billion of them
     DeltaFrame f;
     std::string error;
     EXPECT_FALSE(decodeDeltaPayload(payload, f, error));
