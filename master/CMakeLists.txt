@@ -23,6 +23,7 @@ add_library(npr_canvas STATIC
   app/desktop.cpp
   app/desktop_config.cpp
   broadcast/wire_view.cpp
+  broadcast/broadcaster.cpp
 )
 target_include_directories(npr_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_canvas

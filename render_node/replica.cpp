@@ -25,6 +25,7 @@ void Replica::load(Snapshot&& s) {
     height_ = s.canvasHeight;
     scene_ = std::move(s.scene);
     parameters_ = std::move(s.parameters);
+    background_ = s.background;
     layers_.clear();
     for (size_t i = 0; i < s.layers.size(); ++i) layers_.push_back({s.layers[i], std::move(s.records[i]), 0});
     valid_ = true;
@@ -56,6 +57,7 @@ Replica::Result Replica::apply(const DeltaFrame& d, std::string& why) {
             next.back().info = info;
         }
         layers_ = std::move(next);
+        background_ = d.background;
     }
     if (d.hasParameters) parameters_ = d.parameters;
     for (size_t i = 0; i < d.created.size(); ++i) {
@@ -93,7 +95,7 @@ uint64_t Replica::stateHash() const {
     std::vector<WireLayer> infos;
     infos.reserve(layers_.size());
     for (const ReplicaLayer& l : layers_) infos.push_back(l.info);
-    ReplicatedHasher h(frame_, infos, parameters_);
+    ReplicatedHasher h(frame_, infos, background_, parameters_);
     for (const ReplicaLayer& l : layers_) {
         for (const Primitive& p : l.records)
             if (p.flags) h.addRecord(p);

@@ -38,6 +38,7 @@ public:
     const std::string& scene() const { return scene_; }
     const std::vector<ReplicaLayer>& layers() const { return layers_; }
     std::span<const uint8_t> parameters() const { return parameters_; }
+    const std::array<float, 3>& background() const { return background_; }
     size_t primitiveCount() const;
 
     void load(Snapshot&& snapshot);
@@ -58,6 +59,7 @@ private:
     std::string scene_;
     std::vector<ReplicaLayer> layers_;
     std::vector<uint8_t> parameters_;
+    std::array<float, 3> background_{1, 1, 1};
 };
 
 } // namespace npr

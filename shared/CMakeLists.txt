@@ -8,6 +8,8 @@ add_library(npr_shared STATIC
   protocol/delta.cpp
   protocol/message.cpp
   protocol/snapshot.cpp
+  transport/transport.cpp
+  wall/wall_config.cpp
 )
 target_include_directories(npr_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -26,4 +28,4 @@ target_link_libraries(npr_render PUBLIC npr_shared PRIVATE npr_warnings PkgConfi
 target_link_libraries(npr_shared
   PUBLIC OpenMP::OpenMP_CXX
   PUBLIC glm::glm spdlog::spdlog
-  PRIVATE npr_warnings OpenImageIO::OpenImageIO PkgConfig::XXHASH PkgConfig::ZSTD)
+  PRIVATE npr_warnings OpenImageIO::OpenImageIO PkgConfig::XXHASH PkgConfig::ZSTD cppzmq nlohmann_json::nlohmann_json)

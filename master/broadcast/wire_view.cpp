@@ -3,6 +3,8 @@
 
 #include "protocol/quantize.h"
 
+#include <glm/common.hpp>
+
 namespace npr {
 
 std::vector<WireLayer> wireLayers(const Canvas& canvas) {
@@ -15,6 +17,11 @@ std::vector<WireLayer> wireLayers(const Canvas& canvas) {
     return out;
 }
 
+std::array<float, 3> background(const Canvas& canvas) {
+    const glm::vec3 b = glm::clamp(canvas.parameters().background, glm::vec3(0.0f), glm::vec3(1.0f));
+    return {b.x, b.y, b.z};
+}
+
 DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t session, uint64_t stateHash) {
     DeltaView d;
     d.session = session;
@@ -23,6 +30,7 @@ DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t
     if (c.layersChanged || c.parametersChanged) {
         layers_ = wireLayers(canvas);
         d.layers = &layers_;
+        d.background = background(canvas);
     }
     if (c.parametersChanged) {
         parameters_ = canvas.parameters().serialize();
@@ -44,6 +52,7 @@ Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene)
     s.canvasHeight = canvas.config().height;
     s.scene = std::move(scene);
     s.layers = wireLayers(canvas);
+    s.background = background(canvas);
     s.parameters = canvas.parameters().serialize();
     for (const auto& l : canvas.layers()) {
         std::vector<Primitive> records = l->primitives.liveRecords();
@@ -56,7 +65,7 @@ Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene)
 uint64_t replicatedHash(const Canvas& canvas) {
     const std::vector<WireLayer> layers = wireLayers(canvas);
     const std::vector<uint8_t> parameters = canvas.parameters().serialize();
-    ReplicatedHasher h(canvas.frame(), layers, parameters);
+    ReplicatedHasher h(canvas.frame(), layers, background(canvas), parameters);
     for (const auto& l : canvas.layers()) {
         for (const Primitive& p : l->primitives.liveRecords()) h.addRecord(wire::quantize(p));
         h.endLayer();

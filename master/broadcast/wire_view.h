@@ -15,6 +15,9 @@ namespace npr {
 /// Bottom to top; hidden layers flagged; inactive ones dimmed when the parameters say so.
 std::vector<WireLayer> wireLayers(const Canvas& canvas);
 
+/// The background colour the wall shows (clamped to 0..1).
+std::array<float, 3> background(const Canvas& canvas);
+
 /// Builds delta frames from step results, keeping the layer list and parameter bytes it
 /// points into.
 class DeltaBuilder {

@@ -27,7 +27,7 @@ void finish(const wire::Writer& w, std::vector<uint8_t>& out) {
 void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
     using namespace wire;
     const size_t layers = d.layers ? d.layers->size() : 0;
-    const size_t worst = kWireHeaderSize + kHeader + 5 + layers * 10 + 5 + d.parameters.size() + 5 +
+    const size_t worst = kWireHeaderSize + kHeader + 5 + layers * 10 + 12 + 5 + d.parameters.size() + 5 +
                          d.created.size() * kMaxCreated + 10 + d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5;
     out.resize(worst);
     Writer w{out.data() + kWireHeaderSize};
@@ -44,6 +44,7 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
             w.u8(l.visible ? 1 : 0);
             w.f32(l.opacity);
         }
+        for (float c : d.background) w.f32(c);
     }
     if (!d.parameters.empty()) {
         w.varint(uint32_t(d.parameters.size()));
@@ -122,7 +123,10 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
             if (!(l.opacity >= 0.0f && l.opacity <= 1.0f)) return fail("layer opacity out of 0..1");
             l.visible = v == 1;
         }
+        for (float& c : out.background) c = r.f32();
         if (!r.ok) return fail("truncated in the layer list");
+        for (float c : out.background)
+            if (!(c >= 0.0f && c <= 1.0f)) return fail("background colour out of 0..1");
     }
     out.parameters.clear();
     if (out.hasParameters) {

@@ -6,6 +6,7 @@
 
 #include "primitives/primitive.h"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -26,7 +27,8 @@ struct DeltaView {
     uint32_t session = 0; ///< the master's run: a node that sees another one resynchronises
     uint64_t frame = 0;   ///< consecutive: a node that misses one asks for a snapshot
     uint64_t stateHash = 0; ///< the replicated state after this frame, when the master sent it (0: not)
-    const std::vector<WireLayer>* layers = nullptr; ///< the whole list, when it changed
+    const std::vector<WireLayer>* layers = nullptr; ///< the whole list, when it or the look changed
+    std::array<float, 3> background{1, 1, 1};       ///< RGB behind every layer (sent with the layers)
     std::span<const uint8_t> parameters;            ///< the parameter buffer, when it changed
     std::span<const Primitive> created;
     std::span<const uint32_t> createdLayer; ///< per created record; empty: all in `layer`
@@ -41,6 +43,7 @@ struct DeltaFrame {
     uint64_t frame = 0, stateHash = 0;
     bool hasLayers = false, hasParameters = false;
     std::vector<WireLayer> layers;
+    std::array<float, 3> background{1, 1, 1};
     std::vector<uint8_t> parameters;
     std::vector<Primitive> created; ///< quantised, alive
     std::vector<uint32_t> createdLayer;

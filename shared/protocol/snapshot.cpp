@@ -22,7 +22,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     using namespace wire;
     size_t records = 0;
     for (const auto& layer : s.records) records += layer.size();
-    std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 5 + s.parameters.size() +
+    std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 + s.parameters.size() +
                               s.records.size() * 5 + records * kMaxCreated);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
@@ -36,6 +36,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
         w.u8(l.visible ? 1 : 0);
         w.f32(l.opacity);
     }
+    for (float c : s.background) w.f32(c);
     w.varint(uint32_t(s.parameters.size()));
     std::memcpy(w.p, s.parameters.data(), s.parameters.size());
     w.p += s.parameters.size();
@@ -102,6 +103,9 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
         if (v > 1 || !(l.opacity >= 0.0f && l.opacity <= 1.0f)) return fail("layer visibility or opacity out of range");
         l.visible = v == 1;
     }
+    for (float& c : s.background) c = r.f32();
+    for (float c : s.background)
+        if (!(c >= 0.0f && c <= 1.0f)) return fail("background colour out of 0..1");
     n = r.varint();
     if (!r.ok || n > r.left()) return fail("parameter bytes run past the end");
     s.parameters.assign(r.p, r.p + n);
@@ -127,7 +131,8 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     return true;
 }
 
-ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers, std::span<const uint8_t> parameters)
+ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers, const std::array<float, 3>& background,
+                                   std::span<const uint8_t> parameters)
     : state_(XXH3_createState()) {
     auto* st = static_cast<XXH3_state_t*>(state_);
     XXH3_64bits_reset(st);
@@ -138,6 +143,7 @@ ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> la
         XXH3_64bits_update(st, &v, 1);
         XXH3_64bits_update(st, &l.opacity, 4);
     }
+    XXH3_64bits_update(st, background.data(), sizeof background);
     const uint64_t n = parameters.size();
     XXH3_64bits_update(st, &n, 8);
     XXH3_64bits_update(st, parameters.data(), parameters.size());

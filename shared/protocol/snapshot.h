@@ -19,6 +19,7 @@ struct Snapshot {
     /// master writes it, the node reads it (render_node/scene).
     std::string scene;
     std::vector<WireLayer> layers;               ///< bottom to top
+    std::array<float, 3> background{1, 1, 1};    ///< RGB behind every layer
     std::vector<uint8_t> parameters;             ///< the parameter buffer
     std::vector<std::vector<Primitive>> records; ///< per layer, sorted by id, quantised
 };
@@ -32,7 +33,8 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
 /// (quantised, in id order). Master and replica feed it the same values.
 class ReplicatedHasher {
 public:
-    ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers, std::span<const uint8_t> parameters);
+    ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers, const std::array<float, 3>& background,
+                     std::span<const uint8_t> parameters);
     ~ReplicatedHasher();
     ReplicatedHasher(const ReplicatedHasher&) = delete;
     ReplicatedHasher& operator=(const ReplicatedHasher&) = delete;

@@ -73,6 +73,7 @@ struct DeltaFixture : ::testing::Test {
         d.frame = 77;
         d.stateHash = 0x1234;
         d.layers = &layers;
+        d.background = {0.25f, 0.5f, 1.0f};
         d.parameters = parameters;
         d.created = created;
         d.createdLayer = createdLayer;
@@ -94,6 +95,7 @@ TEST_F(DeltaFixture, RoundTripCarriesEveryMaskedFieldQuantised) {
     EXPECT_EQ(f.stateHash, 0x1234u);
     ASSERT_TRUE(f.hasLayers && f.hasParameters);
     EXPECT_EQ(f.layers, layers);
+    EXPECT_EQ(f.background, (std::array<float, 3>{0.25f, 0.5f, 1.0f}));
     EXPECT_EQ(f.parameters, parameters);
     EXPECT_EQ(f.layer, 3u);
     ASSERT_EQ(f.created.size(), created.size());
@@ -195,7 +197,7 @@ TEST(Snapshot, HashesDependOnEveryPart) {
     Primitive p;
     p.id = 4;
     auto hash = [&](uint64_t frame, std::vector<WireLayer> ls, std::vector<uint8_t> ps, Primitive r) {
-        ReplicatedHasher h(frame, ls, ps);
+        ReplicatedHasher h(frame, ls, {1, 1, 1}, ps);
         h.addRecord(r);
         h.endLayer();
         return h.digest();

@@ -1,0 +1,197 @@
+// The wall broadcaster.
+#include "broadcast/broadcaster.h"
+
+#include "core/error.h"
+#include "protocol/message.h"
+
+#include <spdlog/spdlog.h>
+
+#include <random>
+
+namespace npr {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::unique_ptr<MasterKeys> keysOf(const WallConfig& c) {
+    if (c.masterKeys.empty()) return nullptr;
+    return std::make_unique<MasterKeys>(loadMasterKeys(c.masterKeys));
+}
+
+uint32_t newSession() {
+    std::random_device rd;
+    uint32_t s = 0;
+    while (s == 0) s = rd();
+    return s;
+}
+
+} // namespace
+
+WallBroadcaster::WallBroadcaster(const WallConfig& config, BroadcastOptions options)
+    : config_(config), options_(std::move(options)),
+      transport_(config.publishEndpoint("*"), config.controlEndpoint("*"), keysOf(config).get()), session_(newSession()) {
+    if (!options_.hashLog.empty()) {
+        hashLog_.open(options_.hashLog, std::ios::trunc);
+        if (!hashLog_) throw InputError(options_.hashLog, "cannot write the hash log");
+    }
+}
+
+WallBroadcaster::~WallBroadcaster() = default;
+
+void WallBroadcaster::reset(const Canvas& canvas) {
+    session_ = newSession();
+    spdlog::info("wall session {:08x} from frame {}: nodes will resynchronise", session_, canvas.frame());
+}
+
+size_t WallBroadcaster::liveNodes() const {
+    size_t n = 0;
+    for (const auto& [id, node] : nodes_) n += node.live;
+    return n;
+}
+
+void WallBroadcaster::updateLiveness() {
+    const auto now = Clock::now();
+    for (auto& [id, node] : nodes_) {
+        const bool live = now - node.lastSeen < std::chrono::milliseconds(config_.heartbeatTimeoutMs);
+        if (node.live && !live) spdlog::warn("tile {} silent for {} ms: dropped until it returns", node.tile, config_.heartbeatTimeoutMs);
+        node.live = live;
+    }
+}
+
+bool WallBroadcaster::barrierMet(uint64_t frame) const {
+    for (const auto& [id, node] : nodes_)
+        if (node.live && !node.degraded && !(node.hasReady && node.ready >= frame)) return false;
+    return true;
+}
+
+void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incoming& in) {
+    Message m;
+    std::string error;
+    if (!decodeMessage(in.bytes, m, error)) {
+        if (malformed_++ < 20) spdlog::warn("dropped a control message: {}", error);
+        return;
+    }
+    auto it = nodes_.find(in.peer);
+    const bool known = it != nodes_.end();
+    Node& node = nodes_[in.peer];
+    const bool returning = known && !node.live;
+    node.lastSeen = Clock::now();
+    node.live = true;
+    switch (m.type) {
+    case MessageType::Hello: {
+        HelloMessage h;
+        if (!decode(in.bytes, h, error)) break;
+        node.tile = h.node;
+        node.hasReady = false;
+        node.degraded = false;
+        spdlog::info("tile {} joined{}", h.node, known ? " again" : "");
+        return;
+    }
+    case MessageType::SnapshotRequest: {
+        SnapshotRequestMessage r;
+        if (!decode(in.bytes, r, error)) break;
+        node.tile = r.node;
+        const auto t0 = Clock::now();
+        const std::vector<uint8_t> bytes = encodeSnapshot(makeSnapshot(canvas, session_, options_.scene));
+        transport_.send(in.peer, bytes);
+        ++node.snapshots, ++snapshots_;
+        wireBytes_ += bytes.size();
+        spdlog::info("snapshot for tile {} at frame {}: {} bytes in {:.1f} ms", r.node, canvas.frame(), bytes.size(),
+                     std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        return;
+    }
+    case MessageType::Ready: {
+        ReadyMessage r;
+        if (!decode(in.bytes, r, error)) break;
+        node.tile = r.node;
+        node.hasReady = true;
+        node.ready = std::max(node.ready, r.frame);
+        if (node.degraded && r.frame >= canvas.frame()) {
+            node.degraded = false;
+            spdlog::info("tile {} caught up at frame {}", node.tile, r.frame);
+        }
+        return;
+    }
+    case MessageType::Heartbeat: {
+        HeartbeatMessage h;
+        if (!decode(in.bytes, h, error)) break;
+        node.tile = h.node;
+        if (returning) spdlog::info("tile {} is back", node.tile);
+        return;
+    }
+    case MessageType::Stats: {
+        StatsMessage s;
+        if (!decode(in.bytes, s, error)) break;
+        node.tile = s.node;
+        node.stats = nlohmann::json::parse(s.json, nullptr, false);
+        return;
+    }
+    default: error = std::string("a ") + toString(m.type) + " message is not for the master";
+    }
+    if (malformed_++ < 20) spdlog::warn("dropped a control message: {}", error);
+    if (!known && !node.hasReady && node.tile == 0) nodes_.erase(in.peer); // a stranger, not a node
+}
+
+void WallBroadcaster::serve(const Canvas& canvas, Clock::time_point deadline) {
+    MasterTransport::Incoming in;
+    while (transport_.receive(in, deadline)) handle(canvas, in);
+    updateLiveness();
+}
+
+void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros) {
+    const uint64_t f = canvas.frame();
+    const bool withHash = options_.hashEvery > 0 && f % uint64_t(options_.hashEvery) == 0;
+    const uint64_t hash = withHash || hashLog_.is_open() ? replicatedHash(canvas) : 0;
+    encodeDelta(builder_.build(canvas, changes, session_, withHash ? hash : 0), bytes_);
+    transport_.publish(bytes_);
+    wireBytes_ += bytes_.size();
+    if (hashLog_.is_open()) hashLog_ << f << " " << std::hex << hash << std::dec << "\n" << std::flush;
+
+    // The barrier.
+    const auto t0 = Clock::now(), deadline = t0 + std::chrono::milliseconds(config_.barrierTimeoutMs);
+    MasterTransport::Incoming in;
+    updateLiveness();
+    while (!barrierMet(f)) {
+        if (!transport_.receive(in, deadline)) break;
+        handle(canvas, in);
+    }
+    if (!barrierMet(f)) {
+        ++timeouts_;
+        for (auto& [id, node] : nodes_)
+            if (node.live && !node.degraded && !(node.hasReady && node.ready >= f)) {
+                node.degraded = true;
+                spdlog::warn("tile {} missed the barrier of frame {} ({} ms): degraded, the others go on", node.tile, f,
+                             config_.barrierTimeoutMs);
+            }
+    }
+    const double waited = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    barrierWaitMs_ += waited;
+    barrierWaitMaxMs_ = std::max(barrierWaitMaxMs_, waited);
+    const std::vector<uint8_t> swap = encode(SwapMessage{f, inputMicros});
+    transport_.publish(swap);
+    wireBytes_ += swap.size();
+    ++frames_;
+}
+
+void WallBroadcaster::bye(const Canvas& canvas) {
+    transport_.publish(encode(ByeMessage{canvas.frame()}));
+    // Let the nodes' last stats arrive, and the PUB queue drain.
+    serve(canvas, Clock::now() + std::chrono::milliseconds(300));
+}
+
+nlohmann::json WallBroadcaster::stats() const {
+    nlohmann::json nodes = nlohmann::json::array();
+    for (const auto& [id, n] : nodes_)
+        nodes.push_back({{"tile", n.tile}, {"live", n.live}, {"degraded", n.degraded}, {"snapshots", n.snapshots}, {"stats", n.stats}});
+    return {{"frames", frames_},
+            {"barrierTimeouts", timeouts_},
+            {"barrierWaitMs", {{"mean", frames_ ? barrierWaitMs_ / double(frames_) : 0.0}, {"max", barrierWaitMaxMs_}}},
+            {"wireBytes", wireBytes_},
+            {"snapshots", snapshots_},
+            {"malformedMessages", malformed_},
+            {"refusedConnections", transport_.refusedConnections()},
+            {"nodes", nodes}};
+}
+
+} // namespace npr

@@ -1,0 +1,74 @@
+// WallBroadcaster: the master's side of the wall. After every step it publishes the delta
+// frame, keeps the swap barrier (SWAP N once every live node is READY N, or at the barrier
+// timeout, marking the late ones degraded), serves snapshots and tracks node liveness.
+#pragma once
+
+#include "broadcast/wire_view.h"
+#include "canvas/canvas.h"
+#include "transport/transport.h"
+#include "wall/wall_config.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+
+namespace npr {
+
+struct BroadcastOptions {
+    std::string scene;                ///< JSON the nodes load (textures, background)
+    std::filesystem::path hashLog;    ///< "frame hash" per frame, for tests (empty: none)
+    int hashEvery = 30;               ///< frames between state hashes carried in deltas (0: never)
+};
+
+class WallBroadcaster {
+public:
+    WallBroadcaster(const WallConfig& config, BroadcastOptions options);
+    ~WallBroadcaster();
+
+    /// A new master run or a newly opened canvas: nodes resynchronise from a snapshot.
+    void reset(const Canvas& canvas);
+    /// Publishes the step's delta, waits at the barrier (serving control traffic), swaps.
+    void frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros = 0);
+    /// Serves control traffic until `deadline` (between ticks).
+    void serve(const Canvas& canvas, std::chrono::steady_clock::time_point deadline);
+    /// Tells the nodes the wall is stopping.
+    void bye(const Canvas& canvas);
+
+    size_t liveNodes() const;
+    nlohmann::json stats() const;
+
+private:
+    struct Node {
+        uint32_t tile = 0;
+        std::chrono::steady_clock::time_point lastSeen;
+        uint64_t ready = 0;   ///< last frame it was ready with
+        bool hasReady = false;
+        bool degraded = false;
+        bool live = true;
+        uint64_t snapshots = 0;
+        nlohmann::json stats;
+    };
+    void handle(const Canvas& canvas, const MasterTransport::Incoming& in);
+    bool barrierMet(uint64_t frame) const;
+    void updateLiveness();
+
+    WallConfig config_;
+    BroadcastOptions options_;
+    MasterTransport transport_;
+    DeltaBuilder builder_;
+    std::vector<uint8_t> bytes_;
+    std::map<std::string, Node> nodes_; ///< by routing id
+    uint32_t session_ = 0;
+    std::ofstream hashLog_;
+    // Stats.
+    uint64_t frames_ = 0, timeouts_ = 0, wireBytes_ = 0, snapshots_ = 0, malformed_ = 0;
+    double barrierWaitMs_ = 0, barrierWaitMaxMs_ = 0;
+};
+
+} // namespace npr

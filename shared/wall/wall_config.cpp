@@ -1,0 +1,161 @@
+// Wall config parsing and validation.
+#include "wall/wall_config.h"
+
+#include "core/error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace npr {
+
+using nlohmann::json;
+
+const TileConfig* WallConfig::tile(int id) const {
+    for (const TileConfig& t : tiles)
+        if (t.id == id) return &t;
+    return nullptr;
+}
+
+std::string WallConfig::publishEndpoint(const std::string& host) const {
+    return "tcp://" + (host.empty() ? masterHost : host) + ":" + std::to_string(publishPort);
+}
+std::string WallConfig::controlEndpoint(const std::string& host) const {
+    return "tcp://" + (host.empty() ? masterHost : host) + ":" + std::to_string(controlPort);
+}
+
+WallConfig loadWallConfig(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such config file");
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    const json doc = json::parse(text.str(), nullptr, false);
+    if (doc.is_discarded()) throw InputError(file, "not valid JSON");
+    if (!doc.is_object() || doc.value("format", "") != "npr-config")
+        throw InputError(file, "not an npr config (missing \"format\": \"npr-config\")");
+    WallConfig c;
+    c.file = file;
+    std::vector<std::string> errors;
+    const std::filesystem::path base = file.parent_path();
+    const auto integer = [&](const json& j, const std::string& where, const char* key, int& out, int lo, int hi) {
+        if (!j.contains(key)) return;
+        if (j[key].is_number_integer() && j[key].get<int64_t>() >= lo && j[key].get<int64_t>() <= hi) out = j[key].get<int>();
+        else errors.push_back(where + key + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+    };
+    const auto number = [&](const json& j, const std::string& where, const char* key, double& out, double lo, double hi) {
+        if (!j.contains(key)) return;
+        if (j[key].is_number() && j[key].get<double>() >= lo && j[key].get<double>() <= hi) out = j[key].get<double>();
+        else errors.push_back(where + key + " must be a number in " + std::to_string(lo) + ".." + std::to_string(hi));
+    };
+    const auto path = [&](const json& j, const std::string& where, const char* key, std::filesystem::path& out) {
+        if (!j.contains(key)) return;
+        if (!j[key].is_string() || j[key].get<std::string>().empty()) {
+            errors.push_back(where + key + " must be a path");
+            return;
+        }
+        out = j[key].get<std::string>();
+        if (out.is_relative()) out = base / out;
+    };
+    c.canvasWidth = 2800, c.canvasHeight = 2100;
+    if (doc.contains("canvas") && doc["canvas"].is_object()) {
+        integer(doc["canvas"], "canvas.", "width", c.canvasWidth, 1, 32768);
+        integer(doc["canvas"], "canvas.", "height", c.canvasHeight, 1, 32768);
+    }
+    if (!doc.contains("wall")) return c;
+    const json& w = doc["wall"];
+    if (!w.is_object()) throw InputError(file, "wall must be an object");
+    if (w.contains("master")) {
+        const json& m = w["master"];
+        if (!m.is_object()) errors.push_back("wall.master must be an object");
+        else {
+            if (m.contains("host")) {
+                if (m["host"].is_string() && !m["host"].get<std::string>().empty()) c.masterHost = m["host"].get<std::string>();
+                else errors.push_back("wall.master.host must be a host name or address");
+            }
+            integer(m, "wall.master.", "publishPort", c.publishPort, 1, 65535);
+            integer(m, "wall.master.", "controlPort", c.controlPort, 1, 65535);
+            if (c.publishPort == c.controlPort) errors.push_back("wall.master.publishPort and controlPort must differ");
+        }
+    }
+    number(w, "wall.", "rate", c.rate, 1, 240);
+    integer(w, "wall.", "barrierTimeoutMs", c.barrierTimeoutMs, 1, 60000);
+    integer(w, "wall.", "heartbeatMs", c.heartbeatMs, 10, 60000);
+    integer(w, "wall.", "heartbeatTimeoutMs", c.heartbeatTimeoutMs, 50, 600000);
+    if (c.heartbeatTimeoutMs <= c.heartbeatMs) errors.push_back("wall.heartbeatTimeoutMs must be longer than wall.heartbeatMs");
+    if (w.contains("security")) {
+        const json& s = w["security"];
+        if (!s.is_object()) errors.push_back("wall.security must be an object");
+        else {
+            path(s, "wall.security.", "masterKeys", c.masterKeys);
+            path(s, "wall.security.", "nodeKeys", c.nodeKeys);
+            if (c.masterKeys.empty() != c.nodeKeys.empty())
+                errors.push_back("wall.security needs both masterKeys and nodeKeys (npr-master --gen-keys DIR writes them)");
+        }
+    }
+    if (w.contains("journal")) {
+        const json& j = w["journal"];
+        if (!j.is_object()) errors.push_back("wall.journal must be an object");
+        else {
+            path(j, "wall.journal.", "dir", c.journalDir);
+            number(j, "wall.journal.", "checkpointSeconds", c.checkpointSeconds, 0.1, 3600);
+        }
+    }
+    if (!w.contains("tiles") || !w["tiles"].is_array() || w["tiles"].empty()) errors.push_back("wall.tiles must list at least one tile");
+    else {
+        std::set<int> ids;
+        for (size_t i = 0; i < w["tiles"].size(); ++i) {
+            const json& t = w["tiles"][i];
+            const std::string where = "wall.tiles[" + std::to_string(i) + "].";
+            if (!t.is_object()) {
+                errors.push_back(where.substr(0, where.size() - 1) + " must be an object");
+                continue;
+            }
+            TileConfig tile;
+            tile.id = int(i);
+            integer(t, where, "id", tile.id, 0, 1023);
+            if (!ids.insert(tile.id).second) errors.push_back(where + "id " + std::to_string(tile.id) + " is used by another tile");
+            if (!t.contains("rect") || !t["rect"].is_array() || t["rect"].size() != 4 ||
+                !std::all_of(t["rect"].begin(), t["rect"].end(), [](const json& v) { return v.is_number_integer(); }))
+                errors.push_back(where + "rect must be [x, y, width, height] in canvas pixels");
+            else {
+                tile.x = t["rect"][0].get<int>(), tile.y = t["rect"][1].get<int>();
+                tile.width = t["rect"][2].get<int>(), tile.height = t["rect"][3].get<int>();
+                if (tile.width <= 0 || tile.height <= 0 || tile.x < 0 || tile.y < 0 || tile.x + tile.width > c.canvasWidth ||
+                    tile.y + tile.height > c.canvasHeight)
+                    errors.push_back(where + "rect [" + std::to_string(tile.x) + ", " + std::to_string(tile.y) + ", " +
+                                     std::to_string(tile.width) + ", " + std::to_string(tile.height) + "] is not inside the " +
+                                     std::to_string(c.canvasWidth) + "x" + std::to_string(c.canvasHeight) + " canvas");
+            }
+            tile.outputWidth = tile.width, tile.outputHeight = tile.height;
+            if (t.contains("output")) {
+                const json& o = t["output"];
+                if (!o.is_object()) errors.push_back(where + "output must be an object");
+                else {
+                    integer(o, where + "output.", "width", tile.outputWidth, 16, 16384);
+                    integer(o, where + "output.", "height", tile.outputHeight, 16, 16384);
+                    integer(o, where + "output.", "monitor", tile.monitor, 0, 64);
+                    if (o.contains("fullscreen")) {
+                        if (o["fullscreen"].is_boolean()) tile.fullscreen = o["fullscreen"].get<bool>();
+                        else errors.push_back(where + "output.fullscreen must be true or false");
+                    }
+                }
+            }
+            if (t.contains("host")) {
+                if (t["host"].is_string()) tile.host = t["host"].get<std::string>();
+                else errors.push_back(where + "host must be a host name or address");
+            }
+            c.tiles.push_back(tile);
+        }
+    }
+    if (!errors.empty()) {
+        std::string all;
+        for (const auto& e : errors) all += "\n  " + e;
+        throw InputError(file, std::to_string(errors.size()) + " problem(s):" + all);
+    }
+    return c;
+}
+
+} // namespace npr

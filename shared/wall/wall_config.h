@@ -1,0 +1,48 @@
+// The wall section of a config file: where the master listens, how the frame barrier is
+// timed, the keys, the journal, and the tiles (each a canvas rectangle shown by one render
+// node on one output). Read by the master, npr-wall and every render node.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace npr {
+
+struct TileConfig {
+    int id = 0;
+    int x = 0, y = 0, width = 0, height = 0; ///< the canvas rectangle, canvas pixels
+    int outputWidth = 0, outputHeight = 0;   ///< the projector's pixels (default: the rectangle's size)
+    int monitor = 0;
+    bool fullscreen = false;
+    std::string host; ///< the machine that drives it (documentation and npr-wall's check)
+};
+
+struct WallConfig {
+    std::filesystem::path file;          ///< where it was read from
+    int canvasWidth = 0, canvasHeight = 0; ///< from the config's canvas section
+    std::string masterHost = "127.0.0.1";
+    int publishPort = 5601, controlPort = 5602;
+    double rate = 30;                  ///< master ticks per second
+    int barrierTimeoutMs = 250;        ///< longest wait for a late node's READY
+    int heartbeatMs = 250;             ///< how often a node says it is alive
+    int heartbeatTimeoutMs = 2000;     ///< silence after which a node is dropped
+    std::filesystem::path masterKeys;  ///< CURVE: both set or neither
+    std::filesystem::path nodeKeys;
+    std::filesystem::path journalDir;  ///< empty: no journal
+    double checkpointSeconds = 10;
+    std::vector<TileConfig> tiles;
+
+    bool hasWall() const { return !tiles.empty(); }
+    const TileConfig* tile(int id) const;
+    std::string publishEndpoint(const std::string& host = {}) const;
+    std::string controlEndpoint(const std::string& host = {}) const;
+};
+
+/// Reads the "canvas" size and the "wall" section of a config file (which also holds the
+/// master's own sections); every problem is reported at once in one InputError naming the
+/// file. A config without a wall section yields no tiles.
+WallConfig loadWallConfig(const std::filesystem::path& file);
+
+} // namespace npr
