@@ -22,6 +22,7 @@ add_library(npr_canvas STATIC
   app/canvas_mirror.cpp
   app/desktop.cpp
   app/desktop_config.cpp
+  app/wall_master.cpp
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
 )

@@ -1,6 +1,10 @@
 // npr-master: the canvas's owner. Parses the command line and hands over to the library.
 #include "app/desktop.h"
 #include "app/headless.h"
+#include "app/wall_master.h"
+#include "core/error.h"
+#include "transport/transport.h"
+#include "wall/wall_config.h"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -31,7 +35,24 @@ int main(int argc, char** argv) {
     app.add_option("--size", size, "Size of --render, WIDTHxHEIGHT")->default_val("1400x1050");
     app.add_option("--log-level", level, "trace, debug, info, warn, error")
         ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+    std::filesystem::path genKeys, hashLog;
+    double startDelay = 0;
+    app.add_option("--gen-keys", genKeys, "Write a CURVE key set (master.keys, node.keys) into this folder and exit");
+    app.add_option("--hash-log", hashLog, "Wall mode: append \"frame state-hash\" for every frame (for tests)");
+    app.add_option("--start-delay", startDelay, "Wall mode: seconds to let nodes join before the first frame")->check(CLI::Range(0.0, 600.0));
     CLI11_PARSE(app, argc, argv);
+    if (!genKeys.empty()) {
+        try {
+            const auto [master, node] = npr::generateKeys(genKeys);
+            spdlog::info("wrote {} (keep it on the master) and {} (copy it to every render node); point the config's "
+                         "wall.security.masterKeys and nodeKeys at them",
+                         master.string(), node.string());
+            return 0;
+        } catch (const std::exception& e) {
+            spdlog::error("--gen-keys {}: {}", genKeys.string(), e.what());
+            return 1;
+        }
+    }
     spdlog::set_level(spdlog::level::from_str(level));
     if (std::sscanf(size.c_str(), "%dx%d", &options.renderWidth, &options.renderHeight) != 2 ||
         options.renderWidth <= 0 || options.renderHeight <= 0 || options.renderWidth > 16384 ||
@@ -40,6 +61,15 @@ int main(int argc, char** argv) {
         return 2;
     }
 
+    if (!config.empty()) {
+        try {
+            if (npr::loadWallConfig(config).hasWall())
+                return npr::runWallMaster({config, options.session, options.frames, options.statsJson, hashLog, options.save, startDelay});
+        } catch (const npr::InputError& e) {
+            spdlog::error("{}", e.what());
+            return 1;
+        }
+    }
     if (!config.empty() && !headless) {
         return npr::runDesktop({config, options.frames, options.save, options.render, dump});
     }

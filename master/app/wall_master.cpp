@@ -1,0 +1,115 @@
+// The wall master.
+#include "app/wall_master.h"
+
+#include "app/desktop_config.h"
+#include "broadcast/broadcaster.h"
+#include "canvas/document.h"
+#include "core/error.h"
+#include "session/session_runner.h"
+#include "tools/source_image.h"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+namespace npr {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+volatile std::sig_atomic_t gStop = 0;
+void onSignal(int) { gStop = 1; }
+
+using NamedFiles = std::vector<std::pair<std::string, std::filesystem::path>>;
+
+std::string sceneJson(const NamedFiles& strokes, const NamedFiles& images, const std::filesystem::path& background) {
+    nlohmann::json j = {{"strokes", nlohmann::json::array()}, {"images", nlohmann::json::array()}, {"background", ""}};
+    const auto absolute = [](const std::filesystem::path& p) {
+        std::error_code ec;
+        const auto a = std::filesystem::absolute(p, ec);
+        return (ec ? p : a).lexically_normal().string();
+    };
+    for (const auto& [name, file] : strokes) j["strokes"].push_back({name, absolute(file)});
+    for (const auto& [name, file] : images) j["images"].push_back({name, absolute(file)});
+    if (!background.empty()) j["background"] = absolute(background);
+    return j.dump();
+}
+
+} // namespace
+
+int runWallMaster(const WallMasterOptions& o) {
+    std::signal(SIGTERM, onSignal);
+    std::signal(SIGINT, onSignal);
+    try {
+        const WallConfig wall = loadWallConfig(o.config);
+        if (!wall.hasWall()) throw InputError(o.config, "has no wall section");
+        const DesktopConfig desktop = loadDesktopConfig(o.config);
+        std::unique_ptr<Session> session;
+        std::unique_ptr<Canvas> canvas;
+        std::unique_ptr<SessionRunner> runner;
+        std::string scene;
+        if (!o.session.empty()) {
+            session = std::make_unique<Session>(loadSession(o.session));
+            if (session->canvas.width != wall.canvasWidth || session->canvas.height != wall.canvasHeight)
+                throw InputError(o.session, "its canvas is " + std::to_string(session->canvas.width) + "x" + std::to_string(session->canvas.height) +
+                                                " but the wall " + o.config.string() + " tiles a " + std::to_string(wall.canvasWidth) + "x" +
+                                                std::to_string(wall.canvasHeight) + " canvas");
+            canvas = std::make_unique<Canvas>(session->canvas);
+            runner = std::make_unique<SessionRunner>(*session, *canvas);
+            scene = sceneJson(session->strokeTextures, session->imageTextures, session->backgroundImage);
+        } else {
+            canvas = std::make_unique<Canvas>(desktop.canvas);
+            LayerDefaults defaults;
+            defaults.size = 28;
+            canvas->addLayer("layer 1", defaults);
+            if (!desktop.sourceImage.empty())
+                loadSourceImage(desktop.sourceImage, canvas->activeStack(), SourceImageOptions{desktop.sourceBlur});
+            scene = sceneJson(desktop.strokeTextures, {}, desktop.backgroundImage);
+        }
+        canvas->step();
+        canvas->discardPendingChanges();
+        WallBroadcaster broadcaster(wall, {scene, o.hashLog});
+        broadcaster.reset(*canvas);
+        const uint64_t frames = o.frames ? o.frames : (session ? session->length : 0);
+        const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / wall.rate));
+        if (o.startDelaySeconds > 0)
+            broadcaster.serve(*canvas, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.startDelaySeconds)));
+        spdlog::info("wall master: {} tile(s), {} Hz, {}", wall.tiles.size(), wall.rate,
+                     frames ? std::to_string(frames) + " frames" : std::string("until stopped"));
+        auto next = Clock::now();
+        const uint64_t progressEvery = frames ? std::max<uint64_t>(1, frames / 10) : uint64_t(wall.rate * 10);
+        uint64_t f = 0;
+        for (; (frames == 0 || f < frames) && !gStop; ++f) {
+            if (runner) runner->applyFrame(f);
+            const ChangeSet& changes = canvas->step();
+            broadcaster.frame(*canvas, changes);
+            next += period;
+            if (next < Clock::now()) next = Clock::now(); // behind: no catch-up burst
+            broadcaster.serve(*canvas, next);
+            if ((f + 1) % progressEvery == 0)
+                spdlog::info("frame {}{}: {} node(s) live", f + 1, frames ? "/" + std::to_string(frames) : std::string(), broadcaster.liveNodes());
+        }
+        broadcaster.bye(*canvas);
+        if (!o.save.empty()) saveDocument(*canvas, o.save);
+        const nlohmann::json stats = broadcaster.stats();
+        if (!o.statsJson.empty()) {
+            std::ofstream out(o.statsJson, std::ios::trunc);
+            out << stats.dump(2) << "\n";
+            if (!out) throw InputError(o.statsJson, "cannot write the stats file");
+        }
+        spdlog::info("wall master done: {} frames, {} barrier timeouts, {} snapshots, {:.1f} KB on the wire", f,
+                     stats["barrierTimeouts"].get<uint64_t>(), stats["snapshots"].get<uint64_t>(), double(stats["wireBytes"].get<uint64_t>()) / 1e3);
+        return 0;
+    } catch (const InputError& e) {
+        spdlog::error("{}", e.what());
+        return 1;
+    } catch (const CanvasError& e) {
+        spdlog::error("{}: {}", o.session.string(), e.what());
+        return 1;
+    }
+}
+
+} // namespace npr

@@ -1,0 +1,40 @@
+// npr-render-node: one projector's share of the wall.
+#include "node.h"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+int main(int argc, char** argv) {
+    CLI::App app{"npr-render-node: joins the wall's master, keeps a replica of the canvas, renders its tile and presents it\n"
+                 "in lock-step with the other tiles (READY / SWAP).\n"
+                 "Example: npr-render-node --config configs/table-2x2.json --tile 2 --master 10.0.0.1"};
+    npr::NodeOptions o;
+    std::string tile, level = "info";
+    uint64_t drop = 0;
+    app.add_option("--config", o.config, "Wall config (the master's; tiles and endpoints are read from it)")->required()->check(CLI::ExistingFile);
+    app.add_option("--tile", tile, "Tile id from the config, or \"canvas\" for the whole canvas at canvas resolution")->required();
+    app.add_option("--master", o.masterHost, "Master host name or address (default: the config's wall.master.host)");
+    app.add_flag("--headless", o.headless, "Render offscreen (EGL) even when a display is available");
+    app.add_option("--dump", o.dump, "Write every presented frame into this folder as frame-NNNNNN.png");
+    app.add_option("--last-frame", o.lastFrame, "On exit, write the last presented frame here (and its frame number beside it as .json)");
+    app.add_option("--present-log", o.presentLog, "Append \"frame state-hash microseconds\" for every presented frame");
+    auto* dropOption = app.add_option("--test-drop-delta", drop, "Test hook: lose the delta of this frame on arrival");
+    app.add_option("--test-exit-after", o.exitAfter, "Test hook: exit after presenting this many frames");
+    app.add_option("--log-level", level, "trace, debug, info, warn, error")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+    CLI11_PARSE(app, argc, argv);
+    spdlog::set_level(spdlog::level::from_str(level));
+    spdlog::set_pattern("[%H:%M:%S.%e] [node " + tile + "] [%l] %v");
+    if (*dropOption) o.dropDelta = drop;
+    if (tile == "canvas") o.tile = npr::kWholeCanvas;
+    else {
+        try {
+            size_t used = 0;
+            o.tile = std::stoi(tile, &used);
+            if (used != tile.size() || o.tile < 0) throw std::invalid_argument(tile);
+        } catch (const std::exception&) {
+            spdlog::error("--tile {}: expected a tile id (0, 1, ...) or \"canvas\"", tile);
+            return 2;
+        }
+    }
+    return npr::runNode(o);
+}

@@ -1,0 +1,367 @@
+// The render node.
+#include "node.h"
+
+#include "core/error.h"
+#include "protocol/message.h"
+#include "render/glfw_window.h"
+#include "render/gpu_layer.h"
+#include "render/headless_egl.h"
+#include "render/renderer.h"
+#include "replica.h"
+#include "transport/transport.h"
+#include "wall/wall_config.h"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <deque>
+#include <fstream>
+#include <map>
+
+namespace npr {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t gStop = 0;
+void onSignal(int) { gStop = 1; }
+
+uint64_t micros() {
+    return uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch()).count());
+}
+
+Image plainSquare() {
+    Image plain;
+    plain.width = plain.height = 4;
+    plain.channels = 4;
+    plain.pixels.assign(64, 1.0f);
+    return plain;
+}
+
+/// Registers the scene's textures in the master's order (built-ins first, then the named
+/// ones) so texture indices mean the same on both sides; an unreadable file is named in the
+/// log and drawn as a plain square.
+void loadScene(Renderer& renderer, const std::string& text, int canvasWidth, int canvasHeight) {
+    const nlohmann::json scene = nlohmann::json::parse(text, nullptr, false);
+    if (!scene.is_object()) {
+        spdlog::error("the master's scene description is not a JSON object: drawing without user textures");
+        return;
+    }
+    const auto add = [&](const char* key, bool stroke) {
+        if (!scene.contains(key) || !scene[key].is_array()) return;
+        for (const auto& entry : scene[key]) {
+            if (!entry.is_array() || entry.size() != 2 || !entry[0].is_string() || !entry[1].is_string()) continue;
+            const std::string name = entry[0].get<std::string>(), file = entry[1].get<std::string>();
+            if ((stroke ? renderer.strokeTexture(name) : renderer.imageTexture(name)) >= 0) continue;
+            Image image;
+            try {
+                image = readImage(file);
+            } catch (const InputError& e) {
+                spdlog::error("{} texture \"{}\": {} (drawn as a plain square)", stroke ? "stroke" : "image", name, e.what());
+                image = plainSquare();
+            }
+            if (stroke) renderer.addStrokeTexture(name, image);
+            else renderer.addImageTexture(name, image);
+        }
+    };
+    add("strokes", true);
+    add("images", false);
+    if (scene.contains("background") && scene["background"].is_string() && !scene["background"].get<std::string>().empty()) {
+        try {
+            renderer.setBackgroundImage(readImage(scene["background"].get<std::string>()), float(canvasWidth), float(canvasHeight));
+        } catch (const InputError& e) {
+            spdlog::error("{} (no background picture)", e.what());
+        }
+    }
+}
+
+class Node {
+public:
+    Node(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context, GlfwWindow* window)
+        : options_(o), wall_(wall), tile_(tile), context_(context), window_(window),
+          nodeKeys_(wall.nodeKeys.empty() ? nullptr : std::make_unique<NodeKeys>(loadNodeKeys(wall.nodeKeys))),
+          transport_(wall.publishEndpoint(o.masterHost), wall.controlEndpoint(o.masterHost), nodeKeys_.get()) {
+        id_ = uint32_t(tile.id < 0 ? 1023 : tile.id);
+        if (o.dropDelta) {
+            const uint64_t target = *o.dropDelta;
+            transport_.setDropHook([this, target](std::span<const uint8_t> bytes) {
+                DeltaFrame peek;
+                std::string error;
+                if (dropped_ || !decodeDelta(bytes, peek, error) || peek.frame != target) return false;
+                spdlog::warn("test hook: dropping the delta of frame {}", target);
+                dropped_ = true;
+                return true;
+            });
+        }
+        if (!o.presentLog.empty()) {
+            presentLog_.open(o.presentLog, std::ios::app);
+            if (!presentLog_) throw InputError(o.presentLog, "cannot write the present log");
+        }
+        if (!o.dump.empty()) std::filesystem::create_directories(o.dump);
+        transport_.send(encode(HelloMessage{id_, kWireVersion}));
+        requestSnapshot();
+        spdlog::info("tile {}: canvas rectangle {},{} {}x{} on a {}x{} output, master {}", tile.id, tile.x, tile.y, tile.width,
+                     tile.height, tile.outputWidth, tile.outputHeight, wall.controlEndpoint(o.masterHost));
+    }
+
+    int run() {
+        std::vector<uint8_t> bytes;
+        auto nextBeat = Clock::now();
+        while (!quit_ && !gStop) {
+            if (window_) {
+                window_->pollEvents();
+                if (window_->shouldClose()) break;
+            }
+            const auto now = Clock::now();
+            if (now >= nextBeat) {
+                transport_.send(encode(HeartbeatMessage{id_, micros()}));
+                nextBeat = now + std::chrono::milliseconds(wall_.heartbeatMs);
+                if (now - lastStats_ > std::chrono::seconds(1)) sendStats(), lastStats_ = now;
+            }
+            if (!replica_.valid() && now - requested_ > std::chrono::seconds(2)) requestSnapshot(); // lost, or no master yet
+            const auto deadline = std::min(nextBeat, now + std::chrono::milliseconds(window_ ? 10 : 100));
+            switch (transport_.receive(bytes, deadline)) {
+            case NodeTransport::Source::Control: onControl(bytes); break;
+            case NodeTransport::Source::Broadcast: onBroadcast(bytes); break;
+            case NodeTransport::Source::None: break;
+            }
+        }
+        sendStats();
+        if (!options_.lastFrame.empty() && !lastImage_.pixels.empty()) {
+            if (options_.lastFrame.has_parent_path()) std::filesystem::create_directories(options_.lastFrame.parent_path());
+            writeImage(options_.lastFrame, lastImage_);
+            std::ofstream meta(std::filesystem::path(options_.lastFrame).replace_extension(".json"), std::ios::trunc);
+            meta << nlohmann::json{{"tile", tile_.id}, {"frame", lastPresented_}, {"rect", {tile_.x, tile_.y, tile_.width, tile_.height}},
+                                   {"presented", presented_}}
+                        .dump(2)
+                 << "\n";
+            spdlog::info("tile {}: wrote frame {} to {}", tile_.id, lastPresented_, options_.lastFrame.string());
+        }
+        spdlog::info("tile {}: presented {} frames, {} snapshots, {} resynchronisations", tile_.id, presented_, snapshots_, resyncs_);
+        return 0;
+    }
+
+private:
+    void requestSnapshot() {
+        transport_.send(encode(SnapshotRequestMessage{id_}));
+        requested_ = Clock::now();
+        waiting_ = true;
+    }
+
+    void sendStats() {
+        const nlohmann::json j = {{"tile", tile_.id}, {"presented", presented_}, {"lastPresented", lastPresented_},
+                                  {"snapshots", snapshots_}, {"resyncs", resyncs_}, {"malformed", malformed_},
+                                  {"renderMs", presented_ ? renderMs_ / double(presented_) : 0.0}};
+        transport_.send(encode(StatsMessage{id_, j.dump()}));
+    }
+
+    void malformed(const std::string& what) {
+        if (malformed_++ < 20) spdlog::warn("tile {}: dropped a message: {}", tile_.id, what);
+    }
+
+    void onControl(const std::vector<uint8_t>& bytes) {
+        Message m;
+        std::string error;
+        if (!decodeMessage(bytes, m, error)) return malformed(error);
+        if (m.type != MessageType::Snapshot) return malformed(std::string("unexpected ") + toString(m.type) + " on the control socket");
+        Snapshot s;
+        if (!decodeSnapshot(bytes, s, error)) return malformed(error);
+        if (!waiting_ && replica_.valid() && s.session == replica_.session() && s.frame <= replica_.frame()) return; // a duplicate
+        const bool sceneChanged = s.scene != replica_.scene() || !sceneLoaded_;
+        replica_.load(std::move(s));
+        waiting_ = false;
+        ++snapshots_;
+        if (sceneChanged) {
+            context_.makeCurrent();
+            loadScene(renderer_, replica_.scene(), replica_.canvasWidth(), replica_.canvasHeight());
+            sceneLoaded_ = true;
+        }
+        if (tile_.id == kWholeCanvas) tile_.width = replica_.canvasWidth(), tile_.height = replica_.canvasHeight();
+        gpu_.clear();
+        for (const ReplicaLayer& l : replica_.layers()) {
+            auto& g = gpu_[l.info.id];
+            g = std::make_unique<GpuLayer>();
+            g->reset(l.records);
+            g->flush();
+        }
+        spdlog::info("tile {}: snapshot of frame {} ({} primitives in {} layers)", tile_.id, replica_.frame(), replica_.primitiveCount(),
+                     replica_.layers().size());
+        // Deltas that arrived while waiting, in order; older ones are in the snapshot already.
+        std::deque<std::vector<uint8_t>> pending;
+        pending.swap(pending_);
+        bool any = false;
+        for (const auto& p : pending) any |= applyDelta(p);
+        if (!any && replica_.valid()) render();
+    }
+
+    void onBroadcast(const std::vector<uint8_t>& bytes) {
+        Message m;
+        std::string error;
+        if (!decodeMessage(bytes, m, error)) return malformed(error);
+        switch (m.type) {
+        case MessageType::Delta:
+            if (!replica_.valid()) {
+                if (pending_.size() < 4096) pending_.push_back(bytes);
+                return;
+            }
+            applyDelta(bytes);
+            return;
+        case MessageType::Swap: {
+            SwapMessage s;
+            if (!decode(bytes, s, error)) return malformed(error);
+            if (rendered_ && renderedFrame_ == s.frame) present(s.frame);
+            return;
+        }
+        case MessageType::Bye:
+            spdlog::info("tile {}: the master is stopping", tile_.id);
+            quit_ = true;
+            return;
+        default: return malformed(std::string("unexpected ") + toString(m.type) + " on the broadcast socket");
+        }
+    }
+
+    /// True when the delta was applied and rendered.
+    bool applyDelta(const std::vector<uint8_t>& bytes) {
+        std::string error;
+        if (!decodeDelta(bytes, frame_, error)) {
+            malformed(error);
+            return false;
+        }
+        switch (replica_.apply(frame_, error)) {
+        case Replica::Result::Stale: return false;
+        case Replica::Result::Gap:
+        case Replica::Result::Inconsistent:
+            ++resyncs_;
+            spdlog::warn("tile {}: {}: resynchronising from a snapshot", tile_.id, error);
+            rendered_ = false;
+            pending_.clear();
+            requestSnapshot();
+            return false;
+        case Replica::Result::Applied: break;
+        }
+        mirror(frame_);
+        render();
+        return true;
+    }
+
+    void mirror(const DeltaFrame& d) {
+        if (d.hasLayers) {
+            std::erase_if(gpu_, [&](const auto& entry) {
+                return std::none_of(d.layers.begin(), d.layers.end(), [&](const WireLayer& l) { return l.id == entry.first; });
+            });
+            for (const WireLayer& l : d.layers)
+                if (!gpu_[l.id]) gpu_[l.id] = std::make_unique<GpuLayer>();
+        }
+        for (size_t i = 0; i < d.created.size(); ++i) gpu_[d.createdLayer[i]]->create(d.created[i]);
+        if (!d.updated.empty() || !d.removed.empty()) {
+            GpuLayer& g = *gpu_[d.layer];
+            ReplicaLayer* l = replica_.findLayer(d.layer);
+            for (const PrimitiveUpdate& u : d.updated)
+                if (const Primitive* p = l->find(u.state.id)) g.update(*p);
+            for (uint32_t id : d.removed) g.remove(id);
+        }
+        for (auto& [id, g] : gpu_) g->flush();
+    }
+
+    void render() {
+        const auto t0 = Clock::now();
+        context_.makeCurrent();
+        std::vector<GpuLayerRef> refs;
+        for (const ReplicaLayer& l : replica_.layers()) refs.push_back({gpu_[l.info.id].get(), l.info.visible, l.info.opacity});
+        const auto& b = replica_.background();
+        renderer_.draw(refs, RenderView{float(tile_.x), float(tile_.y), float(tile_.width), float(tile_.height)}, context_.width(),
+                       context_.height(), {b[0], b[1], b[2]});
+        Renderer::finish();
+        renderMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        rendered_ = true;
+        renderedFrame_ = replica_.frame();
+        transport_.send(encode(ReadyMessage{renderedFrame_, id_}));
+    }
+
+    void present(uint64_t frame) {
+        if (!options_.dump.empty() || !options_.lastFrame.empty()) lastImage_ = renderer_.readPixels(context_.width(), context_.height());
+        context_.present();
+        ++presented_;
+        lastPresented_ = frame;
+        rendered_ = false;
+        if (presentLog_.is_open()) presentLog_ << frame << " " << std::hex << replica_.stateHash() << std::dec << " " << micros() << "\n" << std::flush;
+        if (!options_.dump.empty()) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame-%06llu.png", static_cast<unsigned long long>(frame));
+            writeImage(options_.dump / name, lastImage_);
+        }
+        if (options_.exitAfter && presented_ >= options_.exitAfter) quit_ = true;
+    }
+
+    const NodeOptions& options_;
+    const WallConfig& wall_;
+    TileConfig tile_;
+    GlContext& context_;
+    GlfwWindow* window_;
+    std::unique_ptr<NodeKeys> nodeKeys_;
+    NodeTransport transport_;
+    Renderer renderer_;
+    Replica replica_;
+    DeltaFrame frame_;
+    std::map<uint32_t, std::unique_ptr<GpuLayer>> gpu_;
+    std::deque<std::vector<uint8_t>> pending_;
+    std::ofstream presentLog_;
+    Image lastImage_;
+    uint32_t id_ = 0;
+    bool quit_ = false, waiting_ = false, rendered_ = false, sceneLoaded_ = false, dropped_ = false;
+    uint64_t renderedFrame_ = 0, presented_ = 0, lastPresented_ = 0, snapshots_ = 0, resyncs_ = 0, malformed_ = 0;
+    double renderMs_ = 0;
+    Clock::time_point requested_{}, lastStats_{};
+};
+
+} // namespace
+
+int runNode(const NodeOptions& o) {
+    std::signal(SIGTERM, onSignal);
+    std::signal(SIGINT, onSignal);
+    try {
+        const WallConfig wall = loadWallConfig(o.config);
+        if (!wall.hasWall()) throw InputError(o.config, "has no wall section: a render node needs the wall's tiles");
+        TileConfig tile;
+        if (o.tile == kWholeCanvas) {
+            tile.id = kWholeCanvas;
+            tile.width = tile.outputWidth = wall.canvasWidth;
+            tile.height = tile.outputHeight = wall.canvasHeight;
+        } else if (const TileConfig* t = wall.tile(o.tile)) {
+            tile = *t;
+        } else {
+            std::string ids;
+            for (const TileConfig& t : wall.tiles) ids += (ids.empty() ? "" : ", ") + std::to_string(t.id);
+            throw InputError(o.config, "has no tile " + std::to_string(o.tile) + " (its tiles: " + ids + ")");
+        }
+        std::unique_ptr<GlfwWindow> window;
+        std::unique_ptr<HeadlessEgl> headless;
+        GlContext* context = nullptr;
+        if (!o.headless && GlfwWindow::displayAvailable()) {
+            WindowOptions w;
+            w.title = tile.id == kWholeCanvas ? "NPR wall: whole canvas" : "NPR wall: tile " + std::to_string(tile.id);
+            w.width = tile.outputWidth;
+            w.height = tile.outputHeight;
+            w.fullscreen = tile.fullscreen;
+            w.monitor = tile.monitor;
+            w.vsync = false; // the master's SWAP paces the wall
+            window = std::make_unique<GlfwWindow>(w);
+            context = window.get();
+        } else {
+            headless = std::make_unique<HeadlessEgl>(tile.outputWidth, tile.outputHeight);
+            context = headless.get();
+        }
+        Node node(o, wall, tile, *context, window.get());
+        return node.run();
+    } catch (const InputError& e) {
+        spdlog::error("{}", e.what());
+        return 1;
+    } catch (const GlError& e) {
+        spdlog::error("tile {}: {}", o.tile, e.what());
+        return 1;
+    }
+}
+
+} // namespace npr

@@ -1,0 +1,28 @@
+// The render node: joins the master, keeps a replica from a snapshot and the deltas that
+// follow it, renders its tile, says READY and presents at SWAP.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace npr {
+
+struct NodeOptions {
+    std::filesystem::path config;
+    int tile = 0;                  ///< a tile id of the config, or kWholeCanvas
+    std::string masterHost;        ///< overrides the config's master host
+    bool headless = false;         ///< no window even with a display
+    std::filesystem::path dump;    ///< every presented frame as frame-NNNNNN.png
+    std::filesystem::path lastFrame; ///< the last presented frame, written on exit (+ .json)
+    std::filesystem::path presentLog; ///< "frame hash microseconds" per presented frame
+    std::optional<uint64_t> dropDelta; ///< test hook: lose this frame's delta on arrival
+    uint64_t exitAfter = 0;        ///< test hook: exit after presenting this many frames (0: never)
+};
+inline constexpr int kWholeCanvas = -1;
+
+/// Runs until the master says bye (or the window closes); returns the exit code.
+int runNode(const NodeOptions& options);
+
+} // namespace npr
