@@ -37,3 +37,6 @@ target_link_libraries(npr-master PRIVATE npr_canvas CLI11::CLI11 npr_warnings)
 # The batch sampler's selects (?:) may only become vector blends if the compiler need not keep
 # floating-point traps exact; the computed values are the same either way.
 set_source_files_properties(canvas/batch_sampler.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+
+add_executable(npr-wall wall_main.cpp)
+target_link_libraries(npr-wall PRIVATE npr_shared CLI11::CLI11 nlohmann_json::nlohmann_json npr_warnings)

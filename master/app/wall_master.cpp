@@ -75,8 +75,13 @@ int runWallMaster(const WallMasterOptions& o) {
         broadcaster.reset(*canvas);
         const uint64_t frames = o.frames ? o.frames : (session ? session->length : 0);
         const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / wall.rate));
-        if (o.startDelaySeconds > 0)
-            broadcaster.serve(*canvas, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.startDelaySeconds)));
+        if (o.startDelaySeconds > 0) {
+            // Let the tiles join first (each is in the barrier once it has drawn the snapshot).
+            const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.startDelaySeconds));
+            while (Clock::now() < until && broadcaster.readyNodes() < wall.tiles.size())
+                broadcaster.serve(*canvas, std::min(until, Clock::now() + std::chrono::milliseconds(50)));
+            spdlog::info("{} of {} tile(s) ready", broadcaster.readyNodes(), wall.tiles.size());
+        }
         spdlog::info("wall master: {} tile(s), {} Hz, {}", wall.tiles.size(), wall.rate,
                      frames ? std::to_string(frames) + " frames" : std::string("until stopped"));
         auto next = Clock::now();
@@ -90,7 +95,8 @@ int runWallMaster(const WallMasterOptions& o) {
             if (next < Clock::now()) next = Clock::now(); // behind: no catch-up burst
             broadcaster.serve(*canvas, next);
             if ((f + 1) % progressEvery == 0)
-                spdlog::info("frame {}{}: {} node(s) live", f + 1, frames ? "/" + std::to_string(frames) : std::string(), broadcaster.liveNodes());
+                spdlog::info("frame {} of {}: {} node(s) live", f + 1, frames ? std::to_string(frames) : std::string("an open run"),
+                             broadcaster.liveNodes());
         }
         broadcaster.bye(*canvas);
         if (!o.save.empty()) saveDocument(*canvas, o.save);

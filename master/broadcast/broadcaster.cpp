@@ -50,6 +50,12 @@ size_t WallBroadcaster::liveNodes() const {
     return n;
 }
 
+size_t WallBroadcaster::readyNodes() const {
+    size_t n = 0;
+    for (const auto& [id, node] : nodes_) n += node.live && node.hasReady;
+    return n;
+}
+
 void WallBroadcaster::updateLiveness() {
     const auto now = Clock::now();
     for (auto& [id, node] : nodes_) {
@@ -61,7 +67,7 @@ void WallBroadcaster::updateLiveness() {
 
 bool WallBroadcaster::barrierMet(uint64_t frame) const {
     for (const auto& [id, node] : nodes_)
-        if (node.live && !node.degraded && !(node.hasReady && node.ready >= frame)) return false;
+        if (node.live && node.hasReady && !node.degraded && node.ready < frame) return false;
     return true;
 }
 
@@ -159,7 +165,7 @@ void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint
     if (!barrierMet(f)) {
         ++timeouts_;
         for (auto& [id, node] : nodes_)
-            if (node.live && !node.degraded && !(node.hasReady && node.ready >= f)) {
+            if (node.live && node.hasReady && !node.degraded && node.ready < f) {
                 node.degraded = true;
                 spdlog::warn("tile {} missed the barrier of frame {} ({} ms): degraded, the others go on", node.tile, f,
                              config_.barrierTimeoutMs);

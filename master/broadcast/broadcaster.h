@@ -41,6 +41,8 @@ public:
     void bye(const Canvas& canvas);
 
     size_t liveNodes() const;
+    /// Live nodes that have drawn a frame (they are in the barrier).
+    size_t readyNodes() const;
     nlohmann::json stats() const;
 
 private:
