@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
                  "restarting a node that dies. On a real cluster run the same binaries one per machine (docs/DEPLOY.md).\n"
                  "Example: npr-wall --config configs/small-2x2.json --session configs/sessions/figure1.json --headless --out out/wall"};
     std::filesystem::path config, session, out;
-    bool headless = false, stats = false, reference = false;
+    bool headless = false, stats = false, reference = false, trace = false;
     uint64_t frames = 0;
     std::string level = "info";
     double startDelay = 10;
@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
     app.add_option("--out", out, "Write each tile's last frame (tile-ID.png), wall.png and master-stats.json here");
     app.add_flag("--stats", stats, "Print the wall's statistics at the end");
     app.add_flag("--reference", reference, "Also run a node drawing the whole canvas at canvas resolution (reference.png in --out)");
+    app.add_flag("--trace", trace, "With --out: the master's state hash per frame (master.hash) and every tile's presented frames (present-ID.log)");
     app.add_option("--start-delay", startDelay, "Longest wait for the tiles to join before the first frame, seconds")->default_val(10);
     app.add_option("--log-level", level, "trace, debug, info, warn, error")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
     CLI11_PARSE(app, argc, argv);
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
         const auto statsFile = (out.empty() ? std::filesystem::temp_directory_path() / ("npr-wall-" + std::to_string(getpid()) + ".json")
                                             : out / "master-stats.json");
         masterArgs.insert(masterArgs.end(), {"--stats-json", statsFile.string()});
+        if (trace && !out.empty()) masterArgs.insert(masterArgs.end(), {"--hash-log", (out / "master.hash").string()});
 
         std::vector<NodeProcess> nodes;
         std::vector<std::string> tiles;
@@ -103,6 +105,7 @@ int main(int argc, char** argv) {
             p.args = {node.string(), "--config", config.string(), "--tile", t, "--log-level", level};
             if (headless) p.args.push_back("--headless");
             if (!out.empty()) p.args.insert(p.args.end(), {"--last-frame", (out / (t == "canvas" ? "reference.png" : "tile-" + t + ".png")).string()});
+            if (trace && !out.empty()) p.args.insert(p.args.end(), {"--present-log", (out / ("present-" + t + ".log")).string()});
             nodes.push_back(p);
         }
         const pid_t masterPid = spawn(masterArgs);

@@ -24,6 +24,18 @@ int msUntil(std::chrono::steady_clock::time_point deadline) {
     return int(std::clamp<int64_t>(left, 0, 1000));
 }
 
+/// zmq::poll that treats a signal (EINTR: SIGTERM asking us to stop) as "nothing yet"; false
+/// then, so the caller returns to its loop and sees the stop flag.
+bool pollOnce(zmq::pollitem_t* items, size_t n, std::chrono::steady_clock::time_point deadline) {
+    try {
+        zmq::poll(items, n, std::chrono::milliseconds(msUntil(deadline)));
+        return true;
+    } catch (const zmq::error_t& e) {
+        if (e.num() == EINTR) return false;
+        throw;
+    }
+}
+
 bool validZ85Key(const std::string& key) {
     if (key.size() != 40) return false;
     uint8_t bytes[32];
@@ -169,7 +181,7 @@ bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_poi
     for (;;) {
         std::vector<zmq::pollitem_t> items{{m.router.handle(), 0, ZMQ_POLLIN, 0}, {m.monitor->handle(), 0, ZMQ_POLLIN, 0}};
         if (m.zap) items.push_back({m.zap->handle(), 0, ZMQ_POLLIN, 0});
-        zmq::poll(items, std::chrono::milliseconds(msUntil(deadline)));
+        if (!pollOnce(items.data(), items.size(), deadline)) return false;
         if (items.size() > 2 && (items[2].revents & ZMQ_POLLIN)) {
             // ZAP request: version, request id, domain, address, routing id, mechanism, key.
             std::vector<zmq::message_t> request;
@@ -262,7 +274,7 @@ NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out, std::chr
     Impl& n = *impl_;
     for (;;) {
         zmq::pollitem_t items[] = {{n.dealer.handle(), 0, ZMQ_POLLIN, 0}, {n.sub.handle(), 0, ZMQ_POLLIN, 0}};
-        zmq::poll(items, 2, std::chrono::milliseconds(msUntil(deadline)));
+        if (!pollOnce(items, 2, deadline)) return Source::None;
         for (int i = 0; i < 2; ++i) {
             if (!(items[i].revents & ZMQ_POLLIN)) continue;
             zmq::socket_t& s = i == 0 ? n.dealer : n.sub;
