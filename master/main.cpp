@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     bool headless = false;
     std::string level = "info";
     app.add_option("--session", options.session, "Scripted session (JSON gestures) to play")->check(CLI::ExistingFile);
-    app.add_flag("--headless", headless, "Play --session without a window");
+    app.add_flag("--headless", headless, "Play --session without a window (and, with a wall config, no master window)");
     app.add_option("--frames", options.frames, "Frames to run (default: until the session's last event ends)");
     app.add_option("--save", options.save, "Write the final canvas as a document folder");
     app.add_option("--stats-json", options.statsJson, "Write run statistics (primitives per layer, step times, dirty tiles)");
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     if (!config.empty()) {
         try {
             if (npr::loadWallConfig(config).hasWall())
-                return npr::runWallMaster({config, options.session, options.frames, options.statsJson, hashLog, options.save, startDelay});
+                return npr::runWallMaster({config, options.session, options.frames, options.statsJson, hashLog, options.save, startDelay, headless});
         } catch (const npr::InputError& e) {
             spdlog::error("{}", e.what());
             return 1;

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
                                             "--start-delay", std::to_string(startDelay)};
         if (!session.empty()) masterArgs.insert(masterArgs.end(), {"--session", session.string()});
         if (frames) masterArgs.insert(masterArgs.end(), {"--frames", std::to_string(frames)});
+        if (headless) masterArgs.push_back("--headless");
         const auto statsFile = (out.empty() ? std::filesystem::temp_directory_path() / ("npr-wall-" + std::to_string(getpid()) + ".json")
                                             : out / "master-stats.json");
         masterArgs.insert(masterArgs.end(), {"--stats-json", statsFile.string()});

@@ -1,7 +1,11 @@
 // The wall master.
 #include "app/wall_master.h"
 
+#include "app/canvas_mirror.h"
 #include "app/desktop_config.h"
+#include "render/glfw_window.h"
+#include "render/headless_egl.h"
+#include "tools/contact_tools.h"
 #include "broadcast/broadcaster.h"
 #include "canvas/document.h"
 #include "core/error.h"
@@ -38,6 +42,70 @@ std::string sceneJson(const NamedFiles& strokes, const NamedFiles& images, const
     return j.dump();
 }
 
+/// The master's own window: the whole canvas, and the mouse paints with user 0's tool.
+class MasterView {
+public:
+    MasterView(const DesktopConfig& config, Canvas& canvas, const NamedFiles& strokes, const NamedFiles& images,
+               const std::filesystem::path& background)
+        : window_(windowOptions(config)), canvas_(canvas), contacts_(canvas) {
+        for (const auto& [name, file] : strokes) addTexture(name, file, true);
+        for (const auto& [name, file] : images) addTexture(name, file, false);
+        if (!background.empty()) {
+            try {
+                renderer_.setBackgroundImage(readImage(background), float(canvas.config().width), float(canvas.config().height));
+            } catch (const InputError& e) {
+                spdlog::error("{} (no background picture)", e.what());
+            }
+        }
+        mirror_.reset(canvas);
+        window_.onMouseButton = [this](int button, bool pressed) {
+            if (button != 0) return;
+            double x, y;
+            window_.cursor(x, y);
+            if (pressed) contacts_.down(kMouse, toCanvas(x, y), 0);
+            else contacts_.up(kMouse);
+        };
+        window_.onCursor = [this](double x, double y) { contacts_.move(kMouse, toCanvas(x, y)); };
+    }
+    bool closed() const { return window_.shouldClose(); }
+    void pollEvents() { window_.pollEvents(); }
+    void show(const ChangeSet& changes, size_t nodes) {
+        mirror_.apply(canvas_, changes);
+        window_.makeCurrent();
+        const auto layers = mirror_.refs(canvas_);
+        renderer_.draw(layers, {0, 0, float(canvas_.config().width), float(canvas_.config().height)}, window_.width(), window_.height(),
+                       canvas_.parameters().background);
+        window_.present();
+        if (canvas_.frame() % 15 == 0)
+            window_.setTitle("NPR wall master: frame " + std::to_string(canvas_.frame()) + ", " + std::to_string(nodes) + " tile(s) live");
+    }
+
+private:
+    static constexpr uint32_t kMouse = 1000; // beside the session's contacts
+    static WindowOptions windowOptions(const DesktopConfig& c) {
+        WindowOptions w = c.window;
+        w.vsync = false; // the wall's rate paces the master
+        return w;
+    }
+    void addTexture(const std::string& name, const std::filesystem::path& file, bool stroke) {
+        try {
+            const Image image = readImage(file);
+            stroke ? renderer_.addStrokeTexture(name, image) : renderer_.addImageTexture(name, image);
+        } catch (const InputError& e) {
+            spdlog::error("texture \"{}\": {}", name, e.what());
+        }
+    }
+    glm::vec2 toCanvas(double x, double y) const {
+        return {float(x) * float(canvas_.config().width) / float(std::max(window_.width(), 1)),
+                float(y) * float(canvas_.config().height) / float(std::max(window_.height(), 1))};
+    }
+    GlfwWindow window_;
+    Renderer renderer_;
+    Canvas& canvas_;
+    CanvasMirror mirror_;
+    ContactTools contacts_;
+};
+
 } // namespace
 
 int runWallMaster(const WallMasterOptions& o) {
@@ -51,6 +119,8 @@ int runWallMaster(const WallMasterOptions& o) {
         std::unique_ptr<Canvas> canvas;
         std::unique_ptr<SessionRunner> runner;
         std::string scene;
+        NamedFiles strokes, images;
+        std::filesystem::path backgroundImage;
         if (!o.session.empty()) {
             session = std::make_unique<Session>(loadSession(o.session));
             if (session->canvas.width != wall.canvasWidth || session->canvas.height != wall.canvasHeight)
@@ -59,7 +129,7 @@ int runWallMaster(const WallMasterOptions& o) {
                                                 std::to_string(wall.canvasHeight) + " canvas");
             canvas = std::make_unique<Canvas>(session->canvas);
             runner = std::make_unique<SessionRunner>(*session, *canvas);
-            scene = sceneJson(session->strokeTextures, session->imageTextures, session->backgroundImage);
+            strokes = session->strokeTextures, images = session->imageTextures, backgroundImage = session->backgroundImage;
         } else {
             canvas = std::make_unique<Canvas>(desktop.canvas);
             LayerDefaults defaults;
@@ -67,10 +137,19 @@ int runWallMaster(const WallMasterOptions& o) {
             canvas->addLayer("layer 1", defaults);
             if (!desktop.sourceImage.empty())
                 loadSourceImage(desktop.sourceImage, canvas->activeStack(), SourceImageOptions{desktop.sourceBlur});
-            scene = sceneJson(desktop.strokeTextures, {}, desktop.backgroundImage);
+            strokes = desktop.strokeTextures, backgroundImage = desktop.backgroundImage;
         }
+        scene = sceneJson(strokes, images, backgroundImage);
         canvas->step();
         canvas->discardPendingChanges();
+        std::unique_ptr<MasterView> view;
+        if (!o.headless && GlfwWindow::displayAvailable()) {
+            try {
+                view = std::make_unique<MasterView>(desktop, *canvas, strokes, images, backgroundImage);
+            } catch (const GlError& e) {
+                spdlog::warn("no master window ({}): running headless", e.what());
+            }
+        }
         WallBroadcaster broadcaster(wall, {scene, o.hashLog});
         broadcaster.reset(*canvas);
         const uint64_t frames = o.frames ? o.frames : (session ? session->length : 0);
@@ -88,9 +167,14 @@ int runWallMaster(const WallMasterOptions& o) {
         const uint64_t progressEvery = frames ? std::max<uint64_t>(1, frames / 10) : uint64_t(wall.rate * 10);
         uint64_t f = 0;
         for (; (frames == 0 || f < frames) && !gStop; ++f) {
+            if (view) {
+                view->pollEvents();
+                if (view->closed()) break;
+            }
             if (runner) runner->applyFrame(f);
             const ChangeSet& changes = canvas->step();
             broadcaster.frame(*canvas, changes);
+            if (view) view->show(changes, broadcaster.liveNodes());
             next += period;
             if (next < Clock::now()) next = Clock::now(); // behind: no catch-up burst
             broadcaster.serve(*canvas, next);

@@ -14,7 +14,8 @@ struct WallMasterOptions {
     std::filesystem::path statsJson;  ///< wall statistics at the end
     std::filesystem::path hashLog;    ///< "frame hash" per frame (tests)
     std::filesystem::path save;       ///< the final canvas as a document
-    double startDelaySeconds = 0;     ///< serve joins this long before the first frame
+    double startDelaySeconds = 0;     ///< longest wait for the tiles to join before the first frame
+    bool headless = false;            ///< no master window even with a display
 };
 
 int runWallMaster(const WallMasterOptions& options);

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace npr {
@@ -128,6 +129,22 @@ struct MasterTransport::Impl {
     std::unique_ptr<zmq::socket_t> zap;     ///< CURVE admission (only with keys)
     std::unique_ptr<zmq::socket_t> monitor; ///< handshake failures of the control socket
     std::vector<std::string> admitted;
+    /// Refusals per peer address: the first is logged, then one summary every ten seconds
+    /// (a refused node retries several times a second).
+    struct Refusals {
+        size_t count = 0, logged = 0;
+        std::chrono::steady_clock::time_point last{};
+    };
+    std::map<std::string, Refusals> refusals;
+    bool shouldLog(const std::string& address) {
+        Refusals& r = refusals[address];
+        ++r.count;
+        const auto now = std::chrono::steady_clock::now();
+        if (r.logged && now - r.last < std::chrono::seconds(10)) return false;
+        r.logged = r.count;
+        r.last = now;
+        return true;
+    }
 };
 
 MasterTransport::MasterTransport(const std::string& publishEndpoint, const std::string& controlEndpoint, const MasterKeys* keys)
@@ -197,8 +214,9 @@ bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_poi
                 }
                 if (!ok) {
                     ++refused_;
-                    spdlog::warn("refused a node at {}: its {} key {} is not in the master's key file", address, mechanism,
-                                 key.empty() ? "(none)" : key);
+                    if (m.shouldLog(address))
+                        spdlog::warn("refused a node at {}: its {} key {} is not in the master's key file ({} attempt(s))", address,
+                                     mechanism, key.empty() ? "(none)" : key, m.refusals[address].count);
                 }
                 std::array<zmq::const_buffer, 6> reply{zmq::buffer(std::string_view("1.0")), zmq::buffer(request[1].data(), request[1].size()),
                                                        zmq::buffer(std::string_view(ok ? "200" : "400")),
@@ -212,8 +230,11 @@ bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_poi
             std::vector<zmq::message_t> event;
             if (zmq::recv_multipart(*m.monitor, std::back_inserter(event)) && event.size() == 2) {
                 ++refused_;
-                spdlog::warn("refused a connection to the control socket from {}: the CURVE handshake failed (wrong master key?)",
-                             event[1].to_string());
+                const std::string address = event[1].to_string();
+                if (m.shouldLog(address))
+                    spdlog::warn("refused a connection to the control socket from {}: the CURVE handshake failed (wrong master key?) "
+                                 "({} attempt(s))",
+                                 address, m.refusals[address].count);
             }
             continue;
         }

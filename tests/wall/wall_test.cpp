@@ -227,6 +227,15 @@ TEST(Wall, ANodeWithAWrongKeyIsRefused) {
     const auto good = test::writeWallConfig(dir, ports, {{"security", {{"masterKeys", "a/master.keys"}, {"nodeKeys", "a/node.keys"}}}});
     std::filesystem::create_directories(dir / "bad");
     const auto bad = test::writeWallConfig(dir / "bad", ports, {{"security", {{"masterKeys", "../a/master.keys"}, {"nodeKeys", "../b/node.keys"}}}});
+    // A node that knows the master's public key but whose own key the master does not list.
+    std::filesystem::create_directories(dir / "c/stranger");
+    {
+        auto a = nlohmann::json::parse(std::ifstream(dir / "a/node.keys")), b = nlohmann::json::parse(std::ifstream(dir / "b/node.keys"));
+        b["masterPublicKey"] = a["masterPublicKey"];
+        std::ofstream(dir / "c/node.keys") << b.dump(2);
+    }
+    const auto stranger = test::writeWallConfig(dir / "c/stranger", ports,
+                                                {{"security", {{"masterKeys", "../../a/master.keys"}, {"nodeKeys", "../node.keys"}}}});
     Process master({test::masterBinary(), "--config", good.string(), "--session", test::sessionFile().string(), "--frames", "60",
                     "--start-delay", "3"},
                    dir / "master.log");
@@ -234,10 +243,17 @@ TEST(Wall, ANodeWithAWrongKeyIsRefused) {
                   dir / "node-right.log");
     Process wrong({test::nodeBinary(), "--config", bad.string(), "--tile", "1", "--headless", "--present-log", (dir / "wrong.log").string()},
                   dir / "node-wrong.log");
+    Process unlisted({test::nodeBinary(), "--config", stranger.string(), "--tile", "2", "--headless", "--present-log",
+                      (dir / "unlisted.log").string()},
+                     dir / "node-unlisted.log");
     ASSERT_EQ(master.wait(120s), 0) << master.log();
     right.wait(10s);
-    wrong.kill(SIGTERM);
-    wrong.wait(10s);
+    for (Process* p : {&wrong, &unlisted}) {
+        p->kill(SIGTERM);
+        EXPECT_EQ(p->wait(10s), 0) << p->log();
+    }
+    EXPECT_TRUE(test::readPresentLog(dir / "unlisted.log").empty()) << unlisted.log();
+    EXPECT_NE(master.log().find("is not in the master's key file"), std::string::npos) << master.log();
     EXPECT_GT(test::readPresentLog(dir / "right.log").size(), 30u) << right.log();
     EXPECT_TRUE(test::readPresentLog(dir / "wrong.log").empty()) << wrong.log();
     EXPECT_NE(wrong.log().find("presented 0 frames"), std::string::npos) << wrong.log();
