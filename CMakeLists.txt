@@ -51,3 +51,8 @@ if(NPR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# cmake --install: the three programs, the configs, sessions and pictures (docs/DEPLOY.md).
+install(TARGETS npr-master npr-wall npr-render-node RUNTIME DESTINATION bin)
+install(DIRECTORY configs assets DESTINATION share/npr-wall)
+install(DIRECTORY deploy/systemd DESTINATION share/npr-wall)

@@ -25,6 +25,7 @@ add_library(npr_canvas STATIC
   app/wall_master.cpp
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
+  journal/journal.cpp
 )
 target_include_directories(npr_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_canvas

@@ -2,6 +2,7 @@
 #include "app/desktop.h"
 #include "app/headless.h"
 #include "app/wall_master.h"
+#include "journal/journal.h"
 #include "core/error.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
@@ -35,7 +36,10 @@ int main(int argc, char** argv) {
     app.add_option("--size", size, "Size of --render, WIDTHxHEIGHT")->default_val("1400x1050");
     app.add_option("--log-level", level, "trace, debug, info, warn, error")
         ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-    std::filesystem::path genKeys, hashLog;
+    std::filesystem::path genKeys, hashLog, resume;
+    app.add_option("--resume", resume,
+                   "Wall mode: rebuild the canvas from this journal folder after a crash; \"auto\": from wall.journal.dir if it "
+                   "holds a checkpoint, else start afresh (what the systemd unit does)");
     double startDelay = 0;
     app.add_option("--gen-keys", genKeys, "Write a CURVE key set (master.keys, node.keys) into this folder and exit");
     app.add_option("--hash-log", hashLog, "Wall mode: append \"frame state-hash\" for every frame (for tests)");
@@ -63,8 +67,17 @@ int main(int argc, char** argv) {
 
     if (!config.empty()) {
         try {
-            if (npr::loadWallConfig(config).hasWall())
-                return npr::runWallMaster({config, options.session, options.frames, options.statsJson, hashLog, options.save, startDelay, headless});
+            const npr::WallConfig wallConfig = npr::loadWallConfig(config);
+            if (resume == "auto") {
+                resume.clear();
+                if (!wallConfig.journalDir.empty() && npr::hasJournal(wallConfig.journalDir)) resume = wallConfig.journalDir;
+                spdlog::info("--resume auto: {}", resume.empty() ? "no journal to resume, starting afresh" : "resuming " + resume.string());
+            } else if (!resume.empty() && !std::filesystem::is_directory(resume)) {
+                spdlog::error("--resume {}: no such journal folder", resume.string());
+                return 1;
+            }
+            if (wallConfig.hasWall())
+                return npr::runWallMaster({config, options.session, options.frames, options.statsJson, hashLog, options.save, startDelay, headless, resume});
         } catch (const npr::InputError& e) {
             spdlog::error("{}", e.what());
             return 1;

@@ -9,6 +9,7 @@
 #include "broadcast/broadcaster.h"
 #include "canvas/document.h"
 #include "core/error.h"
+#include "journal/journal.h"
 #include "session/session_runner.h"
 #include "tools/source_image.h"
 
@@ -24,6 +25,7 @@ namespace npr {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
 volatile std::sig_atomic_t gStop = 0;
 void onSignal(int) { gStop = 1; }
 
@@ -62,11 +64,24 @@ public:
             if (button != 0) return;
             double x, y;
             window_.cursor(x, y);
-            if (pressed) contacts_.down(kMouse, toCanvas(x, y), 0);
-            else contacts_.up(kMouse);
+            const glm::vec2 p = toCanvas(x, y);
+            if (pressed) {
+                contacts_.down(kMouse, p, 0);
+                if (recorder_) recorder_->contactDown(kMouseSource, kMouse, p, 0);
+            } else {
+                contacts_.up(kMouse);
+                if (recorder_) recorder_->contactUp(kMouseSource, kMouse);
+            }
         };
-        window_.onCursor = [this](double x, double y) { contacts_.move(kMouse, toCanvas(x, y)); };
+        window_.onCursor = [this](double x, double y) {
+            const glm::vec2 p = toCanvas(x, y);
+            contacts_.move(kMouse, p);
+            if (recorder_) recorder_->contactMove(kMouseSource, kMouse, p);
+        };
     }
+    static constexpr int kMouseSource = 1;
+    ContactTools& contacts() { return contacts_; }
+    void setRecorder(InputRecorder* recorder) { recorder_ = recorder; }
     bool closed() const { return window_.shouldClose(); }
     void pollEvents() { window_.pollEvents(); }
     void show(const ChangeSet& changes, size_t nodes) {
@@ -104,6 +119,7 @@ private:
     Canvas& canvas_;
     CanvasMirror mirror_;
     ContactTools contacts_;
+    InputRecorder* recorder_ = nullptr;
 };
 
 } // namespace
@@ -121,7 +137,19 @@ int runWallMaster(const WallMasterOptions& o) {
         std::string scene;
         NamedFiles strokes, images;
         std::filesystem::path backgroundImage;
-        if (!o.session.empty()) {
+        std::unique_ptr<Resumed> resumed;
+        if (!o.resume.empty()) {
+            resumed = std::make_unique<Resumed>(resumeJournal(o.resume));
+            if (resumed->canvas->config().width != wall.canvasWidth || resumed->canvas->config().height != wall.canvasHeight)
+                throw InputError(o.resume, "its canvas does not match the wall's " + std::to_string(wall.canvasWidth) + "x" +
+                                               std::to_string(wall.canvasHeight));
+            canvas = std::move(resumed->canvas);
+            scene = resumed->scene;
+            spdlog::info("resumed {} at frame {}: checkpoint of frame {} and {} journaled frame(s) replayed ({} input(s) after the "
+                         "last step dropped), state {:016x}",
+                         o.resume.string(), canvas->frame(), resumed->checkpointFrame, resumed->replayedFrames, resumed->droppedEvents,
+                         canvas->stateHash());
+        } else if (!o.session.empty()) {
             session = std::make_unique<Session>(loadSession(o.session));
             if (session->canvas.width != wall.canvasWidth || session->canvas.height != wall.canvasHeight)
                 throw InputError(o.session, "its canvas is " + std::to_string(session->canvas.width) + "x" + std::to_string(session->canvas.height) +
@@ -130,7 +158,8 @@ int runWallMaster(const WallMasterOptions& o) {
             canvas = std::make_unique<Canvas>(session->canvas);
             runner = std::make_unique<SessionRunner>(*session, *canvas);
             strokes = session->strokeTextures, images = session->imageTextures, backgroundImage = session->backgroundImage;
-        } else {
+        }
+        if (!canvas) {
             canvas = std::make_unique<Canvas>(desktop.canvas);
             LayerDefaults defaults;
             defaults.size = 28;
@@ -139,9 +168,22 @@ int runWallMaster(const WallMasterOptions& o) {
                 loadSourceImage(desktop.sourceImage, canvas->activeStack(), SourceImageOptions{desktop.sourceBlur});
             strokes = desktop.strokeTextures, backgroundImage = desktop.backgroundImage;
         }
-        scene = sceneJson(strokes, images, backgroundImage);
-        canvas->step();
-        canvas->discardPendingChanges();
+        if (!resumed) {
+            scene = sceneJson(strokes, images, backgroundImage);
+            canvas->step();
+            canvas->discardPendingChanges();
+        } else {
+            // The textures the journal's run had: the master window shows them too.
+            const nlohmann::json j = nlohmann::json::parse(scene, nullptr, false);
+            const auto named = [&](const char* key, NamedFiles& out) {
+                if (j.is_object() && j.contains(key) && j[key].is_array())
+                    for (const auto& e : j[key])
+                        if (e.is_array() && e.size() == 2 && e[0].is_string() && e[1].is_string()) out.emplace_back(e[0], e[1].get<std::string>());
+            };
+            named("strokes", strokes);
+            named("images", images);
+            if (j.is_object() && j.contains("background") && j["background"].is_string()) backgroundImage = j["background"].get<std::string>();
+        }
         std::unique_ptr<MasterView> view;
         if (!o.headless && GlfwWindow::displayAvailable()) {
             try {
@@ -152,6 +194,20 @@ int runWallMaster(const WallMasterOptions& o) {
         }
         WallBroadcaster broadcaster(wall, {scene, o.hashLog});
         broadcaster.reset(*canvas);
+        broadcaster.logState(*canvas); // the hash log starts with the state the wall starts from
+        std::unique_ptr<Journal> journal;
+        if (view && resumed) view->contacts().restore(resumed->contacts[MasterView::kMouseSource]);
+        const fs::path journalDir = !o.resume.empty() ? o.resume : wall.journalDir;
+        if (!journalDir.empty()) {
+            std::map<int, const ContactTools*> sources;
+            if (runner) sources[0] = &runner->contacts();
+            if (view) sources[MasterView::kMouseSource] = &view->contacts();
+            journal = std::make_unique<Journal>(journalDir, wall.checkpointSeconds, *canvas, sources, scene);
+            if (runner) runner->setRecorder(journal.get(), 0);
+            if (view) view->setRecorder(journal.get());
+            spdlog::info("journal in {} (checkpoint every {} s); after a crash: npr-master --config {} --resume {}", journalDir.string(),
+                         wall.checkpointSeconds, o.config.string(), journalDir.string());
+        }
         const uint64_t frames = o.frames ? o.frames : (session ? session->length : 0);
         const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / wall.rate));
         if (o.startDelaySeconds > 0) {
@@ -173,6 +229,7 @@ int runWallMaster(const WallMasterOptions& o) {
             }
             if (runner) runner->applyFrame(f);
             const ChangeSet& changes = canvas->step();
+            if (journal) journal->stepped(*canvas);
             broadcaster.frame(*canvas, changes);
             if (view) view->show(changes, broadcaster.liveNodes());
             next += period;

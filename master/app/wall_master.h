@@ -16,6 +16,7 @@ struct WallMasterOptions {
     std::filesystem::path save;       ///< the final canvas as a document
     double startDelaySeconds = 0;     ///< longest wait for the tiles to join before the first frame
     bool headless = false;            ///< no master window even with a display
+    std::filesystem::path resume;     ///< a journal folder to resume from (after a crash)
 };
 
 int runWallMaster(const WallMasterOptions& options);

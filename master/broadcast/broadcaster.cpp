@@ -180,6 +180,10 @@ void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint
     ++frames_;
 }
 
+void WallBroadcaster::logState(const Canvas& canvas) {
+    if (hashLog_.is_open()) hashLog_ << canvas.frame() << " " << std::hex << replicatedHash(canvas) << std::dec << "\n" << std::flush;
+}
+
 void WallBroadcaster::bye(const Canvas& canvas) {
     transport_.publish(encode(ByeMessage{canvas.frame()}));
     // Let the nodes' last stats arrive, and the PUB queue drain.

@@ -22,31 +22,46 @@ uint32_t SessionRunner::layerId(const SessionEvent& e, size_t index) {
     return layer->id;
 }
 
+template <class F> void SessionRunner::layerOp(const char* op, uint32_t id, F&& apply, int to) {
+    apply(id);
+    if (recorder_) recorder_->layerOp(op, id, to);
+}
+
 void SessionRunner::apply(const SessionEvent& e, size_t index) {
     const std::string where = "events[" + std::to_string(index) + "] (frame " + std::to_string(e.at) + ")";
     try {
         switch (e.op) {
-        case SessionOp::AddLayer: canvas_.addLayer(e.layer, e.defaults); break;
-        case SessionOp::RemoveLayer: canvas_.removeLayer(layerId(e, index)); break;
-        case SessionOp::MoveLayer: canvas_.moveLayer(layerId(e, index), e.to); break;
-        case SessionOp::ActivateLayer: canvas_.activateLayer(layerId(e, index)); break;
-        case SessionOp::ShowLayer: canvas_.setLayerVisible(layerId(e, index), true); break;
-        case SessionOp::HideLayer: canvas_.setLayerVisible(layerId(e, index), false); break;
+        case SessionOp::AddLayer:
+            canvas_.addLayer(e.layer, e.defaults);
+            if (recorder_) recorder_->layerAdded(e.layer, e.defaults);
+            break;
+        case SessionOp::RemoveLayer: layerOp("removeLayer", layerId(e, index), [&](uint32_t id) { canvas_.removeLayer(id); }); break;
+        case SessionOp::MoveLayer:
+            layerOp("moveLayer", layerId(e, index), [&](uint32_t id) { canvas_.moveLayer(id, e.to); }, e.to);
+            break;
+        case SessionOp::ActivateLayer: layerOp("activateLayer", layerId(e, index), [&](uint32_t id) { canvas_.activateLayer(id); }); break;
+        case SessionOp::ShowLayer: layerOp("showLayer", layerId(e, index), [&](uint32_t id) { canvas_.setLayerVisible(id, true); }); break;
+        case SessionOp::HideLayer: layerOp("hideLayer", layerId(e, index), [&](uint32_t id) { canvas_.setLayerVisible(id, false); }); break;
         case SessionOp::Tool: {
             std::vector<std::string> errors;
             fromJson(e.settings, canvas_.parameters().users[size_t(e.user)], errors, where);
             canvas_.markParametersChanged();
+            if (recorder_) recorder_->parametersChanged(canvas_.parameters());
             break;
         }
         case SessionOp::Parameters: {
             std::vector<std::string> errors;
             fromJson(e.settings, canvas_.parameters(), errors, where);
             canvas_.markParametersChanged();
+            if (recorder_) recorder_->parametersChanged(canvas_.parameters());
             break;
         }
-        case SessionOp::LoadImage:
-            loadSourceImage(e.file, canvas_.activeStack(), SourceImageOptions{e.blur, e.stretch ? SourceImageFit::Stretch : SourceImageFit::Cover});
+        case SessionOp::LoadImage: {
+            const SourceImageOptions options{e.blur, e.stretch ? SourceImageFit::Stretch : SourceImageFit::Cover};
+            loadSourceImage(e.file, canvas_.activeStack(), options);
+            if (recorder_) recorder_->imageLoaded(e.file, options);
             break;
+        }
         case SessionOp::Path: {
             ActivePath path{&e, {0.0f}};
             for (size_t i = 1; i < e.points.size(); ++i) {
@@ -54,6 +69,7 @@ void SessionRunner::apply(const SessionEvent& e, size_t index) {
                 path.lengths.push_back(path.lengths.back() + std::sqrt(d.x * d.x + d.y * d.y));
             }
             contacts_.down(e.contact, e.points.front(), e.user);
+            if (recorder_) recorder_->contactDown(source_, e.contact, e.points.front(), e.user);
             paths_.push_back(std::move(path));
             break;
         }
@@ -79,8 +95,10 @@ void SessionRunner::applyFrame(uint64_t frame) {
             p = e.points[k - 1] + f * (e.points[k] - e.points[k - 1]);
         }
         contacts_.move(e.contact, p);
+        if (recorder_) recorder_->contactMove(source_, e.contact, p);
         if (t >= 1.0) {
             contacts_.up(e.contact);
+            if (recorder_) recorder_->contactUp(source_, e.contact);
             paths_.erase(paths_.begin() + long(i));
         } else {
             ++i;

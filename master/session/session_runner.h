@@ -2,6 +2,7 @@
 #pragma once
 
 #include "session/session.h"
+#include "journal/input_recorder.h"
 #include "tools/contact_tools.h"
 
 #include <vector>
@@ -19,14 +20,19 @@ public:
     void applyFrame(uint64_t frame);
     bool finished(uint64_t frame) const { return frame >= session_.length; }
     ContactTools& contacts() { return contacts_; }
+    /// Reports every input it applies (the journal); its contacts are source `source`.
+    void setRecorder(InputRecorder* recorder, int source = 0) { recorder_ = recorder, source_ = source; }
 
 private:
     void apply(const SessionEvent& e, size_t index);
     uint32_t layerId(const SessionEvent& e, size_t index);
+    template <class F> void layerOp(const char* op, uint32_t id, F&& apply, int to = 0);
 
     const Session& session_;
     Canvas& canvas_;
     ContactTools contacts_;
+    InputRecorder* recorder_ = nullptr;
+    int source_ = 0;
     size_t next_ = 0; ///< first event not yet started
     struct ActivePath {
         const SessionEvent* event;

@@ -25,12 +25,16 @@ public:
     /// Dabs applied since construction (for stats).
     uint64_t dabCount() const { return dabs_; }
 
-private:
     struct Contact {
         int user = 0;
         glm::vec2 last{0};
         float carry = 0; ///< distance travelled since the last dab
     };
+    /// The contacts down now, by id (journal checkpoints), and their restoration.
+    const std::unordered_map<uint32_t, Contact>& contacts() const { return contacts_; }
+    void restore(std::unordered_map<uint32_t, Contact> contacts) { contacts_ = std::move(contacts); }
+
+private:
     void dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm::vec2 delta);
 
     Canvas& canvas_;

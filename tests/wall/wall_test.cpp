@@ -114,7 +114,7 @@ TEST(Wall, EveryTilePresentsTheSameFramesOver300Frames) {
     ASSERT_EQ(wall.waitMaster(), 0) << wall.master->log();
     for (auto& n : wall.nodes) n->wait(10s);
     const auto master = wall.masterHashes();
-    ASSERT_EQ(master.size(), 320u);
+    ASSERT_EQ(master.size(), 321u); // the starting state, then every frame
     std::vector<std::vector<test::Presented>> logs;
     for (const char* t : {"0", "1", "2", "3"}) logs.push_back(test::readPresentLog(wall.presentLog(t)));
     for (size_t t = 0; t < logs.size(); ++t) {
@@ -316,6 +316,42 @@ TEST(Wall, MalformedAndRandomMessagesCrashNothing) {
     victim.kill(SIGTERM);
     EXPECT_EQ(victim.wait(10s), 0) << victim.log();
     EXPECT_NE(victim.log().find("dropped a message"), std::string::npos);
+}
+
+// 8. kill -9 the master, then --resume: the same state hash, and the wall picks up.
+TEST(Wall, AKilledMasterResumesFromItsJournal) {
+    Wall wall("resume", {{"journal", {{"dir", "journal"}, {"checkpointSeconds", 1.0}}}, {"heartbeatTimeoutMs", 5000}});
+    wall.startMaster(2000, {"--start-delay", "3"});
+    Process& a = wall.startNode("0");
+    Process& b = wall.startNode("3");
+    ASSERT_TRUE(test::eventually([&] { return wall.masterHashes().size() > 90; }, 90s)) << wall.master->log();
+    wall.master->kill(SIGKILL);
+    wall.master->wait(10s);
+    const auto before = wall.masterHashes();
+    const uint64_t lastShown = before.rbegin()->first;
+
+    Process resumed({test::masterBinary(), "--config", wall.config.string(), "--resume", (wall.dir / "journal").string(), "--frames", "60",
+                     "--hash-log", (wall.dir / "resumed.hash").string(), "--start-delay", "3"},
+                    wall.dir / "resumed.log");
+    ASSERT_EQ(resumed.wait(120s), 0) << resumed.log();
+    const auto after = test::readHashLog(wall.dir / "resumed.hash");
+    ASSERT_FALSE(after.empty());
+    const auto [frame, hash] = *after.begin();
+    std::printf("killed after frame %llu was shown; resumed at frame %llu\n", (unsigned long long)lastShown, (unsigned long long)frame);
+    // Nothing that reached the wall is lost: the step is journaled before it is broadcast.
+    EXPECT_GE(frame, lastShown);
+    ASSERT_TRUE(before.count(frame)) << "resumed at a frame the first master never made";
+    EXPECT_EQ(hash, before.at(frame)) << "the resumed canvas differs from the one that was killed";
+    // The nodes resynchronised by themselves and show the resumed master's frames.
+    for (Process* p : {&a, &b}) EXPECT_EQ(p->wait(20s), 0) << p->log();
+    for (const char* t : {"0", "3"}) {
+        const auto log = test::readPresentLog(wall.presentLog(t));
+        std::vector<test::Presented> later;
+        for (const auto& p : log)
+            if (p.frame > frame) later.push_back(p);
+        ASSERT_GT(later.size(), 30u) << "tile " << t;
+        expectFramesMatchMaster(later, after, std::string("tile ") + t + " after the resume");
+    }
 }
 
 } // namespace

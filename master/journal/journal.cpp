@@ -1,0 +1,315 @@
+// The journal and the resume.
+#include "journal/journal.h"
+
+#include "canvas/canvas_json.h"
+#include "canvas/document.h"
+#include "core/error.h"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <unistd.h>
+
+namespace npr {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string hexOf(const std::vector<uint8_t>& bytes) {
+    static constexpr char kDigits[] = "0123456789abcdef";
+    std::string s;
+    s.reserve(bytes.size() * 2);
+    for (uint8_t b : bytes) s += kDigits[b >> 4], s += kDigits[b & 15];
+    return s;
+}
+
+bool bytesOf(const std::string& hex, std::vector<uint8_t>& out) {
+    if (hex.size() % 2) return false;
+    out.clear();
+    for (size_t i = 0; i < hex.size(); i += 2) {
+        const auto digit = [](char c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1; };
+        const int hi = digit(hex[i]), lo = digit(hex[i + 1]);
+        if (hi < 0 || lo < 0) return false;
+        out.push_back(uint8_t(hi * 16 + lo));
+    }
+    return true;
+}
+
+fs::path checkpointDir(const fs::path& dir, uint64_t frame) { return dir / ("checkpoint-" + std::to_string(frame)); }
+fs::path eventsFile(const fs::path& dir, uint64_t frame) { return dir / ("events-" + std::to_string(frame) + ".jsonl"); }
+
+/// Frames of the complete checkpoints in `dir`, oldest first.
+std::vector<uint64_t> checkpoints(const fs::path& dir) {
+    std::vector<uint64_t> out;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("checkpoint-", 0) != 0 || !fs::exists(entry.path() / "COMPLETE")) continue;
+        try {
+            out.push_back(std::stoull(name.substr(11)));
+        } catch (const std::exception&) {
+        }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+} // namespace
+
+Journal::Journal(fs::path dir, double checkpointSeconds, const Canvas& canvas, const std::map<int, const ContactTools*>& sources,
+                 const std::string& scene)
+    : dir_(std::move(dir)), checkpointSeconds_(checkpointSeconds), sources_(sources) {
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) throw InputError(dir_, "cannot create the journal folder: " + ec.message());
+    {
+        std::ofstream out(dir_ / "scene.json", std::ios::trunc);
+        out << scene << "\n";
+        if (!out) throw InputError(dir_ / "scene.json", "cannot write the journal");
+    }
+    frame_ = canvas.frame();
+    checkpoint(canvas);
+}
+
+Journal::~Journal() {
+    if (events_) {
+        std::fflush(events_);
+        fdatasync(fileno(events_));
+        std::fclose(events_);
+    }
+}
+
+void Journal::write(json& event) {
+    if (!events_) return;
+    event["f"] = frame_;
+    const std::string line = event.dump() + "\n";
+    std::fwrite(line.data(), 1, line.size(), events_);
+}
+
+void Journal::contactDown(int source, uint32_t contact, glm::vec2 p, int user) {
+    json e = {{"e", "down"}, {"s", source}, {"c", contact}, {"p", {p.x, p.y}}, {"u", user}};
+    write(e);
+}
+void Journal::contactMove(int source, uint32_t contact, glm::vec2 p) {
+    json e = {{"e", "move"}, {"s", source}, {"c", contact}, {"p", {p.x, p.y}}};
+    write(e);
+}
+void Journal::contactUp(int source, uint32_t contact) {
+    json e = {{"e", "up"}, {"s", source}, {"c", contact}};
+    write(e);
+}
+void Journal::parametersChanged(const ParameterBuffer& parameters) {
+    json e = {{"e", "parameters"}, {"hex", hexOf(parameters.serialize())}};
+    write(e);
+}
+void Journal::layerAdded(const std::string& name, const LayerDefaults& defaults) {
+    json e = {{"e", "addLayer"}, {"name", name}, {"defaults", toJson(defaults)}};
+    write(e);
+}
+void Journal::layerOp(const char* op, uint32_t layer, int to) {
+    json e = {{"e", op}, {"layer", layer}};
+    if (std::string(op) == "moveLayer") e["to"] = to;
+    write(e);
+}
+void Journal::imageLoaded(const fs::path& file, const SourceImageOptions& o) {
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(file, ec);
+    json e = {{"e", "loadImage"}, {"file", (ec ? file : absolute).string()}, {"blur", o.blurSigma},
+              {"fit", o.fit == SourceImageFit::Stretch ? "stretch" : "cover"}};
+    write(e);
+}
+
+void Journal::stepped(const Canvas& canvas) {
+    json e = {{"e", "step"}};
+    write(e);
+    frame_ = canvas.frame();
+    std::fflush(events_);
+    const auto now = Clock::now();
+    if (now - lastSync_ >= std::chrono::seconds(1)) {
+        fdatasync(fileno(events_));
+        lastSync_ = now;
+    }
+    if (std::chrono::duration<double>(now - lastCheckpoint_).count() >= checkpointSeconds_) checkpoint(canvas);
+}
+
+void Journal::checkpoint(const Canvas& canvas) {
+    const auto t0 = Clock::now();
+    const uint64_t frame = canvas.frame();
+    const fs::path dir = checkpointDir(dir_, frame);
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    if (canvas.layers().empty()) {
+        // A document needs a layer; before the first one the canvas is its config and frame.
+        fs::create_directories(dir);
+        const CanvasConfig& c = canvas.config();
+        std::ofstream(dir / "canvas.json") << json{{"canvas", {{"width", c.width}, {"height", c.height}, {"bufferScale", c.bufferScale}, {"seed", c.seed}}},
+                                                   {"frame", canvas.frame()}}.dump()
+                                           << "\n";
+    } else {
+        saveDocument(canvas, dir / "document");
+    }
+    json contacts = json::object();
+    for (const auto& [source, tools] : sources_) {
+        json list = json::array();
+        for (const auto& [id, c] : tools->contacts()) list.push_back({{"c", id}, {"u", c.user}, {"last", {c.last.x, c.last.y}}, {"carry", c.carry}});
+        contacts[std::to_string(source)] = list;
+    }
+    {
+        std::ofstream out(dir / "contacts.json", std::ios::trunc);
+        out << contacts.dump() << "\n";
+        if (!out) throw InputError(dir / "contacts.json", "cannot write the journal checkpoint");
+    }
+    // Inputs from here on go to a new file; the checkpoint counts once COMPLETE exists.
+    std::FILE* next = std::fopen(eventsFile(dir_, frame).c_str(), "w");
+    if (!next) throw InputError(eventsFile(dir_, frame), "cannot write the journal");
+    std::ofstream(dir / "COMPLETE") << frame << "\n";
+    if (events_) {
+        std::fflush(events_);
+        fdatasync(fileno(events_));
+        std::fclose(events_);
+    }
+    events_ = next;
+    lastCheckpoint_ = lastSync_ = Clock::now();
+    // Keep the two newest checkpoints and the inputs after the older of them.
+    const auto all = checkpoints(dir_);
+    for (size_t i = 0; i + 2 < all.size(); ++i) {
+        fs::remove_all(checkpointDir(dir_, all[i]), ec);
+        fs::remove(eventsFile(dir_, all[i]), ec);
+    }
+    spdlog::debug("journal checkpoint at frame {} in {:.0f} ms", frame, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+}
+
+bool hasJournal(const fs::path& dir) { return !checkpoints(dir).empty(); }
+
+Resumed resumeJournal(const fs::path& dir) {
+    const auto all = checkpoints(dir);
+    if (all.empty()) throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
+    Resumed r;
+    r.checkpointFrame = all.back();
+    const fs::path cp = checkpointDir(dir, r.checkpointFrame);
+    if (fs::exists(cp / "canvas.json")) {
+        std::ifstream in(cp / "canvas.json");
+        const json j = json::parse(in, nullptr, false);
+        CanvasConfig config;
+        std::vector<std::string> errors;
+        if (!j.is_object() || !j.contains("canvas") || !j.contains("frame") || !j["frame"].is_number_unsigned())
+            throw InputError(cp / "canvas.json", "not a journal canvas record");
+        readCanvasConfig(j["canvas"], config, errors);
+        if (!errors.empty()) throw InputError(cp / "canvas.json", errors.front());
+        r.canvas = std::make_unique<Canvas>(config);
+        r.canvas->restoreCounters(j["frame"].get<uint64_t>(), 1, 1);
+    } else {
+        r.canvas = loadDocument(cp / "document");
+    }
+    {
+        std::ifstream in(dir / "scene.json");
+        std::getline(in, r.scene);
+    }
+    {
+        std::ifstream in(cp / "contacts.json");
+        const json contacts = json::parse(in, nullptr, false);
+        if (!contacts.is_object()) throw InputError(cp / "contacts.json", "not a JSON object of contacts per source");
+        try {
+            for (auto it = contacts.begin(); it != contacts.end(); ++it) {
+                auto& map = r.contacts[std::stoi(it.key())];
+                for (const auto& c : it.value()) {
+                    ContactTools::Contact contact;
+                    contact.user = c.at("u").get<int>();
+                    contact.last = {c.at("last").at(0).get<float>(), c.at("last").at(1).get<float>()};
+                    contact.carry = c.at("carry").get<float>();
+                    map[c.at("c").get<uint32_t>()] = contact;
+                }
+            }
+        } catch (const std::exception& e) {
+            throw InputError(cp / "contacts.json", std::string("malformed contact: ") + e.what());
+        }
+    }
+    std::map<int, std::unique_ptr<ContactTools>> tools;
+    const auto toolsOf = [&](int source) -> ContactTools& {
+        auto& t = tools[source];
+        if (!t) {
+            t = std::make_unique<ContactTools>(*r.canvas);
+            t->restore(r.contacts[source]);
+        }
+        return *t;
+    };
+    for (const auto& [source, contacts] : r.contacts) toolsOf(source);
+
+    // Read every line first: the inputs after the last step marker were never shown.
+    const fs::path file = eventsFile(dir, r.checkpointFrame);
+    std::ifstream in(file);
+    std::vector<json> events;
+    size_t lastStep = 0, lineNo = 0;
+    std::string line;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        json e = json::parse(line, nullptr, false);
+        if (e.is_discarded() || !e.is_object() || !e.contains("e") || !e["e"].is_string() || !e.contains("f")) {
+            // A torn last line is what a crash leaves; anything earlier is damage.
+            if (in.peek() != EOF) throw InputError(file, "line " + std::to_string(lineNo) + " is not a journal event");
+            break;
+        }
+        events.push_back(std::move(e));
+        if (events.back()["e"] == "step") lastStep = events.size();
+    }
+    r.droppedEvents = events.size() - lastStep;
+    Canvas& canvas = *r.canvas;
+    for (size_t i = 0; i < lastStep; ++i) {
+        const json& e = events[i];
+        const std::string op = e["e"].get<std::string>();
+        try {
+            if (e["f"].get<uint64_t>() != canvas.frame())
+                throw std::runtime_error("belongs to frame " + std::to_string(e["f"].get<uint64_t>()) + " but the canvas is at " +
+                                         std::to_string(canvas.frame()));
+            if (op == "step") {
+                canvas.step();
+                ++r.replayedFrames;
+            } else if (op == "down") {
+                toolsOf(e.at("s").get<int>()).down(e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()},
+                                                   e.at("u").get<int>());
+            } else if (op == "move") {
+                toolsOf(e.at("s").get<int>()).move(e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()});
+            } else if (op == "up") {
+                toolsOf(e.at("s").get<int>()).up(e.at("c").get<uint32_t>());
+            } else if (op == "parameters") {
+                std::vector<uint8_t> bytes;
+                std::string error;
+                if (!bytesOf(e.at("hex").get<std::string>(), bytes) || !ParameterBuffer::deserialize(bytes, canvas.parameters(), error))
+                    throw std::runtime_error("bad parameter buffer " + error);
+                canvas.markParametersChanged();
+            } else if (op == "addLayer") {
+                LayerDefaults defaults;
+                std::vector<std::string> errors;
+                fromJson(e.at("defaults"), defaults, errors, "defaults");
+                if (!errors.empty()) throw std::runtime_error(errors.front());
+                canvas.addLayer(e.at("name").get<std::string>(), defaults);
+            } else if (op == "removeLayer") {
+                canvas.removeLayer(e.at("layer").get<uint32_t>());
+            } else if (op == "activateLayer") {
+                canvas.activateLayer(e.at("layer").get<uint32_t>());
+            } else if (op == "showLayer" || op == "hideLayer") {
+                canvas.setLayerVisible(e.at("layer").get<uint32_t>(), op == "showLayer");
+            } else if (op == "moveLayer") {
+                canvas.moveLayer(e.at("layer").get<uint32_t>(), e.at("to").get<int>());
+            } else if (op == "loadImage") {
+                SourceImageOptions o{e.at("blur").get<float>(), e.at("fit") == "stretch" ? SourceImageFit::Stretch : SourceImageFit::Cover};
+                loadSourceImage(e.at("file").get<std::string>(), canvas.activeStack(), o);
+            } else {
+                throw std::runtime_error("unknown event \"" + op + "\"");
+            }
+        } catch (const InputError&) {
+            throw;
+        } catch (const std::exception& ex) {
+            throw InputError(file, "event " + std::to_string(i + 1) + " (" + op + "): " + ex.what());
+        }
+    }
+    for (auto& [source, t] : tools) r.contacts[source] = t->contacts();
+    return r;
+}
+
+} // namespace npr

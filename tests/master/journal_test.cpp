@@ -1,0 +1,100 @@
+// The journal: replaying a checkpoint and the inputs after it rebuilds the canvas exactly.
+#include "core/error.h"
+#include "journal/journal.h"
+#include "session/session_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <unistd.h>
+
+namespace npr {
+namespace {
+
+const std::filesystem::path kData = std::filesystem::path(NPR_SOURCE_DIR) / "tests/data";
+
+std::filesystem::path freshDir(const std::string& name) {
+    const auto dir = std::filesystem::temp_directory_path() / ("npr-journal-test-" + name + "-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    return dir;
+}
+
+/// Plays `frames` frames of the wall session with a journal, returns the canvas's hash.
+uint64_t playJournaled(const std::filesystem::path& dir, double checkpointSeconds, uint64_t frames) {
+    const Session session = loadSession(kData / "wall_session.json");
+    Canvas canvas(session.canvas);
+    SessionRunner runner(session, canvas);
+    Journal journal(dir, checkpointSeconds, canvas, {{0, &runner.contacts()}}, R"({"strokes": []})");
+    runner.setRecorder(&journal, 0);
+    for (uint64_t f = 0; f < frames; ++f) {
+        runner.applyFrame(f);
+        canvas.step();
+        journal.stepped(canvas);
+    }
+    return canvas.stateHash();
+}
+
+TEST(Journal, ReplayFromTheFirstCheckpointGivesTheSameCanvas) {
+    const auto dir = freshDir("first");
+    const uint64_t expected = playJournaled(dir, 1e6, 124);
+    const Resumed r = resumeJournal(dir);
+    EXPECT_EQ(r.checkpointFrame, 0u);
+    EXPECT_EQ(r.replayedFrames, 124u);
+    EXPECT_EQ(r.canvas->frame(), 124u);
+    EXPECT_EQ(r.canvas->stateHash(), expected);
+    EXPECT_EQ(r.scene, R"({"strokes": []})");
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Journal, ACheckpointMidStrokeKeepsTheContactsDown) {
+    const auto dir = freshDir("every");
+    // A checkpoint after every step: the newest is mid-way through strokes that are down.
+    const uint64_t expected = playJournaled(dir, 0.0, 75);
+    const Resumed r = resumeJournal(dir);
+    EXPECT_EQ(r.checkpointFrame, 75u);
+    EXPECT_EQ(r.canvas->stateHash(), expected);
+    size_t down = 0;
+    for (const auto& [source, contacts] : r.contacts) down += contacts.size();
+    EXPECT_GT(down, 0u); // frame 75 is inside the colour stroke (frames 80..110) or the motion one
+    // Only the two newest checkpoints are kept.
+    size_t kept = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) kept += e.path().filename().string().rfind("checkpoint-", 0) == 0;
+    EXPECT_EQ(kept, 2u);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Journal, ATornLastLineIsDroppedAndDamageIsNamed) {
+    const auto dir = freshDir("torn");
+    const uint64_t expected = playJournaled(dir, 1e6, 50);
+    const auto events = dir / "events-0.jsonl";
+    {
+        std::ofstream out(events, std::ios::app);
+        out << R"({"f": 50, "e": "move", "s": 0, "c": 1, "p": [1)"; // what a crash mid-write leaves
+    }
+    Resumed r = resumeJournal(dir);
+    EXPECT_EQ(r.canvas->stateHash(), expected);
+    EXPECT_EQ(r.canvas->frame(), 50u);
+    // A damaged line in the middle is an error that names the file and the line.
+    std::vector<std::string> lines;
+    {
+        std::ifstream in(events);
+        for (std::string l; std::getline(in, l);) lines.push_back(l);
+    }
+    lines[3] = "{not json";
+    {
+        std::ofstream out(events, std::ios::trunc);
+        for (const auto& l : lines) out << l << "\n";
+    }
+    try {
+        resumeJournal(dir);
+        ADD_FAILURE() << "a damaged journal was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("events-0.jsonl"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("line 4"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(resumeJournal(freshDir("missing")), InputError);
+    std::filesystem::remove_all(dir);
+}
+
+} // namespace
+} // namespace npr
