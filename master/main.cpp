@@ -1,5 +1,6 @@
 // npr-master: the canvas's owner. Parses the command line and hands over to the library.
 #include "app/desktop.h"
+#include "app/desktop_config.h"
 #include "app/headless.h"
 #include "app/wall_master.h"
 #include "journal/journal.h"
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
     app.add_option("--log-level", level, "trace, debug, info, warn, error")
         ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
     std::filesystem::path genKeys, hashLog, resume;
+    bool check = false;
+    app.add_flag("--check", check, "Validate --config (every problem at once) and exit");
     app.add_option("--resume", resume,
                    "Wall mode: rebuild the canvas from this journal folder after a crash; \"auto\": from wall.journal.dir if it "
                    "holds a checkpoint, else start afresh (what the systemd unit does)");
@@ -65,6 +68,24 @@ int main(int argc, char** argv) {
         return 2;
     }
 
+    if (check) {
+        if (config.empty()) {
+            spdlog::error("--check needs --config FILE");
+            return 2;
+        }
+        try {
+            (void)npr::loadDesktopConfig(config);
+            const npr::WallConfig wall = npr::loadWallConfig(config);
+            if (!wall.masterKeys.empty()) (void)npr::loadMasterKeys(wall.masterKeys);
+            if (!wall.nodeKeys.empty()) (void)npr::loadNodeKeys(wall.nodeKeys);
+            spdlog::info("{}: valid; {}x{} canvas, {}", config.string(), wall.canvasWidth, wall.canvasHeight,
+                         wall.hasWall() ? std::to_string(wall.tiles.size()) + " tile(s), master " + wall.controlEndpoint() : std::string("one window"));
+            return 0;
+        } catch (const npr::InputError& e) {
+            spdlog::error("{}", e.what());
+            return 1;
+        }
+    }
     if (!config.empty()) {
         try {
             const npr::WallConfig wallConfig = npr::loadWallConfig(config);

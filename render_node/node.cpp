@@ -102,6 +102,16 @@ public:
         if (!o.dump.empty()) std::filesystem::create_directories(o.dump);
         transport_.send(encode(HelloMessage{id_, kWireVersion}));
         requestSnapshot();
+        // While the snapshot is on its way: a first draw compiles the shader variants and
+        // uploads the built-in textures, so the first real frame is not late.
+        context_.makeCurrent();
+        {
+            std::vector<Primitive> one(kPrimitiveKindCount);
+            for (int k = 0; k < kPrimitiveKindCount; ++k) one[size_t(k)].kind = PrimitiveKind(k), one[size_t(k)].id = uint32_t(k + 1), one[size_t(k)].size = 4;
+            const RenderLayer warm{one, true, 1.0f};
+            renderer_.draw(std::span(&warm, 1), RenderView{0, 0, 64, 64}, context_.width(), context_.height(), {0, 0, 0});
+            Renderer::finish();
+        }
         spdlog::info("tile {}: canvas rectangle {},{} {}x{} on a {}x{} output, master {}", tile.id, tile.x, tile.y, tile.width,
                      tile.height, tile.outputWidth, tile.outputHeight, wall.controlEndpoint(o.masterHost));
     }

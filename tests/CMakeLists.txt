@@ -109,3 +109,19 @@ target_compile_definitions(npr_wall_tests PRIVATE
 target_link_libraries(npr_wall_tests PRIVATE npr_shared cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings)
 add_dependencies(npr_wall_tests npr-master npr-render-node npr-wall)
 gtest_discover_tests(npr_wall_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 300)
+
+# A wall config is validated whole: every problem at once, the file named.
+add_test(NAME cli.bad_wall_config COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_wall.json --check)
+set_tests_properties(cli.bad_wall_config PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "bad_wall.json: 5 problem.*must differ.*rate must be a number in 1..240.*not inside the 100x100 canvas.*used by another tile.*rect must be")
+add_test(NAME cli.bad_wall_config_exit COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_wall.json --check)
+set_tests_properties(cli.bad_wall_config_exit PROPERTIES LABELS cli WILL_FAIL TRUE)
+add_test(NAME cli.wall_configs_valid COMMAND npr-master --config ${PROJECT_SOURCE_DIR}/configs/small-2x2.json --check)
+set_tests_properties(cli.wall_configs_valid PROPERTIES LABELS cli)
+add_test(NAME cli.render_node_help COMMAND npr-render-node --help)
+set_tests_properties(cli.render_node_help PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "--tile.*--master.*--headless.*--dump")
+add_test(NAME cli.wall_help COMMAND npr-wall --help)
+set_tests_properties(cli.wall_help PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "--config.*--headless.*--session.*--frames.*--out")
+add_test(NAME cli.render_node_unknown_tile COMMAND npr-render-node --config ${PROJECT_SOURCE_DIR}/configs/small-2x2.json --tile 9 --headless)
+set_tests_properties(cli.render_node_unknown_tile PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "small-2x2.json: has no tile 9 \\(its tiles: 0, 1, 2, 3\\)"
+  ENVIRONMENT "${NPR_GL_ENV}")

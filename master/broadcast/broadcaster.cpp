@@ -157,6 +157,8 @@ void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint
     // The barrier.
     const auto t0 = Clock::now(), deadline = t0 + std::chrono::milliseconds(config_.barrierTimeoutMs);
     MasterTransport::Incoming in;
+    // What arrived while the master was busy counts before anyone is judged silent.
+    while (transport_.receive(in, t0)) handle(canvas, in);
     updateLiveness();
     while (!barrierMet(f)) {
         if (!transport_.receive(in, deadline)) break;

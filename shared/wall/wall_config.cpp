@@ -48,7 +48,11 @@ WallConfig loadWallConfig(const std::filesystem::path& file) {
     const auto number = [&](const json& j, const std::string& where, const char* key, double& out, double lo, double hi) {
         if (!j.contains(key)) return;
         if (j[key].is_number() && j[key].get<double>() >= lo && j[key].get<double>() <= hi) out = j[key].get<double>();
-        else errors.push_back(where + key + " must be a number in " + std::to_string(lo) + ".." + std::to_string(hi));
+        else {
+            std::ostringstream range;
+            range << lo << ".." << hi;
+            errors.push_back(where + key + " must be a number in " + range.str());
+        }
     };
     const auto path = [&](const json& j, const std::string& where, const char* key, std::filesystem::path& out) {
         if (!j.contains(key)) return;

@@ -167,7 +167,9 @@ TEST(Wall, AKilledNodeIsRestartedAndTheOthersGoOn) {
     ASSERT_NE(back, log1.end()) << "tile 1 never came back";
     const double downMs = double(back->micros - killedAt) / 1000.0;
     std::printf("tile 1 showed the wall's frame again %.0f ms after kill -9 (restart included)\n", downMs);
-    EXPECT_LT(downMs, 3000.0); // process start, EGL, snapshot: the frame itself is right at once
+    // Process start, EGL and the shaders take most of it (under 1 s in a release build, about
+    // 3 s under the sanitizers); the first frame it shows is already the wall's.
+    EXPECT_LT(downMs, 6000.0);
     for (const char* t : {"0", "2", "3"}) {
         const auto log = test::readPresentLog(dir / (std::string("out/present-") + t + ".log"));
         expectFramesMatchMaster(log, master, std::string("tile ") + t);
@@ -183,7 +185,9 @@ TEST(Wall, ANodeStartedFiveSecondsLateConverges) {
     Wall wall("late_node");
     wall.startMaster(220, {"--start-delay", "2"}); // goes on with three tiles
     for (const char* t : {"0", "1", "2"}) wall.startNode(t);
+    // Five seconds, and well into the session however slowly this machine runs it.
     std::this_thread::sleep_for(5s);
+    ASSERT_TRUE(test::eventually([&] { return wall.masterHashes().size() > 40; }, 60s)) << wall.master->log();
     wall.startNode("3");
     ASSERT_EQ(wall.waitMaster(), 0) << wall.master->log();
     for (auto& n : wall.nodes) n->wait(10s);
