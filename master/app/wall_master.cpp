@@ -17,6 +17,7 @@
 #include <spdlog/spdlog.h>
 
 #include <csignal>
+#include <ctime>
 #include <fstream>
 #include <thread>
 
@@ -198,6 +199,19 @@ int runWallMaster(const WallMasterOptions& o) {
         std::unique_ptr<Journal> journal;
         if (view && resumed) view->contacts().restore(resumed->contacts[MasterView::kMouseSource]);
         const fs::path journalDir = !o.resume.empty() ? o.resume : wall.journalDir;
+        if (!journalDir.empty() && o.resume.empty() && hasJournal(journalDir)) {
+            // A fresh start never overwrites a painting: the old journal is kept beside.
+            const std::time_t now = std::time(nullptr);
+            char stamp[32];
+            std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+            fs::path kept = journalDir;
+            kept += std::string("-") + stamp;
+            std::error_code ec;
+            fs::rename(journalDir, kept, ec);
+            if (ec) throw InputError(journalDir, "holds an earlier run's journal that cannot be moved aside: " + ec.message());
+            spdlog::warn("{} held an earlier run's journal: kept as {} (resume it with --resume {})", journalDir.string(), kept.string(),
+                         kept.string());
+        }
         if (!journalDir.empty()) {
             std::map<int, const ContactTools*> sources;
             if (runner) sources[0] = &runner->contacts();
