@@ -44,11 +44,13 @@ int main(int argc, char** argv) {
                    "Wall mode: rebuild the canvas from this journal folder after a crash; \"auto\": from wall.journal.dir if it "
                    "holds a checkpoint, else start afresh (what the systemd unit does)");
     double startDelay = 0;
-    app.add_option("--gen-keys", genKeys, "Write a CURVE key set (master.keys, node.keys) into this folder and exit");
+    app.add_option("--gen-keys", genKeys, "Write a CURVE key set (master.keys, node.keys) into this folder (default: keys) and exit")
+        ->expected(0, 1);
     app.add_option("--hash-log", hashLog, "Wall mode: append \"frame state-hash\" for every frame (for tests)");
     app.add_option("--start-delay", startDelay, "Wall mode: seconds to let nodes join before the first frame")->check(CLI::Range(0.0, 600.0));
     CLI11_PARSE(app, argc, argv);
-    if (!genKeys.empty()) {
+    if (app.count("--gen-keys")) {
+        if (genKeys.empty()) genKeys = "keys";
         try {
             const auto [master, node] = npr::generateKeys(genKeys);
             spdlog::info("wrote {} (keep it on the master) and {} (copy it to every render node); point the config's "

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
     uint64_t drop = 0;
     app.add_option("--config", o.config, "Wall config (the master's; tiles and endpoints are read from it)")->required()->check(CLI::ExistingFile);
     app.add_option("--tile", tile, "Tile id from the config, or \"canvas\" for the whole canvas at canvas resolution")->required();
-    app.add_option("--master", o.masterHost, "Master host name or address (default: the config's wall.master.host)");
+    app.add_option("--master", o.masterHost,
+                   "Master host name or address, as HOST or tcp://HOST (the ports are the config's; default: wall.master.host)");
     app.add_flag("--headless", o.headless, "Render offscreen (EGL) even when a display is available");
     app.add_option("--dump", o.dump, "Write every presented frame into this folder as frame-NNNNNN.png");
     app.add_option("--last-frame", o.lastFrame, "On exit, write the last presented frame here (and its frame number beside it as .json)");
@@ -25,6 +26,12 @@ int main(int argc, char** argv) {
     spdlog::set_level(spdlog::level::from_str(level));
     spdlog::set_pattern("[%H:%M:%S.%e] [node " + tile + "] [%l] %v");
     if (*dropOption) o.dropDelta = drop;
+    if (o.masterHost.rfind("tcp://", 0) == 0) o.masterHost = o.masterHost.substr(6);
+    if (const auto colon = o.masterHost.rfind(':'); colon != std::string::npos && o.masterHost.find(']') == std::string::npos &&
+                                                    o.masterHost.find(':') == colon) {
+        spdlog::warn("--master {}: the ports come from the config (wall.master), using host {}", o.masterHost, o.masterHost.substr(0, colon));
+        o.masterHost = o.masterHost.substr(0, colon);
+    }
     if (tile == "canvas") o.tile = npr::kWholeCanvas;
     else {
         try {

@@ -37,7 +37,7 @@ target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warn
 gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
-foreach(target primitive_table parameter_buffer session document message delta snapshot journal)
+foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_canvas)
   if(NPR_FUZZ)
