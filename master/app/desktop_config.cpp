@@ -89,11 +89,7 @@ DesktopConfig loadDesktopConfig(const std::filesystem::path& file) {
     } catch (const json::exception& e) {
         errors.push_back(std::string("malformed: ") + e.what());
     }
-    if (!errors.empty()) {
-        std::string all;
-        for (const auto& e : errors) all += "\n  " + e;
-        throw InputError(file, std::to_string(errors.size()) + " problem(s):" + all);
-    }
+    throwIfProblems(file, errors);
     return c;
 }
 

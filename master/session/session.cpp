@@ -289,11 +289,7 @@ Session parseSessionDocument(const json& doc, const std::filesystem::path& file)
             s.events.push_back(std::move(e));
         }
     }
-    if (!errors.empty()) {
-        std::string all;
-        for (const auto& e : errors) all += "\n  " + e;
-        throw InputError(file, std::to_string(errors.size()) + " problem(s):" + all);
-    }
+    throwIfProblems(file, errors);
     std::stable_sort(s.events.begin(), s.events.end(), [](const SessionEvent& a, const SessionEvent& b) { return a.at < b.at; });
     for (const auto& e : s.events) s.length = std::max(s.length, e.at + (e.op == SessionOp::Path ? e.frames + 1 : 1));
     return s;

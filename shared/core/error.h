@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace npr {
 
@@ -23,5 +24,14 @@ private:
     std::string source_;
     std::string problem_;
 };
+
+/// Throws one InputError listing every problem (configs and sessions report all at once);
+/// does nothing when there are none.
+inline void throwIfProblems(const std::filesystem::path& file, const std::vector<std::string>& problems) {
+    if (problems.empty()) return;
+    std::string all;
+    for (const auto& p : problems) all += "\n  " + p;
+    throw InputError(file, std::to_string(problems.size()) + " problem(s):" + all);
+}
 
 } // namespace npr

@@ -23,15 +23,9 @@ const char* toString(MessageType type) {
 }
 
 std::vector<uint8_t> frameMessage(MessageType type, std::span<const uint8_t> payload) {
-    std::vector<uint8_t> out;
-    out.reserve(kWireHeaderSize + payload.size());
-    ByteWriter w(out);
-    w.u32(kWireMagic);
-    w.u16(kWireVersion);
-    w.u16(uint16_t(type));
-    w.u32(uint32_t(payload.size()));
-    w.u32(XXH32(payload.data(), payload.size(), 0));
-    w.raw(payload.data(), payload.size());
+    std::vector<uint8_t> out(kWireHeaderSize + payload.size());
+    std::copy(payload.begin(), payload.end(), out.begin() + kWireHeaderSize);
+    sealMessage(type, out);
     return out;
 }
 

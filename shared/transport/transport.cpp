@@ -62,13 +62,6 @@ std::string keyField(const nlohmann::json& j, const char* key, std::vector<std::
     return j[key].get<std::string>();
 }
 
-void throwIfAny(const std::filesystem::path& file, const std::vector<std::string>& errors) {
-    if (errors.empty()) return;
-    std::string all;
-    for (const auto& e : errors) all += "\n  " + e;
-    throw InputError(file, std::to_string(errors.size()) + " problem(s):" + all);
-}
-
 } // namespace
 
 std::pair<std::filesystem::path, std::filesystem::path> generateKeys(const std::filesystem::path& dir) {
@@ -104,7 +97,7 @@ MasterKeys loadMasterKeys(const std::filesystem::path& file) {
             if (key.is_string() && validZ85Key(key.get<std::string>())) k.nodePublicKeys.push_back(key.get<std::string>());
             else errors.push_back("nodePublicKeys holds something that is not a Z85 CURVE key");
         }
-    throwIfAny(file, errors);
+    throwIfProblems(file, errors);
     return k;
 }
 
@@ -116,7 +109,7 @@ NodeKeys loadNodeKeys(const std::filesystem::path& file) {
     k.masterPublicKey = keyField(j, "masterPublicKey", errors);
     k.publicKey = keyField(j, "publicKey", errors);
     k.secretKey = keyField(j, "secretKey", errors);
-    throwIfAny(file, errors);
+    throwIfProblems(file, errors);
     return k;
 }
 

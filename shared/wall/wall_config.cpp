@@ -154,11 +154,7 @@ WallConfig loadWallConfig(const std::filesystem::path& file) {
             c.tiles.push_back(tile);
         }
     }
-    if (!errors.empty()) {
-        std::string all;
-        for (const auto& e : errors) all += "\n  " + e;
-        throw InputError(file, std::to_string(errors.size()) + " problem(s):" + all);
-    }
+    throwIfProblems(file, errors);
     return c;
 }
 

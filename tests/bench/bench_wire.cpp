@@ -1,5 +1,6 @@
 // Wire benchmarks: bytes per changed primitive over the figure1 session, delta encode and
 // decode rates, and a late join of a 100k-primitive canvas up to its first rendered frame.
+#include "bench_util.h"
 #include "broadcast/wire_view.h"
 #include "protocol/delta.h"
 #include "protocol/snapshot.h"
@@ -110,25 +111,6 @@ void BM_DeltaDecode(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_DeltaDecode)->Arg(100000)->Unit(benchmark::kMicrosecond);
-
-/// A 2800x2100 canvas with n strokes in one layer.
-std::unique_ptr<Canvas> populated(int64_t n) {
-    CanvasConfig config;
-    auto canvas = std::make_unique<Canvas>(config);
-    canvas->addLayer("bench");
-    BufferStack& s = canvas->activeStack();
-    const BufferGeometry& g = s.geometry();
-    for (int y = 0; y < g.height; ++y)
-        for (int x = 0; x < g.width; ++x) {
-            s.colour.at(x, y) = {float(x) / float(g.width), float(y) / float(g.height), 0.3f};
-            s.size.at(x, y) = 8.0f + float((x + y) % 32);
-        }
-    std::mt19937 rng(12345);
-    std::uniform_real_distribution<float> ux(0.0f, 2800.0f), uy(0.0f, 2100.0f);
-    for (int64_t i = 0; i < n; ++i) canvas->createPrimitive(PrimitiveKind::Stroke, 0, ux(rng), uy(rng));
-    canvas->step();
-    return canvas;
-}
 
 /// A node joining late: the master makes and compresses a snapshot, the node decodes it,
 /// loads its replica, uploads the layer and renders its first frame (a 1400x1050 tile).
