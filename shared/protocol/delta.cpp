@@ -135,7 +135,7 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
         r.p += n;
     }
     n = 0;
-    if ((flags & kHasCreated) && !count(6, "created primitive", n)) return false;
+    if ((flags & kHasCreated) && !count(5, "created primitive", n)) return false; // the smallest record: flags, dx, dy, colour
     out.created.resize(n);
     out.createdLayer.resize(n);
     RecordPredictor predictor;

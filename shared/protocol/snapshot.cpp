@@ -113,7 +113,7 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     s.records.resize(s.layers.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
         n = r.varint();
-        if (!r.ok || n > r.left() / 6) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
+        if (!r.ok || n > r.left() / 5) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
         auto& records = s.records[i];
         records.resize(n);
         RecordPredictor predictor;

@@ -126,6 +126,22 @@ TEST_F(DeltaFixture, AColourUpdateCostsAboutSixBytes) {
     EXPECT_LE(bytes.size(), 1000u * 6 + 64); // id difference 1 byte, mask 1, RGBA 4
 }
 
+TEST_F(DeltaFixture, NeighboursThatDifferOnlyByIdCostFiveBytes) {
+    // Found by the fuzzer: the decoder's count check once assumed six bytes a record.
+    std::vector<Primitive> same(100, randomPrimitive(rng, 1));
+    for (uint32_t i = 0; i < same.size(); ++i) same[i].id = 500 + i;
+    DeltaView d;
+    d.created = same;
+    std::vector<uint8_t> bytes;
+    encodeDelta(d, bytes);
+    DeltaFrame f;
+    std::string error;
+    ASSERT_TRUE(decodeDelta(bytes, f, error)) << error;
+    ASSERT_EQ(f.created.size(), same.size());
+    EXPECT_EQ(f.created.back().id, 599u);
+    EXPECT_LE(bytes.size(), kWireHeaderSize + 64 + 99 * 5);
+}
+
 TEST_F(DeltaFixture, EveryTruncationIsRefusedWithAReason) {
     std::vector<uint8_t> bytes;
     encodeDelta(view(), bytes);
