@@ -48,8 +48,7 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
     }
     if (!d.parameters.empty()) {
         w.varint(uint32_t(d.parameters.size()));
-        std::memcpy(w.p, d.parameters.data(), d.parameters.size());
-        w.p += d.parameters.size();
+        w.bytes(d.parameters.data(), d.parameters.size());
     }
     if (!d.created.empty()) w.varint(uint32_t(d.created.size()));
     RecordPredictor predictor;

@@ -28,8 +28,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     w.u32(uint32_t(s.canvasWidth));
     w.u32(uint32_t(s.canvasHeight));
     w.varint(uint32_t(s.scene.size()));
-    std::memcpy(w.p, s.scene.data(), s.scene.size());
-    w.p += s.scene.size();
+    w.bytes(s.scene.data(), s.scene.size());
     w.varint(uint32_t(s.layers.size()));
     for (const WireLayer& l : s.layers) {
         w.varint(l.id);
@@ -38,8 +37,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     }
     for (float c : s.background) w.f32(c);
     w.varint(uint32_t(s.parameters.size()));
-    std::memcpy(w.p, s.parameters.data(), s.parameters.size());
-    w.p += s.parameters.size();
+    w.bytes(s.parameters.data(), s.parameters.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
         const auto& layer = i < s.records.size() ? s.records[i] : std::vector<Primitive>{};
         w.varint(uint32_t(layer.size()));

@@ -22,6 +22,9 @@ struct Writer {
     void u32(uint32_t v) { std::memcpy(p, &v, 4), p += 4; } // little-endian hosts only (checked in the .cpp)
     void u64(uint64_t v) { std::memcpy(p, &v, 8), p += 8; }
     void f32(float v) { std::memcpy(p, &v, 4), p += 4; }
+    void bytes(const void* data, size_t n) {
+        if (n) std::memcpy(p, data, n), p += n; // memcpy from an empty vector's null is undefined
+    }
     void varint(uint32_t v) {
         while (v >= 0x80) *p++ = uint8_t(v | 0x80), v >>= 7;
         *p++ = uint8_t(v);

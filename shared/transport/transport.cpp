@@ -86,7 +86,7 @@ std::pair<std::filesystem::path, std::filesystem::path> generateKeys(const std::
 MasterKeys loadMasterKeys(const std::filesystem::path& file) {
     const nlohmann::json j = readJson(file);
     std::vector<std::string> errors;
-    if (j.value("format", "") != "npr-master-keys") errors.push_back("format must be \"npr-master-keys\"");
+    if (!j.contains("format") || j["format"] != "npr-master-keys") errors.push_back("format must be \"npr-master-keys\"");
     MasterKeys k;
     k.publicKey = keyField(j, "publicKey", errors);
     k.secretKey = keyField(j, "secretKey", errors);
@@ -104,7 +104,7 @@ MasterKeys loadMasterKeys(const std::filesystem::path& file) {
 NodeKeys loadNodeKeys(const std::filesystem::path& file) {
     const nlohmann::json j = readJson(file);
     std::vector<std::string> errors;
-    if (j.value("format", "") != "npr-node-keys") errors.push_back("format must be \"npr-node-keys\"");
+    if (!j.contains("format") || j["format"] != "npr-node-keys") errors.push_back("format must be \"npr-node-keys\"");
     NodeKeys k;
     k.masterPublicKey = keyField(j, "masterPublicKey", errors);
     k.publicKey = keyField(j, "publicKey", errors);

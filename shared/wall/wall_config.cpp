@@ -34,7 +34,7 @@ WallConfig loadWallConfig(const std::filesystem::path& file) {
     text << in.rdbuf();
     const json doc = json::parse(text.str(), nullptr, false);
     if (doc.is_discarded()) throw InputError(file, "not valid JSON");
-    if (!doc.is_object() || doc.value("format", "") != "npr-config")
+    if (!doc.is_object() || !doc.contains("format") || doc["format"] != "npr-config")
         throw InputError(file, "not an npr config (missing \"format\": \"npr-config\")");
     WallConfig c;
     c.file = file;
