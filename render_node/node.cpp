@@ -132,10 +132,15 @@ public:
             }
             if (!replica_.valid() && now - requested_ > std::chrono::seconds(2)) requestSnapshot(); // lost, or no master yet
             const auto deadline = std::min(nextBeat, now + std::chrono::milliseconds(window_ ? 10 : 100));
-            switch (transport_.receive(bytes, deadline)) {
-            case NodeTransport::Source::Control: onControl(bytes); break;
-            case NodeTransport::Source::Broadcast: onBroadcast(bytes); break;
-            case NodeTransport::Source::None: break;
+            try {
+                switch (transport_.receive(bytes, deadline)) {
+                case NodeTransport::Source::Control: onControl(bytes); break;
+                case NodeTransport::Source::Broadcast: onBroadcast(bytes); break;
+                case NodeTransport::Source::None: break;
+                }
+            } catch (const std::bad_alloc&) {
+                malformed("a message too large to hold");
+                replica_.invalidate();
             }
         }
         sendStats();
@@ -202,7 +207,13 @@ private:
         std::deque<std::vector<uint8_t>> pending;
         pending.swap(pending_);
         bool any = false;
-        for (const auto& p : pending) any |= applyDelta(p);
+        for (auto& p : pending) {
+            if (!replica_.valid()) { // a gap among them: keep the rest for the next snapshot
+                if (pending_.size() < 4096) pending_.push_back(std::move(p));
+                continue;
+            }
+            any |= applyDelta(p);
+        }
         if (!any && replica_.valid()) render();
     }
 
@@ -243,11 +254,14 @@ private:
         case Replica::Result::Stale: return false;
         case Replica::Result::Gap:
         case Replica::Result::Inconsistent:
-            ++resyncs_;
-            spdlog::warn("tile {}: {}: resynchronising from a snapshot", tile_.id, error);
             rendered_ = false;
             pending_.clear();
-            requestSnapshot();
+            pending_.push_back(bytes); // it may follow the snapshot that comes
+            if (!waiting_) {
+                ++resyncs_;
+                spdlog::warn("tile {}: {}: resynchronising from a snapshot", tile_.id, error);
+                requestSnapshot();
+            }
             return false;
         case Replica::Result::Applied: break;
         }
@@ -369,6 +383,9 @@ int runNode(const NodeOptions& o) {
         spdlog::error("{}", e.what());
         return 1;
     } catch (const GlError& e) {
+        spdlog::error("tile {}: {}", o.tile, e.what());
+        return 1;
+    } catch (const std::exception& e) {
         spdlog::error("tile {}: {}", o.tile, e.what());
         return 1;
     }

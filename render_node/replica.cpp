@@ -39,7 +39,7 @@ ReplicaLayer* Replica::findLayer(uint32_t id) {
 
 Replica::Result Replica::apply(const DeltaFrame& d, std::string& why) {
     if (!valid_) return why = "no snapshot yet", Result::Gap;
-    if (d.session != session_) return why = "a new master run", Result::Gap;
+    if (d.session != session_) return why = "a new master run", valid_ = false, Result::Gap;
     if (d.frame <= frame_) return Result::Stale;
     if (d.frame != frame_ + 1)
         return why = "frame " + std::to_string(d.frame) + " after " + std::to_string(frame_), valid_ = false, Result::Gap;

@@ -243,6 +243,8 @@ int runWallMaster(const WallMasterOptions& o) {
             }
             if (runner) runner->applyFrame(f);
             const ChangeSet& changes = canvas->step();
+            broadcaster.logState(*canvas);
+            // Journaled before it is published: what the wall shows survives a crash.
             if (journal) journal->stepped(*canvas);
             broadcaster.frame(*canvas, changes);
             if (view) view->show(changes, broadcaster.liveNodes());
@@ -269,6 +271,9 @@ int runWallMaster(const WallMasterOptions& o) {
         return 1;
     } catch (const CanvasError& e) {
         spdlog::error("{}: {}", o.session.string(), e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        spdlog::error("wall master: {}", e.what());
         return 1;
     }
 }

@@ -129,8 +129,10 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
     case MessageType::Stats: {
         StatsMessage s;
         if (!decode(in.bytes, s, error)) break;
-        node.tile = s.node;
-        node.stats = nlohmann::json::parse(s.json, nullptr, false);
+        if (!known || node.tile != s.node) break; // stats only from a node that said hello
+        // Kept only when it is a small JSON object: it goes into the master's stats file.
+        node.stats = s.json.size() <= 16384 ? nlohmann::json::parse(s.json, nullptr, false) : nlohmann::json();
+        if (!node.stats.is_object()) node.stats = nullptr;
         return;
     }
     default: error = std::string("a ") + toString(m.type) + " message is not for the master";
@@ -148,11 +150,10 @@ void WallBroadcaster::serve(const Canvas& canvas, Clock::time_point deadline) {
 void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros) {
     const uint64_t f = canvas.frame();
     const bool withHash = options_.hashEvery > 0 && f % uint64_t(options_.hashEvery) == 0;
-    const uint64_t hash = withHash || hashLog_.is_open() ? replicatedHash(canvas) : 0;
-    encodeDelta(builder_.build(canvas, changes, session_, withHash ? hash : 0), bytes_);
+    const uint64_t hash = withHash ? replicatedHash(canvas) : 0;
+    encodeDelta(builder_.build(canvas, changes, session_, hash), bytes_);
     transport_.publish(bytes_);
     wireBytes_ += bytes_.size();
-    if (hashLog_.is_open()) hashLog_ << f << " " << std::hex << hash << std::dec << "\n" << std::flush;
 
     // The barrier.
     const auto t0 = Clock::now(), deadline = t0 + std::chrono::milliseconds(config_.barrierTimeoutMs);

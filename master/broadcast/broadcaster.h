@@ -37,7 +37,8 @@ public:
     void frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros = 0);
     /// Serves control traffic until `deadline` (between ticks).
     void serve(const Canvas& canvas, std::chrono::steady_clock::time_point deadline);
-    /// Writes the canvas's replicated hash to the hash log (the state a run starts from).
+    /// Writes the canvas's replicated hash to the hash log (tests): the state a run starts
+    /// from, then after every step, before it is journaled and published.
     void logState(const Canvas& canvas);
     /// Tells the nodes the wall is stopping.
     void bye(const Canvas& canvas);

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include <fstream>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace npr {
@@ -57,6 +58,14 @@ std::vector<uint64_t> checkpoints(const fs::path& dir) {
     }
     std::sort(out.begin(), out.end());
     return out;
+}
+
+/// Flushes the file system holding `dir` (the document's files, contacts.json, the folder).
+void syncFolder(const fs::path& dir) {
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+    if (fd < 0) return;
+    ::syncfs(fd);
+    ::close(fd);
 }
 
 } // namespace
@@ -167,7 +176,10 @@ void Journal::checkpoint(const Canvas& canvas) {
     // Inputs from here on go to a new file; the checkpoint counts once COMPLETE exists.
     std::FILE* next = std::fopen(eventsFile(dir_, frame).c_str(), "w");
     if (!next) throw InputError(eventsFile(dir_, frame), "cannot write the journal");
+    // On disk before it counts: a power cut must not leave a COMPLETE checkpoint half written.
+    syncFolder(dir);
     std::ofstream(dir / "COMPLETE") << frame << "\n";
+    syncFolder(dir);
     if (events_) {
         std::fflush(events_);
         fdatasync(fileno(events_));
@@ -186,11 +198,12 @@ void Journal::checkpoint(const Canvas& canvas) {
 
 bool hasJournal(const fs::path& dir) { return !checkpoints(dir).empty(); }
 
-Resumed resumeJournal(const fs::path& dir) {
-    const auto all = checkpoints(dir);
-    if (all.empty()) throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
+namespace {
+
+/// From checkpoint all[index], replaying its inputs and those of every later checkpoint.
+Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t index) {
     Resumed r;
-    r.checkpointFrame = all.back();
+    r.checkpointFrame = all[index];
     const fs::path cp = checkpointDir(dir, r.checkpointFrame);
     if (fs::exists(cp / "canvas.json")) {
         std::ifstream in(cp / "canvas.json");
@@ -241,21 +254,27 @@ Resumed resumeJournal(const fs::path& dir) {
     for (const auto& [source, contacts] : r.contacts) toolsOf(source);
 
     // Read every line first: the inputs after the last step marker were never shown.
-    const fs::path file = eventsFile(dir, r.checkpointFrame);
-    std::ifstream in(file);
     std::vector<json> events;
-    size_t lastStep = 0, lineNo = 0;
-    std::string line;
-    while (std::getline(in, line)) {
-        ++lineNo;
-        json e = json::parse(line, nullptr, false);
-        if (e.is_discarded() || !e.is_object() || !e.contains("e") || !e["e"].is_string() || !e.contains("f")) {
-            // A torn last line is what a crash leaves; anything earlier is damage.
-            if (in.peek() != EOF) throw InputError(file, "line " + std::to_string(lineNo) + " is not a journal event");
-            break;
+    std::vector<std::pair<fs::path, size_t>> origin; // file and line of each event
+    size_t lastStep = 0;
+    for (size_t k = index; k < all.size(); ++k) {
+        const fs::path file = eventsFile(dir, all[k]);
+        std::ifstream in(file);
+        size_t lineNo = 0;
+        std::string line;
+        while (std::getline(in, line)) {
+            ++lineNo;
+            json e = json::parse(line, nullptr, false);
+            if (e.is_discarded() || !e.is_object() || !e.contains("e") || !e["e"].is_string() || !e.contains("f") ||
+                !e["f"].is_number_unsigned()) {
+                // A torn last line is what a crash leaves; anything earlier is damage.
+                if (in.peek() != EOF || k + 1 < all.size()) throw InputError(file, "line " + std::to_string(lineNo) + " is not a journal event");
+                break;
+            }
+            events.push_back(std::move(e));
+            origin.emplace_back(file, lineNo);
+            if (events.back()["e"] == "step") lastStep = events.size();
         }
-        events.push_back(std::move(e));
-        if (events.back()["e"] == "step") lastStep = events.size();
     }
     r.droppedEvents = events.size() - lastStep;
     Canvas& canvas = *r.canvas;
@@ -305,11 +324,27 @@ Resumed resumeJournal(const fs::path& dir) {
         } catch (const InputError&) {
             throw;
         } catch (const std::exception& ex) {
-            throw InputError(file, "event " + std::to_string(i + 1) + " (" + op + "): " + ex.what());
+            throw InputError(origin[i].first, "line " + std::to_string(origin[i].second) + " (" + op + "): " + ex.what());
         }
     }
     for (auto& [source, t] : tools) r.contacts[source] = t->contacts();
     return r;
+}
+
+} // namespace
+
+Resumed resumeJournal(const fs::path& dir) {
+    const auto all = checkpoints(dir);
+    if (all.empty()) throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
+    for (size_t i = all.size(); i-- > 0;) {
+        try {
+            return resumeFrom(dir, all, i);
+        } catch (const InputError& e) {
+            if (i == 0) throw;
+            spdlog::warn("{} (trying the checkpoint before it)", e.what());
+        }
+    }
+    throw InputError(dir, "no checkpoint could be resumed");
 }
 
 } // namespace npr

@@ -15,6 +15,7 @@ namespace npr {
 namespace {
 
 constexpr size_t kSnapshotHeader = 4 + 8 + 4;
+constexpr size_t kSnapshotMaxBody = size_t(64) << 20;
 
 } // namespace
 
@@ -23,7 +24,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     size_t records = 0;
     for (const auto& layer : s.records) records += layer.size();
     std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 + s.parameters.size() +
-                              s.records.size() * 5 + records * kMaxCreated);
+                              s.layers.size() * 5 + records * kMaxCreated);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
     w.u32(uint32_t(s.canvasHeight));
@@ -39,7 +40,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     w.varint(uint32_t(s.parameters.size()));
     w.bytes(s.parameters.data(), s.parameters.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
-        const auto& layer = i < s.records.size() ? s.records[i] : std::vector<Primitive>{};
+        const std::span<const Primitive> layer = i < s.records.size() ? std::span<const Primitive>(s.records[i]) : std::span<const Primitive>();
         w.varint(uint32_t(layer.size()));
         RecordPredictor predictor;
         for (const Primitive& p : layer) writePredicted(w, p, 0, predictor);
@@ -74,7 +75,9 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     s.frame = h.u64();
     const uint32_t rawSize = h.u32();
     if (!h.ok) return fail("shorter than its header");
-    if (rawSize > kWireMaxPayload) return fail("body of " + std::to_string(rawSize) + " bytes exceeds the limit");
+    // 64 MiB of body is some six million primitives; a larger one is refused before it can
+    // make the node allocate several times that.
+    if (rawSize > kSnapshotMaxBody) return fail("body of " + std::to_string(rawSize) + " bytes exceeds the limit");
     const unsigned long long declared = ZSTD_getFrameContentSize(h.p, h.left());
     if (declared != rawSize) return fail("compressed body does not declare its size of " + std::to_string(rawSize) + " bytes");
     std::vector<uint8_t> body(rawSize);

@@ -2,6 +2,7 @@
 #include "transport/transport.h"
 
 #include "core/error.h"
+#include "protocol/message.h"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -149,6 +150,7 @@ MasterTransport::MasterTransport(const std::string& publishEndpoint, const std::
     m.router.set(zmq::sockopt::rcvhwm, kHighWater);
     m.router.set(zmq::sockopt::linger, 200);
     m.router.set(zmq::sockopt::router_mandatory, 0);
+    m.router.set(zmq::sockopt::maxmsgsize, int64_t(1) << 20); // control messages are small: a peer sending more is cut off
     if (keys) {
         m.zap = std::make_unique<zmq::socket_t>(m.context, zmq::socket_type::rep);
         m.zap->bind(kZapEndpoint);
@@ -260,8 +262,9 @@ NodeTransport::NodeTransport(const std::string& publishEndpoint, const std::stri
     Impl& n = *impl_;
     n.sub.set(zmq::sockopt::rcvhwm, kHighWater);
     n.sub.set(zmq::sockopt::subscribe, "");
-    n.dealer.set(zmq::sockopt::linger, 0);
+    n.dealer.set(zmq::sockopt::linger, 200); // the last stats reach the master
     n.sub.set(zmq::sockopt::linger, 0);
+    for (zmq::socket_t* s : {&n.sub, &n.dealer}) s->set(zmq::sockopt::maxmsgsize, int64_t(kWireHeaderSize + kWireMaxPayload));
     n.dealer.set(zmq::sockopt::sndhwm, 1000);
     if (keys)
         for (zmq::socket_t* s : {&n.sub, &n.dealer}) {

@@ -125,12 +125,15 @@ WallConfig loadWallConfig(const std::filesystem::path& file) {
                 !std::all_of(t["rect"].begin(), t["rect"].end(), [](const json& v) { return v.is_number_integer(); }))
                 errors.push_back(where + "rect must be [x, y, width, height] in canvas pixels");
             else {
-                tile.x = t["rect"][0].get<int>(), tile.y = t["rect"][1].get<int>();
-                tile.width = t["rect"][2].get<int>(), tile.height = t["rect"][3].get<int>();
-                if (tile.width <= 0 || tile.height <= 0 || tile.x < 0 || tile.y < 0 || tile.x + tile.width > c.canvasWidth ||
-                    tile.y + tile.height > c.canvasHeight)
-                    errors.push_back(where + "rect [" + std::to_string(tile.x) + ", " + std::to_string(tile.y) + ", " +
-                                     std::to_string(tile.width) + ", " + std::to_string(tile.height) + "] is not inside the " +
+                // As 64-bit numbers first: nothing is truncated, no sum overflows.
+                const int64_t x = t["rect"][0].get<int64_t>(), y = t["rect"][1].get<int64_t>();
+                const int64_t w = t["rect"][2].get<int64_t>(), h = t["rect"][3].get<int64_t>();
+                const bool inside = w > 0 && h > 0 && x >= 0 && y >= 0 && x <= c.canvasWidth && y <= c.canvasHeight &&
+                                    w <= c.canvasWidth - x && h <= c.canvasHeight - y;
+                if (inside) tile.x = int(x), tile.y = int(y), tile.width = int(w), tile.height = int(h);
+                if (!inside)
+                    errors.push_back(where + "rect [" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
+                                     std::to_string(h) + "] is not inside the " +
                                      std::to_string(c.canvasWidth) + "x" + std::to_string(c.canvasHeight) + " canvas");
             }
             tile.outputWidth = tile.width, tile.outputHeight = tile.height;

@@ -60,6 +60,13 @@ TEST(Journal, ACheckpointMidStrokeKeepsTheContactsDown) {
     size_t kept = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir)) kept += e.path().filename().string().rfind("checkpoint-", 0) == 0;
     EXPECT_EQ(kept, 2u);
+    // A newest checkpoint that was damaged (a power cut, a disk error): the one before it and
+    // both input files give the same canvas.
+    std::filesystem::remove(dir / "checkpoint-75/document/document.json");
+    const Resumed older = resumeJournal(dir);
+    EXPECT_EQ(older.checkpointFrame, 74u);
+    EXPECT_EQ(older.canvas->frame(), 75u);
+    EXPECT_EQ(older.canvas->stateHash(), expected);
     std::filesystem::remove_all(dir);
 }
 

@@ -332,7 +332,9 @@ TEST(Wall, AKilledMasterResumesFromItsJournal) {
     wall.master->kill(SIGKILL);
     wall.master->wait(10s);
     const auto before = wall.masterHashes();
-    const uint64_t lastShown = before.rbegin()->first;
+    uint64_t lastShown = 0; // the last frame a projector showed before the crash
+    for (const char* t : {"0", "3"})
+        for (const auto& p : test::readPresentLog(wall.presentLog(t))) lastShown = std::max(lastShown, p.frame);
 
     Process resumed({test::masterBinary(), "--config", wall.config.string(), "--resume", (wall.dir / "journal").string(), "--frames", "60",
                      "--hash-log", (wall.dir / "resumed.hash").string(), "--start-delay", "3"},
@@ -344,6 +346,7 @@ TEST(Wall, AKilledMasterResumesFromItsJournal) {
     std::printf("killed after frame %llu was shown; resumed at frame %llu\n", (unsigned long long)lastShown, (unsigned long long)frame);
     // Nothing that reached the wall is lost: the step is journaled before it is broadcast.
     EXPECT_GE(frame, lastShown);
+    EXPECT_GT(lastShown, 80u);
     ASSERT_TRUE(before.count(frame)) << "resumed at a frame the first master never made";
     EXPECT_EQ(hash, before.at(frame)) << "the resumed canvas differs from the one that was killed";
     // The nodes resynchronised by themselves and show the resumed master's frames.
