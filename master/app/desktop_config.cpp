@@ -3,6 +3,7 @@
 
 #include "canvas/canvas_json.h"
 #include "core/error.h"
+#include "core/json_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -14,15 +15,8 @@ namespace npr {
 using nlohmann::json;
 
 DesktopConfig loadDesktopConfig(const std::filesystem::path& file) {
+    const json doc = readJsonFile(file, "npr-config", "config");
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such config file");
-    std::ifstream in(file);
-    std::stringstream text;
-    text << in.rdbuf();
-    const json doc = json::parse(text.str(), nullptr, false);
-    if (doc.is_discarded()) throw InputError(file, "not valid JSON");
-    if (!doc.is_object() || !doc.contains("format") || doc["format"] != "npr-config")
-        throw InputError(file, "not an npr config (missing \"format\": \"npr-config\")");
     if (!doc.contains("version") || doc["version"] != 1)
         throw InputError(file, "unsupported config version");
     DesktopConfig c;

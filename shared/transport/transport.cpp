@@ -2,6 +2,7 @@
 #include "transport/transport.h"
 
 #include "core/error.h"
+#include "core/json_file.h"
 #include "protocol/message.h"
 
 #include <nlohmann/json.hpp>
@@ -44,17 +45,6 @@ bool validZ85Key(const std::string& key) {
     return zmq_z85_decode(bytes, key.c_str()) != nullptr;
 }
 
-nlohmann::json readJson(const std::filesystem::path& file) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such key file");
-    std::ifstream in(file);
-    std::stringstream text;
-    text << in.rdbuf();
-    nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
-    if (j.is_discarded() || !j.is_object()) throw InputError(file, "not a JSON key file");
-    return j;
-}
-
 std::string keyField(const nlohmann::json& j, const char* key, std::vector<std::string>& errors) {
     if (!j.contains(key) || !j[key].is_string() || !validZ85Key(j[key].get<std::string>())) {
         errors.push_back(std::string(key) + " must be a 40-character Z85 CURVE key");
@@ -85,9 +75,8 @@ std::pair<std::filesystem::path, std::filesystem::path> generateKeys(const std::
 }
 
 MasterKeys loadMasterKeys(const std::filesystem::path& file) {
-    const nlohmann::json j = readJson(file);
+    const nlohmann::json j = readJsonFile(file, "npr-master-keys", "master key");
     std::vector<std::string> errors;
-    if (!j.contains("format") || j["format"] != "npr-master-keys") errors.push_back("format must be \"npr-master-keys\"");
     MasterKeys k;
     k.publicKey = keyField(j, "publicKey", errors);
     k.secretKey = keyField(j, "secretKey", errors);
@@ -103,9 +92,8 @@ MasterKeys loadMasterKeys(const std::filesystem::path& file) {
 }
 
 NodeKeys loadNodeKeys(const std::filesystem::path& file) {
-    const nlohmann::json j = readJson(file);
+    const nlohmann::json j = readJsonFile(file, "npr-node-keys", "node key");
     std::vector<std::string> errors;
-    if (!j.contains("format") || j["format"] != "npr-node-keys") errors.push_back("format must be \"npr-node-keys\"");
     NodeKeys k;
     k.masterPublicKey = keyField(j, "masterPublicKey", errors);
     k.publicKey = keyField(j, "publicKey", errors);

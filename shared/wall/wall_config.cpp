@@ -2,6 +2,7 @@
 #include "wall/wall_config.h"
 
 #include "core/error.h"
+#include "core/json_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -27,15 +28,7 @@ std::string WallConfig::controlEndpoint(const std::string& host) const {
 }
 
 WallConfig loadWallConfig(const std::filesystem::path& file) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such config file");
-    std::ifstream in(file);
-    std::stringstream text;
-    text << in.rdbuf();
-    const json doc = json::parse(text.str(), nullptr, false);
-    if (doc.is_discarded()) throw InputError(file, "not valid JSON");
-    if (!doc.is_object() || !doc.contains("format") || doc["format"] != "npr-config")
-        throw InputError(file, "not an npr config (missing \"format\": \"npr-config\")");
+    const json doc = readJsonFile(file, "npr-config", "config");
     WallConfig c;
     c.file = file;
     std::vector<std::string> errors;
