@@ -45,6 +45,8 @@ uniform int uImageCount;
 flat out vec2 vPos;
 flat out vec2 vHalf;
 flat out vec2 vCosSin;
+flat out vec4 vDuv;   // how uv changes per target pixel: d/dx in xy, d/dy in zw
+flat out float vLod;  // the mip level those changes ask for (constant over a primitive)
 flat out vec4 vColour;
 flat out float vShape;
 flat out float vLayer;
@@ -65,6 +67,14 @@ void main() {
     vPos = aPos;
     vHalf = halfSize;
     vCosSin = vec2(c, s);
+    vec2 step = 1.0 / viewScale();
+    vDuv = vec4(vec2(c, -s) * step.x / (2.0 * halfSize), vec2(s, c) * step.y / (2.0 * halfSize));
+#if KIND == 0
+    const float texels = 256.0;
+#else
+    const float texels = 128.0;
+#endif
+    vLod = log2(max(max(length(vDuv.xy), length(vDuv.zw)) * texels, 1e-8));
     vColour = aColour;
     vShape = aShape;
 #if KIND == 0
@@ -82,6 +92,8 @@ inline constexpr const char* kPrimitiveFragment = R"(
 flat in vec2 vPos;
 flat in vec2 vHalf;
 flat in vec2 vCosSin;
+flat in vec4 vDuv;
+flat in float vLod;
 flat in vec4 vColour;
 flat in float vShape;
 flat in float vLayer;
@@ -96,13 +108,11 @@ void main() {
     float c = vCosSin.x, s = vCosSin.y;
     vec2 local = vec2(c * d.x + s * d.y, c * d.y - s * d.x);
     vec2 vUv = local / vHalf * 0.5 + 0.5;
-    vec2 step = 1.0 / viewScale();
-    vec2 dUvdx = vec2(c, -s) * step.x / (2.0 * vHalf);
-    vec2 dUvdy = vec2(s, c) * step.y / (2.0 * vHalf);
+    vec2 dUvdx = vDuv.xy, dUvdy = vDuv.zw;
     vec4 colour;
 #if KIND == 0
     {
-        float a = textureGrad(uStrokes, vec3(vUv, vLayer), dUvdx, dUvdy).r;
+        float a = textureLod(uStrokes, vec3(vUv, vLayer), vLod).r;
         colour = vec4(vColour.rgb, vColour.a * a);
     }
 #elif KIND == 1
@@ -133,7 +143,7 @@ void main() {
     }
 #else
     {
-        vec4 t = textureGrad(uImages, vec3(vUv, vLayer), dUvdx, dUvdy);
+        vec4 t = textureLod(uImages, vec3(vUv, vLayer), vLod);
         colour = vec4(t.rgb * mix(vec3(1.0), vColour.rgb, 0.6), t.a * vColour.a);
     }
 #endif
