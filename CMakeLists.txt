@@ -30,6 +30,8 @@ find_package(cppzmq REQUIRED)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy) # OpenGL and EGL entry points
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip) # MPCDI containers (its CMake config needs the zip tools)
+find_package(pugixml REQUIRED) # and their mpcdi.xml
 
 # No fused multiply-add contraction: vectorised and scalar clones of the step (and any two
 # machines) must compute the same bits, so a replayed session reproduces the canvas exactly.
@@ -44,6 +46,7 @@ if(NPR_SANITIZE)
 endif()
 
 add_subdirectory(shared)
+add_subdirectory(calibration)
 add_subdirectory(master)
 add_subdirectory(render_node)
 

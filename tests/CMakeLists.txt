@@ -25,6 +25,14 @@ target_compile_definitions(npr_tests PRIVATE
 target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# Calibration: maps, homographies, MPCDI (real files from other tools in ../shared/fixtures).
+add_executable(npr_calibration_tests calibration/blend_test.cpp calibration/homography_test.cpp calibration/mpcdi_test.cpp)
+target_include_directories(npr_calibration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(npr_calibration_tests PRIVATE
+  NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_SHARED_DIR="${NPR_SHARED_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(npr_calibration_tests PRIVATE npr_calibration GTest::gtest_main npr_warnings nlohmann_json::nlohmann_json)
+gtest_discover_tests(npr_calibration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # GL tests: a headless EGL context on Mesa (llvmpipe in CI). LeakSanitizer's stop-the-world
 # tracer sometimes crashes at exit among llvmpipe's threads (seen in CI), so processes that
 # load Mesa run with AddressSanitizer's other checks but without leak detection; every other

@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
@@ -80,6 +81,41 @@ void writeImage(const std::filesystem::path& file, const Image& image) {
     if (!out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()))
         throw InputError(file, "cannot write image: " + out->geterror());
     if (!out->close()) throw InputError(file, "cannot finish writing: " + out->geterror());
+}
+
+Image decodeImage(std::span<const uint8_t> bytes, const std::string& name, int* bitsPerSample, size_t maxPixels) {
+    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+    auto in = OIIO::ImageInput::create(name, false, nullptr, &reader);
+    OIIO::ImageSpec opened;
+    if (!in || !in->set_ioproxy(&reader) || !in->open(name, opened))
+        throw InputError(name, "cannot read image: " + (in ? in->geterror() : OIIO::geterror()));
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.nchannels > 4 || spec.depth > 1)
+        throw InputError(name, "unsupported image dimensions");
+    if (size_t(spec.width) * size_t(spec.height) > maxPixels)
+        throw InputError(name, "image too large (" + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ")");
+    if (bitsPerSample) *bitsPerSample = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
+    Image image;
+    image.width = spec.width;
+    image.height = spec.height;
+    image.channels = spec.nchannels;
+    image.channelNames = spec.channelnames;
+    image.pixels.resize(size_t(image.width) * size_t(image.height) * size_t(image.channels));
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
+        throw InputError(name, "cannot decode image: " + in->geterror());
+    return image;
+}
+
+std::vector<uint8_t> encodeImage(const Image& image, const std::string& name, int bits) {
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput writer(bytes);
+    auto out = OIIO::ImageOutput::create(name);
+    if (!out) throw InputError(name, "no image writer for this extension: " + OIIO::geterror());
+    OIIO::ImageSpec spec(image.width, image.height, image.channels, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+    if (!out->set_ioproxy(&writer) || !out->open(name, spec)) throw InputError(name, "cannot encode: " + out->geterror());
+    if (!out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data())) throw InputError(name, "cannot encode: " + out->geterror());
+    if (!out->close()) throw InputError(name, "cannot finish encoding: " + out->geterror());
+    return {bytes.begin(), bytes.end()};
 }
 
 Image resizeImage(const Image& image, int width, int height) {

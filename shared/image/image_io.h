@@ -1,7 +1,9 @@
 // Image files through OpenImageIO: read and write float images, multi-channel EXR, resampling.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,15 @@ void readImageSize(const std::filesystem::path& file, int& width, int& height, i
 /// written as 32-bit float with lossless ZIP compression, so a read gives back the same bits.
 /// Throws InputError naming the file when it cannot be written.
 void writeImage(const std::filesystem::path& file, const Image& image);
+
+/// Decodes an image held in memory (a member of an archive); `name` picks the format by its
+/// extension and names the source in errors. `bitsPerSample`, when given, receives the
+/// file's sample depth (8, 16, 32). Refuses images over `maxPixels` before decoding them.
+Image decodeImage(std::span<const uint8_t> bytes, const std::string& name, int* bitsPerSample = nullptr,
+                  size_t maxPixels = size_t(1) << 26);
+/// Encodes an image into memory in the format of `name`'s extension with `bits` per sample
+/// (8 or 16 for PNG). Throws InputError naming `name`.
+std::vector<uint8_t> encodeImage(const Image& image, const std::string& name, int bits = 8);
 
 /// Resizes with a Lanczos-style filter (OpenImageIO's ImageBufAlgo::resize).
 Image resizeImage(const Image& image, int width, int height);

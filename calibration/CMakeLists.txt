@@ -1,0 +1,13 @@
+# calibration: blend and black-level maps, homographies, warps, MPCDI, structured light and
+# the npr-calibrate tool. Depends on shared only.
+add_library(npr_calibration STATIC
+  blend.cpp
+  homography.cpp
+  mpcdi.cpp
+  pfm.cpp
+  response.cpp
+  warp.cpp
+  zip_archive.cpp
+)
+target_include_directories(npr_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(npr_calibration PUBLIC npr_shared PRIVATE npr_warnings PkgConfig::LIBZIP pugixml nlohmann_json::nlohmann_json)
