@@ -2,12 +2,14 @@
 # the npr-calibrate tool. Depends on shared only.
 add_library(npr_calibration STATIC
   blend.cpp
+  wall_calibration.cpp
   homography.cpp
   mpcdi.cpp
   pfm.cpp
+  projection.cpp
   response.cpp
   warp.cpp
   zip_archive.cpp
 )
 target_include_directories(npr_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(npr_calibration PUBLIC npr_shared PRIVATE npr_warnings PkgConfig::LIBZIP pugixml nlohmann_json::nlohmann_json)
+target_link_libraries(npr_calibration PUBLIC npr_shared spdlog::spdlog PRIVATE npr_warnings PkgConfig::LIBZIP pugixml nlohmann_json::nlohmann_json)

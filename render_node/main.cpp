@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
     app.add_flag("--headless", o.headless, "Render offscreen (EGL) even when a display is available");
     app.add_option("--dump", o.dump, "Write every presented frame into this folder as frame-NNNNNN.png");
     app.add_option("--last-frame", o.lastFrame, "On exit, write the last presented frame here (and its frame number beside it as .json)");
+    app.add_option("--pattern", o.pattern,
+                   "Show a set-up pattern through the tile's calibration instead of the canvas: grid (every 100 canvas px), ramps, "
+                   "white, gray:N (N 0..255). Headless: drawn once into --last-frame");
     app.add_option("--present-log", o.presentLog, "Append \"frame state-hash microseconds\" for every presented frame");
     auto* dropOption = app.add_option("--test-drop-delta", drop, "Test hook: lose the delta of this frame on arrival");
     app.add_option("--test-exit-after", o.exitAfter, "Test hook: exit after presenting this many frames");

@@ -6,8 +6,10 @@
 #include "render/glfw_window.h"
 #include "render/gpu_layer.h"
 #include "render/headless_egl.h"
+#include "render/pattern_renderer.h"
 #include "render/renderer.h"
 #include "replica.h"
+#include "tile_calibration.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
 
@@ -18,6 +20,7 @@
 #include <deque>
 #include <fstream>
 #include <map>
+#include <thread>
 
 namespace npr {
 
@@ -82,7 +85,8 @@ public:
     Node(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context, GlfwWindow* window)
         : options_(o), wall_(wall), tile_(tile), context_(context), window_(window),
           nodeKeys_(wall.nodeKeys.empty() ? nullptr : std::make_unique<NodeKeys>(loadNodeKeys(wall.nodeKeys))),
-          transport_(wall.publishEndpoint(o.masterHost), wall.controlEndpoint(o.masterHost), nodeKeys_.get()) {
+          transport_(wall.publishEndpoint(o.masterHost), wall.controlEndpoint(o.masterHost), nodeKeys_.get()),
+          calibration_(wall, tile.id) {
         id_ = uint32_t(tile.id < 0 ? 1023 : tile.id);
         if (o.dropDelta) {
             const uint64_t target = *o.dropDelta;
@@ -105,6 +109,10 @@ public:
         // While the snapshot is on its way: a first draw compiles the shader variants and
         // uploads the built-in textures, so the first real frame is not late.
         context_.makeCurrent();
+        if (auto p = calibration_.initial()) {
+            pass_ = std::make_unique<WarpBlendPass>();
+            pass_->set(*p);
+        }
         {
             std::vector<Primitive> one(kPrimitiveKindCount);
             for (int k = 0; k < kPrimitiveKindCount; ++k) one[size_t(k)].kind = PrimitiveKind(k), one[size_t(k)].id = uint32_t(k + 1), one[size_t(k)].size = 4;
@@ -131,6 +139,14 @@ public:
                 if (now - lastStats_ > std::chrono::seconds(1)) sendStats(), lastStats_ = now;
             }
             if (!replica_.valid() && now - requested_ > std::chrono::seconds(2)) requestSnapshot(); // lost, or no master yet
+            if (now - lastCalibrationLook_ > std::chrono::seconds(2)) {
+                lastCalibrationLook_ = now;
+                if (auto p = calibration_.poll()) {
+                    context_.makeCurrent();
+                    if (!pass_) pass_ = std::make_unique<WarpBlendPass>();
+                    pass_->set(*p);
+                }
+            }
             const auto deadline = std::min(nextBeat, now + std::chrono::milliseconds(window_ ? 10 : 100));
             try {
                 switch (transport_.receive(bytes, deadline)) {
@@ -295,8 +311,14 @@ private:
         std::vector<GpuLayerRef> refs;
         for (const ReplicaLayer& l : replica_.layers()) refs.push_back({gpu_[l.info.id].get(), l.info.visible, l.info.opacity});
         const auto& b = replica_.background();
-        renderer_.draw(refs, RenderView{float(tile_.x), float(tile_.y), float(tile_.width), float(tile_.height)}, context_.width(),
-                       context_.height(), {b[0], b[1], b[2]});
+        const RenderView view{float(tile_.x), float(tile_.y), float(tile_.width), float(tile_.height)};
+        if (pass_) { // into the tile's offscreen picture, then through warp, blend and black level
+            pass_->begin(tile_.outputWidth, tile_.outputHeight);
+            renderer_.draw(refs, view, tile_.outputWidth, tile_.outputHeight, {b[0], b[1], b[2]});
+            pass_->apply(context_.width(), context_.height());
+        } else {
+            renderer_.draw(refs, view, context_.width(), context_.height(), {b[0], b[1], b[2]});
+        }
         Renderer::finish();
         renderMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         rendered_ = true;
@@ -327,6 +349,8 @@ private:
     std::unique_ptr<NodeKeys> nodeKeys_;
     NodeTransport transport_;
     Renderer renderer_;
+    TileCalibrationSource calibration_;
+    std::unique_ptr<WarpBlendPass> pass_;
     Replica replica_;
     DeltaFrame frame_;
     std::map<uint32_t, std::unique_ptr<GpuLayer>> gpu_;
@@ -337,8 +361,54 @@ private:
     bool quit_ = false, waiting_ = false, rendered_ = false, sceneLoaded_ = false, dropped_ = false;
     uint64_t renderedFrame_ = 0, presented_ = 0, lastPresented_ = 0, snapshots_ = 0, resyncs_ = 0, malformed_ = 0;
     double renderMs_ = 0;
-    Clock::time_point requested_{}, lastStats_{};
+    Clock::time_point requested_{}, lastStats_{}, lastCalibrationLook_{Clock::now()};
 };
+
+/// `--pattern`: a set-up picture through the tile's calibration, until the window closes (or
+/// once, headless, into --last-frame / --dump).
+int runPattern(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context, GlfwWindow* window) {
+    Pattern pattern;
+    std::string error;
+    if (!parsePattern(o.pattern, pattern, error)) throw InputError(std::string("--pattern"), error);
+    context.makeCurrent();
+    TileCalibrationSource calibration(wall, tile.id);
+    std::unique_ptr<WarpBlendPass> pass;
+    if (auto p = calibration.initial()) {
+        pass = std::make_unique<WarpBlendPass>();
+        pass->set(*p);
+    }
+    PatternRenderer patterns;
+    const RenderView view{float(tile.x), float(tile.y), float(tile.width), float(tile.height)};
+    spdlog::info("tile {}: showing the {} pattern{}", tile.id, o.pattern, pass ? " through the calibration" : "");
+    auto lastLook = Clock::now();
+    Image last;
+    do {
+        context.makeCurrent();
+        if (pass) pass->begin(tile.outputWidth, tile.outputHeight);
+        patterns.draw(pattern, view, float(wall.canvasWidth), float(wall.canvasHeight), pass ? tile.outputWidth : context.width(),
+                      pass ? tile.outputHeight : context.height());
+        if (pass) pass->apply(context.width(), context.height());
+        if (!o.lastFrame.empty() || !o.dump.empty()) last = Renderer::readPixels(context.width(), context.height());
+        context.present();
+        if (!window) break;
+        window->pollEvents();
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        if (Clock::now() - lastLook > std::chrono::seconds(2)) {
+            lastLook = Clock::now();
+            if (auto p = calibration.poll()) {
+                if (!pass) pass = std::make_unique<WarpBlendPass>();
+                pass->set(*p);
+            }
+        }
+    } while (!window->shouldClose() && !gStop);
+    for (const auto& file : {o.lastFrame, o.dump.empty() ? std::filesystem::path() : o.dump / "pattern.png"}) {
+        if (file.empty()) continue;
+        if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+        writeImage(file, last);
+        spdlog::info("tile {}: wrote the pattern to {}", tile.id, file.string());
+    }
+    return 0;
+}
 
 } // namespace
 
@@ -377,6 +447,7 @@ int runNode(const NodeOptions& o) {
             headless = std::make_unique<HeadlessEgl>(tile.outputWidth, tile.outputHeight);
             context = headless.get();
         }
+        if (!o.pattern.empty()) return runPattern(o, wall, tile, *context, window.get());
         Node node(o, wall, tile, *context, window.get());
         return node.run();
     } catch (const InputError& e) {

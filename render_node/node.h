@@ -19,6 +19,7 @@ struct NodeOptions {
     std::filesystem::path presentLog; ///< "frame hash microseconds" per presented frame
     std::optional<uint64_t> dropDelta; ///< test hook: lose this frame's delta on arrival
     uint64_t exitAfter = 0;        ///< test hook: exit after presenting this many frames (0: never)
+    std::string pattern;           ///< show a set-up pattern instead of joining the master
 };
 inline constexpr int kWholeCanvas = -1;
 

@@ -21,7 +21,9 @@ add_library(npr_render STATIC
   render/gl_program.cpp
   render/gpu_layer.cpp
   render/headless_egl.cpp
+  render/pattern_renderer.cpp
   render/renderer.cpp
+  render/warp_blend_pass.cpp
 )
 target_include_directories(npr_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_render PUBLIC npr_shared PRIVATE npr_warnings PkgConfig::EPOXY glfw)

@@ -33,6 +33,13 @@ target_compile_definitions(npr_calibration_tests PRIVATE
 target_link_libraries(npr_calibration_tests PRIVATE npr_calibration GTest::gtest_main npr_warnings nlohmann_json::nlohmann_json)
 gtest_discover_tests(npr_calibration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# The calibration pass and the seams on a simulated table (GL).
+add_executable(npr_calibration_gl_tests calibration/seam_test.cpp)
+target_include_directories(npr_calibration_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(npr_calibration_gl_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(npr_calibration_gl_tests PRIVATE npr_calibration npr_node npr_canvas npr_render GTest::gtest_main npr_warnings)
+gtest_discover_tests(npr_calibration_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
+
 # GL tests: a headless EGL context on Mesa (llvmpipe in CI). LeakSanitizer's stop-the-world
 # tracer sometimes crashes at exit among llvmpipe's threads (seen in CI), so processes that
 # load Mesa run with AddressSanitizer's other checks but without leak detection; every other

@@ -251,7 +251,7 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
 
 void Renderer::finish() { glFinish(); }
 
-Image Renderer::readPixels(int w, int h) const {
+Image Renderer::readPixels(int w, int h) {
     std::vector<uint8_t> bytes(size_t(w) * size_t(h) * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());

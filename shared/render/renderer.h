@@ -66,7 +66,7 @@ public:
     /// Waits until the GPU has finished every command so far (for timing).
     static void finish();
     /// Reads the current framebuffer back, rows top to bottom, RGBA in 0..1.
-    Image readPixels(int width, int height) const;
+    static Image readPixels(int width, int height);
 
 private:
     void uploadTextures();

@@ -147,7 +147,50 @@ WallConfig loadWallConfig(const std::filesystem::path& file) {
                 if (t["host"].is_string()) tile.host = t["host"].get<std::string>();
                 else errors.push_back(where + "host must be a host name or address");
             }
+            tile.region = "tile" + std::to_string(tile.id);
+            if (t.contains("region")) {
+                if (t["region"].is_string() && !t["region"].get<std::string>().empty()) tile.region = t["region"].get<std::string>();
+                else errors.push_back(where + "region must be the id of a region of the calibration's MPCDI file");
+            }
             c.tiles.push_back(tile);
+        }
+    }
+    if (w.contains("calibration")) {
+        const json& k = w["calibration"];
+        CalibrationConfig& cal = c.calibration;
+        if (!k.is_object()) errors.push_back("wall.calibration must be an object");
+        else {
+            cal.present = true;
+            if (k.contains("blend")) {
+                const json& b = k["blend"];
+                if (!b.is_object()) errors.push_back("wall.calibration.blend must be an object");
+                else {
+                    number(b, "wall.calibration.blend.", "a", cal.blendA, 0.01, 0.99);
+                    number(b, "wall.calibration.blend.", "p", cal.blendP, 0.1, 16);
+                    number(b, "wall.calibration.blend.", "gamma", cal.gamma, 0.5, 4);
+                    number(b, "wall.calibration.blend.", "contentGamma", cal.contentGamma, 0.5, 4);
+                    number(b, "wall.calibration.blend.", "blackLevel", cal.blackLevel, 0, 0.2);
+                    number(b, "wall.calibration.blend.", "mapScale", cal.mapScale, 0.01, 1);
+                    path(b, "wall.calibration.blend.", "response", cal.response);
+                }
+            }
+            path(k, "wall.calibration.", "mpcdi", cal.mpcdi);
+            for (auto [key, flag] : {std::pair{"lenient", &cal.mpcdiLenient}, std::pair{"pfmTopFirst", &cal.pfmTopFirst}}) {
+                if (!k.contains(key)) continue;
+                if (k[key].is_boolean()) *flag = k[key].get<bool>();
+                else errors.push_back(std::string("wall.calibration.") + key + " must be true or false");
+            }
+            if (k.contains("touch")) {
+                const json& t = k["touch"];
+                const bool ok = t.is_object() && t.contains("sensorToCanvas") && t["sensorToCanvas"].is_array() &&
+                                t["sensorToCanvas"].size() == 9 &&
+                                std::all_of(t["sensorToCanvas"].begin(), t["sensorToCanvas"].end(), [](const json& v) { return v.is_number(); });
+                if (!ok) errors.push_back("wall.calibration.touch.sensorToCanvas must be 9 numbers (npr-calibrate touch writes it)");
+                else {
+                    for (const json& v : t["sensorToCanvas"]) cal.touch.push_back(v.get<double>());
+                    number(t, "wall.calibration.touch.", "rmsError", cal.touchRmsError, 0, 1e6);
+                }
+            }
         }
     }
     throwIfProblems(file, errors);

@@ -17,6 +17,24 @@ struct TileConfig {
     int monitor = 0;
     bool fullscreen = false;
     std::string host; ///< the machine that drives it (documentation and npr-wall's check)
+    std::string region; ///< its region in the calibration's MPCDI file (default "tile<ID>")
+};
+
+/// The wall's calibration: blend parameters for maps computed from the layout, or an MPCDI
+/// file with measured warps and maps (npr-calibrate writes both); the touch mapping.
+struct CalibrationConfig {
+    bool present = false;            ///< no section: tiles are shown as rendered (no pass)
+    double blendA = 0.5, blendP = 2; ///< Bourke ramp
+    double gamma = 2.2;              ///< projector response when there is no measured table
+    double contentGamma = 2.2;       ///< how canvas colours are meant to look
+    double blackLevel = 0;           ///< a projector's black relative to its white (0: no lift)
+    std::filesystem::path response;  ///< measured response table (npr-response JSON)
+    std::filesystem::path mpcdi;     ///< warps and maps from this file instead of the layout
+    bool mpcdiLenient = false;       ///< read a file from another tool with warnings
+    bool pfmTopFirst = false;        ///< the file's PFM rows are stored top first (SGCT)
+    double mapScale = 1.0;           ///< computed maps: texels per projector pixel
+    std::vector<double> touch;       ///< 9 numbers, row-major: touch sensor (0..1) -> canvas pixels; empty: the identity scaled to the canvas
+    double touchRmsError = 0;        ///< of the fit that made it, canvas pixels
 };
 
 struct WallConfig {
@@ -33,6 +51,7 @@ struct WallConfig {
     std::filesystem::path journalDir;  ///< empty: no journal
     double checkpointSeconds = 10;
     std::vector<TileConfig> tiles;
+    CalibrationConfig calibration;
 
     bool hasWall() const { return !tiles.empty(); }
     const TileConfig* tile(int id) const;
