@@ -8,6 +8,7 @@ add_library(npr_calibration STATIC
   pfm.cpp
   projection.cpp
   response.cpp
+  structured_light.cpp
   warp.cpp
   zip_archive.cpp
 )

@@ -26,7 +26,8 @@ target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main np
 gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Calibration: maps, homographies, MPCDI (real files from other tools in ../shared/fixtures).
-add_executable(npr_calibration_tests calibration/blend_test.cpp calibration/homography_test.cpp calibration/mpcdi_test.cpp)
+add_executable(npr_calibration_tests calibration/blend_test.cpp calibration/homography_test.cpp calibration/mpcdi_test.cpp
+  calibration/structured_light_test.cpp)
 target_include_directories(npr_calibration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_calibration_tests PRIVATE
   NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_SHARED_DIR="${NPR_SHARED_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
