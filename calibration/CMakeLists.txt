@@ -2,6 +2,7 @@
 # the npr-calibrate tool. Depends on shared only.
 add_library(npr_calibration STATIC
   blend.cpp
+  capture.cpp
   wall_calibration.cpp
   homography.cpp
   mpcdi.cpp
@@ -14,3 +15,7 @@ add_library(npr_calibration STATIC
 )
 target_include_directories(npr_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_calibration PUBLIC npr_shared spdlog::spdlog PRIVATE npr_warnings PkgConfig::LIBZIP pugixml nlohmann_json::nlohmann_json)
+target_sources(npr_calibration PRIVATE tool.cpp)
+
+add_executable(npr-calibrate main.cpp)
+target_link_libraries(npr-calibrate PRIVATE npr_calibration CLI11::CLI11 npr_warnings)

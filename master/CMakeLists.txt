@@ -40,4 +40,4 @@ target_link_libraries(npr-master PRIVATE npr_canvas CLI11::CLI11 npr_warnings)
 set_source_files_properties(canvas/batch_sampler.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 
 add_executable(npr-wall wall_main.cpp)
-target_link_libraries(npr-wall PRIVATE npr_shared CLI11::CLI11 nlohmann_json::nlohmann_json npr_warnings)
+target_link_libraries(npr-wall PRIVATE npr_calibration npr_shared CLI11::CLI11 nlohmann_json::nlohmann_json npr_warnings)

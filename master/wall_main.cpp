@@ -4,6 +4,8 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "wall/wall_config.h"
+#include "projection.h"
+#include "wall_calibration.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -162,29 +164,55 @@ int main(int argc, char** argv) {
             if (out.empty()) std::filesystem::remove(statsFile);
         }
         if (!out.empty()) {
-            npr::Image composite;
-            composite.width = wall.canvasWidth;
-            composite.height = wall.canvasHeight;
-            composite.channels = 4;
-            composite.pixels.assign(size_t(composite.width) * size_t(composite.height) * 4, 0.0f);
+            std::vector<npr::Image> shown;
             int placed = 0;
             for (const auto& t : wall.tiles) {
                 const auto file = out / ("tile-" + std::to_string(t.id) + ".png");
                 if (!std::filesystem::exists(file)) {
                     spdlog::error("tile {} wrote no last frame ({})", t.id, file.string());
+                    shown.emplace_back();
                     continue;
                 }
-                npr::Image image = npr::readImage(file);
-                if (image.width != t.width || image.height != t.height) image = npr::resizeImage(image, t.width, t.height);
-                for (int y = 0; y < t.height; ++y)
-                    for (int x = 0; x < t.width; ++x)
-                        for (int c = 0; c < 4; ++c)
-                            composite.row(t.y + y)[size_t(t.x + x) * 4 + size_t(c)] =
-                                c < image.channels ? image.row(y)[size_t(x) * size_t(image.channels) + size_t(c)] : 1.0f;
+                shown.push_back(npr::readImage(file));
                 ++placed;
             }
-            npr::writeImage(out / "wall.png", composite);
-            spdlog::info("wrote {} ({} of {} tiles)", (out / "wall.png").string(), placed, wall.tiles.size());
+            npr::Image composite;
+            if (wall.calibration.present) {
+                // Calibrated tiles are projector pictures (warped, blended, lifted): wall.png is
+                // the light they would put on the table, simulated.
+                try {
+                    const auto cal = npr::calib::loadWallCalibration(wall);
+                    const double b = wall.calibration.blackLevel;
+                    std::vector<npr::calib::CanvasRect> rects;
+                    for (const auto& t : cal.tiles) rects.push_back(t.rect);
+                    const int n = npr::calib::BlendLayout(rects, {}).maxCoverage();
+                    composite = npr::calib::lightToSignal(npr::calib::simulateProjection(cal, shown, wall.canvasWidth, wall.canvasHeight, {b, 1}),
+                                                          n * b, b, wall.calibration.contentGamma);
+                } catch (const std::exception& e) {
+                    spdlog::error("wall.png: {}", e.what());
+                }
+            } else {
+                composite.width = wall.canvasWidth;
+                composite.height = wall.canvasHeight;
+                composite.channels = 4;
+                composite.pixels.assign(size_t(composite.width) * size_t(composite.height) * 4, 0.0f);
+                for (size_t i = 0; i < wall.tiles.size(); ++i) {
+                    const auto& t = wall.tiles[i];
+                    npr::Image image = shown[i];
+                    if (image.pixels.empty()) continue;
+                    if (image.width != t.width || image.height != t.height) image = npr::resizeImage(image, t.width, t.height);
+                    for (int y = 0; y < t.height; ++y)
+                        for (int x = 0; x < t.width; ++x)
+                            for (int c = 0; c < 4; ++c)
+                                composite.row(t.y + y)[size_t(t.x + x) * 4 + size_t(c)] =
+                                    c < image.channels ? image.row(y)[size_t(x) * size_t(image.channels) + size_t(c)] : 1.0f;
+                }
+            }
+            if (!composite.pixels.empty()) {
+                npr::writeImage(out / "wall.png", composite);
+                spdlog::info("wrote {} ({} of {} tiles{})", (out / "wall.png").string(), placed, wall.tiles.size(),
+                             wall.calibration.present ? ", the simulated light of the calibrated projectors" : "");
+            }
         }
         if (stats) {
             int restarts = 0;

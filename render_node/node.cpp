@@ -9,6 +9,7 @@
 #include "render/pattern_renderer.h"
 #include "render/renderer.h"
 #include "replica.h"
+#include "structured_light.h"
 #include "tile_calibration.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
@@ -248,13 +249,23 @@ private:
         case MessageType::Swap: {
             SwapMessage s;
             if (!decode(bytes, s, error)) return malformed(error);
-            if (rendered_ && renderedFrame_ == s.frame) present(s.frame);
+            if (rendered_ && renderedFrame_ == s.frame && !patternMode_) present(s.frame);
             return;
         }
         case MessageType::Bye:
+            if (patternMode_) { // the capture is over
+                patternMode_ = false;
+                return;
+            }
             spdlog::info("tile {}: the master is stopping", tile_.id);
             quit_ = true;
             return;
+        case MessageType::Pattern: {
+            PatternMessage p;
+            if (!decode(bytes, p, error)) return malformed(error);
+            showPattern(p);
+            return;
+        }
         default: return malformed(std::string("unexpected ") + toString(m.type) + " on the broadcast socket");
         }
     }
@@ -305,7 +316,40 @@ private:
         for (auto& [id, g] : gpu_) g->flush();
     }
 
+    /// npr-calibrate capture: a structured-light pattern (this tile's) or black (another's),
+    /// drawn raw into the framebuffer (no warp, no blend), presented, acknowledged.
+    void showPattern(const PatternMessage& p) {
+        if (p.index == PatternMessage::kPatternEnd) {
+            spdlog::info("tile {}: capture over, back to the canvas", tile_.id);
+            patternMode_ = false;
+            if (replica_.valid()) render();
+            return;
+        }
+        if (!patternMode_) spdlog::info("tile {}: structured-light capture: showing patterns", tile_.id);
+        patternMode_ = true;
+        const bool mine = p.tile == PatternMessage::kAllTiles || p.tile == id_;
+        const calib::PatternSequence seq = calib::PatternSequence::make(context_.width(), context_.height(), p.period, p.shifts);
+        Image picture;
+        if (mine && p.index >= 0 && p.index < seq.count()) {
+            picture = seq.signal(p.index, patternResponse_);
+        } else {
+            picture.width = picture.height = 1, picture.channels = 1;
+            picture.pixels = {0.0f};
+        }
+        context_.makeCurrent();
+        patterns_.drawImage(picture, context_.width(), context_.height());
+        Renderer::finish();
+        if (!options_.dump.empty()) {
+            char name[48];
+            std::snprintf(name, sizeof name, "pattern-%06llu.png", static_cast<unsigned long long>(p.sequence));
+            writeImage(options_.dump / name, Renderer::readPixels(context_.width(), context_.height()));
+        }
+        context_.present();
+        transport_.send(encode(ReadyMessage{p.sequence, id_}));
+    }
+
     void render() {
+        if (patternMode_) return;
         const auto t0 = Clock::now();
         context_.makeCurrent();
         std::vector<GpuLayerRef> refs;
@@ -351,6 +395,9 @@ private:
     Renderer renderer_;
     TileCalibrationSource calibration_;
     std::unique_ptr<WarpBlendPass> pass_;
+    PatternRenderer patterns_;
+    calib::Response patternResponse_ = calib::Response::gamma(wall_.calibration.gamma);
+    bool patternMode_ = false;
     Replica replica_;
     DeltaFrame frame_;
     std::map<uint32_t, std::unique_ptr<GpuLayer>> gpu_;

@@ -18,6 +18,7 @@ add_executable(npr_tests
   master/source_image_test.cpp
   master/replication_test.cpp
   master/journal_test.cpp
+  render_node/tile_calibration_test.cpp
 )
 target_include_directories(npr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_tests PRIVATE
@@ -141,3 +142,35 @@ set_tests_properties(cli.wall_help PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
 add_test(NAME cli.render_node_unknown_tile COMMAND npr-render-node --config ${PROJECT_SOURCE_DIR}/configs/small-2x2.json --tile 9 --headless)
 set_tests_properties(cli.render_node_unknown_tile PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "small-2x2.json: has no tile 9 \\(its tiles: 0, 1, 2, 3\\)"
   ENVIRONMENT "${NPR_GL_ENV}")
+
+# npr-calibrate and the render node's patterns.
+set(fixtures ${NPR_SHARED_DIR}/fixtures/calibration)
+add_test(NAME cli.calibrate_help COMMAND npr-calibrate --help)
+set_tests_properties(cli.calibrate_help PROPERTIES PASS_REGULAR_EXPRESSION "inspect.*export.*import.*capture.*touch.*patterns.*preview")
+add_test(NAME cli.calibrate_inspect_synthetic COMMAND npr-calibrate inspect --strict ${fixtures}/synthetic_2x2_tabletop.mpcdi)
+set_tests_properties(cli.calibrate_inspect_synthetic PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"profile\": \"2d\".*\"id\": \"proj_r0c0\".*\"xSize\": 0.5714286.*\"resolution\": \\[[ \n]*1600,[ \n]*1200[ \n]*\\].*\"grid\": \\[[ \n]*17,[ \n]*13.*\"bitDepth\": 8.*\"bitDepth\": 16.*\"conformant\": true")
+add_test(NAME cli.calibrate_inspect_sgct COMMAND npr-calibrate inspect --pfm-top-first ${fixtures}/sgct_correction_mesh.mpcdi)
+set_tests_properties(cli.calibrate_inspect_sgct PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"profile\": \"3d\".*\"xmlMember\": \"mpcdi1_.xml\".*\"grid\": \\[[ \n]*32,[ \n]*32.*\"values\": \"offset\".*\"alpha\": null.*\"conformant\": false.*TBD")
+add_test(NAME cli.calibrate_inspect_sgct_strict COMMAND npr-calibrate inspect --strict ${fixtures}/sgct_correction_mesh.mpcdi)
+set_tests_properties(cli.calibrate_inspect_sgct_strict PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.calibrate_inspect_not_mpcdi COMMAND npr-calibrate inspect ${fixtures}/tide_configuration_2x2.json)
+set_tests_properties(cli.calibrate_inspect_not_mpcdi PROPERTIES PASS_REGULAR_EXPRESSION "tide_configuration_2x2.json: not a zip archive")
+add_test(NAME cli.calibrate_import
+         COMMAND ${CMAKE_COMMAND} -DCALIBRATE=$<TARGET_FILE:npr-calibrate> -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/wall_fixture_table.json
+                 -DGOOD=${fixtures}/synthetic_2x2_tabletop.mpcdi -DBAD=${fixtures}/sgct_correction_mesh.mpcdi -DOUT=${out}/import
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_import.cmake)
+add_test(NAME cli.calibrate_touch
+         COMMAND ${CMAKE_COMMAND} -DCALIBRATE=$<TARGET_FILE:npr-calibrate> -DMASTER=$<TARGET_FILE:npr-master>
+                 -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/wall_fixture_table.json -DPOINTS=${CMAKE_CURRENT_SOURCE_DIR}/data/touch_points.json -DOUT=${out}/touch
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_touch.cmake)
+add_test(NAME cli.calibrate_preview COMMAND npr-calibrate preview --config ${PROJECT_SOURCE_DIR}/configs/small-2x2.json --out ${out}/preview --step 4)
+set_tests_properties(cli.calibrate_preview PROPERTIES PASS_REGULAR_EXPRESSION "simulated white: worst deviation 0\\.[0-9]+% from the target")
+add_test(NAME cli.render_node_pattern
+         COMMAND ${CMAKE_COMMAND} -DNODE=$<TARGET_FILE:npr-render-node> -DCONFIG=${PROJECT_SOURCE_DIR}/configs/small-2x2.json -DOUT=${out}/pattern
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_node_pattern.cmake)
+set_tests_properties(cli.render_node_pattern PROPERTIES ENVIRONMENT "${NPR_GL_ENV}")
+set_tests_properties(cli.calibrate_help cli.calibrate_inspect_synthetic cli.calibrate_inspect_sgct cli.calibrate_inspect_sgct_strict
+                     cli.calibrate_inspect_not_mpcdi cli.calibrate_import cli.calibrate_touch cli.calibrate_preview cli.render_node_pattern
+                     PROPERTIES LABELS cli)

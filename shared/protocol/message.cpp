@@ -18,6 +18,7 @@ const char* toString(MessageType type) {
     case MessageType::Heartbeat: return "heartbeat";
     case MessageType::Stats: return "stats";
     case MessageType::Bye: return "bye";
+    case MessageType::Pattern: return "pattern";
     }
     return "unknown";
 }
@@ -50,7 +51,7 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
     const uint32_t size = r.u32(), checksum = r.u32();
     if (magic != kWireMagic) return error = "not an npr wire message (bad magic)", false;
     if (version != kWireVersion) return error = "protocol version " + std::to_string(version) + ", this build speaks " + std::to_string(kWireVersion), false;
-    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Bye)) return error = "unknown message type " + std::to_string(type), false;
+    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Pattern)) return error = "unknown message type " + std::to_string(type), false;
     if (size > kWireMaxPayload) return error = "payload of " + std::to_string(size) + " bytes exceeds the limit", false;
     if (size != bytes.size() - kWireHeaderSize)
         return error = "payload size " + std::to_string(size) + " does not match the " + std::to_string(bytes.size() - kWireHeaderSize) + " bytes received", false;
@@ -128,6 +129,33 @@ std::vector<uint8_t> encode(const StatsMessage& m) {
     sealMessage(MessageType::Stats, message);
     return message;
 }
+std::vector<uint8_t> encode(const PatternMessage& m) {
+    return build(MessageType::Pattern, [&](ByteWriter& w) {
+        w.u64(m.sequence);
+        w.u32(m.tile);
+        w.u32(uint32_t(m.index));
+        w.u16(m.period);
+        w.u16(m.shifts);
+    });
+}
+
+bool decode(std::span<const uint8_t> b, PatternMessage& o, std::string& e) {
+    PatternMessage m;
+    if (!parse(b, MessageType::Pattern, 20, e, [&](ByteReader& r) {
+            m.sequence = r.u64();
+            m.tile = r.u32();
+            m.index = int32_t(r.u32());
+            m.period = r.u16();
+            m.shifts = r.u16();
+        }))
+        return false;
+    if (m.index < PatternMessage::kPatternEnd) return e = "pattern index " + std::to_string(m.index) + " is not a pattern", false;
+    if (m.period < 2 || m.period > 1024 || m.shifts < 3 || m.shifts > 64)
+        return e = "pattern period " + std::to_string(m.period) + " / shifts " + std::to_string(m.shifts) + " out of range", false;
+    o = m;
+    return true;
+}
+
 std::vector<uint8_t> encode(const ByeMessage& m) {
     return build(MessageType::Bye, [&](ByteWriter& w) { w.u64(m.frame); });
 }

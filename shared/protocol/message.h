@@ -25,6 +25,7 @@ enum class MessageType : uint16_t {
     Heartbeat = 7,
     Stats = 8,
     Bye = 9, ///< the master is stopping: nodes write what they were asked to and exit
+    Pattern = 10, ///< npr-calibrate capture: show a structured-light pattern (READY answers)
 };
 const char* toString(MessageType type);
 
@@ -70,6 +71,20 @@ struct StatsMessage {
 struct ByeMessage {
     uint64_t frame = 0; ///< the last frame the master swapped
 };
+/// Structured-light capture: tile `tile` (kAllTiles: every tile) shows pattern `index` of the
+/// sequence for its output (period and shifts as given), kPatternBlack shows black,
+/// kPatternEnd goes back to the canvas. Each node answers READY with frame = sequence.
+struct PatternMessage {
+    static constexpr uint32_t kAllTiles = 0xffffffffu;
+    static constexpr int32_t kPatternBlack = -1, kPatternEnd = -2;
+    uint64_t sequence = 0;
+    uint32_t tile = kAllTiles;
+    int32_t index = kPatternBlack;
+    uint16_t period = 16, shifts = 8;
+};
+std::vector<uint8_t> encode(const PatternMessage& m);
+bool decode(std::span<const uint8_t> bytes, PatternMessage& out, std::string& error);
+
 /// An empty request; the node is known by its connection.
 struct SnapshotRequestMessage {
     uint32_t node = 0;

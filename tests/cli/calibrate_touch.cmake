@@ -1,0 +1,17 @@
+# npr-calibrate touch: five touched targets (one of them missed) give the sensor-to-canvas
+# mapping, stored in the config.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+configure_file(${CONFIG} ${OUT}/wall.json COPYONLY)
+execute_process(COMMAND ${CALIBRATE} touch --config ${OUT}/wall.json --points ${POINTS} RESULT_VARIABLE rc ERROR_VARIABLE log)
+if(NOT rc EQUAL 0 OR NOT log MATCHES "point 5 does not fit the others" OR NOT log MATCHES "from 5 of 6 targets")
+  message(FATAL_ERROR "touch calibration: ${log}")
+endif()
+file(READ ${OUT}/wall.json text)
+if(NOT text MATCHES "\"sensorToCanvas\": ?\\[2800(\\.0)?,")
+  message(FATAL_ERROR "the mapping is not in the config:\n${text}")
+endif()
+execute_process(COMMAND ${MASTER} --config ${OUT}/wall.json --check RESULT_VARIABLE rc ERROR_VARIABLE log)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the config with its touch mapping does not check: ${log}")
+endif()
