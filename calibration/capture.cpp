@@ -55,8 +55,8 @@ void shoot(const std::string& command, const std::filesystem::path& file, int ti
 
 std::filesystem::path shotFile(const CaptureOptions& o, const PatternSequence& s, int tile, int k) {
     char name[64];
-    std::snprintf(name, sizeof name, "%02d-%s.png", k, s.name(k).c_str());
-    return o.captures / ("tile-" + std::to_string(tile)) / name;
+    std::snprintf(name, sizeof name, "%02d-%s.", k, s.name(k).c_str());
+    return o.captures / ("tile-" + std::to_string(tile)) / (name + o.pictureFormat);
 }
 
 /// Stands in for the master: nodes connect, show what they are told, answer READY.

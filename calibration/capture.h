@@ -16,7 +16,8 @@
 namespace npr::calib {
 
 struct CaptureOptions {
-    std::filesystem::path captures;   ///< pictures: tile-<id>/NN-<pattern>.png
+    std::filesystem::path captures;   ///< pictures: tile-<id>/NN-<pattern>.<pictureFormat>
+    std::string pictureFormat = "png"; ///< the camera's file type (jpg, png, tif, pfm, ...)
     std::string cameraCommand;        ///< shell command with {file} (and {tile}, {index}); empty: use the pictures already there
     std::filesystem::path fiducials;  ///< npr-fiducials JSON: canvas points and where the camera sees them
     std::filesystem::path out;        ///< the .mpcdi to write

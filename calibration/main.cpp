@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
     ca->add_option("--tile", capture.tiles, "Only these tiles (repeatable; default all)");
     ca->add_option("--settle-ms", capture.settleMs, "Wait after a pattern is shown, before the picture");
     ca->add_option("--bind", capture.masterHost, "Interface to bind the wall's ports on (default all)");
+    ca->add_option("--picture-format", capture.pictureFormat, "The camera's file type, as an extension (jpg, png, tif, pfm)");
+    ca->add_option("--period", capture.period, "Phase-shift period, projector pixels")->check(CLI::Range(4, 512));
+    ca->add_option("--shifts", capture.shifts, "Phase steps per axis")->check(CLI::Range(3, 32));
 
     npr::calib::TouchOptions touch;
     auto* to = app.add_subcommand("touch", "Fit the touch sensor (0..1) to canvas mapping from four or more touched targets and store it in the config");

@@ -70,7 +70,7 @@ std::optional<int> integer(const std::string& s) {
 
 class Parser {
 public:
-    Parser(std::string source, bool strict) : source_(std::move(source)), strict_(strict) {}
+    Parser(std::string source, bool) : source_(std::move(source)) {}
     std::vector<std::string> violations;
 
     MpcdiDocument parse(std::span<const uint8_t> xml) {
@@ -274,7 +274,6 @@ private:
     }
 
     std::string source_;
-    bool strict_;
 };
 
 std::string lower(std::string s) {
@@ -561,7 +560,8 @@ std::string inspectJson(const MpcdiDocument& d) {
     j["conformant"] = d.violations.empty();
     j["violations"] = d.violations;
     j["notes"] = d.notes;
-    return j.dump(2);
+    // Strings come from the file: bytes that are not UTF-8 are replaced, not thrown over.
+    return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 } // namespace npr::calib

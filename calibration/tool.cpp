@@ -85,7 +85,7 @@ int inspectCommand(const InspectOptions& o) {
     nlohmann::ordered_json out;
     out["file"] = o.file.string();
     for (auto it = j.begin(); it != j.end(); ++it) out[it.key()] = it.value();
-    std::printf("%s\n", out.dump(2).c_str());
+    std::printf("%s\n", out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
     if (o.strict && !d.violations.empty()) {
         spdlog::error("{}: {} violation(s) of the MPCDI standard", o.file.string(), d.violations.size());
         return 2;

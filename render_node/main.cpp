@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
                    "Master host name or address, as HOST or tcp://HOST (the ports are the config's; default: wall.master.host)");
     app.add_flag("--headless", o.headless, "Render offscreen (EGL) even when a display is available");
     app.add_option("--dump", o.dump, "Write every presented frame into this folder as frame-NNNNNN.png");
+    app.add_option("--dump-format", o.dumpFormat, "File type of the --dump pictures (png, exr, pfm, ...)");
     app.add_option("--last-frame", o.lastFrame, "On exit, write the last presented frame here (and its frame number beside it as .json)");
     app.add_option("--pattern", o.pattern,
                    "Show a set-up pattern through the tile's calibration instead of the canvas: grid (every 100 canvas px), ramps, "

@@ -8,6 +8,7 @@
 #include "render/headless_egl.h"
 #include "render/pattern_renderer.h"
 #include "render/renderer.h"
+#include "pfm.h"
 #include "replica.h"
 #include "structured_light.h"
 #include "tile_calibration.h"
@@ -81,6 +82,19 @@ void loadScene(Renderer& renderer, const std::string& text, int canvasWidth, int
     }
 }
 
+/// A dumped picture: through OpenImageIO, or as PFM (which it does not write) for tools that
+/// read pictures without it (the capture test's camera).
+void writeDump(const std::filesystem::path& file, const Image& image) {
+    if (file.extension() != ".pfm") return writeImage(file, image);
+    calib::FloatMap m;
+    m.width = image.width, m.height = image.height, m.channels = 3;
+    m.values.reserve(size_t(image.width) * size_t(image.height) * 3);
+    for (size_t p = 0; p < size_t(image.width) * size_t(image.height); ++p)
+        for (int c = 0; c < 3; ++c) m.values.push_back(image.pixels[p * size_t(image.channels) + size_t(std::min(c, image.channels - 1))]);
+    const auto bytes = calib::writePfm(m);
+    std::ofstream(file, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
 class Node {
 public:
     Node(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context, GlfwWindow* window)
@@ -142,10 +156,16 @@ public:
             if (!replica_.valid() && now - requested_ > std::chrono::seconds(2)) requestSnapshot(); // lost, or no master yet
             if (now - lastCalibrationLook_ > std::chrono::seconds(2)) {
                 lastCalibrationLook_ = now;
-                if (auto p = calibration_.poll()) {
+                if (auto u = calibration_.poll()) {
                     context_.makeCurrent();
-                    if (!pass_) pass_ = std::make_unique<WarpBlendPass>();
-                    pass_->set(*p);
+                    if (!u->pass) pass_.reset();
+                    else {
+                        if (!pass_) pass_ = std::make_unique<WarpBlendPass>();
+                        pass_->set(*u->pass);
+                    }
+                    // An import may move the tile's rectangle; the window keeps its size.
+                    tile_.x = u->tile.x, tile_.y = u->tile.y, tile_.width = u->tile.width, tile_.height = u->tile.height;
+                    if (replica_.valid() && !patternMode_) render();
                 }
             }
             const auto deadline = std::min(nextBeat, now + std::chrono::milliseconds(window_ ? 10 : 100));
@@ -341,8 +361,8 @@ private:
         Renderer::finish();
         if (!options_.dump.empty()) {
             char name[48];
-            std::snprintf(name, sizeof name, "pattern-%06llu.png", static_cast<unsigned long long>(p.sequence));
-            writeImage(options_.dump / name, Renderer::readPixels(context_.width(), context_.height()));
+            std::snprintf(name, sizeof name, "pattern-%06llu.%s", static_cast<unsigned long long>(p.sequence), options_.dumpFormat.c_str());
+            writeDump(options_.dump / name, Renderer::readPixels(context_.width(), context_.height()));
         }
         context_.present();
         transport_.send(encode(ReadyMessage{p.sequence, id_}));
@@ -379,8 +399,8 @@ private:
         if (presentLog_.is_open()) presentLog_ << frame << " " << std::hex << replica_.stateHash() << std::dec << " " << micros() << "\n" << std::flush;
         if (!options_.dump.empty()) {
             char name[32];
-            std::snprintf(name, sizeof name, "frame-%06llu.png", static_cast<unsigned long long>(frame));
-            writeImage(options_.dump / name, lastImage_);
+            std::snprintf(name, sizeof name, "frame-%06llu.%s", static_cast<unsigned long long>(frame), options_.dumpFormat.c_str());
+            writeDump(options_.dump / name, lastImage_);
         }
         if (options_.exitAfter && presented_ >= options_.exitAfter) quit_ = true;
     }
@@ -442,9 +462,12 @@ int runPattern(const NodeOptions& o, const WallConfig& wall, const TileConfig& t
         std::this_thread::sleep_for(std::chrono::milliseconds(30));
         if (Clock::now() - lastLook > std::chrono::seconds(2)) {
             lastLook = Clock::now();
-            if (auto p = calibration.poll()) {
-                if (!pass) pass = std::make_unique<WarpBlendPass>();
-                pass->set(*p);
+            if (auto u = calibration.poll()) {
+                if (!u->pass) pass.reset();
+                else {
+                    if (!pass) pass = std::make_unique<WarpBlendPass>();
+                    pass->set(*u->pass);
+                }
             }
         }
     } while (!window->shouldClose() && !gStop);

@@ -15,6 +15,7 @@ struct NodeOptions {
     std::string masterHost;        ///< overrides the config's master host
     bool headless = false;         ///< no window even with a display
     std::filesystem::path dump;    ///< every presented frame as frame-NNNNNN.png
+    std::string dumpFormat = "png"; ///< the dumps' file type (an extension OpenImageIO writes)
     std::filesystem::path lastFrame; ///< the last presented frame, written on exit (+ .json)
     std::filesystem::path presentLog; ///< "frame hash microseconds" per presented frame
     std::optional<uint64_t> dropDelta; ///< test hook: lose this frame's delta on arrival

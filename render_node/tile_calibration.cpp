@@ -39,10 +39,21 @@ PassCalibration toPass(const calib::TileCalibration& t) {
     return p;
 }
 
+namespace {
+
+std::filesystem::file_time_type stampOf(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (file.empty()) return {};
+    const auto t = std::filesystem::last_write_time(file, ec);
+    return ec ? std::filesystem::file_time_type{} : t;
+}
+
+} // namespace
+
 TileCalibrationSource::TileCalibrationSource(const WallConfig& wall, int tile) : wall_(wall), tile_(tile) {}
 
-std::optional<PassCalibration> TileCalibrationSource::load() {
-    const calib::WallCalibration cal = calib::loadWallCalibration(wall_);
+std::optional<PassCalibration> TileCalibrationSource::load(const WallConfig& wall) {
+    const calib::WallCalibration cal = calib::loadWallCalibration(wall);
     const calib::TileCalibration* t = cal.tile(tile_);
     if (!t) throw InputError(cal.source, "has no calibration for tile " + std::to_string(tile_));
     source_ = cal.source;
@@ -53,11 +64,11 @@ std::optional<PassCalibration> TileCalibrationSource::load() {
 }
 
 std::optional<PassCalibration> TileCalibrationSource::initial() {
+    configStamp_ = stampOf(wall_.file);
+    mpcdiStamp_ = stampOf(wall_.calibration.mpcdi);
     if (!wall_.calibration.present || tile_ < 0) return std::nullopt;
-    std::error_code ec;
-    if (!wall_.calibration.mpcdi.empty()) stamp_ = std::filesystem::last_write_time(wall_.calibration.mpcdi, ec);
     try {
-        return load();
+        return load(wall_);
     } catch (const std::exception& e) {
         spdlog::error("tile {}: {}", tile_, e.what());
     }
@@ -75,16 +86,23 @@ std::optional<PassCalibration> TileCalibrationSource::initial() {
     return std::nullopt;
 }
 
-std::optional<PassCalibration> TileCalibrationSource::poll() {
-    if (!wall_.calibration.present || wall_.calibration.mpcdi.empty() || tile_ < 0) return std::nullopt;
-    std::error_code ec;
-    const auto stamp = std::filesystem::last_write_time(wall_.calibration.mpcdi, ec);
-    if (ec || stamp == stamp_) return std::nullopt;
-    stamp_ = stamp;
+std::optional<TileCalibrationSource::Update> TileCalibrationSource::poll() {
+    if (tile_ < 0) return std::nullopt;
+    const auto configStamp = stampOf(wall_.file), mpcdiStamp = stampOf(wall_.calibration.mpcdi);
+    if (configStamp == configStamp_ && mpcdiStamp == mpcdiStamp_) return std::nullopt;
+    configStamp_ = configStamp, mpcdiStamp_ = mpcdiStamp;
     try {
-        auto p = load();
-        spdlog::info("tile {}: {} changed: new calibration applied", tile_, wall_.calibration.mpcdi.string());
-        return p;
+        WallConfig next = wall_;
+        if (!wall_.file.empty()) next = loadWallConfig(wall_.file);
+        const TileConfig* tile = next.tile(tile_);
+        if (!tile) throw InputError(next.file, "has no tile " + std::to_string(tile_) + " any more");
+        Update u;
+        u.tile = *tile;
+        if (next.calibration.present) u.pass = load(next);
+        mpcdiStamp_ = stampOf(next.calibration.mpcdi);
+        wall_ = std::move(next);
+        spdlog::info("tile {}: the calibration changed: {} applied", tile_, u.pass ? source_ : "no calibration pass");
+        return u;
     } catch (const std::exception& e) {
         spdlog::error("tile {}: {} (keeping the calibration shown)", tile_, e.what());
     }

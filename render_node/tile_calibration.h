@@ -14,23 +14,29 @@ namespace npr {
 /// The pass's plain arrays for one tile.
 PassCalibration toPass(const calib::TileCalibration& tile);
 
-/// Watches the calibration a config names for one tile.
+/// Watches the calibration a config names for one tile: the config file itself (an
+/// `npr-calibrate import` points it at a new file and moves the tile's rectangle) and the
+/// MPCDI file it names (a new capture written over the old one).
 class TileCalibrationSource {
 public:
     TileCalibrationSource(const WallConfig& wall, int tile);
     /// The first load: the config's calibration, or the layout's blend when that fails (the
     /// error is logged); nothing when the config has no calibration section.
     std::optional<PassCalibration> initial();
-    /// A new calibration when the MPCDI file changed since the last look and reads well; a
-    /// bad file is logged and nothing is returned (the wall keeps what it shows).
-    std::optional<PassCalibration> poll();
+    struct Update {
+        std::optional<PassCalibration> pass; ///< empty: the calibration section was removed
+        TileConfig tile;                     ///< the tile as the config now says (its rect may move)
+    };
+    /// A new calibration when the config or the MPCDI file changed since the last look and
+    /// reads well; a bad file is logged and nothing is returned (the wall keeps what it shows).
+    std::optional<Update> poll();
     const std::string& source() const { return source_; }
 
 private:
-    std::optional<PassCalibration> load();
-    const WallConfig& wall_;
+    std::optional<PassCalibration> load(const WallConfig& wall);
+    WallConfig wall_;
     int tile_;
-    std::filesystem::file_time_type stamp_{};
+    std::filesystem::file_time_type configStamp_{}, mpcdiStamp_{};
     std::string source_;
 };
 

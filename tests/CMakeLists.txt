@@ -54,9 +54,9 @@ target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warn
 gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
-foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config)
+foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config mpcdi_xml pfm mpcdi)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE npr_canvas)
+  target_link_libraries(fuzz_${target} PRIVATE npr_canvas npr_calibration)
   if(NPR_FUZZ)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -117,14 +117,24 @@ if(NPR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+# The camera of the capture wall test.
+# Only the sources it needs (no OpenImageIO to load: it starts once per picture).
+add_executable(npr_test_camera calibration/camera_main.cpp ${PROJECT_SOURCE_DIR}/calibration/pfm.cpp
+  ${PROJECT_SOURCE_DIR}/calibration/homography.cpp ${PROJECT_SOURCE_DIR}/calibration/zip_archive.cpp)
+target_include_directories(npr_test_camera PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/calibration ${PROJECT_SOURCE_DIR}/calibration
+  ${PROJECT_SOURCE_DIR}/shared)
+target_link_libraries(npr_test_camera PRIVATE glm::glm PkgConfig::LIBZIP OpenMP::OpenMP_CXX CLI11::CLI11 npr_warnings)
+
 # The wall end to end: real npr-master, npr-render-node and npr-wall processes on loopback.
-add_executable(npr_wall_tests wall/wall_test.cpp wall/wall_harness.cpp)
+add_executable(npr_wall_tests wall/wall_test.cpp wall/capture_test.cpp wall/wall_harness.cpp)
 target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_wall_tests PRIVATE
   NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/wall"
-  NPR_MASTER_BIN="$<TARGET_FILE:npr-master>" NPR_NODE_BIN="$<TARGET_FILE:npr-render-node>" NPR_WALL_BIN="$<TARGET_FILE:npr-wall>")
-target_link_libraries(npr_wall_tests PRIVATE npr_shared cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings)
-add_dependencies(npr_wall_tests npr-master npr-render-node npr-wall)
+  NPR_MASTER_BIN="$<TARGET_FILE:npr-master>" NPR_NODE_BIN="$<TARGET_FILE:npr-render-node>" NPR_WALL_BIN="$<TARGET_FILE:npr-wall>"
+  NPR_CALIBRATE_BIN="$<TARGET_FILE:npr-calibrate>" NPR_CAMERA_BIN="$<TARGET_FILE:npr_test_camera>")
+target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/calibration)
+target_link_libraries(npr_wall_tests PRIVATE npr_shared npr_calibration cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings)
+add_dependencies(npr_wall_tests npr-master npr-render-node npr-wall npr-calibrate npr_test_camera)
 gtest_discover_tests(npr_wall_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 300)
 
 # A wall config is validated whole: every problem at once, the file named.

@@ -69,8 +69,18 @@ TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
     calib::writeMpcdi(file, changed);
     std::filesystem::last_write_time(file, std::filesystem::last_write_time(file) + std::chrono::seconds(2));
     const auto again = source.poll();
-    ASSERT_TRUE(again);
-    EXPECT_EQ(again->alphaWidth, 160);
+    ASSERT_TRUE(again && again->pass);
+    EXPECT_EQ(again->pass->alphaWidth, 160);
+    EXPECT_EQ(again->tile.x, 0);
+    EXPECT_EQ(again->tile.y, 900);
+
+    // The config changes (an import): the node takes its new calibration and rectangle.
+    writeConfig(dir / "wall.json", R"("calibration": {"blend": {}},)");
+    std::filesystem::last_write_time(dir / "wall.json", std::filesystem::last_write_time(dir / "wall.json") + std::chrono::seconds(3));
+    const auto layout = source.poll();
+    ASSERT_TRUE(layout && layout->pass);
+    EXPECT_EQ(layout->pass->alphaWidth, 1600);
+    EXPECT_EQ(source.source(), "layout");
 
     // A node that starts with a broken file shows the layout's blend rather than nothing.
     std::ofstream(file, std::ios::trunc) << "broken";

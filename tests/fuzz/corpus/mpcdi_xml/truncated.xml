@@ -1,0 +1,1 @@
+<MPCDI><display><buffer><region
