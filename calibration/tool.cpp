@@ -286,14 +286,17 @@ int previewCommand(const PreviewOptions& o) {
     for (size_t i = 0; i < size_t(light.width) * size_t(light.height); ++i) {
         const double l = 0.2126 * light.pixels[i * 3] + 0.7152 * light.pixels[i * 3 + 1] + 0.0722 * light.pixels[i * 3 + 2];
         const double dev = l / target - 1;
-        if (l > 0) worst = std::max(worst, std::abs(dev));
+        const int x = int(i % size_t(light.width)), y = int(i / size_t(light.width));
+        const bool edge = std::min({x, y, light.width - 1 - x, light.height - 1 - y}) * o.step < 2; // the canvas's outer two pixels
+        if (!edge) worst = std::max(worst, std::abs(dev));
         const float v = float(std::clamp(0.5 + 10 * dev, 0.0, 1.0));
         seams.pixels[i * 3] = seams.pixels[i * 3 + 1] = seams.pixels[i * 3 + 2] = l > 0 ? v : 0.0f;
         if (l <= 0) seams.pixels[i * 3] = 0.6f; // nobody lights it
     }
     writeImage(o.out / "simulated-white.png", lightToSignal(light, target - (1 - b), b, 2.2));
     writeImage(o.out / "seams.png", seams);
-    spdlog::info("preview: simulated white: worst deviation {:.2f}% from the target (seams.png: grey = on target)", worst * 100);
+    spdlog::info("preview: simulated white: worst deviation {:.2f}% from the target inside the canvas's outer two pixels (seams.png: grey = on target)",
+                 worst * 100);
     if (!pictures.empty()) {
         const Image seen = lightToSignal(simulateProjection(cal, pictures, wall.canvasWidth, wall.canvasHeight, po), target - (1 - b), b, 2.2);
         writeImage(o.out / "simulated-image.png", seen);

@@ -85,7 +85,8 @@ InverseWarp::InverseWarp(const TileWarp& warp, int width, int height) : warp_(wa
     // one landing closest to the cell's centre.
     seed_.assign(size_t(width) * size_t(height), {kNaN, kNaN});
     std::vector<float> best(seed_.size(), std::numeric_limits<float>::max());
-    const int sx = std::max(64, width), sy = std::max(64, height);
+    // Three forward samples per cell and axis, so every cell the warp reaches gets a seed.
+    const int sx = 3 * std::max(64, width), sy = 3 * std::max(64, height);
     for (int y = 0; y <= sy; ++y)
         for (int x = 0; x <= sx; ++x) {
             const glm::vec2 p(float(x) / float(sx), float(y) / float(sy));
@@ -108,6 +109,11 @@ glm::vec2 InverseWarp::framebufferAt(glm::vec2 r) const {
     if (!(r.x >= 0 && r.y >= 0 && r.x <= 1 && r.y <= 1)) return {kNaN, kNaN};
     const int cx = std::min(int(r.x * float(width_)), width_ - 1), cy = std::min(int(r.y * float(height_)), height_ - 1);
     glm::vec2 p = seed_[size_t(cy) * size_t(width_) + size_t(cx)];
+    for (int dy = -1; dy <= 1 && !finite(p); ++dy) // an empty cell at the edge: a neighbour's seed
+        for (int dx = -1; dx <= 1 && !finite(p); ++dx) {
+            const int nx = std::clamp(cx + dx, 0, width_ - 1), ny = std::clamp(cy + dy, 0, height_ - 1);
+            p = seed_[size_t(ny) * size_t(width_) + size_t(nx)];
+        }
     if (!finite(p)) return p;
     // Newton on warp(p) = r with a finite-difference Jacobian.
     const float e = 1e-4f;

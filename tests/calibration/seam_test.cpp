@@ -118,7 +118,9 @@ TEST(CalibrationPass, GpuMatchesTheCpuTwin) {
 
 TEST(Seams, WhiteIsUniformOnTheSimulatedTable) {
     const double b = 0.001;
-    for (bool warped : {false, true}) {
+    for (int mode : {0, 1, 2}) { // aligned, keystoned (homographies), keystoned as bicubic meshes
+        const bool warped = mode > 0;
+        const char* name = mode == 0 ? "aligned" : mode == 1 ? "keystoned" : "keystoned mesh";
         const WallConfig wall = wall2x2(1400, 1050, 800, 600, b);
         std::vector<std::pair<int, TileWarp>> warps;
         if (warped) {
@@ -132,7 +134,12 @@ TEST(Seams, WhiteIsUniformOnTheSimulatedTable) {
                     const glm::dvec2 r = h.apply(corner); // the framebuffer's corners lie outside the region
                     ASSERT_TRUE((r.x < 0 || r.x > 1) && (r.y < 0 || r.y > 1)) << i;
                 }
-                warps.push_back({i, TileWarp::homography(h)});
+                if (mode == 1) warps.push_back({i, TileWarp::homography(h)});
+                else {
+                    WarpMesh mesh = TileWarp::homography(h).toMesh(26, 20);
+                    mesh.interpolation = Interpolation::Cubic;
+                    warps.push_back({i, TileWarp::fromMesh(std::move(mesh))});
+                }
             }
         }
         const WallCalibration cal = layoutCalibration(wall, warps);
@@ -141,9 +148,8 @@ TEST(Seams, WhiteIsUniformOnTheSimulatedTable) {
         const double target = (1 - b) + 4 * b;
         double mean = 0;
         const double worst = worstWhite(light, target, 2, mean);
-        std::printf("%s: white luminance mean %.5f of target, worst deviation %.3f%%\n", warped ? "keystoned" : "aligned", mean / target,
-                    worst * 100);
-        EXPECT_LT(worst, 0.01) << (warped ? "keystoned" : "aligned");
+        std::printf("%s: white luminance mean %.5f of target, worst deviation %.3f%%\n", name, mean / target, worst * 100);
+        EXPECT_LT(worst, 0.01) << name;
     }
     // Without the blend the overlaps are twice as bright: the test can fail.
     WallConfig wall = wall2x2(1400, 1050, 800, 600, 0);
