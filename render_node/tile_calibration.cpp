@@ -16,13 +16,20 @@ PassCalibration toPass(const calib::TileCalibration& t) {
         p.warp = PassCalibration::Warp::Homography;
         for (size_t k = 0; k < 9; ++k) p.homography[k] = float(t.warp.h.m[k]);
         break;
-    case TileWarp::Kind::Mesh:
-        p.warp = PassCalibration::Warp::Mesh;
-        p.meshWidth = t.warp.mesh.width, p.meshHeight = t.warp.mesh.height;
-        p.cubic = t.warp.mesh.interpolation == calib::Interpolation::Cubic;
-        p.mesh.reserve(t.warp.mesh.nodes.size() * 2);
-        for (const auto& n : t.warp.mesh.nodes) p.mesh.push_back(n.x), p.mesh.push_back(n.y);
+    case TileWarp::Kind::Mesh: {
+        // Evaluated once per framebuffer pixel centre, exactly as the CPU twin samples it.
+        p.warp = PassCalibration::Warp::Map;
+        p.mapWidth = t.outputWidth, p.mapHeight = t.outputHeight;
+        p.map.resize(size_t(p.mapWidth) * size_t(p.mapHeight) * 2);
+#pragma omp parallel for schedule(static, 16)
+        for (int y = 0; y < p.mapHeight; ++y)
+            for (int x = 0; x < p.mapWidth; ++x) {
+                const glm::vec2 uv = t.warp.mesh.sample({(float(x) + 0.5f) / float(p.mapWidth), (float(y) + 0.5f) / float(p.mapHeight)});
+                const size_t k = (size_t(y) * size_t(p.mapWidth) + size_t(x)) * 2;
+                p.map[k] = uv.x, p.map[k + 1] = uv.y;
+            }
         break;
+    }
     }
     p.alphaWidth = t.alpha.width, p.alphaHeight = t.alpha.height, p.alpha = t.alpha.values;
     p.betaWidth = t.beta.width, p.betaHeight = t.beta.height, p.beta = t.beta.values;

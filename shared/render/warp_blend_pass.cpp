@@ -17,19 +17,16 @@ void main() {
 }
 )";
 
-// The mesh is continued linearly past its edge (ghost nodes 2 * edge - inner), the same as
-// calibration's WarpMesh::sample, so bicubic border cells agree on CPU and GPU.
 constexpr const char* kFragment = R"(#version 450 core
 uniform sampler2D uTile;
-uniform sampler2D uMesh;
+uniform sampler2D uMap;
 uniform sampler2D uAlpha;
 uniform sampler2D uBeta;
 uniform sampler2D uLut;
 uniform vec2 uTarget;
-uniform int uWarp;          // 0 identity, 1 homography, 2 mesh
+uniform int uWarp;          // 0 identity, 1 homography, 2 per-pixel map
 uniform mat3 uH;            // column-major in GLSL: built from the row-major array
-uniform ivec2 uMeshSize;
-uniform bool uCubic;
+uniform ivec2 uMapSize;
 uniform bool uHasAlpha;
 uniform bool uHasBeta;
 uniform float uContentGamma;
@@ -37,40 +34,7 @@ uniform float uProjectorGamma;
 uniform int uLutSize;
 out vec4 fragColour;
 
-vec2 meshNode(int i, int j) { return texelFetch(uMesh, ivec2(i, j), 0).xy; }
-vec2 nodeX(int i, int j) {
-    if (i < 0) return 2.0 * meshNode(0, j) - meshNode(1, j);
-    if (i >= uMeshSize.x) return 2.0 * meshNode(uMeshSize.x - 1, j) - meshNode(uMeshSize.x - 2, j);
-    return meshNode(i, j);
-}
-vec2 node(int i, int j) {
-    if (j < 0) return 2.0 * nodeX(i, 0) - nodeX(i, 1);
-    if (j >= uMeshSize.y) return 2.0 * nodeX(i, uMeshSize.y - 1) - nodeX(i, uMeshSize.y - 2);
-    return nodeX(i, j);
-}
-vec4 catmullRom(float t) {
-    float t2 = t * t, t3 = t2 * t;
-    return 0.5 * vec4(-t3 + 2.0 * t2 - t, 3.0 * t3 - 5.0 * t2 + 2.0, -3.0 * t3 + 4.0 * t2 + t, t3 - t2);
-}
 bool finite(vec2 v) { return !any(isnan(v)) && !any(isinf(v)); }
-
-vec2 meshSample(vec2 p) {
-    vec2 g = p * vec2(uMeshSize - 1);
-    ivec2 c = min(ivec2(g), uMeshSize - 2);
-    vec2 f = g - vec2(c);
-    vec2 a = meshNode(c.x, c.y), b = meshNode(c.x + 1, c.y), d = meshNode(c.x, c.y + 1), e = meshNode(c.x + 1, c.y + 1);
-    vec2 linear = (a * (1.0 - f.x) + b * f.x) * (1.0 - f.y) + (d * (1.0 - f.x) + e * f.x) * f.y;
-    if (!uCubic || !finite(linear)) return linear;
-    vec4 wx = catmullRom(f.x), wy = catmullRom(f.y);
-    vec2 sum = vec2(0.0);
-    for (int dj = -1; dj <= 2; ++dj)
-        for (int di = -1; di <= 2; ++di) {
-            vec2 v = node(c.x + di, c.y + dj);
-            if (!finite(v)) return linear;
-            sum += v * (wx[di + 1] * wy[dj + 1]);
-        }
-    return sum;
-}
 
 void main() {
     vec2 p = vec2(gl_FragCoord.x, uTarget.y - gl_FragCoord.y) / uTarget; // framebuffer, y down
@@ -79,7 +43,10 @@ void main() {
         vec3 q = uH * vec3(p, 1.0);
         uv = q.xy / q.z;
     } else if (uWarp == 2) {
-        uv = meshSample(p);
+        // At the map's own size, the pixel's value itself (filtering would spread the NaN of
+        // unlit neighbours); at another size, interpolated.
+        if (uMapSize == ivec2(uTarget)) uv = texelFetch(uMap, ivec2(int(gl_FragCoord.x), int(uTarget.y - gl_FragCoord.y)), 0).xy;
+        else uv = texture(uMap, p).xy;
     }
     if (!finite(uv) || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) {
         fragColour = vec4(0.0, 0.0, 0.0, 1.0);
@@ -122,7 +89,7 @@ WarpBlendPass::WarpBlendPass() {
 }
 
 WarpBlendPass::~WarpBlendPass() {
-    for (unsigned t : {tile_, mesh_, alpha_, beta_, lut_})
+    for (unsigned t : {tile_, map_, alpha_, beta_, lut_})
         if (t) glDeleteTextures(1, &t);
     if (framebuffer_) glDeleteFramebuffers(1, &framebuffer_);
     glDeleteVertexArrays(1, &vao_);
@@ -132,13 +99,12 @@ WarpBlendPass::~WarpBlendPass() {
 void WarpBlendPass::set(const PassCalibration& c) {
     warp_ = c.warp;
     homography_ = c.homography;
-    cubic_ = c.cubic;
     contentGamma_ = c.contentGamma, projectorGamma_ = c.projectorGamma;
-    if (c.warp == PassCalibration::Warp::Mesh) {
-        if (c.meshWidth < 2 || c.meshHeight < 2 || c.mesh.size() != size_t(c.meshWidth) * size_t(c.meshHeight) * 2)
-            throw GlError("warp and blend pass: the mesh's size does not match its nodes");
-        mesh_ = floatTexture(mesh_, c.meshWidth, c.meshHeight, GL_RG, GL_RG32F, c.mesh.data(), GL_NEAREST);
-        meshSize_[0] = c.meshWidth, meshSize_[1] = c.meshHeight;
+    if (c.warp == PassCalibration::Warp::Map) {
+        if (c.mapWidth < 1 || c.mapHeight < 1 || c.map.size() != size_t(c.mapWidth) * size_t(c.mapHeight) * 2)
+            throw GlError("warp and blend pass: the warp map's size does not match its values");
+        map_ = floatTexture(map_, c.mapWidth, c.mapHeight, GL_RG, GL_RG32F, c.map.data(), GL_LINEAR);
+        mapSize_[0] = c.mapWidth, mapSize_[1] = c.mapHeight;
     }
     hasAlpha_ = !c.alpha.empty() && c.alpha.size() == size_t(c.alphaWidth) * size_t(c.alphaHeight);
     if (hasAlpha_) alpha_ = floatTexture(alpha_, c.alphaWidth, c.alphaHeight, GL_RED, GL_R32F, c.alpha.data(), GL_LINEAR);
@@ -174,21 +140,20 @@ void WarpBlendPass::apply(int targetWidth, int targetHeight) {
     glUseProgram(program_);
     glBindVertexArray(vao_);
     glBindTextureUnit(0, tile_);
-    glBindTextureUnit(1, mesh_);
+    glBindTextureUnit(1, map_);
     glBindTextureUnit(2, alpha_);
     glBindTextureUnit(3, beta_);
     glBindTextureUnit(4, lut_);
     const auto loc = [&](const char* name) { return glGetUniformLocation(program_, name); };
     glUniform1i(loc("uTile"), 0);
-    glUniform1i(loc("uMesh"), 1);
+    glUniform1i(loc("uMap"), 1);
     glUniform1i(loc("uAlpha"), 2);
     glUniform1i(loc("uBeta"), 3);
     glUniform1i(loc("uLut"), 4);
     glUniform2f(loc("uTarget"), float(targetWidth), float(targetHeight));
     glUniform1i(loc("uWarp"), int(warp_));
     glUniformMatrix3fv(loc("uH"), 1, GL_TRUE, homography_.data()); // row-major in, transposed by GL
-    glUniform2i(loc("uMeshSize"), meshSize_[0], meshSize_[1]);
-    glUniform1i(loc("uCubic"), cubic_);
+    glUniform2i(loc("uMapSize"), mapSize_[0], mapSize_[1]);
     glUniform1i(loc("uHasAlpha"), hasAlpha_);
     glUniform1i(loc("uHasBeta"), hasBeta_);
     glUniform1f(loc("uContentGamma"), contentGamma_);

@@ -11,11 +11,12 @@ namespace npr {
 
 /// What the pass needs, as plain arrays (the calibration library fills it).
 struct PassCalibration {
-    enum class Warp { Identity, Homography, Mesh } warp = Warp::Identity;
+    /// Map: the warp evaluated once per framebuffer pixel (a mesh, bilinear or bicubic, made a
+    /// lookup table: one fetch per pixel instead of sixteen, which llvmpipe needs).
+    enum class Warp { Identity, Homography, Map } warp = Warp::Identity;
     std::array<float, 9> homography{1, 0, 0, 0, 1, 0, 0, 0, 1}; ///< row-major, framebuffer (0..1, y down) -> region (0..1, y down)
-    int meshWidth = 0, meshHeight = 0;
-    std::vector<float> mesh; ///< (u, v) per node, rows top first; NaN where unlit
-    bool cubic = false;
+    int mapWidth = 0, mapHeight = 0;
+    std::vector<float> map; ///< (u, v) per framebuffer pixel centre, rows top first; NaN where unlit
     int alphaWidth = 0, alphaHeight = 0;
     std::vector<float> alpha; ///< linear weights over the framebuffer, rows top first (empty: 1)
     int betaWidth = 0, betaHeight = 0;
@@ -45,12 +46,12 @@ public:
 private:
     unsigned program_ = 0, vao_ = 0;
     unsigned framebuffer_ = 0, tile_ = 0;
-    unsigned mesh_ = 0, alpha_ = 0, beta_ = 0, lut_ = 0;
+    unsigned map_ = 0, alpha_ = 0, beta_ = 0, lut_ = 0;
     int tileWidth_ = 0, tileHeight_ = 0, previous_ = 0;
     PassCalibration::Warp warp_ = PassCalibration::Warp::Identity;
     std::array<float, 9> homography_{};
-    int meshSize_[2] = {0, 0};
-    bool cubic_ = false, hasAlpha_ = false, hasBeta_ = false;
+    int mapSize_[2] = {0, 0};
+    bool hasAlpha_ = false, hasBeta_ = false;
     float contentGamma_ = 2.2f, projectorGamma_ = 2.2f;
     int lutSize_ = 0;
 };

@@ -38,13 +38,6 @@ WallConfig wall2x2(int canvasW, int canvasH, int tileW, int tileH, double blackL
     return w;
 }
 
-Image white(int w, int h) {
-    Image im;
-    im.width = w, im.height = h, im.channels = 3;
-    im.pixels.assign(size_t(w) * size_t(h) * 3, 1.0f);
-    return im;
-}
-
 /// Luminance of every simulated pixel against the target; returns the worst relative error.
 double worstWhite(const Image& light, double target, int border, double& mean) {
     double worst = 0, sum = 0;
