@@ -167,7 +167,9 @@ TEST(Mpcdi, OurWritesRoundTripUnchanged) {
         const MpcdiFileset &fa = d.filesets[i], &fb = e.filesets[i];
         EXPECT_EQ(fa.warp->map.values.size(), fb.warp->map.values.size());
         for (size_t k = 0; k < fa.warp->map.values.size(); ++k) {
-            if (!std::isnan(fa.warp->map.values[k])) ASSERT_EQ(fa.warp->map.values[k], fb.warp->map.values[k]);
+            if (!std::isnan(fa.warp->map.values[k])) {
+                ASSERT_EQ(fa.warp->map.values[k], fb.warp->map.values[k]);
+            }
         }
         ASSERT_EQ(fa.alpha->values.size(), fb.alpha->values.size());
         for (size_t k = 0; k < fa.alpha->values.size(); ++k) ASSERT_NEAR(fa.alpha->values[k], fb.alpha->values[k], 1e-5) << k;
