@@ -178,6 +178,57 @@ TEST(Mpcdi, OurWritesRoundTripUnchanged) {
     }
 }
 
+TEST(Mpcdi, ThreeDimensionalProfilesRoundTrip) {
+    // SGCT's 3d file, repaired where it breaks the standard, then an a3 and an sl variant
+    // with a coordinate frame and a distortion map: all write conformant and read back.
+    MpcdiReadOptions lenient;
+    lenient.strict = false;
+    lenient.pfmRowOrder = RowOrder::TopToBottom;
+    MpcdiDocument d = readMpcdi(kFixtures / "sgct_correction_mesh.mpcdi", lenient);
+    d.colorLevel = 1;
+    MpcdiMap alpha;
+    alpha.path = "surface1_alpha.png";
+    alpha.bitDepth = 8, alpha.gammaEmbedded = 2.2, alpha.width = 64, alpha.height = 67;
+    alpha.values.assign(size_t(64 * 67), 1.0f);
+    d.filesets[0].alpha = alpha;
+    for (const char* profile : {"3d", "a3", "sl"}) {
+        MpcdiDocument p = d;
+        p.profile = profile;
+        if (std::string(profile) != "3d") {
+            p.buffers[0].regions[0].coordinateFrame = {{"posx", 1}, {"posy", 2}, {"posz", 3}, {"yawx", 0.5}, {"yawy", 0}, {"yawz", 0},
+                                                       {"pitchx", 0}, {"pitchy", 1}, {"pitchz", 0}, {"rollx", 0}, {"rolly", 0}, {"rollz", 1}};
+            MpcdiWarp distortion;
+            distortion.path = "surface1_distortion.pfm";
+            distortion.map.width = 3, distortion.map.height = 2, distortion.map.channels = 3;
+            distortion.map.values = {0, 0, 0, 0.5f, 0, 0, 1, 0, 0, 0, 1, 0, 0.5f, 1, 0, 1, 1, 0};
+            p.filesets[0].distortion = distortion;
+        }
+        const auto file = scratch(std::string("profile-") + profile + ".mpcdi");
+        writeMpcdi(file, p);
+        MpcdiReadOptions strict;
+        strict.pfmRowOrder = RowOrder::BottomToTop; // ours: netpbm's order
+        const MpcdiDocument back = readMpcdi(file, strict);
+        EXPECT_EQ(back.profile, profile);
+        const MpcdiRegion& r = back.buffers[0].regions[0];
+        ASSERT_EQ(r.frustum.size(), 7u);
+        EXPECT_EQ(r.frustum[1].first, "pitch");
+        EXPECT_NEAR(r.frustum[1].second, 27.327616, 1e-6);
+        EXPECT_EQ(r.coordinateFrame.size(), std::string(profile) == "3d" ? 0u : 12u);
+        const MpcdiFileset& fs = back.filesets[0];
+        ASSERT_TRUE(fs.warp);
+        for (size_t k = 0; k < fs.warp->map.values.size(); ++k) {
+            const float a = d.filesets[0].warp->map.values[k], b = fs.warp->map.values[k];
+            if (!std::isnan(a)) {
+                ASSERT_EQ(a, b) << k;
+            }
+        }
+        if (std::string(profile) != "3d") {
+            ASSERT_TRUE(fs.distortion);
+            EXPECT_EQ(fs.distortion->map.values, p.filesets[0].distortion->map.values);
+        }
+    }
+}
+
 TEST(Mpcdi, BadFilesGiveClearErrors) {
     const std::string notZip = errorOf([&] { readMpcdi(kFixtures / "tide_configuration_2x2.json"); });
     EXPECT_NE(notZip.find("tide_configuration_2x2.json: not a zip archive"), std::string::npos) << notZip;
