@@ -2,7 +2,7 @@
 #include "capture.h"
 
 #include "core/error.h"
-#include "core/json_file.h"
+#include "point_pairs.h"
 #include "protocol/message.h"
 #include "transport/transport.h"
 #include "wall_calibration.h"
@@ -153,25 +153,7 @@ private:
 } // namespace
 
 Homography loadFiducials(const std::filesystem::path& file) {
-    const auto doc = readJsonFile(file, "npr-fiducials", "fiducials");
-    std::vector<Correspondence> points;
-    std::vector<std::string> problems;
-    if (!doc.contains("points") || !doc["points"].is_array()) problems.push_back("points must be a list of {\"camera\": [x, y], \"canvas\": [x, y]}");
-    else
-        for (size_t i = 0; i < doc["points"].size(); ++i) {
-            const auto& p = doc["points"][i];
-            const auto pair = [&](const char* key, glm::dvec2& out) {
-                if (!p.is_object() || !p.contains(key) || !p[key].is_array() || p[key].size() != 2 || !p[key][0].is_number() || !p[key][1].is_number()) {
-                    problems.push_back("points[" + std::to_string(i) + "]." + key + " must be [x, y]");
-                    return;
-                }
-                out = {p[key][0].get<double>(), p[key][1].get<double>()};
-            };
-            Correspondence c;
-            pair("camera", c.from), pair("canvas", c.to);
-            points.push_back(c);
-        }
-    throwIfProblems(file, problems);
+    const std::vector<Correspondence> points = readPointPairs(file, "npr-fiducials", "fiducials", "camera", "canvas");
     try {
         if (points.size() <= 5) return fitHomographyDlt(points);
         RansacOptions ro;

@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
+#include "point_pairs.h"
 #include "projection.h"
 #include "wall_calibration.h"
 
@@ -150,22 +151,7 @@ int importCommand(const ImportOptions& o) {
 
 int touchCommand(const TouchOptions& o) {
     const WallConfig wall = loadWallConfig(o.config);
-    const auto doc = readJsonFile(o.points, "npr-touch-points", "touch points");
-    std::vector<Correspondence> points;
-    std::vector<std::string> problems;
-    if (!doc.contains("points") || !doc["points"].is_array()) problems.push_back("points must be a list of {\"sensor\": [x, y], \"canvas\": [x, y]}");
-    else
-        for (size_t i = 0; i < doc["points"].size(); ++i) {
-            const auto& p = doc["points"][i];
-            Correspondence c;
-            for (auto [key, out] : {std::pair{"sensor", &c.from}, std::pair{"canvas", &c.to}}) {
-                if (!p.is_object() || !p.contains(key) || !p[key].is_array() || p[key].size() != 2 || !p[key][0].is_number() || !p[key][1].is_number())
-                    problems.push_back("points[" + std::to_string(i) + "]." + key + " must be [x, y]");
-                else *out = {p[key][0].get<double>(), p[key][1].get<double>()};
-            }
-            points.push_back(c);
-        }
-    throwIfProblems(o.points, problems);
+    const std::vector<Correspondence> points = readPointPairs(o.points, "npr-touch-points", "touch points", "sensor", "canvas");
     HomographyFit fit;
     try {
         RansacOptions ro;

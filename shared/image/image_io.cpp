@@ -36,27 +36,34 @@ Image fromBuf(const OIIO::ImageBuf& buf, const Image& like) {
 
 } // namespace
 
-Image readImage(const std::filesystem::path& file) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such image file");
-    auto in = OIIO::ImageInput::open(file.string());
-    if (!in) throw InputError(file, "cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
-        throw InputError(file, "unsupported image dimensions");
-    if (size_t(spec.width) * size_t(spec.height) > size_t(1) << 28)
-        throw InputError(file, "image too large (" + std::to_string(spec.width) + "x" +
-                                   std::to_string(spec.height) + ")");
+namespace {
+
+/// Checks an opened image's header and decodes it to float (files and memory alike).
+Image readOpened(OIIO::ImageInput& in, const std::string& name, size_t maxPixels) {
+    const OIIO::ImageSpec& spec = in.spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1) throw InputError(name, "unsupported image dimensions");
+    if (size_t(spec.width) * size_t(spec.height) > maxPixels)
+        throw InputError(name, "image too large (" + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ")");
     Image image;
     image.width = spec.width;
     image.height = spec.height;
     image.channels = spec.nchannels;
     image.channelNames = spec.channelnames;
     image.pixels.resize(size_t(image.width) * size_t(image.height) * size_t(image.channels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-        throw InputError(file, "cannot decode image: " + in->geterror());
-    in->close();
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
+        throw InputError(name, "cannot decode image: " + in.geterror());
+    in.close();
     return image;
+}
+
+} // namespace
+
+Image readImage(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such image file");
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) throw InputError(file, "cannot read image: " + OIIO::geterror());
+    return readOpened(*in, file.string(), size_t(1) << 28);
 }
 
 void readImageSize(const std::filesystem::path& file, int& width, int& height, int& channels) {
@@ -89,21 +96,9 @@ Image decodeImage(std::span<const uint8_t> bytes, const std::string& name, int* 
     OIIO::ImageSpec opened;
     if (!in || !in->set_ioproxy(&reader) || !in->open(name, opened))
         throw InputError(name, "cannot read image: " + (in ? in->geterror() : OIIO::geterror()));
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.nchannels > 4 || spec.depth > 1)
-        throw InputError(name, "unsupported image dimensions");
-    if (size_t(spec.width) * size_t(spec.height) > maxPixels)
-        throw InputError(name, "image too large (" + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ")");
-    if (bitsPerSample) *bitsPerSample = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
-    Image image;
-    image.width = spec.width;
-    image.height = spec.height;
-    image.channels = spec.nchannels;
-    image.channelNames = spec.channelnames;
-    image.pixels.resize(size_t(image.width) * size_t(image.height) * size_t(image.channels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-        throw InputError(name, "cannot decode image: " + in->geterror());
-    return image;
+    if (in->spec().nchannels > 4) throw InputError(name, "unsupported image dimensions");
+    if (bitsPerSample) *bitsPerSample = in->spec().get_int_attribute("oiio:BitsPerSample", int(in->spec().format.size() * 8));
+    return readOpened(*in, name, maxPixels);
 }
 
 std::vector<uint8_t> encodeImage(const Image& image, const std::string& name, int bits) {

@@ -2,6 +2,7 @@
 #include "render/pattern_renderer.h"
 
 #include "render/gl_program.h"
+#include "render/shaders.h"
 
 #include <epoxy/gl.h>
 
@@ -10,13 +11,6 @@
 namespace npr {
 
 namespace {
-
-constexpr const char* kVertex = R"(#version 450 core
-void main() {
-    vec2 c = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(c * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
 
 constexpr const char* kPattern = R"(#version 450 core
 uniform vec4 uView;
@@ -85,8 +79,8 @@ bool parsePattern(const std::string& text, Pattern& out, std::string& error) {
 }
 
 PatternRenderer::PatternRenderer() {
-    program_ = buildProgram("set-up patterns", {{GL_VERTEX_SHADER, kVertex}, {GL_FRAGMENT_SHADER, kPattern}});
-    imageProgram_ = buildProgram("raw picture", {{GL_VERTEX_SHADER, kVertex}, {GL_FRAGMENT_SHADER, kImage}});
+    program_ = buildProgram("set-up patterns", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex}, {GL_FRAGMENT_SHADER, kPattern}});
+    imageProgram_ = buildProgram("raw picture", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex}, {GL_FRAGMENT_SHADER, kImage}});
     glCreateVertexArrays(1, &vao_);
 }
 

@@ -3,6 +3,14 @@
 
 namespace npr::shaders {
 
+/// One triangle over the whole target (vertices 0..2 only), for full-screen passes.
+inline constexpr const char* kFullscreenVertex = R"(#version 450 core
+void main() {
+    vec2 c = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(c * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
 /// Compiled once per primitive kind, with "#version 450 core" and "#define KIND n" in front:
 /// each kind's program does only its own work per fragment.
 ///

@@ -2,6 +2,7 @@
 #include "render/warp_blend_pass.h"
 
 #include "render/gl_program.h"
+#include "render/shaders.h"
 #include "render/headless_egl.h"
 
 #include <epoxy/gl.h>
@@ -9,13 +10,6 @@
 namespace npr {
 
 namespace {
-
-constexpr const char* kVertex = R"(#version 450 core
-void main() {
-    vec2 c = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(c * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
 
 constexpr const char* kFragment = R"(#version 450 core
 uniform sampler2D uTile;
@@ -84,7 +78,7 @@ unsigned floatTexture(unsigned old, int width, int height, GLenum format, GLenum
 } // namespace
 
 WarpBlendPass::WarpBlendPass() {
-    program_ = buildProgram("warp and blend pass", {{GL_VERTEX_SHADER, kVertex}, {GL_FRAGMENT_SHADER, kFragment}});
+    program_ = buildProgram("warp and blend pass", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex}, {GL_FRAGMENT_SHADER, kFragment}});
     glCreateVertexArrays(1, &vao_);
 }
 
