@@ -37,14 +37,6 @@ uint64_t micros() {
     return uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch()).count());
 }
 
-Image plainSquare() {
-    Image plain;
-    plain.width = plain.height = 4;
-    plain.channels = 4;
-    plain.pixels.assign(64, 1.0f);
-    return plain;
-}
-
 /// Registers the scene's textures in the master's order (built-ins first, then the named
 /// ones) so texture indices mean the same on both sides; an unreadable file is named in the
 /// log and drawn as a plain square.
@@ -60,15 +52,7 @@ void loadScene(Renderer& renderer, const std::string& text, int canvasWidth, int
             if (!entry.is_array() || entry.size() != 2 || !entry[0].is_string() || !entry[1].is_string()) continue;
             const std::string name = entry[0].get<std::string>(), file = entry[1].get<std::string>();
             if ((stroke ? renderer.strokeTexture(name) : renderer.imageTexture(name)) >= 0) continue;
-            Image image;
-            try {
-                image = readImage(file);
-            } catch (const InputError& e) {
-                spdlog::error("{} texture \"{}\": {} (drawn as a plain square)", stroke ? "stroke" : "image", name, e.what());
-                image = plainSquare();
-            }
-            if (stroke) renderer.addStrokeTexture(name, image);
-            else renderer.addImageTexture(name, image);
+            renderer.addTextureFile(name, file, stroke);
         }
     };
     add("strokes", true);

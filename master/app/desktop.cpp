@@ -34,13 +34,7 @@ public:
     Desktop(const DesktopConfig& config, GlContext& context, GlfwWindow* window)
         : config_(config), context_(context), window_(window),
           canvas_(std::make_unique<Canvas>(config.canvas)), contacts_(std::make_unique<ContactTools>(*canvas_)) {
-        for (const auto& [name, file] : config.strokeTextures) {
-            try {
-                renderer_.addStrokeTexture(name, readImage(file));
-            } catch (const InputError& e) {
-                spdlog::error("stroke texture \"{}\": {} (the other textures are loaded)", name, e.what());
-            }
-        }
+        for (const auto& [name, file] : config.strokeTextures) renderer_.addTextureFile(name, file, true);
         if (!config.backgroundImage.empty()) {
             try {
                 renderer_.setBackgroundImage(readImage(config.backgroundImage), float(config.canvas.width),

@@ -26,26 +26,8 @@ Image renderCanvasHeadless(const Canvas& canvas, int width, int height, const Na
                            const NamedTextures& images, const std::filesystem::path& backgroundImage) {
     HeadlessEgl context(width, height);
     Renderer renderer;
-    Image plain;
-    plain.width = plain.height = 4;
-    plain.channels = 4;
-    plain.pixels.assign(64, 1.0f);
-    for (const auto& [name, file] : strokes) {
-        try {
-            renderer.addStrokeTexture(name, readImage(file));
-        } catch (const InputError& e) {
-            spdlog::error("stroke texture \"{}\": {} (drawn as a plain square)", name, e.what());
-            renderer.addStrokeTexture(name, plain);
-        }
-    }
-    for (const auto& [name, file] : images) {
-        try {
-            renderer.addImageTexture(name, readImage(file));
-        } catch (const InputError& e) {
-            spdlog::error("image texture \"{}\": {} (drawn as a plain square)", name, e.what());
-            renderer.addImageTexture(name, plain);
-        }
-    }
+    for (const auto& [name, file] : strokes) renderer.addTextureFile(name, file, true);
+    for (const auto& [name, file] : images) renderer.addTextureFile(name, file, false);
     if (!backgroundImage.empty())
         renderer.setBackgroundImage(readImage(backgroundImage), float(canvas.config().width), float(canvas.config().height));
     const CanvasRenderScene scene(canvas);

@@ -51,8 +51,8 @@ public:
     MasterView(const DesktopConfig& config, Canvas& canvas, const NamedFiles& strokes, const NamedFiles& images,
                const std::filesystem::path& background)
         : window_(windowOptions(config)), canvas_(canvas), contacts_(canvas) {
-        for (const auto& [name, file] : strokes) addTexture(name, file, true);
-        for (const auto& [name, file] : images) addTexture(name, file, false);
+        for (const auto& [name, file] : strokes) renderer_.addTextureFile(name, file, true);
+        for (const auto& [name, file] : images) renderer_.addTextureFile(name, file, false);
         if (!background.empty()) {
             try {
                 renderer_.setBackgroundImage(readImage(background), float(canvas.config().width), float(canvas.config().height));
@@ -102,14 +102,6 @@ private:
         WindowOptions w = c.window;
         w.vsync = false; // the wall's rate paces the master
         return w;
-    }
-    void addTexture(const std::string& name, const std::filesystem::path& file, bool stroke) {
-        try {
-            const Image image = readImage(file);
-            stroke ? renderer_.addStrokeTexture(name, image) : renderer_.addImageTexture(name, image);
-        } catch (const InputError& e) {
-            spdlog::error("texture \"{}\": {}", name, e.what());
-        }
     }
     glm::vec2 toCanvas(double x, double y) const {
         return {float(x) * float(canvas_.config().width) / float(std::max(window_.width(), 1)),

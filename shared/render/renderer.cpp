@@ -1,6 +1,8 @@
 // Renderer: shaders, instance buffers per kind, texture arrays, readback.
 #include "render/renderer.h"
 
+#include "core/error.h"
+
 #include "render/builtin_textures.h"
 #include "render/gl_program.h"
 #include "render/headless_egl.h"
@@ -45,6 +47,19 @@ std::vector<uint8_t> toBytes(const Image& image, int side, int channels) {
 }
 
 } // namespace
+
+int Renderer::addTextureFile(const std::string& name, const std::filesystem::path& file, bool stroke) {
+    Image image;
+    try {
+        image = readImage(file);
+    } catch (const InputError& e) {
+        spdlog::error("{} texture \"{}\": {} (drawn as a plain square; the other textures are loaded)", stroke ? "stroke" : "image", name, e.what());
+        image.width = image.height = 4;
+        image.channels = 4;
+        image.pixels.assign(64, 1.0f);
+    }
+    return stroke ? addStrokeTexture(name, image) : addImageTexture(name, image);
+}
 
 Renderer::ViewUniforms Renderer::viewUniforms(unsigned program) {
     return {glGetUniformLocation(program, "uView"), glGetUniformLocation(program, "uTarget"),

@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include <array>
+#include <filesystem>
 #include <memory>
 #include <span>
 #include <string>
@@ -47,6 +48,10 @@ public:
     /// used) and returns its texture index; resized to 256x256.
     int addStrokeTexture(const std::string& name, const Image& image);
     int addImageTexture(const std::string& name, const Image& image);
+    /// Reads `file` and adds it as a stroke or image texture; an unreadable file is named in
+    /// the log and drawn as a plain square, so the indices of the textures after it stay the
+    /// ones the master uses. Returns the index.
+    int addTextureFile(const std::string& name, const std::filesystem::path& file, bool stroke);
     /// Index of a texture by name, or -1.
     int strokeTexture(const std::string& name) const;
     int imageTexture(const std::string& name) const;
