@@ -300,7 +300,10 @@ void readMap(const ZipReader& zip, const std::string& source, MpcdiMap& m, bool 
     const std::string name = memberName(zip, m.path, strict, d);
     if (name.empty()) throw InputError(source, std::string(alpha ? "alpha" : "beta") + " map \"" + m.path + "\" is not in the archive");
     int bits = 0;
-    const Image image = decodeImage(zip.read(name), source + ":" + name, &bits);
+    // A map is never larger than its projector: refuse a header that says otherwise before
+    // anything is allocated for it.
+    const size_t limit = r && r->xResolution > 0 && r->yResolution > 0 ? size_t(r->xResolution) * size_t(r->yResolution) : size_t(1) << 24;
+    const Image image = decodeImage(zip.read(name), source + ":" + name, &bits, limit);
     if (bits != m.bitDepth) d.violations.push_back("\"" + m.path + "\" has " + std::to_string(bits) + "-bit samples, bitDepth says " + std::to_string(m.bitDepth));
     const int channels = image.channels >= 3 ? 3 : 1;
     if (channels != m.componentDepth) d.violations.push_back("\"" + m.path + "\" has " + std::to_string(image.channels) + " channel(s), componentDepth says " + std::to_string(m.componentDepth));
@@ -379,7 +382,9 @@ MpcdiDocument readMpcdi(std::vector<uint8_t> bytes, const std::string& source, c
             if (!w || w->path.empty()) continue;
             const std::string name = memberName(zip, w->path, o.strict, d);
             if (name.empty()) throw InputError(source, "warp \"" + w->path + "\" of region \"" + fs.region + "\" is not in the archive");
-            w->map = readPfm(zip.read(name), source + ":" + name, o.pfmRowOrder);
+            // A warp has at most a point per projector pixel (and one more per axis).
+            const size_t limit = r && r->xResolution > 0 && r->yResolution > 0 ? size_t(r->xResolution + 1) * size_t(r->yResolution + 1) * 3 : size_t(1) << 24;
+            w->map = readPfm(zip.read(name), source + ":" + name, o.pfmRowOrder, limit);
             if (w->map.channels != 3) d.violations.push_back("warp \"" + w->path + "\" has one channel (Pf); the standard stores three (PF)");
             if (w->map.width < 2 || w->map.height < 2) throw InputError(source + ":" + name, "a warp needs at least 2x2 points");
             bool flat = d.profile == "2d";
