@@ -154,7 +154,7 @@ set_tests_properties(cli.render_node_unknown_tile PROPERTIES LABELS cli PASS_REG
   ENVIRONMENT "${NPR_GL_ENV}")
 
 # npr-calibrate and the render node's patterns.
-set(fixtures ${NPR_SHARED_DIR}/fixtures/calibration)
+set(fixtures ${CMAKE_CURRENT_SOURCE_DIR}/data/fixtures/calibration)
 add_test(NAME cli.calibrate_help COMMAND npr-calibrate --help)
 set_tests_properties(cli.calibrate_help PROPERTIES PASS_REGULAR_EXPRESSION "inspect.*export.*import.*capture.*touch.*patterns.*preview")
 add_test(NAME cli.calibrate_inspect_synthetic COMMAND npr-calibrate inspect --strict ${fixtures}/synthetic_2x2_tabletop.mpcdi)

@@ -18,7 +18,7 @@ using namespace npr::calib;
 
 namespace {
 
-const std::filesystem::path kFixtures = std::filesystem::path(NPR_SHARED_DIR) / "fixtures" / "calibration";
+const std::filesystem::path kFixtures = std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/fixtures/calibration";
 std::filesystem::path scratch(const std::string& name) {
     const auto dir = std::filesystem::path(NPR_TEST_OUT) / "calibration";
     std::filesystem::create_directories(dir);

@@ -46,7 +46,7 @@ TEST(TileCalibration, NoSectionNoPassLayoutOtherwise) {
 TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
     const auto dir = scratch();
     const auto file = dir / "wall.mpcdi";
-    std::filesystem::copy_file(test::sharedDir() / "fixtures/calibration/synthetic_2x2_tabletop.mpcdi", file,
+    std::filesystem::copy_file(test::sourceDir() / "tests/data/fixtures/calibration/synthetic_2x2_tabletop.mpcdi", file,
                                std::filesystem::copy_options::overwrite_existing);
     writeConfig(dir / "wall.json", R"("calibration": {"mpcdi": "wall.mpcdi"},)");
     const WallConfig wall = loadWallConfig(dir / "wall.json");
@@ -63,7 +63,7 @@ TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
     std::filesystem::last_write_time(file, std::filesystem::last_write_time(file) + std::chrono::seconds(1));
     EXPECT_FALSE(source.poll());
     // A good file again (our own export, 16-bit maps): taken.
-    const calib::MpcdiDocument doc = calib::readMpcdi(test::sharedDir() / "fixtures/calibration/synthetic_2x2_tabletop.mpcdi");
+    const calib::MpcdiDocument doc = calib::readMpcdi(test::sourceDir() / "tests/data/fixtures/calibration/synthetic_2x2_tabletop.mpcdi");
     calib::MpcdiDocument changed = doc;
     for (auto& fs : changed.filesets) fs.alpha->bitDepth = 16;
     calib::writeMpcdi(file, changed);
