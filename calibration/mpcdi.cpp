@@ -62,6 +62,12 @@ std::optional<double> number(const std::string& s) {
     if (end != s.c_str() + s.size() || !std::isfinite(v)) return {};
     return v;
 }
+/// A number from a file, as a message shows it (never cast: it may be any size).
+std::string shown(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+}
 std::optional<int> integer(const std::string& s) {
     const auto v = number(s);
     if (!v || *v != std::floor(*v) || std::abs(*v) > 1e9) return {};
@@ -259,11 +265,11 @@ private:
             return v;
         };
         if (auto b = field("bitDepth", true)) {
-            if (*b != 8 && *b != 16) violation(where + " bitDepth " + std::to_string(int(*b)) + " is not 8 or 16");
+            if (*b != 8 && *b != 16) violation(where + " bitDepth " + shown(*b) + " is not 8 or 16");
             else out.bitDepth = int(*b);
         }
         if (auto c = field("componentDepth", true)) {
-            if (*c != 1 && *c != 3) violation(where + " componentDepth " + std::to_string(int(*c)) + " is not 1 or 3");
+            if (*c != 1 && *c != 3) violation(where + " componentDepth " + shown(*c) + " is not 1 or 3");
             else out.componentDepth = int(*c);
         }
         if (auto g = field("gammaEmbedded", alpha)) {
