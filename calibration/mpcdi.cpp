@@ -391,7 +391,8 @@ MpcdiDocument readMpcdi(std::vector<uint8_t> bytes, const std::string& source, c
             // A warp has at most a point per projector pixel (and one more per axis).
             const size_t limit = r && r->xResolution > 0 && r->yResolution > 0 ? size_t(r->xResolution + 1) * size_t(r->yResolution + 1) * 3 : size_t(1) << 24;
             w->map = readPfm(zip.read(name), source + ":" + name, o.pfmRowOrder, limit);
-            if (w->map.channels != 3) d.violations.push_back("warp \"" + w->path + "\" has one channel (Pf); the standard stores three (PF)");
+            // Coordinates need two channels at least: a one-channel map cannot be a warp.
+            if (w->map.channels != 3) throw InputError(source + ":" + name, "a warp has three channels (PF); this one has one (Pf)");
             if (w->map.width < 2 || w->map.height < 2) throw InputError(source + ":" + name, "a warp needs at least 2x2 points");
             bool flat = d.profile == "2d";
             if (!flat && w->map.channels == 3) { // a 3d profile warp whose z is NaN everywhere holds 2D coordinates

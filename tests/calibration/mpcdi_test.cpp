@@ -259,6 +259,16 @@ TEST(Mpcdi, BadFilesGiveClearErrors) {
     const std::string size = errorOf([&] { readMpcdi(scratch("wrong-size.mpcdi")); });
     EXPECT_NE(size.find("alpha map \"proj_r1c0_alpha.png\" is 100x20, which does not fit region \"proj_r1c0\" of 1600x1200"), std::string::npos) << size;
 
+    MpcdiDocument flat = good;
+    flat.filesets[3].warp->map.channels = 1;
+    flat.filesets[3].warp->map.values.resize(size_t(17 * 13));
+    writeMpcdi(scratch("one-channel-warp.mpcdi"), flat);
+    MpcdiReadOptions lenient;
+    lenient.strict = false;
+    const std::string channels = errorOf([&] { readMpcdi(scratch("one-channel-warp.mpcdi"), lenient); });
+    EXPECT_NE(channels.find("one-channel-warp.mpcdi:proj_r1c1_warp.pfm: a warp has three channels (PF); this one has one (Pf)"), std::string::npos)
+        << channels;
+
     const std::string xml = "<MPCDI profile='4d' geometry='9' version='3'><display/></MPCDI>";
     const std::string many = errorOf([&] {
         MpcdiDocument x = parseMpcdiXml(std::span(reinterpret_cast<const uint8_t*>(xml.data()), xml.size()), "x.xml", true);
