@@ -28,6 +28,7 @@ find_package(glfw3 3.3 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(cppzmq REQUIRED)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
+pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo) # OSC for TUIO
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy) # OpenGL and EGL entry points
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip) # MPCDI containers (its CMake config needs the zip tools)

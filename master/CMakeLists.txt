@@ -1,3 +1,23 @@
+# master/input: touch sources (HID digitizers through hidapi, recordings, TUIO through liblo)
+# as touch frames; no canvas, no GL.
+add_library(npr_input STATIC
+  input/hid_descriptor.cpp
+  input/hid_touch.cpp
+  input/hid_frames.cpp
+  input/hid_replay.cpp
+  input/hid_device.cpp
+  input/hid_source.cpp
+  input/touch_frame.cpp
+  input/tuio.cpp
+)
+target_include_directories(npr_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(npr_input
+  PUBLIC npr_shared nlohmann_json::nlohmann_json spdlog::spdlog
+  PRIVATE npr_warnings PkgConfig::HIDAPI PkgConfig::LIBLO)
+
+add_executable(npr-input input_main.cpp)
+target_link_libraries(npr-input PRIVATE npr_input CLI11::CLI11 npr_warnings)
+
 # master: the canvas engine (a library with no GL and no network), its tools, sessions and npr-master.
 add_library(npr_canvas STATIC
   canvas/batch_sampler.cpp

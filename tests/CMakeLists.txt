@@ -26,6 +26,13 @@ target_compile_definitions(npr_tests PRIVATE
 target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# Touch input: descriptors and recordings of real digitizers (tests/data/fixtures/hid), TUIO.
+add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp)
+target_include_directories(npr_input_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(npr_input_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(npr_input_tests PRIVATE npr_input GTest::gtest_main npr_warnings)
+gtest_discover_tests(npr_input_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # Calibration: maps, homographies, MPCDI (real files from other tools in ../shared/fixtures).
 add_executable(npr_calibration_tests calibration/blend_test.cpp calibration/homography_test.cpp calibration/mpcdi_test.cpp
   calibration/structured_light_test.cpp)
