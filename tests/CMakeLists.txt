@@ -27,10 +27,10 @@ target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main np
 gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Touch input: descriptors and recordings of real digitizers (tests/data/fixtures/hid), TUIO.
-add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp)
+add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp input/tuio_test.cpp)
 target_include_directories(npr_input_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_input_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(npr_input_tests PRIVATE npr_input GTest::gtest_main npr_warnings)
+target_link_libraries(npr_input_tests PRIVATE npr_input GTest::gtest_main npr_warnings PkgConfig::LIBLO)
 gtest_discover_tests(npr_input_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Calibration: maps, homographies, MPCDI (real files from other tools in ../shared/fixtures).
@@ -61,9 +61,10 @@ target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warn
 gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
-foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config mpcdi_xml pfm mpcdi)
+foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config mpcdi_xml pfm mpcdi
+               hid_descriptor hid_recording tuio)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE npr_canvas npr_calibration)
+  target_link_libraries(fuzz_${target} PRIVATE npr_canvas npr_calibration npr_input)
   if(NPR_FUZZ)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

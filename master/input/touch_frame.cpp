@@ -32,7 +32,7 @@ nlohmann::ordered_json toJson(const TouchFrame& frame) {
     // Rounded so that a line reads well and two runs print the same text.
     const auto round = [](double v, double scale) { return std::round(v * scale) / scale; };
     // Logical units of a digitizer are integers and print as such.
-    const auto number = [](double v) { return v == std::floor(v) && std::abs(v) < 9e15 ? json(int64_t(v)) : json(v); };
+    const auto number = [&](double v) { return v == std::floor(v) && std::abs(v) < 9e15 ? json(int64_t(v)) : json(round(v, 1e6)); };
     for (const TouchContact& c : frame.contacts) {
         json j = {{"id", c.id}, {"x", number(c.x)}, {"y", number(c.y)}, {"nx", round(c.nx, 1e6)}, {"ny", round(c.ny, 1e6)}, {"state", toString(c.state)},
                   {"confidence", c.confidence ? 1 : 0}};

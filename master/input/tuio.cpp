@@ -180,7 +180,8 @@ void TuioDecoder::bundleEnd(const OnFrame& onFrame) {
     pending_.clear();
     if (frame_.contacts.empty()) return;
     frame_.readMicros = readMicros_;
-    frame_.t = double(readMicros_) / 1e6;
+    if (!firstMicros_) firstMicros_ = readMicros_;
+    frame_.t = double(readMicros_ - firstMicros_) / 1e6; // seconds since the first bundle
     onFrame(frame_);
     frame_.contacts.clear();
 }

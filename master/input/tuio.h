@@ -67,7 +67,7 @@ private:
     std::vector<Pending> pending_;
     std::string source_;      ///< TUIO 1.1 "source" of this bundle, or the 2.0 frm's source
     TouchFrame frame_;
-    uint64_t readMicros_ = 0;
+    uint64_t readMicros_ = 0, firstMicros_ = 0;
     uint32_t next_ = 1;
     TuioStats stats_;
 };
