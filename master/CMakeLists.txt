@@ -9,6 +9,8 @@ add_library(npr_input STATIC
   input/hid_source.cpp
   input/touch_frame.cpp
   input/tuio.cpp
+  input/input_config.cpp
+  input/input_hub.cpp
 )
 target_include_directories(npr_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_input
@@ -43,13 +45,14 @@ add_library(npr_canvas STATIC
   app/desktop.cpp
   app/desktop_config.cpp
   app/wall_master.cpp
+  app/touch_input.cpp
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
   journal/journal.cpp
 )
 target_include_directories(npr_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_canvas
-  PUBLIC npr_shared npr_render nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+  PUBLIC npr_shared npr_render npr_input nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE npr_warnings glfw)
 
 add_executable(npr-master main.cpp)

@@ -3,6 +3,7 @@
 #include "app/desktop_config.h"
 #include "app/headless.h"
 #include "app/wall_master.h"
+#include "input/input_config.h"
 #include "journal/journal.h"
 #include "core/error.h"
 #include "transport/transport.h"
@@ -78,10 +79,12 @@ int main(int argc, char** argv) {
         try {
             (void)npr::loadDesktopConfig(config);
             const npr::WallConfig wall = npr::loadWallConfig(config);
+            const npr::input::InputConfig input = npr::input::loadInputConfig(config, wall.calibration.touch, wall.canvasWidth, wall.canvasHeight);
             if (!wall.masterKeys.empty()) (void)npr::loadMasterKeys(wall.masterKeys);
             if (!wall.nodeKeys.empty()) (void)npr::loadNodeKeys(wall.nodeKeys);
-            spdlog::info("{}: valid; {}x{} canvas, {}", config.string(), wall.canvasWidth, wall.canvasHeight,
-                         wall.hasWall() ? std::to_string(wall.tiles.size()) + " tile(s), master " + wall.controlEndpoint() : std::string("one window"));
+            spdlog::info("{}: valid; {}x{} canvas, {}, {} touch source(s)", config.string(), wall.canvasWidth, wall.canvasHeight,
+                         wall.hasWall() ? std::to_string(wall.tiles.size()) + " tile(s), master " + wall.controlEndpoint() : std::string("one window"),
+                         input.sources.size());
             return 0;
         } catch (const npr::InputError& e) {
             spdlog::error("{}", e.what());

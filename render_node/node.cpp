@@ -111,7 +111,9 @@ public:
         if (auto p = calibration_.initial()) {
             pass_ = std::make_unique<WarpBlendPass>();
             pass_->set(*p);
+            cpuPass_ = std::move(p);
         }
+        if (window_) bindPointer();
         {
             std::vector<Primitive> one(kPrimitiveKindCount);
             for (int k = 0; k < kPrimitiveKindCount; ++k) one[size_t(k)].kind = PrimitiveKind(k), one[size_t(k)].id = uint32_t(k + 1), one[size_t(k)].size = 4;
@@ -147,6 +149,7 @@ public:
                         if (!pass_) pass_ = std::make_unique<WarpBlendPass>();
                         pass_->set(*u->pass);
                     }
+                    cpuPass_ = std::move(u->pass);
                     // An import may move the tile's rectangle; the window keeps its size.
                     tile_.x = u->tile.x, tile_.y = u->tile.y, tile_.width = u->tile.width, tile_.height = u->tile.height;
                     if (replica_.valid() && !patternMode_) render();
@@ -180,6 +183,37 @@ public:
     }
 
 private:
+    /// The mouse in this tile's window paints on the canvas: mapped through the tile's
+    /// rectangle and calibration, sent to the master, which applies it like any touch.
+    void bindPointer() {
+        window_->onMouseButton = [this](int button, bool pressed) {
+            if (button != 0) return;
+            double x = 0, y = 0;
+            window_->cursor(x, y);
+            if (pressed && !pointerDown_) {
+                ++pointerContact_;
+                pointerDown_ = sendPointer(InputMessage::State::Down, x, y);
+            } else if (!pressed && pointerDown_) {
+                sendPointer(InputMessage::State::Up, x, y);
+                pointerDown_ = false;
+            }
+        };
+        window_->onCursor = [this](double x, double y) {
+            if (pointerDown_) sendPointer(InputMessage::State::Move, x, y);
+        };
+    }
+
+    /// False when the point is outside what this projector shows of the canvas.
+    bool sendPointer(InputMessage::State state, double x, double y) {
+        if (patternMode_) return false;
+        const auto p = framebufferToCanvas(cpuPass_ ? &*cpuPass_ : nullptr, tile_, x / std::max(1, context_.width()),
+                                           y / std::max(1, context_.height()));
+        if (!p && state != InputMessage::State::Up) return false;
+        if (p) lastPointer_ = *p;
+        transport_.send(encode(InputMessage{id_, pointerContact_, state, lastPointer_[0], lastPointer_[1]}));
+        return true;
+    }
+
     void requestSnapshot() {
         transport_.send(encode(SnapshotRequestMessage{id_}));
         requested_ = Clock::now();
@@ -190,7 +224,10 @@ private:
         const nlohmann::json j = {{"tile", tile_.id}, {"presented", presented_}, {"lastPresented", lastPresented_},
                                   {"snapshots", snapshots_}, {"resyncs", resyncs_}, {"malformed", malformed_},
                                   {"renderMs", presented_ ? renderMs_ / double(presented_) : 0.0}};
-        transport_.send(encode(StatsMessage{id_, j.dump()}));
+        nlohmann::json withLatency = j;
+        withLatency["presentLatency"] = presentLatency_; // [frame, microseconds from input read to present]
+        presentLatency_.clear();
+        transport_.send(encode(StatsMessage{id_, withLatency.dump()}));
     }
 
     void malformed(const std::string& what) {
@@ -253,7 +290,7 @@ private:
         case MessageType::Swap: {
             SwapMessage s;
             if (!decode(bytes, s, error)) return malformed(error);
-            if (rendered_ && renderedFrame_ == s.frame && !patternMode_) present(s.frame);
+            if (rendered_ && renderedFrame_ == s.frame && !patternMode_) present(s.frame, s.inputMicros);
             return;
         }
         case MessageType::Bye:
@@ -374,9 +411,15 @@ private:
         transport_.send(encode(ReadyMessage{renderedFrame_, id_}));
     }
 
-    void present(uint64_t frame) {
+    void present(uint64_t frame, uint64_t inputMicros) {
         if (!options_.dump.empty() || !options_.lastFrame.empty()) lastImage_ = renderer_.readPixels(context_.width(), context_.height());
         context_.present();
+        // From when the master read the input this frame first shows to now (one machine's
+        // monotonic clock: exact on a simulated wall, not across machines).
+        if (inputMicros && presentLatency_.size() < 600) {
+            const uint64_t now = micros();
+            if (now > inputMicros) presentLatency_.push_back({frame, now - inputMicros});
+        }
         ++presented_;
         lastPresented_ = frame;
         rendered_ = false;
@@ -399,6 +442,11 @@ private:
     Renderer renderer_;
     TileCalibrationSource calibration_;
     std::unique_ptr<WarpBlendPass> pass_;
+    std::optional<PassCalibration> cpuPass_; ///< the pass's arrays, to map the pointer back to the canvas
+    bool pointerDown_ = false;
+    uint32_t pointerContact_ = 0;
+    std::array<float, 2> lastPointer_{0, 0};
+    std::vector<std::array<uint64_t, 2>> presentLatency_;
     PatternRenderer patterns_;
     calib::Response patternResponse_ = calib::Response::gamma(wall_.calibration.gamma);
     bool patternMode_ = false;

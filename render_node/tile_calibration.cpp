@@ -5,6 +5,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace npr {
 
 PassCalibration toPass(const calib::TileCalibration& t) {
@@ -114,6 +117,23 @@ std::optional<TileCalibrationSource::Update> TileCalibrationSource::poll() {
         spdlog::error("tile {}: {} (keeping the calibration shown)", tile_, e.what());
     }
     return std::nullopt;
+}
+
+std::optional<std::array<float, 2>> framebufferToCanvas(const PassCalibration* pass, const TileConfig& tile, double fx, double fy) {
+    double u = fx, v = fy;
+    if (pass && pass->warp == PassCalibration::Warp::Homography) {
+        const auto& h = pass->homography;
+        const double w = h[6] * fx + h[7] * fy + h[8];
+        if (!(std::abs(w) > 1e-12)) return std::nullopt;
+        u = (h[0] * fx + h[1] * fy + h[2]) / w, v = (h[3] * fx + h[4] * fy + h[5]) / w;
+    } else if (pass && pass->warp == PassCalibration::Warp::Map && pass->mapWidth > 0 && pass->mapHeight > 0) {
+        const int x = std::clamp(int(fx * pass->mapWidth), 0, pass->mapWidth - 1), y = std::clamp(int(fy * pass->mapHeight), 0, pass->mapHeight - 1);
+        const size_t at = (size_t(y) * size_t(pass->mapWidth) + size_t(x)) * 2;
+        if (at + 1 >= pass->map.size()) return std::nullopt;
+        u = pass->map[at], v = pass->map[at + 1];
+    }
+    if (!std::isfinite(u) || !std::isfinite(v) || u < -0.01 || u > 1.01 || v < -0.01 || v > 1.01) return std::nullopt;
+    return std::array<float, 2>{float(tile.x + u * tile.width), float(tile.y + v * tile.height)};
 }
 
 } // namespace npr

@@ -7,12 +7,18 @@
 #include "wall_calibration.h"
 
 #include <filesystem>
+#include <array>
 #include <optional>
 
 namespace npr {
 
 /// The pass's plain arrays for one tile.
 PassCalibration toPass(const calib::TileCalibration& tile);
+
+/// Where a point of the projector's picture (0..1 across the framebuffer, y down) shows the
+/// canvas: through the pass's warp (none: the plain tile), into the tile's rectangle. Nothing
+/// where the warp leaves the projector dark.
+std::optional<std::array<float, 2>> framebufferToCanvas(const PassCalibration* pass, const TileConfig& tile, double fx, double fy);
 
 /// Watches the calibration a config names for one tile: the config file itself (an
 /// `npr-calibrate import` points it at a new file and moves the tile's rectangle) and the

@@ -134,14 +134,14 @@ target_include_directories(npr_test_camera PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_link_libraries(npr_test_camera PRIVATE glm::glm PkgConfig::LIBZIP OpenMP::OpenMP_CXX CLI11::CLI11 npr_warnings)
 
 # The wall end to end: real npr-master, npr-render-node and npr-wall processes on loopback.
-add_executable(npr_wall_tests wall/wall_test.cpp wall/capture_test.cpp wall/wall_harness.cpp)
+add_executable(npr_wall_tests wall/wall_test.cpp wall/capture_test.cpp wall/touch_test.cpp wall/wall_harness.cpp)
 target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_wall_tests PRIVATE
   NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/wall"
   NPR_MASTER_BIN="$<TARGET_FILE:npr-master>" NPR_NODE_BIN="$<TARGET_FILE:npr-render-node>" NPR_WALL_BIN="$<TARGET_FILE:npr-wall>"
   NPR_CALIBRATE_BIN="$<TARGET_FILE:npr-calibrate>" NPR_CAMERA_BIN="$<TARGET_FILE:npr_test_camera>")
 target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/calibration)
-target_link_libraries(npr_wall_tests PRIVATE npr_shared npr_calibration cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings)
+target_link_libraries(npr_wall_tests PRIVATE npr_shared npr_calibration npr_canvas cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings)
 add_dependencies(npr_wall_tests npr-master npr-render-node npr-wall npr-calibrate npr_test_camera)
 gtest_discover_tests(npr_wall_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 300)
 

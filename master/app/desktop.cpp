@@ -3,6 +3,7 @@
 
 #include "app/canvas_mirror.h"
 #include "app/desktop_config.h"
+#include "app/touch_input.h"
 #include "canvas/document.h"
 #include "core/error.h"
 #include "render/glfw_window.h"
@@ -31,9 +32,10 @@ constexpr glm::vec3 kPaints[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {0,
 
 class Desktop {
 public:
-    Desktop(const DesktopConfig& config, GlContext& context, GlfwWindow* window)
-        : config_(config), context_(context), window_(window),
-          canvas_(std::make_unique<Canvas>(config.canvas)), contacts_(std::make_unique<ContactTools>(*canvas_)) {
+    Desktop(const DesktopConfig& config, const input::InputConfig& input, GlContext& context, GlfwWindow* window)
+        : config_(config), input_(input), context_(context), window_(window),
+          canvas_(std::make_unique<Canvas>(config.canvas)), contacts_(std::make_unique<ContactTools>(*canvas_)),
+          touch_(std::make_unique<TouchInput>(*canvas_, input)) {
         for (const auto& [name, file] : config.strokeTextures) renderer_.addTextureFile(name, file, true);
         if (!config.backgroundImage.empty()) {
             try {
@@ -59,6 +61,7 @@ public:
     }
 
     void frame(const std::filesystem::path& dump) {
+        touch_->apply(); // touch screens and TUIO, each contact its own tool
         mirror_.apply(*canvas_, canvas_->step());
         context_.makeCurrent();
         const auto layers = mirror_.refs(*canvas_);
@@ -188,7 +191,9 @@ public:
         try {
             auto loaded = loadDocument(dir);
             contacts_ = std::make_unique<ContactTools>(*loaded);
+            touch_.reset(); // its tools point at the canvas being replaced
             canvas_ = std::move(loaded);
+            touch_ = std::make_unique<TouchInput>(*canvas_, input_);
             mirror_.reset(*canvas_);
         } catch (const InputError& e) {
             spdlog::error("{} (the open canvas is unchanged)", e.what());
@@ -197,11 +202,13 @@ public:
 
 private:
     DesktopConfig config_;
+    input::InputConfig input_;
     GlContext& context_;
     GlfwWindow* window_;
     Renderer renderer_;
     std::unique_ptr<Canvas> canvas_;
     std::unique_ptr<ContactTools> contacts_;
+    std::unique_ptr<TouchInput> touch_;
     CanvasMirror mirror_;
     uint64_t frames_ = 0, titleFrames_ = 0;
     std::chrono::steady_clock::time_point lastTitle_ = std::chrono::steady_clock::now();
@@ -213,6 +220,7 @@ private:
 int runDesktop(const DesktopOptions& o) {
     try {
         const DesktopConfig config = loadDesktopConfig(o.config);
+        const input::InputConfig input = input::loadInputConfig(o.config, {}, config.canvas.width, config.canvas.height);
         std::unique_ptr<GlfwWindow> window;
         std::unique_ptr<HeadlessEgl> headless;
         GlContext* context = nullptr;
@@ -225,7 +233,7 @@ int runDesktop(const DesktopOptions& o) {
             context = headless.get();
         }
         if (!o.dump.empty()) std::filesystem::create_directories(o.dump);
-        Desktop desktop(config, *context, window.get());
+        Desktop desktop(config, input, *context, window.get());
         spdlog::info("{}", kDesktopKeys);
         const uint64_t limit = window ? o.frames : std::max<uint64_t>(1, o.frames);
         while (limit == 0 || desktop.frames() < limit) {

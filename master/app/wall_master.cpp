@@ -11,6 +11,8 @@
 #include "core/error.h"
 #include "journal/journal.h"
 #include "session/session_runner.h"
+#include "input/input_hub.h"
+#include "app/touch_input.h"
 #include "tools/source_image.h"
 
 #include <nlohmann/json.hpp>
@@ -20,6 +22,7 @@
 #include <ctime>
 #include <fstream>
 #include <thread>
+#include <utility>
 
 namespace npr {
 
@@ -66,6 +69,8 @@ public:
             double x, y;
             window_.cursor(x, y);
             const glm::vec2 p = toCanvas(x, y);
+            stamp();
+            mouseDown_ = pressed;
             if (pressed) {
                 contacts_.down(kMouse, p, 0);
                 if (recorder_) recorder_->contactDown(kMouseSource, kMouse, p, 0);
@@ -75,6 +80,8 @@ public:
             }
         };
         window_.onCursor = [this](double x, double y) {
+            if (!mouseDown_) return;
+            stamp();
             const glm::vec2 p = toCanvas(x, y);
             contacts_.move(kMouse, p);
             if (recorder_) recorder_->contactMove(kMouseSource, kMouse, p);
@@ -82,6 +89,8 @@ public:
     }
     static constexpr int kMouseSource = 1;
     ContactTools& contacts() { return contacts_; }
+    /// When the oldest mouse event since the last call was read (0: none).
+    uint64_t takeInputMicros() { return std::exchange(inputMicros_, 0); }
     void setRecorder(InputRecorder* recorder) { recorder_ = recorder; }
     bool closed() const { return window_.shouldClose(); }
     void pollEvents() { window_.pollEvents(); }
@@ -98,6 +107,11 @@ public:
 
 private:
     static constexpr uint32_t kMouse = 1000; // beside the session's contacts
+    void stamp() {
+        if (!inputMicros_) inputMicros_ = input::monotonicMicros();
+    }
+    uint64_t inputMicros_ = 0;
+    bool mouseDown_ = false;
     static WindowOptions windowOptions(const DesktopConfig& c) {
         WindowOptions w = c.window;
         w.vsync = false; // the wall's rate paces the master
@@ -190,6 +204,12 @@ int runWallMaster(const WallMasterOptions& o) {
         broadcaster.logState(*canvas); // the hash log starts with the state the wall starts from
         std::unique_ptr<Journal> journal;
         if (view && resumed) view->contacts().restore(resumed->contacts[MasterView::kMouseSource]);
+        // Touch: the config's sources, and the mouse in the tiles' windows.
+        const input::InputConfig inputConfig = input::loadInputConfig(o.config, wall.calibration.touch, wall.canvasWidth, wall.canvasHeight);
+        TouchInput touch(*canvas, inputConfig);
+        if (resumed) touch.contacts().restore(resumed->contacts[TouchInput::kSource]);
+        if (inputConfig.windows)
+            broadcaster.setInputHandler([&touch](const InputMessage& m) { touch.fromWindow(m); });
         const fs::path journalDir = !o.resume.empty() ? o.resume : wall.journalDir;
         if (!journalDir.empty() && o.resume.empty() && hasJournal(journalDir)) {
             // A fresh start never overwrites a painting: the old journal is kept beside.
@@ -208,9 +228,11 @@ int runWallMaster(const WallMasterOptions& o) {
             std::map<int, const ContactTools*> sources;
             if (runner) sources[0] = &runner->contacts();
             if (view) sources[MasterView::kMouseSource] = &view->contacts();
+            sources[TouchInput::kSource] = &touch.contacts();
             journal = std::make_unique<Journal>(journalDir, wall.checkpointSeconds, *canvas, sources, scene);
             if (runner) runner->setRecorder(journal.get(), 0);
             if (view) view->setRecorder(journal.get());
+            touch.setRecorder(journal.get());
             spdlog::info("journal in {} (checkpoint every {} s); after a crash: npr-master --config {} --resume {}", journalDir.string(),
                          wall.checkpointSeconds, o.config.string(), journalDir.string());
         }
@@ -225,20 +247,24 @@ int runWallMaster(const WallMasterOptions& o) {
         }
         spdlog::info("wall master: {} tile(s), {} Hz, {}", wall.tiles.size(), wall.rate,
                      frames ? std::to_string(frames) + " frames" : std::string("until stopped"));
+        touch.start();
         auto next = Clock::now();
         const uint64_t progressEvery = frames ? std::max<uint64_t>(1, frames / 10) : uint64_t(wall.rate * 10);
         uint64_t f = 0;
         for (; (frames == 0 || f < frames) && !gStop; ++f) {
+            uint64_t inputMicros = 0;
             if (view) {
                 view->pollEvents();
                 if (view->closed()) break;
+                inputMicros = view->takeInputMicros();
             }
             if (runner) runner->applyFrame(f);
+            inputMicros = oldest(inputMicros, touch.apply());
             const ChangeSet& changes = canvas->step();
             broadcaster.logState(*canvas);
             // Journaled before it is published: what the wall shows survives a crash.
             if (journal) journal->stepped(*canvas);
-            broadcaster.frame(*canvas, changes);
+            broadcaster.frame(*canvas, changes, inputMicros);
             if (view) view->show(changes, broadcaster.liveNodes());
             next += period;
             if (next < Clock::now()) next = Clock::now(); // behind: no catch-up burst
@@ -249,7 +275,8 @@ int runWallMaster(const WallMasterOptions& o) {
         }
         broadcaster.bye(*canvas);
         if (!o.save.empty()) saveDocument(*canvas, o.save);
-        const nlohmann::json stats = broadcaster.stats();
+        nlohmann::json stats = broadcaster.stats();
+        stats["input"] = touch.statsJson();
         if (!o.statsJson.empty()) {
             std::ofstream out(o.statsJson, std::ios::trunc);
             out << stats.dump(2) << "\n";

@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <random>
 
 namespace npr {
@@ -133,6 +134,23 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
         // Kept only when it is a small JSON object: it goes into the master's stats file.
         node.stats = s.json.size() <= 16384 ? nlohmann::json::parse(s.json, nullptr, false) : nlohmann::json();
         if (!node.stats.is_object()) node.stats = nullptr;
+        if (node.stats.is_object() && node.stats.contains("presentLatency")) {
+            const nlohmann::json& pairs = node.stats["presentLatency"];
+            if (pairs.is_array())
+                for (const auto& p : pairs)
+                    if (p.is_array() && p.size() == 2 && p[0].is_number_unsigned() && p[1].is_number_unsigned() && presentLatency_.size() < 1000000) {
+                        uint64_t& worst = presentLatency_[p[0].get<uint64_t>()];
+                        worst = std::max(worst, p[1].get<uint64_t>());
+                    }
+            node.stats.erase("presentLatency"); // summed up in the master's own stats
+        }
+        return;
+    }
+    case MessageType::Input: {
+        InputMessage input;
+        if (!decode(in.bytes, input, error)) break;
+        if (!known) break; // only from a node that said hello
+        if (onInput_) onInput_(input);
         return;
     }
     default: error = std::string("a ") + toString(m.type) + " message is not for the master";
@@ -193,6 +211,16 @@ void WallBroadcaster::bye(const Canvas& canvas) {
     serve(canvas, Clock::now() + std::chrono::milliseconds(300));
 }
 
+nlohmann::json WallBroadcaster::latencyJson() const {
+    std::vector<double> ms;
+    ms.reserve(presentLatency_.size());
+    for (const auto& [frame, micros] : presentLatency_) ms.push_back(double(micros) / 1000.0);
+    if (ms.empty()) return {{"frames", 0}, {"p50", nullptr}, {"p99", nullptr}, {"max", nullptr}, {"framePeriodMs", 1000.0 / config_.rate}};
+    std::sort(ms.begin(), ms.end());
+    const auto at = [&](double q) { return ms[std::min(ms.size() - 1, size_t(q * double(ms.size() - 1) + 0.5))]; };
+    return {{"frames", ms.size()}, {"p50", at(0.5)}, {"p99", at(0.99)}, {"max", ms.back()}, {"framePeriodMs", 1000.0 / config_.rate}};
+}
+
 nlohmann::json WallBroadcaster::stats() const {
     nlohmann::json nodes = nlohmann::json::array();
     for (const auto& [id, n] : nodes_)
@@ -203,6 +231,7 @@ nlohmann::json WallBroadcaster::stats() const {
             {"wireBytes", wireBytes_},
             {"snapshots", snapshots_},
             {"malformedMessages", malformed_},
+            {"inputToPresentMs", latencyJson()},
             {"refusedConnections", transport_.refusedConnections()},
             {"nodes", nodes}};
 }

@@ -5,6 +5,7 @@
 
 #include "broadcast/wire_view.h"
 #include "canvas/canvas.h"
+#include "protocol/message.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
 
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -43,6 +45,10 @@ public:
     /// Tells the nodes the wall is stopping.
     void bye(const Canvas& canvas);
 
+    /// Pointer input from tiles' windows (already in canvas pixels), handed on as it arrives.
+    using InputHandler = std::function<void(const InputMessage&)>;
+    void setInputHandler(InputHandler handler) { onInput_ = std::move(handler); }
+
     size_t liveNodes() const;
     /// Live nodes that have drawn a frame (they are in the barrier).
     size_t readyNodes() const;
@@ -62,6 +68,7 @@ private:
     void handle(const Canvas& canvas, const MasterTransport::Incoming& in);
     bool barrierMet(uint64_t frame) const;
     void updateLiveness();
+    nlohmann::json latencyJson() const;
 
     WallConfig config_;
     BroadcastOptions options_;
@@ -71,6 +78,10 @@ private:
     std::map<std::string, Node> nodes_; ///< by routing id
     uint32_t session_ = 0;
     std::ofstream hashLog_;
+    InputHandler onInput_;
+    /// Input to present per frame: the slowest tile's time from the input's read to its
+    /// present (nodes report [frame, microseconds] pairs with their stats).
+    std::map<uint64_t, uint64_t> presentLatency_;
     // Stats.
     uint64_t frames_ = 0, timeouts_ = 0, wireBytes_ = 0, snapshots_ = 0, malformed_ = 0;
     double barrierWaitMs_ = 0, barrierWaitMaxMs_ = 0;

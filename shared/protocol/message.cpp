@@ -5,6 +5,8 @@
 
 #include <xxhash.h>
 
+#include <cmath>
+
 namespace npr {
 
 const char* toString(MessageType type) {
@@ -19,6 +21,7 @@ const char* toString(MessageType type) {
     case MessageType::Stats: return "stats";
     case MessageType::Bye: return "bye";
     case MessageType::Pattern: return "pattern";
+    case MessageType::Input: return "input";
     }
     return "unknown";
 }
@@ -51,7 +54,7 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
     const uint32_t size = r.u32(), checksum = r.u32();
     if (magic != kWireMagic) return error = "not an npr wire message (bad magic)", false;
     if (version != kWireVersion) return error = "protocol version " + std::to_string(version) + ", this build speaks " + std::to_string(kWireVersion), false;
-    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Pattern)) return error = "unknown message type " + std::to_string(type), false;
+    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Input)) return error = "unknown message type " + std::to_string(type), false;
     if (size > kWireMaxPayload) return error = "payload of " + std::to_string(size) + " bytes exceeds the limit", false;
     if (size != bytes.size() - kWireHeaderSize)
         return error = "payload size " + std::to_string(size) + " does not match the " + std::to_string(bytes.size() - kWireHeaderSize) + " bytes received", false;
@@ -152,6 +155,29 @@ bool decode(std::span<const uint8_t> b, PatternMessage& o, std::string& e) {
     if (m.index < PatternMessage::kPatternEnd) return e = "pattern index " + std::to_string(m.index) + " is not a pattern", false;
     if (m.period < 2 || m.period > 1024 || m.shifts < 3 || m.shifts > 64)
         return e = "pattern period " + std::to_string(m.period) + " / shifts " + std::to_string(m.shifts) + " out of range", false;
+    o = m;
+    return true;
+}
+
+std::vector<uint8_t> encode(const InputMessage& m) {
+    return build(MessageType::Input, [&](ByteWriter& w) {
+        w.u32(m.node), w.u32(m.contact), w.u8(uint8_t(m.state));
+        w.f32(m.x), w.f32(m.y);
+    });
+}
+
+bool decode(std::span<const uint8_t> b, InputMessage& o, std::string& e) {
+    InputMessage m;
+    uint8_t state = 0;
+    if (!parse(b, MessageType::Input, 17, e, [&](ByteReader& r) {
+            m.node = r.u32(), m.contact = r.u32(), state = r.u8();
+            m.x = r.f32(), m.y = r.f32();
+        }))
+        return false;
+    if (state > 2) return e = "input state " + std::to_string(state) + " is not down, move or up", false;
+    if (!std::isfinite(m.x) || !std::isfinite(m.y) || std::abs(m.x) > 1e7f || std::abs(m.y) > 1e7f)
+        return e = "input position is not a canvas position", false;
+    m.state = InputMessage::State(state);
     o = m;
     return true;
 }

@@ -26,6 +26,7 @@ enum class MessageType : uint16_t {
     Stats = 8,
     Bye = 9, ///< the master is stopping: nodes write what they were asked to and exit
     Pattern = 10, ///< npr-calibrate capture: show a structured-light pattern (READY answers)
+    Input = 11,   ///< a node's window: the pointer, in canvas pixels, for the master's tools
 };
 const char* toString(MessageType type);
 
@@ -84,6 +85,18 @@ struct PatternMessage {
 };
 std::vector<uint8_t> encode(const PatternMessage& m);
 bool decode(std::span<const uint8_t> bytes, PatternMessage& out, std::string& error);
+
+/// The mouse (or the desktop's pointer emulation of a touch) in a tile's window, mapped to
+/// canvas pixels through the tile's rectangle and calibration.
+struct InputMessage {
+    enum class State : uint8_t { Down = 0, Move = 1, Up = 2 };
+    uint32_t node = 0;
+    uint32_t contact = 0; ///< a new number for every press
+    State state = State::Move;
+    float x = 0, y = 0;
+};
+std::vector<uint8_t> encode(const InputMessage& m);
+bool decode(std::span<const uint8_t> bytes, InputMessage& out, std::string& error);
 
 /// An empty request; the node is known by its connection.
 struct SnapshotRequestMessage {

@@ -18,6 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     npr::StatsMessage st;
     npr::ByeMessage by;
     npr::SnapshotRequestMessage rq;
+    npr::InputMessage in;
     if (npr::decode(bytes, st, error) && npr::encode(st).size() != size) std::abort();
     if (npr::decode(bytes, by, error) && npr::encode(by).size() != size) std::abort();
     if (npr::decode(bytes, rq, error) && npr::encode(rq).size() != size) std::abort();
@@ -25,5 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (npr::decode(bytes, r, error) && npr::encode(r).size() != size) std::abort();
     if (npr::decode(bytes, s, error) && npr::encode(s).size() != size) std::abort();
     if (npr::decode(bytes, b, error) && npr::encode(b).size() != size) std::abort();
+    if (npr::decode(bytes, in, error)) {
+        const auto again = npr::encode(in);
+        if (again.size() != size || !std::equal(again.begin(), again.end(), data)) std::abort();
+    }
     return 0;
 }

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace npr {
 namespace {
 
@@ -32,6 +34,20 @@ TEST(Message, FixedMessagesRoundTrip) {
     HeartbeatMessage beat{2, 99}, b2;
     ASSERT_TRUE(decode(encode(beat), b2, error)) << error;
     EXPECT_EQ(b2.microseconds, 99u);
+    InputMessage input{3, 17, InputMessage::State::Up, 1234.5f, 99.25f}, in2;
+    ASSERT_TRUE(decode(encode(input), in2, error)) << error;
+    EXPECT_EQ(in2.node, 3u);
+    EXPECT_EQ(in2.contact, 17u);
+    EXPECT_EQ(in2.state, InputMessage::State::Up);
+    EXPECT_FLOAT_EQ(in2.x, 1234.5f);
+    EXPECT_FLOAT_EQ(in2.y, 99.25f);
+    // A state that is not one, and a position that is not a place, are refused.
+    auto bad = encode(input);
+    bad[kWireHeaderSize + 8] = 7;
+    bad = frameMessage(MessageType::Input, std::span(bad).subspan(kWireHeaderSize));
+    EXPECT_FALSE(decode(bad, in2, error));
+    EXPECT_NE(error.find("input state 7"), std::string::npos);
+    EXPECT_FALSE(decode(encode(InputMessage{3, 1, InputMessage::State::Move, std::nanf(""), 0}), in2, error));
 }
 
 TEST(Message, BrokenMessagesAreRefusedWithAReason) {
