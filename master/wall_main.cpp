@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     CLI::App app{"npr-wall: runs a whole wall on this machine: npr-master and one npr-render-node per tile of the config,\n"
                  "restarting a node that dies. On a real cluster run the same binaries one per machine (docs/DEPLOY.md).\n"
                  "Example: npr-wall --config configs/small-2x2.json --session configs/sessions/figure1.json --headless --out out/wall"};
-    std::filesystem::path config, session, out;
+    std::filesystem::path config, session, out, save;
     bool headless = false, stats = false, reference = false, trace = false;
     uint64_t frames = 0;
     std::string level = "info";
@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
     app.add_option("--frames", frames, "Frames to run (default: the session's length; without a session, until Ctrl-C)");
     app.add_flag("--headless", headless, "No windows: every tile renders offscreen");
     app.add_option("--out", out, "Write each tile's last frame (tile-ID.png), wall.png and master-stats.json here");
-    app.add_flag("--stats", stats, "Print the wall's statistics at the end");
+    app.add_flag("--stats", stats, "Print the wall's statistics at the end (JSON on stdout; input to present, p50 and p99, on stderr)");
+    app.add_option("--save", save, "The master writes the final canvas here as a document folder");
     app.add_flag("--reference", reference, "Also run a node drawing the whole canvas at canvas resolution (reference.png in --out)");
     app.add_flag("--trace", trace, "With --out: the master's state hash per frame (master.hash) and every tile's presented frames (present-ID.log)");
     app.add_option("--start-delay", startDelay, "Longest wait for the tiles to join before the first frame, seconds")->default_val(10);
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
         if (!session.empty()) masterArgs.insert(masterArgs.end(), {"--session", session.string()});
         if (frames) masterArgs.insert(masterArgs.end(), {"--frames", std::to_string(frames)});
         if (headless) masterArgs.push_back("--headless");
+        if (!save.empty()) masterArgs.insert(masterArgs.end(), {"--save", save.string()});
         const auto statsFile = (out.empty() ? std::filesystem::temp_directory_path() / ("npr-wall-" + std::to_string(getpid()) + ".json")
                                             : out / "master-stats.json");
         masterArgs.insert(masterArgs.end(), {"--stats-json", statsFile.string()});
@@ -219,6 +221,14 @@ int main(int argc, char** argv) {
             for (const auto& p : nodes) restarts += p.restarts;
             masterStats["nodeRestarts"] = restarts;
             std::printf("%s\n", masterStats.dump(2).c_str());
+            const nlohmann::json& l = masterStats.is_object() && masterStats.contains("inputToPresentMs") ? masterStats["inputToPresentMs"] : nlohmann::json();
+            if (l.is_object() && l.value("frames", 0) > 0)
+                spdlog::info("input to present over {} frame(s) with input: p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms (a frame is {:.1f} ms; goal: "
+                             "at most two)",
+                             l["frames"].get<int>(), l["p50"].get<double>(), l["p99"].get<double>(), l["max"].get<double>(),
+                             l["framePeriodMs"].get<double>());
+            else
+                spdlog::info("input to present: no input reached the wall");
         }
         return WIFEXITED(masterStatus) ? WEXITSTATUS(masterStatus) : 1;
     } catch (const npr::InputError& e) {

@@ -120,6 +120,12 @@ add_test(NAME gui.desktop_xvfb
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/desktop_xvfb.sh $<TARGET_FILE:npr-master>
                  ${PROJECT_SOURCE_DIR}/configs/desktop.json ${CMAKE_CURRENT_BINARY_DIR}/gui)
 set_tests_properties(gui.desktop_xvfb PROPERTIES LABELS gui TIMEOUT 300 ENVIRONMENT "${NPR_GL_ENV}")
+# Tile windows of a simulated wall: the mouse in one is forwarded by its node to the master.
+add_test(NAME gui.wall_windows_xvfb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/wall_windows_xvfb.sh $<TARGET_FILE:npr-wall>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/wall_windows.json ${CMAKE_CURRENT_SOURCE_DIR}/data/touch_session.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/gui-wall)
+set_tests_properties(gui.wall_windows_xvfb PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "${NPR_GL_ENV}")
 
 if(NPR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
