@@ -8,7 +8,7 @@ wall=$1 config=$2 session=$3 out=$4
 rm -rf "$out"
 mkdir -p "$out"
 display=":$((100 + ($$ + 200) % 400))"
-Xvfb "$display" -screen 0 1600x1200x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
+Xvfb "$display" -screen 0 2000x1200x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
 xvfb=$!
 pid=""
 cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; kill "$xvfb" 2>/dev/null; true; }
@@ -27,6 +27,10 @@ for _ in $(seq 1200); do
   sleep 0.1
 done
 [ -n "$wid" ] || { echo "no tile window appeared"; cat "$out/wall.log"; exit 1; }
+# No window manager places the windows: the master's own would cover the tiles' corner. Move
+# the tile's window where nothing else is, on top.
+xdotool windowmove "$wid" 1600 100
+xdotool windowraise "$wid"
 sleep 1
 xdotool mousemove --window "$wid" 40 60 mousedown 1
 for x in $(seq 40 10 300); do xdotool mousemove --window "$wid" "$x" 120; sleep 0.03; done
