@@ -27,7 +27,7 @@ target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main np
 gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Touch input: descriptors and recordings of real digitizers (tests/data/fixtures/hid), TUIO.
-add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp input/tuio_test.cpp)
+add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp input/tuio_test.cpp input/input_config_test.cpp)
 target_include_directories(npr_input_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_input_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(npr_input_tests PRIVATE npr_input GTest::gtest_main npr_warnings PkgConfig::LIBLO)
@@ -166,6 +166,26 @@ set_tests_properties(cli.wall_help PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
 add_test(NAME cli.render_node_unknown_tile COMMAND npr-render-node --config ${PROJECT_SOURCE_DIR}/configs/small-2x2.json --tile 9 --headless)
 set_tests_properties(cli.render_node_unknown_tile PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "small-2x2.json: has no tile 9 \\(its tiles: 0, 1, 2, 3\\)"
   ENVIRONMENT "${NPR_GL_ENV}")
+
+# npr-input: the JSON it prints is a contract (docs/INPUT.md).
+set(hid ${CMAKE_CURRENT_SOURCE_DIR}/data/fixtures/hid)
+add_test(NAME cli.input_help COMMAND npr-input dump --help)
+set_tests_properties(cli.input_help PROPERTIES PASS_REGULAR_EXPRESSION "--hid-descriptor.*--hid-replay.*--hid-device.*--tuio")
+add_test(NAME cli.input_descriptor COMMAND npr-input dump --hid-descriptor ${hid}/egalax_0eef_790a.txt)
+set_tests_properties(cli.input_descriptor PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"touch\": {.*\"application\": \"Touch Screen\".*\"contactsPerReport\": 5.*\"scanTime\": {")
+add_test(NAME cli.input_replay COMMAND npr-input dump --hid-replay ${hid}/3m_0596_0506.synthetic.hid --fast)
+set_tests_properties(cli.input_replay PROPERTIES PASS_REGULAR_EXPRESSION
+  "{\"t\":0.008,\"contacts\":\\[{\"id\":1,\"x\":8191,\"y\":8191,\"nx\":0.249977,\"ny\":0.249977,\"state\":\"down\",\"confidence\":1,\"pressure\":null")
+add_test(NAME cli.input_bad_descriptor COMMAND npr-input dump --hid-descriptor ${hid}/README.md)
+set_tests_properties(cli.input_bad_descriptor PROPERTIES PASS_REGULAR_EXPRESSION "README.md: report descriptor byte [0-9]+: ")
+add_test(NAME cli.input_bad_descriptor_exit COMMAND npr-input dump --hid-descriptor ${hid}/README.md)
+set_tests_properties(cli.input_bad_descriptor_exit PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.input_no_device COMMAND npr-input dump --hid-device dead:beef)
+set_tests_properties(cli.input_no_device PROPERTIES PASS_REGULAR_EXPRESSION "dead:beef: no touch screen or touch pad with this id is connected")
+add_test(NAME cli.input_list COMMAND npr-input list)
+set_tests_properties(cli.input_help cli.input_descriptor cli.input_replay cli.input_bad_descriptor cli.input_bad_descriptor_exit
+                     cli.input_no_device cli.input_list PROPERTIES LABELS cli)
 
 # npr-calibrate and the render node's patterns.
 set(fixtures ${CMAKE_CURRENT_SOURCE_DIR}/data/fixtures/calibration)

@@ -7,6 +7,7 @@
 #include "wall/wall_config.h"
 #include "zip_archive.h"
 
+#include <cmath>
 #include <fstream>
 #include <thread>
 
@@ -105,6 +106,33 @@ TEST(TileCalibration, ConfigProblemsAreReportedTogether) {
         EXPECT_NE(m.find("wall.calibration.mpcdi must be a path"), std::string::npos) << m;
         EXPECT_NE(m.find("sensorToCanvas must be 9 numbers"), std::string::npos) << m;
     }
+}
+
+// A mouse in a tile's window lands on the canvas where that pixel shows it: plain tiles by
+// their rectangle, calibrated ones back through their warp (homography or lookup map).
+TEST(TileCalibration, FramebufferPointsMapBackToTheCanvas) {
+    TileConfig tile;
+    tile.x = 100, tile.y = 50, tile.width = 400, tile.height = 300;
+    auto p = framebufferToCanvas(nullptr, tile, 0.5, 0.25);
+    ASSERT_TRUE(p);
+    EXPECT_FLOAT_EQ((*p)[0], 300);
+    EXPECT_FLOAT_EQ((*p)[1], 125);
+    PassCalibration h;
+    h.warp = PassCalibration::Warp::Homography;
+    h.homography = {0.5f, 0, 0.25f, 0, 0.5f, 0, 0, 0, 1}; // the projector shows the region shrunk
+    p = framebufferToCanvas(&h, tile, 1.0, 1.0);
+    ASSERT_TRUE(p);
+    EXPECT_FLOAT_EQ((*p)[0], 100 + 0.75f * 400);
+    EXPECT_FLOAT_EQ((*p)[1], 50 + 0.5f * 300);
+    PassCalibration m;
+    m.warp = PassCalibration::Warp::Map;
+    m.mapWidth = 2, m.mapHeight = 1;
+    m.map = {0.1f, 0.2f, std::nanf(""), std::nanf("")}; // the right half is dark
+    p = framebufferToCanvas(&m, tile, 0.2, 0.5);
+    ASSERT_TRUE(p);
+    EXPECT_FLOAT_EQ((*p)[0], 100 + 0.1f * 400);
+    EXPECT_FLOAT_EQ((*p)[1], 50 + 0.2f * 300);
+    EXPECT_FALSE(framebufferToCanvas(&m, tile, 0.8, 0.5)); // no canvas there
 }
 
 } // namespace
