@@ -10,3 +10,6 @@ target_link_libraries(bench_wire PRIVATE npr_canvas npr_node npr_render benchmar
 target_link_libraries(bench_wire PRIVATE PkgConfig::ZSTD)
 add_executable(bench_calibration bench_calibration.cpp)
 target_link_libraries(bench_calibration PRIVATE npr_node npr_calibration npr_render benchmark::benchmark npr_warnings)
+add_executable(bench_input bench_input.cpp)
+target_compile_definitions(bench_input PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_input PRIVATE npr_input benchmark::benchmark npr_warnings)
