@@ -11,6 +11,7 @@ add_library(npr_input STATIC
   input/tuio.cpp
   input/input_config.cpp
   input/input_hub.cpp
+  input/touch_points.cpp
 )
 target_include_directories(npr_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_input

@@ -27,7 +27,8 @@ target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main np
 gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Touch input: descriptors and recordings of real digitizers (tests/data/fixtures/hid), TUIO.
-add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp input/tuio_test.cpp input/input_config_test.cpp)
+add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp input/tuio_test.cpp input/input_config_test.cpp
+  input/touch_points_test.cpp)
 target_include_directories(npr_input_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_input_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(npr_input_tests PRIVATE npr_input GTest::gtest_main npr_warnings PkgConfig::LIBLO)
@@ -184,8 +185,12 @@ set_tests_properties(cli.input_bad_descriptor_exit PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.input_no_device COMMAND npr-input dump --hid-device dead:beef)
 set_tests_properties(cli.input_no_device PROPERTIES PASS_REGULAR_EXPRESSION "dead:beef: no touch screen or touch pad with this id is connected")
 add_test(NAME cli.input_list COMMAND npr-input list)
+add_test(NAME cli.input_points
+         COMMAND ${CMAKE_COMMAND} -DINPUT=$<TARGET_FILE:npr-input> -DCALIBRATE=$<TARGET_FILE:npr-calibrate> -DMASTER=$<TARGET_FILE:npr-master>
+                 -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/wall_2x2.json -DREPLAY=${CMAKE_CURRENT_SOURCE_DIR}/data/touch_targets.elo.hid
+                 -DOUT=${out}/points -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/input_points.cmake)
 set_tests_properties(cli.input_help cli.input_descriptor cli.input_replay cli.input_bad_descriptor cli.input_bad_descriptor_exit
-                     cli.input_no_device cli.input_list PROPERTIES LABELS cli)
+                     cli.input_no_device cli.input_list cli.input_points PROPERTIES LABELS cli)
 
 # npr-calibrate and the render node's patterns.
 set(fixtures ${CMAKE_CURRENT_SOURCE_DIR}/data/fixtures/calibration)
