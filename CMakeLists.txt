@@ -57,6 +57,6 @@ if(NPR_BUILD_TESTS)
 endif()
 
 # cmake --install: the three programs, the configs, sessions and pictures (docs/DEPLOY.md).
-install(TARGETS npr-master npr-wall npr-render-node npr-calibrate RUNTIME DESTINATION bin)
+install(TARGETS npr-master npr-wall npr-render-node npr-calibrate npr-input RUNTIME DESTINATION bin)
 install(DIRECTORY configs assets DESTINATION share/npr-wall)
 install(DIRECTORY deploy/systemd DESTINATION share/npr-wall)
