@@ -141,33 +141,26 @@ void ContactTracker::update(const AssembledFrame& frame, TouchFrame& out) {
             active_.erase(it);
         }
     }
-    if (notSeenMeansUp_) {
-        for (auto it = active_.begin(); it != active_.end();) {
-            if (it->seen) {
-                ++it;
-                continue;
-            }
-            TouchContact up = it->last;
-            up.state = ContactState::Up;
-            out.contacts.push_back(up);
-            it = active_.erase(it);
+    if (notSeenMeansUp_) lift([](const Active& a) { return !a.seen; }, out);
+}
+
+template <class F> void ContactTracker::lift(F&& which, TouchFrame& out) {
+    for (auto it = active_.begin(); it != active_.end();) {
+        if (!which(*it)) {
+            ++it;
+            continue;
         }
+        TouchContact up = it->last; // where it was last seen: the device never said
+        up.state = ContactState::Up;
+        out.contacts.push_back(up);
+        it = active_.erase(it);
     }
 }
 
 bool ContactTracker::expire(double seconds, TouchFrame& out) {
     out.contacts.clear();
     out.t = seconds;
-    for (auto it = active_.begin(); it != active_.end();) {
-        if (seconds - it->lastSeen <= options_.releaseTimeout) {
-            ++it;
-            continue;
-        }
-        TouchContact up = it->last;
-        up.state = ContactState::Up;
-        out.contacts.push_back(up);
-        it = active_.erase(it);
-    }
+    lift([&](const Active& a) { return seconds - a.lastSeen > options_.releaseTimeout; }, out);
     return !out.contacts.empty();
 }
 

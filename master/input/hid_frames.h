@@ -88,6 +88,8 @@ private:
         TouchContact last;
     };
     TouchContact contact(const RawContact& c, Active& a, ContactState state, double t);
+    /// Releases the active contacts `which(a)` picks (the device never released them).
+    template <class F> void lift(F&& which, TouchFrame& out);
 
     TouchLayout layout_;
     TrackerOptions options_;

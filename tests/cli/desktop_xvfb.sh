@@ -5,14 +5,8 @@ set -euo pipefail
 master=$1 config=$2 out=$3
 rm -rf "$out"
 mkdir -p "$out"
-display=":$((100 + $$ % 400))"
-Xvfb "$display" -screen 0 1600x1200x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
-xvfb=$!
-pid=""
-cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; kill "$xvfb" 2>/dev/null; true; }
-trap cleanup EXIT
-export DISPLAY=$display
-for _ in $(seq 50); do xdotool getdisplaygeometry >/dev/null 2>&1 && break; sleep 0.1; done
+. "$(dirname "$0")/xvfb.sh"
+xvfb_start "$out" 0 1600x1200
 
 "$master" --config "$config" --save "$out/doc" >"$out/master.log" 2>&1 &
 pid=$!

@@ -7,14 +7,8 @@ set -euo pipefail
 wall=$1 config=$2 session=$3 out=$4
 rm -rf "$out"
 mkdir -p "$out"
-display=":$((100 + ($$ + 200) % 400))"
-Xvfb "$display" -screen 0 2000x1200x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
-xvfb=$!
-pid=""
-cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; kill "$xvfb" 2>/dev/null; true; }
-trap cleanup EXIT
-export DISPLAY=$display
-for _ in $(seq 50); do xdotool getdisplaygeometry >/dev/null 2>&1 && break; sleep 0.1; done
+. "$(dirname "$0")/xvfb.sh"
+xvfb_start "$out" 200 2000x1200
 
 "$wall" --config "$config" --session "$session" --frames 100000 --out "$out/wall" --save "$out/doc" >"$out/wall.log" 2>&1 &
 pid=$!
