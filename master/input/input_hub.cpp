@@ -7,6 +7,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 namespace npr::input {
 
 struct InputHub::Source {
@@ -16,6 +18,7 @@ struct InputHub::Source {
     std::thread thread;
     std::atomic<uint64_t> frames{0}, contacts{0}, failures{0};
     std::atomic<bool> running{false};
+    std::vector<CanvasTouch> down; ///< its contacts down now (under the hub's mutex)
 };
 
 glm::vec2 InputHub::map(const std::array<double, 9>& h, double nx, double ny) {
@@ -49,8 +52,27 @@ void InputHub::push(Source& s, const TouchFrame& frame) {
     for (const TouchContact& c : frame.contacts) {
         if (c.kind != ContactKind::Finger && !s.config.objects) continue;
         ++s.contacts;
-        queue_.push_back({s.tag << 24 | (c.id & 0xffffffu), c.state, map(s.config.toCanvas, c.nx, c.ny), s.config.user, frame.readMicros});
+        const CanvasTouch t{s.tag << 24 | (c.id & 0xffffffu), c.state, map(s.config.toCanvas, c.nx, c.ny), s.config.user, frame.readMicros};
+        queue_.push_back(t);
+        auto it = std::find_if(s.down.begin(), s.down.end(), [&](const CanvasTouch& d) { return d.key == t.key; });
+        if (t.state == ContactState::Up) {
+            if (it != s.down.end()) s.down.erase(it);
+        } else if (it == s.down.end()) {
+            s.down.push_back(t);
+        } else {
+            *it = t;
+        }
     }
+}
+
+void InputHub::releaseAll(Source& s) {
+    std::lock_guard lock(mutex_);
+    for (CanvasTouch t : s.down) { // a source that failed mid-stroke: its strokes end where they were
+        t.state = ContactState::Up;
+        t.readMicros = monotonicMicros();
+        queue_.push_back(t);
+    }
+    s.down.clear();
 }
 
 void InputHub::pushWindow(uint32_t tag, uint32_t contact, ContactState state, glm::vec2 position, uint64_t readMicros) {
@@ -98,6 +120,7 @@ void InputHub::run(Source& s) {
         } catch (const std::exception& e) {
             ++s.failures;
             s.running = false;
+            releaseAll(s);
             if (!reported) spdlog::error("input: {}: {} (trying again every 2 s)", s.name, e.what());
             reported = true;
             for (int i = 0; i < 100 && !stop_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -57,6 +57,7 @@ private:
     struct Source;
     void run(Source& s);
     void push(Source& s, const TouchFrame& frame);
+    void releaseAll(Source& s);
 
     std::vector<std::unique_ptr<Source>> sources_;
     mutable std::mutex mutex_;
