@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
+#include <cstdio>
 #include <set>
 #include <sstream>
 
@@ -40,36 +40,50 @@ class Fixture : public ::testing::TestWithParam<const char*> {};
 TEST_P(Fixture, DescriptorMatchesTheIndependentSummary) {
     const fs::path file = kDir / (std::string(GetParam()) + ".txt");
     const HidDescriptor d = parseHidDescriptor(readDescriptorFile(file.string()), file.string());
-    const std::regex report(R"(#   (Input|Output|Feature) report id (\d+) \(app [^)]*\): (\d+) bytes)");
-    const std::regex field(R"(#      ([A-Za-z ]+): bit offset (\d+) size (\d+) logical (-?\d+)\.\.(-?\d+)(?: physical (-?\d+)\.\.(-?\d+) unit 0x([0-9a-f]+) exp (-?\d+))?)");
+    // Parsed with sscanf: std::regex trips GCC 12's maybe-uninitialized warning under the
+    // sanitizers' -O1.
     ReportType type = ReportType::Input;
     int id = -1;
     int reports = 0, fields = 0;
     for (const std::string& l : lines(file)) {
-        std::smatch m;
-        if (std::regex_search(l, m, report)) {
-            type = m[1] == "Input" ? ReportType::Input : m[1] == "Output" ? ReportType::Output : ReportType::Feature;
-            id = std::stoi(m[2]);
+        char kind[16] = {};
+        int reportId = 0;
+        unsigned bytes = 0;
+        const size_t colon = l.find("): ");
+        if (std::sscanf(l.c_str(), "#   %15s report id %d (app", kind, &reportId) == 2 && colon != std::string::npos &&
+            std::sscanf(l.c_str() + colon + 3, "%u bytes", &bytes) == 1) {
+            const std::string k = kind;
+            type = k == "Input" ? ReportType::Input : k == "Output" ? ReportType::Output : ReportType::Feature;
+            id = reportId;
             const HidReport* r = d.report(type, uint8_t(id));
             ASSERT_NE(r, nullptr) << l;
-            EXPECT_EQ(r->bytes(d.usesReportIds), uint32_t(std::stoul(m[3]))) << l;
+            EXPECT_EQ(r->bytes(d.usesReportIds), bytes) << l;
             ++reports;
-        } else if (std::regex_search(l, m, field)) {
-            ASSERT_GE(id, 0);
-            const HidField* f = firstField(d, type, uint8_t(id), m[1]);
-            ASSERT_NE(f, nullptr) << l;
-            EXPECT_EQ(f->bitOffset, std::stoul(m[2])) << l;
-            EXPECT_EQ(f->bitSize, std::stoul(m[3])) << l;
-            EXPECT_EQ(f->logicalMin, std::stoll(m[4])) << l;
-            EXPECT_EQ(f->logicalMax, std::stoll(m[5])) << l;
-            if (m[6].matched) {
-                EXPECT_EQ(f->physicalMin, std::stoll(m[6])) << l;
-                EXPECT_EQ(f->physicalMax, std::stoll(m[7])) << l;
-                EXPECT_EQ(f->unit, std::stoul(m[8], nullptr, 16)) << l;
-                EXPECT_EQ(f->unitExponent, std::stoi(m[9])) << l;
-            }
-            ++fields;
+            continue;
         }
+        const size_t at = l.find(": bit offset ");
+        if (l.rfind("#      ", 0) != 0 || at == std::string::npos) continue;
+        const std::string name = l.substr(7, at - 7);
+        unsigned offset = 0, size = 0, unit = 0;
+        long long lmin = 0, lmax = 0, pmin = 0, pmax = 0;
+        int exponent = 0;
+        const int n = std::sscanf(l.c_str() + at + 2, "bit offset %u size %u logical %lld..%lld physical %lld..%lld unit 0x%x exp %d", &offset,
+                                  &size, &lmin, &lmax, &pmin, &pmax, &unit, &exponent);
+        ASSERT_GE(n, 4) << l;
+        ASSERT_GE(id, 0);
+        const HidField* f = firstField(d, type, uint8_t(id), name);
+        ASSERT_NE(f, nullptr) << l;
+        EXPECT_EQ(f->bitOffset, offset) << l;
+        EXPECT_EQ(f->bitSize, size) << l;
+        EXPECT_EQ(f->logicalMin, lmin) << l;
+        EXPECT_EQ(f->logicalMax, lmax) << l;
+        if (n == 8) {
+            EXPECT_EQ(f->physicalMin, pmin) << l;
+            EXPECT_EQ(f->physicalMax, pmax) << l;
+            EXPECT_EQ(f->unit, unit) << l;
+            EXPECT_EQ(f->unitExponent, exponent) << l;
+        }
+        ++fields;
     }
     EXPECT_GE(reports, 1);
     EXPECT_GE(fields, 4);
