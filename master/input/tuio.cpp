@@ -219,16 +219,18 @@ struct TuioReceiver::Impl {
         if (alone) self->decoder.bundleStart(monotonicMicros());
         self->args.assign(size_t(std::max(argc, 0)), OscValue{});
         const std::string_view typeTags = types ? types : "";
+        // liblo's arguments point into the packet, 4-byte aligned at best: copied out, not
+        // read through its 8-byte union.
+        const auto read = [&](int i, auto& out) { std::memcpy(&out, static_cast<const void*>(argv[i]), sizeof out); };
         for (int i = 0; i < argc && size_t(i) < typeTags.size(); ++i) {
             OscValue& v = self->args[size_t(i)];
             switch (typeTags[size_t(i)]) {
-            case 'i': v.number = argv[i]->i; break;
-            case 'h': v.number = double(argv[i]->h); break;
-            case 'f': v.number = argv[i]->f; break;
-            case 'd': v.number = argv[i]->d; break;
-            case 't': v.number = double(argv[i]->t.sec) + double(argv[i]->t.frac) / 4294967296.0; break;
-            case 's': v.text = &argv[i]->s; break;
-            case 'S': v.text = &argv[i]->S; break;
+            case 'i': { int32_t x; read(i, x); v.number = x; break; }
+            case 'h': { int64_t x; read(i, x); v.number = double(x); break; }
+            case 'f': { float x; read(i, x); v.number = x; break; }
+            case 'd': { double x; read(i, x); v.number = x; break; }
+            case 't': { uint32_t t[2]; read(i, t); v.number = double(t[0]) + double(t[1]) / 4294967296.0; break; }
+            case 's': case 'S': v.text = reinterpret_cast<const char*>(argv[i]); break;
             default: break;
             }
         }
