@@ -52,7 +52,7 @@ std::string sceneJson(const NamedFiles& strokes, const NamedFiles& images, const
 class MasterView {
 public:
     MasterView(const DesktopConfig& config, Canvas& canvas, const NamedFiles& strokes, const NamedFiles& images,
-               const std::filesystem::path& background)
+               const std::filesystem::path& background, bool mouse)
         : window_(windowOptions(config)), canvas_(canvas), contacts_(canvas) {
         for (const auto& [name, file] : strokes) renderer_.addTextureFile(name, file, true);
         for (const auto& [name, file] : images) renderer_.addTextureFile(name, file, false);
@@ -64,6 +64,7 @@ public:
             }
         }
         mirror_.reset(canvas);
+        if (!mouse) return; // input.windows: false, the window only shows
         window_.onMouseButton = [this](int button, bool pressed) {
             if (button != 0) return;
             double x, y;
@@ -138,6 +139,7 @@ int runWallMaster(const WallMasterOptions& o) {
         const WallConfig wall = loadWallConfig(o.config);
         if (!wall.hasWall()) throw InputError(o.config, "has no wall section");
         const DesktopConfig desktop = loadDesktopConfig(o.config);
+        const input::InputConfig inputConfig = input::loadInputConfig(o.config, wall.calibration.touch, wall.canvasWidth, wall.canvasHeight);
         std::unique_ptr<Session> session;
         std::unique_ptr<Canvas> canvas;
         std::unique_ptr<SessionRunner> runner;
@@ -194,7 +196,7 @@ int runWallMaster(const WallMasterOptions& o) {
         std::unique_ptr<MasterView> view;
         if (!o.headless && GlfwWindow::displayAvailable()) {
             try {
-                view = std::make_unique<MasterView>(desktop, *canvas, strokes, images, backgroundImage);
+                view = std::make_unique<MasterView>(desktop, *canvas, strokes, images, backgroundImage, inputConfig.windows);
             } catch (const GlError& e) {
                 spdlog::warn("no master window ({}): running headless", e.what());
             }
@@ -205,7 +207,6 @@ int runWallMaster(const WallMasterOptions& o) {
         std::unique_ptr<Journal> journal;
         if (view && resumed) view->contacts().restore(resumed->contacts[MasterView::kMouseSource]);
         // Touch: the config's sources, and the mouse in the tiles' windows.
-        const input::InputConfig inputConfig = input::loadInputConfig(o.config, wall.calibration.touch, wall.canvasWidth, wall.canvasHeight);
         TouchInput touch(*canvas, inputConfig);
         if (resumed) touch.contacts().restore(resumed->contacts[TouchInput::kSource]);
         if (inputConfig.windows)
