@@ -138,9 +138,10 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
             const nlohmann::json& pairs = node.stats["presentLatency"];
             if (pairs.is_array())
                 for (const auto& p : pairs)
-                    if (p.is_array() && p.size() == 2 && p[0].is_number_unsigned() && p[1].is_number_unsigned() && presentLatency_.size() < 1000000) {
+                    if (p.is_array() && p.size() == 2 && p[0].is_number_unsigned() && p[1].is_number_unsigned()) {
                         uint64_t& worst = presentLatency_[p[0].get<uint64_t>()];
                         worst = std::max(worst, p[1].get<uint64_t>());
+                        if (presentLatency_.size() > 100000) presentLatency_.erase(presentLatency_.begin()); // the recent frames
                     }
             node.stats.erase("presentLatency"); // summed up in the master's own stats
         }

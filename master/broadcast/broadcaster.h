@@ -80,7 +80,8 @@ private:
     std::ofstream hashLog_;
     InputHandler onInput_;
     /// Input to present per frame: the slowest tile's time from the input's read to its
-    /// present (nodes report [frame, microseconds] pairs with their stats).
+    /// present (nodes report [frame, microseconds] pairs with their stats); the last 100000
+    /// frames with input.
     std::map<uint64_t, uint64_t> presentLatency_;
     // Stats.
     uint64_t frames_ = 0, timeouts_ = 0, wireBytes_ = 0, snapshots_ = 0, malformed_ = 0;

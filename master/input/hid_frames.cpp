@@ -9,6 +9,12 @@ namespace npr::input {
 
 // ---- the frame assembler ----------------------------------------------------------------
 
+namespace {
+// More contacts than any digitizer reports in a frame (Contact Count Maximum is 8 bits in
+// practice): a device that claims more, or never ends a frame, cannot grow one without bound.
+constexpr size_t kMaxFrameContacts = 256;
+} // namespace
+
 bool FrameAssembler::beginsFrame(const RawReport& r) const {
     if (r.contactCount > 0) {
         // A continuation report that repeats the count instead of writing 0 (some firmware):
@@ -31,7 +37,7 @@ void FrameAssembler::start(const RawReport& r, double seconds) {
     frame_.seconds = seconds;
     frame_.deviceSeconds = -1;
     pendingScan_ = r.scanTime;
-    remaining_ = r.contactCount;
+    remaining_ = std::min<int64_t>(r.contactCount, int64_t(kMaxFrameContacts));
     if (r.scanTime >= 0 && layout_.scanTimeModulo) {
         if (lastScan_ >= 0) {
             const uint64_t m = layout_.scanTimeModulo;
@@ -54,14 +60,14 @@ void FrameAssembler::take(const RawReport& r) {
     }
     // Without a count, an all-zero slot is unused (a lifted contact still has its id or position).
     for (const RawContact& s : r.slots)
-        if (s.tip || s.inRange || s.id != 0 || s.x != 0 || s.y != 0) frame_.contacts.push_back(s);
+        if ((s.tip || s.inRange || s.id != 0 || s.x != 0 || s.y != 0) && frame_.contacts.size() < kMaxFrameContacts) frame_.contacts.push_back(s);
 }
 
 bool FrameAssembler::complete(const RawReport& r) const {
     if (r.contactCount >= 0) return remaining_ <= 0;
     // Parallel reporting without a count: each report is a frame; serial (one slot a report):
     // the frame ends when the next one begins, or at a flush.
-    return layout_.slotsPerReport() > 1;
+    return layout_.slotsPerReport() > 1 || frame_.contacts.size() >= kMaxFrameContacts;
 }
 
 const AssembledFrame& FrameAssembler::finish() {

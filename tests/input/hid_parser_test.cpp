@@ -362,4 +362,21 @@ TEST(HidFrames, OneEuroFilterSmoothsJitterAndFollowsMotion) {
     EXPECT_NEAR(out, 0.5 + 15 * 0.02, 0.03);
 }
 
+TEST(HidFrames, ADeviceThatClaimsTooManyContactsCannotGrowAFrameForever) {
+    TouchOptions o;
+    o.slots = 2;
+    Pipeline p(touchScreen(o));
+    // A count of 8 (the descriptor allows it) and then only continuations: 4 reports finish it.
+    p.feed(touchReport(o, {{true, 1, 1, 1}, {true, 2, 2, 2}}, 8), 0.0);
+    for (int i = 0; i < 3; ++i) p.feed(touchReport(o, {{true, uint8_t(3 + 2 * i), 3, 3}, {true, uint8_t(4 + 2 * i), 4, 4}}, 0), 0.001);
+    ASSERT_EQ(p.frames.size(), 1u);
+    EXPECT_EQ(p.frames[0].contacts.size(), 8u);
+    // Serial reports with a new id each time and no scan time: a frame stops at 256 contacts.
+    TouchOptions serial;
+    serial.slots = 1, serial.contactCount = false;
+    Pipeline q(touchScreen(serial));
+    for (int i = 0; i < 600; ++i) q.feed(touchReport(serial, {{true, uint8_t(1 + i % 255), uint16_t(i), 1}}, 0), 0.0001 * i);
+    for (const TouchFrame& f : q.frames) EXPECT_LE(f.contacts.size(), 256u);
+}
+
 } // namespace
