@@ -42,6 +42,7 @@ add_library(npr_canvas STATIC
   app/headless.cpp
   app/run_stats.cpp
   app/render_canvas.cpp
+  app/export.cpp
   app/canvas_mirror.cpp
   app/desktop.cpp
   app/desktop_config.cpp

@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
     CLI::App app{std::string("npr-master: runs the NPR canvas (layers of rendering primitives over interaction buffers).\n"
                  "Desktop: npr-master --config configs/desktop.json (a window; the mouse paints).\n"
                  "Headless: npr-master --session configs/sessions/figure1.json --headless --save out/doc "
-                 "--stats-json out/stats.json --render out/figure1.png\n") + npr::kDesktopKeys};
+                 "--stats-json out/stats.json --render out/figure1.png\n"
+                 "Print: npr-master --document out/doc --render out/print.tif --size 16800x12600 (the primitives drawn again)\n") +
+                 npr::kDesktopKeys};
     std::filesystem::path config;
     std::filesystem::path dump;
     app.add_option("--dump", dump, "Desktop mode: write every presented frame to this folder (frame-NNNNNN.png)");
@@ -35,7 +37,10 @@ int main(int argc, char** argv) {
     app.add_option("--stats-json", options.statsJson, "Write run statistics (primitives per layer, step times, dirty tiles)");
     app.add_option("--render", options.render, "Render the end state to an image (PNG, EXR, ... by extension)");
     std::string size = "1400x1050";
-    app.add_option("--size", size, "Size of --render, WIDTHxHEIGHT")->default_val("1400x1050");
+    app.add_option("--size", size, "Size of --render, WIDTHxHEIGHT, up to 65536x65536 (above 4096 drawn in tiles: a print)")
+        ->default_val("1400x1050");
+    app.add_option("--document", options.document, "Render this saved document (a folder --save wrote) with --render and --size")
+        ->check(CLI::ExistingDirectory);
     app.add_option("--log-level", level, "trace, debug, info, warn, error")
         ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
     std::filesystem::path genKeys, hashLog, resume;
@@ -65,9 +70,9 @@ int main(int argc, char** argv) {
     }
     spdlog::set_level(spdlog::level::from_str(level));
     if (std::sscanf(size.c_str(), "%dx%d", &options.renderWidth, &options.renderHeight) != 2 ||
-        options.renderWidth <= 0 || options.renderHeight <= 0 || options.renderWidth > 16384 ||
-        options.renderHeight > 16384) {
-        spdlog::error("--size {}: expected WIDTHxHEIGHT, each 1..16384", size);
+        options.renderWidth <= 0 || options.renderHeight <= 0 || options.renderWidth > 65536 ||
+        options.renderHeight > 65536) {
+        spdlog::error("--size {}: expected WIDTHxHEIGHT, each 1..65536", size);
         return 2;
     }
 
@@ -112,6 +117,7 @@ int main(int argc, char** argv) {
     if (!config.empty() && !headless) {
         return npr::runDesktop({config, options.frames, options.save, options.render, dump});
     }
+    if (!options.document.empty() && options.session.empty()) return npr::runDocumentExport(options);
     if (options.session.empty()) {
         spdlog::error("nothing to do: give --config FILE or --session FILE --headless (see --help)");
         return 2;

@@ -61,6 +61,13 @@ target_compile_definitions(npr_gl_tests PRIVATE NPR_GOLDEN_DIR="${CMAKE_CURRENT_
 target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
+# The master's GL side: exports at any size.
+add_executable(npr_master_gl_tests master/export_test.cpp)
+target_include_directories(npr_master_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(npr_master_gl_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(npr_master_gl_tests PRIVATE npr_canvas GTest::gtest_main npr_warnings)
+gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
+
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
 foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config mpcdi_xml pfm mpcdi
                hid_descriptor hid_recording tuio)
@@ -96,6 +103,10 @@ add_test(NAME cli.bad_session_exit
 set_tests_properties(cli.bad_session_exit PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.help COMMAND npr-master --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--stats-json")
+add_test(NAME cli.document_export
+         COMMAND ${CMAKE_COMMAND} -DMASTER=$<TARGET_FILE:npr-master> -DSESSION=${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_session.json
+                 -DOUT=${out}/export -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/document_export.cmake)
+set_tests_properties(cli.document_export PROPERTIES LABELS cli ENVIRONMENT "${NPR_GL_ENV}")
 set_tests_properties(cli.headless_session cli.missing_session cli.missing_session_message cli.bad_session
                      cli.bad_session_exit cli.help PROPERTIES LABELS cli)
 

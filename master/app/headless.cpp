@@ -1,6 +1,7 @@
 // The headless run.
 #include "app/headless.h"
 
+#include "app/export.h"
 #include "app/render_canvas.h"
 #include "app/run_stats.h"
 #include "render/headless_egl.h"
@@ -15,6 +16,25 @@
 #include <fstream>
 
 namespace npr {
+
+namespace {
+constexpr int kOneTile = 4096; // larger renders go through the tiled export
+} // namespace
+
+int runDocumentExport(const HeadlessOptions& o) {
+    try {
+        const auto canvas = loadDocument(o.document);
+        if (o.render.empty()) throw InputError(o.document, "nothing to do with the document: give --render FILE --size WxH");
+        exportCanvas(*canvas, o.render, {o.renderWidth, o.renderHeight, kOneTile, {}, {}, {}});
+        return 0;
+    } catch (const InputError& e) {
+        spdlog::error("{}", e.what());
+        return 1;
+    } catch (const GlError& e) {
+        spdlog::error("rendering {}: {}", o.render.string(), e.what());
+        return 1;
+    }
+}
 
 int runHeadless(const HeadlessOptions& o) {
     try {
@@ -48,7 +68,10 @@ int runHeadless(const HeadlessOptions& o) {
             }
         }
         if (!o.save.empty()) saveDocument(canvas, o.save);
-        if (!o.render.empty()) {
+        if (!o.render.empty() && std::max(o.renderWidth, o.renderHeight) > kOneTile) {
+            exportCanvas(canvas, o.render, {o.renderWidth, o.renderHeight, kOneTile, session.strokeTextures, session.imageTextures,
+                                            session.backgroundImage});
+        } else if (!o.render.empty()) {
             const Image image = renderCanvasHeadless(canvas, o.renderWidth, o.renderHeight, session.strokeTextures, session.imageTextures,
                                                      session.backgroundImage);
             if (o.render.has_parent_path()) std::filesystem::create_directories(o.render.parent_path());

@@ -90,6 +90,47 @@ void writeImage(const std::filesystem::path& file, const Image& image) {
     if (!out->close()) throw InputError(file, "cannot finish writing: " + out->geterror());
 }
 
+struct ImageRowWriter::Impl {
+    std::unique_ptr<OIIO::ImageOutput> out;
+};
+
+ImageRowWriter::ImageRowWriter(const std::filesystem::path& file, int width, int height, int channels)
+    : impl_(new Impl), file_(file), width_(width), height_(height), channels_(channels) {
+    impl_->out = OIIO::ImageOutput::create(file.string());
+    if (!impl_->out) {
+        delete impl_;
+        throw InputError(file, "no image writer for this extension: " + OIIO::geterror());
+    }
+    OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+    if (file.extension() == ".tif" || file.extension() == ".tiff") spec.attribute("compression", "lzw");
+    if (!impl_->out->open(file.string(), spec)) {
+        const std::string error = impl_->out->geterror();
+        delete impl_;
+        throw InputError(file, "cannot open for writing: " + error);
+    }
+}
+
+ImageRowWriter::~ImageRowWriter() {
+    if (impl_->out) impl_->out->close();
+    delete impl_;
+}
+
+void ImageRowWriter::write(int rows, const uint8_t* pixels) {
+    if (rows <= 0 || next_ + rows > height_) throw InputError(file_, "rows past the image's end");
+    if (!impl_->out->write_scanlines(next_, next_ + rows, 0, OIIO::TypeDesc::UINT8, pixels))
+        throw InputError(file_, "cannot write rows " + std::to_string(next_) + ".." + std::to_string(next_ + rows) + ": " + impl_->out->geterror());
+    next_ += rows;
+}
+
+void ImageRowWriter::close() {
+    if (!impl_->out) return;
+    const bool ok = impl_->out->close();
+    const std::string error = ok ? "" : impl_->out->geterror();
+    impl_->out.reset();
+    if (!ok) throw InputError(file_, "cannot finish writing: " + error);
+    if (next_ != height_) throw InputError(file_, "only " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
+}
+
 Image decodeImage(std::span<const uint8_t> bytes, const std::string& name, int* bitsPerSample, size_t maxPixels) {
     OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
     auto in = OIIO::ImageInput::create(name, false, nullptr, &reader);

@@ -31,6 +31,27 @@ void readImageSize(const std::filesystem::path& file, int& width, int& height, i
 /// Throws InputError naming the file when it cannot be written.
 void writeImage(const std::filesystem::path& file, const Image& image);
 
+/// Writes an image too big to hold as floats a band of rows at a time (exports for print):
+/// 8 bits per sample (16 for TIFF and PNG would need the caller's floats; not offered).
+/// Rows must come top to bottom, every row once. Throws InputError naming the file.
+class ImageRowWriter {
+public:
+    ImageRowWriter(const std::filesystem::path& file, int width, int height, int channels);
+    ~ImageRowWriter();
+    ImageRowWriter(const ImageRowWriter&) = delete;
+    ImageRowWriter& operator=(const ImageRowWriter&) = delete;
+    /// `rows` rows of width * channels bytes each, starting at the next unwritten row.
+    void write(int rows, const uint8_t* pixels);
+    void close(); ///< finishes the file (the destructor does, without reporting errors)
+    int rowsWritten() const { return next_; }
+
+private:
+    struct Impl;
+    Impl* impl_;
+    std::filesystem::path file_;
+    int width_, height_, channels_, next_ = 0;
+};
+
 /// Decodes an image held in memory (a member of an archive); `name` picks the format by its
 /// extension and names the source in errors. `bitsPerSample`, when given, receives the
 /// file's sample depth (8, 16, 32). Refuses images over `maxPixels` before decoding them.
