@@ -37,6 +37,11 @@ add_library(npr_canvas STATIC
   tools/dab.cpp
   tools/source_image.cpp
   tools/tool_settings.cpp
+  interface/pie_menu.cpp
+  interface/palette.cpp
+  interface/interface.cpp
+  interface/interface_json.cpp
+  interface/interface_overlay.cpp
   session/session.cpp
   session/session_runner.cpp
   app/headless.cpp

@@ -3,10 +3,12 @@ add_library(npr_shared STATIC
   color/ryb.cpp
   core/hash.cpp
   image/image_io.cpp
+  image/text_atlas.cpp
   primitives/primitive.cpp
   primitives/primitive_table.cpp
   protocol/delta.cpp
   protocol/message.cpp
+  protocol/overlay.cpp
   protocol/snapshot.cpp
   transport/transport.cpp
   wall/wall_config.cpp
@@ -21,6 +23,7 @@ add_library(npr_render STATIC
   render/gl_program.cpp
   render/gpu_layer.cpp
   render/headless_egl.cpp
+  render/overlay_renderer.cpp
   render/pattern_renderer.cpp
   render/renderer.cpp
   render/warp_blend_pass.cpp

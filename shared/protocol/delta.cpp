@@ -13,8 +13,9 @@ static_assert(std::endian::native == std::endian::little, "the wire codecs copy 
 namespace {
 
 /// Header flags: which optional parts follow (absent lists cost nothing).
-enum : uint8_t { kHasLayers = 1, kHasParameters = 2, kHasHash = 4, kHasCreated = 8, kHasChanges = 16, kHasRemoved = 32 };
-constexpr uint8_t kKnownFlags = 63;
+enum : uint8_t { kHasLayers = 1, kHasParameters = 2, kHasHash = 4, kHasCreated = 8, kHasChanges = 16, kHasRemoved = 32,
+               kHasOverlay = 64 };
+constexpr uint8_t kKnownFlags = 127;
 constexpr size_t kHeader = 4 + 10 + 8 + 1;
 
 void finish(const wire::Writer& w, std::vector<uint8_t>& out) {
@@ -27,7 +28,7 @@ void finish(const wire::Writer& w, std::vector<uint8_t>& out) {
 void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
     using namespace wire;
     const size_t layers = d.layers ? d.layers->size() : 0;
-    const size_t worst = kWireHeaderSize + kHeader + 5 + layers * 10 + 12 + 5 + d.parameters.size() + 5 +
+    const size_t worst = kWireHeaderSize + kHeader + 5 + layers * 10 + 12 + 5 + d.parameters.size() + 5 + d.overlay.size() + 5 +
                          d.created.size() * kMaxCreated + 10 + d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5;
     out.resize(worst);
     Writer w{out.data() + kWireHeaderSize};
@@ -35,7 +36,7 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
     w.varint64(d.frame);
     w.u8(uint8_t((d.layers ? kHasLayers : 0) | (d.parameters.empty() ? 0 : kHasParameters) | (d.stateHash ? kHasHash : 0) |
                  (d.created.empty() ? 0 : kHasCreated) | (d.updated.empty() && d.removed.empty() ? 0 : kHasChanges) |
-                 (d.removed.empty() ? 0 : kHasRemoved)));
+                 (d.removed.empty() ? 0 : kHasRemoved) | (d.hasOverlay ? kHasOverlay : 0)));
     if (d.stateHash) w.u64(d.stateHash);
     if (d.layers) {
         w.varint(uint32_t(layers));
@@ -49,6 +50,10 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
     if (!d.parameters.empty()) {
         w.varint(uint32_t(d.parameters.size()));
         w.bytes(d.parameters.data(), d.parameters.size());
+    }
+    if (d.hasOverlay) {
+        w.varint(uint32_t(d.overlay.size()));
+        w.bytes(d.overlay.data(), d.overlay.size());
     }
     if (!d.created.empty()) w.varint(uint32_t(d.created.size()));
     RecordPredictor predictor;
@@ -131,6 +136,13 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
     if (out.hasParameters) {
         if (!count(1, "parameter byte", n)) return false;
         out.parameters.assign(r.p, r.p + n);
+        r.p += n;
+    }
+    out.hasOverlay = flags & kHasOverlay;
+    out.overlay.clear();
+    if (out.hasOverlay) {
+        if (!count(1, "overlay byte", n)) return false;
+        out.overlay.assign(r.p, r.p + n);
         r.p += n;
     }
     n = 0;

@@ -30,6 +30,8 @@ struct DeltaView {
     const std::vector<WireLayer>* layers = nullptr; ///< the whole list, when it or the look changed
     std::array<float, 3> background{1, 1, 1};       ///< RGB behind every layer (sent with the layers)
     std::span<const uint8_t> parameters;            ///< the parameter buffer, when it changed
+    bool hasOverlay = false;                        ///< the overlay changed: `overlay` is all of it
+    std::span<const uint8_t> overlay;               ///< encodeOverlay's bytes (empty: no interface)
     std::span<const Primitive> created;
     std::span<const uint32_t> createdLayer; ///< per created record; empty: all in `layer`
     uint32_t layer = 0;                     ///< the layer of the updates and removals
@@ -41,10 +43,11 @@ struct DeltaView {
 struct DeltaFrame {
     uint32_t session = 0;
     uint64_t frame = 0, stateHash = 0;
-    bool hasLayers = false, hasParameters = false;
+    bool hasLayers = false, hasParameters = false, hasOverlay = false;
     std::vector<WireLayer> layers;
     std::array<float, 3> background{1, 1, 1};
     std::vector<uint8_t> parameters;
+    std::vector<uint8_t> overlay; ///< encodeOverlay's bytes, when hasOverlay (decodeOverlay reads them)
     std::vector<Primitive> created; ///< quantised, alive
     std::vector<uint32_t> createdLayer;
     uint32_t layer = 0;

@@ -11,7 +11,7 @@
 namespace npr {
 
 inline constexpr uint32_t kWireMagic = 0x5752504e; // "NPRW" little-endian
-inline constexpr uint16_t kWireVersion = 1;
+inline constexpr uint16_t kWireVersion = 2; ///< 2: deltas and snapshots carry the overlay
 inline constexpr size_t kWireHeaderSize = 16;
 inline constexpr size_t kWireMaxPayload = size_t(256) << 20;
 

@@ -23,7 +23,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     using namespace wire;
     size_t records = 0;
     for (const auto& layer : s.records) records += layer.size();
-    std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 + s.parameters.size() +
+    std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 + s.parameters.size() + 5 + s.overlay.size() +
                               s.layers.size() * 5 + records * kMaxCreated);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
@@ -39,6 +39,8 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     for (float c : s.background) w.f32(c);
     w.varint(uint32_t(s.parameters.size()));
     w.bytes(s.parameters.data(), s.parameters.size());
+    w.varint(uint32_t(s.overlay.size()));
+    w.bytes(s.overlay.data(), s.overlay.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
         const std::span<const Primitive> layer = i < s.records.size() ? std::span<const Primitive>(s.records[i]) : std::span<const Primitive>();
         w.varint(uint32_t(layer.size()));
@@ -110,6 +112,10 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     n = r.varint();
     if (!r.ok || n > r.left()) return fail("parameter bytes run past the end");
     s.parameters.assign(r.p, r.p + n);
+    r.p += n;
+    n = r.varint();
+    if (!r.ok || n > r.left()) return fail("overlay bytes run past the end");
+    s.overlay.assign(r.p, r.p + n);
     r.p += n;
     s.records.resize(s.layers.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {

@@ -21,6 +21,7 @@ struct Snapshot {
     std::vector<WireLayer> layers;               ///< bottom to top
     std::array<float, 3> background{1, 1, 1};    ///< RGB behind every layer
     std::vector<uint8_t> parameters;             ///< the parameter buffer
+    std::vector<uint8_t> overlay;                ///< encodeOverlay's bytes (empty: no interface)
     std::vector<std::vector<Primitive>> records; ///< per layer, sorted by id, quantised
 };
 

@@ -6,6 +6,7 @@
 #include "render/builtin_textures.h"
 #include "render/gl_program.h"
 #include "render/headless_egl.h"
+#include "render/overlay_renderer.h"
 #include "render/shaders.h"
 
 #include <epoxy/gl.h>
@@ -113,6 +114,7 @@ Renderer::Renderer() {
 
 Renderer::~Renderer() {
     scratchLayers_.clear();
+    overlay_.reset();
     glDeleteVertexArrays(1, &vao_);
     for (const Program& p : programs_) glDeleteProgram(p.id);
     glDeleteProgram(backgroundProgram_);
@@ -262,6 +264,15 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
         }
     }
     glBindVertexArray(0);
+    if (overlay_ && overlayShown_) overlay_->draw(view.x, view.y, view.width, view.height, w, h, span, margin);
+}
+
+void Renderer::setOverlay(const Overlay& overlay) {
+    if (!overlay_) {
+        if (overlay.shapes.empty()) return;
+        overlay_ = std::make_unique<OverlayRenderer>();
+    }
+    overlay_->set(overlay);
 }
 
 void Renderer::finish() { glFinish(); }

@@ -4,6 +4,7 @@
 #include "image/image_io.h"
 #include "render/gpu_layer.h"
 #include "primitives/primitive.h"
+#include "protocol/overlay.h"
 
 #include <glm/vec3.hpp>
 
@@ -15,6 +16,8 @@
 #include <vector>
 
 namespace npr {
+
+class OverlayRenderer;
 
 struct RenderLayer {
     std::span<const Primitive> primitives; ///< z order (sorted by id)
@@ -68,6 +71,11 @@ public:
     /// The same for layers given as records (uploaded whole; headless renders and tests).
     void draw(std::span<const RenderLayer> layers, const RenderView& view, int targetWidth, int targetHeight,
               glm::vec3 background);
+    /// The interface drawn over the layers by every draw from now on (an empty overlay: none).
+    void setOverlay(const Overlay& overlay);
+    /// Draws without the overlay (prints and exports show the painting only).
+    void setOverlayShown(bool shown) { overlayShown_ = shown; }
+
     /// Waits until the GPU has finished every command so far (for timing).
     static void finish();
     /// Reads the current framebuffer back, rows top to bottom, RGBA in 0..1.
@@ -97,6 +105,8 @@ private:
     bool texturesDirty_ = true;
     std::vector<Image> strokeImages_, imageImages_;
     std::vector<std::string> strokeNames_, imageNames_;
+    std::unique_ptr<OverlayRenderer> overlay_;
+    bool overlayShown_ = true;
 };
 
 } // namespace npr

@@ -1,13 +1,9 @@
-// Golden images: fixed scenes rendered headless and compared with committed PNGs.
-//
-// Tolerance: llvmpipe renders these bit for bit from run to run; a channel may differ by
-// 3/255 (mip filtering and rounding on other Mesa versions or GPUs) on at most 0.5% of the
-// pixels (edges rasterised a pixel over). On failure the actual image and a difference image
-// (x8) are written beside the test binary in golden-out/. scripts/approve-goldens renders
-// every scene anew into tests/golden/ after a deliberate change.
+// Golden images: fixed scenes rendered headless and compared with committed PNGs (see
+// golden_check.h for the tolerance and how to approve a deliberate change).
 #include "render/headless_egl.h"
 #include "render/renderer.h"
 #include "render/render_test_util.h"
+#include "render/golden_check.h"
 
 #include <gtest/gtest.h>
 
@@ -19,10 +15,7 @@
 namespace npr {
 namespace {
 
-const std::filesystem::path kGoldenDir = NPR_GOLDEN_DIR;
 constexpr int W = 320, H = 240;
-constexpr float kChannelTolerance = 3.0f / 255.0f;
-constexpr double kPixelFraction = 0.005;
 
 Primitive make(PrimitiveKind kind, float x, float y, float size, float angle, float shape, glm::vec3 rgb,
                uint16_t texture = 0, uint32_t id = 1, float alpha = 1.0f) {
@@ -39,26 +32,7 @@ protected:
 
     void check(const std::string& name, std::span<const RenderLayer> layers, RenderView view = {0, 0, 640, 480}) {
         renderer.draw(layers, view, W, H, {0.96f, 0.94f, 0.9f});
-        Image actual = renderer.readPixels(W, H);
-        const std::filesystem::path golden = kGoldenDir / (name + ".png");
-        if (std::getenv("NPR_GOLDEN_APPROVE")) {
-            writeImage(golden, actual);
-            std::printf("approved %s\n", golden.string().c_str());
-            return;
-        }
-        ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " is missing: run scripts/approve-goldens";
-        const Image expected = readImage(golden);
-        const ImageDifference d = compareImages(actual, expected, kChannelTolerance);
-        const double fraction = double(d.pixelsOver) / double(W * H);
-        if (d.sizeMismatch || fraction > kPixelFraction) {
-            const std::filesystem::path out = std::filesystem::current_path() / "golden-out";
-            std::filesystem::create_directories(out);
-            writeImage(out / (name + ".actual.png"), actual);
-            if (!d.sizeMismatch) writeImage(out / (name + ".diff.png"), differenceImage(actual, expected));
-            ADD_FAILURE() << name << ": " << d.pixelsOver << " pixels (" << fraction * 100 << "%) differ by more than "
-                          << kChannelTolerance * 255 << "/255, max " << d.maxError * 255 << "/255; actual and diff in "
-                          << out;
-        }
+        test::checkGolden(name, renderer.readPixels(W, H));
     }
 };
 
