@@ -85,11 +85,12 @@ int main(int argc, char** argv) {
             (void)npr::loadDesktopConfig(config);
             const npr::WallConfig wall = npr::loadWallConfig(config);
             const npr::input::InputConfig input = npr::input::loadInputConfig(config, wall.calibration.touch, wall.canvasWidth, wall.canvasHeight);
+            const npr::ui::InterfaceState ui = npr::ui::loadInterfaceConfig(config, wall.canvasWidth, wall.canvasHeight);
             if (!wall.masterKeys.empty()) (void)npr::loadMasterKeys(wall.masterKeys);
             if (!wall.nodeKeys.empty()) (void)npr::loadNodeKeys(wall.nodeKeys);
-            spdlog::info("{}: valid; {}x{} canvas, {}, {} touch source(s)", config.string(), wall.canvasWidth, wall.canvasHeight,
+            spdlog::info("{}: valid; {}x{} canvas, {}, {} touch source(s), {} palette(s)", config.string(), wall.canvasWidth, wall.canvasHeight,
                          wall.hasWall() ? std::to_string(wall.tiles.size()) + " tile(s), master " + wall.controlEndpoint() : std::string("one window"),
-                         input.sources.size());
+                         input.sources.size(), ui.palettes.size());
             return 0;
         } catch (const npr::InputError& e) {
             spdlog::error("{}", e.what());

@@ -397,6 +397,10 @@ private:
         for (const ReplicaLayer& l : replica_.layers()) refs.push_back({gpu_[l.info.id].get(), l.info.visible, l.info.opacity});
         const auto& b = replica_.background();
         const RenderView view{float(tile_.x), float(tile_.y), float(tile_.width), float(tile_.height)};
+        if (replica_.overlayVersion() != overlayVersion_) {
+            renderer_.setOverlay(replica_.overlay());
+            overlayVersion_ = replica_.overlayVersion();
+        }
         if (pass_) { // into the tile's offscreen picture, then through warp, blend and black level
             pass_->begin(tile_.outputWidth, tile_.outputHeight);
             renderer_.draw(refs, view, tile_.outputWidth, tile_.outputHeight, {b[0], b[1], b[2]});
@@ -459,6 +463,7 @@ private:
     uint32_t id_ = 0;
     bool quit_ = false, waiting_ = false, rendered_ = false, sceneLoaded_ = false, dropped_ = false;
     uint64_t renderedFrame_ = 0, presented_ = 0, lastPresented_ = 0, snapshots_ = 0, resyncs_ = 0, malformed_ = 0;
+    uint64_t overlayVersion_ = 0; ///< the replica's overlay the renderer has
     double renderMs_ = 0;
     Clock::time_point requested_{}, lastStats_{}, lastCalibrationLook_{Clock::now()};
 };

@@ -18,6 +18,13 @@ size_t Replica::primitiveCount() const {
     return n;
 }
 
+void Replica::setOverlay(std::span<const uint8_t> bytes) {
+    // The decoders checked these bytes already; empty is no interface.
+    std::string error;
+    if (bytes.empty() || !decodeOverlay(bytes, overlay_, error)) overlay_.clear();
+    ++overlayVersion_;
+}
+
 void Replica::load(Snapshot&& s) {
     session_ = s.session;
     frame_ = s.frame;
@@ -25,6 +32,7 @@ void Replica::load(Snapshot&& s) {
     height_ = s.canvasHeight;
     scene_ = std::move(s.scene);
     parameters_ = std::move(s.parameters);
+    setOverlay(s.overlay);
     background_ = s.background;
     layers_.clear();
     for (size_t i = 0; i < s.layers.size(); ++i) layers_.push_back({s.layers[i], std::move(s.records[i]), 0});
@@ -60,6 +68,7 @@ Replica::Result Replica::apply(const DeltaFrame& d, std::string& why) {
         background_ = d.background;
     }
     if (d.hasParameters) parameters_ = d.parameters;
+    if (d.hasOverlay) setOverlay(d.overlay);
     for (size_t i = 0; i < d.created.size(); ++i) {
         ReplicaLayer* l = findLayer(d.createdLayer[i]);
         if (!l) return inconsistent("a primitive created in unknown layer " + std::to_string(d.createdLayer[i]));

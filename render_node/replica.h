@@ -3,6 +3,7 @@
 #pragma once
 
 #include "protocol/delta.h"
+#include "protocol/overlay.h"
 #include "protocol/snapshot.h"
 
 #include <cstdint>
@@ -39,6 +40,9 @@ public:
     const std::vector<ReplicaLayer>& layers() const { return layers_; }
     std::span<const uint8_t> parameters() const { return parameters_; }
     const std::array<float, 3>& background() const { return background_; }
+    /// The interface drawn over the canvas, and a count that moves each time it changes.
+    const Overlay& overlay() const { return overlay_; }
+    uint64_t overlayVersion() const { return overlayVersion_; }
     size_t primitiveCount() const;
 
     void load(Snapshot&& snapshot);
@@ -60,6 +64,9 @@ private:
     std::vector<ReplicaLayer> layers_;
     std::vector<uint8_t> parameters_;
     std::array<float, 3> background_{1, 1, 1};
+    Overlay overlay_;
+    uint64_t overlayVersion_ = 0;
+    void setOverlay(std::span<const uint8_t> bytes);
 };
 
 } // namespace npr

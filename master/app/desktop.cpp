@@ -35,7 +35,9 @@ public:
     Desktop(const DesktopConfig& config, const input::InputConfig& input, GlContext& context, GlfwWindow* window)
         : config_(config), input_(input), context_(context), window_(window),
           canvas_(std::make_unique<Canvas>(config.canvas)), contacts_(std::make_unique<ContactTools>(*canvas_)),
-          touch_(std::make_unique<TouchInput>(*canvas_, input)) {
+          touch_(std::make_unique<TouchInput>(*canvas_, input)),
+          ui_(std::make_unique<ui::Interface>(*canvas_, config.interface)) {
+        touch_->setInterface(ui_.get());
         for (const auto& [name, file] : config.strokeTextures) renderer_.addTextureFile(name, file, true);
         if (!config.backgroundImage.empty()) {
             try {
@@ -62,8 +64,13 @@ public:
 
     void frame(const std::filesystem::path& dump) {
         touch_->apply(); // touch screens and TUIO, each contact its own tool
+        ui_->buildOverlay(overlay_);
         mirror_.apply(*canvas_, canvas_->step());
         context_.makeCurrent();
+        if (overlay_ != shownOverlay_) {
+            renderer_.setOverlay(overlay_);
+            shownOverlay_ = overlay_;
+        }
         const auto layers = mirror_.refs(*canvas_);
         renderer_.draw(layers, {0, 0, float(canvas_->config().width), float(canvas_->config().height)}, context_.width(),
                        context_.height(), canvas_->parameters().background);
@@ -124,10 +131,10 @@ private:
             if (button != GLFW_MOUSE_BUTTON_LEFT) return;
             double x, y;
             window_->cursor(x, y);
-            if (pressed) contacts_->down(0, toCanvas(x, y), 0);
-            else contacts_->up(0);
+            if (pressed) ui_->down(*contacts_, kMouseSource, 0, toCanvas(x, y), 0);
+            else ui_->up(*contacts_, kMouseSource, 0);
         };
-        window_->onCursor = [this](double x, double y) { contacts_->move(0, toCanvas(x, y)); };
+        window_->onCursor = [this](double x, double y) { ui_->move(*contacts_, kMouseSource, 0, toCanvas(x, y)); };
         window_->onScroll = [this](double dy) { tool().radius = std::clamp(tool().radius * (dy > 0 ? 1.15f : 1 / 1.15f), 2.0f, 1000.0f); };
         window_->onKey = [this](int key, bool pressed) {
             if (!pressed) return;
@@ -194,6 +201,8 @@ public:
             touch_.reset(); // its tools point at the canvas being replaced
             canvas_ = std::move(loaded);
             touch_ = std::make_unique<TouchInput>(*canvas_, input_);
+            ui_->setCanvas(*canvas_);
+            touch_->setInterface(ui_.get());
             mirror_.reset(*canvas_);
         } catch (const InputError& e) {
             spdlog::error("{} (the open canvas is unchanged)", e.what());
@@ -209,6 +218,9 @@ private:
     std::unique_ptr<Canvas> canvas_;
     std::unique_ptr<ContactTools> contacts_;
     std::unique_ptr<TouchInput> touch_;
+    std::unique_ptr<ui::Interface> ui_; ///< the palette: the mouse and every touch go through it first
+    Overlay overlay_, shownOverlay_;
+    static constexpr int kMouseSource = 1;
     CanvasMirror mirror_;
     uint64_t frames_ = 0, titleFrames_ = 0;
     std::chrono::steady_clock::time_point lastTitle_ = std::chrono::steady_clock::now();

@@ -83,6 +83,8 @@ DesktopConfig loadDesktopConfig(const std::filesystem::path& file) {
     } catch (const json::exception& e) {
         errors.push_back(std::string("malformed: ") + e.what());
     }
+    c.interface = ui::singlePalette(c.canvas.width, c.canvas.height);
+    ui::readInterfaceSection(doc, c.canvas.width, c.canvas.height, c.interface, errors);
     throwIfProblems(file, errors);
     return c;
 }

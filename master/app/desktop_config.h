@@ -1,6 +1,8 @@
 // The desktop config file: canvas, window, source image, document folder; validated whole.
 #pragma once
 
+#include "interface/interface.h"
+
 #include "canvas/canvas.h"
 #include "render/glfw_window.h"
 
@@ -19,6 +21,8 @@ struct DesktopConfig {
     std::filesystem::path documentDir; ///< S saves here, O opens from here
     std::filesystem::path backgroundImage; ///< a picture behind every layer
     std::vector<std::pair<std::string, std::filesystem::path>> strokeTextures; ///< user textures
+    /// The palettes ("interface"); one at the bottom left when the config places none.
+    ui::InterfaceState interface;
 };
 
 /// Reads a config; every problem is reported at once in one InputError naming the file.

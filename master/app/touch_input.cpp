@@ -31,15 +31,15 @@ uint64_t TouchInput::apply() {
         ++applied_;
         switch (e.state) {
         case input::ContactState::Down:
-            contacts_.down(e.key, e.position, e.user);
+            ui::routeDown(ui_, contacts_, kSource, e.key, e.position, e.user);
             if (recorder_) recorder_->contactDown(kSource, e.key, e.position, e.user);
             break;
         case input::ContactState::Move:
-            contacts_.move(e.key, e.position);
+            ui::routeMove(ui_, contacts_, kSource, e.key, e.position);
             if (recorder_) recorder_->contactMove(kSource, e.key, e.position);
             break;
         case input::ContactState::Up:
-            contacts_.up(e.key);
+            ui::routeUp(ui_, contacts_, kSource, e.key);
             if (recorder_) recorder_->contactUp(kSource, e.key);
             break;
         }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "input/input_hub.h"
+#include "interface/interface.h"
 #include "journal/input_recorder.h"
 #include "protocol/message.h"
 #include "tools/contact_tools.h"
@@ -33,6 +34,8 @@ public:
 
     ContactTools& contacts() { return contacts_; }
     void setRecorder(InputRecorder* recorder) { recorder_ = recorder; }
+    /// Contacts go through the palettes first (gestures on them, owners for the rest).
+    void setInterface(ui::Interface* ui) { ui_ = ui; }
     nlohmann::json statsJson() const;
 
 private:
@@ -41,6 +44,7 @@ private:
     std::unique_ptr<input::InputHub> hub_;
     std::vector<input::CanvasTouch> events_;
     InputRecorder* recorder_ = nullptr;
+    ui::Interface* ui_ = nullptr;
     uint64_t applied_ = 0, windowEvents_ = 0;
 };
 

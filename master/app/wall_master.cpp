@@ -73,10 +73,10 @@ public:
             stamp();
             mouseDown_ = pressed;
             if (pressed) {
-                contacts_.down(kMouse, p, 0);
+                ui::routeDown(ui_, contacts_, kMouseSource, kMouse, p, 0);
                 if (recorder_) recorder_->contactDown(kMouseSource, kMouse, p, 0);
             } else {
-                contacts_.up(kMouse);
+                ui::routeUp(ui_, contacts_, kMouseSource, kMouse);
                 if (recorder_) recorder_->contactUp(kMouseSource, kMouse);
             }
         };
@@ -84,7 +84,7 @@ public:
             if (!mouseDown_) return;
             stamp();
             const glm::vec2 p = toCanvas(x, y);
-            contacts_.move(kMouse, p);
+            ui::routeMove(ui_, contacts_, kMouseSource, kMouse, p);
             if (recorder_) recorder_->contactMove(kMouseSource, kMouse, p);
         };
     }
@@ -93,6 +93,12 @@ public:
     /// When the oldest mouse event since the last call was read (0: none).
     uint64_t takeInputMicros() { return std::exchange(inputMicros_, 0); }
     void setRecorder(InputRecorder* recorder) { recorder_ = recorder; }
+    void setInterface(ui::Interface* ui) { ui_ = ui; }
+    /// The interface drawn over the canvas in this window too.
+    void setOverlay(const Overlay& overlay) {
+        window_.makeCurrent();
+        renderer_.setOverlay(overlay);
+    }
     bool closed() const { return window_.shouldClose(); }
     void pollEvents() { window_.pollEvents(); }
     void show(const ChangeSet& changes, size_t nodes) {
@@ -128,6 +134,7 @@ private:
     CanvasMirror mirror_;
     ContactTools contacts_;
     InputRecorder* recorder_ = nullptr;
+    ui::Interface* ui_ = nullptr;
 };
 
 } // namespace
@@ -193,6 +200,19 @@ int runWallMaster(const WallMasterOptions& o) {
             named("images", images);
             if (j.is_object() && j.contains("background") && j["background"].is_string()) backgroundImage = j["background"].get<std::string>();
         }
+        // The palettes: the journal's when resuming, else the config's; the menu offers the
+        // session's textures after the built-in ones.
+        ui::InterfaceState uiState = resumed ? resumed->interface : ui::loadInterfaceConfig(o.config, wall.canvasWidth, wall.canvasHeight);
+        if (!resumed) {
+            for (const auto& [name, file] : strokes)
+                if (uiState.strokeTextures.size() < 8) uiState.strokeTextures.push_back(name);
+            for (const auto& [name, file] : images)
+                if (uiState.imageTextures.size() < 8) uiState.imageTextures.push_back(name);
+        }
+        ui::Interface interface(*canvas, uiState);
+        if (runner) runner->setInterface(&interface);
+        Overlay overlay;
+        std::vector<uint8_t> overlayBytes, shownOverlay;
         std::unique_ptr<MasterView> view;
         if (!o.headless && GlfwWindow::displayAvailable()) {
             try {
@@ -206,9 +226,11 @@ int runWallMaster(const WallMasterOptions& o) {
         broadcaster.logState(*canvas); // the hash log starts with the state the wall starts from
         std::unique_ptr<Journal> journal;
         if (view && resumed) view->contacts().restore(resumed->contacts[MasterView::kMouseSource]);
+        if (view) view->setInterface(&interface);
         // Touch: the config's sources, and the mouse in the tiles' windows.
         TouchInput touch(*canvas, inputConfig);
         if (resumed) touch.contacts().restore(resumed->contacts[TouchInput::kSource]);
+        touch.setInterface(&interface);
         if (inputConfig.windows)
             broadcaster.setInputHandler([&touch](const InputMessage& m) { touch.fromWindow(m); });
         const fs::path journalDir = !o.resume.empty() ? o.resume : wall.journalDir;
@@ -230,7 +252,7 @@ int runWallMaster(const WallMasterOptions& o) {
             if (runner) sources[0] = &runner->contacts();
             if (view) sources[MasterView::kMouseSource] = &view->contacts();
             sources[TouchInput::kSource] = &touch.contacts();
-            journal = std::make_unique<Journal>(journalDir, wall.checkpointSeconds, *canvas, sources, scene);
+            journal = std::make_unique<Journal>(journalDir, wall.checkpointSeconds, *canvas, sources, scene, &interface);
             if (runner) runner->setRecorder(journal.get(), 0);
             if (view) view->setRecorder(journal.get());
             touch.setRecorder(journal.get());
@@ -261,6 +283,14 @@ int runWallMaster(const WallMasterOptions& o) {
             }
             if (runner) runner->applyFrame(f);
             inputMicros = oldest(inputMicros, touch.apply());
+            // The palettes as the inputs left them: to the nodes when they changed.
+            interface.buildOverlay(overlay);
+            encodeOverlay(overlay, overlayBytes);
+            broadcaster.setOverlay(overlayBytes);
+            if (view && overlayBytes != shownOverlay) {
+                view->setOverlay(overlay);
+                shownOverlay = overlayBytes;
+            }
             const ChangeSet& changes = canvas->step();
             broadcaster.logState(*canvas);
             // Journaled before it is published: what the wall shows survives a crash.

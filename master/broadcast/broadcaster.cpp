@@ -100,7 +100,7 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
         if (!decode(in.bytes, r, error)) break;
         node.tile = r.node;
         const auto t0 = Clock::now();
-        const std::vector<uint8_t> bytes = encodeSnapshot(makeSnapshot(canvas, session_, options_.scene));
+        const std::vector<uint8_t> bytes = encodeSnapshot(makeSnapshot(canvas, session_, options_.scene, builder_.overlay()));
         transport_.send(in.peer, bytes);
         ++node.snapshots, ++snapshots_;
         wireBytes_ += bytes.size();

@@ -37,6 +37,9 @@ public:
     void reset(const Canvas& canvas);
     /// Publishes the step's delta, waits at the barrier (serving control traffic), swaps.
     void frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros = 0);
+    /// The interface as it is now (encodeOverlay's bytes): sent with the next delta when it
+    /// differs from what the nodes have, and in every snapshot.
+    void setOverlay(const std::vector<uint8_t>& overlay) { builder_.setOverlay(overlay); }
     /// Serves control traffic until `deadline` (between ticks).
     void serve(const Canvas& canvas, std::chrono::steady_clock::time_point deadline);
     /// Writes the canvas's replicated hash to the hash log (tests): the state a run starts

@@ -36,6 +36,11 @@ DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t
         parameters_ = canvas.parameters().serialize();
         d.parameters = parameters_;
     }
+    if (overlayChanged_) {
+        d.hasOverlay = true;
+        d.overlay = overlay_;
+        overlayChanged_ = false;
+    }
     d.created = c.created;
     d.createdLayer = c.createdLayer;
     d.layer = c.layer;
@@ -44,7 +49,13 @@ DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t
     return d;
 }
 
-Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene) {
+void DeltaBuilder::setOverlay(const std::vector<uint8_t>& overlay) {
+    if (overlay == overlay_) return;
+    overlay_ = overlay;
+    overlayChanged_ = true;
+}
+
+Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene, std::span<const uint8_t> overlay) {
     Snapshot s;
     s.session = session;
     s.frame = canvas.frame();
@@ -54,6 +65,7 @@ Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene)
     s.layers = wireLayers(canvas);
     s.background = background(canvas);
     s.parameters = canvas.parameters().serialize();
+    s.overlay.assign(overlay.begin(), overlay.end());
     for (const auto& l : canvas.layers()) {
         std::vector<Primitive> records = l->primitives.liveRecords();
         for (Primitive& p : records) p = wire::quantize(p);

@@ -24,14 +24,19 @@ class DeltaBuilder {
 public:
     /// The delta of the step that just ran (canvas.frame() is its frame number).
     DeltaView build(const Canvas& canvas, const ChangeSet& changes, uint32_t session, uint64_t stateHash = 0);
+    /// The overlay now; the next delta carries it when it changed since the last one sent.
+    void setOverlay(const std::vector<uint8_t>& overlay);
+    const std::vector<uint8_t>& overlay() const { return overlay_; }
 
 private:
     std::vector<WireLayer> layers_;
     std::vector<uint8_t> parameters_;
+    std::vector<uint8_t> overlay_;
+    bool overlayChanged_ = false;
 };
 
 /// The whole replicated state now (between steps: nothing may be pending).
-Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene);
+Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene, std::span<const uint8_t> overlay = {});
 
 /// What a replica that applied every delta so far hashes to.
 uint64_t replicatedHash(const Canvas& canvas);

@@ -348,4 +348,17 @@ void Interface::layerAction(MenuAction action) {
     }
 }
 
+void routeDown(Interface* ui, ContactTools& tools, int source, uint32_t id, glm::vec2 p, int user) {
+    if (ui) ui->down(tools, source, id, p, user);
+    else tools.down(id, p, user);
+}
+void routeMove(Interface* ui, ContactTools& tools, int source, uint32_t id, glm::vec2 p) {
+    if (ui) ui->move(tools, source, id, p);
+    else tools.move(id, p);
+}
+void routeUp(Interface* ui, ContactTools& tools, int source, uint32_t id) {
+    if (ui) ui->up(tools, source, id);
+    else tools.up(id);
+}
+
 } // namespace npr::ui

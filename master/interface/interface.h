@@ -13,6 +13,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -42,6 +43,16 @@ struct InterfaceState {
 nlohmann::json toJson(const InterfaceState& state);
 /// Reads `j` over `state`, every problem into `errors` (prefixed by `where`).
 void fromJson(const nlohmann::json& j, InterfaceState& state, std::vector<std::string>& errors, const std::string& where);
+
+/// The config's "interface" section (every problem at once, in one InputError naming the
+/// file); `fallback` when it has none. Palettes must lie on the canvas.
+InterfaceState loadInterfaceConfig(const std::filesystem::path& file, int canvasWidth, int canvasHeight,
+                                   const InterfaceState& fallback = {});
+/// The same over a config already read, problems into `errors`.
+void readInterfaceSection(const nlohmann::json& doc, int canvasWidth, int canvasHeight, InterfaceState& state,
+                          std::vector<std::string>& errors);
+/// One palette for one person at the bottom left of the canvas (desktop mode's default).
+InterfaceState singlePalette(int canvasWidth, int canvasHeight);
 
 class Interface {
 public:
@@ -106,5 +117,10 @@ private:
     std::unordered_map<int, size_t> lastPalette_; ///< per source
     uint64_t actions_ = 0;
 };
+
+/// A contact through `ui` when there is an interface, straight to `tools` when not.
+void routeDown(Interface* ui, ContactTools& tools, int source, uint32_t id, glm::vec2 p, int user);
+void routeMove(Interface* ui, ContactTools& tools, int source, uint32_t id, glm::vec2 p);
+void routeUp(Interface* ui, ContactTools& tools, int source, uint32_t id);
 
 } // namespace npr::ui

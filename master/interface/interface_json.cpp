@@ -3,9 +3,11 @@
 #include "interface/interface.h"
 
 #include "canvas/parameter_buffer.h"
+#include "core/json_file.h"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -150,6 +152,35 @@ void fromJson(const nlohmann::json& j, InterfaceState& s, std::vector<std::strin
         }
         s.palettes.push_back(p);
     }
+}
+
+InterfaceState loadInterfaceConfig(const std::filesystem::path& file, int canvasWidth, int canvasHeight, const InterfaceState& fallback) {
+    const nlohmann::json doc = readJsonFile(file, "npr-config", "config");
+    if (!doc.contains("interface")) return fallback;
+    InterfaceState s;
+    std::vector<std::string> errors;
+    readInterfaceSection(doc, canvasWidth, canvasHeight, s, errors);
+    throwIfProblems(file, errors);
+    return s;
+}
+
+void readInterfaceSection(const nlohmann::json& doc, int canvasWidth, int canvasHeight, InterfaceState& s, std::vector<std::string>& errors) {
+    if (!doc.contains("interface")) return;
+    fromJson(doc["interface"], s, errors, "interface");
+    for (size_t i = 0; i < s.palettes.size(); ++i) {
+        const glm::vec2 c = s.palettes[i].centre;
+        if (c.x < 0 || c.y < 0 || c.x > float(canvasWidth) || c.y > float(canvasHeight))
+            errors.push_back("interface.palettes[" + std::to_string(i) + "]: \"at\" [" + std::to_string(int(c.x)) + ", " +
+                             std::to_string(int(c.y)) + "] is off the " + std::to_string(canvasWidth) + "x" + std::to_string(canvasHeight) + " canvas");
+    }
+}
+
+InterfaceState singlePalette(int canvasWidth, int canvasHeight) {
+    InterfaceState s;
+    Palette p;
+    p.centre = {std::min(float(canvasWidth) / 2, layout::kHalf.x + 20), std::max(float(canvasHeight) / 2, float(canvasHeight) - layout::kHalf.y - 20)};
+    s.palettes.push_back(p);
+    return s;
 }
 
 } // namespace npr::ui

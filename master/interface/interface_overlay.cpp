@@ -151,7 +151,7 @@ void Interface::buildOverlay(Overlay& out) const {
             t.kind = OverlayKind::Label;
             t.centre = menu.labelAt(w);
             t.angle = menu.angle();
-            t.b = 21.0f;
+            t.b = 18.0f;
             t.fill = packRgba(kInk);
             t.label = out.label(item.children.empty() ? item.label : item.label + " >");
         }

@@ -71,8 +71,8 @@ void syncFolder(const fs::path& dir) {
 } // namespace
 
 Journal::Journal(fs::path dir, double checkpointSeconds, const Canvas& canvas, const std::map<int, const ContactTools*>& sources,
-                 const std::string& scene)
-    : dir_(std::move(dir)), checkpointSeconds_(checkpointSeconds), sources_(sources) {
+                 const std::string& scene, const ui::Interface* ui)
+    : dir_(std::move(dir)), checkpointSeconds_(checkpointSeconds), sources_(sources), ui_(ui) {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw InputError(dir_, "cannot create the journal folder: " + ec.message());
@@ -173,6 +173,11 @@ void Journal::checkpoint(const Canvas& canvas) {
         out << contacts.dump() << "\n";
         if (!out) throw InputError(dir / "contacts.json", "cannot write the journal checkpoint");
     }
+    if (ui_) {
+        std::ofstream out(dir / "interface.json", std::ios::trunc);
+        out << ui::toJson(ui_->state()).dump() << "\n";
+        if (!out) throw InputError(dir / "interface.json", "cannot write the journal checkpoint");
+    }
     // Inputs from here on go to a new file; the checkpoint counts once COMPLETE exists.
     std::FILE* next = std::fopen(eventsFile(dir_, frame).c_str(), "w");
     if (!next) throw InputError(eventsFile(dir_, frame), "cannot write the journal");
@@ -242,6 +247,15 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
             throw InputError(cp / "contacts.json", std::string("malformed contact: ") + e.what());
         }
     }
+    if (fs::exists(cp / "interface.json")) {
+        std::ifstream in(cp / "interface.json");
+        const json j = json::parse(in, nullptr, false);
+        std::vector<std::string> errors;
+        ui::fromJson(j, r.interface, errors, (cp / "interface.json").string());
+        if (j.is_discarded()) errors.push_back((cp / "interface.json").string() + ": not JSON");
+        if (!errors.empty()) throw InputError(cp / "interface.json", errors.front());
+    }
+    ui::Interface ui(*r.canvas, r.interface);
     std::map<int, std::unique_ptr<ContactTools>> tools;
     const auto toolsOf = [&](int source) -> ContactTools& {
         auto& t = tools[source];
@@ -289,12 +303,15 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
                 canvas.step();
                 ++r.replayedFrames;
             } else if (op == "down") {
-                toolsOf(e.at("s").get<int>()).down(e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()},
-                                                   e.at("u").get<int>());
+                const int s = e.at("s").get<int>();
+                ui.down(toolsOf(s), s, e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()},
+                        e.at("u").get<int>());
             } else if (op == "move") {
-                toolsOf(e.at("s").get<int>()).move(e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()});
+                const int s = e.at("s").get<int>();
+                ui.move(toolsOf(s), s, e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()});
             } else if (op == "up") {
-                toolsOf(e.at("s").get<int>()).up(e.at("c").get<uint32_t>());
+                const int s = e.at("s").get<int>();
+                ui.up(toolsOf(s), s, e.at("c").get<uint32_t>());
             } else if (op == "parameters") {
                 std::vector<uint8_t> bytes;
                 std::string error;
@@ -328,6 +345,7 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
         }
     }
     for (auto& [source, t] : tools) r.contacts[source] = t->contacts();
+    r.interface = ui.state();
     return r;
 }
 

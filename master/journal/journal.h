@@ -4,7 +4,9 @@
 // from a checkpoint gives the same state hash).
 //
 // DIR/checkpoint-<frame>/   a document (document.json, EXR, primitive tables), contacts.json
-//                           with every contact that was down, and COMPLETE once whole
+//                           with every contact that was down, interface.json with the
+//                           palettes (their contacts are journaled like any other: the
+//                           replay goes through the palettes again), and COMPLETE once whole
 // DIR/events-<frame>.jsonl  the inputs after that checkpoint, one JSON object per line:
 //   {"f": frame, "e": "down"|"move"|"up", "s": source, "c": contact, "p": [x, y], "u": user}
 //   {"f": frame, "e": "parameters", "hex": the parameter buffer's bytes}
@@ -18,6 +20,7 @@
 #pragma once
 
 #include "canvas/canvas.h"
+#include "interface/interface.h"
 #include "journal/input_recorder.h"
 #include "tools/contact_tools.h"
 #include "tools/source_image.h"
@@ -39,7 +42,7 @@ public:
     /// Starts a journal in `dir` from the canvas as it is now (a checkpoint is written at once).
     /// `scene` (the render nodes' textures and background) is kept beside, for the resume.
     Journal(std::filesystem::path dir, double checkpointSeconds, const Canvas& canvas,
-            const std::map<int, const ContactTools*>& sources, const std::string& scene);
+            const std::map<int, const ContactTools*>& sources, const std::string& scene, const ui::Interface* ui = nullptr);
     ~Journal() override;
 
     void contactDown(int source, uint32_t contact, glm::vec2 position, int user) override;
@@ -60,6 +63,7 @@ private:
     std::filesystem::path dir_;
     double checkpointSeconds_;
     std::map<int, const ContactTools*> sources_;
+    const ui::Interface* ui_ = nullptr;
     std::FILE* events_ = nullptr;
     uint64_t frame_ = 0;
     std::chrono::steady_clock::time_point lastSync_, lastCheckpoint_;
@@ -73,6 +77,9 @@ struct Resumed {
     uint64_t replayedFrames = 0;
     size_t droppedEvents = 0; ///< inputs after the last step (never shown): not replayed
     std::string scene;
+    /// The palettes as they were (checkpoint's interface.json, then every replayed contact
+    /// through them again); gestures in progress at the checkpoint are not carried over.
+    ui::InterfaceState interface;
 };
 
 /// Whether `dir` holds a complete checkpoint to resume from.

@@ -68,7 +68,7 @@ void SessionRunner::apply(const SessionEvent& e, size_t index) {
                 const glm::vec2 d = e.points[i] - e.points[i - 1];
                 path.lengths.push_back(path.lengths.back() + std::sqrt(d.x * d.x + d.y * d.y));
             }
-            contacts_.down(e.contact, e.points.front(), e.user);
+            ui::routeDown(ui_, contacts_, source_, e.contact, e.points.front(), e.user);
             if (recorder_) recorder_->contactDown(source_, e.contact, e.points.front(), e.user);
             paths_.push_back(std::move(path));
             break;
@@ -94,10 +94,10 @@ void SessionRunner::applyFrame(uint64_t frame) {
             const float f = seg > 0 ? (target - lengths[k - 1]) / seg : 0.0f;
             p = e.points[k - 1] + f * (e.points[k] - e.points[k - 1]);
         }
-        contacts_.move(e.contact, p);
+        ui::routeMove(ui_, contacts_, source_, e.contact, p);
         if (recorder_) recorder_->contactMove(source_, e.contact, p);
         if (t >= 1.0) {
-            contacts_.up(e.contact);
+            ui::routeUp(ui_, contacts_, source_, e.contact);
             if (recorder_) recorder_->contactUp(source_, e.contact);
             paths_.erase(paths_.begin() + long(i));
         } else {

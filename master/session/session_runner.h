@@ -3,6 +3,7 @@
 
 #include "session/session.h"
 #include "journal/input_recorder.h"
+#include "interface/interface.h"
 #include "tools/contact_tools.h"
 
 #include <vector>
@@ -22,6 +23,8 @@ public:
     ContactTools& contacts() { return contacts_; }
     /// Reports every input it applies (the journal); its contacts are source `source`.
     void setRecorder(InputRecorder* recorder, int source = 0) { recorder_ = recorder, source_ = source; }
+    /// Contacts go through the palettes first (gestures on them, owners for the rest).
+    void setInterface(ui::Interface* ui) { ui_ = ui; }
 
 private:
     void apply(const SessionEvent& e, size_t index);
@@ -32,6 +35,7 @@ private:
     Canvas& canvas_;
     ContactTools contacts_;
     InputRecorder* recorder_ = nullptr;
+    ui::Interface* ui_ = nullptr;
     int source_ = 0;
     size_t next_ = 0; ///< first event not yet started
     struct ActivePath {

@@ -2,6 +2,7 @@
 #include "protocol/delta.h"
 
 #include "protocol/message.h"
+#include "protocol/overlay.h"
 #include "protocol/wire_codec.h"
 
 #include <bit>
@@ -144,6 +145,9 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
         if (!count(1, "overlay byte", n)) return false;
         out.overlay.assign(r.p, r.p + n);
         r.p += n;
+        Overlay check;
+        std::string why;
+        if (!out.overlay.empty() && !decodeOverlay(out.overlay, check, why)) return fail(why);
     }
     n = 0;
     if ((flags & kHasCreated) && !count(5, "created primitive", n)) return false; // the smallest record: flags, dx, dy, colour

@@ -1,6 +1,8 @@
 // The snapshot codec and the replicated-state hash.
 #include "protocol/snapshot.h"
 
+#include "protocol/overlay.h"
+
 #include "protocol/message.h"
 #include "protocol/wire_codec.h"
 
@@ -117,6 +119,11 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     if (!r.ok || n > r.left()) return fail("overlay bytes run past the end");
     s.overlay.assign(r.p, r.p + n);
     r.p += n;
+    if (!s.overlay.empty()) {
+        Overlay check;
+        std::string why;
+        if (!decodeOverlay(s.overlay, check, why)) return fail(why);
+    }
     s.records.resize(s.layers.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
         n = r.varint();
