@@ -72,7 +72,7 @@ gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
 foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config mpcdi_xml pfm mpcdi
-               hid_descriptor hid_recording tuio)
+               hid_descriptor hid_recording tuio overlay)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_canvas npr_calibration npr_input)
   if(NPR_FUZZ)

@@ -141,7 +141,7 @@ bool Interface::downOnInterface(uint64_t k, int source, glm::vec2 p) {
             break;
         case PaletteHit::ToolButton:
             g.kind = Grab::Menu;
-            menus_[i].open(menuRoot_, p, palette.angle, k);
+            menus_[i].open(menuRoot_, p, palette.angle, palette.scale, k);
             break;
         case PaletteHit::LayersButton:
         case PaletteHit::PanelAdd:

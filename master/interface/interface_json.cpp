@@ -66,6 +66,7 @@ nlohmann::json toJson(const InterfaceState& s) {
                             {"at", vec(p.centre)},
                             {"angle", double(p.angle) * kDegrees},
                             {"radians", p.angle},
+                            {"scale", p.scale},
                             {"blobs", blobs},
                             {"panel", p.panelOpen}});
     }
@@ -107,8 +108,12 @@ void fromJson(const nlohmann::json& j, InterfaceState& s, std::vector<std::strin
             continue;
         }
         for (const auto& [k, v] : pj.items())
-            if (k != "user" && k != "at" && k != "angle" && k != "radians" && k != "blobs" && k != "panel")
-                errors.push_back(at + ": unknown key \"" + k + "\" (user, at, angle, blobs, panel)");
+            if (k != "user" && k != "at" && k != "angle" && k != "radians" && k != "scale" && k != "blobs" && k != "panel")
+                errors.push_back(at + ": unknown key \"" + k + "\" (user, at, angle, scale, blobs, panel)");
+        if (pj.contains("scale")) {
+            if (pj["scale"].is_number() && pj["scale"].get<double>() >= 0.25 && pj["scale"].get<double>() <= 8.0) p.scale = pj["scale"].get<float>();
+            else errors.push_back(at + ": \"scale\" must be a number in 0.25..8 (canvas pixels per palette unit), got " + pj["scale"].dump());
+        }
         if (pj.contains("user")) {
             if (pj["user"].is_number_integer() && pj["user"].get<int>() >= 0 && pj["user"].get<int>() < kMaxUsers) p.user = pj["user"].get<int>();
             else errors.push_back(at + ": \"user\" must be a user slot 0.." + std::to_string(kMaxUsers - 1) + ", got " + pj["user"].dump());

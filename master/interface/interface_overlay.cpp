@@ -33,23 +33,23 @@ struct Painter {
     }
     void box(glm::vec2 at, glm::vec2 half, float corner, glm::vec3 fill, float outline = 2.0f, glm::vec3 line = kEdge, float alpha = 1.0f) {
         OverlayShape& s = add(OverlayKind::Box, at);
-        s.a = half.x, s.b = half.y, s.c = corner, s.outline = outline;
+        s.a = half.x * p.scale, s.b = half.y * p.scale, s.c = corner * p.scale, s.outline = outline * p.scale;
         s.fill = packRgba(fill, alpha), s.line = packRgba(line);
     }
     void disc(glm::vec2 at, float r, glm::vec3 fill, float outline = 2.0f, glm::vec3 line = kEdge) {
         OverlayShape& s = add(OverlayKind::Disc, at);
-        s.a = r, s.outline = outline;
+        s.a = r * p.scale, s.outline = outline * p.scale;
         s.fill = packRgba(fill), s.line = packRgba(line);
     }
     void gradient(glm::vec2 at, glm::vec2 half, glm::vec3 from, glm::vec3 to) {
         OverlayShape& s = add(OverlayKind::Gradient, at);
-        s.a = half.x, s.b = half.y, s.c = 3.0f, s.outline = 1.5f;
+        s.a = half.x * p.scale, s.b = half.y * p.scale, s.c = 3.0f * p.scale, s.outline = 1.5f * p.scale;
         s.line = packRgba(kEdge), s.fill = packRgba(glm::vec3(1.0f));
         s.from = from, s.to = to;
     }
     void text(glm::vec2 at, float height, const std::string& label, glm::vec3 colour = kInk) {
         OverlayShape& s = add(OverlayKind::Label, at);
-        s.b = height;
+        s.b = height * p.scale;
         s.fill = packRgba(colour);
         s.label = out.label(label);
     }
@@ -90,7 +90,7 @@ void Interface::buildOverlay(Overlay& out) const {
         d.box(kSwatch, kButtonHalf, 10.0f, rybToRgb(tool.colour));
         const bool menuOpen = menus_[i].isOpen();
         d.box(kToolButton, kButtonHalf, 10.0f, menuOpen ? kAccent : kWell);
-        d.text(kToolButton, 20.0f, toolLabel(tool));
+        d.text(kToolButton, 17.0f, toolLabel(tool));
         d.box(kLayersButton, kButtonHalf, 10.0f, palette.panelOpen ? kAccent : kWell);
         d.text(kLayersButton, 20.0f, "layers");
         const float values[kSliders] = {tool.radius, tool.strength, tool.density, tool.sizeAmount};
@@ -132,6 +132,7 @@ void Interface::buildOverlay(Overlay& out) const {
         Palette frame;
         frame.centre = menu.centre();
         frame.angle = menu.angle();
+        frame.scale = menu.scale();
         Painter d{out, frame};
         for (int w = 0; w < int(level.children.size()); ++w) {
             float start, sweep;
@@ -141,9 +142,9 @@ void Interface::buildOverlay(Overlay& out) const {
             s.centre = menu.centre();
             s.angle = start + 0.015f;
             s.c = sweep - 0.03f;
-            s.a = PieMenu::kInner;
-            s.b = PieMenu::kOuter;
-            s.outline = 2.0f;
+            s.a = menu.inner();
+            s.b = menu.outer();
+            s.outline = 2.0f * menu.scale();
             s.fill = packRgba(w == menu.highlighted() ? kAccent : kWell);
             s.line = packRgba(kEdge);
             const MenuItem& item = level.children[size_t(w)];
@@ -151,7 +152,7 @@ void Interface::buildOverlay(Overlay& out) const {
             t.kind = OverlayKind::Label;
             t.centre = menu.labelAt(w);
             t.angle = menu.angle();
-            t.b = 18.0f;
+            t.b = 18.0f * menu.scale();
             t.fill = packRgba(kInk);
             t.label = out.label(item.children.empty() ? item.label : item.label + " >");
         }
@@ -163,8 +164,8 @@ void Interface::buildOverlay(Overlay& out) const {
         OverlayShape& s = out.shapes.emplace_back();
         s.kind = OverlayKind::Disc;
         s.centre = g.last;
-        s.a = kBlobRadius;
-        s.outline = 2.0f;
+        s.a = kBlobRadius * state_.palettes[g.palette].scale;
+        s.outline = 2.0f * state_.palettes[g.palette].scale;
         s.fill = packRgba(rybToRgb(g.colour));
         s.line = packRgba(kEdge);
     }

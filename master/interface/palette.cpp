@@ -18,12 +18,12 @@ const std::array<glm::vec3, kWells>& wellColours() {
 }
 
 glm::vec2 Palette::toCanvas(glm::vec2 l) const {
-    const float c = std::cos(angle), s = std::sin(angle);
+    const float c = std::cos(angle) * scale, s = std::sin(angle) * scale;
     return centre + glm::vec2(c * l.x - s * l.y, s * l.x + c * l.y);
 }
 
 glm::vec2 Palette::toLocal(glm::vec2 p) const {
-    const glm::vec2 d = p - centre;
+    const glm::vec2 d = (p - centre) / scale;
     const float c = std::cos(angle), s = std::sin(angle);
     return {c * d.x + s * d.y, -s * d.x + c * d.y};
 }

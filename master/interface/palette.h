@@ -3,7 +3,7 @@
 //
 // The palette's own frame: origin at its centre, x to its user's right, y toward its user (so
 // at angle 0 it reads upright to someone at the bottom edge of the canvas; at pi to someone
-// at the top edge). Canvas = centre + rotate(angle) * local.
+// at the top edge). Canvas = centre + rotate(angle) * scale * local.
 //
 //   +--------------------------------------------------------+   rim: drag to move and turn
 //   |  (o) (o) (o) (o) (o) (o) (o) (o)   paint wells          |
@@ -73,6 +73,7 @@ struct Palette {
     int user = 0;              ///< the parameter buffer's user slot it writes
     glm::vec2 centre{0.0f};    ///< canvas pixels
     float angle = 0.0f;        ///< radians
+    float scale = 1.0f;        ///< canvas pixels per palette unit (a small canvas, a big table)
     std::vector<Blob> blobs;   ///< the mixing area
     bool panelOpen = false;    ///< the layer panel beside it
 

@@ -54,8 +54,9 @@ MenuItem toolMenu(const std::vector<std::string>& strokeTextures, const std::vec
     });
 }
 
-void PieMenu::open(const MenuItem& root, glm::vec2 centre, float angle, uint64_t key) {
+void PieMenu::open(const MenuItem& root, glm::vec2 centre, float angle, float scale, uint64_t key) {
     open_ = true;
+    scale_ = scale;
     root_ = level_ = &root;
     centre_ = centre;
     angle_ = angle;
@@ -72,7 +73,7 @@ void PieMenu::close() {
 
 int PieMenu::wedgeAt(glm::vec2 p) const {
     const glm::vec2 d = p - centre_;
-    if (glm::dot(d, d) < kInner * kInner || !level_ || level_->children.empty()) return -1;
+    if (glm::dot(d, d) < inner() * inner() || !level_ || level_->children.empty()) return -1;
     // Into the menu's frame: its "up" is the palette's top.
     const float c = std::cos(angle_), s = std::sin(angle_);
     const glm::vec2 local{c * d.x + s * d.y, -s * d.x + c * d.y};
@@ -93,7 +94,7 @@ void PieMenu::wedgeSpan(int i, float& start, float& sweep) const {
 glm::vec2 PieMenu::labelAt(int i) const {
     float start, sweep;
     wedgeSpan(i, start, sweep);
-    const float mid = start + sweep / 2.0f, r = (kInner + kOuter) / 2.0f;
+    const float mid = start + sweep / 2.0f, r = (inner() + outer()) / 2.0f;
     return centre_ + r * glm::vec2(std::cos(mid), std::sin(mid));
 }
 
@@ -101,7 +102,7 @@ void PieMenu::move(glm::vec2 p) {
     if (!open_) return;
     highlighted_ = wedgeAt(p);
     const glm::vec2 d = p - centre_;
-    if (highlighted_ >= 0 && glm::dot(d, d) > kOuter * kOuter) {
+    if (highlighted_ >= 0 && glm::dot(d, d) > outer() * outer()) {
         const MenuItem& item = level_->children[size_t(highlighted_)];
         if (!item.children.empty()) {
             level_ = &item;
@@ -130,7 +131,7 @@ const MenuItem* PieMenu::up(glm::vec2 p) {
 bool PieMenu::down(glm::vec2 p, uint64_t key) {
     if (!open_ || key_) return false;
     const glm::vec2 d = p - centre_;
-    if (glm::dot(d, d) > 2.25f * kOuter * kOuter) {
+    if (glm::dot(d, d) > 2.25f * outer() * outer()) {
         close();
         return true;
     }

@@ -38,12 +38,12 @@ MenuItem toolMenu(const std::vector<std::string>& strokeTextures, const std::vec
 /// menu with its palette (wedge 0 points to the palette's top, the others follow clockwise).
 class PieMenu {
 public:
-    static constexpr float kInner = 34.0f;  ///< the dead zone: nothing is highlighted inside
+    static constexpr float kInner = 34.0f;  ///< the dead zone: nothing is highlighted inside (palette units)
     static constexpr float kOuter = 150.0f; ///< the menu's edge (marking ahead goes deeper here)
 
     bool isOpen() const { return open_; }
     /// Opens `root` around `centre`, the contact `key` choosing in it from now on.
-    void open(const MenuItem& root, glm::vec2 centre, float angle, uint64_t key);
+    void open(const MenuItem& root, glm::vec2 centre, float angle, float scale, uint64_t key);
     void close();
 
     /// A stroke of the choosing contact: highlights the wedge under it; crossing the edge in a
@@ -60,6 +60,9 @@ public:
     uint64_t key() const { return key_; }
     glm::vec2 centre() const { return centre_; }
     float angle() const { return angle_; }
+    float scale() const { return scale_; }
+    float inner() const { return kInner * scale_; }
+    float outer() const { return kOuter * scale_; }
     int highlighted() const { return highlighted_; }
     /// The level shown now.
     const MenuItem& level() const { return *level_; }
@@ -75,7 +78,7 @@ private:
     const MenuItem* root_ = nullptr;
     const MenuItem* level_ = nullptr;
     glm::vec2 centre_{0.0f};
-    float angle_ = 0.0f;
+    float angle_ = 0.0f, scale_ = 1.0f;
     uint64_t key_ = 0;
     int highlighted_ = -1;
 };

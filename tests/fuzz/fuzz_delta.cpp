@@ -22,6 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     view.stateHash = frame.stateHash;
     view.layers = frame.hasLayers ? &frame.layers : nullptr;
     view.parameters = frame.parameters;
+    view.hasOverlay = frame.hasOverlay;
+    view.overlay = frame.overlay;
     view.created = frame.created;
     view.createdLayer = frame.createdLayer;
     view.layer = frame.layer;
@@ -31,7 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     npr::encodeDelta(view, bytes);
     if (!npr::decodeDelta(bytes, again, error)) std::abort();
     if (again.frame != frame.frame || again.created.size() != frame.created.size() ||
-        again.updated.size() != frame.updated.size() || again.removed != frame.removed || again.layers != frame.layers)
+        again.updated.size() != frame.updated.size() || again.removed != frame.removed || again.layers != frame.layers ||
+        again.hasOverlay != frame.hasOverlay || again.overlay != frame.overlay)
         std::abort();
     for (size_t i = 0; i < frame.created.size(); ++i)
         if (std::memcmp(&again.created[i], &frame.created[i], sizeof(npr::Primitive)) != 0) std::abort();

@@ -7,6 +7,7 @@
 #include "interface/interface.h"
 #include "tools/contact_tools.h"
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -202,6 +203,35 @@ TEST(Interface, PieMenuOpensWithATapAndChoosesWithATouch) {
     t.tap(button + glm::vec2(600, 0));
     EXPECT_FALSE(t.ui.menu(0).isOpen());
     EXPECT_EQ(t.tools.dabCount(), 0u);
+}
+
+TEST(Interface, AScaledPaletteWorksTheSame) {
+    Table t;
+    t.ui.addPalette(0, {500, 400}, 0.3f);
+    ui::InterfaceState state = t.ui.state();
+    state.palettes[0].scale = 0.5f; // a small canvas: half size, menus too
+    ui::Interface small(t.canvas, state);
+    const ui::Palette& p = small.palettes()[0];
+    EXPECT_NEAR(glm::distance(p.toCanvas({100, 0}), p.centre), 50.0f, 1e-3);
+    EXPECT_NEAR(glm::distance(p.toLocal(p.toCanvas({-70, 33})), glm::vec2(-70, 33)), 0.0f, 1e-3);
+    const auto drag = [&](glm::vec2 a, glm::vec2 b) {
+        small.down(t.tools, 0, 1, a);
+        for (int i = 1; i <= 8; ++i) small.move(t.tools, 0, 1, a + (b - a) * (float(i) / 8.0f));
+        small.up(t.tools, 0, 1);
+    };
+    drag(p.toCanvas(ui::Palette::wellCentre(5)), p.toCanvas({-100, -40}));
+    ASSERT_EQ(small.palettes()[0].blobs.size(), 1u);
+    const float y = ui::Palette::sliderY(1);
+    drag(p.toCanvas({kSliderX0, y}), p.toCanvas({kSliderX1, y}));
+    EXPECT_FLOAT_EQ(t.user(0).strength, 1.0f);
+    // The menu is half as big: 40 canvas pixels out is past its dead zone and inside its edge.
+    const glm::vec2 button = p.toCanvas(kToolButton);
+    drag(button, wedgePoint(button, p.angle, 5, 8, 40));
+    EXPECT_EQ(t.user(0).tool, ToolKind::Eraser);
+    Overlay a, b;
+    t.ui.buildOverlay(a);
+    small.buildOverlay(b);
+    EXPECT_NEAR(b.shapes[0].a, a.shapes[0].a * 0.5f, 1e-4) << "the body is drawn at half size";
 }
 
 TEST(Interface, TheRimMovesAndTurnsThePalette) {

@@ -46,6 +46,53 @@ TEST(Journal, ReplayFromTheFirstCheckpointGivesTheSameCanvas) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(Journal, GesturesOnAPaletteReplayToTheSameCanvasAndPalette) {
+    for (const double every : {1e6, 0.0}) { // from the first checkpoint; from one after every step
+        const auto dir = freshDir("palette");
+        const Session session = loadSession(kData / "wall_session.json");
+        Canvas canvas(session.canvas);
+        SessionRunner runner(session, canvas);
+        ui::InterfaceState state;
+        state.palettes.push_back(ui::Palette{});
+        state.palettes[0].centre = {470, 330};
+        state.palettes[0].scale = 0.4f;
+        ui::Interface ui(canvas, state);
+        runner.setInterface(&ui);
+        ContactTools hand(canvas); // a second source: someone at the palette
+        Journal journal(dir, every, canvas, {{0, &runner.contacts()}, {1, &hand}}, "{}", &ui);
+        runner.setRecorder(&journal, 0);
+        const ui::Palette& p = ui.palettes()[0];
+        // Frame by frame: paint dragged into the mixing area, a slider, the rim, a menu choice.
+        std::vector<std::pair<const char*, glm::vec2>> script = {
+            {"down", p.toCanvas(ui::Palette::wellCentre(1))}, {"move", p.toCanvas({-120, -40})}, {"up", {}},
+            {"down", p.toCanvas({ui::layout::kSliderX0, ui::Palette::sliderY(0)})}, {"move", p.toCanvas({0, ui::Palette::sliderY(0)})}, {"up", {}},
+            {"down", p.toCanvas({0, -ui::layout::kHalf.y + 6})}, {"move", p.toCanvas({0, -ui::layout::kHalf.y + 6}) + glm::vec2(-40, 10)}, {"up", {}},
+            {"down", {100, 100}}, {"move", {160, 120}}, {"up", {}},
+        };
+        uint32_t id = 1;
+        glm::vec2 last{};
+        for (uint64_t f = 0; f < 90; ++f) {
+            runner.applyFrame(f);
+            if (f >= 20 && f - 20 < script.size()) {
+                const auto& [op, at] = script[f - 20];
+                const std::string o = op;
+                if (o == "down") ui.down(hand, 1, id, at), journal.contactDown(1, id, at, 0), last = at;
+                if (o == "move") ui.move(hand, 1, id, at), journal.contactMove(1, id, at), last = at;
+                if (o == "up") ui.up(hand, 1, id), journal.contactUp(1, id), ++id;
+            }
+            canvas.step();
+            journal.stepped(canvas);
+        }
+        ASSERT_EQ(ui.palettes()[0].blobs.size(), 1u);
+        ASSERT_NE(ui.palettes()[0].centre, glm::vec2(470, 330)) << "the rim drag moved it";
+        const Resumed r = resumeJournal(dir);
+        EXPECT_EQ(r.canvas->stateHash(), canvas.stateHash()) << "checkpoints every " << every << " s";
+        EXPECT_EQ(r.interface, ui.state());
+        EXPECT_EQ(r.canvas->parameters(), canvas.parameters());
+        std::filesystem::remove_all(dir);
+    }
+}
+
 TEST(Journal, ACheckpointMidStrokeKeepsTheContactsDown) {
     const auto dir = freshDir("every");
     // A checkpoint after every step: the newest is mid-way through strokes that are down.

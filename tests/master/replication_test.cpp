@@ -3,6 +3,7 @@
 // snapshot; a missed delta is detected.
 #include "broadcast/wire_view.h"
 #include "replica.h"
+#include "interface/interface.h"
 #include "session/session_runner.h"
 
 #include <gtest/gtest.h>
@@ -58,6 +59,51 @@ TEST(Replication, EveryFrameTheReplicaHashesLikeTheMaster) {
     EXPECT_GT(removed, 10u);
     EXPECT_GE(layerChanges, 6u);
     EXPECT_EQ(replica.layers().size(), 2u);
+}
+
+TEST(Replication, TheInterfaceReachesTheReplicaWhenItChangesAndInSnapshots) {
+    const Session session = loadSession(kData / "wall_session.json");
+    Canvas canvas(session.canvas);
+    ui::Interface ui(canvas);
+    ui.addPalette(0, {320, 240}, 0.5f);
+    ContactTools tools(canvas);
+    Replica replica = replicaOf(canvas, 7);
+    DeltaBuilder builder;
+    Overlay overlay;
+    std::vector<uint8_t> overlayBytes, bytes;
+    DeltaFrame frame;
+    std::string error;
+    size_t carried = 0;
+    const glm::vec2 rim = ui.palettes()[0].toCanvas({0, -ui::layout::kHalf.y + 8});
+    for (uint64_t f = 0; f < 20; ++f) {
+        if (f == 5) ui.down(tools, 0, 1, rim);
+        if (f > 5 && f < 10) ui.move(tools, 0, 1, rim + glm::vec2(float(f - 5) * 10.0f, 0.0f)); // moves the palette
+        if (f == 10) ui.up(tools, 0, 1);
+        ui.buildOverlay(overlay);
+        encodeOverlay(overlay, overlayBytes);
+        builder.setOverlay(overlayBytes);
+        encodeDelta(builder.build(canvas, canvas.step(), 7), bytes);
+        ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
+        carried += frame.hasOverlay;
+        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied) << error;
+        EXPECT_EQ(replica.overlay(), overlay) << "frame " << f;
+    }
+    EXPECT_EQ(carried, 5u) << "the first frame and the four that moved the palette, no others";
+    // A node joining now gets the overlay in its snapshot.
+    Snapshot s;
+    ASSERT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, 7, "{}", builder.overlay())), s, error)) << error;
+    Replica late;
+    late.load(std::move(s));
+    EXPECT_EQ(late.overlay(), overlay);
+    // A delta whose overlay bytes are malformed is refused whole.
+    DeltaView bad;
+    bad.frame = 99;
+    const uint8_t junk[] = {1, 0, 0, 1, 0, 9};
+    bad.hasOverlay = true;
+    bad.overlay = junk;
+    encodeDelta(bad, bytes);
+    EXPECT_FALSE(decodeDelta(bytes, frame, error));
+    EXPECT_NE(error.find("overlay"), std::string::npos) << error;
 }
 
 TEST(Replication, AMissedOrForeignDeltaAsksForASnapshot) {

@@ -61,10 +61,18 @@ void expectFramesMatchMaster(const std::vector<test::Presented>& presented, cons
     EXPECT_GT(checked, 0u);
 }
 
-// 1. The four tiles of a frame equal a single full-canvas render of the same frame.
+// 1. The four tiles of a frame equal a single full-canvas render of the same frame, the
+// palette lying across all four seams included.
 TEST(Wall, TilesEqualTheWholeCanvasRenderBitExact) {
     const auto dir = test::testDir("tiles_exact");
     const auto config = test::writeWallConfig(dir, test::freePorts());
+    {
+        std::ifstream in(config);
+        nlohmann::json j = nlohmann::json::parse(in);
+        j["interface"] = {{"palettes", {{{"at", {320, 240}}, {"angle", 20}, {"scale", 0.5}}}}};
+        in.close();
+        std::ofstream(config) << j.dump(2) << "\n";
+    }
     Process wall({test::wallBinary(), "--config", config.string(), "--session", test::sessionFile().string(), "--headless",
                   "--out", (dir / "out").string(), "--reference"},
                  dir / "wall.log");
@@ -99,6 +107,12 @@ TEST(Wall, TilesEqualTheWholeCanvasRenderBitExact) {
         EXPECT_EQ(differ, 0u) << "tile " << t << " differs from the whole-canvas render";
     }
     EXPECT_GT(compared, 250000u);
+    // The palette is on the wall: its rim (palette (0, 212), turned 20 degrees, half size) is
+    // drawn over the painting in the rim's brown.
+    const float* rim = reference.row(340) + size_t(284) * size_t(reference.channels);
+    EXPECT_NEAR(rim[0], 0.52f, 0.02f);
+    EXPECT_NEAR(rim[1], 0.38f, 0.02f);
+    EXPECT_NEAR(rim[2], 0.25f, 0.02f);
     // And wall.png, the tiles composited, is the whole canvas.
     const Image composite = readImage(dir / "out/wall.png");
     const ImageDifference d = compareImages(composite, reference, 0.0f);
