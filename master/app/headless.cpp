@@ -52,6 +52,11 @@ int runHeadless(const HeadlessOptions& o) {
         }
         Canvas canvas(session.canvas);
         SessionRunner runner(session, canvas);
+        std::unique_ptr<ui::Interface> interface;
+        if (session.hasInterface) {
+            interface = std::make_unique<ui::Interface>(canvas, session.interface);
+            runner.setInterface(interface.get());
+        }
         RunStats stats;
         const uint64_t progressEvery = std::max<uint64_t>(1, frames / 10);
         for (uint64_t f = 0; f < frames; ++f) {

@@ -202,7 +202,10 @@ int runWallMaster(const WallMasterOptions& o) {
         }
         // The palettes: the journal's when resuming, else the config's; the menu offers the
         // session's textures after the built-in ones.
-        ui::InterfaceState uiState = resumed ? resumed->interface : ui::loadInterfaceConfig(o.config, wall.canvasWidth, wall.canvasHeight);
+        // A session brings its own palettes (or none), so it plays the same under any config.
+        ui::InterfaceState uiState = resumed   ? resumed->interface
+                                     : session ? (session->hasInterface ? session->interface : ui::InterfaceState{})
+                                               : ui::loadInterfaceConfig(o.config, wall.canvasWidth, wall.canvasHeight);
         if (!resumed) {
             for (const auto& [name, file] : strokes)
                 if (uiState.strokeTextures.size() < 8) uiState.strokeTextures.push_back(name);

@@ -120,6 +120,11 @@ Session parseSessionDocument(const json& doc, const std::filesystem::path& file)
                 errors.push_back("background.image: " + s.backgroundImage.string() + " does not exist");
         }
     }
+    if (doc.contains("interface")) {
+        s.hasInterface = true;
+        ui::fromJson(doc["interface"], s.interface, errors, "interface");
+        if (s.interface.palettes.empty()) errors.push_back("interface: \"palettes\" lists no palette");
+    }
     if (doc.contains("textures")) {
         const json& t = doc["textures"];
         auto readSet = [&](const char* key, std::vector<std::pair<std::string, std::filesystem::path>>& out) {

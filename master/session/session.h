@@ -4,6 +4,7 @@
 
 #include "canvas/buffer_stack.h"
 #include "canvas/canvas.h"
+#include "interface/interface.h"
 #include "tools/tool_settings.h"
 
 #include <glm/vec2.hpp>
@@ -48,6 +49,11 @@ struct Session {
     std::vector<std::pair<std::string, std::filesystem::path>> strokeTextures, imageTextures;
     /// "background": {"image": "file"}: a picture behind every layer when rendering.
     std::filesystem::path backgroundImage;
+    /// "interface": the palettes the session's contacts meet (none when absent: its contacts
+    /// all paint, with the user each path names). A session brings its own palettes, so it
+    /// plays the same under any config.
+    bool hasInterface = false;
+    ui::InterfaceState interface;
 };
 
 /// Reads and validates a session, reporting every problem at once in one InputError that

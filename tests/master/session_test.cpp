@@ -1,4 +1,5 @@
 // Sessions: validation reports every problem; the runner drives the canvas; figure1 plays.
+#include "color/ryb.h"
 #include "core/error.h"
 #include "session/session_runner.h"
 #include "test_util.h"
@@ -99,6 +100,58 @@ TEST(Session, UnknownLayerAtRunTimeNamesTheEvent) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("x.json: events[1] (frame 2): no layer named \"b\""), std::string::npos) << e.what();
     }
+}
+
+// Two people paint only through their palettes (configs/sessions/palette.json): afterwards
+// each user's tool state is what their gestures chose, and the canvas holds what they painted.
+TEST(Session, TwoPeoplePaintThroughTheirPalettes) {
+    const Session s = loadSession(test::sourceDir() / "configs/sessions/palette.json");
+    ASSERT_TRUE(s.hasInterface);
+    Canvas canvas(s.canvas);
+    SessionRunner runner(s, canvas);
+    ui::Interface interface(canvas, s.interface);
+    runner.setInterface(&interface);
+    for (uint64_t f = 0; !runner.finished(f); ++f) {
+        runner.applyFrame(f);
+        canvas.step();
+    }
+    const ToolSettings& a = canvas.parameters().users[0];
+    const ToolSettings& b = canvas.parameters().users[1];
+    // User 0: red and yellow mixed on the palette, a colour picked from its gradient, strength
+    // all the way up, the radius slider at 0.85 (log scale 4..256), then create > dots.
+    const glm::vec3 red{1, 0, 0}, orange = red + 0.5f * (glm::vec3(0, 1, 0) - red);
+    const glm::vec3 picked = red + (540.0f - 474.0f) / 92.0f * (orange - red);
+    EXPECT_EQ(a.tool, ToolKind::Create);
+    EXPECT_EQ(a.createKind, PrimitiveKind::Dot);
+    EXPECT_NEAR(a.colour.y, picked.y, 1e-3);
+    EXPECT_NEAR(a.colour.x, picked.x, 1e-3);
+    EXPECT_FLOAT_EQ(a.strength, 1.0f);
+    EXPECT_NEAR(a.radius, 4.0f * std::pow(64.0f, (873.0f - 550.0f) / 380.0f), 0.05f);
+    // User 1: blue and white mixed (light blue), strength up, the colour tool, then create > tiles.
+    EXPECT_FLOAT_EQ(b.strength, 1.0f);
+    EXPECT_EQ(b.tool, ToolKind::Create);
+    EXPECT_EQ(b.createKind, PrimitiveKind::Mosaic);
+    EXPECT_NEAR(b.colour.z, 0.5f, 1e-4);
+    EXPECT_NEAR(b.colour.x + b.colour.y, 0.0f, 1e-4);
+    ASSERT_EQ(interface.palettes()[0].blobs.size(), 1u);
+    ASSERT_EQ(interface.palettes()[1].blobs.size(), 1u);
+    EXPECT_TRUE(interface.palettes()[0].blobs[0].mixed);
+    // The canvas: dots in user 0's band in its colour, tiles along user 1's stroke in theirs.
+    const auto near = [](const Primitive& p, glm::vec3 rgb) {
+        const glm::vec3 c{float(p.rgba & 0xff) / 255.0f, float((p.rgba >> 8) & 0xff) / 255.0f, float((p.rgba >> 16) & 0xff) / 255.0f};
+        return glm::length(c - rgb) < 0.08f;
+    };
+    size_t dots = 0, dotsInColour = 0, tiles = 0, tilesInColour = 0;
+    for (const Primitive& p : canvas.layers()[0]->primitives.liveRecords()) {
+        if (p.kind == PrimitiveKind::Dot) ++dots, dotsInColour += near(p, rybToRgb(picked));
+        if (p.kind == PrimitiveKind::Mosaic) ++tiles, tilesInColour += near(p, rybToRgb(b.colour));
+    }
+    EXPECT_GT(dots, 200u);
+    EXPECT_GT(tiles, 50u);
+    // Most in the colour itself (the rest under the brush's soft edge, mixed with the paper).
+    EXPECT_GT(dotsInColour, dots / 2);
+    EXPECT_GT(tilesInColour, tiles / 2);
+    EXPECT_EQ(canvas.layers()[0]->primitives.liveCount(), dots + tiles) << "nothing painted by a gesture meant for a palette";
 }
 
 TEST(Session, Figure1Plays) {
