@@ -26,6 +26,8 @@ add_library(npr_canvas STATIC
   canvas/batch_sampler.cpp
   canvas/buffer_stack.cpp
   canvas/canvas.cpp
+  canvas/canvas_undo.cpp
+  canvas/undo.cpp
   canvas/canvas_json.cpp
   canvas/document.cpp
   canvas/layer_spill.cpp

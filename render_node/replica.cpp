@@ -72,9 +72,21 @@ Replica::Result Replica::apply(const DeltaFrame& d, std::string& why) {
     for (size_t i = 0; i < d.created.size(); ++i) {
         ReplicaLayer* l = findLayer(d.createdLayer[i]);
         if (!l) return inconsistent("a primitive created in unknown layer " + std::to_string(d.createdLayer[i]));
-        if (!l->records.empty() && l->records.back().id >= d.created[i].id)
-            return inconsistent("created primitive " + std::to_string(d.created[i].id) + " is not newer than the layer's last");
-        l->records.push_back(d.created[i]);
+        if (l->records.empty() || l->records.back().id < d.created[i].id) {
+            l->records.push_back(d.created[i]);
+            continue;
+        }
+        // Older than the newest: an undo brought it back. Into its place by id (or over its
+        // removed record, still there until the layer is compacted).
+        const auto it = std::lower_bound(l->records.begin(), l->records.end(), d.created[i].id,
+                                         [](const Primitive& r, uint32_t id) { return r.id < id; });
+        if (it != l->records.end() && it->id == d.created[i].id) {
+            if (it->flags != 0) return inconsistent("created primitive " + std::to_string(d.created[i].id) + " exists already");
+            *it = d.created[i];
+            --l->removed;
+        } else {
+            l->records.insert(it, d.created[i]);
+        }
     }
     if (!d.updated.empty() || !d.removed.empty()) {
         ReplicaLayer* l = findLayer(d.layer);

@@ -19,6 +19,7 @@ add_executable(npr_tests
   master/replication_test.cpp
   master/journal_test.cpp
   master/interface_test.cpp
+  master/undo_test.cpp
   render_node/tile_calibration_test.cpp
 )
 target_include_directories(npr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

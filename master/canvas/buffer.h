@@ -77,6 +77,14 @@ struct BilinearTaps {
     }
 };
 
+/// Copy-on-write of a buffer's tiles for undo: each tile's cells as they were before its first
+/// write since the log was attached (kTileCells squared cells a tile, edge tiles padded).
+template <class T> struct TileLog {
+    std::vector<uint8_t> saved; ///< per tile: 1 once its cells are in `before`
+    std::vector<int> tiles;     ///< in the order saved
+    std::vector<T> before;      ///< kTileCells * kTileCells cells per entry of `tiles`
+};
+
 template <class T> class Buffer {
 public:
     using value_type = T;
@@ -138,6 +146,7 @@ public:
         for (int y = y0; y < y1; ++y) std::fill(row(y) + x0, row(y) + x1, T(0));
     }
     bool tileDirty(int tile) const { return dirty_[size_t(tile)] != 0; }
+    void markTileDirty(int tile) { dirty_[size_t(tile)] = 1; }
     std::span<const uint8_t> dirtyTiles() const { return dirty_; }
     void clearDirty() { std::fill(dirty_.begin(), dirty_.end(), uint8_t(0)); }
 
@@ -147,14 +156,51 @@ public:
         for (int t = 0; t < geometry_.tileCount(); ++t) zeroTile(t);
     }
     void fill(T value) {
+        beforeWrite(0, 0, geometry_.width - 1, geometry_.height - 1);
         std::fill(cells_.begin(), cells_.end(), value);
         markAllDirty();
+    }
+
+    /// Undo: from now on every tile written is first copied into `log` (nullptr: no more).
+    void setTileLog(TileLog<T>* log) {
+        log_ = log;
+        if (log_) log_->saved.assign(size_t(geometry_.tileCount()), 0);
+    }
+    /// Called by every writer before it writes cells [x0, x1] x [y0, y1]: one branch when no
+    /// log is attached, a tile copy the first time a tile is written when one is.
+    void beforeWrite(int x0, int y0, int x1, int y1) {
+        if (!log_) [[likely]] return;
+        const int tx0 = std::max(0, x0) / kTileCells, tx1 = std::min(geometry_.width - 1, x1) / kTileCells;
+        const int ty0 = std::max(0, y0) / kTileCells, ty1 = std::min(geometry_.height - 1, y1) / kTileCells;
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int tx = tx0; tx <= tx1; ++tx) {
+                const int t = ty * geometry_.tilesX + tx;
+                if (log_->saved[size_t(t)]) continue;
+                log_->saved[size_t(t)] = 1;
+                log_->tiles.push_back(t);
+                log_->before.resize(log_->before.size() + size_t(kTileCells * kTileCells));
+                copyTile(t, log_->before.data() + log_->before.size() - size_t(kTileCells * kTileCells));
+            }
+    }
+    /// A tile's cells into / from kTileCells * kTileCells values (edge tiles: the rest unused).
+    void copyTile(int tile, T* out) const {
+        const int tx = tile % geometry_.tilesX, ty = tile / geometry_.tilesX;
+        const int x0 = tx * kTileCells, w = std::min(geometry_.width, x0 + kTileCells) - x0;
+        const int y0 = ty * kTileCells, h = std::min(geometry_.height, y0 + kTileCells) - y0;
+        for (int y = 0; y < h; ++y) std::copy_n(cells_.data() + size_t(y0 + y) * size_t(geometry_.width) + size_t(x0), w, out + y * kTileCells);
+    }
+    void writeTile(int tile, const T* in) {
+        const int tx = tile % geometry_.tilesX, ty = tile / geometry_.tilesX;
+        const int x0 = tx * kTileCells, w = std::min(geometry_.width, x0 + kTileCells) - x0;
+        const int y0 = ty * kTileCells, h = std::min(geometry_.height, y0 + kTileCells) - y0;
+        for (int y = 0; y < h; ++y) std::copy_n(in + y * kTileCells, w, cells_.data() + size_t(y0 + y) * size_t(geometry_.width) + size_t(x0));
     }
 
 private:
     BufferGeometry geometry_;
     std::vector<T> cells_;
     std::vector<uint8_t> dirty_;
+    TileLog<T>* log_ = nullptr;
 };
 
 using ScalarBuffer = Buffer<float>;

@@ -59,6 +59,7 @@ Canvas::~Canvas() {
 }
 
 uint32_t Canvas::addLayer(std::string name, const LayerDefaults& defaults) {
+    if (recording()) closePaint();
     const uint32_t id = nextLayerId_++;
     auto layer = std::make_unique<Layer>(id, std::move(name), geometry_, defaults);
     layer->stack = std::make_unique<BufferStack>(geometry_, defaults);
@@ -71,6 +72,13 @@ uint32_t Canvas::addLayer(std::string name, const LayerDefaults& defaults) {
         spill(*raw);
     }
     changes_.layersChanged = true;
+    if (recording()) {
+        auto r = std::make_unique<UndoRecord>();
+        r->kind = UndoRecord::Kind::AddLayer;
+        r->layer = id;
+        r->to = int(layers_.size()) - 1;
+        recordLayerOp(std::move(r));
+    }
     return id;
 }
 
@@ -95,6 +103,18 @@ void Canvas::removeLayer(uint32_t id) {
     Layer& layer = layerOrThrow(id);
     if (layers_.size() == 1) throw CanvasError("cannot remove the only layer \"" + layer.name + "\"");
     const int index = layerIndex(id);
+    if (recording()) {
+        // Kept aside (spilled) while its record can still bring it back.
+        closePaint();
+        auto r = std::make_unique<UndoRecord>();
+        r->kind = UndoRecord::Kind::RemoveLayer;
+        r->layer = id;
+        r->from = index;
+        r->flag = active_ == &layer;
+        r->kept = detachLayer(id);
+        recordLayerOp(std::move(r));
+        return;
+    }
     if (active_ == &layer) {
         Layer& next = *layers_[size_t(index > 0 ? index - 1 : index + 1)];
         activateLayer(next.id);
@@ -114,15 +134,28 @@ void Canvas::moveLayer(uint32_t id, int index) {
     const int from = layerIndex(id);
     if (from < 0) throw CanvasError("no layer with id " + std::to_string(id));
     index = std::clamp(index, 0, int(layers_.size()) - 1);
+    if (index == from) return;
+    if (recording()) closePaint();
     auto layer = std::move(layers_[size_t(from)]);
     layers_.erase(layers_.begin() + from);
     layers_.insert(layers_.begin() + index, std::move(layer));
     changes_.layersChanged = true;
+    if (recording()) {
+        auto r = std::make_unique<UndoRecord>();
+        r->kind = UndoRecord::Kind::MoveLayer;
+        r->layer = id;
+        r->from = from;
+        r->to = index;
+        recordLayerOp(std::move(r));
+    }
 }
 
 void Canvas::activateLayer(uint32_t id) {
     Layer& target = layerOrThrow(id);
     if (active_ == &target) return;
+    const bool record = recording();
+    if (record) closePaint();
+    const uint32_t previous = active_ ? active_->id : 0;
     // Read the target first: if its file is unreadable the current layer stays active.
     restore(target);
     if (active_) {
@@ -137,13 +170,28 @@ void Canvas::activateLayer(uint32_t id) {
     parameters_.activeLayer = id;
     changes_.layersChanged = true;
     changes_.parametersChanged = true;
+    if (record) {
+        auto r = std::make_unique<UndoRecord>();
+        r->kind = UndoRecord::Kind::ActivateLayer;
+        r->layer = id;
+        r->other = previous;
+        recordLayerOp(std::move(r));
+    }
 }
 
 void Canvas::setLayerVisible(uint32_t id, bool visible) {
     Layer& layer = layerOrThrow(id);
     if (layer.visible == visible) return;
+    if (recording()) closePaint();
     layer.visible = visible;
     changes_.layersChanged = true;
+    if (recording()) {
+        auto r = std::make_unique<UndoRecord>();
+        r->kind = UndoRecord::Kind::LayerVisibility;
+        r->layer = id;
+        r->flag = !visible;
+        recordLayerOp(std::move(r));
+    }
 }
 
 Layer* Canvas::findLayer(uint32_t id) {
@@ -228,6 +276,9 @@ const ChangeSet& Canvas::step() {
             if (!store.tile(t).empty()) dirtyList_.push_back(t);
         }
     out.dirtyTiles = dirty;
+    // An open undo record keeps every tile the step is about to revisit as it was.
+    if (undo_ && undo_->open())
+        for (int t : dirtyList_) store.beforeWrite(t);
 
     const uint64_t seed = config_.seed, frame = frame_;
     const float maxX = float(geometry_.canvasWidth), maxY = float(geometry_.canvasHeight);
@@ -327,18 +378,30 @@ const ChangeSet& Canvas::step() {
 
     stack.finishStep();
     ++frame_;
+    if (closeAfterStep_) {
+        closeAfterStep_ = false;
+        if (gestures_ == 0 && undo_) undo_->end();
+    }
     return out;
 }
 
-uint64_t Canvas::stateHash() const {
+uint64_t Canvas::stateHash() const { return hash(true); }
+uint64_t Canvas::contentHash() const { return hash(false); }
+
+uint64_t Canvas::hash(bool withCounters) const {
     StateHasher h;
     h.value(config_.width);
     h.value(config_.height);
     h.value(config_.bufferScale);
     h.value(config_.seed);
-    h.value(frame_);
-    h.value(nextPrimitiveId_);
-    const auto params = parameters_.serialize();
+    if (withCounters) {
+        h.value(frame_);
+        h.value(nextPrimitiveId_);
+    }
+    // The content leaves out the users' tool settings (what the hands hold, not the painting).
+    ParameterBuffer parameters = parameters_;
+    if (!withCounters) parameters.users = {};
+    const auto params = parameters.serialize();
     h.bytes(params.data(), params.size());
     for (const auto& layer : layers_) {
         h.value(layer->id);

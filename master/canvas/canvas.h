@@ -5,6 +5,7 @@
 #include "canvas/layer.h"
 #include "canvas/parameter_buffer.h"
 #include "canvas/stencil.h"
+#include "canvas/undo.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -85,6 +86,21 @@ public:
     /// Hash of everything that defines the canvas: config, frame, parameters, every layer's
     /// metadata, primitives and buffer contents. Equal hashes mean equal canvases.
     uint64_t stateHash() const;
+    /// The same without the frame number, the id counter and the users' tool settings: what the
+    /// canvas holds and shows. Undoing back to the start gives the content hash of the start.
+    uint64_t contentHash() const;
+
+    // Undo and redo (canvas/undo.h). Off until enabled. A gesture group is the time from the
+    // first gestureBegan() with none open to the step after the last gestureEnded(); tools
+    // call them (ContactTools per contact, the session runner around an image load).
+    void enableUndo(const UndoOptions& options = {});
+    const UndoHistory* history() const { return undo_.get(); }
+    void gestureBegan();
+    void gestureEnded();
+    /// Steps back (forward) one record; false when there is none. An open gesture group is
+    /// closed first, so an undo while painting takes back what was painted so far.
+    bool undo();
+    bool redo();
 
     // For documents and layer spill.
     std::filesystem::path spillDir() const { return spillDir_; }
@@ -97,6 +113,17 @@ public:
 
 private:
     Layer& layerOrThrow(uint32_t id);
+    uint64_t hash(bool withCounters) const;
+    /// Takes a layer out (activating a neighbour if it was active) without deleting its file.
+    std::unique_ptr<Layer> detachLayer(uint32_t id);
+    void attachLayer(std::unique_ptr<Layer> layer, int index);
+    /// Before a layer operation: an open paint record closes; after it, one reopens if hands
+    /// are still on the canvas, and the operation's own record goes in.
+    void closePaint();
+    void recordLayerOp(std::unique_ptr<UndoRecord> record);
+    void apply(UndoRecord& record, bool undoing);
+    void swapPaint(Layer& layer, UndoRecord& record, bool toBefore);
+    bool recording() const { return undo_ && !replaying_; }
     void spill(Layer& layer);
     void restore(Layer& layer);
 
@@ -112,6 +139,9 @@ private:
     uint64_t frame_ = 0;
     uint32_t nextPrimitiveId_ = 1;
     uint32_t nextLayerId_ = 1;
+    std::unique_ptr<UndoHistory> undo_;
+    int gestures_ = 0;
+    bool closeAfterStep_ = false, replaying_ = false;
 
     // Step scratch, kept to avoid reallocating every frame.
     std::vector<int> dirtyList_;

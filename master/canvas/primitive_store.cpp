@@ -12,6 +12,7 @@ PrimitiveStore::PrimitiveStore(const BufferGeometry& geometry)
 
 void PrimitiveStore::add(const Primitive& p) {
     const int t = geometry_.tileAt(p.x, p.y);
+    beforeWrite(t);
     tiles_[size_t(t)].push_back(p);
     tiles_[size_t(t)].back().flags |= kPrimitiveAlive | kPrimitiveNew;
     newTiles_.push_back(t);
@@ -19,6 +20,7 @@ void PrimitiveStore::add(const Primitive& p) {
 }
 
 void PrimitiveStore::removeAt(int tile, uint32_t slot) {
+    beforeWrite(tile);
     auto& list = tiles_[size_t(tile)];
     list[slot] = list.back();
     list.pop_back();
@@ -30,10 +32,19 @@ void PrimitiveStore::moveAt(int tile, uint32_t slot) {
     const Primitive p = from[slot];
     const int to = geometry_.tileAt(p.x, p.y);
     if (to == tile) return;
+    beforeWrite(tile);
+    beforeWrite(to);
     from[slot] = from.back();
     from.pop_back();
     tiles_[size_t(to)].push_back(p);
     if (p.flags & kPrimitiveNew) newTiles_.push_back(to);
+}
+
+void PrimitiveStore::replaceTile(int tile, const std::vector<Primitive>& records) {
+    auto& list = tiles_[size_t(tile)];
+    live_ = live_ - list.size() + records.size();
+    list = records;
+    for (Primitive& p : list) p.flags = kPrimitiveAlive;
 }
 
 void PrimitiveStore::clear() {

@@ -16,6 +16,13 @@ namespace npr {
 /// z order is creation order, which is id order (ids only increase), and liveRecords() and
 /// the change sets give records sorted by id for documents, the wire and the renderer.
 /// A record's place (tile, slot) changes when it moves or a neighbour is removed; its id never.
+/// Copy-on-write of a store's tiles for undo: each tile's records before its first change.
+struct PrimitiveTileLog {
+    std::vector<uint8_t> saved; ///< per tile
+    std::vector<int> tiles;     ///< in the order saved
+    std::vector<std::vector<Primitive>> before;
+};
+
 class PrimitiveStore {
 public:
     explicit PrimitiveStore(const BufferGeometry& geometry);
@@ -29,6 +36,21 @@ public:
     /// Moves the record at (tile, slot) to the tile under its (already updated) position.
     void moveAt(int tile, uint32_t slot);
     void clear();
+
+    /// Undo: every tile is copied into `log` before its first change from now on (nullptr: no more).
+    void setTileLog(PrimitiveTileLog* log) {
+        log_ = log;
+        if (log_) log_->saved.assign(tiles_.size(), 0);
+    }
+    /// Before a tile's records change (the step calls it for the tiles it will revisit).
+    void beforeWrite(int tile) {
+        if (!log_ || log_->saved[size_t(tile)]) [[likely]] return;
+        log_->saved[size_t(tile)] = 1;
+        log_->tiles.push_back(tile);
+        log_->before.push_back(tiles_[size_t(tile)]);
+    }
+    /// Replaces a tile's records wholesale (undo and redo); flags become alive only.
+    void replaceTile(int tile, const std::vector<Primitive>& records);
 
     std::span<Primitive> tile(int t) { return tiles_[size_t(t)]; }
     std::span<const Primitive> tile(int t) const { return tiles_[size_t(t)]; }
@@ -60,6 +82,7 @@ private:
     std::vector<std::vector<Primitive>> tiles_;
     std::vector<int> newTiles_; ///< tiles that received new records since takeNew
     size_t live_ = 0;
+    PrimitiveTileLog* log_ = nullptr;
 };
 
 } // namespace npr

@@ -23,7 +23,18 @@ void ContactTools::dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm:
     applyDab(canvas_.activeStack(), t, DabInput{at, direction, delta}, canvas_.stencils());
 }
 
+ContactTools::~ContactTools() {
+    for (size_t i = 0; i < contacts_.size(); ++i) canvas_.gestureEnded();
+}
+
+void ContactTools::restore(std::unordered_map<uint32_t, Contact> contacts) {
+    for (size_t i = 0; i < contacts_.size(); ++i) canvas_.gestureEnded();
+    contacts_ = std::move(contacts);
+    for (size_t i = 0; i < contacts_.size(); ++i) canvas_.gestureBegan();
+}
+
 void ContactTools::down(uint32_t contact, glm::vec2 position, int user) {
+    if (!contacts_.count(contact)) canvas_.gestureBegan();
     Contact c;
     c.user = std::clamp(user, 0, kMaxUsers - 1);
     c.last = position;
@@ -49,6 +60,8 @@ void ContactTools::move(uint32_t contact, glm::vec2 position) {
     c.last = position;
 }
 
-void ContactTools::up(uint32_t contact) { contacts_.erase(contact); }
+void ContactTools::up(uint32_t contact) {
+    if (contacts_.erase(contact)) canvas_.gestureEnded();
+}
 
 } // namespace npr

@@ -17,6 +17,10 @@ class Canvas;
 class ContactTools {
 public:
     explicit ContactTools(Canvas& canvas) : canvas_(canvas) {}
+    /// Contacts still down end their gesture (the canvas must outlive its tools).
+    ~ContactTools();
+    ContactTools(const ContactTools&) = delete;
+    ContactTools& operator=(const ContactTools&) = delete;
 
     void down(uint32_t contact, glm::vec2 position, int user = 0);
     void move(uint32_t contact, glm::vec2 position);
@@ -32,7 +36,7 @@ public:
     };
     /// The contacts down now, by id (journal checkpoints), and their restoration.
     const std::unordered_map<uint32_t, Contact>& contacts() const { return contacts_; }
-    void restore(std::unordered_map<uint32_t, Contact> contacts) { contacts_ = std::move(contacts); }
+    void restore(std::unordered_map<uint32_t, Contact> contacts);
 
 private:
     void dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm::vec2 delta);

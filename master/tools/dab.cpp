@@ -16,6 +16,7 @@ template <class T, class RowOp>
 void forDiscRows(Buffer<T>& buffer, const Stencil& s, int cx, int cy, RowOp&& rowOp) {
     const int w = buffer.width(), h = buffer.height();
     const int y0 = std::max(cy - s.extent, 0), y1 = std::min(cy + s.extent, h - 1);
+    buffer.beforeWrite(cx - s.extent, y0, cx + s.extent, y1);
     int minX = w, maxX = -1;
     for (int y = y0; y <= y1; ++y) {
         const int dy = y - cy;

@@ -42,6 +42,7 @@ void loadSourceImage(const std::filesystem::path& file, BufferStack& stack, cons
     image = resizeImage(image, g.width, g.height);
     static const RgbToRybTable table;
     const int channels = image.channels;
+    stack.colour.beforeWrite(0, 0, g.width - 1, g.height - 1); // the whole buffer, for undo
     auto cells = stack.colour.cells();
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < g.height; ++y) {

@@ -65,7 +65,12 @@ void GpuLayer::create(const Primitive& p) {
         // Out of order (not expected from the master): insert where it belongs, upload all.
         auto it = std::lower_bound(k.records.begin(), k.records.end(), p.id,
                                    [](const Primitive& r, uint32_t id) { return r.id < id; });
-        k.records.insert(it, p);
+        if (it != k.records.end() && it->id == p.id) { // its removed record, not compacted yet: revived
+            if (!(it->flags & kPrimitiveAlive) && k.removed) --k.removed;
+            *it = p;
+        } else {
+            k.records.insert(it, p);
+        }
         k.full = true;
         return;
     }
