@@ -50,6 +50,7 @@ add_library(npr_canvas STATIC
   app/run_stats.cpp
   app/render_canvas.cpp
   app/export.cpp
+  app/timelapse.cpp
   app/canvas_mirror.cpp
   app/desktop.cpp
   app/desktop_config.cpp

@@ -2,6 +2,7 @@
 #include "app/desktop.h"
 #include "app/desktop_config.h"
 #include "app/headless.h"
+#include "app/timelapse.h"
 #include "app/wall_master.h"
 #include "input/input_config.h"
 #include "journal/journal.h"
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
                  "Desktop: npr-master --config configs/desktop.json (a window; the mouse paints).\n"
                  "Headless: npr-master --session configs/sessions/figure1.json --headless --save out/doc "
                  "--stats-json out/stats.json --render out/figure1.png\n"
-                 "Print: npr-master --document out/doc --render out/print.tif --size 16800x12600 (the primitives drawn again)\n") +
+                 "Print: npr-master --document out/doc --render out/print.tif --size 16800x12600 (the primitives drawn again)\n"
+                 "Time-lapse: npr-master --timelapse /var/lib/npr-wall/journal --out out/timelapse --every 30 --size 1400x1050\n") +
                  npr::kDesktopKeys};
     std::filesystem::path config;
     std::filesystem::path dump;
@@ -54,6 +56,13 @@ int main(int argc, char** argv) {
         ->expected(0, 1);
     app.add_option("--hash-log", hashLog, "Wall mode: append \"frame state-hash\" for every frame (for tests)");
     app.add_option("--start-delay", startDelay, "Wall mode: seconds to let nodes join before the first frame")->check(CLI::Range(0.0, 600.0));
+    npr::TimelapseOptions timelapse;
+    app.add_option("--timelapse", timelapse.journal,
+                   "Replay this journal folder (wall.journal.dir) from its start and write a picture every --every frames "
+                   "into --out (frame-NNNNNN.png, --size each)")
+        ->check(CLI::ExistingDirectory);
+    app.add_option("--out", timelapse.out, "--timelapse: the folder for the image sequence (default: timelapse)");
+    app.add_option("--every", timelapse.every, "--timelapse: canvas frames between pictures (default 30)")->check(CLI::Range(1, 1000000));
     CLI11_PARSE(app, argc, argv);
     if (app.count("--gen-keys")) {
         if (genKeys.empty()) genKeys = "keys";
@@ -117,6 +126,11 @@ int main(int argc, char** argv) {
     }
     if (!config.empty() && !headless) {
         return npr::runDesktop({config, options.frames, options.save, options.render, dump});
+    }
+    if (!timelapse.journal.empty()) {
+        if (timelapse.out.empty()) timelapse.out = "timelapse";
+        timelapse.width = options.renderWidth, timelapse.height = options.renderHeight;
+        return npr::runTimelapse(timelapse);
     }
     if (!options.document.empty() && options.session.empty()) return npr::runDocumentExport(options);
     if (options.session.empty()) {

@@ -24,7 +24,8 @@ const char* const kDesktopKeys =
     "Desktop keys: 1 colour, 2 size, 3 orientation, 4 shape, 5 motion, 6 eraser, 7 create; "
     "M next mode (orientation, motion, size); K next primitive kind; T next texture; C next paint colour; "
     "[ ] or the scroll wheel radius; - = strength; N new layer; L next layer; H hide/show layer; "
-    "D dim inactive layers; I load the source image into the layer; S save; O open; Esc quit.";
+    "D dim inactive layers; I load the source image into the layer; Z undo; Y redo; S save; O open; Esc quit. "
+    "The palette on the canvas does all of this with the mouse alone.";
 
 namespace {
 
@@ -52,6 +53,7 @@ public:
         defaults.angleJitter = 0.15f;
         defaults.sizeJitter = 0.2f;
         canvas_->addLayer("layer 1", defaults);
+        if (config.undo) canvas_->enableUndo(config.undoOptions);
         if (!config.sourceImage.empty()) loadSource();
         ToolSettings& t = tool();
         t.tool = ToolKind::Create;
@@ -165,7 +167,9 @@ private:
         case GLFW_KEY_RIGHT_BRACKET: t.radius = std::min(1000.0f, t.radius * 1.25f); break;
         case GLFW_KEY_MINUS: t.strength = std::max(0.05f, t.strength - 0.1f); break;
         case GLFW_KEY_EQUAL: t.strength = std::min(1.0f, t.strength + 0.1f); break;
-        case GLFW_KEY_N: canvas_->activateLayer(canvas_->addLayer("layer " + std::to_string(canvas_->layers().size() + 1), canvas_->activeLayer().defaults)); break;
+        case GLFW_KEY_N: canvas_->addLayer("layer " + std::to_string(canvas_->layers().size() + 1), canvas_->activeLayer().defaults, true); break;
+        case GLFW_KEY_Z: canvas_->undo(); break;
+        case GLFW_KEY_Y: canvas_->redo(); break;
         case GLFW_KEY_L: {
             const int i = canvas_->layerIndex(canvas_->activeLayer().id);
             canvas_->activateLayer(canvas_->layers()[size_t(i + 1) % canvas_->layers().size()]->id);
@@ -197,6 +201,7 @@ public:
     void open(const std::filesystem::path& dir) {
         try {
             auto loaded = loadDocument(dir);
+            if (config_.undo) loaded->enableUndo(config_.undoOptions);
             contacts_ = std::make_unique<ContactTools>(*loaded);
             touch_.reset(); // its tools point at the canvas being replaced
             canvas_ = std::move(loaded);

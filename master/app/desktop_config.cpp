@@ -83,6 +83,21 @@ DesktopConfig loadDesktopConfig(const std::filesystem::path& file) {
     } catch (const json::exception& e) {
         errors.push_back(std::string("malformed: ") + e.what());
     }
+    if (doc.contains("undo")) {
+        const json& u = doc["undo"];
+        if (u.is_boolean()) {
+            c.undo = u.get<bool>();
+        } else if (!u.is_object()) {
+            errors.push_back("undo must be false or {\"levels\": 50.., \"memoryMiB\": ..}");
+        } else {
+            for (const auto& [k, v] : u.items())
+                if (k != "levels" && k != "memoryMiB") errors.push_back("undo." + k + " is not a setting (levels, memoryMiB)");
+            integer(u, "undo", "levels", c.undoOptions.levels, 1, 100000);
+            int mib = int(c.undoOptions.memoryBytes >> 20);
+            integer(u, "undo", "memoryMiB", mib, 16, 1 << 20);
+            c.undoOptions.memoryBytes = size_t(mib) << 20;
+        }
+    }
     c.interface = ui::singlePalette(c.canvas.width, c.canvas.height);
     ui::readInterfaceSection(doc, c.canvas.width, c.canvas.height, c.interface, errors);
     throwIfProblems(file, errors);

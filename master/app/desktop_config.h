@@ -23,6 +23,9 @@ struct DesktopConfig {
     std::vector<std::pair<std::string, std::filesystem::path>> strokeTextures; ///< user textures
     /// The palettes ("interface"); one at the bottom left when the config places none.
     ui::InterfaceState interface;
+    /// "undo": {"levels": 64, "memoryMiB": 512}; "undo": false turns it off.
+    bool undo = true;
+    UndoOptions undoOptions;
 };
 
 /// Reads a config; every problem is reported at once in one InputError naming the file.

@@ -155,7 +155,7 @@ int runWallMaster(const WallMasterOptions& o) {
         std::filesystem::path backgroundImage;
         std::unique_ptr<Resumed> resumed;
         if (!o.resume.empty()) {
-            resumed = std::make_unique<Resumed>(resumeJournal(o.resume));
+            resumed = std::make_unique<Resumed>(resumeJournal(o.resume, desktop.undoOptions));
             if (resumed->canvas->config().width != wall.canvasWidth || resumed->canvas->config().height != wall.canvasHeight)
                 throw InputError(o.resume, "its canvas does not match the wall's " + std::to_string(wall.canvasWidth) + "x" +
                                                std::to_string(wall.canvasHeight));
@@ -213,6 +213,7 @@ int runWallMaster(const WallMasterOptions& o) {
                 if (uiState.imageTextures.size() < 8) uiState.imageTextures.push_back(name);
         }
         ui::Interface interface(*canvas, uiState);
+        if (desktop.undo) canvas->enableUndo(desktop.undoOptions); // after a resume it starts empty
         if (runner) runner->setInterface(&interface);
         Overlay overlay;
         std::vector<uint8_t> overlayBytes, shownOverlay;
@@ -255,7 +256,8 @@ int runWallMaster(const WallMasterOptions& o) {
             if (runner) sources[0] = &runner->contacts();
             if (view) sources[MasterView::kMouseSource] = &view->contacts();
             sources[TouchInput::kSource] = &touch.contacts();
-            journal = std::make_unique<Journal>(journalDir, wall.checkpointSeconds, *canvas, sources, scene, &interface);
+            journal = std::make_unique<Journal>(journalDir, wall.checkpointSeconds, *canvas, sources, scene, &interface,
+                                                wall.journalKeepHistory);
             if (runner) runner->setRecorder(journal.get(), 0);
             if (view) view->setRecorder(journal.get());
             touch.setRecorder(journal.get());

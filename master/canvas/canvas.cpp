@@ -58,8 +58,10 @@ Canvas::~Canvas() {
     if (ownsSpillDir_) std::filesystem::remove_all(spillDir_, ec);
 }
 
-uint32_t Canvas::addLayer(std::string name, const LayerDefaults& defaults) {
-    if (recording()) closePaint();
+uint32_t Canvas::addLayer(std::string name, const LayerDefaults& defaults, bool activate) {
+    const bool record = recording();
+    if (record) closePaint();
+    const uint32_t previous = active_ ? active_->id : 0;
     const uint32_t id = nextLayerId_++;
     auto layer = std::make_unique<Layer>(id, std::move(name), geometry_, defaults);
     layer->stack = std::make_unique<BufferStack>(geometry_, defaults);
@@ -72,11 +74,19 @@ uint32_t Canvas::addLayer(std::string name, const LayerDefaults& defaults) {
         spill(*raw);
     }
     changes_.layersChanged = true;
-    if (recording()) {
+    if (activate && active_ != raw) {
+        const bool quiet = replaying_;
+        replaying_ = true;
+        activateLayer(id);
+        replaying_ = quiet;
+    }
+    if (record) {
         auto r = std::make_unique<UndoRecord>();
         r->kind = UndoRecord::Kind::AddLayer;
         r->layer = id;
         r->to = int(layers_.size()) - 1;
+        r->other = previous;
+        r->flag = activate;
         recordLayerOp(std::move(r));
     }
     return id;

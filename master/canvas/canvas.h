@@ -47,7 +47,8 @@ public:
 
     // Layers. The first layer added becomes active. Only the active layer's buffer stack is
     // in memory; activating another spills it to OpenEXR and reads the other one back.
-    uint32_t addLayer(std::string name, const LayerDefaults& defaults = {});
+    /// `activate`: it becomes the layer painted into (one undo record for both).
+    uint32_t addLayer(std::string name, const LayerDefaults& defaults = {}, bool activate = false);
     void removeLayer(uint32_t id);
     void moveLayer(uint32_t id, int index); ///< 0 is the bottom
     void activateLayer(uint32_t id);

@@ -124,8 +124,13 @@ void Canvas::apply(UndoRecord& r, bool undoing) {
         return;
     }
     case K::AddLayer:
-        if (undoing) r.kept = detachLayer(r.layer);
-        else attachLayer(std::move(r.kept), r.to);
+        if (undoing) {
+            r.kept = detachLayer(r.layer);
+            if (r.flag && findLayer(r.other)) activateLayer(r.other);
+        } else {
+            attachLayer(std::move(r.kept), r.to);
+            if (r.flag && findLayer(r.layer)) activateLayer(r.layer);
+        }
         return;
     case K::RemoveLayer:
         if (undoing) {

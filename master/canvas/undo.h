@@ -74,8 +74,11 @@ public:
 
     UndoRecord* toUndo() { return cursor_ ? records_[cursor_ - 1].get() : nullptr; }
     UndoRecord* toRedo() { return cursor_ < records_.size() ? records_[cursor_].get() : nullptr; }
-    void undone() { --cursor_; }
-    void redone() { ++cursor_; }
+    void undone() { --cursor_, ++moves_; }
+    void redone() { ++cursor_, ++moves_; }
+    /// Undos and redos so far (the journal checkpoints after each: its replay never needs a
+    /// record from before its checkpoint).
+    uint64_t moves() const { return moves_; }
 
     size_t undoable() const { return cursor_; }
     size_t redoable() const { return records_.size() - cursor_; }
@@ -89,7 +92,7 @@ private:
     UndoOptions options_;
     std::vector<std::unique_ptr<UndoRecord>> records_;
     size_t cursor_ = 0, bytes_ = 0;
-    uint64_t dropped_ = 0;
+    uint64_t dropped_ = 0, moves_ = 0;
     Layer* openLayer_ = nullptr;
     TileLog<glm::vec3> colourLog_;
     TileLog<float> sizeLog_, shapeLog_;

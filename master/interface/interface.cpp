@@ -144,6 +144,8 @@ bool Interface::downOnInterface(uint64_t k, int source, glm::vec2 p) {
             menus_[i].open(menuRoot_, p, palette.angle, palette.scale, k);
             break;
         case PaletteHit::LayersButton:
+        case PaletteHit::UndoButton:
+        case PaletteHit::RedoButton:
         case PaletteHit::PanelAdd:
         case PaletteHit::PanelRemove:
         case PaletteHit::PanelDim:
@@ -274,6 +276,8 @@ void Interface::release(uint64_t k, const Grab& g, glm::vec2 p) {
         ++actions_;
         switch (h.part) {
         case PaletteHit::LayersButton: palette.panelOpen = !palette.panelOpen; break;
+        case PaletteHit::UndoButton: canvas_->undo(); break;
+        case PaletteHit::RedoButton: canvas_->redo(); break;
         case PaletteHit::PanelAdd: layerAction(MenuAction::AddLayer); break;
         case PaletteHit::PanelRemove: layerAction(MenuAction::RemoveLayer); break;
         case PaletteHit::PanelDim: layerAction(MenuAction::ToggleDim); break;
@@ -323,7 +327,7 @@ void Interface::layerAction(MenuAction action) {
             // Named after the next free number; the new layer becomes the one painted into.
             int n = count + 1;
             while (c.findLayer("layer " + std::to_string(n))) ++n;
-            c.activateLayer(c.addLayer("layer " + std::to_string(n)));
+            c.addLayer("layer " + std::to_string(n), {}, true);
             break;
         }
         case MenuAction::RemoveLayer:

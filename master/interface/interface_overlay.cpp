@@ -93,6 +93,12 @@ void Interface::buildOverlay(Overlay& out) const {
         d.text(kToolButton, 17.0f, toolLabel(tool));
         d.box(kLayersButton, kButtonHalf, 10.0f, palette.panelOpen ? kAccent : kWell);
         d.text(kLayersButton, 20.0f, "layers");
+        const UndoHistory* history = canvas_->history();
+        const glm::vec3 kDim{0.80f, 0.76f, 0.70f};
+        d.box(kUndoButton, kSmallButtonHalf, 10.0f, history && history->undoable() ? kWell : kDim);
+        d.text(kUndoButton, 17.0f, "undo", history && history->undoable() ? kInk : kEdge);
+        d.box(kRedoButton, kSmallButtonHalf, 10.0f, history && history->redoable() ? kWell : kDim);
+        d.text(kRedoButton, 17.0f, "redo", history && history->redoable() ? kInk : kEdge);
         const float values[kSliders] = {tool.radius, tool.strength, tool.density, tool.sizeAmount};
         for (int s = 0; s < kSliders; ++s) {
             const float y = Palette::sliderY(s), t = sliderPosition(Slider(s), values[s]);

@@ -96,6 +96,8 @@ PaletteHit Palette::hit(glm::vec2 p, int layerRows) const {
     if (inBox(p, kSwatch, kButtonHalf)) return h.part = PaletteHit::Swatch, h;
     if (inBox(p, kToolButton, kButtonHalf)) return h.part = PaletteHit::ToolButton, h;
     if (inBox(p, kLayersButton, kButtonHalf)) return h.part = PaletteHit::LayersButton, h;
+    if (inBox(p, kUndoButton, kSmallButtonHalf)) return h.part = PaletteHit::UndoButton, h;
+    if (inBox(p, kRedoButton, kSmallButtonHalf)) return h.part = PaletteHit::RedoButton, h;
     for (int i = 0; i < kSliders; ++i) {
         if (std::fabs(p.y - sliderY(i)) <= kSliderHalfHeight && p.x >= kSliderX0 - 12 && p.x <= kSliderX1 + 12) {
             h.part = PaletteHit::Slider;

@@ -10,7 +10,7 @@
 //   |  +-------------------------------------+  [ colour ]    |
 //   |  |  mixing area: placed blobs, each    |  [ tool   ]    |  tool: opens the pie menu
 //   |  |  mixed one with its gradient bar    |  [ layers ]    |  layers: the layer panel
-//   |  +-------------------------------------+                |
+//   |  +-------------------------------------+  [undo|redo]   |
 //   |  radius   =========o-----------------                   |
 //   |  strength ====o----------------------    sliders         |
 //   |  density  ==============o------------                   |
@@ -37,10 +37,11 @@ inline constexpr glm::vec2 kMixCentre{-72.0f, -35.0f}, kMixHalf{188.0f, 88.0f};
 inline constexpr float kBlobRadius = 22.0f;
 inline constexpr glm::vec2 kGradientOffset{0.0f, 36.0f}, kGradientHalf{46.0f, 8.0f};
 inline constexpr size_t kMaxBlobs = 12;
-inline constexpr glm::vec2 kButtonHalf{64.0f, 26.0f};
-inline constexpr glm::vec2 kSwatch{196.0f, -98.0f}, kToolButton{196.0f, -35.0f}, kLayersButton{196.0f, 28.0f};
+inline constexpr glm::vec2 kButtonHalf{64.0f, 23.0f}, kSmallButtonHalf{31.0f, 21.0f};
+inline constexpr glm::vec2 kSwatch{196.0f, -100.0f}, kToolButton{196.0f, -48.0f}, kLayersButton{196.0f, 4.0f};
+inline constexpr glm::vec2 kUndoButton{165.0f, 55.0f}, kRedoButton{229.0f, 55.0f};
 inline constexpr int kSliders = 4;
-inline constexpr float kSliderY0 = 86.0f, kSliderStep = 30.0f, kSliderX0 = -150.0f, kSliderX1 = 230.0f, kSliderHalfHeight = 13.0f;
+inline constexpr float kSliderY0 = 100.0f, kSliderStep = 28.0f, kSliderX0 = -150.0f, kSliderX1 = 230.0f, kSliderHalfHeight = 13.0f;
 inline constexpr float kDragThreshold = 8.0f; ///< canvas px before a touch on paint becomes a drag
 // The layer panel, beside the palette's right edge.
 inline constexpr float kPanelX0 = 300.0f, kPanelWidth = 270.0f, kPanelY0 = -225.0f, kRowHeight = 40.0f;
@@ -63,7 +64,8 @@ enum class Slider : uint8_t { Radius, Strength, Density, Size };
 
 /// What lies under a point of the palette (in its frame), topmost first.
 struct PaletteHit {
-    enum Part : uint8_t { None, Rim, Well, Blob, Gradient, Swatch, ToolButton, LayersButton, Slider, Body, PanelRow, PanelAdd, PanelRemove, PanelDim, PanelEye };
+    enum Part : uint8_t { None, Rim, Well, Blob, Gradient, Swatch, ToolButton, LayersButton, UndoButton, RedoButton, Slider, Body,
+                          PanelRow, PanelAdd, PanelRemove, PanelDim, PanelEye };
     Part part = None;
     int index = 0;  ///< well, blob, slider or row
     float t = 0.0f; ///< gradient or slider position, 0..1

@@ -71,8 +71,8 @@ void syncFolder(const fs::path& dir) {
 } // namespace
 
 Journal::Journal(fs::path dir, double checkpointSeconds, const Canvas& canvas, const std::map<int, const ContactTools*>& sources,
-                 const std::string& scene, const ui::Interface* ui)
-    : dir_(std::move(dir)), checkpointSeconds_(checkpointSeconds), sources_(sources), ui_(ui) {
+                 const std::string& scene, const ui::Interface* ui, bool keepHistory)
+    : dir_(std::move(dir)), checkpointSeconds_(checkpointSeconds), sources_(sources), ui_(ui), keepHistory_(keepHistory) {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw InputError(dir_, "cannot create the journal folder: " + ec.message());
@@ -143,11 +143,13 @@ void Journal::stepped(const Canvas& canvas) {
         fdatasync(fileno(events_));
         lastSync_ = now;
     }
-    if (std::chrono::duration<double>(now - lastCheckpoint_).count() >= checkpointSeconds_) checkpoint(canvas);
+    const uint64_t moves = canvas.history() ? canvas.history()->moves() : 0;
+    if (moves != undoMoves_ || std::chrono::duration<double>(now - lastCheckpoint_).count() >= checkpointSeconds_) checkpoint(canvas);
 }
 
 void Journal::checkpoint(const Canvas& canvas) {
     const auto t0 = Clock::now();
+    undoMoves_ = canvas.history() ? canvas.history()->moves() : 0;
     const uint64_t frame = canvas.frame();
     const fs::path dir = checkpointDir(dir_, frame);
     std::error_code ec;
@@ -192,11 +194,12 @@ void Journal::checkpoint(const Canvas& canvas) {
     }
     events_ = next;
     lastCheckpoint_ = lastSync_ = Clock::now();
-    // Keep the two newest checkpoints and the inputs after the older of them.
+    // Keep the two newest checkpoints and the inputs after the older of them; with the
+    // history, also the first checkpoint and every input since.
     const auto all = checkpoints(dir_);
-    for (size_t i = 0; i + 2 < all.size(); ++i) {
+    for (size_t i = keepHistory_ ? 1 : 0; i + 2 < all.size(); ++i) {
         fs::remove_all(checkpointDir(dir_, all[i]), ec);
-        fs::remove(eventsFile(dir_, all[i]), ec);
+        if (!keepHistory_) fs::remove(eventsFile(dir_, all[i]), ec);
     }
     spdlog::debug("journal checkpoint at frame {} in {:.0f} ms", frame, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
 }
@@ -205,8 +208,26 @@ bool hasJournal(const fs::path& dir) { return !checkpoints(dir).empty(); }
 
 namespace {
 
+/// Frames of the input files in `dir` from `frame` on, oldest first.
+std::vector<uint64_t> eventFiles(const fs::path& dir, uint64_t frame) {
+    std::vector<uint64_t> out;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("events-", 0) != 0 || entry.path().extension() != ".jsonl") continue;
+        try {
+            const uint64_t f = std::stoull(name.substr(7));
+            if (f >= frame) out.push_back(f);
+        } catch (const std::exception&) {
+        }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
 /// From checkpoint all[index], replaying its inputs and those of every later checkpoint.
-Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t index) {
+Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t index, const UndoOptions& undo,
+                   const StepCallback& onStep) {
     Resumed r;
     r.checkpointFrame = all[index];
     const fs::path cp = checkpointDir(dir, r.checkpointFrame);
@@ -256,6 +277,7 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
         if (!errors.empty()) throw InputError(cp / "interface.json", errors.front());
     }
     ui::Interface ui(*r.canvas, r.interface);
+    r.canvas->enableUndo(undo);
     std::map<int, std::unique_ptr<ContactTools>> tools;
     const auto toolsOf = [&](int source) -> ContactTools& {
         auto& t = tools[source];
@@ -271,8 +293,9 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
     std::vector<json> events;
     std::vector<std::pair<fs::path, size_t>> origin; // file and line of each event
     size_t lastStep = 0;
-    for (size_t k = index; k < all.size(); ++k) {
-        const fs::path file = eventsFile(dir, all[k]);
+    const std::vector<uint64_t> files = eventFiles(dir, all[index]);
+    for (size_t k = 0; k < files.size(); ++k) {
+        const fs::path file = eventsFile(dir, files[k]);
         std::ifstream in(file);
         size_t lineNo = 0;
         std::string line;
@@ -282,7 +305,7 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
             if (e.is_discarded() || !e.is_object() || !e.contains("e") || !e["e"].is_string() || !e.contains("f") ||
                 !e["f"].is_number_unsigned()) {
                 // A torn last line is what a crash leaves; anything earlier is damage.
-                if (in.peek() != EOF || k + 1 < all.size()) throw InputError(file, "line " + std::to_string(lineNo) + " is not a journal event");
+                if (in.peek() != EOF || k + 1 < files.size()) throw InputError(file, "line " + std::to_string(lineNo) + " is not a journal event");
                 break;
             }
             events.push_back(std::move(e));
@@ -300,8 +323,9 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
                 throw std::runtime_error("belongs to frame " + std::to_string(e["f"].get<uint64_t>()) + " but the canvas is at " +
                                          std::to_string(canvas.frame()));
             if (op == "step") {
-                canvas.step();
+                const ChangeSet& changes = canvas.step();
                 ++r.replayedFrames;
+                if (onStep) onStep(canvas, changes);
             } else if (op == "down") {
                 const int s = e.at("s").get<int>();
                 ui.down(toolsOf(s), s, e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()},
@@ -351,12 +375,32 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
 
 } // namespace
 
-Resumed resumeJournal(const fs::path& dir) {
+Resumed replayJournal(const fs::path& dir, const StepCallback& onStep, const UndoOptions& undo) {
+    const auto all = checkpoints(dir);
+    if (all.empty()) throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
+    return resumeFrom(dir, all, 0, undo, onStep);
+}
+
+JournalSpan journalSpan(const fs::path& dir) {
+    JournalSpan span;
+    const auto all = checkpoints(dir);
+    if (all.empty()) return span;
+    span.firstFrame = span.lastFrame = all.front();
+    for (uint64_t f : eventFiles(dir, all.front())) {
+        std::ifstream in(eventsFile(dir, f));
+        std::string line;
+        while (std::getline(in, line))
+            if (line.find("\"e\":\"step\"") != std::string::npos) ++span.lastFrame;
+    }
+    return span;
+}
+
+Resumed resumeJournal(const fs::path& dir, const UndoOptions& undo) {
     const auto all = checkpoints(dir);
     if (all.empty()) throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
     for (size_t i = all.size(); i-- > 0;) {
         try {
-            return resumeFrom(dir, all, i);
+            return resumeFrom(dir, all, i, undo, {});
         } catch (const InputError& e) {
             if (i == 0) throw;
             spdlog::warn("{} (trying the checkpoint before it)", e.what());

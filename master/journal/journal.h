@@ -16,7 +16,9 @@
 //   {"f": frame, "e": "loadImage", "file": ..., "blur": sigma, "fit": "cover"|"stretch"}
 //   {"f": frame, "e": "step"}   the canvas stepped: frame f became f + 1
 // Lines are flushed every frame (a killed master loses nothing that was stepped) and synced
-// to disk at least every second (a power cut loses at most the last second).
+// to disk at least every second (a power cut loses at most the last second). Undo and redo
+// are replayed from the contacts on the palette like everything else; a checkpoint follows
+// each one, so no replay ever needs an undo record from before its checkpoint.
 #pragma once
 
 #include "canvas/canvas.h"
@@ -30,6 +32,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -41,8 +44,11 @@ class Journal final : public InputRecorder {
 public:
     /// Starts a journal in `dir` from the canvas as it is now (a checkpoint is written at once).
     /// `scene` (the render nodes' textures and background) is kept beside, for the resume.
+    /// `keepHistory`: the first checkpoint and every input file stay (a time-lapse of the
+    /// whole session can be made from them); otherwise only the two newest checkpoints do.
     Journal(std::filesystem::path dir, double checkpointSeconds, const Canvas& canvas,
-            const std::map<int, const ContactTools*>& sources, const std::string& scene, const ui::Interface* ui = nullptr);
+            const std::map<int, const ContactTools*>& sources, const std::string& scene, const ui::Interface* ui = nullptr,
+            bool keepHistory = true);
     ~Journal() override;
 
     void contactDown(int source, uint32_t contact, glm::vec2 position, int user) override;
@@ -64,6 +70,8 @@ private:
     double checkpointSeconds_;
     std::map<int, const ContactTools*> sources_;
     const ui::Interface* ui_ = nullptr;
+    bool keepHistory_ = true;
+    uint64_t undoMoves_ = 0;
     std::FILE* events_ = nullptr;
     uint64_t frame_ = 0;
     std::chrono::steady_clock::time_point lastSync_, lastCheckpoint_;
@@ -87,6 +95,18 @@ bool hasJournal(const std::filesystem::path& dir);
 
 /// Loads the newest complete checkpoint and replays the inputs after it up to the last
 /// journaled step. Throws InputError naming the file and line of anything it cannot read.
-Resumed resumeJournal(const std::filesystem::path& dir);
+/// The replay keeps an undo history (`undo`, as the run had) so undo gestures replay too.
+Resumed resumeJournal(const std::filesystem::path& dir, const UndoOptions& undo = {});
+
+/// Replays the journal from its oldest checkpoint to its last step, calling `onStep` after
+/// every step (a time-lapse renders from there). Returns what a resume would have.
+using StepCallback = std::function<void(const Canvas&, const ChangeSet&)>;
+Resumed replayJournal(const std::filesystem::path& dir, const StepCallback& onStep, const UndoOptions& undo = {});
+
+/// The frames a journal spans: its oldest checkpoint and its last step (a quick scan).
+struct JournalSpan {
+    uint64_t firstFrame = 0, lastFrame = 0;
+};
+JournalSpan journalSpan(const std::filesystem::path& dir);
 
 } // namespace npr

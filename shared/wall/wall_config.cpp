@@ -98,6 +98,10 @@ WallConfig loadWallConfig(const std::filesystem::path& file) {
         else {
             path(j, "wall.journal.", "dir", c.journalDir);
             number(j, "wall.journal.", "checkpointSeconds", c.checkpointSeconds, 0.1, 3600);
+            if (j.contains("keepHistory")) {
+                if (j["keepHistory"].is_boolean()) c.journalKeepHistory = j["keepHistory"].get<bool>();
+                else errors.push_back("wall.journal.keepHistory must be true or false");
+            }
         }
     }
     if (!w.contains("tiles") || !w["tiles"].is_array() || w["tiles"].empty()) errors.push_back("wall.tiles must list at least one tile");

@@ -50,6 +50,7 @@ struct WallConfig {
     std::filesystem::path nodeKeys;
     std::filesystem::path journalDir;  ///< empty: no journal
     double checkpointSeconds = 10;
+    bool journalKeepHistory = true; ///< the first checkpoint and every input stay (time-lapses)
     std::vector<TileConfig> tiles;
     CalibrationConfig calibration;
 

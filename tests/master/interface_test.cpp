@@ -313,6 +313,44 @@ TEST(Interface, SeveralPalettesEachWithItsOwnToolAndOwner) {
     last.up(t.tools, 3, 3);
 }
 
+TEST(Interface, UndoAndRedoButtons) {
+    Table t;
+    t.canvas.enableUndo();
+    t.ui.addPalette(0, {400, 900}, 0.0f);
+    t.canvas.parameters().users[0].tool = ToolKind::Create;
+    const uint64_t start = t.canvas.contentHash();
+    const auto paint = [&](glm::vec2 a, glm::vec2 b) {
+        const uint32_t id = t.next++;
+        t.ui.down(t.tools, 0, id, a);
+        t.canvas.step();
+        for (int i = 1; i <= 5; ++i) {
+            t.ui.move(t.tools, 0, id, a + (b - a) * (float(i) / 5.0f));
+            t.canvas.step();
+        }
+        t.ui.up(t.tools, 0, id);
+        t.canvas.step();
+    };
+    paint({900, 200}, {1400, 300});
+    const uint64_t painted = t.canvas.contentHash();
+    ASSERT_NE(painted, start);
+    ASSERT_GT(t.canvas.activeLayer().primitives.liveCount(), 0u);
+    t.tap(t.at(0, kUndoButton));
+    t.canvas.step();
+    EXPECT_EQ(t.canvas.contentHash(), start);
+    EXPECT_EQ(t.canvas.activeLayer().primitives.liveCount(), 0u);
+    t.tap(t.at(0, kRedoButton));
+    t.canvas.step();
+    EXPECT_EQ(t.canvas.contentHash(), painted);
+    // A layer added from the panel is undone like a stroke.
+    t.tap(t.at(0, kLayersButton));
+    t.tap(t.at(0, {kPanelX0 + 20, ui::Palette::rowTop(0) + kRowHeight / 2}));
+    ASSERT_EQ(t.canvas.layers().size(), 2u);
+    t.tap(t.at(0, kUndoButton)); // the layer, and its activation with it
+    EXPECT_EQ(t.canvas.layers().size(), 1u);
+    t.canvas.step();
+    EXPECT_EQ(t.canvas.contentHash(), painted);
+}
+
 TEST(Interface, TwoHandsOnOnePaletteAtOnce) {
     Table t;
     t.ui.addPalette(0, {600, 500}, 0.0f);

@@ -103,10 +103,14 @@ TEST(Journal, ACheckpointMidStrokeKeepsTheContactsDown) {
     size_t down = 0;
     for (const auto& [source, contacts] : r.contacts) down += contacts.size();
     EXPECT_GT(down, 0u); // frame 75 is inside the colour stroke (frames 80..110) or the motion one
-    // Only the two newest checkpoints are kept.
-    size_t kept = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) kept += e.path().filename().string().rfind("checkpoint-", 0) == 0;
-    EXPECT_EQ(kept, 2u);
+    // The first checkpoint (the history, for a time-lapse) and the two newest are kept.
+    size_t kept = 0, inputs = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        kept += e.path().filename().string().rfind("checkpoint-", 0) == 0;
+        inputs += e.path().filename().string().rfind("events-", 0) == 0;
+    }
+    EXPECT_EQ(kept, 3u);
+    EXPECT_EQ(inputs, 76u) << "every frame's inputs since the start";
     // A newest checkpoint that was damaged (a power cut, a disk error): the one before it and
     // both input files give the same canvas.
     std::filesystem::remove(dir / "checkpoint-75/document/document.json");
