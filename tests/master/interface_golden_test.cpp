@@ -38,6 +38,7 @@ struct Scene {
     Scene() {
         canvas.addLayer("background");
         canvas.addLayer("figures");
+        canvas.enableUndo(); // the layer added below can be undone: "undo" lit, "redo" dim
         ui.addPalette(0, {400, 300}, 0.0f);
     }
     glm::vec2 at(glm::vec2 local) const { return ui.palettes()[0].toCanvas(local); }
@@ -59,6 +60,9 @@ TEST(InterfaceGolden, PaletteWithPaintAndLayerPanel) {
     s.drag(5, s.at(kLayersButton), s.at(kLayersButton), 1);         // a tap opens the layer panel
     ASSERT_EQ(s.ui.palettes()[0].blobs.size(), 3u);
     ASSERT_TRUE(s.ui.palettes()[0].panelOpen);
+    const glm::vec2 eye = s.at({kPanelX0 + 20, ui::Palette::rowTop(1) + kRowHeight / 2});
+    s.drag(6, eye, eye, 1); // hides "figures": something to undo
+    ASSERT_FALSE(s.canvas.layers()[1]->visible);
     test::checkGolden("palette", renderOverlay(s.ui, {100, 70, 880, 480}, 880, 480));
 }
 

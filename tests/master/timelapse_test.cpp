@@ -47,7 +47,7 @@ TEST(Timelapse, PicturesEveryNFramesEndingOnTheFinalCanvas) {
     const Image expected = renderCanvasHeadless(canvas, o.width, o.height);
     const ImageDifference d = compareImages(last, expected, 0.0f);
     EXPECT_FALSE(d.sizeMismatch);
-    EXPECT_EQ(d.maxError, 0.0) << "the last picture is the final canvas";
+    EXPECT_LT(d.maxError, 0.5 / 255.0) << "the last picture is the final canvas, every 8-bit value alike";
     const Image early = readImage(o.out / "frame-000000.png");
     EXPECT_GT(compareImages(early, expected, 0.02f).pixelsOver, 1000u) << "and the first one is an earlier state";
     // Not a journal: named.
