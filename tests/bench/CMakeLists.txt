@@ -13,3 +13,5 @@ target_link_libraries(bench_calibration PRIVATE npr_node npr_calibration npr_ren
 add_executable(bench_input bench_input.cpp)
 target_compile_definitions(bench_input PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_input PRIVATE npr_input benchmark::benchmark npr_warnings)
+add_executable(bench_interface bench_interface.cpp)
+target_link_libraries(bench_interface PRIVATE npr_canvas benchmark::benchmark npr_warnings)
