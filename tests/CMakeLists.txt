@@ -172,6 +172,11 @@ set_tests_properties(cli.bad_wall_config PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "bad_wall.json: 5 problem.*must differ.*rate must be a number in 1..240.*not inside the 100x100 canvas.*used by another tile.*rect must be")
 add_test(NAME cli.bad_wall_config_exit COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_wall.json --check)
 set_tests_properties(cli.bad_wall_config_exit PROPERTIES LABELS cli WILL_FAIL TRUE)
+add_test(NAME cli.bad_interface_config COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_interface.json --check)
+set_tests_properties(cli.bad_interface_config PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "bad_interface.json: 6 problem.*memory is not a setting.*levels must be an integer.*ownership.*must be .nearest. or .last.*scale.*0.25..8.*user.*must be a user slot.*off the 1600x1200 canvas")
+add_test(NAME cli.timelapse_not_a_journal COMMAND npr-master --timelapse ${CMAKE_CURRENT_SOURCE_DIR}/data --out ${CMAKE_CURRENT_BINARY_DIR}/timelapse-none)
+set_tests_properties(cli.timelapse_not_a_journal PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "data: holds no complete journal checkpoint")
 add_test(NAME cli.wall_configs_valid COMMAND npr-master --config ${PROJECT_SOURCE_DIR}/configs/small-2x2.json --check)
 set_tests_properties(cli.wall_configs_valid PROPERTIES LABELS cli)
 add_test(NAME cli.render_node_help COMMAND npr-render-node --help)
