@@ -66,14 +66,9 @@ void expectFramesMatchMaster(const std::vector<test::Presented>& presented, cons
 TEST(Wall, TilesEqualTheWholeCanvasRenderBitExact) {
     const auto dir = test::testDir("tiles_exact");
     const auto config = test::writeWallConfig(dir, test::freePorts());
-    {
-        std::ifstream in(config);
-        nlohmann::json j = nlohmann::json::parse(in);
-        j["interface"] = {{"palettes", {{{"at", {320, 240}}, {"angle", 20}, {"scale", 0.5}}}}};
-        in.close();
-        std::ofstream(config) << j.dump(2) << "\n";
-    }
-    Process wall({test::wallBinary(), "--config", config.string(), "--session", test::sessionFile().string(), "--headless",
+    // The wall session with a palette at the canvas's centre, half size, turned 20 degrees.
+    const auto session = std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/wall_palette_session.json";
+    Process wall({test::wallBinary(), "--config", config.string(), "--session", session.string(), "--headless",
                   "--out", (dir / "out").string(), "--reference"},
                  dir / "wall.log");
     ASSERT_EQ(wall.wait(180s), 0) << wall.log();
