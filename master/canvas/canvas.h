@@ -122,6 +122,7 @@ private:
     /// are still on the canvas, and the operation's own record goes in.
     void closePaint();
     void recordLayerOp(std::unique_ptr<UndoRecord> record);
+    bool travel(bool back); ///< undo (back) or redo
     void apply(UndoRecord& record, bool undoing);
     void swapPaint(Layer& layer, UndoRecord& record, bool toBefore);
     bool recording() const { return undo_ && !replaying_; }

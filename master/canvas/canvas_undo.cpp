@@ -85,30 +85,20 @@ void Canvas::attachLayer(std::unique_ptr<Layer> layer, int index) {
     changes_.layersChanged = true;
 }
 
-bool Canvas::undo() {
-    if (!undo_) return false;
-    closePaint();
-    UndoRecord* r = undo_->toUndo();
-    if (!r) return false;
-    {
-        Flag quiet(replaying_);
-        apply(*r, true);
-    }
-    undo_->undone();
-    if (gestures_ > 0 && active_) undo_->begin(*active_);
-    return true;
-}
+bool Canvas::undo() { return travel(true); }
+bool Canvas::redo() { return travel(false); }
 
-bool Canvas::redo() {
+bool Canvas::travel(bool back) {
     if (!undo_) return false;
     closePaint();
-    UndoRecord* r = undo_->toRedo();
+    UndoRecord* r = back ? undo_->toUndo() : undo_->toRedo();
     if (!r) return false;
     {
         Flag quiet(replaying_);
-        apply(*r, false);
+        apply(*r, back);
     }
-    undo_->redone();
+    if (back) undo_->undone();
+    else undo_->redone();
     if (gestures_ > 0 && active_) undo_->begin(*active_);
     return true;
 }
