@@ -19,25 +19,34 @@ namespace npr {
 
 namespace {
 constexpr int kOneTile = 4096; // larger renders go through the tiled export
+
+/// Runs `body`; a bad input (named file and problem), a GL failure or a canvas refusal is
+/// logged and becomes exit code 1.
+template <class F> int exitCode(const HeadlessOptions& o, const std::filesystem::path& source, F&& body) {
+    try {
+        return body();
+    } catch (const InputError& e) {
+        spdlog::error("{}", e.what());
+    } catch (const GlError& e) {
+        spdlog::error("rendering {}: {}", o.render.string(), e.what());
+    } catch (const CanvasError& e) {
+        spdlog::error("{}: {}", source.string(), e.what());
+    }
+    return 1;
+}
 } // namespace
 
 int runDocumentExport(const HeadlessOptions& o) {
-    try {
+    return exitCode(o, o.document, [&] {
         const auto canvas = loadDocument(o.document);
         if (o.render.empty()) throw InputError(o.document, "nothing to do with the document: give --render FILE --size WxH");
         exportCanvas(*canvas, o.render, {o.renderWidth, o.renderHeight, kOneTile, {}, {}, {}});
         return 0;
-    } catch (const InputError& e) {
-        spdlog::error("{}", e.what());
-        return 1;
-    } catch (const GlError& e) {
-        spdlog::error("rendering {}: {}", o.render.string(), e.what());
-        return 1;
-    }
+    });
 }
 
 int runHeadless(const HeadlessOptions& o) {
-    try {
+    return exitCode(o, o.session, [&] {
         const Session session = loadSession(o.session);
         const uint64_t frames = o.frames ? o.frames : session.length;
         spdlog::info("session {}: {} events, {} frames on a {}x{} canvas (buffers at {}x)", o.session.string(),
@@ -93,16 +102,7 @@ int runHeadless(const HeadlessOptions& o) {
         spdlog::info("done: {} primitives, step p50 {:.3f} ms, p99 {:.3f} ms, state {}", j["primitives"]["total"].get<size_t>(),
                      j["stepMs"]["p50"].get<double>(), j["stepMs"]["p99"].get<double>(), j["stateHash"].get<std::string>());
         return 0;
-    } catch (const InputError& e) {
-        spdlog::error("{}", e.what());
-        return 1;
-    } catch (const GlError& e) {
-        spdlog::error("rendering {}: {}", o.render.string(), e.what());
-        return 1;
-    } catch (const CanvasError& e) {
-        spdlog::error("{}: {}", o.session.string(), e.what());
-        return 1;
-    }
+    });
 }
 
 } // namespace npr

@@ -2,6 +2,7 @@
 #include "interface/interface.h"
 
 #include "canvas/canvas.h"
+#include "core/error.h"
 #include "tools/contact_tools.h"
 
 #include <glm/geometric.hpp>
@@ -209,7 +210,16 @@ void Interface::up(ContactTools& tools, int source, uint32_t id) {
     const uint64_t released = it->first;
     const Grab g = it->second;
     grabs_.erase(it);
-    release(released, g, g.last);
+    // What a lift does to the canvas (a layer, undo, redo) may fail: a spilled layer that cannot
+    // be read back, an operation the canvas refuses. The canvas is left as it was, the artist
+    // sees the reason in the log, and the wall goes on.
+    try {
+        release(released, g, g.last);
+    } catch (const CanvasError& e) {
+        spdlog::warn("interface: {}", e.what());
+    } catch (const InputError& e) {
+        spdlog::error("interface: {}", e.what());
+    }
 }
 
 void Interface::drop(const Grab& g, glm::vec2 p) {
@@ -318,37 +328,33 @@ void Interface::choose(size_t palette, const MenuItem& item) {
 void Interface::layerAction(MenuAction action) {
     Canvas& c = *canvas_;
     if (!c.hasActiveLayer() && action != MenuAction::AddLayer) return;
-    try {
-        const uint32_t active = c.hasActiveLayer() ? c.activeLayer().id : 0;
-        const int index = active ? c.layerIndex(active) : 0;
-        const int count = int(c.layers().size());
-        switch (action) {
-        case MenuAction::AddLayer: {
-            // Named after the next free number; the new layer becomes the one painted into.
-            int n = count + 1;
-            while (c.findLayer("layer " + std::to_string(n))) ++n;
-            c.addLayer("layer " + std::to_string(n), {}, true);
-            break;
-        }
-        case MenuAction::RemoveLayer:
-            if (count > 1) c.removeLayer(active);
-            break;
-        case MenuAction::LayerUp:
-            if (index + 1 < count) c.moveLayer(active, index + 1);
-            break;
-        case MenuAction::LayerDown:
-            if (index > 0) c.moveLayer(active, index - 1);
-            break;
-        case MenuAction::NextLayer: c.activateLayer(c.layers()[size_t((index + 1) % count)]->id); break;
-        case MenuAction::ToggleLayerVisible: c.setLayerVisible(active, !c.activeLayer().visible); break;
-        case MenuAction::ToggleDim:
-            c.parameters().dimInactiveLayers = !c.parameters().dimInactiveLayers;
-            c.markParametersChanged();
-            break;
-        default: break;
-        }
-    } catch (const CanvasError& e) {
-        spdlog::warn("interface: {}", e.what());
+    const uint32_t active = c.hasActiveLayer() ? c.activeLayer().id : 0;
+    const int index = active ? c.layerIndex(active) : 0;
+    const int count = int(c.layers().size());
+    switch (action) {
+    case MenuAction::AddLayer: {
+        // Named after the next free number; the new layer becomes the one painted into.
+        int n = count + 1;
+        while (c.findLayer("layer " + std::to_string(n))) ++n;
+        c.addLayer("layer " + std::to_string(n), {}, true);
+        break;
+    }
+    case MenuAction::RemoveLayer:
+        if (count > 1) c.removeLayer(active);
+        break;
+    case MenuAction::LayerUp:
+        if (index + 1 < count) c.moveLayer(active, index + 1);
+        break;
+    case MenuAction::LayerDown:
+        if (index > 0) c.moveLayer(active, index - 1);
+        break;
+    case MenuAction::NextLayer: c.activateLayer(c.layers()[size_t((index + 1) % count)]->id); break;
+    case MenuAction::ToggleLayerVisible: c.setLayerVisible(active, !c.activeLayer().visible); break;
+    case MenuAction::ToggleDim:
+        c.parameters().dimInactiveLayers = !c.parameters().dimInactiveLayers;
+        c.markParametersChanged();
+        break;
+    default: break;
     }
 }
 

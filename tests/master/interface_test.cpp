@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 namespace npr {
@@ -278,6 +279,26 @@ TEST(Interface, LayerPanelAddsRemovesReordersActivatesAndHides) {
     EXPECT_EQ(t.canvas.layers().size(), 1u);
     t.tap(cell(0, 250)); // dim
     EXPECT_TRUE(t.canvas.parameters().dimInactiveLayers);
+}
+
+TEST(Interface, AGestureTheCanvasCannotCarryOutLeavesItAsItWas) {
+    Table t;
+    t.canvas.enableUndo();
+    t.ui.addPalette(0, {500, 500}, 0.0f);
+    t.canvas.addLayer("top"); // inactive: spilled to disk
+    const uint32_t paint = t.canvas.activeLayer().id;
+    std::filesystem::remove(t.canvas.layers()[1]->spillFile); // the disk lost it
+    t.tap(t.at(0, kLayersButton));
+    const auto row = [&](int r) { return t.at(0, {kPanelX0 + 120, ui::Palette::rowTop(r) + kRowHeight / 2}); };
+    EXPECT_NO_THROW(t.tap(row(1))) << "activating the unreadable layer is refused, not thrown through the wall";
+    EXPECT_EQ(t.canvas.activeLayer().id, paint);
+    const uint64_t before = t.canvas.contentHash();
+    // Undoing its addition is fine (nothing needs reading); the palette goes on working.
+    t.tap(t.at(0, kUndoButton));
+    EXPECT_EQ(t.canvas.layers().size(), 1u);
+    EXPECT_NE(t.canvas.contentHash(), before);
+    t.drag(t.at(0, ui::Palette::wellCentre(3)), t.at(0, ui::Palette::wellCentre(3)) + glm::vec2(2, 0));
+    expectNear(t.user(0).colour, ui::wellColours()[3]);
 }
 
 TEST(Interface, SeveralPalettesEachWithItsOwnToolAndOwner) {
