@@ -22,8 +22,8 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
-# Found now so a machine that lacks them fails at configure time; linked by the renderer
-# (GLFW, EGL, OpenGL), the wall (ZeroMQ, cppzmq, zstd) and touch input (hidapi) as they land.
+# Linked by the renderer (GLFW, EGL, OpenGL), the wall (ZeroMQ, cppzmq, zstd), touch input
+# (hidapi, liblo) and calibration (libzip, pugixml).
 find_package(glfw3 3.3 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(cppzmq REQUIRED)
@@ -56,7 +56,7 @@ if(NPR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# cmake --install: the three programs, the configs, sessions and pictures (docs/DEPLOY.md).
+# cmake --install: the five programs, the configs, sessions and pictures (docs/DEPLOY.md).
 install(TARGETS npr-master npr-wall npr-render-node npr-calibrate npr-input RUNTIME DESTINATION bin)
 install(DIRECTORY configs assets DESTINATION share/npr-wall)
 install(DIRECTORY deploy/systemd DESTINATION share/npr-wall)

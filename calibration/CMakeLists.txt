@@ -13,9 +13,11 @@ add_library(npr_calibration STATIC
   warp.cpp
   zip_archive.cpp
 )
-target_include_directories(npr_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(npr_calibration PUBLIC npr_shared spdlog::spdlog PRIVATE npr_warnings PkgConfig::LIBZIP pugixml nlohmann_json::nlohmann_json)
+# Headers are included with their folder ("calibration/warp.h"), as shared's are with theirs.
+target_include_directories(npr_calibration PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(npr_calibration PUBLIC npr_shared spdlog::spdlog PRIVATE OpenMP::OpenMP_CXX npr_warnings PkgConfig::LIBZIP pugixml nlohmann_json::nlohmann_json)
 target_sources(npr_calibration PRIVATE tool.cpp)
 
-add_executable(npr-calibrate main.cpp)
+# The command line (CLI11) belongs to the executable alone.
+add_executable(npr-calibrate main.cpp command_line.cpp)
 target_link_libraries(npr-calibrate PRIVATE npr_calibration CLI11::CLI11 npr_warnings)

@@ -1,5 +1,5 @@
 // Blend and black-level maps.
-#include "blend.h"
+#include "calibration/blend.h"
 
 #include <algorithm>
 #include <cmath>

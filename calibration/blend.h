@@ -5,7 +5,7 @@
 // to the black of the most-covered ones.
 #pragma once
 
-#include "warp.h"
+#include "calibration/warp.h"
 
 #include <vector>
 

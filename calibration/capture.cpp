@@ -1,11 +1,11 @@
 // Structured-light capture.
-#include "capture.h"
+#include "calibration/capture.h"
 
 #include "core/error.h"
-#include "point_pairs.h"
+#include "calibration/point_pairs.h"
 #include "protocol/message.h"
 #include "transport/transport.h"
-#include "wall_calibration.h"
+#include "calibration/wall_calibration.h"
 
 #include <spdlog/spdlog.h>
 

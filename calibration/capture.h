@@ -4,8 +4,8 @@
 // fiducials, and writes the wall's calibration as MPCDI.
 #pragma once
 
-#include "homography.h"
-#include "structured_light.h"
+#include "calibration/homography.h"
+#include "calibration/structured_light.h"
 #include "wall/wall_config.h"
 
 #include <filesystem>

@@ -1,6 +1,6 @@
 // Homography estimation. Small dense linear algebra (9x9 symmetric eigenproblem, 8x8 normal
 // equations) written out here: the sizes are fixed and tiny.
-#include "homography.h"
+#include "calibration/homography.h"
 
 #include <glm/geometric.hpp>
 

@@ -1,9 +1,9 @@
 // MPCDI reading (strict and lenient) and writing.
-#include "mpcdi.h"
+#include "calibration/mpcdi.h"
 
 #include "core/error.h"
 #include "image/image_io.h"
-#include "zip_archive.h"
+#include "calibration/zip_archive.h"
 
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
@@ -86,69 +86,10 @@ public:
         if (!parsed) throw InputError(source_, std::string("mpcdi.xml is not XML: ") + parsed.description() + " at byte " + std::to_string(parsed.offset));
         pugi::xml_node root = doc.document_element();
         if (!equalNoCase(root.name(), "MPCDI")) throw InputError(source_, std::string("the XML's root is <") + root.name() + ">, not <MPCDI>");
-        d.profile = trimmed(attribute(root, "profile").value());
-        if (d.profile != "2d" && d.profile != "3d" && d.profile != "a3" && d.profile != "sl")
-            violation("profile \"" + d.profile + "\" is not one of 2d, 3d, a3, sl");
-        const auto level = [&](const char* name, int lo, int hi, int& out) {
-            const std::string text = trimmed(attribute(root, name).value());
-            const auto v = integer(text);
-            if (!v || *v < lo || *v > hi) violation(std::string(name) + " level \"" + text + "\" is not an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
-            else out = *v;
-        };
-        level("geometry", 1, 3, d.geometryLevel);
-        d.colorLevel = 0;
-        level("color", 1, 5, d.colorLevel);
-        d.version = trimmed(attribute(root, "version").value());
-        if (d.version != "2.0" && d.version != "1.0") violation("version \"" + d.version + "\" is not 1.0 or 2.0");
-        d.date = trimmed(attribute(root, "date").value());
-        std::tm tm{};
-        std::istringstream dateIn(d.date);
-        dateIn >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
-        if (d.date.empty() || dateIn.fail()) violation("date \"" + d.date + "\" is not YYYY-MM-DD HH:MM:SS");
-
-        pugi::xml_node display = child(root, "display");
-        if (!display) violation("no <display>");
-        for (auto b : display.children()) {
-            if (b.type() != pugi::node_element) continue;
-            if (!equalNoCase(b.name(), "buffer")) {
-                violation(std::string("<display> holds <") + b.name() + ">, only <buffer> belongs there");
-                continue;
-            }
-            d.buffers.push_back(buffer(b, d.profile));
-        }
-        if (d.buffers.empty()) violation("<display> has no <buffer>");
-        std::vector<std::string> ids;
-        for (const auto& b : d.buffers)
-            for (const auto& r : b.regions) {
-                if (std::find(ids.begin(), ids.end(), r.id) != ids.end()) violation("region id \"" + r.id + "\" is used twice");
-                ids.push_back(r.id);
-            }
-
-        pugi::xml_node files = child(root, "files");
-        if (!files) violation("no <files>");
-        for (auto f : files.children()) {
-            if (f.type() != pugi::node_element) continue;
-            if (!equalNoCase(f.name(), "fileset")) {
-                violation(std::string("<files> holds <") + f.name() + ">, only <fileset> belongs there");
-                continue;
-            }
-            MpcdiFileset fs;
-            fs.region = trimmed(attribute(f, "region").value());
-            const std::string where = "fileset \"" + fs.region + "\": ";
-            if (std::find(ids.begin(), ids.end(), fs.region) == ids.end()) violation(where + "names no region of the display");
-            if (d.fileset(fs.region)) violation(where + "a second fileset for the same region");
-            if (auto w = child(f, "geometryWarpFile")) fs.warp = warp(w, where + "geometryWarpFile");
-            else violation(where + "no <geometryWarpFile>");
-            if (auto a = child(f, "alphaMap")) fs.alpha = map(a, where + "alphaMap", true);
-            else violation(where + "no <alphaMap>");
-            if (auto b = child(f, "betaMap")) fs.beta = map(b, where + "betaMap", false);
-            if (auto dm = child(f, "distortionMap")) {
-                fs.distortion = MpcdiWarp{};
-                fs.distortion->path = trimmed(child(dm, "path").child_value());
-                if (fs.distortion->path.empty()) violation(where + "distortionMap has no <path>"), fs.distortion.reset();
-            }
-            d.filesets.push_back(std::move(fs));
-        }
+        header(root, d);
+        display(child(root, "display"), d);
+        const std::vector<std::string> ids = regionIds(d);
+        files(child(root, "files"), ids, d);
         for (const auto& id : ids)
             if (!d.fileset(id)) violation("region \"" + id + "\" has no fileset");
         return d;
@@ -157,6 +98,87 @@ public:
     void violation(std::string v) { violations.push_back(std::move(v)); }
 
 private:
+    /// The root's attributes: profile, geometry and color levels, version and date.
+    void header(const pugi::xml_node& root, MpcdiDocument& d) {
+        d.profile = trimmed(attribute(root, "profile").value());
+        if (d.profile != "2d" && d.profile != "3d" && d.profile != "a3" && d.profile != "sl")
+            violation("profile \"" + d.profile + "\" is not one of 2d, 3d, a3, sl");
+        level(root, "geometry", 1, 3, d.geometryLevel);
+        d.colorLevel = 0;
+        level(root, "color", 1, 5, d.colorLevel);
+        d.version = trimmed(attribute(root, "version").value());
+        if (d.version != "2.0" && d.version != "1.0") violation("version \"" + d.version + "\" is not 1.0 or 2.0");
+        d.date = trimmed(attribute(root, "date").value());
+        std::tm tm{};
+        std::istringstream dateIn(d.date);
+        dateIn >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
+        if (d.date.empty() || dateIn.fail()) violation("date \"" + d.date + "\" is not YYYY-MM-DD HH:MM:SS");
+    }
+
+    void level(const pugi::xml_node& root, const char* name, int lo, int hi, int& out) {
+        const std::string text = trimmed(attribute(root, name).value());
+        const auto v = integer(text);
+        if (!v || *v < lo || *v > hi) violation(std::string(name) + " level \"" + text + "\" is not an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+        else out = *v;
+    }
+
+    /// <display>: its buffers and their regions.
+    void display(const pugi::xml_node& node, MpcdiDocument& d) {
+        if (!node) violation("no <display>");
+        for (auto b : node.children()) {
+            if (b.type() != pugi::node_element) continue;
+            if (!equalNoCase(b.name(), "buffer")) {
+                violation(std::string("<display> holds <") + b.name() + ">, only <buffer> belongs there");
+                continue;
+            }
+            d.buffers.push_back(buffer(b, d.profile));
+        }
+        if (d.buffers.empty()) violation("<display> has no <buffer>");
+    }
+
+    /// Every region's id in document order (each once), a violation for each used again.
+    std::vector<std::string> regionIds(const MpcdiDocument& d) {
+        std::vector<std::string> ids;
+        for (const auto& b : d.buffers)
+            for (const auto& r : b.regions) {
+                if (std::find(ids.begin(), ids.end(), r.id) != ids.end()) violation("region id \"" + r.id + "\" is used twice");
+                ids.push_back(r.id);
+            }
+        return ids;
+    }
+
+    /// <files>: a fileset per region.
+    void files(const pugi::xml_node& node, const std::vector<std::string>& ids, MpcdiDocument& d) {
+        if (!node) violation("no <files>");
+        for (auto f : node.children()) {
+            if (f.type() != pugi::node_element) continue;
+            if (!equalNoCase(f.name(), "fileset")) {
+                violation(std::string("<files> holds <") + f.name() + ">, only <fileset> belongs there");
+                continue;
+            }
+            d.filesets.push_back(fileset(f, ids, d));
+        }
+    }
+
+    MpcdiFileset fileset(const pugi::xml_node& f, const std::vector<std::string>& ids, const MpcdiDocument& d) {
+        MpcdiFileset fs;
+        fs.region = trimmed(attribute(f, "region").value());
+        const std::string where = "fileset \"" + fs.region + "\": ";
+        if (std::find(ids.begin(), ids.end(), fs.region) == ids.end()) violation(where + "names no region of the display");
+        if (d.fileset(fs.region)) violation(where + "a second fileset for the same region");
+        if (auto w = child(f, "geometryWarpFile")) fs.warp = warp(w, where + "geometryWarpFile");
+        else violation(where + "no <geometryWarpFile>");
+        if (auto a = child(f, "alphaMap")) fs.alpha = map(a, where + "alphaMap", true);
+        else violation(where + "no <alphaMap>");
+        if (auto b = child(f, "betaMap")) fs.beta = map(b, where + "betaMap", false);
+        if (auto dm = child(f, "distortionMap")) {
+            fs.distortion = MpcdiWarp{};
+            fs.distortion->path = trimmed(child(dm, "path").child_value());
+            if (fs.distortion->path.empty()) violation(where + "distortionMap has no <path>"), fs.distortion.reset();
+        }
+        return fs;
+    }
+
     MpcdiBuffer buffer(const pugi::xml_node& b, const std::string& profile) {
         MpcdiBuffer out;
         out.id = trimmed(attribute(b, "id").value());

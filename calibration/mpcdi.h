@@ -5,7 +5,7 @@
 // listed as warnings.
 #pragma once
 
-#include "pfm.h"
+#include "calibration/pfm.h"
 
 #include <cstdint>
 #include <filesystem>

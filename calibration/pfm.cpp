@@ -1,5 +1,5 @@
 // PFM reading and writing.
-#include "pfm.h"
+#include "calibration/pfm.h"
 
 #include "core/error.h"
 

@@ -4,7 +4,7 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
-#include "homography.h"
+#include "calibration/homography.h"
 
 #include <string>
 #include <vector>

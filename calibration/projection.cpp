@@ -1,5 +1,5 @@
 // Projection simulation.
-#include "projection.h"
+#include "calibration/projection.h"
 
 #include <algorithm>
 #include <cmath>

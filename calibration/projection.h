@@ -4,7 +4,7 @@
 #pragma once
 
 #include "image/image_io.h"
-#include "wall_calibration.h"
+#include "calibration/wall_calibration.h"
 
 #include <vector>
 

@@ -1,5 +1,5 @@
 // Projector response curves.
-#include "response.h"
+#include "calibration/response.h"
 
 #include "core/error.h"
 #include "core/json_file.h"

@@ -1,5 +1,5 @@
 // Gray code and phase shift: patterns, decoding, mapping.
-#include "structured_light.h"
+#include "calibration/structured_light.h"
 
 #include "core/error.h"
 
@@ -170,7 +170,10 @@ Decoded decodeCaptures(const PatternSequence& s, const std::vector<Image>& captu
     return d;
 }
 
-ProjectorMapping mapProjector(const Decoded& d, const Homography& camToCanvas, int pw, int ph, int meshStep) {
+namespace {
+
+/// Per decoded camera pixel: where in the projector it looks, and where on the canvas it is.
+std::vector<Correspondence> decodedCorrespondences(const Decoded& d, const Homography& camToCanvas) {
     std::vector<Correspondence> all;
     for (int y = 0; y < d.height; ++y)
         for (int x = 0; x < d.width; ++x) {
@@ -178,86 +181,131 @@ ProjectorMapping mapProjector(const Decoded& d, const Homography& camToCanvas, i
             if (!std::isfinite(p.x)) continue;
             all.push_back({glm::dvec2(p), camToCanvas.apply({x + 0.5, y + 0.5})});
         }
-    if (all.size() < 100)
-        throw DegenerateError("only " + std::to_string(all.size()) + " camera pixels decode: is the projector in the camera's view?");
-    // RANSAC on a spread subset (it only needs to find the plane), then the full set refines.
+    return all;
+}
+
+/// Every n-th correspondence, n chosen for about 4000 of them.
+std::vector<Correspondence> spreadSubset(const std::vector<Correspondence>& all) {
     std::vector<Correspondence> sample;
     const size_t stride = std::max<size_t>(1, all.size() / 4000);
     for (size_t i = 0; i < all.size(); i += stride) sample.push_back(all[i]);
+    return sample;
+}
+
+/// The correspondences within 8 canvas pixels of the homography; the others are misdecoded.
+std::vector<Correspondence> nearHomography(const std::vector<Correspondence>& all, const Homography& h) {
+    std::vector<Correspondence> kept;
+    for (const auto& c : all) {
+        const glm::dvec2 r = c.to - h.apply(c.from);
+        if (glm::length(r) > 8.0) continue; // a misdecoded pixel
+        kept.push_back(c);
+    }
+    return kept;
+}
+
+/// The mesh's nodes over the projector, with the correspondences bucketed by their nearest
+/// node, so each node looks only near itself.
+struct NodeGrid {
+    int width = 0, height = 0; ///< nodes
+    double sx = 0, sy = 0;     ///< projector pixels from node to node
+    std::vector<std::vector<uint32_t>> cells;
+};
+
+NodeGrid bucketByNode(const std::vector<Correspondence>& kept, int pw, int ph, int meshStep) {
+    NodeGrid g;
+    const int gw = std::max(2, pw / meshStep + 1), gh = std::max(2, ph / meshStep + 1);
+    const double sx = double(pw) / (gw - 1), sy = double(ph) / (gh - 1);
+    g.width = gw, g.height = gh, g.sx = sx, g.sy = sy;
+    g.cells.resize(size_t(gw) * size_t(gh));
+    for (size_t i = 0; i < kept.size(); ++i) {
+        const int cx = std::clamp(int(std::lround(kept[i].from.x / sx)), 0, gw - 1), cy = std::clamp(int(std::lround(kept[i].from.y / sy)), 0, gh - 1);
+        g.cells[size_t(cy) * size_t(gw) + size_t(cx)].push_back(uint32_t(i));
+    }
+    return g;
+}
+
+double det3(const double a[3][3]) {
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+}
+
+/// What the homography leaves at node (i, j): weighted least squares of r = a + B (p - node)
+/// over a widening neighbourhood of cells; zero when no neighbourhood holds enough points.
+glm::dvec2 localCorrection(const NodeGrid& g, const std::vector<Correspondence>& kept, const std::vector<glm::dvec2>& residual, int i, int j) {
+    const int gw = g.width, gh = g.height;
+    const double sx = g.sx, sy = g.sy;
+    const glm::dvec2 node(i * sx, j * sy);
+    for (int radius = 1; radius <= 4; ++radius) {
+        double s[3][3] = {}, tx[3] = {}, ty[3] = {};
+        size_t n = 0;
+        const double sigma = radius * std::max(sx, sy) * 0.75;
+        for (int cy = std::max(0, j - radius); cy <= std::min(gh - 1, j + radius); ++cy)
+            for (int cx = std::max(0, i - radius); cx <= std::min(gw - 1, i + radius); ++cx)
+                for (uint32_t k : g.cells[size_t(cy) * size_t(gw) + size_t(cx)]) {
+                    const glm::dvec2 dp = kept[k].from - node;
+                    const double wgt = std::exp(-glm::dot(dp, dp) / (2 * sigma * sigma));
+                    const double f[3] = {1, dp.x / sx, dp.y / sy};
+                    for (int a = 0; a < 3; ++a) {
+                        tx[a] += wgt * f[a] * residual[k].x, ty[a] += wgt * f[a] * residual[k].y;
+                        for (int b = 0; b < 3; ++b) s[a][b] += wgt * f[a] * f[b];
+                    }
+                    ++n;
+                }
+        if (n < 30) continue;
+        // Solve the 3x3 normal equations (Cramer).
+        const double det = det3(s);
+        if (std::abs(det) < 1e-9 * std::pow(s[0][0], 3)) continue;
+        double ax[3][3], ay[3][3];
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) ax[r][c] = c == 0 ? tx[r] : s[r][c], ay[r][c] = c == 0 ? ty[r] : s[r][c];
+        return {det3(ax) / det, det3(ay) / det};
+    }
+    return glm::dvec2(0);
+}
+
+/// The root mean square distance from the mesh to the correspondences, canvas pixels.
+double rmsResidual(const WarpMesh& mesh, const std::vector<Correspondence>& kept, int pw, int ph) {
+    double sum = 0;
+    for (const auto& c : kept) {
+        const glm::vec2 got = mesh.sample({float(c.from.x / pw), float(c.from.y / ph)});
+        const double e = glm::length(glm::dvec2(got) - c.to);
+        sum += e * e;
+    }
+    return kept.empty() ? 0 : std::sqrt(sum / double(kept.size()));
+}
+
+} // namespace
+
+ProjectorMapping mapProjector(const Decoded& d, const Homography& camToCanvas, int pw, int ph, int meshStep) {
+    const std::vector<Correspondence> all = decodedCorrespondences(d, camToCanvas);
+    if (all.size() < 100)
+        throw DegenerateError("only " + std::to_string(all.size()) + " camera pixels decode: is the projector in the camera's view?");
+    // RANSAC on a spread subset (it only needs to find the plane), then the full set refines.
     RansacOptions ro;
     ro.threshold = 3.0;
-    const HomographyFit fit = fitHomographyRansac(sample, ro);
+    const HomographyFit fit = fitHomographyRansac(spreadSubset(all), ro);
     ProjectorMapping m;
     m.correspondences = all.size();
     // What the homography cannot explain (lens distortion), fitted per node by a weighted
     // local linear regression of the residuals: unbiased for a smooth residual field, and it
     // extrapolates sensibly past the last decoded pixels.
-    std::vector<Correspondence> kept;
-    std::vector<glm::dvec2> residual;
-    for (const auto& c : all) {
-        const glm::dvec2 r = c.to - fit.h.apply(c.from);
-        if (glm::length(r) > 8.0) continue; // a misdecoded pixel
-        kept.push_back(c), residual.push_back(r);
-    }
+    const std::vector<Correspondence> kept = nearHomography(all, fit.h);
     m.inliers = kept.size();
     m.global = refineHomography(fit.h, kept);
+    std::vector<glm::dvec2> residual(kept.size());
     for (size_t i = 0; i < kept.size(); ++i) residual[i] = kept[i].to - m.global.apply(kept[i].from);
-    // Buckets of correspondences per mesh cell, so each node looks only near itself.
-    const int gw = std::max(2, pw / meshStep + 1), gh = std::max(2, ph / meshStep + 1);
-    const double sx = double(pw) / (gw - 1), sy = double(ph) / (gh - 1);
-    std::vector<std::vector<uint32_t>> cells(size_t(gw) * size_t(gh));
-    for (size_t i = 0; i < kept.size(); ++i) {
-        const int cx = std::clamp(int(std::lround(kept[i].from.x / sx)), 0, gw - 1), cy = std::clamp(int(std::lround(kept[i].from.y / sy)), 0, gh - 1);
-        cells[size_t(cy) * size_t(gw) + size_t(cx)].push_back(uint32_t(i));
-    }
+    const NodeGrid g = bucketByNode(kept, pw, ph, meshStep);
+    const int gw = g.width, gh = g.height;
     m.mesh.width = gw, m.mesh.height = gh;
     m.mesh.interpolation = Interpolation::Cubic;
     m.mesh.nodes.resize(size_t(gw) * size_t(gh));
 #pragma omp parallel for schedule(dynamic, 4)
     for (int j = 0; j < gh; ++j)
         for (int i = 0; i < gw; ++i) {
-            const glm::dvec2 node(i * sx, j * sy);
-            // Weighted least squares of r = a + B (p - node) over a widening neighbourhood.
-            glm::dvec2 correction(0);
-            for (int radius = 1; radius <= 4; ++radius) {
-                double s[3][3] = {}, tx[3] = {}, ty[3] = {};
-                size_t n = 0;
-                const double sigma = radius * std::max(sx, sy) * 0.75;
-                for (int cy = std::max(0, j - radius); cy <= std::min(gh - 1, j + radius); ++cy)
-                    for (int cx = std::max(0, i - radius); cx <= std::min(gw - 1, i + radius); ++cx)
-                        for (uint32_t k : cells[size_t(cy) * size_t(gw) + size_t(cx)]) {
-                            const glm::dvec2 dp = kept[k].from - node;
-                            const double wgt = std::exp(-glm::dot(dp, dp) / (2 * sigma * sigma));
-                            const double f[3] = {1, dp.x / sx, dp.y / sy};
-                            for (int a = 0; a < 3; ++a) {
-                                tx[a] += wgt * f[a] * residual[k].x, ty[a] += wgt * f[a] * residual[k].y;
-                                for (int b = 0; b < 3; ++b) s[a][b] += wgt * f[a] * f[b];
-                            }
-                            ++n;
-                        }
-                if (n < 30) continue;
-                // Solve the 3x3 normal equations (Cramer).
-                const auto det3 = [](const double a[3][3]) {
-                    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-                };
-                const double det = det3(s);
-                if (std::abs(det) < 1e-9 * std::pow(s[0][0], 3)) continue;
-                double ax[3][3], ay[3][3];
-                for (int r = 0; r < 3; ++r)
-                    for (int c = 0; c < 3; ++c) ax[r][c] = c == 0 ? tx[r] : s[r][c], ay[r][c] = c == 0 ? ty[r] : s[r][c];
-                correction = {det3(ax) / det, det3(ay) / det};
-                break;
-            }
-            m.mesh.nodes[size_t(j) * size_t(gw) + size_t(i)] = glm::vec2(m.global.apply(node) + correction);
+            const glm::dvec2 node(i * g.sx, j * g.sy);
+            m.mesh.nodes[size_t(j) * size_t(gw) + size_t(i)] = glm::vec2(m.global.apply(node) + localCorrection(g, kept, residual, i, j));
         }
-    double sum = 0;
-    for (const auto& c : kept) {
-        const glm::vec2 got = m.mesh.sample({float(c.from.x / pw), float(c.from.y / ph)});
-        const double e = glm::length(glm::dvec2(got) - c.to);
-        sum += e * e;
-    }
-    m.rmsResidual = kept.empty() ? 0 : std::sqrt(sum / double(kept.size()));
+    m.rmsResidual = rmsResidual(m.mesh, kept, pw, ph);
     return m;
 }
 

@@ -4,10 +4,10 @@
 // fraction of a projector pixel. Then each projector's pixels are mapped to the canvas.
 #pragma once
 
-#include "homography.h"
+#include "calibration/homography.h"
 #include "image/image_io.h"
-#include "response.h"
-#include "warp.h"
+#include "calibration/response.h"
+#include "calibration/warp.h"
 
 #include <functional>
 #include <string>

@@ -1,11 +1,11 @@
 // npr-calibrate's commands.
-#include "tool.h"
+#include "calibration/tool.h"
 
 #include "core/error.h"
 #include "core/json_file.h"
-#include "point_pairs.h"
-#include "projection.h"
-#include "wall_calibration.h"
+#include "calibration/point_pairs.h"
+#include "calibration/projection.h"
+#include "calibration/wall_calibration.h"
 
 #include <spdlog/spdlog.h>
 
@@ -178,10 +178,20 @@ int touchCommand(const TouchOptions& o) {
     return 0;
 }
 
-int patternsCommand(int width, int height, const std::filesystem::path& out, double gamma, int period, int shifts) {
-    const PatternSequence s = PatternSequence::make(width, height, period, shifts);
+int runCommand(const std::function<int()>& command) {
+    try {
+        return command();
+    } catch (const std::exception& e) {
+        spdlog::error("{}", e.what());
+        return 1;
+    }
+}
+
+int patternsCommand(const PatternsOptions& o) {
+    const std::filesystem::path& out = o.out;
+    const PatternSequence s = PatternSequence::make(o.width, o.height, o.period, o.shifts);
     std::filesystem::create_directories(out);
-    const Response response = Response::gamma(gamma);
+    const Response response = Response::gamma(o.gamma);
     for (int k = 0; k < s.count(); ++k) {
         char name[64];
         std::snprintf(name, sizeof name, "%02d-%s.png", k, s.name(k).c_str());
@@ -202,6 +212,95 @@ int captureCommand(const std::filesystem::path& config, const CaptureOptions& o)
     return 0;
 }
 
+namespace {
+
+/// The alpha map as it blends (linear weight as grey), the beta map stretched to show.
+void writeBlendMaps(const TileCalibration& t, const std::filesystem::path& dir, const std::string& id) {
+    Image alpha = grey(t.alpha.width, t.alpha.height);
+    for (size_t i = 0; i < t.alpha.values.size(); ++i) alpha.pixels[i * 3] = alpha.pixels[i * 3 + 1] = alpha.pixels[i * 3 + 2] = t.alpha.values[i];
+    if (!t.alpha.values.empty()) writeImage(dir / ("blend-tile-" + id + ".png"), alpha);
+    if (!t.beta.values.empty()) {
+        float top = 1e-9f;
+        for (float v : t.beta.values) top = std::max(top, v);
+        Image beta = grey(t.beta.width, t.beta.height);
+        for (size_t i = 0; i < t.beta.values.size(); ++i) beta.pixels[i * 3] = beta.pixels[i * 3 + 1] = beta.pixels[i * 3 + 2] = t.beta.values[i] / top;
+        writeImage(dir / ("beta-tile-" + id + ".png"), beta);
+    }
+}
+
+/// The framebuffer: a canvas grid every 100 px through the warp, over the blend; dark red
+/// where the projector shows nothing.
+Image warpPicture(const TileCalibration& t) {
+    Image warp = grey(t.outputWidth, t.outputHeight);
+    for (int y = 0; y < t.outputHeight; ++y)
+        for (int x = 0; x < t.outputWidth; ++x) {
+            const double px = (x + 0.5) / t.outputWidth, py = (y + 0.5) / t.outputHeight;
+            const glm::vec2 uv = t.warp.map({float(px), float(py)});
+            float* out = warp.row(y) + size_t(x) * 3;
+            if (!(uv.x >= 0 && uv.y >= 0 && uv.x <= 1 && uv.y <= 1)) {
+                out[0] = 0.3f;
+                continue;
+            }
+            const double cx = t.rect.x + uv.x * t.rect.width, cy = t.rect.y + uv.y * t.rect.height;
+            const double perPixel = t.rect.width / t.outputWidth;
+            const bool line = std::abs(cx - 100 * std::round(cx / 100)) < perPixel || std::abs(cy - 100 * std::round(cy / 100)) < perPixel;
+            const float a = t.alpha.values.empty() ? 1.0f : t.alpha.sample(px, py);
+            out[0] = out[1] = out[2] = line ? 1.0f : 0.15f + 0.35f * a;
+            if (line) out[2] = 0.3f;
+        }
+    return warp;
+}
+
+/// A small full-white signal, for the simulated white.
+Image white() {
+    Image white = grey(16, 16);
+    std::fill(white.pixels.begin(), white.pixels.end(), 1.0f);
+    return white;
+}
+
+/// The part of a canvas picture under a tile's rectangle, as three channels.
+Image canvasCrop(const Image& picture, const CanvasRect& rect) {
+    Image crop = grey(int(rect.width), int(rect.height));
+    for (int y = 0; y < crop.height; ++y)
+        for (int x = 0; x < crop.width; ++x)
+            for (int c = 0; c < 3; ++c)
+                crop.row(y)[size_t(x) * 3 + size_t(c)] = picture.row(int(rect.y) + y)[size_t(int(rect.x) + x) * size_t(picture.channels) +
+                                                                                     size_t(std::min(c, picture.channels - 1))];
+    return crop;
+}
+
+/// The light a full white should make everywhere: the black level lifts all to where the
+/// tiles overlap most.
+double targetLight(const WallCalibration& cal, double b) {
+    std::vector<CanvasRect> rects;
+    for (const auto& t : cal.tiles) rects.push_back(t.rect);
+    return (1 - b) + b * BlendLayout(rects, {}).maxCoverage();
+}
+
+struct SeamMap {
+    Image picture;
+    double worst = 0; ///< the largest deviation from the target inside the canvas's outer two pixels
+};
+
+/// Seam map: grey is on target, each 1% off is a tenth of the way to black or white.
+SeamMap seamMap(const Image& light, double target, int step) {
+    SeamMap m;
+    m.picture = grey(light.width, light.height);
+    for (size_t i = 0; i < size_t(light.width) * size_t(light.height); ++i) {
+        const double l = 0.2126 * light.pixels[i * 3] + 0.7152 * light.pixels[i * 3 + 1] + 0.0722 * light.pixels[i * 3 + 2];
+        const double dev = l / target - 1;
+        const int x = int(i % size_t(light.width)), y = int(i / size_t(light.width));
+        const bool edge = std::min({x, y, light.width - 1 - x, light.height - 1 - y}) * step < 2; // the canvas's outer two pixels
+        if (!edge) m.worst = std::max(m.worst, std::abs(dev));
+        const float v = float(std::clamp(0.5 + 10 * dev, 0.0, 1.0));
+        m.picture.pixels[i * 3] = m.picture.pixels[i * 3 + 1] = m.picture.pixels[i * 3 + 2] = l > 0 ? v : 0.0f;
+        if (l <= 0) m.picture.pixels[i * 3] = 0.6f; // nobody lights it
+    }
+    return m;
+}
+
+} // namespace
+
 int previewCommand(const PreviewOptions& o) {
     const WallConfig wall = loadWallConfig(o.config);
     if (!wall.hasWall()) throw InputError(o.config, "has no wall section");
@@ -213,76 +312,20 @@ int previewCommand(const PreviewOptions& o) {
     std::vector<Image> whites, pictures;
     for (const TileCalibration& t : cal.tiles) {
         const std::string id = std::to_string(t.tile);
-        // The alpha map as it blends (linear weight as grey), the beta map stretched to show.
-        Image alpha = grey(t.alpha.width, t.alpha.height);
-        for (size_t i = 0; i < t.alpha.values.size(); ++i) alpha.pixels[i * 3] = alpha.pixels[i * 3 + 1] = alpha.pixels[i * 3 + 2] = t.alpha.values[i];
-        if (!t.alpha.values.empty()) writeImage(o.out / ("blend-tile-" + id + ".png"), alpha);
-        if (!t.beta.values.empty()) {
-            float top = 1e-9f;
-            for (float v : t.beta.values) top = std::max(top, v);
-            Image beta = grey(t.beta.width, t.beta.height);
-            for (size_t i = 0; i < t.beta.values.size(); ++i) beta.pixels[i * 3] = beta.pixels[i * 3 + 1] = beta.pixels[i * 3 + 2] = t.beta.values[i] / top;
-            writeImage(o.out / ("beta-tile-" + id + ".png"), beta);
-        }
-        // The framebuffer: a canvas grid every 100 px through the warp, over the blend;
-        // dark red where the projector shows nothing.
-        Image warp = grey(t.outputWidth, t.outputHeight);
-        for (int y = 0; y < t.outputHeight; ++y)
-            for (int x = 0; x < t.outputWidth; ++x) {
-                const double px = (x + 0.5) / t.outputWidth, py = (y + 0.5) / t.outputHeight;
-                const glm::vec2 uv = t.warp.map({float(px), float(py)});
-                float* out = warp.row(y) + size_t(x) * 3;
-                if (!(uv.x >= 0 && uv.y >= 0 && uv.x <= 1 && uv.y <= 1)) {
-                    out[0] = 0.3f;
-                    continue;
-                }
-                const double cx = t.rect.x + uv.x * t.rect.width, cy = t.rect.y + uv.y * t.rect.height;
-                const double perPixel = t.rect.width / t.outputWidth;
-                const bool line = std::abs(cx - 100 * std::round(cx / 100)) < perPixel || std::abs(cy - 100 * std::round(cy / 100)) < perPixel;
-                const float a = t.alpha.values.empty() ? 1.0f : t.alpha.sample(px, py);
-                out[0] = out[1] = out[2] = line ? 1.0f : 0.15f + 0.35f * a;
-                if (line) out[2] = 0.3f;
-            }
-        writeImage(o.out / ("warp-tile-" + id + ".png"), warp);
-        Image white = grey(16, 16);
-        std::fill(white.pixels.begin(), white.pixels.end(), 1.0f);
-        whites.push_back(applyCalibration(t, white));
-        if (!picture.pixels.empty()) {
-            Image crop = grey(int(t.rect.width), int(t.rect.height));
-            for (int y = 0; y < crop.height; ++y)
-                for (int x = 0; x < crop.width; ++x)
-                    for (int c = 0; c < 3; ++c)
-                        crop.row(y)[size_t(x) * 3 + size_t(c)] = picture.row(int(t.rect.y) + y)[size_t(int(t.rect.x) + x) * size_t(picture.channels) +
-                                                                                            size_t(std::min(c, picture.channels - 1))];
-            pictures.push_back(applyCalibration(t, crop));
-        }
+        writeBlendMaps(t, o.out, id);
+        writeImage(o.out / ("warp-tile-" + id + ".png"), warpPicture(t));
+        whites.push_back(applyCalibration(t, white()));
+        if (!picture.pixels.empty()) pictures.push_back(applyCalibration(t, canvasCrop(picture, t.rect)));
         spdlog::info("preview: tile {} done", t.tile);
     }
     ProjectionOptions po{b, o.step};
     const Image light = simulateProjection(cal, whites, wall.canvasWidth, wall.canvasHeight, po);
-    const double target = (1 - b) + b * BlendLayout([&] {
-                                             std::vector<CanvasRect> r;
-                                             for (const auto& t : cal.tiles) r.push_back(t.rect);
-                                             return r;
-                                         }(), {})
-                                             .maxCoverage();
-    // Seam map: grey is on target, each 1% off is a tenth of the way to black or white.
-    Image seams = grey(light.width, light.height);
-    double worst = 0;
-    for (size_t i = 0; i < size_t(light.width) * size_t(light.height); ++i) {
-        const double l = 0.2126 * light.pixels[i * 3] + 0.7152 * light.pixels[i * 3 + 1] + 0.0722 * light.pixels[i * 3 + 2];
-        const double dev = l / target - 1;
-        const int x = int(i % size_t(light.width)), y = int(i / size_t(light.width));
-        const bool edge = std::min({x, y, light.width - 1 - x, light.height - 1 - y}) * o.step < 2; // the canvas's outer two pixels
-        if (!edge) worst = std::max(worst, std::abs(dev));
-        const float v = float(std::clamp(0.5 + 10 * dev, 0.0, 1.0));
-        seams.pixels[i * 3] = seams.pixels[i * 3 + 1] = seams.pixels[i * 3 + 2] = l > 0 ? v : 0.0f;
-        if (l <= 0) seams.pixels[i * 3] = 0.6f; // nobody lights it
-    }
+    const double target = targetLight(cal, b);
+    const SeamMap seams = seamMap(light, target, o.step);
     writeImage(o.out / "simulated-white.png", lightToSignal(light, target - (1 - b), b, 2.2));
-    writeImage(o.out / "seams.png", seams);
+    writeImage(o.out / "seams.png", seams.picture);
     spdlog::info("preview: simulated white: worst deviation {:.2f}% from the target inside the canvas's outer two pixels (seams.png: grey = on target)",
-                 worst * 100);
+                 seams.worst * 100);
     if (!pictures.empty()) {
         const Image seen = lightToSignal(simulateProjection(cal, pictures, wall.canvasWidth, wall.canvasHeight, po), target - (1 - b), b, 2.2);
         writeImage(o.out / "simulated-image.png", seen);

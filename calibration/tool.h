@@ -3,7 +3,7 @@
 // problems through the log, naming the file.
 #pragma once
 
-#include "capture.h"
+#include "calibration/capture.h"
 
 #include <nlohmann/json.hpp>
 
@@ -37,7 +37,16 @@ struct TouchOptions {
 /// Fits the touch sensor (0..1) to canvas mapping from touched targets and stores it.
 int touchCommand(const TouchOptions& o);
 
-int patternsCommand(int width, int height, const std::filesystem::path& out, double gamma, int period, int shifts);
+struct PatternsOptions {
+    int width = 1400, height = 1050; ///< projector pixels
+    std::filesystem::path out;
+    double gamma = 2.2; ///< the projector's, which the signals compensate
+    int period = 16, shifts = 8;
+};
+int patternsCommand(const PatternsOptions& o);
+
+/// Runs one command; an error is logged (the file and the problem) and gives exit code 1.
+int runCommand(const std::function<int()>& command);
 
 int captureCommand(const std::filesystem::path& config, const CaptureOptions& o);
 

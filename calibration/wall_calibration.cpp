@@ -1,5 +1,5 @@
 // Wall calibrations: from the layout, from and to MPCDI.
-#include "wall_calibration.h"
+#include "calibration/wall_calibration.h"
 
 #include "core/error.h"
 
@@ -54,13 +54,99 @@ CanvasRect regionRect(const MpcdiRegion& r, int canvasWidth, int canvasHeight) {
     return {r.x * canvasWidth, r.y * canvasHeight, r.xSize * canvasWidth, r.ySize * canvasHeight};
 }
 
+namespace {
+
+// A 3D profile's warps hold points in space: a flat table takes them only when every z is unset.
+void checkWarpsAreFlat(const MpcdiDocument& d, std::vector<std::string>& problems) {
+    if (d.profile == "2d") return;
+    bool flat = true;
+    for (const auto& fs : d.filesets)
+        flat &= fs.warp.has_value() && fs.warp->values != WarpValues::Auto && !fs.warp->map.values.empty() &&
+                std::isnan(fs.warp->map.values[2]);
+    if (!flat) problems.push_back("profile " + d.profile + " warps hold 3D points; a flat table needs the 2d profile");
+}
+
+/// The ids of every region of the document, comma separated.
+std::string regionIds(const MpcdiDocument& d) {
+    std::string ids;
+    for (const auto& b : d.buffers)
+        for (const auto& reg : b.regions) ids += (ids.empty() ? "" : ", ") + reg.id;
+    return ids;
+}
+
+/// More than a canvas pixel apart on any side.
+bool rectsDiffer(const CanvasRect& a, const CanvasRect& b) {
+    return std::abs(a.x - b.x) > 1 || std::abs(a.y - b.y) > 1 || std::abs(a.width - b.width) > 1 ||
+           std::abs(a.height - b.height) > 1;
+}
+
+std::string rectMismatch(const CanvasRect& region, const TileConfig& t) {
+    char text[200];
+    std::snprintf(text, sizeof text, "the region covers %.0f,%.0f %.0fx%.0f of the canvas, the tile's rect is %d,%d %dx%d (import the file again)",
+                  region.x, region.y, region.width, region.height, t.x, t.y, t.width, t.height);
+    return text;
+}
+
+std::string resolutionMismatch(const MpcdiRegion& r, const TileConfig& t) {
+    return "the region is " + std::to_string(r.xResolution) + "x" + std::to_string(r.yResolution) + " projector pixels, the tile's output " +
+           std::to_string(t.outputWidth) + "x" + std::to_string(t.outputHeight);
+}
+
+/// The warp's nodes as a mesh in region coordinates, y down (MPCDI's coordinates have y up).
+WarpMesh meshOf(const MpcdiWarp& w, const MpcdiRegion& r) {
+    const FloatMap& m = w.map;
+    WarpMesh mesh;
+    mesh.width = m.width, mesh.height = m.height;
+    mesh.interpolation = w.interpolation == "cubic" ? Interpolation::Cubic : Interpolation::Linear;
+    mesh.nodes.resize(size_t(m.width) * size_t(m.height));
+    for (int j = 0; j < m.height; ++j)
+        for (int i = 0; i < m.width; ++i) {
+            float u = m.at(i, j, 0), v = m.at(i, j, 1);
+            switch (w.values) {
+            case WarpValues::Offset:
+                u += float(i) / float(m.width - 1);
+                v += 1 - float(j) / float(m.height - 1);
+                break;
+            case WarpValues::Buffer:
+                u = float((u - r.x) / r.xSize);
+                v = float((v - (1 - r.y - r.ySize)) / r.ySize);
+                break;
+            default: break;
+            }
+            mesh.nodes[size_t(j) * size_t(m.width) + size_t(i)] = {u, 1 - v};
+        }
+    return mesh;
+}
+
+/// Every node within 1e-6 of where the identity puts it.
+bool isIdentity(const WarpMesh& mesh) {
+    bool identity = true;
+    for (int j = 0; j < mesh.height && identity; ++j)
+        for (int i = 0; i < mesh.width && identity; ++i) {
+            const glm::vec2 n = mesh.nodes[size_t(j) * size_t(mesh.width) + size_t(i)];
+            identity = std::abs(n.x - float(i) / float(mesh.width - 1)) < 1e-6f && std::abs(n.y - float(j) / float(mesh.height - 1)) < 1e-6f;
+        }
+    return identity;
+}
+
+/// One value per texel: the mean of its components.
+Map meanOfComponents(const MpcdiMap& mm) {
+    Map out;
+    out.width = mm.width, out.height = mm.height;
+    out.values.resize(size_t(mm.width) * size_t(mm.height));
+    for (size_t p = 0; p < out.values.size(); ++p) {
+        float s = 0;
+        for (int k = 0; k < mm.componentDepth; ++k) s += mm.values[p * size_t(mm.componentDepth) + size_t(k)];
+        out.values[p] = s / float(mm.componentDepth);
+    }
+    return out;
+}
+
+} // namespace
+
 WallCalibration fromMpcdi(const MpcdiDocument& d, const WallConfig& wall, const std::string& source, bool rectsFromFile) {
     std::vector<std::string> problems;
-    if (d.profile != "2d") {
-        bool flat = true;
-        for (const auto& fs : d.filesets) flat &= fs.warp.has_value() && fs.warp->values != WarpValues::Auto && !fs.warp->map.values.empty() && std::isnan(fs.warp->map.values[2]);
-        if (!flat) problems.push_back("profile " + d.profile + " warps hold 3D points; a flat table needs the 2d profile");
-    }
+    checkWarpsAreFlat(d, problems);
     const CalibrationConfig& c = wall.calibration;
     Response response = Response::gamma(c.gamma);
     try {
@@ -74,10 +160,7 @@ WallCalibration fromMpcdi(const MpcdiDocument& d, const WallConfig& wall, const 
         const std::string where = "tile " + std::to_string(t.id) + " (region \"" + t.region + "\"): ";
         const MpcdiRegion* r = d.region(t.region);
         if (!r) {
-            std::string ids;
-            for (const auto& b : d.buffers)
-                for (const auto& reg : b.regions) ids += (ids.empty() ? "" : ", ") + reg.id;
-            problems.push_back(where + "no such region in the file (its regions: " + ids + ")");
+            problems.push_back(where + "no such region in the file (its regions: " + regionIds(d) + ")");
             continue;
         }
         TileCalibration tc;
@@ -86,66 +169,20 @@ WallCalibration fromMpcdi(const MpcdiDocument& d, const WallConfig& wall, const 
         tc.outputWidth = t.outputWidth, tc.outputHeight = t.outputHeight;
         tc.rect = regionRect(*r, wall.canvasWidth, wall.canvasHeight);
         const CanvasRect own{double(t.x), double(t.y), double(t.width), double(t.height)};
-        if (!rectsFromFile && (std::abs(tc.rect.x - own.x) > 1 || std::abs(tc.rect.y - own.y) > 1 || std::abs(tc.rect.width - own.width) > 1 ||
-                               std::abs(tc.rect.height - own.height) > 1)) {
-            char text[200];
-            std::snprintf(text, sizeof text, "the region covers %.0f,%.0f %.0fx%.0f of the canvas, the tile's rect is %d,%d %dx%d (import the file again)",
-                          tc.rect.x, tc.rect.y, tc.rect.width, tc.rect.height, t.x, t.y, t.width, t.height);
-            problems.push_back(where + text);
-        }
+        if (!rectsFromFile && rectsDiffer(tc.rect, own)) problems.push_back(where + rectMismatch(tc.rect, t));
         if (!rectsFromFile) tc.rect = own;
-        if (r->xResolution != t.outputWidth || r->yResolution != t.outputHeight)
-            problems.push_back(where + "the region is " + std::to_string(r->xResolution) + "x" + std::to_string(r->yResolution) +
-                               " projector pixels, the tile's output " + std::to_string(t.outputWidth) + "x" + std::to_string(t.outputHeight));
+        if (r->xResolution != t.outputWidth || r->yResolution != t.outputHeight) problems.push_back(where + resolutionMismatch(*r, t));
         const MpcdiFileset* fs = d.fileset(t.region);
         if (!fs || !fs->warp || fs->warp->map.values.empty()) {
             problems.push_back(where + "has no geometry warp");
             continue;
         }
-        const FloatMap& m = fs->warp->map;
-        WarpMesh mesh;
-        mesh.width = m.width, mesh.height = m.height;
-        mesh.interpolation = fs->warp->interpolation == "cubic" ? Interpolation::Cubic : Interpolation::Linear;
-        mesh.nodes.resize(size_t(m.width) * size_t(m.height));
-        // MPCDI's coordinates have y up; ours y down.
-        for (int j = 0; j < m.height; ++j)
-            for (int i = 0; i < m.width; ++i) {
-                float u = m.at(i, j, 0), v = m.at(i, j, 1);
-                switch (fs->warp->values) {
-                case WarpValues::Offset:
-                    u += float(i) / float(m.width - 1);
-                    v += 1 - float(j) / float(m.height - 1);
-                    break;
-                case WarpValues::Buffer:
-                    u = float((u - r->x) / r->xSize);
-                    v = float((v - (1 - r->y - r->ySize)) / r->ySize);
-                    break;
-                default: break;
-                }
-                mesh.nodes[size_t(j) * size_t(m.width) + size_t(i)] = {u, 1 - v};
-            }
+        WarpMesh mesh = meshOf(*fs->warp, *r);
         // An identity mesh is drawn as the identity (exact, and no mesh lookups per pixel).
-        bool identity = true;
-        for (int j = 0; j < m.height && identity; ++j)
-            for (int i = 0; i < m.width && identity; ++i) {
-                const glm::vec2 n = mesh.nodes[size_t(j) * size_t(m.width) + size_t(i)];
-                identity = std::abs(n.x - float(i) / float(m.width - 1)) < 1e-6f && std::abs(n.y - float(j) / float(m.height - 1)) < 1e-6f;
-            }
-        tc.warp = identity ? TileWarp::identity() : TileWarp::fromMesh(std::move(mesh));
-        const auto toMap = [](const MpcdiMap& mm) {
-            Map out;
-            out.width = mm.width, out.height = mm.height;
-            out.values.resize(size_t(mm.width) * size_t(mm.height));
-            for (size_t p = 0; p < out.values.size(); ++p) {
-                float s = 0;
-                for (int k = 0; k < mm.componentDepth; ++k) s += mm.values[p * size_t(mm.componentDepth) + size_t(k)];
-                out.values[p] = s / float(mm.componentDepth);
-            }
-            return out;
-        };
-        if (fs->alpha) tc.alpha = toMap(*fs->alpha);
+        tc.warp = isIdentity(mesh) ? TileWarp::identity() : TileWarp::fromMesh(std::move(mesh));
+        if (fs->alpha) tc.alpha = meanOfComponents(*fs->alpha);
         else spdlog::warn("{}: {}no alpha map: drawn unblended", source, where);
-        if (fs->beta) tc.beta = toMap(*fs->beta);
+        if (fs->beta) tc.beta = meanOfComponents(*fs->beta);
         tc.response = response;
         if (c.response.empty() && r->encodeGamma) tc.response = Response::gamma(*r->encodeGamma);
         tc.contentGamma = r->decodeGamma.value_or(c.contentGamma);

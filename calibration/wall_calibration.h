@@ -3,10 +3,10 @@
 // Bourke blends), from an MPCDI file, or by camera capture; written back as MPCDI.
 #pragma once
 
-#include "blend.h"
-#include "mpcdi.h"
-#include "response.h"
-#include "warp.h"
+#include "calibration/blend.h"
+#include "calibration/mpcdi.h"
+#include "calibration/response.h"
+#include "calibration/warp.h"
 #include "wall/wall_config.h"
 
 #include <optional>

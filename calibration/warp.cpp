@@ -1,5 +1,5 @@
 // Warps: mesh sampling, conversion to meshes, numerical inversion.
-#include "warp.h"
+#include "calibration/warp.h"
 
 #include <glm/geometric.hpp>
 

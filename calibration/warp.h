@@ -5,7 +5,7 @@
 // angle, a mesh for lens distortion or a curved surface.
 #pragma once
 
-#include "homography.h"
+#include "calibration/homography.h"
 
 #include <glm/vec2.hpp>
 

@@ -1,5 +1,5 @@
 // libzip wrappers.
-#include "zip_archive.h"
+#include "calibration/zip_archive.h"
 
 #include "core/error.h"
 

@@ -12,6 +12,7 @@ add_library(npr_input STATIC
   input/input_config.cpp
   input/input_hub.cpp
   input/touch_points.cpp
+  input/input_tool.cpp
 )
 target_include_directories(npr_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_input
@@ -21,7 +22,8 @@ target_link_libraries(npr_input
 add_executable(npr-input input_main.cpp)
 target_link_libraries(npr-input PRIVATE npr_input CLI11::CLI11 npr_warnings)
 
-# master: the canvas engine (a library with no GL and no network), its tools, sessions and npr-master.
+# npr_canvas: the canvas and its tools only (buffers, layers, primitives, the step, documents,
+# undo; dabs and creation). No GL, no window, no devices, no sockets: its tests link nothing else.
 add_library(npr_canvas STATIC
   canvas/batch_sampler.cpp
   canvas/buffer_stack.cpp
@@ -39,6 +41,15 @@ add_library(npr_canvas STATIC
   tools/dab.cpp
   tools/source_image.cpp
   tools/tool_settings.cpp
+)
+target_include_directories(npr_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(npr_canvas
+  PUBLIC npr_shared nlohmann_json::nlohmann_json
+  PRIVATE npr_warnings OpenMP::OpenMP_CXX)
+
+# npr_master: everything around the canvas that makes the master: the interface (palettes,
+# menus), scripted sessions, the broadcast to the wall, the journal, and the programs' logic (app/).
+add_library(npr_master STATIC
   interface/pie_menu.cpp
   interface/palette.cpp
   interface/interface.cpp
@@ -54,23 +65,36 @@ add_library(npr_canvas STATIC
   app/canvas_mirror.cpp
   app/desktop.cpp
   app/desktop_config.cpp
+  app/master_config.cpp
   app/wall_master.cpp
+  app/master_view.cpp
+  app/master_program.cpp
   app/touch_input.cpp
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
   journal/journal.cpp
 )
-target_include_directories(npr_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(npr_canvas
-  PUBLIC npr_shared npr_render npr_input nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+target_include_directories(npr_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(npr_master
+  PUBLIC npr_canvas npr_render npr_input nlohmann_json::nlohmann_json
   PRIVATE npr_warnings glfw)
 
 add_executable(npr-master main.cpp)
-target_link_libraries(npr-master PRIVATE npr_canvas CLI11::CLI11 npr_warnings)
+target_link_libraries(npr-master PRIVATE npr_master CLI11::CLI11 npr_warnings)
 
 # The batch sampler's selects (?:) may only become vector blends if the compiler need not keep
 # floating-point traps exact; the computed values are the same either way.
 set_source_files_properties(canvas/batch_sampler.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 
+# npr_supervisor: npr-wall's work, the wall's processes on one machine (start, restart, stop
+# deadlines) and wall.png from the tiles' last frames. No canvas and no GL of its own.
+add_library(npr_supervisor STATIC
+  supervisor/supervisor.cpp
+  supervisor/wall_picture.cpp
+  supervisor/wall_run.cpp
+)
+target_include_directories(npr_supervisor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(npr_supervisor PUBLIC npr_shared npr_calibration PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog npr_warnings)
+
 add_executable(npr-wall wall_main.cpp)
-target_link_libraries(npr-wall PRIVATE npr_calibration npr_shared CLI11::CLI11 nlohmann_json::nlohmann_json npr_warnings)
+target_link_libraries(npr-wall PRIVATE npr_supervisor CLI11::CLI11 npr_warnings)

@@ -10,7 +10,6 @@ int main(int argc, char** argv) {
                  "Example: npr-render-node --config configs/table-2x2.json --tile 2 --master 10.0.0.1"};
     npr::NodeOptions o;
     std::string tile, level = "info";
-    uint64_t drop = 0;
     app.add_option("--config", o.config, "Wall config (the master's; tiles and endpoints are read from it)")->required()->check(CLI::ExistingFile);
     app.add_option("--tile", tile, "Tile id from the config, or \"canvas\" for the whole canvas at canvas resolution")->required();
     app.add_option("--master", o.masterHost,
@@ -23,13 +22,10 @@ int main(int argc, char** argv) {
                    "Show a set-up pattern through the tile's calibration instead of the canvas: grid (every 100 canvas px), ramps, "
                    "white, gray:N (N 0..255). Headless: drawn once into --last-frame");
     app.add_option("--present-log", o.presentLog, "Append \"frame state-hash microseconds\" for every presented frame");
-    auto* dropOption = app.add_option("--test-drop-delta", drop, "Test hook: lose the delta of this frame on arrival");
-    app.add_option("--test-exit-after", o.exitAfter, "Test hook: exit after presenting this many frames");
     app.add_option("--log-level", level, "trace, debug, info, warn, error")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
     CLI11_PARSE(app, argc, argv);
     spdlog::set_level(spdlog::level::from_str(level));
     spdlog::set_pattern("[%H:%M:%S.%e] [node " + tile + "] [%l] %v");
-    if (*dropOption) o.dropDelta = drop;
     if (o.masterHost.rfind("tcp://", 0) == 0) o.masterHost = o.masterHost.substr(6);
     if (const auto colon = o.masterHost.rfind(':'); colon != std::string::npos && o.masterHost.find(']') == std::string::npos &&
                                                     o.masterHost.find(':') == colon) {

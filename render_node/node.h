@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <optional>
 #include <string>
 
 namespace npr {
@@ -18,13 +17,12 @@ struct NodeOptions {
     std::string dumpFormat = "png"; ///< the dumps' file type (an extension OpenImageIO writes)
     std::filesystem::path lastFrame; ///< the last presented frame, written on exit (+ .json)
     std::filesystem::path presentLog; ///< "frame hash microseconds" per presented frame
-    std::optional<uint64_t> dropDelta; ///< test hook: lose this frame's delta on arrival
-    uint64_t exitAfter = 0;        ///< test hook: exit after presenting this many frames (0: never)
     std::string pattern;           ///< show a set-up pattern instead of joining the master
 };
 inline constexpr int kWholeCanvas = -1;
 
-/// Runs until the master says bye (or the window closes); returns the exit code.
+/// Runs until the master says bye (or the window closes); returns the exit code. Test hooks
+/// come from the environment, not from here (render_node/test_hooks.h).
 int runNode(const NodeOptions& options);
 
 } // namespace npr

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "render/warp_blend_pass.h"
-#include "wall_calibration.h"
+#include "calibration/wall_calibration.h"
 
 #include <filesystem>
 #include <array>

@@ -15,9 +15,10 @@ add_library(npr_shared STATIC
 )
 target_include_directories(npr_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# shared/render: the only room that calls gl*. Backends: headless EGL (a GLFW window follows).
+# shared/render: the only room that calls gl*. Backends: headless EGL and a GLFW window.
 add_library(npr_render STATIC
   render/builtin_textures.cpp
+  render/canvas_window.cpp
   render/fill_rate_probe.cpp
   render/glfw_window.cpp
   render/gl_program.cpp
@@ -25,12 +26,13 @@ add_library(npr_render STATIC
   render/headless_egl.cpp
   render/overlay_renderer.cpp
   render/pattern_renderer.cpp
+  render/primitive_layout.cpp
   render/renderer.cpp
+  render/swap_group.cpp
   render/warp_blend_pass.cpp
 )
 target_include_directories(npr_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(npr_render PUBLIC npr_shared PRIVATE npr_warnings PkgConfig::EPOXY glfw)
+target_link_libraries(npr_render PUBLIC npr_shared PRIVATE npr_warnings PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json)
 target_link_libraries(npr_shared
-  PUBLIC OpenMP::OpenMP_CXX
   PUBLIC glm::glm spdlog::spdlog
   PRIVATE npr_warnings OpenImageIO::OpenImageIO PkgConfig::XXHASH PkgConfig::ZSTD cppzmq nlohmann_json::nlohmann_json)

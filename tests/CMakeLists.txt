@@ -1,32 +1,50 @@
-# Tests: unit tests per module (plain), fuzz corpus replays, command-line tests, benchmarks.
+# Tests: every test carries one of the labels unit (plain, fast), gl (a headless EGL context),
+# wall (real processes on loopback), cli (the programs' command lines), fuzz (corpus replays);
+# house.labels checks it. `ctest --preset unit` runs the fast loop.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The fixtures of the tests live in tests/data/fixtures (copied from ../shared/fixtures with
+# their provenance); a few calibration tests also read ../shared/fixtures itself.
 get_filename_component(NPR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
-add_executable(npr_tests
-  shared/ryb_test.cpp
-  shared/primitive_table_test.cpp
-  shared/message_test.cpp
-  shared/delta_test.cpp
-  master/tools_test.cpp
-  master/step_test.cpp
-  master/layer_test.cpp
-  master/document_test.cpp
-  master/parameter_buffer_test.cpp
-  master/session_test.cpp
-  master/source_image_test.cpp
-  master/replication_test.cpp
-  master/journal_test.cpp
-  master/interface_test.cpp
-  master/undo_test.cpp
-  render_node/tile_calibration_test.cpp
-)
-target_include_directories(npr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(npr_tests PRIVATE
-  NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_SHARED_DIR="${NPR_SHARED_DIR}")
-target_link_libraries(npr_tests PRIVATE npr_canvas npr_node GTest::gtest_main npr_warnings)
-gtest_discover_tests(npr_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# GL tests: a headless EGL context on Mesa (llvmpipe in CI). LeakSanitizer's stop-the-world
+# tracer sometimes crashes at exit among llvmpipe's threads (seen in CI), so processes that
+# load Mesa run with AddressSanitizer's other checks but without leak detection; every other
+# test keeps it.
+set(NPR_GL_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+
+# A plain unit-test binary: its sources, the libraries it links, its label and environment.
+function(npr_test_binary name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS;DEFS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${T_DEFS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main npr_warnings)
+  if(T_LABEL STREQUAL "gl")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${T_LABEL})
+  endif()
+endfunction()
+
+npr_test_binary(npr_shared_tests LABEL unit LIBS npr_shared
+  SOURCES shared/ryb_test.cpp shared/primitive_table_test.cpp shared/message_test.cpp shared/delta_test.cpp)
+
+# The canvas and its tools link npr_canvas alone: no GL, no window, no devices, no sockets.
+npr_test_binary(npr_canvas_tests LABEL unit LIBS npr_canvas
+  SOURCES master/canvas/step_test.cpp master/canvas/layer_test.cpp master/canvas/document_test.cpp
+          master/canvas/parameter_buffer_test.cpp master/tools/tools_test.cpp master/tools/source_image_test.cpp)
+
+# The rest of the master (undo and replication are checked against a render node's replica).
+npr_test_binary(npr_master_tests LABEL unit LIBS npr_master npr_node
+  SOURCES master/canvas/undo_test.cpp master/interface/interface_test.cpp master/session/session_test.cpp
+          master/broadcast/replication_test.cpp master/journal/journal_test.cpp master/app/master_config_test.cpp)
+
+npr_test_binary(npr_node_tests LABEL unit LIBS npr_node npr_canvas SOURCES render_node/tile_calibration_test.cpp render_node/node_parts_test.cpp)
+
+# npr-wall's supervision links npr_supervisor alone (test_util.h needs the canvas's header only).
+npr_test_binary(npr_supervisor_tests LABEL unit LIBS npr_supervisor npr_canvas SOURCES master/supervisor/supervisor_test.cpp)
 
 # Touch input: descriptors and recordings of real digitizers (tests/data/fixtures/hid), TUIO.
 add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp input/tuio_test.cpp input/input_config_test.cpp
@@ -42,40 +60,38 @@ add_executable(npr_calibration_tests calibration/blend_test.cpp calibration/homo
 target_include_directories(npr_calibration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_calibration_tests PRIVATE
   NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_SHARED_DIR="${NPR_SHARED_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(npr_calibration_tests PRIVATE npr_calibration GTest::gtest_main npr_warnings nlohmann_json::nlohmann_json)
+# simulated_camera.h photographs in parallel (OpenMP).
+target_link_libraries(npr_calibration_tests PRIVATE npr_calibration GTest::gtest_main npr_warnings nlohmann_json::nlohmann_json
+                      OpenMP::OpenMP_CXX)
 gtest_discover_tests(npr_calibration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The calibration pass and the seams on a simulated table (GL).
 add_executable(npr_calibration_gl_tests calibration/seam_test.cpp)
 target_include_directories(npr_calibration_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_calibration_gl_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(npr_calibration_gl_tests PRIVATE npr_calibration npr_node npr_canvas npr_render GTest::gtest_main npr_warnings)
+target_link_libraries(npr_calibration_gl_tests PRIVATE npr_calibration npr_node npr_master npr_render GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_calibration_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
-# GL tests: a headless EGL context on Mesa (llvmpipe in CI). LeakSanitizer's stop-the-world
-# tracer sometimes crashes at exit among llvmpipe's threads (seen in CI), so processes that
-# load Mesa run with AddressSanitizer's other checks but without leak detection; every other
-# test keeps it.
-set(NPR_GL_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 add_executable(npr_gl_tests render/renderer_test.cpp render/golden_test.cpp render/tile_exact_test.cpp)
 target_include_directories(npr_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(npr_gl_tests PRIVATE NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+target_compile_definitions(npr_gl_tests PRIVATE NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+                           NPR_GOLDEN_OUT="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
 target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # The master's GL side: exports at any size, the interface's golden images.
-add_executable(npr_master_gl_tests master/export_test.cpp master/interface_golden_test.cpp master/timelapse_test.cpp)
+add_executable(npr_master_gl_tests master/app/export_test.cpp master/interface/interface_golden_test.cpp master/app/timelapse_test.cpp)
 target_include_directories(npr_master_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_master_gl_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}"
-                           NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
-target_link_libraries(npr_master_gl_tests PRIVATE npr_canvas GTest::gtest_main npr_warnings)
+                           NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" NPR_GOLDEN_OUT="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
+target_link_libraries(npr_master_gl_tests PRIVATE npr_master GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
 foreach(target primitive_table parameter_buffer session document message delta snapshot journal wall_config mpcdi_xml pfm mpcdi
                hid_descriptor hid_recording tuio overlay)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE npr_canvas npr_calibration npr_input)
+  target_link_libraries(fuzz_${target} PRIVATE npr_master npr_calibration npr_input npr_warnings)
   if(NPR_FUZZ)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -93,7 +109,7 @@ add_test(NAME cli.headless_session
          COMMAND ${CMAKE_COMMAND} -DMASTER=$<TARGET_FILE:npr-master>
                  -DSESSION=${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_session.json -DOUT=${out}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/headless_session.cmake)
-set_tests_properties(cli.headless_session PROPERTIES ENVIRONMENT "${NPR_GL_ENV}")
+set_tests_properties(cli.headless_session PROPERTIES LABELS cli ENVIRONMENT "${NPR_GL_ENV}")
 add_test(NAME cli.missing_session COMMAND npr-master --session ${out}/does-not-exist.json --headless)
 set_tests_properties(cli.missing_session PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.missing_session_message COMMAND npr-master --session ${out}/does-not-exist.json --headless)
@@ -134,13 +150,20 @@ set_tests_properties(cli.desktop_dump PROPERTIES LABELS cli ENVIRONMENT "${NPR_G
 add_test(NAME gui.desktop_xvfb
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/desktop_xvfb.sh $<TARGET_FILE:npr-master>
                  ${PROJECT_SOURCE_DIR}/configs/desktop.json ${CMAKE_CURRENT_BINARY_DIR}/gui)
-set_tests_properties(gui.desktop_xvfb PROPERTIES LABELS gui TIMEOUT 300 ENVIRONMENT "${NPR_GL_ENV}")
+set_tests_properties(gui.desktop_xvfb PROPERTIES LABELS "cli;gui" TIMEOUT 300 ENVIRONMENT "${NPR_GL_ENV}")
 # Tile windows of a simulated wall: the mouse in one is forwarded by its node to the master.
 add_test(NAME gui.wall_windows_xvfb
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/wall_windows_xvfb.sh $<TARGET_FILE:npr-wall>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/wall_windows.json ${CMAKE_CURRENT_SOURCE_DIR}/data/touch_session.json
                  ${CMAKE_CURRENT_BINARY_DIR}/gui-wall)
-set_tests_properties(gui.wall_windows_xvfb PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "${NPR_GL_ENV}")
+set_tests_properties(gui.wall_windows_xvfb PROPERTIES LABELS "cli;gui" TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "${NPR_GL_ENV}")
+
+# wall.swapSync in a real window: Mesa's GLX has no swap groups, so "hardware" is refused
+# with the reason and "auto" falls back to the software barrier.
+add_test(NAME gui.swap_sync_xvfb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/swap_sync_xvfb.sh $<TARGET_FILE:npr-render-node>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/wall_windows.json ${CMAKE_CURRENT_BINARY_DIR}/gui-swap-sync)
+set_tests_properties(gui.swap_sync_xvfb PROPERTIES LABELS "cli;gui" TIMEOUT 120 ENVIRONMENT "${NPR_GL_ENV}")
 
 if(NPR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
@@ -150,7 +173,7 @@ endif()
 # Only the sources it needs (no OpenImageIO to load: it starts once per picture).
 add_executable(npr_test_camera calibration/camera_main.cpp ${PROJECT_SOURCE_DIR}/calibration/pfm.cpp
   ${PROJECT_SOURCE_DIR}/calibration/homography.cpp ${PROJECT_SOURCE_DIR}/calibration/zip_archive.cpp)
-target_include_directories(npr_test_camera PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/calibration ${PROJECT_SOURCE_DIR}/calibration
+target_include_directories(npr_test_camera PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/calibration ${PROJECT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/shared)
 target_link_libraries(npr_test_camera PRIVATE glm::glm PkgConfig::LIBZIP OpenMP::OpenMP_CXX CLI11::CLI11 npr_warnings)
 
@@ -162,7 +185,8 @@ target_compile_definitions(npr_wall_tests PRIVATE
   NPR_MASTER_BIN="$<TARGET_FILE:npr-master>" NPR_NODE_BIN="$<TARGET_FILE:npr-render-node>" NPR_WALL_BIN="$<TARGET_FILE:npr-wall>"
   NPR_CALIBRATE_BIN="$<TARGET_FILE:npr-calibrate>" NPR_CAMERA_BIN="$<TARGET_FILE:npr_test_camera>")
 target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/calibration)
-target_link_libraries(npr_wall_tests PRIVATE npr_shared npr_calibration npr_canvas cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings)
+target_link_libraries(npr_wall_tests PRIVATE npr_shared npr_calibration npr_master cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings
+                      OpenMP::OpenMP_CXX)
 add_dependencies(npr_wall_tests npr-master npr-render-node npr-wall npr-calibrate npr_test_camera)
 gtest_discover_tests(npr_wall_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 300)
 
@@ -175,6 +199,11 @@ set_tests_properties(cli.bad_wall_config_exit PROPERTIES LABELS cli WILL_FAIL TR
 add_test(NAME cli.bad_interface_config COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_interface.json --check)
 set_tests_properties(cli.bad_interface_config PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "bad_interface.json: 6 problem.*memory is not a setting.*levels must be an integer.*ownership.*must be .nearest. or .last.*scale.*0.25..8.*user.*must be a user slot.*off the 1600x1200 canvas")
+# One config, read once: every section's problems (unknown keys too) in one list, in the
+# order of the sections.
+add_test(NAME cli.bad_config_every_section COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sections.json --check)
+set_tests_properties(cli.bad_config_every_section PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "bad_sections.json: 8 problem.*windw is not a setting.*window.widht is not a setting.*undo.levels must be.*interface.palettes.0.: unknown key .colour.*wall.swapSync must be .auto., .software. or .hardware.*wall.tiles.0..outptu is not a setting.*wall.tiles.1..rect .400, 0, 500, 600. is not inside.*input.sources.0..prot is not a setting")
 add_test(NAME cli.timelapse_not_a_journal COMMAND npr-master --timelapse ${CMAKE_CURRENT_SOURCE_DIR}/data --out ${CMAKE_CURRENT_BINARY_DIR}/timelapse-none)
 set_tests_properties(cli.timelapse_not_a_journal PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "data: holds no complete journal checkpoint")
 add_test(NAME cli.wall_configs_valid COMMAND npr-master --config ${PROJECT_SOURCE_DIR}/configs/small-2x2.json --check)
@@ -242,3 +271,25 @@ set_tests_properties(cli.render_node_pattern PROPERTIES ENVIRONMENT "${NPR_GL_EN
 set_tests_properties(cli.calibrate_help cli.calibrate_inspect_synthetic cli.calibrate_inspect_sgct cli.calibrate_inspect_sgct_strict
                      cli.calibrate_inspect_not_mpcdi cli.calibrate_import cli.calibrate_touch cli.calibrate_preview cli.render_node_pattern
                      PROPERTIES LABELS cli)
+
+# House rules the repository checks itself (scripts/house runs the same checks and lists the
+# longest functions and files).
+add_test(NAME house.labels COMMAND ${CMAKE_COMMAND} -DCTEST=${CMAKE_CTEST_COMMAND} -DBUILD=${PROJECT_BINARY_DIR}
+                                   -P ${CMAKE_CURRENT_SOURCE_DIR}/house/every_test_labelled.cmake)
+set_tests_properties(house.labels PROPERTIES LABELS unit)
+
+# House rules (scripts/house; `scripts/house` alone also lists the longest functions and files).
+# house.format needs clang-format (scripts/setup installs it; exit 2 without it).
+find_program(NPR_PYTHON3 python3 REQUIRED)
+set(NPR_HOUSE ${NPR_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/house)
+add_test(NAME house.gl_only_in_shared_render COMMAND ${NPR_HOUSE} gl --root ${PROJECT_SOURCE_DIR})
+add_test(NAME house.format COMMAND ${NPR_HOUSE} format --root ${PROJECT_SOURCE_DIR})
+add_test(NAME house.functions COMMAND ${NPR_HOUSE} functions --root ${PROJECT_SOURCE_DIR})
+add_test(NAME house.files COMMAND ${NPR_HOUSE} files --root ${PROJECT_SOURCE_DIR})
+add_test(NAME house.selftest COMMAND ${NPR_HOUSE} selftest)
+add_test(NAME house.gl_check_catches_planted_call
+         COMMAND ${CMAKE_COMMAND} -DPYTHON=${NPR_PYTHON3} -DHOUSE=${PROJECT_SOURCE_DIR}/scripts/house
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-planted
+                 -P ${PROJECT_SOURCE_DIR}/tests/house/planted_gl_call.cmake)
+set_tests_properties(house.gl_only_in_shared_render house.format house.functions house.files house.selftest
+                     house.gl_check_catches_planted_call PROPERTIES LABELS unit)

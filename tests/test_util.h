@@ -48,7 +48,5 @@ inline std::unique_ptr<Canvas> smallCanvas(int w = 512, int h = 384, float scale
 
 /// Directory of the source tree's files (configs, assets), passed by CMake.
 inline std::filesystem::path sourceDir() { return NPR_SOURCE_DIR; }
-/// The shared folder beside the project (fixtures, assets), passed by CMake.
-inline std::filesystem::path sharedDir() { return NPR_SHARED_DIR; }
 
 } // namespace npr::test

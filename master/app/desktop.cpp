@@ -3,9 +3,11 @@
 
 #include "app/canvas_mirror.h"
 #include "app/desktop_config.h"
+#include "app/master_config.h"
 #include "app/touch_input.h"
 #include "canvas/document.h"
 #include "core/error.h"
+#include "render/canvas_window.h"
 #include "render/glfw_window.h"
 #include "render/headless_egl.h"
 #include "tools/contact_tools.h"
@@ -39,15 +41,7 @@ public:
           touch_(std::make_unique<TouchInput>(*canvas_, input)),
           ui_(std::make_unique<ui::Interface>(*canvas_, config.interface)) {
         touch_->setInterface(ui_.get());
-        for (const auto& [name, file] : config.strokeTextures) renderer_.addTextureFile(name, file, true);
-        if (!config.backgroundImage.empty()) {
-            try {
-                renderer_.setBackgroundImage(readImage(config.backgroundImage), float(config.canvas.width),
-                                             float(config.canvas.height));
-            } catch (const InputError& e) {
-                spdlog::error("{} (no background picture)", e.what());
-            }
-        }
+        loadScene(renderer_, {config.strokeTextures, {}, config.backgroundImage}, config.canvas.width, config.canvas.height);
         LayerDefaults defaults;
         defaults.size = 28;
         defaults.angleJitter = 0.15f;
@@ -115,9 +109,9 @@ private:
                std::to_string(int(fps + 0.5)) + " fps";
     }
 
-    glm::vec2 toCanvas(double x, double y) const {
-        return {float(x) * float(canvas_->config().width) / float(std::max(context_.width(), 1)),
-                float(y) * float(canvas_->config().height) / float(std::max(context_.height(), 1))};
+    /// A point of the window (0..1 across it) on the canvas (an opened document may change its size).
+    glm::vec2 toCanvas(double fx, double fy) const {
+        return {float(fx) * float(canvas_->config().width), float(fy) * float(canvas_->config().height)};
     }
 
     void loadSource() {
@@ -129,14 +123,13 @@ private:
     }
 
     void bindInput() {
-        window_->onMouseButton = [this](int button, bool pressed) {
-            if (button != GLFW_MOUSE_BUTTON_LEFT) return;
-            double x, y;
-            window_->cursor(x, y);
-            if (pressed) ui_->down(*contacts_, kMouseSource, 0, toCanvas(x, y), 0);
-            else ui_->up(*contacts_, kMouseSource, 0);
-        };
-        window_->onCursor = [this](double x, double y) { ui_->move(*contacts_, kMouseSource, 0, toCanvas(x, y)); };
+        pointer_ = std::make_unique<WindowPointer>(
+            *window_, [this](double fx, double fy) -> std::optional<glm::vec2> { return toCanvas(fx, fy); },
+            [this](uint32_t contact, WindowPointer::State state, glm::vec2 p) {
+                if (state == WindowPointer::State::Down) ui_->down(*contacts_, kMouseSource, contact, p, 0);
+                else if (state == WindowPointer::State::Move) ui_->move(*contacts_, kMouseSource, contact, p);
+                else ui_->up(*contacts_, kMouseSource, contact);
+            });
         window_->onScroll = [this](double dy) { tool().radius = std::clamp(tool().radius * (dy > 0 ? 1.15f : 1 / 1.15f), 2.0f, 1000.0f); };
         window_->onKey = [this](int key, bool pressed) {
             if (!pressed) return;
@@ -222,6 +215,7 @@ private:
     Renderer renderer_;
     std::unique_ptr<Canvas> canvas_;
     std::unique_ptr<ContactTools> contacts_;
+    std::unique_ptr<WindowPointer> pointer_; ///< the mouse: a contact per press
     std::unique_ptr<TouchInput> touch_;
     std::unique_ptr<ui::Interface> ui_; ///< the palette: the mouse and every touch go through it first
     Overlay overlay_, shownOverlay_;
@@ -234,10 +228,10 @@ private:
 
 } // namespace
 
-int runDesktop(const DesktopOptions& o) {
+int runDesktop(const MasterConfig& master, const DesktopOptions& o) {
     try {
-        const DesktopConfig config = loadDesktopConfig(o.config);
-        const input::InputConfig input = input::loadInputConfig(o.config, {}, config.canvas.width, config.canvas.height);
+        const DesktopConfig& config = master.desktop;
+        const input::InputConfig& input = master.input;
         std::unique_ptr<GlfwWindow> window;
         std::unique_ptr<HeadlessEgl> headless;
         GlContext* context = nullptr;

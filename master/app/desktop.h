@@ -7,6 +7,8 @@
 
 namespace npr {
 
+struct MasterConfig;
+
 struct DesktopOptions {
     std::filesystem::path config;    ///< configs/desktop.json
     uint64_t frames = 0;             ///< quit after this many frames (0: when the window closes)
@@ -17,7 +19,7 @@ struct DesktopOptions {
 
 /// Runs desktop mode; returns the exit code. Without a display it runs headless on EGL (for
 /// --frames, default 1) so the same command works in CI.
-int runDesktop(const DesktopOptions& options);
+int runDesktop(const MasterConfig& config, const DesktopOptions& options);
 
 /// The keys, for --help and the docs.
 extern const char* const kDesktopKeys;

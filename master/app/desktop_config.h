@@ -1,6 +1,8 @@
 // The desktop config file: canvas, window, source image, document folder; validated whole.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "interface/interface.h"
 
 #include "canvas/canvas.h"
@@ -23,13 +25,16 @@ struct DesktopConfig {
     std::vector<std::pair<std::string, std::filesystem::path>> strokeTextures; ///< user textures
     /// The palettes ("interface"); one at the bottom left when the config places none.
     ui::InterfaceState interface;
+    bool hasInterface = false; ///< the config has an interface section (a wall without one has no palettes)
     /// "undo": {"levels": 64, "memoryMiB": 512}; "undo": false turns it off.
     bool undo = true;
     UndoOptions undoOptions;
 };
 
-/// Reads a config; every problem is reported at once in one InputError naming the file.
-/// Relative paths are resolved against the config's folder.
-DesktopConfig loadDesktopConfig(const std::filesystem::path& file);
+/// The canvas, window, pictures, textures, undo and palettes of a config already read
+/// (master_config.h reads the file once); problems are added to `problems`. Relative paths
+/// are resolved against the config's folder.
+DesktopConfig parseDesktopConfig(const nlohmann::json& doc, const std::filesystem::path& file,
+                                 std::vector<std::string>& problems);
 
 } // namespace npr

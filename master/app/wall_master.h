@@ -7,6 +7,8 @@
 
 namespace npr {
 
+struct MasterConfig;
+
 struct WallMasterOptions {
     std::filesystem::path config;     ///< a config with a wall section
     std::filesystem::path session;    ///< scripted gestures to play (optional)
@@ -19,6 +21,7 @@ struct WallMasterOptions {
     std::filesystem::path resume;     ///< a journal folder to resume from (after a crash)
 };
 
-int runWallMaster(const WallMasterOptions& options);
+/// `config` is `options.config` as loadMasterConfig read it (with a wall section).
+int runWallMaster(const MasterConfig& config, const WallMasterOptions& options);
 
 } // namespace npr

@@ -85,79 +85,96 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
     const bool returning = known && !node.live;
     node.lastSeen = Clock::now();
     node.live = true;
+    bool handled = false;
     switch (m.type) {
-    case MessageType::Hello: {
-        HelloMessage h;
-        if (!decode(in.bytes, h, error)) break;
-        node.tile = h.node;
-        node.hasReady = false;
-        node.degraded = false;
-        spdlog::info("tile {} joined{}", h.node, known ? " again" : "");
-        return;
-    }
-    case MessageType::SnapshotRequest: {
-        SnapshotRequestMessage r;
-        if (!decode(in.bytes, r, error)) break;
-        node.tile = r.node;
-        const auto t0 = Clock::now();
-        const std::vector<uint8_t> bytes = encodeSnapshot(makeSnapshot(canvas, session_, options_.scene, builder_.overlay()));
-        transport_.send(in.peer, bytes);
-        ++node.snapshots, ++snapshots_;
-        wireBytes_ += bytes.size();
-        spdlog::info("snapshot for tile {} at frame {}: {} bytes in {:.1f} ms", r.node, canvas.frame(), bytes.size(),
-                     std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-        return;
-    }
-    case MessageType::Ready: {
-        ReadyMessage r;
-        if (!decode(in.bytes, r, error)) break;
-        node.tile = r.node;
-        node.hasReady = true;
-        node.ready = std::max(node.ready, r.frame);
-        if (node.degraded && r.frame >= canvas.frame()) {
-            node.degraded = false;
-            spdlog::info("tile {} caught up at frame {}", node.tile, r.frame);
-        }
-        return;
-    }
-    case MessageType::Heartbeat: {
-        HeartbeatMessage h;
-        if (!decode(in.bytes, h, error)) break;
-        node.tile = h.node;
-        if (returning) spdlog::info("tile {} is back", node.tile);
-        return;
-    }
-    case MessageType::Stats: {
-        StatsMessage s;
-        if (!decode(in.bytes, s, error)) break;
-        if (!known || node.tile != s.node) break; // stats only from a node that said hello
-        // Kept only when it is a small JSON object: it goes into the master's stats file.
-        node.stats = s.json.size() <= 16384 ? nlohmann::json::parse(s.json, nullptr, false) : nlohmann::json();
-        if (!node.stats.is_object()) node.stats = nullptr;
-        if (node.stats.is_object() && node.stats.contains("presentLatency")) {
-            const nlohmann::json& pairs = node.stats["presentLatency"];
-            if (pairs.is_array())
-                for (const auto& p : pairs)
-                    if (p.is_array() && p.size() == 2 && p[0].is_number_unsigned() && p[1].is_number_unsigned()) {
-                        uint64_t& worst = presentLatency_[p[0].get<uint64_t>()];
-                        worst = std::max(worst, p[1].get<uint64_t>());
-                        if (presentLatency_.size() > 100000) presentLatency_.erase(presentLatency_.begin()); // the recent frames
-                    }
-            node.stats.erase("presentLatency"); // summed up in the master's own stats
-        }
-        return;
-    }
-    case MessageType::Input: {
-        InputMessage input;
-        if (!decode(in.bytes, input, error)) break;
-        if (!known) break; // only from a node that said hello
-        if (onInput_) onInput_(input);
-        return;
-    }
+    case MessageType::Hello: handled = handleHello(in, node, known, error); break;
+    case MessageType::SnapshotRequest: handled = handleSnapshotRequest(canvas, in, node, error); break;
+    case MessageType::Ready: handled = handleReady(canvas, in, node, error); break;
+    case MessageType::Heartbeat: handled = handleHeartbeat(in, node, returning, error); break;
+    case MessageType::Stats: handled = handleStats(in, node, known, error); break;
+    case MessageType::Input: handled = handleInput(in, known, error); break;
     default: error = std::string("a ") + toString(m.type) + " message is not for the master";
     }
+    if (handled) return;
     if (malformed_++ < 20) spdlog::warn("dropped a control message: {}", error);
     if (!known && !node.hasReady && node.tile == 0) nodes_.erase(in.peer); // a stranger, not a node
+}
+
+bool WallBroadcaster::handleHello(const MasterTransport::Incoming& in, Node& node, bool known, std::string& error) {
+    HelloMessage h;
+    if (!decode(in.bytes, h, error)) return false;
+    node.tile = h.node;
+    node.hasReady = false;
+    node.degraded = false;
+    spdlog::info("tile {} joined{}", h.node, known ? " again" : "");
+    return true;
+}
+
+bool WallBroadcaster::handleSnapshotRequest(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node, std::string& error) {
+    SnapshotRequestMessage r;
+    if (!decode(in.bytes, r, error)) return false;
+    node.tile = r.node;
+    const auto t0 = Clock::now();
+    const std::vector<uint8_t> bytes = encodeSnapshot(makeSnapshot(canvas, session_, options_.scene, builder_.overlay()));
+    transport_.send(in.peer, bytes);
+    ++node.snapshots, ++snapshots_;
+    wireBytes_ += bytes.size();
+    spdlog::info("snapshot for tile {} at frame {}: {} bytes in {:.1f} ms", r.node, canvas.frame(), bytes.size(),
+                 std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    return true;
+}
+
+bool WallBroadcaster::handleReady(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node, std::string& error) {
+    ReadyMessage r;
+    if (!decode(in.bytes, r, error)) return false;
+    node.tile = r.node;
+    node.hasReady = true;
+    node.ready = std::max(node.ready, r.frame);
+    if (node.degraded && r.frame >= canvas.frame()) {
+        node.degraded = false;
+        spdlog::info("tile {} caught up at frame {}", node.tile, r.frame);
+    }
+    return true;
+}
+
+bool WallBroadcaster::handleHeartbeat(const MasterTransport::Incoming& in, Node& node, bool returning, std::string& error) {
+    HeartbeatMessage h;
+    if (!decode(in.bytes, h, error)) return false;
+    node.tile = h.node;
+    if (returning) spdlog::info("tile {} is back", node.tile);
+    return true;
+}
+
+bool WallBroadcaster::handleStats(const MasterTransport::Incoming& in, Node& node, bool known, std::string& error) {
+    StatsMessage s;
+    if (!decode(in.bytes, s, error)) return false;
+    if (!known || node.tile != s.node) return false; // stats only from a node that said hello
+    // Kept only when it is a small JSON object: it goes into the master's stats file.
+    node.stats = s.json.size() <= 16384 ? nlohmann::json::parse(s.json, nullptr, false) : nlohmann::json();
+    if (!node.stats.is_object()) node.stats = nullptr;
+    if (node.stats.is_object() && node.stats.contains("presentLatency")) {
+        addPresentLatency(node.stats["presentLatency"]);
+        node.stats.erase("presentLatency"); // summed up in the master's own stats
+    }
+    return true;
+}
+
+void WallBroadcaster::addPresentLatency(const nlohmann::json& pairs) {
+    if (!pairs.is_array()) return;
+    for (const auto& p : pairs)
+        if (p.is_array() && p.size() == 2 && p[0].is_number_unsigned() && p[1].is_number_unsigned()) {
+            uint64_t& worst = presentLatency_[p[0].get<uint64_t>()];
+            worst = std::max(worst, p[1].get<uint64_t>());
+            if (presentLatency_.size() > 100000) presentLatency_.erase(presentLatency_.begin()); // the recent frames
+        }
+}
+
+bool WallBroadcaster::handleInput(const MasterTransport::Incoming& in, bool known, std::string& error) {
+    InputMessage input;
+    if (!decode(in.bytes, input, error)) return false;
+    if (!known) return false; // only from a node that said hello
+    if (onInput_) onInput_(input);
+    return true;
 }
 
 void WallBroadcaster::serve(const Canvas& canvas, Clock::time_point deadline) {

@@ -69,6 +69,19 @@ private:
         nlohmann::json stats;
     };
     void handle(const Canvas& canvas, const MasterTransport::Incoming& in);
+    /// handle's parts, one per message type: false when the message is dropped (`error` then
+    /// says why when its decoding failed).
+    bool handleHello(const MasterTransport::Incoming& in, Node& node, bool known, std::string& error);
+    bool handleSnapshotRequest(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
+                               std::string& error);
+    bool handleReady(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
+                     std::string& error);
+    bool handleHeartbeat(const MasterTransport::Incoming& in, Node& node, bool returning,
+                         std::string& error);
+    bool handleStats(const MasterTransport::Incoming& in, Node& node, bool known, std::string& error);
+    bool handleInput(const MasterTransport::Incoming& in, bool known, std::string& error);
+    /// A node's [frame, microseconds] pairs into presentLatency_ (the worst tile per frame).
+    void addPresentLatency(const nlohmann::json& pairs);
     bool barrierMet(uint64_t frame) const;
     void updateLiveness();
     nlohmann::json latencyJson() const;

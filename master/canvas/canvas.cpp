@@ -264,6 +264,166 @@ void Canvas::restoreCounters(uint64_t frame, uint32_t nextPrimitiveId, uint32_t 
     nextLayerId_ = nextLayerId;
 }
 
+/// What every thread of a step reads: the active layer's buffers, records and defaults, and the
+/// frame's constants.
+struct Canvas::StepContext {
+    const BufferStack& stack;
+    PrimitiveStore& store;
+    const LayerDefaults& defaults;
+    uint64_t seed, frame;
+    float maxX, maxY;
+};
+
+/// The dirty tiles that hold records go into dirtyList_, in tile order; returns how many tiles
+/// are dirty, empty ones included (the change set counts them).
+__attribute__((always_inline)) inline uint32_t
+Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store) {
+    dirtyList_.clear();
+    uint32_t dirty = 0;
+    for (int t = 0, n = geometry_.tileCount(); t < n; ++t)
+        if (stack.tileDirty(t)) {
+            ++dirty;
+            if (!store.tile(t).empty()) dirtyList_.push_back(t);
+        }
+    return dirty;
+}
+
+/// Prefetches a tile the thread will revisit soon: its buffer cells (the instantaneous ones
+/// too where they were written) and its records.
+__attribute__((always_inline)) inline void
+Canvas::prefetchDirtyTile(const StepContext& step, int ahead) const {
+    const BufferStack& stack = step.stack;
+    stack.prefetchTile(ahead);
+    if (stack.erase.tileDirty(ahead) || stack.motion.tileDirty(ahead)) {
+        stack.erase.prefetchTile(ahead);
+        stack.motion.prefetchTile(ahead);
+    }
+    const auto records = step.store.tile(ahead);
+    const char* bytes = reinterpret_cast<const char*>(records.data());
+    for (size_t off = 0; off < records.size_bytes(); off += 64) __builtin_prefetch(bytes + off, 0, 3);
+}
+
+/// Samples the buffers for a tile's records into the thread's scratch; returns whether the
+/// instantaneous buffers (erase, motion) were written there and so sampled too.
+__attribute__((always_inline)) inline bool
+Canvas::sampleTile(const StepContext& step, ThreadScratch& sc, const Primitive* records, uint32_t n,
+                   int t) {
+    const BufferStack& stack = step.stack;
+    sc.size.resize(n);
+    sc.angle.resize(n);
+    sc.shape.resize(n);
+    sc.rgba.resize(n);
+    const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
+    const bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
+    if (!instant) {
+        sampleBatch(stack, step.defaults, records, n, fields);
+    } else {
+        // One pass samples everything at the current places; then the erase dice, and the
+        // few primitives that move are sampled again where they land.
+        sc.erase.resize(n);
+        sc.motionX.resize(n);
+        sc.motionY.resize(n);
+        sampleBatch(stack, step.defaults, records, n, fields,
+                    {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
+    }
+    return instant;
+}
+
+/// Revisits one dirty tile's records: the erase dice and motion where the instantaneous
+/// buffers were written, then the sampled fields; what changed goes to the thread's scratch.
+__attribute__((always_inline)) inline void
+Canvas::revisitTile(const StepContext& step, ThreadScratch& sc, int t) {
+    // The names the loop below had in step().
+    const BufferStack& stack = step.stack;
+    const LayerDefaults& defaults = step.defaults;
+    const uint64_t seed = step.seed, frame = step.frame;
+    const float maxX = step.maxX, maxY = step.maxY;
+    const std::span<Primitive> list = step.store.tile(t);
+    const auto n = uint32_t(list.size());
+    sc.visited += n;
+    const bool instant = sampleTile(step, sc, list.data(), n, t);
+    for (uint32_t j = 0; j < n; ++j) {
+        Primitive& p = list[j];
+        uint8_t moved = 0;
+        if (instant && (sc.erase[j] != 0.0f || sc.motionX[j] != 0.0f || sc.motionY[j] != 0.0f)) {
+            if (sc.erase[j] > 0.0f && hashUnit(seed, frame, p.id) < sc.erase[j]) {
+                sc.ops.push_back({t, j, false});
+                if (!(p.flags & kPrimitiveNew)) sc.removed.push_back(p.id);
+                continue;
+            }
+            const float nx = std::clamp(p.x + sc.motionX[j], 0.0f, maxX);
+            const float ny = std::clamp(p.y + sc.motionY[j], 0.0f, maxY);
+            if (nx != p.x || ny != p.y) {
+                p.x = nx;
+                p.y = ny;
+                moved = kFieldPosition;
+                if (geometry_.tileAt(nx, ny) != t) sc.ops.push_back({t, j, true});
+                sampleBatch(stack, defaults, &p, 1, {&sc.size[j], &sc.angle[j], &sc.shape[j], &sc.rgba[j]});
+            }
+        }
+        const uint8_t mask = uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
+        if (!mask) continue;
+        p.size = sc.size[j];
+        p.angle = sc.angle[j];
+        p.shape = sc.shape[j];
+        p.rgba = sc.rgba[j];
+        if (!(p.flags & kPrimitiveNew)) sc.updates.push_back({mask, p});
+    }
+}
+
+/// Revisits every tile of dirtyList_, in parallel when there is enough work; each thread's
+/// results go to its own scratch.
+__attribute__((always_inline)) inline void
+Canvas::revisitDirtyTiles(const StepContext& step) {
+    const int tiles = int(dirtyList_.size());
+    size_t work = 0;
+    for (int t : dirtyList_) work += step.store.tile(t).size();
+    const int threads = int(scratch_.size());
+    for (auto& sc : scratch_) sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.visited = 0;
+
+    // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
+    // thread order gives tile order whatever the thread count, so change sets are deterministic.
+    // A few hundred primitives are done before a second thread would have started.
+#pragma omp parallel num_threads(threads) if (work > 2048)
+    {
+        // A copy private to the thread: the compiler keeps its constants in registers across
+        // the sampler's calls, as it kept the step's locals (shared, it reloads them per tile).
+        const StepContext own = step;
+        const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+        ThreadScratch& sc = scratch_[size_t(tid)];
+        const int begin = int(int64_t(tiles) * tid / nt), end = int(int64_t(tiles) * (tid + 1) / nt);
+        for (int k = begin; k < end; ++k) {
+            const int t = dirtyList_[size_t(k)];
+            // Prefetch two tiles ahead, when that tile holds enough primitives to read most of
+            // its cells (a sparse tile only touches the cells under its few primitives).
+            if (k + 2 < end && own.store.tile(dirtyList_[size_t(k + 2)]).size() >= 16)
+                prefetchDirtyTile(own, dirtyList_[size_t(k + 2)]);
+            revisitTile(own, sc, t);
+        }
+    }
+}
+
+/// The threads' removals and moves, last first: within a tile that is descending slot order,
+/// so a swap-removal never disturbs a slot still to be visited.
+__attribute__((always_inline)) inline void
+Canvas::applyStoreOps(PrimitiveStore& store) {
+    for (auto sc = scratch_.rbegin(); sc != scratch_.rend(); ++sc)
+        for (auto op = sc->ops.rbegin(); op != sc->ops.rend(); ++op) {
+            if (op->move) store.moveAt(op->tile, op->slot);
+            else store.removeAt(op->tile, op->slot);
+        }
+}
+
+/// The threads' results into the change set, in thread order (which is tile order).
+__attribute__((always_inline)) inline void
+Canvas::gatherStepResults(ChangeSet& out) const {
+    for (const ThreadScratch& sc : scratch_) {
+        out.removed.insert(out.removed.end(), sc.removed.begin(), sc.removed.end());
+        out.updated.insert(out.updated.end(), sc.updates.begin(), sc.updates.end());
+        out.visited += sc.visited;
+    }
+}
+
 const ChangeSet& Canvas::step() {
     lastChanges_ = std::move(changes_);
     changes_ = ChangeSet{};
@@ -278,110 +438,17 @@ const ChangeSet& Canvas::step() {
     PrimitiveStore& store = layer.primitives;
     out.layer = layer.id;
 
-    dirtyList_.clear();
-    uint32_t dirty = 0;
-    for (int t = 0, n = geometry_.tileCount(); t < n; ++t)
-        if (stack.tileDirty(t)) {
-            ++dirty;
-            if (!store.tile(t).empty()) dirtyList_.push_back(t);
-        }
-    out.dirtyTiles = dirty;
+    out.dirtyTiles = collectDirtyTiles(stack, store);
     // An open undo record keeps every tile the step is about to revisit as it was.
     if (undo_ && undo_->open())
         for (int t : dirtyList_) store.beforeWrite(t);
 
-    const uint64_t seed = config_.seed, frame = frame_;
-    const float maxX = float(geometry_.canvasWidth), maxY = float(geometry_.canvasHeight);
     const LayerDefaults defaults = layer.defaults;
-    const int tiles = int(dirtyList_.size());
-    size_t work = 0;
-    for (int t : dirtyList_) work += store.tile(t).size();
-    const int threads = int(scratch_.size());
-    for (auto& sc : scratch_) sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.visited = 0;
-
-    // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
-    // thread order gives tile order whatever the thread count, so change sets are deterministic.
-    // A few hundred primitives are done before a second thread would have started.
-#pragma omp parallel num_threads(threads) if (work > 2048)
-    {
-        const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
-        ThreadScratch& sc = scratch_[size_t(tid)];
-        const int begin = int(int64_t(tiles) * tid / nt), end = int(int64_t(tiles) * (tid + 1) / nt);
-        for (int k = begin; k < end; ++k) {
-            const int t = dirtyList_[size_t(k)];
-            // Prefetch two tiles ahead, when that tile holds enough primitives to read most of
-            // its cells (a sparse tile only touches the cells under its few primitives).
-            if (k + 2 < end && store.tile(dirtyList_[size_t(k + 2)]).size() >= 16) {
-                const int ahead = dirtyList_[size_t(k + 2)];
-                stack.prefetchTile(ahead);
-                if (stack.erase.tileDirty(ahead) || stack.motion.tileDirty(ahead)) {
-                    stack.erase.prefetchTile(ahead);
-                    stack.motion.prefetchTile(ahead);
-                }
-                const auto records = store.tile(ahead);
-                const char* bytes = reinterpret_cast<const char*>(records.data());
-                for (size_t off = 0; off < records.size_bytes(); off += 64) __builtin_prefetch(bytes + off, 0, 3);
-            }
-            const std::span<Primitive> list = store.tile(t);
-            const auto n = uint32_t(list.size());
-            sc.visited += n;
-            sc.size.resize(n);
-            sc.angle.resize(n);
-            sc.shape.resize(n);
-            sc.rgba.resize(n);
-            const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
-            const bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
-            if (!instant) {
-                sampleBatch(stack, defaults, list.data(), n, fields);
-            } else {
-                // One pass samples everything at the current places; then the erase dice, and the
-                // few primitives that move are sampled again where they land.
-                sc.erase.resize(n);
-                sc.motionX.resize(n);
-                sc.motionY.resize(n);
-                sampleBatch(stack, defaults, list.data(), n, fields, {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
-            }
-            for (uint32_t j = 0; j < n; ++j) {
-                Primitive& p = list[j];
-                uint8_t moved = 0;
-                if (instant && (sc.erase[j] != 0.0f || sc.motionX[j] != 0.0f || sc.motionY[j] != 0.0f)) {
-                    if (sc.erase[j] > 0.0f && hashUnit(seed, frame, p.id) < sc.erase[j]) {
-                        sc.ops.push_back({t, j, false});
-                        if (!(p.flags & kPrimitiveNew)) sc.removed.push_back(p.id);
-                        continue;
-                    }
-                    const float nx = std::clamp(p.x + sc.motionX[j], 0.0f, maxX);
-                    const float ny = std::clamp(p.y + sc.motionY[j], 0.0f, maxY);
-                    if (nx != p.x || ny != p.y) {
-                        p.x = nx;
-                        p.y = ny;
-                        moved = kFieldPosition;
-                        if (geometry_.tileAt(nx, ny) != t) sc.ops.push_back({t, j, true});
-                        sampleBatch(stack, defaults, &p, 1, {&sc.size[j], &sc.angle[j], &sc.shape[j], &sc.rgba[j]});
-                    }
-                }
-                const uint8_t mask = uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
-                if (!mask) continue;
-                p.size = sc.size[j];
-                p.angle = sc.angle[j];
-                p.shape = sc.shape[j];
-                p.rgba = sc.rgba[j];
-                if (!(p.flags & kPrimitiveNew)) sc.updates.push_back({mask, p});
-            }
-        }
-    }
-    // Removals and moves, last first: within a tile that is descending slot order, so a
-    // swap-removal never disturbs a slot still to be visited.
-    for (auto sc = scratch_.rbegin(); sc != scratch_.rend(); ++sc)
-        for (auto op = sc->ops.rbegin(); op != sc->ops.rend(); ++op) {
-            if (op->move) store.moveAt(op->tile, op->slot);
-            else store.removeAt(op->tile, op->slot);
-        }
-    for (ThreadScratch& sc : scratch_) {
-        out.removed.insert(out.removed.end(), sc.removed.begin(), sc.removed.end());
-        out.updated.insert(out.updated.end(), sc.updates.begin(), sc.updates.end());
-        out.visited += sc.visited;
-    }
+    const StepContext context{stack, store, defaults, config_.seed, frame_,
+                              float(geometry_.canvasWidth), float(geometry_.canvasHeight)};
+    revisitDirtyTiles(context);
+    applyStoreOps(store);
+    gatherStepResults(out);
     // New records, as they are now, sorted by id; one erased in its first step is never reported.
     store.takeNew(out.created);
     out.createdLayer.resize(out.created.size(), layer.id);

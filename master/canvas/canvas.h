@@ -162,6 +162,18 @@ private:
         std::vector<uint32_t> rgba;
     };
     std::vector<ThreadScratch> scratch_;
+
+    // The step's phases, defined in canvas.cpp and inlined into step(): the hot path keeps
+    // the code it had as one function.
+    struct StepContext;
+    inline uint32_t collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store);
+    inline void revisitDirtyTiles(const StepContext& step);
+    inline void prefetchDirtyTile(const StepContext& step, int ahead) const;
+    inline void revisitTile(const StepContext& step, ThreadScratch& sc, int t);
+    inline bool sampleTile(const StepContext& step, ThreadScratch& sc, const Primitive* records,
+                           uint32_t n, int t);
+    inline void applyStoreOps(PrimitiveStore& store);
+    inline void gatherStepResults(ChangeSet& out) const;
 };
 
 } // namespace npr

@@ -1,6 +1,8 @@
 // readCanvasConfig.
 #include "canvas/canvas_json.h"
 
+#include "core/json_keys.h"
+
 #include <nlohmann/json.hpp>
 
 namespace npr {
@@ -10,6 +12,7 @@ void readCanvasConfig(const nlohmann::json& j, CanvasConfig& c, std::vector<std:
         errors.push_back(where + " must be an object");
         return;
     }
+    reportUnknownKeys(j, where + ".", {"width", "height", "bufferScale", "seed"}, errors);
     auto dim = [&](const char* key, int& out) {
         if (!j.contains(key)) return;
         if (j[key].is_number_unsigned() && j[key].get<uint64_t>() >= 1 && j[key].get<uint64_t>() <= 65536)

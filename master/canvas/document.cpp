@@ -3,6 +3,7 @@
 
 #include "canvas/layer_spill.h"
 #include "core/error.h"
+#include "core/json_keys.h"
 #include "primitives/primitive_table.h"
 
 #include <nlohmann/json.hpp>
@@ -40,6 +41,7 @@ void fromJson(const json& j, LayerDefaults& d, std::vector<std::string>& errors,
         else
             out = j[key].get<float>();
     };
+    reportUnknownKeys(j, where + ".", {"ryb", "size", "orientation", "shape", "opacity", "angleJitter", "sizeJitter"}, errors);
     number("size", d.size, 0.5f, 2048.0f);
     number("shape", d.shape, 0.0f, 1.0f);
     number("opacity", d.opacity, 0.0f, 1.0f);
@@ -80,6 +82,205 @@ std::vector<uint8_t> readFile(const fs::path& file) {
 }
 
 std::string layerStem(uint32_t id) { return "layer-" + std::to_string(id); }
+
+/// document.json parsed, once it is known to be a document of the version this build reads.
+json readDocumentJson(const fs::path& docFile) {
+    const std::vector<uint8_t> bytes = readFile(docFile);
+    json doc = json::parse(bytes.begin(), bytes.end(), nullptr, false);
+    if (doc.is_discarded()) throw InputError(docFile, "not valid JSON");
+    if (!doc.is_object() || !doc.contains("format") || doc["format"] != "npr-document")
+        throw InputError(docFile, "not an npr document (missing \"format\": \"npr-document\")");
+    if (!doc.contains("version") || !doc["version"].is_number_integer())
+        throw InputError(docFile, "missing \"version\"");
+    if (doc["version"].get<int>() != kDocumentVersion)
+        throw InputError(docFile, "document version " + doc["version"].dump() + " is not supported (this build reads " +
+                                      std::to_string(kDocumentVersion) + ")");
+    return doc;
+}
+
+/// Looks up the fields a document must have: j[key] when it is there and passes `check`, else
+/// nullptr with the problem noted.
+class RequiredFields {
+public:
+    explicit RequiredFields(std::vector<std::string>& errors) : errors_(errors) {}
+
+    template <class Check>
+    const json* operator()(const json& j, const char* key, Check check, const char* what) const {
+        if (!j.is_object() || !j.contains(key)) {
+            errors_.push_back(std::string("missing \"") + key + "\"");
+            return nullptr;
+        }
+        if (!check(j[key])) {
+            errors_.push_back(std::string("\"") + key + "\" must be " + what + ", got " +
+                              j[key].dump());
+            return nullptr;
+        }
+        return &j[key];
+    }
+
+private:
+    std::vector<std::string>& errors_;
+};
+
+bool isUnsigned(const json& v) { return v.is_number_unsigned(); }
+bool isObject(const json& v) { return v.is_object(); }
+
+/// One entry of "layers": what to build the layer from.
+struct LayerEntry {
+    uint32_t id = 0;
+    std::string name;
+    bool visible = true;
+    LayerDefaults defaults;
+    fs::path primitives, buffers;
+    uint64_t count = 0;
+};
+
+/// Everything document.json says, every problem of it collected before anything is built.
+struct DocumentFields {
+    CanvasConfig config;
+    uint64_t frame = 0;
+    uint32_t nextPrimitiveId = 1, nextLayerId = 1, activeLayer = 0;
+    ParameterBuffer parameters;
+    std::vector<LayerEntry> entries;
+};
+
+/// "canvas": the config the canvas is made with.
+void readDocumentCanvas(const json& doc, CanvasConfig& config, std::vector<std::string>& errors) {
+    const RequiredFields need(errors);
+    if (const json* c = need(doc, "canvas", isObject, "an object")) {
+        reportUnknownKeys(*c, "canvas.", {"width", "height", "bufferScale", "seed"}, errors);
+        if (auto* w = need(*c, "width", isUnsigned, "a positive integer")) config.width = w->get<int>();
+        if (auto* h = need(*c, "height", isUnsigned, "a positive integer")) config.height = h->get<int>();
+        if (auto* s = need(*c, "bufferScale", [](const json& v) { return v.is_number(); }, "1, 0.5 or 0.25"))
+            config.bufferScale = s->get<float>();
+        if (auto* s = need(*c, "seed", isUnsigned, "an unsigned integer")) config.seed = s->get<uint64_t>();
+    }
+}
+
+/// One entry of "layers"; its problems are prefixed with where it is.
+LayerEntry readLayerEntry(const json& l, const std::string& where,
+                          std::vector<std::string>& errors) {
+    const RequiredFields need(errors);
+    const size_t before = errors.size();
+    LayerEntry e;
+    auto isName = [](const json& v) { return v.is_string(); };
+    auto isFile = [](const json& v) {
+        if (!v.is_string()) return false;
+        const fs::path p(v.get<std::string>());
+        return !p.empty() && p.is_relative() && p.filename() == p; // no escaping the folder
+    };
+    reportUnknownKeys(l, "", {"id", "name", "visible", "defaults", "primitives", "buffers", "primitiveCount"}, errors);
+    if (auto* v = need(l, "id", isUnsigned, "a layer id")) e.id = v->get<uint32_t>();
+    if (auto* v = need(l, "name", isName, "a string")) e.name = v->get<std::string>();
+    if (auto* v = need(l, "visible", [](const json& x) { return x.is_boolean(); }, "true or false"))
+        e.visible = v->get<bool>();
+    if (auto* v = need(l, "defaults", isObject, "an object")) fromJson(*v, e.defaults, errors, where + ".defaults");
+    if (auto* v = need(l, "primitives", isFile, "a file name in the document folder")) e.primitives = v->get<std::string>();
+    if (auto* v = need(l, "buffers", isFile, "a file name in the document folder")) e.buffers = v->get<std::string>();
+    if (auto* v = need(l, "primitiveCount", isUnsigned, "an unsigned integer")) e.count = v->get<uint64_t>();
+    for (size_t k = before; k < errors.size(); ++k) errors[k] = where + ": " + errors[k];
+    return e;
+}
+
+/// "layers": every entry, then what they must agree on (unique ids, below nextLayerId, the
+/// active one among them).
+void readLayerEntries(const json& layers, DocumentFields& f, std::vector<std::string>& errors) {
+    for (size_t i = 0; i < layers.size(); ++i) {
+        const std::string where = "layers[" + std::to_string(i) + "]";
+        LayerEntry e = readLayerEntry(layers[i], where, errors);
+        for (const auto& other : f.entries)
+            if (other.id == e.id) errors.push_back(where + ": duplicate layer id " + std::to_string(e.id));
+        if (e.id >= f.nextLayerId) errors.push_back(where + ": layer id is not below nextLayerId");
+        f.entries.push_back(std::move(e));
+    }
+    bool activeFound = false;
+    for (const auto& e : f.entries) activeFound |= e.id == f.activeLayer;
+    if (!activeFound)
+        errors.push_back("\"activeLayer\" " + std::to_string(f.activeLayer) + " names no layer");
+}
+
+/// Every field of document.json, or one InputError listing each problem.
+DocumentFields readDocumentFields(const json& doc, const fs::path& spillDir,
+                                  const fs::path& docFile) {
+    std::vector<std::string> errors;
+    const RequiredFields need(errors);
+    DocumentFields f;
+    f.config.spillDir = spillDir;
+    reportUnknownKeys(doc, "",
+                      {"format", "version", "canvas", "frame", "nextPrimitiveId", "nextLayerId", "activeLayer", "parameters",
+                       "layers"},
+                      errors);
+    readDocumentCanvas(doc, f.config, errors);
+    if (auto* v = need(doc, "frame", isUnsigned, "an unsigned integer"))
+        f.frame = v->get<uint64_t>();
+    if (auto* v = need(doc, "nextPrimitiveId", isUnsigned, "an unsigned integer"))
+        f.nextPrimitiveId = v->get<uint32_t>();
+    if (auto* v = need(doc, "nextLayerId", isUnsigned, "an unsigned integer"))
+        f.nextLayerId = v->get<uint32_t>();
+    if (auto* v = need(doc, "activeLayer", isUnsigned, "a layer id"))
+        f.activeLayer = v->get<uint32_t>();
+    if (auto* v = need(doc, "parameters", isObject, "an object"))
+        fromJson(*v, f.parameters, errors, "parameters");
+    const json* layers = need(doc, "layers", [](const json& v) { return v.is_array() && !v.empty(); },
+                              "a non-empty array");
+    if (layers) readLayerEntries(*layers, f, errors);
+    if (!errors.empty()) {
+        std::string all;
+        for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+        throw InputError(docFile, std::to_string(errors.size()) + " problem(s): " + all);
+    }
+    return f;
+}
+
+/// A layer's primitive table, checked against document.json and the canvas.
+void loadLayerPrimitives(const fs::path& primFile, const LayerEntry& e, const DocumentFields& f,
+                         Layer& layer) {
+    std::vector<Primitive> records;
+    std::string why;
+    if (!decodePrimitiveTable(readFile(primFile), records, why)) throw InputError(primFile, why);
+    if (records.size() != e.count)
+        throw InputError(primFile, "holds " + std::to_string(records.size()) + " primitives, document.json says " +
+                                       std::to_string(e.count));
+    for (const Primitive& p : records) {
+        if (p.id >= f.nextPrimitiveId)
+            throw InputError(primFile, "primitive id " + std::to_string(p.id) +
+                                           " is not below nextPrimitiveId");
+        if (p.x < 0 || p.y < 0 || p.x > float(f.config.width) || p.y > float(f.config.height))
+            throw InputError(primFile, "primitive " + std::to_string(p.id) + " lies outside the canvas");
+        Primitive q = p;
+        q.flags = kPrimitiveAlive;
+        layer.primitives.add(q);
+    }
+}
+
+/// A layer's buffers: in memory for the active layer; for any other the file, once read and
+/// checked, becomes its spill.
+void loadLayerBuffers(const fs::path& bufFile, const LayerEntry& e, bool active,
+                      const Canvas& canvas, Layer& layer) {
+    auto stack = readBufferStack(bufFile, canvas.geometry());
+    stack->finishStep();
+    if (active) {
+        layer.stack = std::move(stack);
+    } else {
+        // Read and checked above; the file itself becomes the spill.
+        layer.spillFile = canvas.spillDir() / (layerStem(e.id) + ".exr");
+        std::error_code ec;
+        fs::copy_file(bufFile, layer.spillFile, fs::copy_options::overwrite_existing, ec);
+        if (ec) throw InputError(layer.spillFile, "cannot copy layer buffers: " + ec.message());
+        layer.stackHash = stack->contentHash();
+    }
+}
+
+/// One layer of the document, built from its files and handed to the canvas.
+void loadDocumentLayer(const fs::path& dir, const LayerEntry& e, const DocumentFields& f,
+                       Canvas& canvas) {
+    auto layer = std::make_unique<Layer>(e.id, e.name, canvas.geometry(), e.defaults);
+    layer->visible = e.visible;
+    loadLayerPrimitives(dir / e.primitives, e, f, *layer);
+    const bool active = e.id == f.activeLayer;
+    loadLayerBuffers(dir / e.buffers, e, active, canvas, *layer);
+    canvas.adoptLayer(std::move(layer), active);
+}
 
 } // namespace
 
@@ -152,145 +353,25 @@ std::unique_ptr<Canvas> loadDocument(const fs::path& dir, const fs::path& spillD
 
 static std::unique_ptr<Canvas> loadDocumentChecked(const fs::path& dir, const fs::path& spillDir) {
     const fs::path docFile = dir / "document.json";
-    const std::vector<uint8_t> bytes = readFile(docFile);
-    json doc = json::parse(bytes.begin(), bytes.end(), nullptr, false);
-    if (doc.is_discarded()) throw InputError(docFile, "not valid JSON");
-    if (!doc.is_object() || !doc.contains("format") || doc["format"] != "npr-document")
-        throw InputError(docFile, "not an npr document (missing \"format\": \"npr-document\")");
-    if (!doc.contains("version") || !doc["version"].is_number_integer())
-        throw InputError(docFile, "missing \"version\"");
-    if (doc["version"].get<int>() != kDocumentVersion)
-        throw InputError(docFile, "document version " + doc["version"].dump() + " is not supported (this build reads " +
-                                      std::to_string(kDocumentVersion) + ")");
-
-    // Collect every problem of document.json before giving up.
-    std::vector<std::string> errors;
-    auto need = [&](const json& j, const char* key, auto check, const char* what) -> const json* {
-        if (!j.is_object() || !j.contains(key)) {
-            errors.push_back(std::string("missing \"") + key + "\"");
-            return nullptr;
-        }
-        if (!check(j[key])) {
-            errors.push_back(std::string("\"") + key + "\" must be " + what + ", got " + j[key].dump());
-            return nullptr;
-        }
-        return &j[key];
-    };
-    auto isUnsigned = [](const json& v) { return v.is_number_unsigned(); };
-    auto isObject = [](const json& v) { return v.is_object(); };
-    CanvasConfig config;
-    config.spillDir = spillDir;
-    if (const json* c = need(doc, "canvas", isObject, "an object")) {
-        if (auto* w = need(*c, "width", isUnsigned, "a positive integer")) config.width = w->get<int>();
-        if (auto* h = need(*c, "height", isUnsigned, "a positive integer")) config.height = h->get<int>();
-        if (auto* s = need(*c, "bufferScale", [](const json& v) { return v.is_number(); }, "1, 0.5 or 0.25"))
-            config.bufferScale = s->get<float>();
-        if (auto* s = need(*c, "seed", isUnsigned, "an unsigned integer")) config.seed = s->get<uint64_t>();
-    }
-    uint64_t frame = 0;
-    uint32_t nextPrimitiveId = 1, nextLayerId = 1, activeLayer = 0;
-    if (auto* v = need(doc, "frame", isUnsigned, "an unsigned integer")) frame = v->get<uint64_t>();
-    if (auto* v = need(doc, "nextPrimitiveId", isUnsigned, "an unsigned integer")) nextPrimitiveId = v->get<uint32_t>();
-    if (auto* v = need(doc, "nextLayerId", isUnsigned, "an unsigned integer")) nextLayerId = v->get<uint32_t>();
-    if (auto* v = need(doc, "activeLayer", isUnsigned, "a layer id")) activeLayer = v->get<uint32_t>();
-    ParameterBuffer parameters;
-    if (auto* v = need(doc, "parameters", isObject, "an object")) fromJson(*v, parameters, errors, "parameters");
-    const json* layers = need(doc, "layers", [](const json& v) { return v.is_array() && !v.empty(); },
-                              "a non-empty array");
-    struct LayerEntry {
-        uint32_t id = 0;
-        std::string name;
-        bool visible = true;
-        LayerDefaults defaults;
-        fs::path primitives, buffers;
-        uint64_t count = 0;
-    };
-    std::vector<LayerEntry> entries;
-    if (layers) {
-        for (size_t i = 0; i < layers->size(); ++i) {
-            const json& l = (*layers)[i];
-            const std::string where = "layers[" + std::to_string(i) + "]";
-            const size_t before = errors.size();
-            LayerEntry e;
-            auto isName = [](const json& v) { return v.is_string(); };
-            auto isFile = [](const json& v) {
-                if (!v.is_string()) return false;
-                const fs::path p(v.get<std::string>());
-                return !p.empty() && p.is_relative() && p.filename() == p; // no escaping the folder
-            };
-            if (auto* v = need(l, "id", isUnsigned, "a layer id")) e.id = v->get<uint32_t>();
-            if (auto* v = need(l, "name", isName, "a string")) e.name = v->get<std::string>();
-            if (auto* v = need(l, "visible", [](const json& x) { return x.is_boolean(); }, "true or false"))
-                e.visible = v->get<bool>();
-            if (auto* v = need(l, "defaults", isObject, "an object")) fromJson(*v, e.defaults, errors, where + ".defaults");
-            if (auto* v = need(l, "primitives", isFile, "a file name in the document folder")) e.primitives = v->get<std::string>();
-            if (auto* v = need(l, "buffers", isFile, "a file name in the document folder")) e.buffers = v->get<std::string>();
-            if (auto* v = need(l, "primitiveCount", isUnsigned, "an unsigned integer")) e.count = v->get<uint64_t>();
-            for (size_t k = before; k < errors.size(); ++k) errors[k] = where + ": " + errors[k];
-            for (const auto& other : entries)
-                if (other.id == e.id) errors.push_back(where + ": duplicate layer id " + std::to_string(e.id));
-            if (e.id >= nextLayerId) errors.push_back(where + ": layer id is not below nextLayerId");
-            entries.push_back(std::move(e));
-        }
-        bool activeFound = false;
-        for (const auto& e : entries) activeFound |= e.id == activeLayer;
-        if (!activeFound) errors.push_back("\"activeLayer\" " + std::to_string(activeLayer) + " names no layer");
-    }
-    if (!errors.empty()) {
-        std::string all;
-        for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-        throw InputError(docFile, all);
-    }
+    const json doc = readDocumentJson(docFile);
+    DocumentFields f = readDocumentFields(doc, spillDir, docFile);
 
     std::unique_ptr<Canvas> canvas;
     try {
-        canvas = std::make_unique<Canvas>(config);
+        canvas = std::make_unique<Canvas>(f.config);
     } catch (const CanvasError& e) {
         throw InputError(docFile, e.what());
     }
-    parameters.activeLayer = activeLayer;
-    canvas->parameters() = parameters;
-    for (const LayerEntry& e : entries) {
-        auto layer = std::make_unique<Layer>(e.id, e.name, canvas->geometry(), e.defaults);
-        layer->visible = e.visible;
-        const fs::path primFile = dir / e.primitives;
-        std::vector<Primitive> records;
-        std::string why;
-        if (!decodePrimitiveTable(readFile(primFile), records, why)) throw InputError(primFile, why);
-        if (records.size() != e.count)
-            throw InputError(primFile, "holds " + std::to_string(records.size()) + " primitives, document.json says " +
-                                           std::to_string(e.count));
-        for (const Primitive& p : records) {
-            if (p.id >= nextPrimitiveId) throw InputError(primFile, "primitive id " + std::to_string(p.id) + " is not below nextPrimitiveId");
-            if (p.x < 0 || p.y < 0 || p.x > float(config.width) || p.y > float(config.height))
-                throw InputError(primFile, "primitive " + std::to_string(p.id) + " lies outside the canvas");
-            Primitive q = p;
-            q.flags = kPrimitiveAlive;
-            layer->primitives.add(q);
-        }
-        const fs::path bufFile = dir / e.buffers;
-        auto stack = readBufferStack(bufFile, canvas->geometry());
-        stack->finishStep();
-        const bool active = e.id == activeLayer;
-        if (active) {
-            layer->stack = std::move(stack);
-        } else {
-            // Read and checked above; the file itself becomes the spill.
-            layer->spillFile = canvas->spillDir() / (layerStem(e.id) + ".exr");
-            std::error_code ec;
-            fs::copy_file(bufFile, layer->spillFile, fs::copy_options::overwrite_existing, ec);
-            if (ec) throw InputError(layer->spillFile, "cannot copy layer buffers: " + ec.message());
-            layer->stackHash = stack->contentHash();
-        }
-        canvas->adoptLayer(std::move(layer), active);
-    }
-    canvas->restoreCounters(frame, nextPrimitiveId, nextLayerId);
+    f.parameters.activeLayer = f.activeLayer;
+    canvas->parameters() = f.parameters;
+    for (const LayerEntry& e : f.entries) loadDocumentLayer(dir, e, f, *canvas);
+    canvas->restoreCounters(f.frame, f.nextPrimitiveId, f.nextLayerId);
     for (const auto& layer : canvas->layers()) {
         std::vector<Primitive> loaded;
         layer->primitives.takeNew(loaded); // loaded, not created: nothing to report
     }
     canvas->discardPendingChanges();
-    spdlog::info("loaded document {} ({} layers)", dir.string(), entries.size());
+    spdlog::info("loaded document {} ({} layers)", dir.string(), f.entries.size());
     return canvas;
 }
 

@@ -1,6 +1,8 @@
 // ParameterBuffer: fixed-layout binary form and JSON form, both validated.
 #include "canvas/parameter_buffer.h"
 
+#include "core/json_keys.h"
+
 #include "color/ryb.h"
 #include "core/bytes.h"
 
@@ -156,6 +158,10 @@ void fromJson(const nlohmann::json& j, ToolSettings& s, std::vector<std::string>
         errors.push_back(where + ": tool settings must be an object");
         return;
     }
+    reportUnknownKeys(j, where + ".",
+                      {"tool", "orientationMode", "motionMode", "sizeMode", "radius", "strength", "falloff", "ryb", "rgb", "angle",
+                       "sizeAmount", "shapeTarget", "motionStep", "eraseProbability", "kind", "texture", "density", "spacing"},
+                      errors);
     readEnum(j, "tool", s.tool, parseToolKind, errors, where);
     readEnum(j, "orientationMode", s.orientationMode, parseOrientationMode, errors, where);
     readEnum(j, "motionMode", s.motionMode, parseMotionMode, errors, where);
@@ -214,6 +220,8 @@ void fromJson(const nlohmann::json& j, ParameterBuffer& p, std::vector<std::stri
         errors.push_back(where + ": parameters must be an object");
         return;
     }
+    reportUnknownKeys(j, where + ".", {"version", "users", "activeLayer", "inactiveLayerOpacity", "dimInactiveLayers", "background"},
+                      errors);
     if (j.contains("users")) {
         const auto& u = j["users"];
         if (!u.is_array() || u.size() > size_t(kMaxUsers))

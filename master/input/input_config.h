@@ -11,6 +11,8 @@
 //   }
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <array>
 #include <filesystem>
 #include <string>
@@ -46,5 +48,9 @@ struct InputConfig {
 /// (empty when the wall has none); canvas size for "map": "canvas".
 InputConfig loadInputConfig(const std::filesystem::path& file, const std::vector<double>& touchCalibration, int canvasWidth,
                             int canvasHeight);
+/// The same from a config already read, its problems added to `problems`.
+InputConfig parseInputConfig(const nlohmann::json& doc, const std::filesystem::path& file,
+                             const std::vector<double>& touchCalibration, int canvasWidth, int canvasHeight,
+                             std::vector<std::string>& problems);
 
 } // namespace npr::input

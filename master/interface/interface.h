@@ -43,11 +43,6 @@ struct InterfaceState {
 nlohmann::json toJson(const InterfaceState& state);
 /// Reads `j` over `state`, every problem into `errors` (prefixed by `where`).
 void fromJson(const nlohmann::json& j, InterfaceState& state, std::vector<std::string>& errors, const std::string& where);
-
-/// The config's "interface" section (every problem at once, in one InputError naming the
-/// file); `fallback` when it has none. Palettes must lie on the canvas.
-InterfaceState loadInterfaceConfig(const std::filesystem::path& file, int canvasWidth, int canvasHeight,
-                                   const InterfaceState& fallback = {});
 /// The same over a config already read, problems into `errors`.
 void readInterfaceSection(const nlohmann::json& doc, int canvasWidth, int canvasHeight, InterfaceState& state,
                           std::vector<std::string>& errors);
@@ -97,6 +92,11 @@ private:
     };
     static uint64_t key(int source, uint32_t id) { return uint64_t(uint32_t(source)) << 32 | id; }
     bool downOnInterface(uint64_t k, int source, glm::vec2 p);
+    // The overlay's parts (interface_overlay.cpp).
+    void drawPalette(Overlay& out, size_t palette) const;
+    void drawLayerPanel(Overlay& out, const Palette& palette) const;
+    void drawMenu(Overlay& out, const PieMenu& menu) const;
+    void drawCarriedPaint(Overlay& out) const;
     void raise(size_t palette);
     void pick(size_t palette, glm::vec3 ryb);
     void setSlider(size_t palette, int slider, float t);

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <utility>
 
 namespace npr::ui {
 
@@ -52,6 +54,80 @@ std::vector<std::string> readNames(const nlohmann::json& j, const char* key, std
         names.push_back(n.get<std::string>());
     }
     return names;
+}
+
+// One entry of a palette's "blobs"; false when it is not an object (then it is left out).
+bool readBlob(const nlohmann::json& bj, size_t k, Blob& b, std::vector<std::string>& errors, const std::string& bw) {
+    b.id = uint32_t(k + 1);
+    if (!bj.is_object()) {
+        errors.push_back(bw + ": must be an object");
+        return false;
+    }
+    for (const auto& [key, v] : bj.items())
+        if (key != "id" && key != "at" && key != "colour" && key != "original" && key != "mixed")
+            errors.push_back(bw + ": unknown key \"" + key + "\" (id, at, colour, original, mixed)");
+    if (bj.contains("id") && bj["id"].is_number_unsigned()) b.id = bj["id"].get<uint32_t>();
+    readVec<2>(bj, "at", b.at, -1000.0f, 1000.0f, errors, bw);
+    if (!Palette::inMixingArea(b.at)) errors.push_back(bw + ": \"at\" lies outside the mixing area");
+    readVec<3>(bj, "colour", b.colour, 0.0f, 1.0f, errors, bw);
+    b.original = b.colour;
+    readVec<3>(bj, "original", b.original, 0.0f, 1.0f, errors, bw);
+    if (bj.contains("mixed")) b.mixed = bj["mixed"].is_boolean() && bj["mixed"].get<bool>();
+    return true;
+}
+
+// A palette's "blobs", when it has them.
+void readBlobs(const nlohmann::json& pj, Palette& p, std::vector<std::string>& errors, const std::string& at) {
+    if (!pj.contains("blobs")) return;
+    const auto& bl = pj["blobs"];
+    if (!bl.is_array() || bl.size() > layout::kMaxBlobs) {
+        errors.push_back(at + ": \"blobs\" must be a list of at most " + std::to_string(layout::kMaxBlobs));
+        return;
+    }
+    for (size_t k = 0; k < bl.size(); ++k) {
+        Blob b;
+        if (readBlob(bl[k], k, b, errors, at + ".blobs[" + std::to_string(k) + "]")) p.blobs.push_back(b);
+    }
+}
+
+// A palette's "angle" (degrees) or "radians" (exact, as toJson writes it).
+void readAngle(const nlohmann::json& pj, Palette& p, std::vector<std::string>& errors, const std::string& at) {
+    if (pj.contains("radians") && pj["radians"].is_number()) p.angle = pj["radians"].get<float>();
+    else if (pj.contains("angle") && pj["angle"].is_number() && std::isfinite(pj["angle"].get<double>()))
+        p.angle = float(std::remainder(pj["angle"].get<double>(), 360.0) / kDegrees);
+    else if (pj.contains("angle") || pj.contains("radians"))
+        errors.push_back(at + ": \"angle\" must be a number of degrees (0: upright to someone at the bottom edge, 180: the top)");
+}
+
+// The i-th entry of "palettes"; none when it is not an object (then it is left out).
+std::optional<Palette> readPalette(const nlohmann::json& pj, size_t i, std::vector<std::string>& errors, const std::string& at) {
+    Palette p;
+    if (!pj.is_object()) {
+        errors.push_back(at + ": must be an object");
+        return std::nullopt;
+    }
+    for (const auto& [k, v] : pj.items())
+        if (k != "user" && k != "at" && k != "angle" && k != "radians" && k != "scale" && k != "blobs" && k != "panel")
+            errors.push_back(at + ": unknown key \"" + k + "\" (user, at, angle, scale, blobs, panel)");
+    if (pj.contains("scale")) {
+        if (pj["scale"].is_number() && pj["scale"].get<double>() >= 0.25 && pj["scale"].get<double>() <= 8.0) p.scale = pj["scale"].get<float>();
+        else errors.push_back(at + ": \"scale\" must be a number in 0.25..8 (canvas pixels per palette unit), got " + pj["scale"].dump());
+    }
+    if (pj.contains("user")) {
+        if (pj["user"].is_number_integer() && pj["user"].get<int>() >= 0 && pj["user"].get<int>() < kMaxUsers) p.user = pj["user"].get<int>();
+        else errors.push_back(at + ": \"user\" must be a user slot 0.." + std::to_string(kMaxUsers - 1) + ", got " + pj["user"].dump());
+    } else {
+        p.user = int(i % size_t(kMaxUsers));
+    }
+    if (!readVec<2>(pj, "at", p.centre, -1e6f, 1e6f, errors, at) && !pj.contains("at"))
+        errors.push_back(at + ": \"at\" (the palette's centre in canvas pixels) is missing");
+    readAngle(pj, p, errors, at);
+    if (pj.contains("panel")) {
+        if (pj["panel"].is_boolean()) p.panelOpen = pj["panel"].get<bool>();
+        else errors.push_back(at + ": \"panel\" must be true or false");
+    }
+    readBlobs(pj, p, errors, at);
+    return p;
 }
 
 } // namespace
@@ -100,73 +176,9 @@ void fromJson(const nlohmann::json& j, InterfaceState& s, std::vector<std::strin
     }
     s.palettes.clear();
     for (size_t i = 0; i < list.size(); ++i) {
-        const auto& pj = list[i];
         const std::string at = where + ".palettes[" + std::to_string(i) + "]";
-        Palette p;
-        if (!pj.is_object()) {
-            errors.push_back(at + ": must be an object");
-            continue;
-        }
-        for (const auto& [k, v] : pj.items())
-            if (k != "user" && k != "at" && k != "angle" && k != "radians" && k != "scale" && k != "blobs" && k != "panel")
-                errors.push_back(at + ": unknown key \"" + k + "\" (user, at, angle, scale, blobs, panel)");
-        if (pj.contains("scale")) {
-            if (pj["scale"].is_number() && pj["scale"].get<double>() >= 0.25 && pj["scale"].get<double>() <= 8.0) p.scale = pj["scale"].get<float>();
-            else errors.push_back(at + ": \"scale\" must be a number in 0.25..8 (canvas pixels per palette unit), got " + pj["scale"].dump());
-        }
-        if (pj.contains("user")) {
-            if (pj["user"].is_number_integer() && pj["user"].get<int>() >= 0 && pj["user"].get<int>() < kMaxUsers) p.user = pj["user"].get<int>();
-            else errors.push_back(at + ": \"user\" must be a user slot 0.." + std::to_string(kMaxUsers - 1) + ", got " + pj["user"].dump());
-        } else {
-            p.user = int(i % size_t(kMaxUsers));
-        }
-        if (!readVec<2>(pj, "at", p.centre, -1e6f, 1e6f, errors, at) && !pj.contains("at"))
-            errors.push_back(at + ": \"at\" (the palette's centre in canvas pixels) is missing");
-        if (pj.contains("radians") && pj["radians"].is_number()) p.angle = pj["radians"].get<float>();
-        else if (pj.contains("angle") && pj["angle"].is_number() && std::isfinite(pj["angle"].get<double>()))
-            p.angle = float(std::remainder(pj["angle"].get<double>(), 360.0) / kDegrees);
-        else if (pj.contains("angle") || pj.contains("radians"))
-            errors.push_back(at + ": \"angle\" must be a number of degrees (0: upright to someone at the bottom edge, 180: the top)");
-        if (pj.contains("panel")) {
-            if (pj["panel"].is_boolean()) p.panelOpen = pj["panel"].get<bool>();
-            else errors.push_back(at + ": \"panel\" must be true or false");
-        }
-        if (pj.contains("blobs")) {
-            const auto& bl = pj["blobs"];
-            if (!bl.is_array() || bl.size() > layout::kMaxBlobs) {
-                errors.push_back(at + ": \"blobs\" must be a list of at most " + std::to_string(layout::kMaxBlobs));
-            } else {
-                for (size_t k = 0; k < bl.size(); ++k) {
-                    const std::string bw = at + ".blobs[" + std::to_string(k) + "]";
-                    Blob b;
-                    b.id = uint32_t(k + 1);
-                    if (!bl[k].is_object()) {
-                        errors.push_back(bw + ": must be an object");
-                        continue;
-                    }
-                    if (bl[k].contains("id") && bl[k]["id"].is_number_unsigned()) b.id = bl[k]["id"].get<uint32_t>();
-                    readVec<2>(bl[k], "at", b.at, -1000.0f, 1000.0f, errors, bw);
-                    if (!Palette::inMixingArea(b.at)) errors.push_back(bw + ": \"at\" lies outside the mixing area");
-                    readVec<3>(bl[k], "colour", b.colour, 0.0f, 1.0f, errors, bw);
-                    b.original = b.colour;
-                    readVec<3>(bl[k], "original", b.original, 0.0f, 1.0f, errors, bw);
-                    if (bl[k].contains("mixed")) b.mixed = bl[k]["mixed"].is_boolean() && bl[k]["mixed"].get<bool>();
-                    p.blobs.push_back(b);
-                }
-            }
-        }
-        s.palettes.push_back(p);
+        if (std::optional<Palette> p = readPalette(list[i], i, errors, at)) s.palettes.push_back(std::move(*p));
     }
-}
-
-InterfaceState loadInterfaceConfig(const std::filesystem::path& file, int canvasWidth, int canvasHeight, const InterfaceState& fallback) {
-    const nlohmann::json doc = readJsonFile(file, "npr-config", "config");
-    if (!doc.contains("interface")) return fallback;
-    InterfaceState s;
-    std::vector<std::string> errors;
-    readInterfaceSection(doc, canvasWidth, canvasHeight, s, errors);
-    throwIfProblems(file, errors);
-    return s;
 }
 
 void readInterfaceSection(const nlohmann::json& doc, int canvasWidth, int canvasHeight, InterfaceState& s, std::vector<std::string>& errors) {

@@ -225,75 +225,67 @@ std::vector<uint64_t> eventFiles(const fs::path& dir, uint64_t frame) {
     return out;
 }
 
-/// From checkpoint all[index], replaying its inputs and those of every later checkpoint.
-Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t index, const UndoOptions& undo,
-                   const StepCallback& onStep) {
-    Resumed r;
-    r.checkpointFrame = all[index];
-    const fs::path cp = checkpointDir(dir, r.checkpointFrame);
-    if (fs::exists(cp / "canvas.json")) {
-        std::ifstream in(cp / "canvas.json");
-        const json j = json::parse(in, nullptr, false);
-        CanvasConfig config;
-        std::vector<std::string> errors;
-        if (!j.is_object() || !j.contains("canvas") || !j.contains("frame") || !j["frame"].is_number_unsigned())
-            throw InputError(cp / "canvas.json", "not a journal canvas record");
-        readCanvasConfig(j["canvas"], config, errors);
-        if (!errors.empty()) throw InputError(cp / "canvas.json", errors.front());
-        r.canvas = std::make_unique<Canvas>(config);
-        r.canvas->restoreCounters(j["frame"].get<uint64_t>(), 1, 1);
-    } else {
-        r.canvas = loadDocument(cp / "document");
-    }
-    {
-        std::ifstream in(dir / "scene.json");
-        std::getline(in, r.scene);
-    }
-    {
-        std::ifstream in(cp / "contacts.json");
-        const json contacts = json::parse(in, nullptr, false);
-        if (!contacts.is_object()) throw InputError(cp / "contacts.json", "not a JSON object of contacts per source");
-        try {
-            for (auto it = contacts.begin(); it != contacts.end(); ++it) {
-                auto& map = r.contacts[std::stoi(it.key())];
-                for (const auto& c : it.value()) {
-                    ContactTools::Contact contact;
-                    contact.user = c.at("u").get<int>();
-                    contact.last = {c.at("last").at(0).get<float>(), c.at("last").at(1).get<float>()};
-                    contact.carry = c.at("carry").get<float>();
-                    map[c.at("c").get<uint32_t>()] = contact;
-                }
-            }
-        } catch (const std::exception& e) {
-            throw InputError(cp / "contacts.json", std::string("malformed contact: ") + e.what());
-        }
-    }
-    if (fs::exists(cp / "interface.json")) {
-        std::ifstream in(cp / "interface.json");
-        const json j = json::parse(in, nullptr, false);
-        std::vector<std::string> errors;
-        ui::fromJson(j, r.interface, errors, (cp / "interface.json").string());
-        if (j.is_discarded()) errors.push_back((cp / "interface.json").string() + ": not JSON");
-        if (!errors.empty()) throw InputError(cp / "interface.json", errors.front());
-    }
-    ui::Interface ui(*r.canvas, r.interface);
-    r.canvas->enableUndo(undo);
-    std::map<int, std::unique_ptr<ContactTools>> tools;
-    const auto toolsOf = [&](int source) -> ContactTools& {
-        auto& t = tools[source];
-        if (!t) {
-            t = std::make_unique<ContactTools>(*r.canvas);
-            t->restore(r.contacts[source]);
-        }
-        return *t;
-    };
-    for (const auto& [source, contacts] : r.contacts) toolsOf(source);
+using ContactsBySource = decltype(Resumed::contacts);
 
-    // Read every line first: the inputs after the last step marker were never shown.
+/// The checkpoint's canvas: its document, or before the first layer its config and frame.
+std::unique_ptr<Canvas> loadCheckpointCanvas(const fs::path& cp) {
+    if (!fs::exists(cp / "canvas.json")) return loadDocument(cp / "document");
+    std::ifstream in(cp / "canvas.json");
+    const json j = json::parse(in, nullptr, false);
+    CanvasConfig config;
+    std::vector<std::string> errors;
+    if (!j.is_object() || !j.contains("canvas") || !j.contains("frame") || !j["frame"].is_number_unsigned())
+        throw InputError(cp / "canvas.json", "not a journal canvas record");
+    readCanvasConfig(j["canvas"], config, errors);
+    if (!errors.empty()) throw InputError(cp / "canvas.json", errors.front());
+    auto canvas = std::make_unique<Canvas>(config);
+    canvas->restoreCounters(j["frame"].get<uint64_t>(), 1, 1);
+    return canvas;
+}
+
+/// The contacts that were down at the checkpoint, per source (contacts.json).
+void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
+    std::ifstream in(cp / "contacts.json");
+    const json contacts = json::parse(in, nullptr, false);
+    if (!contacts.is_object()) throw InputError(cp / "contacts.json", "not a JSON object of contacts per source");
+    try {
+        for (auto it = contacts.begin(); it != contacts.end(); ++it) {
+            auto& map = out[std::stoi(it.key())];
+            for (const auto& c : it.value()) {
+                ContactTools::Contact contact;
+                contact.user = c.at("u").get<int>();
+                contact.last = {c.at("last").at(0).get<float>(), c.at("last").at(1).get<float>()};
+                contact.carry = c.at("carry").get<float>();
+                map[c.at("c").get<uint32_t>()] = contact;
+            }
+        }
+    } catch (const std::exception& e) {
+        throw InputError(cp / "contacts.json", std::string("malformed contact: ") + e.what());
+    }
+}
+
+/// The palettes as the checkpoint saved them (interface.json), if it did.
+void readCheckpointInterface(const fs::path& cp, ui::InterfaceState& state) {
+    if (!fs::exists(cp / "interface.json")) return;
+    std::ifstream in(cp / "interface.json");
+    const json j = json::parse(in, nullptr, false);
+    std::vector<std::string> errors;
+    ui::fromJson(j, state, errors, (cp / "interface.json").string());
+    if (j.is_discarded()) errors.push_back((cp / "interface.json").string() + ": not JSON");
+    if (!errors.empty()) throw InputError(cp / "interface.json", errors.front());
+}
+
+/// Every journaled input from a checkpoint on, with where each came from.
+struct JournalEvents {
     std::vector<json> events;
     std::vector<std::pair<fs::path, size_t>> origin; // file and line of each event
-    size_t lastStep = 0;
-    const std::vector<uint64_t> files = eventFiles(dir, all[index]);
+    size_t lastStep = 0;                             // events from here on were never shown
+};
+
+/// Reads every line first: the inputs after the last step marker were never shown.
+JournalEvents readJournalEvents(const fs::path& dir, uint64_t checkpointFrame) {
+    JournalEvents out;
+    const std::vector<uint64_t> files = eventFiles(dir, checkpointFrame);
     for (size_t k = 0; k < files.size(); ++k) {
         const fs::path file = eventsFile(dir, files[k]);
         std::ifstream in(file);
@@ -308,67 +300,132 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
                 if (in.peek() != EOF || k + 1 < files.size()) throw InputError(file, "line " + std::to_string(lineNo) + " is not a journal event");
                 break;
             }
-            events.push_back(std::move(e));
-            origin.emplace_back(file, lineNo);
-            if (events.back()["e"] == "step") lastStep = events.size();
+            out.events.push_back(std::move(e));
+            out.origin.emplace_back(file, lineNo);
+            if (out.events.back()["e"] == "step") out.lastStep = out.events.size();
         }
     }
-    r.droppedEvents = events.size() - lastStep;
-    Canvas& canvas = *r.canvas;
-    for (size_t i = 0; i < lastStep; ++i) {
-        const json& e = events[i];
+    return out;
+}
+
+/// Plays journaled events into the resumed canvas as the run did: contacts through the
+/// palettes and each source's contact tools, everything else straight to the canvas.
+class JournalReplay {
+public:
+    JournalReplay(Resumed& r, ui::Interface& ui, const StepCallback& onStep)
+        : r_(r), canvas_(*r.canvas), ui_(ui), onStep_(onStep) {}
+
+    /// A source's tools, made when it first appears with its contacts from the checkpoint.
+    ContactTools& toolsOf(int source) {
+        auto& t = tools_[source];
+        if (!t) {
+            t = std::make_unique<ContactTools>(canvas_);
+            t->restore(r_.contacts[source]);
+        }
+        return *t;
+    }
+
+    /// One event; throws what it cannot apply (the caller names the file and line).
+    void apply(const json& e, const std::string& op) {
+        if (e["f"].get<uint64_t>() != canvas_.frame())
+            throw std::runtime_error("belongs to frame " + std::to_string(e["f"].get<uint64_t>()) + " but the canvas is at " +
+                                     std::to_string(canvas_.frame()));
+        if (op == "step") {
+            const ChangeSet& changes = canvas_.step();
+            ++r_.replayedFrames;
+            if (onStep_) onStep_(canvas_, changes);
+        } else if (op == "down") {
+            const int s = e.at("s").get<int>();
+            ui_.down(toolsOf(s), s, e.at("c").get<uint32_t>(),
+                     {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()},
+                     e.at("u").get<int>());
+        } else if (op == "move") {
+            const int s = e.at("s").get<int>();
+            ui_.move(toolsOf(s), s, e.at("c").get<uint32_t>(),
+                     {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()});
+        } else if (op == "up") {
+            const int s = e.at("s").get<int>();
+            ui_.up(toolsOf(s), s, e.at("c").get<uint32_t>());
+        } else if (op == "parameters") {
+            std::vector<uint8_t> bytes;
+            std::string error;
+            if (!bytesOf(e.at("hex").get<std::string>(), bytes) ||
+                !ParameterBuffer::deserialize(bytes, canvas_.parameters(), error))
+                throw std::runtime_error("bad parameter buffer " + error);
+            canvas_.markParametersChanged();
+        } else if (op == "addLayer") {
+            LayerDefaults defaults;
+            std::vector<std::string> errors;
+            fromJson(e.at("defaults"), defaults, errors, "defaults");
+            if (!errors.empty()) throw std::runtime_error(errors.front());
+            canvas_.addLayer(e.at("name").get<std::string>(), defaults);
+        } else if (op == "removeLayer") {
+            canvas_.removeLayer(e.at("layer").get<uint32_t>());
+        } else if (op == "activateLayer") {
+            canvas_.activateLayer(e.at("layer").get<uint32_t>());
+        } else if (op == "showLayer" || op == "hideLayer") {
+            canvas_.setLayerVisible(e.at("layer").get<uint32_t>(), op == "showLayer");
+        } else if (op == "moveLayer") {
+            canvas_.moveLayer(e.at("layer").get<uint32_t>(), e.at("to").get<int>());
+        } else if (op == "loadImage") {
+            SourceImageOptions o{e.at("blur").get<float>(), e.at("fit") == "stretch" ? SourceImageFit::Stretch : SourceImageFit::Cover};
+            loadSourceImage(e.at("file").get<std::string>(), canvas_.activeStack(), o);
+        } else {
+            throw std::runtime_error("unknown event \"" + op + "\"");
+        }
+    }
+
+    /// The contacts still down when the replay ends.
+    void saveContacts() {
+        for (auto& [source, t] : tools_) r_.contacts[source] = t->contacts();
+    }
+
+private:
+    Resumed& r_;
+    Canvas& canvas_;
+    ui::Interface& ui_;
+    const StepCallback& onStep_;
+    std::map<int, std::unique_ptr<ContactTools>> tools_;
+};
+
+/// Replays the shown events (up to the last step), naming the file and line of any failure.
+void replayJournalEvents(const JournalEvents& journal, JournalReplay& replay) {
+    for (size_t i = 0; i < journal.lastStep; ++i) {
+        const json& e = journal.events[i];
         const std::string op = e["e"].get<std::string>();
         try {
-            if (e["f"].get<uint64_t>() != canvas.frame())
-                throw std::runtime_error("belongs to frame " + std::to_string(e["f"].get<uint64_t>()) + " but the canvas is at " +
-                                         std::to_string(canvas.frame()));
-            if (op == "step") {
-                const ChangeSet& changes = canvas.step();
-                ++r.replayedFrames;
-                if (onStep) onStep(canvas, changes);
-            } else if (op == "down") {
-                const int s = e.at("s").get<int>();
-                ui.down(toolsOf(s), s, e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()},
-                        e.at("u").get<int>());
-            } else if (op == "move") {
-                const int s = e.at("s").get<int>();
-                ui.move(toolsOf(s), s, e.at("c").get<uint32_t>(), {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()});
-            } else if (op == "up") {
-                const int s = e.at("s").get<int>();
-                ui.up(toolsOf(s), s, e.at("c").get<uint32_t>());
-            } else if (op == "parameters") {
-                std::vector<uint8_t> bytes;
-                std::string error;
-                if (!bytesOf(e.at("hex").get<std::string>(), bytes) || !ParameterBuffer::deserialize(bytes, canvas.parameters(), error))
-                    throw std::runtime_error("bad parameter buffer " + error);
-                canvas.markParametersChanged();
-            } else if (op == "addLayer") {
-                LayerDefaults defaults;
-                std::vector<std::string> errors;
-                fromJson(e.at("defaults"), defaults, errors, "defaults");
-                if (!errors.empty()) throw std::runtime_error(errors.front());
-                canvas.addLayer(e.at("name").get<std::string>(), defaults);
-            } else if (op == "removeLayer") {
-                canvas.removeLayer(e.at("layer").get<uint32_t>());
-            } else if (op == "activateLayer") {
-                canvas.activateLayer(e.at("layer").get<uint32_t>());
-            } else if (op == "showLayer" || op == "hideLayer") {
-                canvas.setLayerVisible(e.at("layer").get<uint32_t>(), op == "showLayer");
-            } else if (op == "moveLayer") {
-                canvas.moveLayer(e.at("layer").get<uint32_t>(), e.at("to").get<int>());
-            } else if (op == "loadImage") {
-                SourceImageOptions o{e.at("blur").get<float>(), e.at("fit") == "stretch" ? SourceImageFit::Stretch : SourceImageFit::Cover};
-                loadSourceImage(e.at("file").get<std::string>(), canvas.activeStack(), o);
-            } else {
-                throw std::runtime_error("unknown event \"" + op + "\"");
-            }
+            replay.apply(e, op);
         } catch (const InputError&) {
             throw;
         } catch (const std::exception& ex) {
-            throw InputError(origin[i].first, "line " + std::to_string(origin[i].second) + " (" + op + "): " + ex.what());
+            const auto& [file, line] = journal.origin[i];
+            throw InputError(file, "line " + std::to_string(line) + " (" + op + "): " + ex.what());
         }
     }
-    for (auto& [source, t] : tools) r.contacts[source] = t->contacts();
+}
+
+/// From checkpoint all[index], replaying its inputs and those of every later checkpoint.
+Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t index, const UndoOptions& undo,
+                   const StepCallback& onStep) {
+    Resumed r;
+    r.checkpointFrame = all[index];
+    const fs::path cp = checkpointDir(dir, r.checkpointFrame);
+    r.canvas = loadCheckpointCanvas(cp);
+    {
+        std::ifstream in(dir / "scene.json");
+        std::getline(in, r.scene);
+    }
+    readCheckpointContacts(cp, r.contacts);
+    readCheckpointInterface(cp, r.interface);
+    ui::Interface ui(*r.canvas, r.interface);
+    r.canvas->enableUndo(undo);
+    JournalReplay replay(r, ui, onStep);
+    for (const auto& [source, contacts] : r.contacts) replay.toolsOf(source);
+
+    const JournalEvents journal = readJournalEvents(dir, all[index]);
+    r.droppedEvents = journal.events.size() - journal.lastStep;
+    replayJournalEvents(journal, replay);
+    replay.saveContacts();
     r.interface = ui.state();
     return r;
 }

@@ -60,7 +60,6 @@ glm::vec3 rgbToRyb(glm::vec3 rgb) {
 }
 
 RgbToRybTable::RgbToRybTable() {
-#pragma omp parallel for schedule(dynamic)
     for (int b = 0; b < kSize; ++b)
         for (int g = 0; g < kSize; ++g)
             for (int r = 0; r < kSize; ++r) {

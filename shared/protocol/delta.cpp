@@ -91,33 +91,48 @@ bool decodeDelta(std::span<const uint8_t> bytes, DeltaFrame& out, std::string& e
     return decodeDeltaPayload(m.payload, out, error);
 }
 
-bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::string& error) {
-    using namespace wire;
-    Reader r{payload.data(), payload.data() + payload.size()};
-    const auto fail = [&](const std::string& what) {
+namespace {
+
+/// The parts of a delta payload in their order, each checked against the bytes left: a count
+/// can be no larger than the bytes left could hold, so a lying count cannot make the decoder
+/// allocate more than the message's own size.
+struct DeltaDecoder {
+    wire::Reader r;
+    DeltaFrame& out;
+    std::string& error;
+    uint8_t flags = 0;
+
+    bool fail(const std::string& what) {
         error = "delta frame: " + what;
         return false;
-    };
-    // A count can be no larger than the bytes left could hold, so a lying count cannot make
-    // the decoder allocate more than the message's own size.
-    const auto count = [&](size_t minBytes, const char* what, size_t& n) {
+    }
+    bool count(size_t minBytes, const char* what, size_t& n) {
         n = r.varint();
         if (!r.ok) return fail(std::string("truncated before the ") + what + " count");
-        if (n > r.left() / minBytes) return fail(std::string(what) + " count " + std::to_string(n) + " exceeds what the message holds");
+        if (n > r.left() / minBytes)
+            return fail(std::string(what) + " count " + std::to_string(n) + " exceeds what the message holds");
         return true;
-    };
-    out.session = r.u32();
-    out.frame = r.varint64();
-    const uint8_t flags = r.u8();
-    out.stateHash = flags & kHasHash ? r.u64() : 0;
-    if (!r.ok) return fail("shorter than its header");
-    if (flags & ~kKnownFlags) return fail("unknown flags " + std::to_string(flags));
-    if ((flags & kHasRemoved) && !(flags & kHasChanges)) return fail("removals without the changes part");
-    out.hasLayers = flags & kHasLayers;
-    out.hasParameters = flags & kHasParameters;
-    size_t n = 0;
-    out.layers.clear();
-    if (out.hasLayers) {
+    }
+    bool end() { return r.left() ? fail(std::to_string(r.left()) + " bytes after the end") : true; }
+
+    bool header() {
+        out.session = r.u32();
+        out.frame = r.varint64();
+        flags = r.u8();
+        out.stateHash = flags & kHasHash ? r.u64() : 0;
+        if (!r.ok) return fail("shorter than its header");
+        if (flags & ~kKnownFlags) return fail("unknown flags " + std::to_string(flags));
+        if ((flags & kHasRemoved) && !(flags & kHasChanges)) return fail("removals without the changes part");
+        out.hasLayers = flags & kHasLayers;
+        out.hasParameters = flags & kHasParameters;
+        out.hasOverlay = flags & kHasOverlay;
+        return true;
+    }
+
+    bool layers() {
+        out.layers.clear();
+        if (!out.hasLayers) return true;
+        size_t n = 0;
         if (!count(6, "layer", n)) return false;
         out.layers.resize(n);
         for (WireLayer& l : out.layers) {
@@ -132,41 +147,43 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
         if (!r.ok) return fail("truncated in the layer list");
         for (float c : out.background)
             if (!(c >= 0.0f && c <= 1.0f)) return fail("background colour out of 0..1");
+        return true;
     }
-    out.parameters.clear();
-    if (out.hasParameters) {
-        if (!count(1, "parameter byte", n)) return false;
-        out.parameters.assign(r.p, r.p + n);
+
+    /// A length-prefixed run of bytes (the parameter buffer, the overlay).
+    bool bytes(bool present, const char* what, std::vector<uint8_t>& into) {
+        into.clear();
+        if (!present) return true;
+        size_t n = 0;
+        if (!count(1, what, n)) return false;
+        into.assign(r.p, r.p + n);
         r.p += n;
+        return true;
     }
-    out.hasOverlay = flags & kHasOverlay;
-    out.overlay.clear();
-    if (out.hasOverlay) {
-        if (!count(1, "overlay byte", n)) return false;
-        out.overlay.assign(r.p, r.p + n);
-        r.p += n;
+
+    bool overlay() {
+        if (!bytes(out.hasOverlay, "overlay byte", out.overlay)) return false;
         Overlay check;
         std::string why;
         if (!out.overlay.empty() && !decodeOverlay(out.overlay, check, why)) return fail(why);
+        return true;
     }
-    n = 0;
-    if ((flags & kHasCreated) && !count(5, "created primitive", n)) return false; // the smallest record: flags, dx, dy, colour
-    out.created.resize(n);
-    out.createdLayer.resize(n);
-    RecordPredictor predictor;
-    for (size_t i = 0; i < n; ++i)
-        if (!readPredicted(r, out.created[i], out.createdLayer[i], predictor))
-            return fail("created primitive " + std::to_string(i) + " has an unknown kind");
-    if (!r.ok) return fail("truncated in the created primitives");
-    out.layer = 0;
-    out.updated.clear();
-    out.removed.clear();
-    if (!(flags & kHasChanges)) return r.left() ? fail(std::to_string(r.left()) + " bytes after the end") : true;
-    out.layer = r.varint();
-    if (!count(2, "update", n)) return false;
-    out.updated.resize(n);
-    uint32_t previous = 0;
-    for (size_t i = 0; i < n; ++i) {
+
+    bool created() {
+        size_t n = 0;
+        if ((flags & kHasCreated) && !count(5, "created primitive", n)) return false; // the smallest record: flags, dx, dy, colour
+        out.created.resize(n);
+        out.createdLayer.resize(n);
+        wire::RecordPredictor predictor;
+        for (size_t i = 0; i < n; ++i)
+            if (!wire::readPredicted(r, out.created[i], out.createdLayer[i], predictor))
+                return fail("created primitive " + std::to_string(i) + " has an unknown kind");
+        if (!r.ok) return fail("truncated in the created primitives");
+        return true;
+    }
+
+    bool update(size_t i, uint32_t& previous) {
+        using namespace wire;
         PrimitiveUpdate& u = out.updated[i];
         Primitive& p = u.state;
         p.id = r.idDelta(previous);
@@ -184,16 +201,39 @@ bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::
             p.kind = PrimitiveKind(kind);
             p.texture = r.u16();
         }
+        return true;
     }
-    if (!r.ok) return fail("truncated in the updates");
-    n = 0;
-    if ((flags & kHasRemoved) && !count(1, "removal", n)) return false;
-    out.removed.resize(n);
-    previous = 0;
-    for (uint32_t& id : out.removed) id = r.idDelta(previous);
-    if (!r.ok) return fail("truncated in the removals");
-    if (r.left()) return fail(std::to_string(r.left()) + " bytes after the end");
-    return true;
+
+    /// The changes of one layer: updates with their field masks, then removals.
+    bool changes() {
+        out.layer = 0;
+        out.updated.clear();
+        out.removed.clear();
+        if (!(flags & kHasChanges)) return true;
+        out.layer = r.varint();
+        size_t n = 0;
+        if (!count(2, "update", n)) return false;
+        out.updated.resize(n);
+        uint32_t previous = 0;
+        for (size_t i = 0; i < n; ++i)
+            if (!update(i, previous)) return false;
+        if (!r.ok) return fail("truncated in the updates");
+        n = 0;
+        if ((flags & kHasRemoved) && !count(1, "removal", n)) return false;
+        out.removed.resize(n);
+        previous = 0;
+        for (uint32_t& id : out.removed) id = r.idDelta(previous);
+        if (!r.ok) return fail("truncated in the removals");
+        return true;
+    }
+};
+
+} // namespace
+
+bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::string& error) {
+    DeltaDecoder d{wire::Reader{payload.data(), payload.data() + payload.size()}, out, error};
+    return d.header() && d.layers() && d.bytes(out.hasParameters, "parameter byte", out.parameters) && d.overlay() &&
+           d.created() && d.changes() && d.end();
 }
 
 void applyUpdate(Primitive& record, const PrimitiveUpdate& u) {

@@ -19,6 +19,55 @@ namespace {
 constexpr size_t kSnapshotHeader = 4 + 8 + 4;
 constexpr size_t kSnapshotMaxBody = size_t(64) << 20;
 
+bool failSnapshot(std::string& error, const std::string& what) {
+    error = "snapshot: " + what;
+    return false;
+}
+
+// The payload's header (session, frame, body size) into `s`, its zstd body into `body`.
+bool readHeaderAndInflate(std::span<const uint8_t> payload, Snapshot& s, std::vector<uint8_t>& body, std::string& error) {
+    using namespace wire;
+    const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
+    Reader h{payload.data(), payload.data() + payload.size()};
+    s.session = h.u32();
+    s.frame = h.u64();
+    const uint32_t rawSize = h.u32();
+    if (!h.ok) return fail("shorter than its header");
+    // 64 MiB of body is some six million primitives; a larger one is refused before it can
+    // make the node allocate several times that.
+    if (rawSize > kSnapshotMaxBody) return fail("body of " + std::to_string(rawSize) + " bytes exceeds the limit");
+    const unsigned long long declared = ZSTD_getFrameContentSize(h.p, h.left());
+    if (declared != rawSize) return fail("compressed body does not declare its size of " + std::to_string(rawSize) + " bytes");
+    body.resize(rawSize);
+    const size_t got = ZSTD_decompress(body.data(), body.size(), h.p, h.left());
+    if (ZSTD_isError(got)) return fail(std::string("zstd: ") + ZSTD_getErrorName(got));
+    if (got != rawSize) return fail("body decompressed to " + std::to_string(got) + " bytes, not " + std::to_string(rawSize));
+    return true;
+}
+
+// Every layer's records, the last part of the body, in the order of s.layers.
+bool readLayerRecords(wire::Reader& r, Snapshot& s, std::string& error) {
+    using namespace wire;
+    const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
+    s.records.resize(s.layers.size());
+    for (size_t i = 0; i < s.layers.size(); ++i) {
+        size_t n = r.varint();
+        if (!r.ok || n > r.left() / 5) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
+        auto& records = s.records[i];
+        records.resize(n);
+        RecordPredictor predictor;
+        for (size_t k = 0; k < n; ++k) {
+            const uint32_t before = predictor.id;
+            uint32_t layer = 0;
+            if (!readPredicted(r, records[k], layer, predictor) || layer != 0)
+                return fail("layer " + std::to_string(s.layers[i].id) + ": unknown primitive kind");
+            if (k > 0 && records[k].id <= before) return fail("layer " + std::to_string(s.layers[i].id) + ": ids not increasing");
+        }
+        if (!r.ok) return fail("truncated in layer " + std::to_string(s.layers[i].id));
+    }
+    return true;
+}
+
 } // namespace
 
 std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
@@ -66,28 +115,13 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
 
 bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& error) {
     using namespace wire;
-    const auto fail = [&](const std::string& what) {
-        error = "snapshot: " + what;
-        return false;
-    };
+    const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
     Message m;
     if (!decodeMessage(bytes, m, error)) return false;
     if (m.type != MessageType::Snapshot) return fail(std::string("expected a snapshot message, got ") + toString(m.type));
-    Reader h{m.payload.data(), m.payload.data() + m.payload.size()};
     Snapshot s;
-    s.session = h.u32();
-    s.frame = h.u64();
-    const uint32_t rawSize = h.u32();
-    if (!h.ok) return fail("shorter than its header");
-    // 64 MiB of body is some six million primitives; a larger one is refused before it can
-    // make the node allocate several times that.
-    if (rawSize > kSnapshotMaxBody) return fail("body of " + std::to_string(rawSize) + " bytes exceeds the limit");
-    const unsigned long long declared = ZSTD_getFrameContentSize(h.p, h.left());
-    if (declared != rawSize) return fail("compressed body does not declare its size of " + std::to_string(rawSize) + " bytes");
-    std::vector<uint8_t> body(rawSize);
-    const size_t got = ZSTD_decompress(body.data(), body.size(), h.p, h.left());
-    if (ZSTD_isError(got)) return fail(std::string("zstd: ") + ZSTD_getErrorName(got));
-    if (got != rawSize) return fail("body decompressed to " + std::to_string(got) + " bytes, not " + std::to_string(rawSize));
+    std::vector<uint8_t> body;
+    if (!readHeaderAndInflate(m.payload, s, body, error)) return false;
 
     Reader r{body.data(), body.data() + body.size()};
     s.canvasWidth = int(r.u32());
@@ -124,22 +158,7 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
         std::string why;
         if (!decodeOverlay(s.overlay, check, why)) return fail(why);
     }
-    s.records.resize(s.layers.size());
-    for (size_t i = 0; i < s.layers.size(); ++i) {
-        n = r.varint();
-        if (!r.ok || n > r.left() / 5) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
-        auto& records = s.records[i];
-        records.resize(n);
-        RecordPredictor predictor;
-        for (size_t k = 0; k < n; ++k) {
-            const uint32_t before = predictor.id;
-            uint32_t layer = 0;
-            if (!readPredicted(r, records[k], layer, predictor) || layer != 0)
-                return fail("layer " + std::to_string(s.layers[i].id) + ": unknown primitive kind");
-            if (k > 0 && records[k].id <= before) return fail("layer " + std::to_string(s.layers[i].id) + ": ids not increasing");
-        }
-        if (!r.ok) return fail("truncated in layer " + std::to_string(s.layers[i].id));
-    }
+    if (!readLayerRecords(r, s, error)) return false;
     if (r.left()) return fail(std::to_string(r.left()) + " bytes after the end");
     out = std::move(s);
     return true;

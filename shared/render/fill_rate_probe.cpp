@@ -2,6 +2,7 @@
 #include "render/fill_rate_probe.h"
 
 #include "render/gl_program.h"
+#include "render/primitive_layout.h"
 
 #include <epoxy/gl.h>
 
@@ -15,7 +16,7 @@ namespace {
 constexpr const char* kVertex = R"(#version 450 core
 layout(location = 0) in vec2 aPos;
 layout(location = 1) in float aSize;
-layout(location = 2) in uint aTexture;
+layout(location = 5) in uint aTexture;
 uniform vec4 uView;
 out vec2 vUv;
 flat out uint vTexture;
@@ -43,15 +44,7 @@ void main() {
 FillRateProbe::FillRateProbe(int layers) {
     program_ = buildProgram("fill-rate probe", {{GL_VERTEX_SHADER, kVertex}, {GL_FRAGMENT_SHADER, kFragment}});
     uView_ = glGetUniformLocation(program_, "uView");
-    glCreateVertexArrays(1, &vao_);
-    glVertexArrayAttribFormat(vao_, 0, 2, GL_FLOAT, GL_FALSE, offsetof(Primitive, x));
-    glVertexArrayAttribFormat(vao_, 1, 1, GL_FLOAT, GL_FALSE, offsetof(Primitive, size));
-    glVertexArrayAttribIFormat(vao_, 2, 1, GL_UNSIGNED_SHORT, offsetof(Primitive, texture));
-    for (unsigned a = 0; a < 3; ++a) {
-        glEnableVertexArrayAttrib(vao_, a);
-        glVertexArrayAttribBinding(vao_, a, 0);
-    }
-    glVertexArrayBindingDivisor(vao_, 0, 1);
+    vao_ = createPrimitiveVertexArray(); // the renderer's layout: the same bytes per instance
     glCreateBuffers(1, &buffer_);
     // A mid-grey texture: its content does not change the cost.
     glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &texture_);

@@ -7,6 +7,7 @@
 #include "render/gl_program.h"
 #include "render/headless_egl.h"
 #include "render/overlay_renderer.h"
+#include "render/primitive_layout.h"
 #include "render/shaders.h"
 
 #include <epoxy/gl.h>
@@ -91,20 +92,8 @@ Renderer::Renderer() {
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport_);
     uBackgroundRect_ = glGetUniformLocation(backgroundProgram_, "uRect");
 
-    // One vertex array; each kind's instance buffer is bound to binding 0 before its draw. The
-    // attribute layout is the Primitive record itself: no repacking on the CPU.
-    glCreateVertexArrays(1, &vao_);
-    glVertexArrayAttribFormat(vao_, 0, 2, GL_FLOAT, GL_FALSE, offsetof(Primitive, x));
-    glVertexArrayAttribFormat(vao_, 1, 1, GL_FLOAT, GL_FALSE, offsetof(Primitive, size));
-    glVertexArrayAttribFormat(vao_, 2, 1, GL_FLOAT, GL_FALSE, offsetof(Primitive, angle));
-    glVertexArrayAttribFormat(vao_, 3, 1, GL_FLOAT, GL_FALSE, offsetof(Primitive, shape));
-    glVertexArrayAttribFormat(vao_, 4, 4, GL_UNSIGNED_BYTE, GL_TRUE, offsetof(Primitive, rgba));
-    glVertexArrayAttribIFormat(vao_, 5, 1, GL_UNSIGNED_SHORT, offsetof(Primitive, texture));
-    for (unsigned a = 0; a < 6; ++a) {
-        glEnableVertexArrayAttrib(vao_, a);
-        glVertexArrayAttribBinding(vao_, a, 0);
-    }
-    glVertexArrayBindingDivisor(vao_, 0, 1);
+    // One vertex array; each kind's instance buffer is bound to binding 0 before its draw.
+    vao_ = createPrimitiveVertexArray();
 
     for (int i = 0; i < kBuiltinStrokeCount; ++i)
         addStrokeTexture("bristle-" + std::to_string(i + 1), makeBristleStroke(kStrokeSize, i));

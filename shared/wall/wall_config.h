@@ -3,6 +3,8 @@
 // node on one output). Read by the master, npr-wall and every render node.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -37,6 +39,11 @@ struct CalibrationConfig {
     double touchRmsError = 0;        ///< of the fit that made it, canvas pixels
 };
 
+/// How the tiles' swaps are aligned (render_node/swap_sync.h): the network barrier
+/// (READY/SWAP), a hardware swap group where the driver has one, or the group when available.
+enum class SwapSyncMode { Auto, Software, Hardware };
+const char* toString(SwapSyncMode mode);
+
 struct WallConfig {
     std::filesystem::path file;          ///< where it was read from
     int canvasWidth = 0, canvasHeight = 0; ///< from the config's canvas section
@@ -46,6 +53,7 @@ struct WallConfig {
     int barrierTimeoutMs = 250;        ///< longest wait for a late node's READY
     int heartbeatMs = 250;             ///< how often a node says it is alive
     int heartbeatTimeoutMs = 2000;     ///< silence after which a node is dropped
+    SwapSyncMode swapSync = SwapSyncMode::Auto; ///< wall.swapSync: "auto", "software" or "hardware"
     std::filesystem::path masterKeys;  ///< CURVE: both set or neither
     std::filesystem::path nodeKeys;
     std::filesystem::path journalDir;  ///< empty: no journal
@@ -64,5 +72,10 @@ struct WallConfig {
 /// master's own sections); every problem is reported at once in one InputError naming the
 /// file. A config without a wall section yields no tiles.
 WallConfig loadWallConfig(const std::filesystem::path& file);
+/// The canvas size and wall section of a config already read: problems are added to
+/// `problems` (the master's one config loader validates every section into one list).
+/// `canvasReported`: the caller checks the canvas section itself (its problems once).
+WallConfig parseWallConfig(const nlohmann::json& doc, const std::filesystem::path& file, std::vector<std::string>& problems,
+                           bool canvasReported = false);
 
 } // namespace npr

@@ -4,9 +4,9 @@
 #include "render/headless_egl.h"
 #include "render/renderer.h"
 #include "render/warp_blend_pass.h"
-#include "structured_light.h"
+#include "calibration/structured_light.h"
 #include "tile_calibration.h"
-#include "wall_calibration.h"
+#include "calibration/wall_calibration.h"
 
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 // Blend ramps, their normalisation over overlaps and the black-level lift.
-#include "blend.h"
+#include "calibration/blend.h"
 
 #include <gtest/gtest.h>
 

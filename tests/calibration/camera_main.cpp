@@ -4,8 +4,8 @@
 // writes a PFM. It links no OpenImageIO: capture starts it once per picture, and loading that
 // library would be most of its time.
 #include "core/error.h"
-#include "pfm.h"
-#include "zip_archive.h"
+#include "calibration/pfm.h"
+#include "calibration/zip_archive.h"
 #include "simulated_camera.h"
 
 #include <CLI/CLI.hpp>

@@ -1,6 +1,6 @@
 // Homography estimation: exact recovery, noise, outliers, degenerate input; warps.
-#include "homography.h"
-#include "warp.h"
+#include "calibration/homography.h"
+#include "calibration/warp.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // MPCDI and PFM against real files from other tools and against our own writes.
 #include "core/error.h"
 #include "image/image_io.h"
-#include "mpcdi.h"
-#include "pfm.h"
-#include "response.h"
-#include "zip_archive.h"
+#include "calibration/mpcdi.h"
+#include "calibration/pfm.h"
+#include "calibration/response.h"
+#include "calibration/zip_archive.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

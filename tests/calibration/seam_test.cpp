@@ -2,14 +2,14 @@
 // a white canvas comes out uniform on the simulated table, and figure1 survives four
 // blended projectors.
 #include "app/render_canvas.h"
-#include "projection.h"
+#include "calibration/projection.h"
 #include "render/headless_egl.h"
 #include "render/pattern_renderer.h"
 #include "render/renderer.h"
 #include "render/warp_blend_pass.h"
 #include "session/session_runner.h"
 #include "tile_calibration.h"
-#include "wall_calibration.h"
+#include "calibration/wall_calibration.h"
 
 #include <gtest/gtest.h>
 

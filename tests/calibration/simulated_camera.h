@@ -4,7 +4,7 @@
 // camera program the capture wall test runs (npr_test_camera).
 #pragma once
 
-#include "homography.h"
+#include "calibration/homography.h"
 #include "image/image_io.h"
 
 #include <glm/geometric.hpp>

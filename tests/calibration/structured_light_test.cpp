@@ -3,8 +3,8 @@
 // noise; the recovered projector-to-canvas maps must land within 0.5 px mean, 1.5 px max.
 #include "core/error.h"
 #include "simulated_camera.h"
-#include "structured_light.h"
-#include "wall_calibration.h"
+#include "calibration/structured_light.h"
+#include "calibration/wall_calibration.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>

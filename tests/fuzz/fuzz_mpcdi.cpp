@@ -1,8 +1,8 @@
 // Fuzz target: whole .mpcdi containers (zip, XML, PFM and PNG members), strict and lenient,
 // and what reads is checked against a wall. Refusals are InputErrors naming the problem.
 #include "core/error.h"
-#include "mpcdi.h"
-#include "wall_calibration.h"
+#include "calibration/mpcdi.h"
+#include "calibration/wall_calibration.h"
 
 #include <vector>
 

@@ -1,7 +1,7 @@
 // Fuzz target: mpcdi.xml alone, strict and lenient. Any bytes must give a document with its
 // violations listed, or an InputError naming the problem, never a crash.
 #include "core/error.h"
-#include "mpcdi.h"
+#include "calibration/mpcdi.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (bool strict : {true, false}) {

@@ -1,6 +1,6 @@
 // Fuzz target: PFM warps in both row orders. What reads must write back and read the same.
 #include "core/error.h"
-#include "pfm.h"
+#include "calibration/pfm.h"
 
 #include <cmath>
 #include <cstring>

@@ -3,8 +3,10 @@
 // Tolerance: llvmpipe renders these bit for bit from run to run; a channel may differ by
 // 3/255 (mip filtering and rounding on other Mesa versions or GPUs) on at most 0.5% of the
 // pixels (edges rasterised a pixel over). On failure the actual image and a difference image
-// (x8) are written beside the test binary in golden-out/. scripts/approve-goldens renders
-// every scene anew into tests/golden/ after a deliberate change (NPR_GOLDEN_APPROVE=1).
+// (x8) are written to $NPR_GOLDEN_OUT, or else golden-out/ in the test binary's build folder
+// (never the source tree). scripts/approve-goldens renders every scene anew into tests/golden/
+// after a deliberate change (NPR_GOLDEN_APPROVE=1); it finds them by ctest name, so every
+// test that calls checkGolden has "Golden" in its name.
 #pragma once
 
 #include "image/image_io.h"
@@ -32,7 +34,9 @@ inline void checkGolden(const std::string& name, const Image& actual) {
     const ImageDifference d = compareImages(actual, expected, kChannelTolerance);
     const double fraction = double(d.pixelsOver) / double(actual.width * actual.height);
     if (d.sizeMismatch || fraction > kPixelFraction) {
-        const std::filesystem::path out = std::filesystem::current_path() / "golden-out";
+        const char* named = std::getenv("NPR_GOLDEN_OUT");
+        const std::filesystem::path out = named && *named ? std::filesystem::path(named)
+                                                          : std::filesystem::path(NPR_GOLDEN_OUT);
         std::filesystem::create_directories(out);
         writeImage(out / (name + ".actual.png"), actual);
         if (!d.sizeMismatch) writeImage(out / (name + ".diff.png"), differenceImage(actual, expected));

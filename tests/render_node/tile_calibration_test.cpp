@@ -1,11 +1,11 @@
 // A render node's calibration: from the config's MPCDI file or its layout; a file that goes
 // bad while the wall runs is refused and the calibration shown stays.
 #include "core/error.h"
-#include "mpcdi.h"
+#include "calibration/mpcdi.h"
 #include "test_util.h"
 #include "tile_calibration.h"
 #include "wall/wall_config.h"
-#include "zip_archive.h"
+#include "calibration/zip_archive.h"
 
 #include <cmath>
 #include <fstream>

@@ -2,11 +2,11 @@
 // npr-calibrate capture in the master's place driving them pattern by pattern and a
 // simulated camera photographing what they show; the written calibration recovers the
 // table's true projector maps, imports into the config, and the running nodes take it.
-#include "mpcdi.h"
+#include "calibration/mpcdi.h"
 #include "simulated_camera.h"
 #include "wall/wall_harness.h"
 #include "wall/wall_config.h"
-#include "wall_calibration.h"
+#include "calibration/wall_calibration.h"
 
 #include <gtest/gtest.h>
 

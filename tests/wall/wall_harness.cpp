@@ -17,7 +17,8 @@ extern char** environ;
 
 namespace npr::test {
 
-Process::Process(std::vector<std::string> args, const std::filesystem::path& log) : log_(log) {
+Process::Process(std::vector<std::string> args, const std::filesystem::path& log, const std::vector<std::string>& extra)
+    : log_(log) {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -30,6 +31,7 @@ Process::Process(std::vector<std::string> args, const std::filesystem::path& log
     for (char** e = environ; *e; ++e)
         if (std::string(*e).rfind("LP_NUM_THREADS=", 0) != 0) env.emplace_back(*e);
     env.emplace_back("LP_NUM_THREADS=1");
+    env.insert(env.end(), extra.begin(), extra.end());
     std::vector<char*> envp;
     for (auto& e : env) envp.push_back(e.data());
     envp.push_back(nullptr);

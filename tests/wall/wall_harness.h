@@ -20,7 +20,8 @@ namespace npr::test {
 /// A child process with its output in a log file.
 class Process {
 public:
-    Process(std::vector<std::string> args, const std::filesystem::path& log);
+    /// `env`: NAME=value entries added to this process's environment.
+    Process(std::vector<std::string> args, const std::filesystem::path& log, const std::vector<std::string>& env = {});
     ~Process(); ///< kills it if still running
     Process(const Process&) = delete;
     Process& operator=(const Process&) = delete;

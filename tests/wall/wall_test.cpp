@@ -35,11 +35,12 @@ struct Wall {
         args.insert(args.end(), more.begin(), more.end());
         master = std::make_unique<Process>(args, dir / "master.log");
     }
-    Process& startNode(const std::string& tile, std::vector<std::string> more = {}) {
+    /// `env`: NAME=value entries for the node, e.g. its test hooks (render_node/test_hooks.h).
+    Process& startNode(const std::string& tile, std::vector<std::string> more = {}, std::vector<std::string> env = {}) {
         std::vector<std::string> args{test::nodeBinary(), "--config", config.string(), "--tile", tile, "--headless",
                                       "--present-log", presentLog(tile).string()};
         args.insert(args.end(), more.begin(), more.end());
-        nodes.push_back(std::make_unique<Process>(args, dir / ("node-" + tile + ".log")));
+        nodes.push_back(std::make_unique<Process>(args, dir / ("node-" + tile + ".log"), env));
         return *nodes.back();
     }
     std::filesystem::path presentLog(const std::string& tile) const { return dir / ("present-" + tile + ".log"); }
@@ -141,6 +142,25 @@ TEST(Wall, EveryTilePresentsTheSameFramesOver300Frames) {
     }
     std::printf("worst present spread across tiles: %.1f ms\n", double(worst) / 1000.0);
     EXPECT_LT(worst, 1000000u);
+    // wall.swapSync "auto" (the default) on headless nodes: the software barrier, reported
+    // in every node's stats and said in its log.
+    std::ifstream statsFile(wall.dir / "master-stats.json");
+    const nlohmann::json stats = nlohmann::json::parse(statsFile, nullptr, false);
+    ASSERT_TRUE(stats.is_object() && stats.contains("nodes")) << stats.dump();
+    ASSERT_EQ(stats["nodes"].size(), 4u);
+    for (const auto& n : stats["nodes"]) EXPECT_EQ(n["stats"].value("swapSync", ""), "software") << n.dump();
+    for (auto& n : wall.nodes) EXPECT_NE(n->log().find("swap sync: software"), std::string::npos) << n->log();
+}
+
+// wall.swapSync "hardware" where there is no swap group (headless here; Mesa has none in a
+// window either) stops the node at start with the reason.
+TEST(Wall, HardwareSwapSyncWithoutASwapGroupIsAClearErrorAtStart) {
+    Wall wall("hardware_swap", {{"swapSync", "hardware"}});
+    Process& node = wall.startNode("0");
+    EXPECT_EQ(node.wait(60s), 1) << node.log();
+    EXPECT_NE(node.log().find("wall.swapSync is \"hardware\" but tile 0 has no hardware swap group"), std::string::npos)
+        << node.log();
+    EXPECT_NE(node.log().find("headless"), std::string::npos) << node.log();
 }
 
 // 3. kill -9 a render node mid-session: npr-wall restarts it and within a second of coming
@@ -218,7 +238,7 @@ TEST(Wall, ADroppedDeltaIsRepairedByASnapshot) {
     Wall wall("dropped_delta");
     wall.startMaster(120, {"--start-delay", "20"});
     for (const char* t : {"0", "1", "2"}) wall.startNode(t);
-    Process& lossy = wall.startNode("3", {"--test-drop-delta", "30"});
+    Process& lossy = wall.startNode("3", {}, {"NPR_NODE_TEST_HOOKS=drop-delta=30"});
     ASSERT_EQ(wall.waitMaster(), 0) << wall.master->log();
     lossy.wait(10s);
     EXPECT_NE(lossy.log().find("dropping the delta of frame 30"), std::string::npos) << lossy.log();

@@ -34,6 +34,30 @@ TEST(Session, ReportsEveryProblemWithTheFileName) {
     }
 }
 
+// A typo is a problem, not a silent default: "into" on loadImage would otherwise load into
+// the colour buffer without a word.
+TEST(Session, UnknownKeysAreProblemsWithTheOthers) {
+    const std::string text = R"({
+      "format": "npr-session", "version": 1, "descripton": "typo",
+      "canvas": {"width": 64, "height": 64, "sead": 3},
+      "events": [
+        {"op": "loadImage", "path": "no-such-image.png", "into": "orientation"},
+        {"op": "path", "contact": 1, "points": [[1, 1], [9, 9]], "frames": 2, "presure": 0.5},
+        {"op": "tool", "settings": {"tool": "colour", "radious": 12}}
+      ]})";
+    try {
+        parseSession(text, "typos.json");
+        FAIL() << "parsed a session with unknown keys";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("typos.json: 6 problem(s)", 0), 0u) << what;
+        for (const char* needle : {"descripton is not a setting", "canvas.sead is not a setting",
+                                   "events[0].into is not a setting (known: op, at, path, fit, blur)", "no-such-image.png",
+                                   "events[1].presure is not a setting", "events[2].settings.radious is not a setting"})
+            EXPECT_NE(what.find(needle), std::string::npos) << needle << " in " << what;
+    }
+}
+
 TEST(Session, RejectsNonSessions) {
     EXPECT_THROW(parseSession("[1, 2", "a.json"), InputError);
     EXPECT_THROW(parseSession(R"({"format": "something-else"})", "a.json"), InputError);

@@ -151,6 +151,17 @@ TEST_F(BrokenDocument, EveryProblemIsReportedAtOnce) {
     expectFailure(doc / "document.json", "names no layer");
 }
 
+TEST_F(BrokenDocument, UnknownKeysAreReportedWithTheOtherProblems) {
+    auto j = nlohmann::json::parse(std::ifstream(doc / "document.json"));
+    j["thumbnail"] = "a.png";
+    j["layers"][0]["opacty"] = 0.5;
+    j["canvas"]["width"] = "wide";
+    writeText(doc / "document.json", j.dump());
+    expectFailure(doc / "document.json", "3 problem(s)");
+    expectFailure(doc / "document.json", "thumbnail is not a setting");
+    expectFailure(doc / "document.json", "layers[0]: opacty is not a setting");
+}
+
 TEST_F(BrokenDocument, CountMismatch) {
     auto j = nlohmann::json::parse(std::ifstream(doc / "document.json"));
     j["layers"][0]["primitiveCount"] = 3;

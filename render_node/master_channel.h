@@ -1,0 +1,72 @@
+// The node's side of the wire (Tide's WallFromMasterChannel): what a node sends to the master,
+// and the one place that knows which message types arrive on which socket and decodes them.
+#pragma once
+
+#include "protocol/message.h"
+#include "protocol/snapshot.h"
+#include "transport/transport.h"
+#include "wall/wall_config.h"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace npr {
+
+/// What the master sends, already decoded and checked (deltas stay bytes: a node that waits
+/// for a snapshot holds them as they came).
+class ChannelListener {
+public:
+    virtual void onSnapshot(Snapshot&& snapshot) = 0;
+    virtual void onDelta(const std::vector<uint8_t>& bytes) = 0;
+    virtual void onSwap(const SwapMessage& swap) = 0;
+    virtual void onPattern(const PatternMessage& pattern) = 0;
+    virtual void onBye() = 0;
+
+protected:
+    ~ChannelListener() = default;
+};
+
+class MasterChannel {
+public:
+    /// Connects to the config's master (`masterHost` overrides its host), with CURVE keys
+    /// when the config has them.
+    MasterChannel(const WallConfig& wall, const std::string& masterHost, uint32_t nodeId, int tileId);
+
+    uint32_t nodeId() const { return id_; }
+    void hello();
+    void requestSnapshot();
+    void heartbeat();
+    void ready(uint64_t frame);
+    void stats(const nlohmann::json& stats);
+    void pointer(uint32_t contact, InputMessage::State state, float x, float y);
+
+    /// Waits until `deadline` for one message and hands it to `listener`; a malformed or
+    /// misplaced one is counted and logged (the first few). False when nothing arrived.
+    bool receive(ChannelListener& listener, std::chrono::steady_clock::time_point deadline);
+    /// Counts and logs (the first 20) a message the node could not use.
+    void malformed(const std::string& what);
+    uint64_t malformedCount() const { return malformed_; }
+
+    /// Test hook (render_node/test_hooks.h): the delta of this frame is lost once on arrival.
+    void dropDeltaOnce(uint64_t frame);
+
+private:
+    void dispatchControl(ChannelListener& listener);
+    void dispatchBroadcast(ChannelListener& listener);
+
+    std::unique_ptr<NodeKeys> keys_;
+    NodeTransport transport_;
+    uint32_t id_;
+    int tile_;
+    uint64_t malformed_ = 0;
+    bool dropped_ = false;
+    std::vector<uint8_t> bytes_; ///< reused: deltas arrive every frame
+};
+
+} // namespace npr

@@ -1,0 +1,21 @@
+// Before the node runs: which tile it draws and the GL context it draws into.
+#pragma once
+
+#include "node.h"
+#include "render/gl_context.h"
+#include "wall/wall_config.h"
+
+#include <memory>
+
+namespace npr {
+
+class GlfwWindow;
+
+/// The tile the options name: one of the config's, or the whole canvas at canvas size. An
+/// unknown id is an InputError that lists the config's tiles.
+TileConfig chooseTile(const NodeOptions& options, const WallConfig& wall);
+/// A window on the tile's projector when there is a display (and not --headless), else
+/// headless EGL at the tile's output size; `window` is the window or nullptr.
+std::unique_ptr<GlContext> openTileContext(const NodeOptions& options, const TileConfig& tile, GlfwWindow*& window);
+
+} // namespace npr

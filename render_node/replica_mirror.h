@@ -1,0 +1,38 @@
+// ReplicaMirror: the replica and its copy on the GPU, kept equal. A snapshot rebuilds every
+// layer's GpuLayer; an applied delta is mirrored as creations, updates and removals, so only
+// what changed goes up. Needs the node's GL context current.
+#pragma once
+
+#include "render/gpu_layer.h"
+#include "render/renderer.h"
+#include "replica.h"
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace npr {
+
+class ReplicaMirror {
+public:
+    const Replica& replica() const { return replica_; }
+    bool valid() const { return replica_.valid(); }
+    void invalidate() { replica_.invalidate(); }
+
+    /// The replica becomes the snapshot; every layer is uploaded whole.
+    void load(Snapshot&& snapshot);
+    /// Applies the next delta to the replica and, when it applies, to the GPU layers.
+    Replica::Result apply(const DeltaFrame& delta, std::string& why);
+    /// The layers in drawing order, for Renderer::draw.
+    const std::vector<GpuLayerRef>& drawList();
+
+private:
+    void mirror(const DeltaFrame& delta);
+
+    Replica replica_;
+    std::map<uint32_t, std::unique_ptr<GpuLayer>> gpu_;
+    std::vector<GpuLayerRef> drawList_;
+};
+
+} // namespace npr
