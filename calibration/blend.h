@@ -17,12 +17,15 @@ double bourke(double t, double a = 0.5, double p = 2.0);
 
 struct BlendParams {
     double a = 0.5, p = 2.0;
-    double blackLevel = 0;  ///< a projector's light at signal 0 relative to full white (1/contrast); 0: no lift
+    double blackLevel =
+        0; ///< a projector's light at signal 0 relative to full white (1/contrast); 0: no lift
 };
 
 struct CanvasRect {
     double x = 0, y = 0, width = 0, height = 0;
-    bool contains(double px, double py) const { return px >= x && py >= y && px < x + width && py < y + height; }
+    bool contains(double px, double py) const {
+        return px >= x && py >= y && px < x + width && py < y + height;
+    }
 };
 
 /// A single-channel float map over a projector's framebuffer, rows top first; sampled with
@@ -36,7 +39,7 @@ struct Map {
 };
 
 class BlendLayout {
-public:
+  public:
     BlendLayout(std::vector<CanvasRect> tiles, BlendParams params);
 
     /// Unnormalised ramp of tile i at a canvas point (0 outside its rectangle).
@@ -61,7 +64,7 @@ public:
     Map alphaMap(size_t tile, const TileWarp& warp, int width, int height) const;
     Map betaMap(size_t tile, const TileWarp& warp, int width, int height) const;
 
-private:
+  private:
     struct Sides {
         double left = 0, right = 0, top = 0, bottom = 0; ///< blend width on each side, canvas px
     };

@@ -16,15 +16,17 @@
 namespace npr::calib {
 
 struct CaptureOptions {
-    std::filesystem::path captures;   ///< pictures: tile-<id>/NN-<pattern>.<pictureFormat>
+    std::filesystem::path captures;    ///< pictures: tile-<id>/NN-<pattern>.<pictureFormat>
     std::string pictureFormat = "png"; ///< the camera's file type (jpg, png, tif, pfm, ...)
-    std::string cameraCommand;        ///< shell command with {file} (and {tile}, {index}); empty: use the pictures already there
-    std::filesystem::path fiducials;  ///< npr-fiducials JSON: canvas points and where the camera sees them
-    std::filesystem::path out;        ///< the .mpcdi to write
-    std::vector<int> tiles;           ///< empty: every tile
-    std::string masterHost = "*";     ///< where to bind the wall's ports
-    int settleMs = 100;               ///< after every node showed a pattern, before the shot
-    int waitSeconds = 60;             ///< for the nodes to connect
+    std::string cameraCommand; ///< shell command with {file} (and {tile}, {index}); empty: use the
+                               ///< pictures already there
+    std::filesystem::path
+        fiducials;             ///< npr-fiducials JSON: canvas points and where the camera sees them
+    std::filesystem::path out; ///< the .mpcdi to write
+    std::vector<int> tiles;    ///< empty: every tile
+    std::string masterHost = "*"; ///< where to bind the wall's ports
+    int settleMs = 100;           ///< after every node showed a pattern, before the shot
+    int waitSeconds = 60;         ///< for the nodes to connect
     int period = 16, shifts = 8;
     std::function<void(const std::string&)> progress; ///< one line per step (defaults to the log)
 };

@@ -7,8 +7,8 @@
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -49,19 +49,22 @@ Homography fitHomographyDlt(std::span<const Correspondence> points);
 
 /// Refines h by Levenberg-Marquardt on the squared reprojection error of the points marked
 /// (all when `use` is empty).
-Homography refineHomography(const Homography& h, std::span<const Correspondence> points, std::span<const uint8_t> use = {});
+Homography refineHomography(const Homography& h, std::span<const Correspondence> points,
+                            std::span<const uint8_t> use = {});
 
 struct RansacOptions {
-    double threshold = 2.0;      ///< inlier reprojection error, `to` units
+    double threshold = 2.0; ///< inlier reprojection error, `to` units
     int maxIterations = 2000;
     double confidence = 0.999;
-    uint64_t seed = 1;           ///< deterministic: the same points give the same fit
+    uint64_t seed = 1; ///< deterministic: the same points give the same fit
 };
 /// RANSAC over minimal four-point samples, then DLT on the inliers and refinement.
 /// Throws DegenerateError when no sample gives a homography or too few points agree.
-HomographyFit fitHomographyRansac(std::span<const Correspondence> points, const RansacOptions& options = {});
+HomographyFit fitHomographyRansac(std::span<const Correspondence> points,
+                                  const RansacOptions& options = {});
 
 /// Reprojection errors of h over the points.
-void reprojectionError(const Homography& h, std::span<const Correspondence> points, double& rms, double& max);
+void reprojectionError(const Homography& h, std::span<const Correspondence> points, double& rms,
+                       double& max);
 
 } // namespace npr::calib

@@ -23,8 +23,8 @@ using Values = std::vector<std::pair<std::string, double>>;
 struct MpcdiRegion {
     std::string id;
     double x = 0, y = 0, xSize = 1, ySize = 1; ///< fractions of the buffer
-    int xResolution = 0, yResolution = 0;     ///< the projector's pixels
-    Values frustum, coordinateFrame;          ///< 3d, a3, sl
+    int xResolution = 0, yResolution = 0;      ///< the projector's pixels
+    Values frustum, coordinateFrame;           ///< 3d, a3, sl
     std::optional<double> decodeGamma, encodeGamma;
 };
 
@@ -38,9 +38,10 @@ enum class WarpValues { Auto, Region, Buffer, Offset }; ///< what a 2d warp's nu
 
 struct MpcdiWarp {
     std::string path;
-    WarpValues values = WarpValues::Region; ///< 2d: region coordinates (the standard), or as a lenient read found them
-    std::string interpolation = "linear"; ///< linear or cubic
-    FloatMap map;                          ///< rows top first
+    WarpValues values = WarpValues::Region; ///< 2d: region coordinates (the standard), or as a
+                                            ///< lenient read found them
+    std::string interpolation = "linear";   ///< linear or cubic
+    FloatMap map;                           ///< rows top first
 };
 
 /// An alpha or beta map as stored: values 0..1 after the embedded gamma is undone (alpha:
@@ -63,7 +64,7 @@ struct MpcdiFileset {
 struct MpcdiDocument {
     std::string profile = "2d"; ///< 2d, 3d, a3, sl
     int geometryLevel = 1;
-    int colorLevel = 0;         ///< 0 when absent or unreadable
+    int colorLevel = 0; ///< 0 when absent or unreadable
     std::string version = "2.0", date;
     std::vector<MpcdiBuffer> buffers;
     std::vector<MpcdiFileset> filesets;
@@ -78,7 +79,8 @@ struct MpcdiDocument {
 struct MpcdiReadOptions {
     bool strict = true;
     RowOrder pfmRowOrder = RowOrder::BottomToTop;
-    WarpValues warpValues = WarpValues::Auto; ///< lenient reads: auto-detect buffer-wide and offset warps
+    WarpValues warpValues =
+        WarpValues::Auto; ///< lenient reads: auto-detect buffer-wide and offset warps
 };
 
 /// Reads a .mpcdi file. Strict: InputError listing every violation. Lenient: violations land in
@@ -86,7 +88,8 @@ struct MpcdiReadOptions {
 /// of the wrong size) is an InputError. Every error names the file.
 MpcdiDocument readMpcdi(const std::filesystem::path& file, const MpcdiReadOptions& options = {});
 /// The same from bytes in memory (`source` names them in errors).
-MpcdiDocument readMpcdi(std::vector<uint8_t> bytes, const std::string& source, const MpcdiReadOptions& options = {});
+MpcdiDocument readMpcdi(std::vector<uint8_t> bytes, const std::string& source,
+                        const MpcdiReadOptions& options = {});
 /// Parses an mpcdi.xml alone (structure and attributes; no member files are read).
 MpcdiDocument parseMpcdiXml(std::span<const uint8_t> xml, const std::string& source, bool strict);
 

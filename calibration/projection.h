@@ -3,8 +3,8 @@
 // included. How seams are measured without a camera.
 #pragma once
 
-#include "image/image_io.h"
 #include "calibration/wall_calibration.h"
+#include "image/image_io.h"
 
 #include <vector>
 
@@ -18,8 +18,8 @@ struct ProjectionOptions {
 /// `framebuffers[i]` is what tile i's projector shows (signal 0..1, RGB or RGBA, rows top
 /// first) at its output size. Returns the canvas's light (RGB, linear) at canvas resolution
 /// divided by `step`.
-Image simulateProjection(const WallCalibration& calibration, const std::vector<Image>& framebuffers, int canvasWidth, int canvasHeight,
-                         const ProjectionOptions& options = {});
+Image simulateProjection(const WallCalibration& calibration, const std::vector<Image>& framebuffers,
+                         int canvasWidth, int canvasHeight, const ProjectionOptions& options = {});
 
 /// The CPU twin of the render node's calibration pass, for tests and previews: the
 /// framebuffer that tile `t` shows for `content` (its canvas rectangle's pixels at any size).

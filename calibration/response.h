@@ -10,7 +10,7 @@
 namespace npr::calib {
 
 class Response {
-public:
+  public:
     /// light = signal^gamma (2.2: a typical projector in its standard mode).
     static Response gamma(double gamma = 2.2);
     /// A measured table per channel (R, G, B): light at evenly spaced signals from 0 to 1,
@@ -33,7 +33,7 @@ public:
     std::array<std::vector<float>, 3> encodeTable(int n) const;
     std::array<std::vector<float>, 3> decodeTable(int n) const;
 
-private:
+  private:
     double gamma_ = 2.2;
     std::array<std::vector<double>, 3> table_;
 };

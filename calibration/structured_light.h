@@ -5,9 +5,9 @@
 #pragma once
 
 #include "calibration/homography.h"
-#include "image/image_io.h"
 #include "calibration/response.h"
 #include "calibration/warp.h"
+#include "image/image_io.h"
 
 #include <functional>
 #include <string>
@@ -16,10 +16,10 @@
 namespace npr::calib {
 
 struct PatternSequence {
-    int width = 0, height = 0;   ///< the projector's pixels
-    int period = 16;             ///< of the sinusoid, projector pixels
-    int shifts = 8;              ///< phase steps per axis
-    int bitsX = 0, bitsY = 0;    ///< Gray-code bits per axis (stripes of period / 2 at the finest)
+    int width = 0, height = 0; ///< the projector's pixels
+    int period = 16;           ///< of the sinusoid, projector pixels
+    int shifts = 8;            ///< phase steps per axis
+    int bitsX = 0, bitsY = 0;  ///< Gray-code bits per axis (stripes of period / 2 at the finest)
 
     static PatternSequence make(int width, int height, int period = 16, int shifts = 8);
     /// white, black, then per axis (x, y): Gray bits coarse to fine each followed by its
@@ -45,11 +45,12 @@ struct DecodeOptions {
 };
 /// `captures[k]` is the camera's picture of pattern k (any channels; luminance is used).
 /// Throws InputError naming the capture that is missing or of another size.
-Decoded decodeCaptures(const PatternSequence& sequence, const std::vector<Image>& captures, const DecodeOptions& options = {});
+Decoded decodeCaptures(const PatternSequence& sequence, const std::vector<Image>& captures,
+                       const DecodeOptions& options = {});
 
 struct ProjectorMapping {
-    Homography global;      ///< projector pixels -> canvas pixels, the best single homography
-    WarpMesh mesh;          ///< framebuffer (0..1) -> canvas pixels (not region) at its nodes
+    Homography global; ///< projector pixels -> canvas pixels, the best single homography
+    WarpMesh mesh;     ///< framebuffer (0..1) -> canvas pixels (not region) at its nodes
     size_t correspondences = 0, inliers = 0;
     double rmsResidual = 0; ///< canvas pixels, of the mesh against the correspondences
 };
@@ -58,8 +59,8 @@ struct ProjectorMapping {
 /// technician marks), each projector pixel's canvas position: a RANSAC homography plus a mesh
 /// (a node every `meshStep` projector pixels) that takes up what the homography cannot (lens
 /// distortion). Throws DegenerateError when too few camera pixels decode.
-ProjectorMapping mapProjector(const Decoded& decoded, const Homography& cameraToCanvas, int projectorWidth, int projectorHeight,
-                              int meshStep = 32);
+ProjectorMapping mapProjector(const Decoded& decoded, const Homography& cameraToCanvas,
+                              int projectorWidth, int projectorHeight, int meshStep = 32);
 
 /// Turns a canvas-pixel mesh into the tile's warp (region coordinates of its rectangle).
 TileWarp regionWarp(const WarpMesh& canvasMesh, double x, double y, double width, double height);

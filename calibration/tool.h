@@ -15,7 +15,7 @@ namespace npr::calib {
 
 struct InspectOptions {
     std::filesystem::path file;
-    bool strict = false;       ///< exit 2 when the file breaks the standard
+    bool strict = false; ///< exit 2 when the file breaks the standard
     bool pfmTopFirst = false;
 };
 int inspectCommand(const InspectOptions& o);
@@ -58,6 +58,7 @@ int previewCommand(const PreviewOptions& o);
 
 /// Rewrites a JSON config in place, keeping its key order: the old file stays as FILE.bak,
 /// the new one is written beside it and renamed over. Throws InputError naming the file.
-void updateConfigFile(const std::filesystem::path& file, const std::function<void(nlohmann::ordered_json&)>& change);
+void updateConfigFile(const std::filesystem::path& file,
+                      const std::function<void(nlohmann::ordered_json&)>& change);
 
 } // namespace npr::calib

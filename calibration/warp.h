@@ -46,12 +46,12 @@ struct TileWarp {
 /// resolution (for simulating the light on the table). Returns NaN where no framebuffer
 /// point maps to `region`.
 class InverseWarp {
-public:
+  public:
     /// Builds a lookup of `width` x `height` cells over the region.
     InverseWarp(const TileWarp& warp, int width, int height);
     glm::vec2 framebufferAt(glm::vec2 region) const;
 
-private:
+  private:
     const TileWarp& warp_;
     int width_, height_;
     Homography inverse_;

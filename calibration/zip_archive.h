@@ -12,7 +12,7 @@ namespace npr::calib {
 /// A zip archive read from memory. Throws InputError naming `source` when the bytes are not
 /// a zip archive.
 class ZipReader {
-public:
+  public:
     ZipReader(std::vector<uint8_t> bytes, std::string source);
     ~ZipReader();
     ZipReader(const ZipReader&) = delete;
@@ -23,7 +23,7 @@ public:
     /// A member's bytes; InputError when it is missing, larger than `maxBytes` or damaged.
     std::vector<uint8_t> read(const std::string& name, size_t maxBytes = size_t(256) << 20) const;
 
-private:
+  private:
     std::vector<uint8_t> bytes_;
     std::string source_;
     void* archive_ = nullptr;
@@ -33,15 +33,16 @@ private:
 /// Collects members, then writes the archive to a temporary file beside `file` and renames it
 /// over (a crash never leaves half an archive). Throws InputError naming the file.
 class ZipWriter {
-public:
+  public:
     void add(const std::string& name, std::vector<uint8_t> bytes);
     void write(const std::filesystem::path& file) const;
 
-private:
+  private:
     std::vector<std::pair<std::string, std::vector<uint8_t>>> members_;
 };
 
 /// The whole file; InputError naming it when it cannot be read.
-std::vector<uint8_t> readFileBytes(const std::filesystem::path& file, size_t maxBytes = size_t(1) << 30);
+std::vector<uint8_t> readFileBytes(const std::filesystem::path& file, size_t maxBytes = size_t(1)
+                                                                                        << 30);
 
 } // namespace npr::calib

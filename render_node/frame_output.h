@@ -18,7 +18,7 @@ namespace npr {
 void writeDump(const std::filesystem::path& file, const Image& image);
 
 class FrameOutput {
-public:
+  public:
     /// Opens the present log and makes the dump folder; InputError when they cannot be written.
     explicit FrameOutput(const NodeOptions& options);
 
@@ -32,7 +32,7 @@ public:
     /// On exit: the last presented frame and its .json, when --last-frame asks for them.
     void writeLast(const TileConfig& tile, uint64_t presentedCount) const;
 
-private:
+  private:
     const NodeOptions& options_;
     std::ofstream presentLog_;
     Image last_;

@@ -16,35 +16,55 @@ uint64_t micros() {
 }
 
 std::unique_ptr<NodeKeys> keysOf(const WallConfig& wall) {
-    return wall.nodeKeys.empty() ? nullptr : std::make_unique<NodeKeys>(loadNodeKeys(wall.nodeKeys));
+    return wall.nodeKeys.empty() ? nullptr
+                                 : std::make_unique<NodeKeys>(loadNodeKeys(wall.nodeKeys));
 }
 
 } // namespace
 
-MasterChannel::MasterChannel(const WallConfig& wall, const std::string& masterHost, uint32_t nodeId, int tileId)
-    : keys_(keysOf(wall)), transport_(wall.publishEndpoint(masterHost), wall.controlEndpoint(masterHost), keys_.get()),
+MasterChannel::MasterChannel(const WallConfig& wall, const std::string& masterHost, uint32_t nodeId,
+                             int tileId)
+    : keys_(keysOf(wall)),
+      transport_(wall.publishEndpoint(masterHost), wall.controlEndpoint(masterHost), keys_.get()),
       id_(nodeId), tile_(tileId) {}
 
-void MasterChannel::hello() { transport_.send(encode(HelloMessage{id_, kWireVersion})); }
-void MasterChannel::requestSnapshot() { transport_.send(encode(SnapshotRequestMessage{id_})); }
-void MasterChannel::heartbeat() { transport_.send(encode(HeartbeatMessage{id_, micros()})); }
-void MasterChannel::ready(uint64_t frame) { transport_.send(encode(ReadyMessage{frame, id_})); }
-void MasterChannel::stats(const nlohmann::json& stats) { transport_.send(encode(StatsMessage{id_, stats.dump()})); }
+void MasterChannel::hello() {
+    transport_.send(encode(HelloMessage{id_, kWireVersion}));
+}
+void MasterChannel::requestSnapshot() {
+    transport_.send(encode(SnapshotRequestMessage{id_}));
+}
+void MasterChannel::heartbeat() {
+    transport_.send(encode(HeartbeatMessage{id_, micros()}));
+}
+void MasterChannel::ready(uint64_t frame) {
+    transport_.send(encode(ReadyMessage{frame, id_}));
+}
+void MasterChannel::stats(const nlohmann::json& stats) {
+    transport_.send(encode(StatsMessage{id_, stats.dump()}));
+}
 
 void MasterChannel::pointer(uint32_t contact, InputMessage::State state, float x, float y) {
     transport_.send(encode(InputMessage{id_, contact, state, x, y}));
 }
 
 void MasterChannel::malformed(const std::string& what) {
-    if (malformed_++ < 20) spdlog::warn("tile {}: dropped a message: {}", tile_, what);
+    if (malformed_++ < 20)
+        spdlog::warn("tile {}: dropped a message: {}", tile_, what);
 }
 
-bool MasterChannel::receive(ChannelListener& listener, std::chrono::steady_clock::time_point deadline) {
+bool MasterChannel::receive(ChannelListener& listener,
+                            std::chrono::steady_clock::time_point deadline) {
     try {
         switch (transport_.receive(bytes_, deadline)) {
-        case NodeTransport::Source::Control: dispatchControl(listener); return true;
-        case NodeTransport::Source::Broadcast: dispatchBroadcast(listener); return true;
-        case NodeTransport::Source::None: return false;
+        case NodeTransport::Source::Control:
+            dispatchControl(listener);
+            return true;
+        case NodeTransport::Source::Broadcast:
+            dispatchBroadcast(listener);
+            return true;
+        case NodeTransport::Source::None:
+            return false;
         }
     } catch (const std::bad_alloc&) {
         malformed("a message too large to hold");
@@ -56,32 +76,41 @@ bool MasterChannel::receive(ChannelListener& listener, std::chrono::steady_clock
 void MasterChannel::dispatchControl(ChannelListener& listener) {
     Message m;
     std::string error;
-    if (!decodeMessage(bytes_, m, error)) return malformed(error);
+    if (!decodeMessage(bytes_, m, error))
+        return malformed(error);
     if (m.type != MessageType::Snapshot)
         return malformed(std::string("unexpected ") + toString(m.type) + " on the control socket");
     Snapshot s;
-    if (!decodeSnapshot(bytes_, s, error)) return malformed(error);
+    if (!decodeSnapshot(bytes_, s, error))
+        return malformed(error);
     listener.onSnapshot(std::move(s));
 }
 
 void MasterChannel::dispatchBroadcast(ChannelListener& listener) {
     Message m;
     std::string error;
-    if (!decodeMessage(bytes_, m, error)) return malformed(error);
+    if (!decodeMessage(bytes_, m, error))
+        return malformed(error);
     switch (m.type) {
-    case MessageType::Delta: return listener.onDelta(bytes_);
+    case MessageType::Delta:
+        return listener.onDelta(bytes_);
     case MessageType::Swap: {
         SwapMessage s;
-        if (!decode(bytes_, s, error)) return malformed(error);
+        if (!decode(bytes_, s, error))
+            return malformed(error);
         return listener.onSwap(s);
     }
     case MessageType::Pattern: {
         PatternMessage p;
-        if (!decode(bytes_, p, error)) return malformed(error);
+        if (!decode(bytes_, p, error))
+            return malformed(error);
         return listener.onPattern(p);
     }
-    case MessageType::Bye: return listener.onBye();
-    default: return malformed(std::string("unexpected ") + toString(m.type) + " on the broadcast socket");
+    case MessageType::Bye:
+        return listener.onBye();
+    default:
+        return malformed(std::string("unexpected ") + toString(m.type) +
+                         " on the broadcast socket");
     }
 }
 
@@ -89,7 +118,8 @@ void MasterChannel::dropDeltaOnce(uint64_t frame) {
     transport_.setDropHook([this, frame](std::span<const uint8_t> bytes) {
         DeltaFrame peek;
         std::string error;
-        if (dropped_ || !decodeDelta(bytes, peek, error) || peek.frame != frame) return false;
+        if (dropped_ || !decodeDelta(bytes, peek, error) || peek.frame != frame)
+            return false;
         spdlog::warn("test hook: dropping the delta of frame {}", frame);
         dropped_ = true;
         return true;

@@ -21,22 +21,23 @@ namespace npr {
 /// What the master sends, already decoded and checked (deltas stay bytes: a node that waits
 /// for a snapshot holds them as they came).
 class ChannelListener {
-public:
+  public:
     virtual void onSnapshot(Snapshot&& snapshot) = 0;
     virtual void onDelta(const std::vector<uint8_t>& bytes) = 0;
     virtual void onSwap(const SwapMessage& swap) = 0;
     virtual void onPattern(const PatternMessage& pattern) = 0;
     virtual void onBye() = 0;
 
-protected:
+  protected:
     ~ChannelListener() = default;
 };
 
 class MasterChannel {
-public:
+  public:
     /// Connects to the config's master (`masterHost` overrides its host), with CURVE keys
     /// when the config has them.
-    MasterChannel(const WallConfig& wall, const std::string& masterHost, uint32_t nodeId, int tileId);
+    MasterChannel(const WallConfig& wall, const std::string& masterHost, uint32_t nodeId,
+                  int tileId);
 
     uint32_t nodeId() const { return id_; }
     void hello();
@@ -56,7 +57,7 @@ public:
     /// Test hook (render_node/test_hooks.h): the delta of this frame is lost once on arrival.
     void dropDeltaOnce(uint64_t frame);
 
-private:
+  private:
     void dispatchControl(ChannelListener& listener);
     void dispatchBroadcast(ChannelListener& listener);
 

@@ -31,29 +31,41 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 volatile std::sig_atomic_t gStop = 0;
-void onSignal(int) { gStop = 1; }
-bool stopRequested() { return gStop != 0; }
+void onSignal(int) {
+    gStop = 1;
+}
+bool stopRequested() {
+    return gStop != 0;
+}
 
 uint64_t micros() {
-    return uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch()).count());
+    return uint64_t(
+        std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
+            .count());
 }
 
 class Node final : public ChannelListener {
-public:
-    Node(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context, GlfwWindow* window)
+  public:
+    Node(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context,
+         GlfwWindow* window)
         : wall_(wall), tile_(tile), context_(context), hooks_(nodeTestHooksFromEnvironment()),
-          channel_(wall, o.masterHost, uint32_t(tile.id < 0 ? 1023 : tile.id), tile.id), output_(o), pass_(wall, tile.id),
-          patterns_(wall), window_(window), sync_(mirror_, channel_, tile.id, [this] { render(); }) {
-        if (hooks_.dropDelta) channel_.dropDeltaOnce(*hooks_.dropDelta);
+          channel_(wall, o.masterHost, uint32_t(tile.id < 0 ? 1023 : tile.id), tile.id), output_(o),
+          pass_(wall, tile.id), patterns_(wall), window_(window),
+          sync_(mirror_, channel_, tile.id, [this] { render(); }) {
+        if (hooks_.dropDelta)
+            channel_.dropDeltaOnce(*hooks_.dropDelta);
         channel_.hello();
         sync_.requestSnapshot();
         context_.makeCurrent();
         pass_.start();
         swapSync_ = makeSwapSync(wall, tile.id, context, window, channel_);
-        if (window) pointer_ = std::make_unique<PointerForwarding>(*window, channel_, pass_, tile_, patternMode_);
+        if (window)
+            pointer_ =
+                std::make_unique<PointerForwarding>(*window, channel_, pass_, tile_, patternMode_);
         warmUp();
-        spdlog::info("tile {}: canvas rectangle {},{} {}x{} on a {}x{} output, master {}", tile.id, tile.x, tile.y,
-                     tile.width, tile.height, tile.outputWidth, tile.outputHeight, wall.controlEndpoint(o.masterHost));
+        spdlog::info("tile {}: canvas rectangle {},{} {}x{} on a {}x{} output, master {}", tile.id,
+                     tile.x, tile.y, tile.width, tile.height, tile.outputWidth, tile.outputHeight,
+                     wall.controlEndpoint(o.masterHost));
     }
 
     int run() {
@@ -61,17 +73,21 @@ public:
         while (!quit_ && !gStop) {
             if (window_) {
                 window_->pollEvents();
-                if (window_->shouldClose()) break;
+                if (window_->shouldClose())
+                    break;
             }
             const auto now = Clock::now();
             if (now >= nextBeat) {
                 channel_.heartbeat();
                 nextBeat = now + std::chrono::milliseconds(wall_.heartbeatMs);
-                if (now - lastStats_ > std::chrono::seconds(1)) sendStats(), lastStats_ = now;
+                if (now - lastStats_ > std::chrono::seconds(1))
+                    sendStats(), lastStats_ = now;
             }
             sync_.retryIfLost();
-            if (pass_.reloadIfChanged(context_, tile_) && mirror_.valid() && !patternMode_) render();
-            const auto deadline = std::min(nextBeat, now + std::chrono::milliseconds(window_ ? 10 : 100));
+            if (pass_.reloadIfChanged(context_, tile_) && mirror_.valid() && !patternMode_)
+                render();
+            const auto deadline =
+                std::min(nextBeat, now + std::chrono::milliseconds(window_ ? 10 : 100));
             try {
                 channel_.receive(*this, deadline);
             } catch (const std::bad_alloc&) {
@@ -80,8 +96,8 @@ public:
         }
         sendStats();
         output_.writeLast(tile_, presented_);
-        spdlog::info("tile {}: presented {} frames, {} snapshots, {} resynchronisations", tile_.id, presented_,
-                     sync_.snapshots(), sync_.resyncs());
+        spdlog::info("tile {}: presented {} frames, {} snapshots, {} resynchronisations", tile_.id,
+                     presented_, sync_.snapshots(), sync_.resyncs());
         return 0;
     }
 
@@ -91,29 +107,36 @@ public:
         const int applied = sync_.snapshot(std::move(s), [&] {
             const Replica& replica = mirror_.replica();
             if (sceneChanged) {
-                loadScene(renderer_, sceneFromJson(replica.scene()), replica.canvasWidth(), replica.canvasHeight());
+                loadScene(renderer_, sceneFromJson(replica.scene()), replica.canvasWidth(),
+                          replica.canvasHeight());
                 sceneLoaded_ = true;
             }
-            if (tile_.id == kWholeCanvas) tile_.width = replica.canvasWidth(), tile_.height = replica.canvasHeight();
+            if (tile_.id == kWholeCanvas)
+                tile_.width = replica.canvasWidth(), tile_.height = replica.canvasHeight();
         });
-        if (sync_.lostFrame()) rendered_ = false;
-        if (applied == 0 && mirror_.valid()) render();
+        if (sync_.lostFrame())
+            rendered_ = false;
+        if (applied == 0 && mirror_.valid())
+            render();
     }
 
     void onDelta(const std::vector<uint8_t>& bytes) override {
         context_.makeCurrent();
         sync_.delta(bytes);
-        if (sync_.lostFrame()) rendered_ = false;
+        if (sync_.lostFrame())
+            rendered_ = false;
     }
 
     void onSwap(const SwapMessage& s) override {
-        if (rendered_ && renderedFrame_ == s.frame && !patternMode_) present(s.frame, s.inputMicros);
+        if (rendered_ && renderedFrame_ == s.frame && !patternMode_)
+            present(s.frame, s.inputMicros);
     }
 
     void onPattern(const PatternMessage& p) override {
         patterns_.show(p, context_, channel_, output_, tile_.id);
         patternMode_ = patterns_.active();
-        if (!patternMode_ && mirror_.valid()) render();
+        if (!patternMode_ && mirror_.valid())
+            render();
     }
 
     void onBye() override {
@@ -126,15 +149,17 @@ public:
         quit_ = true;
     }
 
-private:
+  private:
     /// While the snapshot is on its way: a first draw compiles the shader variants and uploads
     /// the built-in textures, so the first real frame is not late.
     void warmUp() {
         std::vector<Primitive> one(kPrimitiveKindCount);
         for (int k = 0; k < kPrimitiveKindCount; ++k)
-            one[size_t(k)].kind = PrimitiveKind(k), one[size_t(k)].id = uint32_t(k + 1), one[size_t(k)].size = 4;
+            one[size_t(k)].kind = PrimitiveKind(k), one[size_t(k)].id = uint32_t(k + 1),
+            one[size_t(k)].size = 4;
         const RenderLayer warm{one, true, 1.0f};
-        renderer_.draw(std::span(&warm, 1), RenderView{0, 0, 64, 64}, context_.width(), context_.height(), {0, 0, 0});
+        renderer_.draw(std::span(&warm, 1), RenderView{0, 0, 64, 64}, context_.width(),
+                       context_.height(), {0, 0, 0});
         Renderer::finish();
     }
 
@@ -153,7 +178,8 @@ private:
     }
 
     void render() {
-        if (patternMode_) return;
+        if (patternMode_)
+            return;
         const auto t0 = Clock::now();
         context_.makeCurrent();
         const Replica& replica = mirror_.replica();
@@ -163,9 +189,11 @@ private:
         }
         const auto& layers = mirror_.drawList();
         const auto& b = replica.background();
-        const RenderView view{float(tile_.x), float(tile_.y), float(tile_.width), float(tile_.height)};
-        pass_.draw(tile_, context_.width(), context_.height(),
-                   [&](int w, int h) { renderer_.draw(layers, view, w, h, {b[0], b[1], b[2]}); });
+        const RenderView view{float(tile_.x), float(tile_.y), float(tile_.width),
+                              float(tile_.height)};
+        pass_.draw(tile_, context_.width(), context_.height(), [&](int w, int h) {
+            renderer_.draw(layers, view, w, h, {b[0], b[1], b[2]});
+        });
         Renderer::finish();
         renderMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         rendered_ = true;
@@ -175,19 +203,22 @@ private:
 
     void present(uint64_t frame, uint64_t inputMicros) {
         Image pixels;
-        if (output_.wantsPixels()) pixels = renderer_.readPixels(context_.width(), context_.height());
+        if (output_.wantsPixels())
+            pixels = renderer_.readPixels(context_.width(), context_.height());
         swapSync_->swap();
         // From when the master read the input this frame first shows to now (one machine's
         // monotonic clock: exact on a simulated wall, not across machines).
         if (inputMicros && presentLatency_.size() < 600) {
             const uint64_t now = micros();
-            if (now > inputMicros) presentLatency_.push_back({frame, now - inputMicros});
+            if (now > inputMicros)
+                presentLatency_.push_back({frame, now - inputMicros});
         }
         ++presented_;
         lastPresented_ = frame;
         rendered_ = false;
         output_.presented(frame, mirror_.replica().stateHash(), std::move(pixels));
-        if (hooks_.exitAfter && presented_ >= hooks_.exitAfter) quit_ = true;
+        if (hooks_.exitAfter && presented_ >= hooks_.exitAfter)
+            quit_ = true;
     }
 
     const WallConfig& wall_;
@@ -214,11 +245,13 @@ private:
 
 int startNode(const NodeOptions& o) {
     const WallConfig wall = loadWallConfig(o.config);
-    if (!wall.hasWall()) throw InputError(o.config, "has no wall section: a render node needs the wall's tiles");
+    if (!wall.hasWall())
+        throw InputError(o.config, "has no wall section: a render node needs the wall's tiles");
     const TileConfig tile = chooseTile(o, wall);
     GlfwWindow* window = nullptr;
     const std::unique_ptr<GlContext> context = openTileContext(o, tile, window);
-    if (!o.pattern.empty()) return runPatternMode(o, wall, tile, *context, window, stopRequested);
+    if (!o.pattern.empty())
+        return runPatternMode(o, wall, tile, *context, window, stopRequested);
     Node node(o, wall, tile, *context, window);
     return node.run();
 }

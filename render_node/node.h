@@ -10,14 +10,14 @@ namespace npr {
 
 struct NodeOptions {
     std::filesystem::path config;
-    int tile = 0;                  ///< a tile id of the config, or kWholeCanvas
-    std::string masterHost;        ///< overrides the config's master host
-    bool headless = false;         ///< no window even with a display
-    std::filesystem::path dump;    ///< every presented frame as frame-NNNNNN.png
-    std::string dumpFormat = "png"; ///< the dumps' file type (an extension OpenImageIO writes)
-    std::filesystem::path lastFrame; ///< the last presented frame, written on exit (+ .json)
+    int tile = 0;                     ///< a tile id of the config, or kWholeCanvas
+    std::string masterHost;           ///< overrides the config's master host
+    bool headless = false;            ///< no window even with a display
+    std::filesystem::path dump;       ///< every presented frame as frame-NNNNNN.png
+    std::string dumpFormat = "png";   ///< the dumps' file type (an extension OpenImageIO writes)
+    std::filesystem::path lastFrame;  ///< the last presented frame, written on exit (+ .json)
     std::filesystem::path presentLog; ///< "frame hash microseconds" per presented frame
-    std::string pattern;           ///< show a set-up pattern instead of joining the master
+    std::string pattern;              ///< show a set-up pattern instead of joining the master
 };
 inline constexpr int kWholeCanvas = -1;
 

@@ -15,18 +15,23 @@ TileConfig chooseTile(const NodeOptions& o, const WallConfig& wall) {
         tile.height = tile.outputHeight = wall.canvasHeight;
         return tile;
     }
-    if (const TileConfig* t = wall.tile(o.tile)) return *t;
+    if (const TileConfig* t = wall.tile(o.tile))
+        return *t;
     std::string ids;
-    for (const TileConfig& t : wall.tiles) ids += (ids.empty() ? "" : ", ") + std::to_string(t.id);
-    throw InputError(o.config, "has no tile " + std::to_string(o.tile) + " (its tiles: " + ids + ")");
+    for (const TileConfig& t : wall.tiles)
+        ids += (ids.empty() ? "" : ", ") + std::to_string(t.id);
+    throw InputError(o.config,
+                     "has no tile " + std::to_string(o.tile) + " (its tiles: " + ids + ")");
 }
 
-std::unique_ptr<GlContext> openTileContext(const NodeOptions& o, const TileConfig& tile, GlfwWindow*& window) {
+std::unique_ptr<GlContext> openTileContext(const NodeOptions& o, const TileConfig& tile,
+                                           GlfwWindow*& window) {
     window = nullptr;
     if (o.headless || !GlfwWindow::displayAvailable())
         return std::make_unique<HeadlessEgl>(tile.outputWidth, tile.outputHeight);
     WindowOptions w;
-    w.title = tile.id == kWholeCanvas ? "NPR wall: whole canvas" : "NPR wall: tile " + std::to_string(tile.id);
+    w.title = tile.id == kWholeCanvas ? "NPR wall: whole canvas"
+                                      : "NPR wall: tile " + std::to_string(tile.id);
     w.width = tile.outputWidth;
     w.height = tile.outputHeight;
     w.fullscreen = tile.fullscreen;

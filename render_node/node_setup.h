@@ -16,6 +16,7 @@ class GlfwWindow;
 TileConfig chooseTile(const NodeOptions& options, const WallConfig& wall);
 /// A window on the tile's projector when there is a display (and not --headless), else
 /// headless EGL at the tile's output size; `window` is the window or nullptr.
-std::unique_ptr<GlContext> openTileContext(const NodeOptions& options, const TileConfig& tile, GlfwWindow*& window);
+std::unique_ptr<GlContext> openTileContext(const NodeOptions& options, const TileConfig& tile,
+                                           GlfwWindow*& window);
 
 } // namespace npr

@@ -15,19 +15,22 @@
 
 namespace npr {
 
-CapturePatterns::CapturePatterns(const WallConfig& wall) : response_(calib::Response::gamma(wall.calibration.gamma)) {}
+CapturePatterns::CapturePatterns(const WallConfig& wall)
+    : response_(calib::Response::gamma(wall.calibration.gamma)) {}
 
-void CapturePatterns::show(const PatternMessage& p, GlContext& context, MasterChannel& channel, const FrameOutput& output,
-                           int tileId) {
+void CapturePatterns::show(const PatternMessage& p, GlContext& context, MasterChannel& channel,
+                           const FrameOutput& output, int tileId) {
     if (p.index == PatternMessage::kPatternEnd) {
         spdlog::info("tile {}: capture over, back to the canvas", tileId);
         active_ = false;
         return;
     }
-    if (!active_) spdlog::info("tile {}: structured-light capture: showing patterns", tileId);
+    if (!active_)
+        spdlog::info("tile {}: structured-light capture: showing patterns", tileId);
     active_ = true;
     const bool mine = p.tile == PatternMessage::kAllTiles || p.tile == channel.nodeId();
-    const calib::PatternSequence seq = calib::PatternSequence::make(context.width(), context.height(), p.period, p.shifts);
+    const calib::PatternSequence seq =
+        calib::PatternSequence::make(context.width(), context.height(), p.period, p.shifts);
     Image picture;
     if (mine && p.index >= 0 && p.index < seq.count()) {
         picture = seq.signal(p.index, response_);
@@ -38,7 +41,8 @@ void CapturePatterns::show(const PatternMessage& p, GlContext& context, MasterCh
     context.makeCurrent();
     renderer_.drawImage(picture, context.width(), context.height());
     Renderer::finish();
-    if (output.dumping()) output.pattern(p.sequence, Renderer::readPixels(context.width(), context.height()));
+    if (output.dumping())
+        output.pattern(p.sequence, Renderer::readPixels(context.width(), context.height()));
     context.present();
     channel.ready(p.sequence);
 }
@@ -46,9 +50,12 @@ void CapturePatterns::show(const PatternMessage& p, GlContext& context, MasterCh
 namespace {
 
 void writePatternPictures(const NodeOptions& o, const Image& last, int tileId) {
-    for (const auto& file : {o.lastFrame, o.dump.empty() ? std::filesystem::path() : o.dump / "pattern.png"}) {
-        if (file.empty()) continue;
-        if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+    for (const auto& file :
+         {o.lastFrame, o.dump.empty() ? std::filesystem::path() : o.dump / "pattern.png"}) {
+        if (file.empty())
+            continue;
+        if (file.has_parent_path())
+            std::filesystem::create_directories(file.parent_path());
         writeImage(file, last);
         spdlog::info("tile {}: wrote the pattern to {}", tileId, file.string());
     }
@@ -56,16 +63,18 @@ void writePatternPictures(const NodeOptions& o, const Image& last, int tileId) {
 
 } // namespace
 
-int runPatternMode(const NodeOptions& o, const WallConfig& wall, TileConfig tile, GlContext& context, GlfwWindow* window,
-                   bool (*stopRequested)()) {
+int runPatternMode(const NodeOptions& o, const WallConfig& wall, TileConfig tile,
+                   GlContext& context, GlfwWindow* window, bool (*stopRequested)()) {
     Pattern pattern;
     std::string error;
-    if (!parsePattern(o.pattern, pattern, error)) throw InputError(std::string("--pattern"), error);
+    if (!parsePattern(o.pattern, pattern, error))
+        throw InputError(std::string("--pattern"), error);
     context.makeCurrent();
     TilePass pass(wall, tile.id);
     pass.start();
     PatternRenderer patterns;
-    spdlog::info("tile {}: showing the {} pattern{}", tile.id, o.pattern, pass.active() ? " through the calibration" : "");
+    spdlog::info("tile {}: showing the {} pattern{}", tile.id, o.pattern,
+                 pass.active() ? " through the calibration" : "");
     Image last;
     do {
         context.makeCurrent();
@@ -73,9 +82,11 @@ int runPatternMode(const NodeOptions& o, const WallConfig& wall, TileConfig tile
         pass.draw(tile, context.width(), context.height(), [&](int w, int h) {
             patterns.draw(pattern, view, float(wall.canvasWidth), float(wall.canvasHeight), w, h);
         });
-        if (!o.lastFrame.empty() || !o.dump.empty()) last = Renderer::readPixels(context.width(), context.height());
+        if (!o.lastFrame.empty() || !o.dump.empty())
+            last = Renderer::readPixels(context.width(), context.height());
         context.present();
-        if (!window) break;
+        if (!window)
+            break;
         window->pollEvents();
         std::this_thread::sleep_for(std::chrono::milliseconds(30));
         pass.reloadIfChanged(context, tile);

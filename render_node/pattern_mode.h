@@ -18,7 +18,7 @@ class MasterChannel;
 
 /// npr-calibrate capture's side on a node, between the first PATTERN and the end marker.
 class CapturePatterns {
-public:
+  public:
     explicit CapturePatterns(const WallConfig& wall);
 
     bool active() const { return active_; }
@@ -27,9 +27,10 @@ public:
     /// Shows `p`: this tile's pattern, or black when it is another tile's turn; presents it and
     /// answers READY with its sequence number. The end marker returns the node to the canvas
     /// (`active()` false).
-    void show(const PatternMessage& p, GlContext& context, MasterChannel& channel, const FrameOutput& output, int tileId);
+    void show(const PatternMessage& p, GlContext& context, MasterChannel& channel,
+              const FrameOutput& output, int tileId);
 
-private:
+  private:
     PatternRenderer renderer_;
     calib::Response response_;
     bool active_ = false;
@@ -37,7 +38,7 @@ private:
 
 /// `--pattern`: the set-up picture until the window closes (or once, headless, into
 /// --last-frame and --dump/pattern.png); the calibration is reloaded while it shows.
-int runPatternMode(const NodeOptions& options, const WallConfig& wall, TileConfig tile, GlContext& context,
-                   GlfwWindow* window, bool (*stopRequested)());
+int runPatternMode(const NodeOptions& options, const WallConfig& wall, TileConfig tile,
+                   GlContext& context, GlfwWindow* window, bool (*stopRequested)());
 
 } // namespace npr

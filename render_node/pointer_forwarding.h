@@ -13,13 +13,13 @@ class MasterChannel;
 class TilePass;
 
 class PointerForwarding {
-public:
+  public:
     /// Binds the window's mouse; the referenced parts (the node's) outlive it. While `paused`
     /// (a capture shows patterns) no new contact starts.
-    PointerForwarding(GlfwWindow& window, MasterChannel& channel, const TilePass& pass, const TileConfig& tile,
-                      const bool& paused);
+    PointerForwarding(GlfwWindow& window, MasterChannel& channel, const TilePass& pass,
+                      const TileConfig& tile, const bool& paused);
 
-private:
+  private:
     WindowPointer pointer_;
 };
 

@@ -23,7 +23,7 @@ struct ReplicaLayer {
 };
 
 class Replica {
-public:
+  public:
     enum class Result {
         Applied,
         Stale,        ///< an old frame (already in the snapshot): ignored
@@ -55,7 +55,7 @@ public:
     ReplicaLayer* findLayer(uint32_t id);
     uint64_t stateHash() const;
 
-private:
+  private:
     bool valid_ = false;
     uint32_t session_ = 0;
     uint64_t frame_ = 0;

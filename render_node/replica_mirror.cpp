@@ -18,7 +18,8 @@ void ReplicaMirror::load(Snapshot&& snapshot) {
 
 Replica::Result ReplicaMirror::apply(const DeltaFrame& delta, std::string& why) {
     const Replica::Result r = replica_.apply(delta, why);
-    if (r == Replica::Result::Applied) mirror(delta);
+    if (r == Replica::Result::Applied)
+        mirror(delta);
     return r;
 }
 
@@ -29,17 +30,22 @@ void ReplicaMirror::mirror(const DeltaFrame& d) {
                                 [&](const WireLayer& l) { return l.id == entry.first; });
         });
         for (const WireLayer& l : d.layers)
-            if (!gpu_[l.id]) gpu_[l.id] = std::make_unique<GpuLayer>();
+            if (!gpu_[l.id])
+                gpu_[l.id] = std::make_unique<GpuLayer>();
     }
-    for (size_t i = 0; i < d.created.size(); ++i) gpu_[d.createdLayer[i]]->create(d.created[i]);
+    for (size_t i = 0; i < d.created.size(); ++i)
+        gpu_[d.createdLayer[i]]->create(d.created[i]);
     if (!d.updated.empty() || !d.removed.empty()) {
         GpuLayer& g = *gpu_[d.layer];
         ReplicaLayer* l = replica_.findLayer(d.layer);
         for (const PrimitiveUpdate& u : d.updated)
-            if (const Primitive* p = l->find(u.state.id)) g.update(*p);
-        for (uint32_t id : d.removed) g.remove(id);
+            if (const Primitive* p = l->find(u.state.id))
+                g.update(*p);
+        for (uint32_t id : d.removed)
+            g.remove(id);
     }
-    for (auto& [id, g] : gpu_) g->flush();
+    for (auto& [id, g] : gpu_)
+        g->flush();
 }
 
 const std::vector<GpuLayerRef>& ReplicaMirror::drawList() {

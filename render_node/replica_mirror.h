@@ -15,7 +15,7 @@
 namespace npr {
 
 class ReplicaMirror {
-public:
+  public:
     const Replica& replica() const { return replica_; }
     bool valid() const { return replica_.valid(); }
     void invalidate() { replica_.invalidate(); }
@@ -27,7 +27,7 @@ public:
     /// The layers in drawing order, for Renderer::draw.
     const std::vector<GpuLayerRef>& drawList();
 
-private:
+  private:
     void mirror(const DeltaFrame& delta);
 
     Replica replica_;

@@ -13,7 +13,8 @@ constexpr size_t kMaxPending = 4096; ///< deltas kept while a snapshot is on its
 
 } // namespace
 
-ReplicaSync::ReplicaSync(ReplicaMirror& mirror, MasterChannel& channel, int tileId, std::function<void()> applied)
+ReplicaSync::ReplicaSync(ReplicaMirror& mirror, MasterChannel& channel, int tileId,
+                         std::function<void()> applied)
     : mirror_(mirror), channel_(channel), tile_(tileId), applied_(std::move(applied)) {}
 
 void ReplicaSync::requestSnapshot() {
@@ -23,25 +24,29 @@ void ReplicaSync::requestSnapshot() {
 }
 
 void ReplicaSync::retryIfLost() {
-    if (!mirror_.valid() && std::chrono::steady_clock::now() - requested_ > std::chrono::seconds(2)) requestSnapshot();
+    if (!mirror_.valid() && std::chrono::steady_clock::now() - requested_ > std::chrono::seconds(2))
+        requestSnapshot();
 }
 
 int ReplicaSync::snapshot(Snapshot&& s, const std::function<void()>& loaded) {
     const Replica& replica = mirror_.replica();
-    if (!waiting_ && replica.valid() && s.session == replica.session() && s.frame <= replica.frame()) return -1;
+    if (!waiting_ && replica.valid() && s.session == replica.session() &&
+        s.frame <= replica.frame())
+        return -1;
     mirror_.load(std::move(s));
     waiting_ = false;
     ++snapshots_;
     loaded();
-    spdlog::info("tile {}: snapshot of frame {} ({} primitives in {} layers)", tile_, replica.frame(),
-                 replica.primitiveCount(), replica.layers().size());
+    spdlog::info("tile {}: snapshot of frame {} ({} primitives in {} layers)", tile_,
+                 replica.frame(), replica.primitiveCount(), replica.layers().size());
     // Deltas that arrived while waiting, in order; older ones are in the snapshot already.
     std::deque<std::vector<uint8_t>> pending;
     pending.swap(pending_);
     int applied = 0;
     for (auto& p : pending) {
         if (!mirror_.valid()) { // a gap among them: keep the rest for the next snapshot
-            if (pending_.size() < kMaxPending) pending_.push_back(std::move(p));
+            if (pending_.size() < kMaxPending)
+                pending_.push_back(std::move(p));
             continue;
         }
         applied += apply(p) ? 1 : 0;
@@ -50,8 +55,10 @@ int ReplicaSync::snapshot(Snapshot&& s, const std::function<void()>& loaded) {
 }
 
 bool ReplicaSync::delta(const std::vector<uint8_t>& bytes) {
-    if (mirror_.valid()) return apply(bytes);
-    if (pending_.size() < kMaxPending) pending_.push_back(bytes);
+    if (mirror_.valid())
+        return apply(bytes);
+    if (pending_.size() < kMaxPending)
+        pending_.push_back(bytes);
     return false;
 }
 
@@ -62,10 +69,14 @@ bool ReplicaSync::apply(const std::vector<uint8_t>& bytes) {
         return false;
     }
     switch (mirror_.apply(frame_, error)) {
-    case Replica::Result::Stale: return false;
+    case Replica::Result::Stale:
+        return false;
     case Replica::Result::Gap:
-    case Replica::Result::Inconsistent: resynchronise(bytes, error); return false;
-    case Replica::Result::Applied: break;
+    case Replica::Result::Inconsistent:
+        resynchronise(bytes, error);
+        return false;
+    case Replica::Result::Applied:
+        break;
     }
     applied_();
     return true;
@@ -75,7 +86,8 @@ void ReplicaSync::resynchronise(const std::vector<uint8_t>& bytes, const std::st
     lost_ = true;
     pending_.clear();
     pending_.push_back(bytes); // it may follow the snapshot that comes
-    if (waiting_) return;
+    if (waiting_)
+        return;
     ++resyncs_;
     spdlog::warn("tile {}: {}: resynchronising from a snapshot", tile_, why);
     requestSnapshot();

@@ -20,9 +20,10 @@ class MasterChannel;
 class ReplicaMirror;
 
 class ReplicaSync {
-public:
+  public:
     /// `applied` is called after every delta applied (the node draws it and says READY).
-    ReplicaSync(ReplicaMirror& mirror, MasterChannel& channel, int tileId, std::function<void()> applied);
+    ReplicaSync(ReplicaMirror& mirror, MasterChannel& channel, int tileId,
+                std::function<void()> applied);
 
     void requestSnapshot();
     /// No valid replica 2 s after the last request (lost, or no master yet): ask again.
@@ -39,7 +40,7 @@ public:
     uint64_t snapshots() const { return snapshots_; }
     uint64_t resyncs() const { return resyncs_; }
 
-private:
+  private:
     bool apply(const std::vector<uint8_t>& bytes);
     void resynchronise(const std::vector<uint8_t>& bytes, const std::string& why);
 

@@ -18,7 +18,7 @@ class GlfwWindow;
 class MasterChannel;
 
 class SwapSync {
-public:
+  public:
     virtual ~SwapSync() = default;
     /// "software" or "hardware": what the node reports in its stats.
     virtual const char* name() const = 0;
@@ -30,13 +30,14 @@ public:
 
 /// The network barrier alone: READY to the master, present at SWAP.
 class SoftwareSwapSync final : public SwapSync {
-public:
-    SoftwareSwapSync(GlContext& context, MasterChannel& channel) : context_(context), channel_(channel) {}
+  public:
+    SoftwareSwapSync(GlContext& context, MasterChannel& channel)
+        : context_(context), channel_(channel) {}
     const char* name() const override { return "software"; }
     void ready(uint64_t frame) override;
     void swap() override;
 
-private:
+  private:
     GlContext& context_;
     MasterChannel& channel_;
 };
@@ -44,14 +45,14 @@ private:
 /// A hardware swap group (render/swap_group.h) under the same READY/SWAP agreement. Mesa has
 /// no swap groups, so this is the part of the node that only runs on NVIDIA's driver.
 class HardwareSwapSync final : public SwapSync {
-public:
+  public:
     /// Joins swap group 1 (and barrier 1 when the driver offers barriers, for several machines).
     HardwareSwapSync(GlfwWindow& window, MasterChannel& channel, unsigned maxBarriers);
     const char* name() const override { return "hardware"; }
     void ready(uint64_t frame) override;
     void swap() override;
 
-private:
+  private:
     GlfwWindow& window_;
     MasterChannel& channel_;
 };
@@ -59,7 +60,7 @@ private:
 /// The swap sync `mode` asks for: "hardware" where the window's driver has no swap group (or
 /// the node is headless) is an InputError naming the config; "auto" takes the group when the
 /// driver offers one and otherwise falls back to software, saying why in the log.
-std::unique_ptr<SwapSync> makeSwapSync(const WallConfig& wall, int tileId, GlContext& context, GlfwWindow* window,
-                                       MasterChannel& channel);
+std::unique_ptr<SwapSync> makeSwapSync(const WallConfig& wall, int tileId, GlContext& context,
+                                       GlfwWindow* window, MasterChannel& channel);
 
 } // namespace npr

@@ -15,9 +15,11 @@ NodeTestHooks parseNodeTestHooks(const std::string& text) {
     std::istringstream in(text);
     std::string item;
     while (std::getline(in, item, ',')) {
-        if (item.empty()) continue;
+        if (item.empty())
+            continue;
         const auto eq = item.find('=');
-        const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+        const std::string key = item.substr(0, eq),
+                          value = eq == std::string::npos ? "" : item.substr(eq + 1);
         size_t used = 0;
         uint64_t n = 0;
         try {
@@ -27,16 +29,21 @@ NodeTestHooks parseNodeTestHooks(const std::string& text) {
         }
         if (value.empty() || used != value.size())
             throw InputError(std::string("NPR_NODE_TEST_HOOKS"), item + ": expected key=number");
-        if (key == "drop-delta") hooks.dropDelta = n;
-        else if (key == "exit-after") hooks.exitAfter = n;
-        else throw InputError(std::string("NPR_NODE_TEST_HOOKS"), key + " is not a hook (drop-delta, exit-after)");
+        if (key == "drop-delta")
+            hooks.dropDelta = n;
+        else if (key == "exit-after")
+            hooks.exitAfter = n;
+        else
+            throw InputError(std::string("NPR_NODE_TEST_HOOKS"),
+                             key + " is not a hook (drop-delta, exit-after)");
     }
     return hooks;
 }
 
 NodeTestHooks nodeTestHooksFromEnvironment() {
     const char* text = std::getenv("NPR_NODE_TEST_HOOKS");
-    if (!text || !*text) return {};
+    if (!text || !*text)
+        return {};
     spdlog::warn("test hooks on: {}", text);
     return parseNodeTestHooks(text);
 }

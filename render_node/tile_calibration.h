@@ -3,11 +3,11 @@
 // changes, the previous one kept when the new one is bad.
 #pragma once
 
-#include "render/warp_blend_pass.h"
 #include "calibration/wall_calibration.h"
+#include "render/warp_blend_pass.h"
 
-#include <filesystem>
 #include <array>
+#include <filesystem>
 #include <optional>
 
 namespace npr {
@@ -18,27 +18,28 @@ PassCalibration toPass(const calib::TileCalibration& tile);
 /// Where a point of the projector's picture (0..1 across the framebuffer, y down) shows the
 /// canvas: through the pass's warp (none: the plain tile), into the tile's rectangle. Nothing
 /// where the warp leaves the projector dark.
-std::optional<std::array<float, 2>> framebufferToCanvas(const PassCalibration* pass, const TileConfig& tile, double fx, double fy);
+std::optional<std::array<float, 2>>
+framebufferToCanvas(const PassCalibration* pass, const TileConfig& tile, double fx, double fy);
 
 /// Watches the calibration a config names for one tile: the config file itself (an
 /// `npr-calibrate import` points it at a new file and moves the tile's rectangle) and the
 /// MPCDI file it names (a new capture written over the old one).
 class TileCalibrationSource {
-public:
+  public:
     TileCalibrationSource(const WallConfig& wall, int tile);
     /// The first load: the config's calibration, or the layout's blend when that fails (the
     /// error is logged); nothing when the config has no calibration section.
     std::optional<PassCalibration> initial();
     struct Update {
         std::optional<PassCalibration> pass; ///< empty: the calibration section was removed
-        TileConfig tile;                     ///< the tile as the config now says (its rect may move)
+        TileConfig tile; ///< the tile as the config now says (its rect may move)
     };
     /// A new calibration when the config or the MPCDI file changed since the last look and
     /// reads well; a bad file is logged and nothing is returned (the wall keeps what it shows).
     std::optional<Update> poll();
     const std::string& source() const { return source_; }
 
-private:
+  private:
     std::optional<PassCalibration> load(const WallConfig& wall);
     WallConfig wall_;
     int tile_;

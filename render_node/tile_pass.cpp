@@ -9,7 +9,8 @@ void TilePass::set(std::optional<PassCalibration> calibration) {
     if (!calibration) {
         pass_.reset();
     } else {
-        if (!pass_) pass_ = std::make_unique<WarpBlendPass>();
+        if (!pass_)
+            pass_ = std::make_unique<WarpBlendPass>();
         pass_->set(*calibration);
     }
     cpu_ = std::move(calibration);
@@ -17,7 +18,8 @@ void TilePass::set(std::optional<PassCalibration> calibration) {
 
 void TilePass::draw(const TileConfig& tile, int framebufferWidth, int framebufferHeight,
                     const std::function<void(int width, int height)>& draw) {
-    if (!pass_) return draw(framebufferWidth, framebufferHeight);
+    if (!pass_)
+        return draw(framebufferWidth, framebufferHeight);
     pass_->begin(tile.outputWidth, tile.outputHeight);
     draw(tile.outputWidth, tile.outputHeight);
     pass_->apply(framebufferWidth, framebufferHeight);
@@ -25,10 +27,12 @@ void TilePass::draw(const TileConfig& tile, int framebufferWidth, int framebuffe
 
 bool TilePass::reloadIfChanged(GlContext& context, TileConfig& tile) {
     const auto now = std::chrono::steady_clock::now();
-    if (now - lastLook_ < std::chrono::seconds(2)) return false;
+    if (now - lastLook_ < std::chrono::seconds(2))
+        return false;
     lastLook_ = now;
     auto update = source_.poll();
-    if (!update) return false;
+    if (!update)
+        return false;
     context.makeCurrent();
     set(std::move(update->pass));
     tile.x = update->tile.x, tile.y = update->tile.y;

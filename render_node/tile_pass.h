@@ -17,7 +17,7 @@ namespace npr {
 class GlContext;
 
 class TilePass {
-public:
+  public:
     TilePass(const WallConfig& wall, int tileId) : source_(wall, tileId) {}
     TilePass(const TilePass&) = delete;
     TilePass& operator=(const TilePass&) = delete;
@@ -38,7 +38,7 @@ public:
     /// rectangle (an import may move it; the output keeps its size). True when it changed.
     bool reloadIfChanged(GlContext& context, TileConfig& tile);
 
-private:
+  private:
     void set(std::optional<PassCalibration> calibration);
 
     TileCalibrationSource source_;

@@ -7,20 +7,23 @@
 
 #include <filesystem>
 #include <memory>
-#include <unistd.h>
 #include <string>
+#include <unistd.h>
 
 namespace npr::test {
 
 /// A fresh folder under the build's temporary directory, removed when the test ends.
 class TempDir {
-public:
+  public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "npr-test";
+        std::string name =
+            info ? std::string(info->test_suite_name()) + "." + info->name() : "npr-test";
         for (char& c : name)
-            if (c == '/') c = '_';
-        path_ = std::filesystem::temp_directory_path() / ("npr-test-" + name + "-" + std::to_string(::getpid()));
+            if (c == '/')
+                c = '_';
+        path_ = std::filesystem::temp_directory_path() /
+                ("npr-test-" + name + "-" + std::to_string(::getpid()));
         std::filesystem::remove_all(path_);
         std::filesystem::create_directories(path_);
     }
@@ -31,11 +34,12 @@ public:
     const std::filesystem::path& path() const { return path_; }
     std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 
-private:
+  private:
     std::filesystem::path path_;
 };
 
-inline std::unique_ptr<Canvas> smallCanvas(int w = 512, int h = 384, float scale = 1.0f, uint64_t seed = 1) {
+inline std::unique_ptr<Canvas> smallCanvas(int w = 512, int h = 384, float scale = 1.0f,
+                                           uint64_t seed = 1) {
     CanvasConfig c;
     c.width = w;
     c.height = h;
@@ -47,6 +51,8 @@ inline std::unique_ptr<Canvas> smallCanvas(int w = 512, int h = 384, float scale
 }
 
 /// Directory of the source tree's files (configs, assets), passed by CMake.
-inline std::filesystem::path sourceDir() { return NPR_SOURCE_DIR; }
+inline std::filesystem::path sourceDir() {
+    return NPR_SOURCE_DIR;
+}
 
 } // namespace npr::test

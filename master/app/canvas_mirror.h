@@ -12,7 +12,7 @@
 namespace npr {
 
 class CanvasMirror {
-public:
+  public:
     /// Uploads every layer (at start, after a document is opened).
     void reset(const Canvas& canvas);
     /// Applies one step's changes: creations, updates and removals go to their layer's
@@ -21,7 +21,7 @@ public:
     /// What to draw, bottom to top, hidden layers flagged, inactive ones dimmed if asked.
     std::vector<GpuLayerRef> refs(const Canvas& canvas) const;
 
-private:
+  private:
     GpuLayer& layer(const Canvas& canvas, uint32_t id);
     std::map<uint32_t, std::unique_ptr<GpuLayer>> layers_;
 };

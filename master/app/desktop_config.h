@@ -20,12 +20,13 @@ struct DesktopConfig {
     WindowOptions window;
     std::filesystem::path sourceImage; ///< loaded into the first layer at start (and by I)
     float sourceBlur = 2.0f;
-    std::filesystem::path documentDir; ///< S saves here, O opens from here
+    std::filesystem::path documentDir;     ///< S saves here, O opens from here
     std::filesystem::path backgroundImage; ///< a picture behind every layer
     std::vector<std::pair<std::string, std::filesystem::path>> strokeTextures; ///< user textures
     /// The palettes ("interface"); one at the bottom left when the config places none.
     ui::InterfaceState interface;
-    bool hasInterface = false; ///< the config has an interface section (a wall without one has no palettes)
+    bool hasInterface =
+        false; ///< the config has an interface section (a wall without one has no palettes)
     /// "undo": {"levels": 64, "memoryMiB": 512}; "undo": false turns it off.
     bool undo = true;
     UndoOptions undoOptions;

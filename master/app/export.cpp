@@ -12,17 +12,22 @@
 
 namespace npr {
 
-void renderTiled(const Canvas& canvas, const ExportOptions& o, const std::function<void(int, int, const uint8_t*)>& band) {
+void renderTiled(const Canvas& canvas, const ExportOptions& o,
+                 const std::function<void(int, int, const uint8_t*)>& band) {
     if (o.width < 1 || o.height < 1 || o.width > 65536 || o.height > 65536 || o.tile < 16)
-        throw InputError(std::string("export"), "a size of " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+        throw InputError(std::string("export"), "a size of " + std::to_string(o.width) + "x" +
+                                                    std::to_string(o.height) +
                                                     " (each must be 1..65536)");
     const int tile = std::min({o.tile, std::max(o.width, o.height), 16384});
     HeadlessEgl context(std::min(tile, o.width), std::min(tile, o.height));
     Renderer renderer;
-    for (const auto& [name, file] : o.strokes) renderer.addTextureFile(name, file, true);
-    for (const auto& [name, file] : o.images) renderer.addTextureFile(name, file, false);
+    for (const auto& [name, file] : o.strokes)
+        renderer.addTextureFile(name, file, true);
+    for (const auto& [name, file] : o.images)
+        renderer.addTextureFile(name, file, false);
     const float cw = float(canvas.config().width), ch = float(canvas.config().height);
-    if (!o.background.empty()) renderer.setBackgroundImage(readImage(o.background), cw, ch);
+    if (!o.background.empty())
+        renderer.setBackgroundImage(readImage(o.background), cw, ch);
     const CanvasRenderScene scene(canvas);
     std::vector<uint8_t> rows(size_t(o.width) * size_t(std::min(tile, o.height)) * 4);
     // Output pixel x maps to canvas x * cw / width: each tile is a view of its part of the canvas.
@@ -40,8 +45,11 @@ void renderTiled(const Canvas& canvas, const ExportOptions& o, const std::functi
                 uint8_t* dst = rows.data() + (size_t(y) * size_t(o.width) + size_t(x0)) * 4;
                 for (int x = 0; x < tw; ++x)
                     for (int c = 0; c < 4; ++c) {
-                        const float v = c < piece.channels ? src[size_t(x) * size_t(piece.channels) + size_t(c)] : 1.0f;
-                        dst[size_t(x) * 4 + size_t(c)] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+                        const float v = c < piece.channels
+                                            ? src[size_t(x) * size_t(piece.channels) + size_t(c)]
+                                            : 1.0f;
+                        dst[size_t(x) * 4 + size_t(c)] =
+                            uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
                     }
             }
         }
@@ -50,12 +58,14 @@ void renderTiled(const Canvas& canvas, const ExportOptions& o, const std::functi
 }
 
 void exportCanvas(const Canvas& canvas, const std::filesystem::path& file, const ExportOptions& o) {
-    if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+    if (file.has_parent_path())
+        std::filesystem::create_directories(file.parent_path());
     ImageRowWriter out(file, o.width, o.height, 4);
     const auto t0 = std::chrono::steady_clock::now();
     renderTiled(canvas, o, [&](int y, int rows, const uint8_t* pixels) {
         out.write(rows, pixels);
-        spdlog::info("export {}: rows {}..{} of {} ({}%)", file.string(), y, y + rows, o.height, (y + rows) * 100 / o.height);
+        spdlog::info("export {}: rows {}..{} of {} ({}%)", file.string(), y, y + rows, o.height,
+                     (y + rows) * 100 / o.height);
     });
     out.close();
     spdlog::info("exported the canvas at {}x{} to {} in {:.1f} s", o.width, o.height, file.string(),

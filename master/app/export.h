@@ -24,6 +24,7 @@ void renderTiled(const Canvas& canvas, const ExportOptions& options,
 
 /// renderTiled into a file (PNG, TIFF, ... by extension), with progress in the log.
 /// Throws InputError naming the file, GlError.
-void exportCanvas(const Canvas& canvas, const std::filesystem::path& file, const ExportOptions& options);
+void exportCanvas(const Canvas& canvas, const std::filesystem::path& file,
+                  const ExportOptions& options);
 
 } // namespace npr

@@ -4,9 +4,9 @@
 #include "app/export.h"
 #include "app/render_canvas.h"
 #include "app/run_stats.h"
-#include "render/headless_egl.h"
 #include "canvas/document.h"
 #include "core/error.h"
+#include "render/headless_egl.h"
 #include "session/session_runner.h"
 
 #include <nlohmann/json.hpp>
@@ -22,7 +22,8 @@ constexpr int kOneTile = 4096; // larger renders go through the tiled export
 
 /// Runs `body`; a bad input (named file and problem), a GL failure or a canvas refusal is
 /// logged and becomes exit code 1.
-template <class F> int exitCode(const HeadlessOptions& o, const std::filesystem::path& source, F&& body) {
+template <class F>
+int exitCode(const HeadlessOptions& o, const std::filesystem::path& source, F&& body) {
     try {
         return body();
     } catch (const InputError& e) {
@@ -39,7 +40,9 @@ template <class F> int exitCode(const HeadlessOptions& o, const std::filesystem:
 int runDocumentExport(const HeadlessOptions& o) {
     return exitCode(o, o.document, [&] {
         const auto canvas = loadDocument(o.document);
-        if (o.render.empty()) throw InputError(o.document, "nothing to do with the document: give --render FILE --size WxH");
+        if (o.render.empty())
+            throw InputError(o.document,
+                             "nothing to do with the document: give --render FILE --size WxH");
         exportCanvas(*canvas, o.render, {o.renderWidth, o.renderHeight, kOneTile, {}, {}, {}});
         return 0;
     });
@@ -49,15 +52,17 @@ int runHeadless(const HeadlessOptions& o) {
     return exitCode(o, o.session, [&] {
         const Session session = loadSession(o.session);
         const uint64_t frames = o.frames ? o.frames : session.length;
-        spdlog::info("session {}: {} events, {} frames on a {}x{} canvas (buffers at {}x)", o.session.string(),
-                     session.events.size(), frames, session.canvas.width, session.canvas.height,
-                     session.canvas.bufferScale);
+        spdlog::info("session {}: {} events, {} frames on a {}x{} canvas (buffers at {}x)",
+                     o.session.string(), session.events.size(), frames, session.canvas.width,
+                     session.canvas.height, session.canvas.bufferScale);
         // Check the outputs can be written before spending minutes on the run.
         if (!o.statsJson.empty()) {
             std::error_code ec;
-            if (o.statsJson.has_parent_path()) std::filesystem::create_directories(o.statsJson.parent_path(), ec);
+            if (o.statsJson.has_parent_path())
+                std::filesystem::create_directories(o.statsJson.parent_path(), ec);
             std::ofstream probe(o.statsJson, std::ios::app);
-            if (!probe) throw InputError(o.statsJson, "cannot write the stats file");
+            if (!probe)
+                throw InputError(o.statsJson, "cannot write the stats file");
         }
         Canvas canvas(session.canvas);
         SessionRunner runner(session, canvas);
@@ -72,23 +77,30 @@ int runHeadless(const HeadlessOptions& o) {
             runner.applyFrame(f);
             const auto t0 = std::chrono::steady_clock::now();
             const ChangeSet& changes = canvas.step();
-            const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            const double ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
             stats.addFrame(ms, changes);
             if ((f + 1) % progressEvery == 0 || f + 1 == frames) {
                 size_t prims = 0;
-                for (const auto& l : canvas.layers()) prims += l->primitives.liveCount();
-                spdlog::info("frame {}/{} ({}%): {} primitives, {} layers", f + 1, frames, (f + 1) * 100 / frames,
-                             prims, canvas.layers().size());
+                for (const auto& l : canvas.layers())
+                    prims += l->primitives.liveCount();
+                spdlog::info("frame {}/{} ({}%): {} primitives, {} layers", f + 1, frames,
+                             (f + 1) * 100 / frames, prims, canvas.layers().size());
             }
         }
-        if (!o.save.empty()) saveDocument(canvas, o.save);
+        if (!o.save.empty())
+            saveDocument(canvas, o.save);
         if (!o.render.empty() && std::max(o.renderWidth, o.renderHeight) > kOneTile) {
-            exportCanvas(canvas, o.render, {o.renderWidth, o.renderHeight, kOneTile, session.strokeTextures, session.imageTextures,
-                                            session.backgroundImage});
+            exportCanvas(canvas, o.render,
+                         {o.renderWidth, o.renderHeight, kOneTile, session.strokeTextures,
+                          session.imageTextures, session.backgroundImage});
         } else if (!o.render.empty()) {
-            const Image image = renderCanvasHeadless(canvas, o.renderWidth, o.renderHeight, session.strokeTextures, session.imageTextures,
-                                                     session.backgroundImage);
-            if (o.render.has_parent_path()) std::filesystem::create_directories(o.render.parent_path());
+            const Image image =
+                renderCanvasHeadless(canvas, o.renderWidth, o.renderHeight, session.strokeTextures,
+                                     session.imageTextures, session.backgroundImage);
+            if (o.render.has_parent_path())
+                std::filesystem::create_directories(o.render.parent_path());
             writeImage(o.render, image);
             spdlog::info("rendered {}x{} to {}", o.renderWidth, o.renderHeight, o.render.string());
         }
@@ -96,11 +108,13 @@ int runHeadless(const HeadlessOptions& o) {
         if (!o.statsJson.empty()) {
             std::ofstream out(o.statsJson, std::ios::trunc);
             out << j.dump(2) << "\n";
-            if (!out) throw InputError(o.statsJson, "cannot write the stats file");
+            if (!out)
+                throw InputError(o.statsJson, "cannot write the stats file");
             spdlog::info("wrote stats {}", o.statsJson.string());
         }
-        spdlog::info("done: {} primitives, step p50 {:.3f} ms, p99 {:.3f} ms, state {}", j["primitives"]["total"].get<size_t>(),
-                     j["stepMs"]["p50"].get<double>(), j["stepMs"]["p99"].get<double>(), j["stateHash"].get<std::string>());
+        spdlog::info("done: {} primitives, step p50 {:.3f} ms, p99 {:.3f} ms, state {}",
+                     j["primitives"]["total"].get<size_t>(), j["stepMs"]["p50"].get<double>(),
+                     j["stepMs"]["p99"].get<double>(), j["stateHash"].get<std::string>());
         return 0;
     });
 }

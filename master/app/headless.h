@@ -8,12 +8,12 @@ namespace npr {
 
 struct HeadlessOptions {
     std::filesystem::path session;
-    uint64_t frames = 0; ///< 0: the session's own length
-    std::filesystem::path save;      ///< document folder to write, or empty
-    std::filesystem::path statsJson; ///< stats file to write, or empty
-    std::filesystem::path render;    ///< image of the end state to write, or empty
+    uint64_t frames = 0;                         ///< 0: the session's own length
+    std::filesystem::path save;                  ///< document folder to write, or empty
+    std::filesystem::path statsJson;             ///< stats file to write, or empty
+    std::filesystem::path render;                ///< image of the end state to write, or empty
     int renderWidth = 1400, renderHeight = 1050; ///< any size: above 4096 it is drawn in tiles
-    std::filesystem::path document;  ///< instead of a session: render this saved document
+    std::filesystem::path document; ///< instead of a session: render this saved document
 };
 
 /// Runs and returns the process exit code: 0 on success, 1 when an input (session, image,

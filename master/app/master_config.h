@@ -14,8 +14,8 @@ namespace npr {
 
 struct MasterConfig {
     std::filesystem::path file;
-    DesktopConfig desktop;        ///< canvas, window, pictures, textures, undo, the desktop's palettes
-    WallConfig wall;              ///< no tiles: a desktop config
+    DesktopConfig desktop; ///< canvas, window, pictures, textures, undo, the desktop's palettes
+    WallConfig wall;       ///< no tiles: a desktop config
     input::InputConfig input;
     ui::InterfaceState interface; ///< the wall's palettes: the config's, or none
 };

@@ -14,13 +14,13 @@ namespace npr {
 
 struct MasterProgramOptions {
     std::filesystem::path config;
-    std::filesystem::path dump;       ///< desktop mode: every presented frame
-    HeadlessOptions headless;         ///< session, frames, save, stats, render and its size, document
-    bool noWindow = false;            ///< --headless
-    std::string size = "1400x1050";   ///< --size, parsed into headless.renderWidth/Height
+    std::filesystem::path dump;     ///< desktop mode: every presented frame
+    HeadlessOptions headless;       ///< session, frames, save, stats, render and its size, document
+    bool noWindow = false;          ///< --headless
+    std::string size = "1400x1050"; ///< --size, parsed into headless.renderWidth/Height
     std::optional<std::filesystem::path> genKeys; ///< --gen-keys [DIR]
     std::filesystem::path hashLog;
-    std::filesystem::path resume;     ///< a journal folder, or "auto"
+    std::filesystem::path resume; ///< a journal folder, or "auto"
     bool check = false;
     double startDelay = 0;
     TimelapseOptions timelapse;
@@ -35,6 +35,7 @@ int checkConfig(const std::filesystem::path& config);
 
 /// `--resume auto`: the config's journal folder when it holds a checkpoint, else nothing
 /// (start afresh); any other value must be a folder. Throws InputError otherwise.
-std::filesystem::path resolveResume(const std::filesystem::path& resume, const std::filesystem::path& journalDir);
+std::filesystem::path resolveResume(const std::filesystem::path& resume,
+                                    const std::filesystem::path& journalDir);
 
 } // namespace npr

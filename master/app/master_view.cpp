@@ -16,29 +16,36 @@ WindowOptions windowOptions(const DesktopConfig& c) {
 
 } // namespace
 
-MasterView::MasterView(const DesktopConfig& config, Canvas& canvas, const SceneFiles& scene, bool mouse)
+MasterView::MasterView(const DesktopConfig& config, Canvas& canvas, const SceneFiles& scene,
+                       bool mouse)
     : window_(windowOptions(config)), canvas_(canvas), contacts_(canvas) {
     loadScene(renderer_, scene, canvas.config().width, canvas.config().height);
     mirror_.reset(canvas);
-    if (!mouse) return; // input.windows: false, the window only shows
-    pointer_ = std::make_unique<WindowPointer>(window_, wholeCanvasMap(canvas.config().width, canvas.config().height),
-                                               [this](uint32_t c, WindowPointer::State s, glm::vec2 p) { this->mouse(c, s, p); });
+    if (!mouse)
+        return; // input.windows: false, the window only shows
+    pointer_ = std::make_unique<WindowPointer>(
+        window_, wholeCanvasMap(canvas.config().width, canvas.config().height),
+        [this](uint32_t c, WindowPointer::State s, glm::vec2 p) { this->mouse(c, s, p); });
 }
 
 void MasterView::mouse(uint32_t contact, WindowPointer::State state, glm::vec2 p) {
-    if (!inputMicros_) inputMicros_ = input::monotonicMicros();
+    if (!inputMicros_)
+        inputMicros_ = input::monotonicMicros();
     switch (state) {
     case WindowPointer::State::Down:
         ui::routeDown(ui_, contacts_, kMouseSource, contact, p, 0);
-        if (recorder_) recorder_->contactDown(kMouseSource, contact, p, 0);
+        if (recorder_)
+            recorder_->contactDown(kMouseSource, contact, p, 0);
         return;
     case WindowPointer::State::Move:
         ui::routeMove(ui_, contacts_, kMouseSource, contact, p);
-        if (recorder_) recorder_->contactMove(kMouseSource, contact, p);
+        if (recorder_)
+            recorder_->contactMove(kMouseSource, contact, p);
         return;
     case WindowPointer::State::Up:
         ui::routeUp(ui_, contacts_, kMouseSource, contact);
-        if (recorder_) recorder_->contactUp(kMouseSource, contact);
+        if (recorder_)
+            recorder_->contactUp(kMouseSource, contact);
         return;
     }
 }
@@ -52,12 +59,12 @@ void MasterView::show(const ChangeSet& changes, size_t nodes) {
     mirror_.apply(canvas_, changes);
     window_.makeCurrent();
     const auto layers = mirror_.refs(canvas_);
-    renderer_.draw(layers, {0, 0, float(canvas_.config().width), float(canvas_.config().height)}, window_.width(),
-                   window_.height(), canvas_.parameters().background);
+    renderer_.draw(layers, {0, 0, float(canvas_.config().width), float(canvas_.config().height)},
+                   window_.width(), window_.height(), canvas_.parameters().background);
     window_.present();
     if (canvas_.frame() % 15 == 0)
-        window_.setTitle("NPR wall master: frame " + std::to_string(canvas_.frame()) + ", " + std::to_string(nodes) +
-                         " tile(s) live");
+        window_.setTitle("NPR wall master: frame " + std::to_string(canvas_.frame()) + ", " +
+                         std::to_string(nodes) + " tile(s) live");
 }
 
 } // namespace npr

@@ -20,7 +20,7 @@ class Interface;
 }
 
 class MasterView {
-public:
+  public:
     static constexpr int kMouseSource = 1;
 
     /// Throws GlError when no window can be opened. `mouse` false (input.windows: false):
@@ -39,7 +39,7 @@ public:
     /// The frame's changes mirrored and drawn; the title says how many tiles are live.
     void show(const ChangeSet& changes, size_t nodes);
 
-private:
+  private:
     void mouse(uint32_t contact, WindowPointer::State state, glm::vec2 p);
 
     GlfwWindow window_;

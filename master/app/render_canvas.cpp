@@ -22,14 +22,18 @@ CanvasRenderScene::CanvasRenderScene(const Canvas& canvas) {
     }
 }
 
-Image renderCanvasHeadless(const Canvas& canvas, int width, int height, const NamedTextures& strokes,
-                           const NamedTextures& images, const std::filesystem::path& backgroundImage) {
+Image renderCanvasHeadless(const Canvas& canvas, int width, int height,
+                           const NamedTextures& strokes, const NamedTextures& images,
+                           const std::filesystem::path& backgroundImage) {
     HeadlessEgl context(width, height);
     Renderer renderer;
-    for (const auto& [name, file] : strokes) renderer.addTextureFile(name, file, true);
-    for (const auto& [name, file] : images) renderer.addTextureFile(name, file, false);
+    for (const auto& [name, file] : strokes)
+        renderer.addTextureFile(name, file, true);
+    for (const auto& [name, file] : images)
+        renderer.addTextureFile(name, file, false);
     if (!backgroundImage.empty())
-        renderer.setBackgroundImage(readImage(backgroundImage), float(canvas.config().width), float(canvas.config().height));
+        renderer.setBackgroundImage(readImage(backgroundImage), float(canvas.config().width),
+                                    float(canvas.config().height));
     const CanvasRenderScene scene(canvas);
     const RenderView view{0, 0, float(canvas.config().width), float(canvas.config().height)};
     renderer.draw(scene.layers(), view, width, height, canvas.parameters().background);

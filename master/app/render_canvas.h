@@ -15,11 +15,11 @@ namespace npr {
 /// What the renderer draws for a canvas: each layer's records in z order, hidden layers
 /// skipped, inactive layers dimmed when the parameter buffer says so.
 class CanvasRenderScene {
-public:
+  public:
     explicit CanvasRenderScene(const Canvas& canvas);
     std::span<const RenderLayer> layers() const { return layers_; }
 
-private:
+  private:
     std::vector<std::vector<Primitive>> records_;
     std::vector<RenderLayer> layers_;
 };
@@ -30,7 +30,8 @@ using NamedTextures = std::vector<std::pair<std::string, std::filesystem::path>>
 /// given user textures registered after the built-in ones (an unreadable one is logged by
 /// name and replaced by a plain square so the indices after it stay right).
 /// Throws GlError when no OpenGL 4.5 context can be had.
-Image renderCanvasHeadless(const Canvas& canvas, int width, int height, const NamedTextures& strokes = {},
-                           const NamedTextures& images = {}, const std::filesystem::path& backgroundImage = {});
+Image renderCanvasHeadless(const Canvas& canvas, int width, int height,
+                           const NamedTextures& strokes = {}, const NamedTextures& images = {},
+                           const std::filesystem::path& backgroundImage = {});
 
 } // namespace npr

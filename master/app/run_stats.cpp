@@ -21,7 +21,8 @@ void RunStats::addFrame(double stepMs, const ChangeSet& c) {
 
 nlohmann::json RunStats::toJson(const Canvas& canvas) const {
     auto percentile = [](std::vector<double> v, double q) {
-        if (v.empty()) return 0.0;
+        if (v.empty())
+            return 0.0;
         std::sort(v.begin(), v.end());
         return v[size_t(std::min(double(v.size() - 1), q * double(v.size() - 1) + 0.5))];
     };
@@ -32,10 +33,12 @@ nlohmann::json RunStats::toJson(const Canvas& canvas) const {
     for (const auto& layer : canvas.layers()) {
         size_t kinds[kPrimitiveKindCount] = {};
         for (const Primitive& p : layer->primitives.liveRecords())
-            if (p.flags & kPrimitiveAlive) ++kinds[int(p.kind)];
+            if (p.flags & kPrimitiveAlive)
+                ++kinds[int(p.kind)];
         nlohmann::json byKind = nlohmann::json::object();
         for (int k = 0; k < kPrimitiveKindCount; ++k)
-            if (kinds[k]) byKind[toString(PrimitiveKind(k))] = kinds[k];
+            if (kinds[k])
+                byKind[toString(PrimitiveKind(k))] = kinds[k];
         layers.push_back({{"id", layer->id},
                           {"name", layer->name},
                           {"visible", layer->visible},
@@ -46,13 +49,22 @@ nlohmann::json RunStats::toJson(const Canvas& canvas) const {
     const size_t n = stepMs_.size();
     return {
         {"frames", n},
-        {"canvas", {{"width", canvas.config().width}, {"height", canvas.config().height},
-                    {"bufferScale", canvas.config().bufferScale}, {"tiles", canvas.geometry().tileCount()}}},
-        {"stepMs", {{"mean", n ? total / double(n) : 0.0}, {"p50", percentile(stepMs_, 0.5)},
-                    {"p99", percentile(stepMs_, 0.99)}, {"max", percentile(stepMs_, 1.0)}, {"total", total}}},
-        {"dirtyTiles", {{"mean", n ? double(tiles) / double(n) : 0.0},
-                        {"max", dirtyTiles_.empty() ? 0u : *std::max_element(dirtyTiles_.begin(), dirtyTiles_.end())},
-                        {"total", tiles}}},
+        {"canvas",
+         {{"width", canvas.config().width},
+          {"height", canvas.config().height},
+          {"bufferScale", canvas.config().bufferScale},
+          {"tiles", canvas.geometry().tileCount()}}},
+        {"stepMs",
+         {{"mean", n ? total / double(n) : 0.0},
+          {"p50", percentile(stepMs_, 0.5)},
+          {"p99", percentile(stepMs_, 0.99)},
+          {"max", percentile(stepMs_, 1.0)},
+          {"total", total}}},
+        {"dirtyTiles",
+         {{"mean", n ? double(tiles) / double(n) : 0.0},
+          {"max",
+           dirtyTiles_.empty() ? 0u : *std::max_element(dirtyTiles_.begin(), dirtyTiles_.end())},
+          {"total", tiles}}},
         {"visited", visited_},
         {"changes", {{"created", created_}, {"updated", updated_}, {"removed", removed_}}},
         {"primitives", {{"total", primitives}, {"perLayer", layers}}},

@@ -11,14 +11,14 @@
 namespace npr {
 
 class RunStats {
-public:
+  public:
     void addFrame(double stepMs, const ChangeSet& changes);
     /// {"frames", "stepMs": {mean, p50, p99, max, total}, "dirtyTiles": {mean, max, total},
     ///  "visited", "changes": {created, updated, removed}, "primitives": {total, perLayer: [...]},
     ///  "stateHash"}
     nlohmann::json toJson(const Canvas& canvas) const;
 
-private:
+  private:
     std::vector<double> stepMs_;
     std::vector<uint32_t> dirtyTiles_;
     uint64_t visited_ = 0, created_ = 0, updated_ = 0, removed_ = 0;

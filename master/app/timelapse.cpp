@@ -22,9 +22,11 @@ namespace {
 void loadScene(Renderer& renderer, const std::filesystem::path& journal, const Canvas& canvas) {
     std::ifstream in(journal / "scene.json");
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (!j.is_object()) return;
+    if (!j.is_object())
+        return;
     const auto named = [&](const char* key, bool stroke) {
-        if (!j.contains(key) || !j[key].is_array()) return;
+        if (!j.contains(key) || !j[key].is_array())
+            return;
         for (const auto& e : j[key])
             if (e.is_array() && e.size() == 2 && e[0].is_string() && e[1].is_string())
                 renderer.addTextureFile(e[0].get<std::string>(), e[1].get<std::string>(), stroke);
@@ -33,7 +35,8 @@ void loadScene(Renderer& renderer, const std::filesystem::path& journal, const C
     named("images", false);
     if (j.contains("background") && j["background"].is_string()) {
         try {
-            renderer.setBackgroundImage(readImage(j["background"].get<std::string>()), float(canvas.config().width),
+            renderer.setBackgroundImage(readImage(j["background"].get<std::string>()),
+                                        float(canvas.config().width),
                                         float(canvas.config().height));
         } catch (const InputError& e) {
             spdlog::error("{} (no background picture)", e.what());
@@ -45,14 +48,19 @@ void loadScene(Renderer& renderer, const std::filesystem::path& journal, const C
 
 int runTimelapse(const TimelapseOptions& o) {
     try {
-        if (!hasJournal(o.journal)) throw InputError(o.journal, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
+        if (!hasJournal(o.journal))
+            throw InputError(o.journal,
+                             "holds no complete journal checkpoint (is it a wall.journal.dir?)");
         const JournalSpan span = journalSpan(o.journal);
         const uint64_t frames = span.lastFrame - span.firstFrame;
         std::error_code ec;
         std::filesystem::create_directories(o.out, ec);
-        if (ec) throw InputError(o.out, "cannot create the folder: " + ec.message());
-        spdlog::info("time-lapse of {}: frames {} to {}, a picture every {} frame(s) at {}x{} into {}", o.journal.string(), span.firstFrame,
-                     span.lastFrame, o.every, o.width, o.height, o.out.string());
+        if (ec)
+            throw InputError(o.out, "cannot create the folder: " + ec.message());
+        spdlog::info(
+            "time-lapse of {}: frames {} to {}, a picture every {} frame(s) at {}x{} into {}",
+            o.journal.string(), span.firstFrame, span.lastFrame, o.every, o.width, o.height,
+            o.out.string());
         HeadlessEgl context(o.width, o.height);
         Renderer renderer;
         CanvasMirror mirror;
@@ -60,30 +68,37 @@ int runTimelapse(const TimelapseOptions& o) {
         uint64_t pictures = 0, done = 0, nextReport = 1;
         const auto picture = [&](const Canvas& canvas) {
             context.makeCurrent();
-            renderer.draw(mirror.refs(canvas), {0, 0, float(canvas.config().width), float(canvas.config().height)}, o.width, o.height,
-                          canvas.parameters().background);
+            renderer.draw(mirror.refs(canvas),
+                          {0, 0, float(canvas.config().width), float(canvas.config().height)},
+                          o.width, o.height, canvas.parameters().background);
             char name[32];
-            std::snprintf(name, sizeof name, "frame-%06llu.png", static_cast<unsigned long long>(pictures++));
+            std::snprintf(name, sizeof name, "frame-%06llu.png",
+                          static_cast<unsigned long long>(pictures++));
             writeImage(o.out / name, Renderer::readPixels(o.width, o.height));
         };
-        const Resumed r = replayJournal(o.journal, [&](const Canvas& canvas, const ChangeSet& changes) {
-            if (first) {
-                loadScene(renderer, o.journal, canvas);
-                mirror.reset(canvas); // the checkpoint and this first step, whole
-                first = false;
-            } else {
-                mirror.apply(canvas, changes);
-            }
-            ++done;
-            if ((canvas.frame() - span.firstFrame) % o.every == 0) picture(canvas);
-            if (frames && done * 10 >= nextReport * frames) {
-                spdlog::info("time-lapse: {}% ({} of {} frames, {} pictures)", nextReport * 10, done, frames, pictures);
-                ++nextReport;
-            }
-        });
-        if (!first && (r.canvas->frame() - span.firstFrame) % o.every != 0) picture(*r.canvas); // the end, always
-        spdlog::info("time-lapse: {} pictures of {} frames in {} (e.g. ffmpeg -framerate 30 -i {}/frame-%06d.png timelapse.mp4)", pictures,
-                     done, o.out.string(), o.out.string());
+        const Resumed r =
+            replayJournal(o.journal, [&](const Canvas& canvas, const ChangeSet& changes) {
+                if (first) {
+                    loadScene(renderer, o.journal, canvas);
+                    mirror.reset(canvas); // the checkpoint and this first step, whole
+                    first = false;
+                } else {
+                    mirror.apply(canvas, changes);
+                }
+                ++done;
+                if ((canvas.frame() - span.firstFrame) % o.every == 0)
+                    picture(canvas);
+                if (frames && done * 10 >= nextReport * frames) {
+                    spdlog::info("time-lapse: {}% ({} of {} frames, {} pictures)", nextReport * 10,
+                                 done, frames, pictures);
+                    ++nextReport;
+                }
+            });
+        if (!first && (r.canvas->frame() - span.firstFrame) % o.every != 0)
+            picture(*r.canvas); // the end, always
+        spdlog::info("time-lapse: {} pictures of {} frames in {} (e.g. ffmpeg -framerate 30 -i "
+                     "{}/frame-%06d.png timelapse.mp4)",
+                     pictures, done, o.out.string(), o.out.string());
         return 0;
     } catch (const InputError& e) {
         spdlog::error("{}", e.what());

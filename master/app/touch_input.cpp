@@ -7,19 +7,23 @@
 
 namespace npr {
 
-TouchInput::TouchInput(Canvas& canvas, const input::InputConfig& config) : contacts_(canvas), config_(config) {}
+TouchInput::TouchInput(Canvas& canvas, const input::InputConfig& config)
+    : contacts_(canvas), config_(config) {}
 
 void TouchInput::start() {
-    if (!hub_) hub_ = std::make_unique<input::InputHub>(config_);
+    if (!hub_)
+        hub_ = std::make_unique<input::InputHub>(config_);
 }
 
 void TouchInput::fromWindow(const InputMessage& m) {
-    if (!hub_) return; // before the first frame
+    if (!hub_)
+        return; // before the first frame
     ++windowEvents_;
     const auto state = m.state == InputMessage::State::Down ? input::ContactState::Down
                        : m.state == InputMessage::State::Up ? input::ContactState::Up
                                                             : input::ContactState::Move;
-    hub_->pushWindow(input::kWindowTag + (m.node & 0x7f), m.contact, state, {m.x, m.y}, input::monotonicMicros());
+    hub_->pushWindow(input::kWindowTag + (m.node & 0x7f), m.contact, state, {m.x, m.y},
+                     input::monotonicMicros());
 }
 
 uint64_t TouchInput::apply() {
@@ -32,15 +36,18 @@ uint64_t TouchInput::apply() {
         switch (e.state) {
         case input::ContactState::Down:
             ui::routeDown(ui_, contacts_, kSource, e.key, e.position, e.user);
-            if (recorder_) recorder_->contactDown(kSource, e.key, e.position, e.user);
+            if (recorder_)
+                recorder_->contactDown(kSource, e.key, e.position, e.user);
             break;
         case input::ContactState::Move:
             ui::routeMove(ui_, contacts_, kSource, e.key, e.position);
-            if (recorder_) recorder_->contactMove(kSource, e.key, e.position);
+            if (recorder_)
+                recorder_->contactMove(kSource, e.key, e.position);
             break;
         case input::ContactState::Up:
             ui::routeUp(ui_, contacts_, kSource, e.key);
-            if (recorder_) recorder_->contactUp(kSource, e.key);
+            if (recorder_)
+                recorder_->contactUp(kSource, e.key);
             break;
         }
     }
@@ -51,8 +58,15 @@ nlohmann::json TouchInput::statsJson() const {
     nlohmann::json sources = nlohmann::json::array();
     if (hub_)
         for (const auto& s : hub_->stats())
-        sources.push_back({{"name", s.name}, {"frames", s.frames}, {"contacts", s.contacts}, {"failures", s.failures}, {"running", s.running}});
-    return {{"events", applied_}, {"windowEvents", windowEvents_}, {"activeContacts", contacts_.activeContacts()}, {"sources", sources}};
+            sources.push_back({{"name", s.name},
+                               {"frames", s.frames},
+                               {"contacts", s.contacts},
+                               {"failures", s.failures},
+                               {"running", s.running}});
+    return {{"events", applied_},
+            {"windowEvents", windowEvents_},
+            {"activeContacts", contacts_.activeContacts()},
+            {"sources", sources}};
 }
 
 } // namespace npr

@@ -18,7 +18,7 @@ namespace npr {
 class Canvas;
 
 class TouchInput {
-public:
+  public:
     static constexpr int kSource = 2; ///< the journal's source number for these contacts
 
     TouchInput(Canvas& canvas, const input::InputConfig& config);
@@ -38,7 +38,7 @@ public:
     void setInterface(ui::Interface* ui) { ui_ = ui; }
     nlohmann::json statsJson() const;
 
-private:
+  private:
     ContactTools contacts_;
     input::InputConfig config_;
     std::unique_ptr<input::InputHub> hub_;
@@ -49,6 +49,8 @@ private:
 };
 
 /// The earlier of two stamps, 0 meaning none.
-inline uint64_t oldest(uint64_t a, uint64_t b) { return !a ? b : !b ? a : std::min(a, b); }
+inline uint64_t oldest(uint64_t a, uint64_t b) {
+    return !a ? b : !b ? a : std::min(a, b);
+}
 
 } // namespace npr

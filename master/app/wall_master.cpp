@@ -30,7 +30,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 volatile std::sig_atomic_t gStop = 0;
-void onSignal(int) { gStop = 1; }
+void onSignal(int) {
+    gStop = 1;
+}
 
 /// What the wall starts from: a resumed journal, a session, or the config's fresh canvas.
 struct WallStart {
@@ -42,28 +44,35 @@ struct WallStart {
     std::string sceneJson; ///< as the nodes receive it
 };
 
-std::string sizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+std::string sizeText(int w, int h) {
+    return std::to_string(w) + "x" + std::to_string(h);
+}
 
-void resumeCanvas(WallStart& s, const WallMasterOptions& o, const WallConfig& wall, const DesktopConfig& desktop) {
+void resumeCanvas(WallStart& s, const WallMasterOptions& o, const WallConfig& wall,
+                  const DesktopConfig& desktop) {
     s.resumed = std::make_unique<Resumed>(resumeJournal(o.resume, desktop.undoOptions));
     const CanvasConfig& c = s.resumed->canvas->config();
     if (c.width != wall.canvasWidth || c.height != wall.canvasHeight)
-        throw InputError(o.resume, "its canvas does not match the wall's " + sizeText(wall.canvasWidth, wall.canvasHeight));
+        throw InputError(o.resume, "its canvas does not match the wall's " +
+                                       sizeText(wall.canvasWidth, wall.canvasHeight));
     s.canvas = std::move(s.resumed->canvas);
     s.sceneJson = s.resumed->scene;
-    s.scene = sceneFromJson(s.sceneJson); // the journal's textures: the master window shows them too
-    spdlog::info("resumed {} at frame {}: checkpoint of frame {} and {} journaled frame(s) replayed ({} input(s) after "
+    s.scene =
+        sceneFromJson(s.sceneJson); // the journal's textures: the master window shows them too
+    spdlog::info("resumed {} at frame {}: checkpoint of frame {} and {} journaled frame(s) "
+                 "replayed ({} input(s) after "
                  "the last step dropped), state {:016x}",
-                 o.resume.string(), s.canvas->frame(), s.resumed->checkpointFrame, s.resumed->replayedFrames,
-                 s.resumed->droppedEvents, s.canvas->stateHash());
+                 o.resume.string(), s.canvas->frame(), s.resumed->checkpointFrame,
+                 s.resumed->replayedFrames, s.resumed->droppedEvents, s.canvas->stateHash());
 }
 
 void sessionCanvas(WallStart& s, const WallMasterOptions& o, const WallConfig& wall) {
     s.session = std::make_unique<Session>(loadSession(o.session));
     const CanvasConfig& c = s.session->canvas;
     if (c.width != wall.canvasWidth || c.height != wall.canvasHeight)
-        throw InputError(o.session, "its canvas is " + sizeText(c.width, c.height) + " but the wall " + o.config.string() +
-                                        " tiles a " + sizeText(wall.canvasWidth, wall.canvasHeight) + " canvas");
+        throw InputError(o.session, "its canvas is " + sizeText(c.width, c.height) +
+                                        " but the wall " + o.config.string() + " tiles a " +
+                                        sizeText(wall.canvasWidth, wall.canvasHeight) + " canvas");
     s.canvas = std::make_unique<Canvas>(c);
     s.runner = std::make_unique<SessionRunner>(*s.session, *s.canvas);
     s.scene = {s.session->strokeTextures, s.session->imageTextures, s.session->backgroundImage};
@@ -75,15 +84,20 @@ void freshCanvas(WallStart& s, const DesktopConfig& desktop) {
     defaults.size = 28;
     s.canvas->addLayer("layer 1", defaults);
     if (!desktop.sourceImage.empty())
-        loadSourceImage(desktop.sourceImage, s.canvas->activeStack(), SourceImageOptions{desktop.sourceBlur});
+        loadSourceImage(desktop.sourceImage, s.canvas->activeStack(),
+                        SourceImageOptions{desktop.sourceBlur});
     s.scene = {desktop.strokeTextures, {}, desktop.backgroundImage};
 }
 
-WallStart startCanvas(const WallMasterOptions& o, const WallConfig& wall, const DesktopConfig& desktop) {
+WallStart startCanvas(const WallMasterOptions& o, const WallConfig& wall,
+                      const DesktopConfig& desktop) {
     WallStart s;
-    if (!o.resume.empty()) resumeCanvas(s, o, wall, desktop);
-    else if (!o.session.empty()) sessionCanvas(s, o, wall);
-    else freshCanvas(s, desktop);
+    if (!o.resume.empty())
+        resumeCanvas(s, o, wall, desktop);
+    else if (!o.session.empty())
+        sessionCanvas(s, o, wall);
+    else
+        freshCanvas(s, desktop);
     if (!s.resumed) {
         s.sceneJson = sceneToJson(s.scene);
         s.canvas->step();
@@ -96,18 +110,24 @@ WallStart startCanvas(const WallMasterOptions& o, const WallConfig& wall, const 
 /// none), so it plays the same under any config. The menu offers the scene's textures after
 /// the built-in ones.
 ui::InterfaceState startInterface(const WallStart& s, const MasterConfig& config) {
-    if (s.resumed) return s.resumed->interface;
-    ui::InterfaceState ui = s.session ? (s.session->hasInterface ? s.session->interface : ui::InterfaceState{})
-                                      : config.interface;
+    if (s.resumed)
+        return s.resumed->interface;
+    ui::InterfaceState ui =
+        s.session ? (s.session->hasInterface ? s.session->interface : ui::InterfaceState{})
+                  : config.interface;
     for (const auto& [name, file] : s.scene.strokes)
-        if (ui.strokeTextures.size() < 8) ui.strokeTextures.push_back(name);
+        if (ui.strokeTextures.size() < 8)
+            ui.strokeTextures.push_back(name);
     for (const auto& [name, file] : s.scene.images)
-        if (ui.imageTextures.size() < 8) ui.imageTextures.push_back(name);
+        if (ui.imageTextures.size() < 8)
+            ui.imageTextures.push_back(name);
     return ui;
 }
 
-std::unique_ptr<MasterView> openView(const WallMasterOptions& o, const DesktopConfig& desktop, WallStart& s, bool mouse) {
-    if (o.headless || !GlfwWindow::displayAvailable()) return nullptr;
+std::unique_ptr<MasterView> openView(const WallMasterOptions& o, const DesktopConfig& desktop,
+                                     WallStart& s, bool mouse) {
+    if (o.headless || !GlfwWindow::displayAvailable())
+        return nullptr;
     try {
         return std::make_unique<MasterView>(desktop, *s.canvas, s.scene, mouse);
     } catch (const GlError& e) {
@@ -125,9 +145,11 @@ void keepEarlierJournal(const fs::path& dir) {
     kept += std::string("-") + stamp;
     std::error_code ec;
     fs::rename(dir, kept, ec);
-    if (ec) throw InputError(dir, "holds an earlier run's journal that cannot be moved aside: " + ec.message());
-    spdlog::warn("{} held an earlier run's journal: kept as {} (resume it with --resume {})", dir.string(), kept.string(),
-                 kept.string());
+    if (ec)
+        throw InputError(dir, "holds an earlier run's journal that cannot be moved aside: " +
+                                  ec.message());
+    spdlog::warn("{} held an earlier run's journal: kept as {} (resume it with --resume {})",
+                 dir.string(), kept.string(), kept.string());
 }
 
 /// Every input source of the canvas, wired to the interface and, when there is one, the journal.
@@ -137,29 +159,40 @@ struct WallInputs {
     TouchInput& touch;
 };
 
-std::unique_ptr<Journal> openJournal(const WallMasterOptions& o, const WallConfig& wall, WallInputs in,
-                                     ui::Interface& interface) {
+std::unique_ptr<Journal> openJournal(const WallMasterOptions& o, const WallConfig& wall,
+                                     WallInputs in, ui::Interface& interface) {
     const fs::path dir = !o.resume.empty() ? o.resume : wall.journalDir;
-    if (dir.empty()) return nullptr;
-    if (o.resume.empty() && hasJournal(dir)) keepEarlierJournal(dir);
+    if (dir.empty())
+        return nullptr;
+    if (o.resume.empty() && hasJournal(dir))
+        keepEarlierJournal(dir);
     std::map<int, const ContactTools*> sources;
-    if (in.start.runner) sources[0] = &in.start.runner->contacts();
-    if (in.view) sources[MasterView::kMouseSource] = &in.view->contacts();
+    if (in.start.runner)
+        sources[0] = &in.start.runner->contacts();
+    if (in.view)
+        sources[MasterView::kMouseSource] = &in.view->contacts();
     sources[TouchInput::kSource] = &in.touch.contacts();
-    auto journal = std::make_unique<Journal>(dir, wall.checkpointSeconds, *in.start.canvas, sources, in.start.sceneJson,
-                                             &interface, wall.journalKeepHistory);
-    if (in.start.runner) in.start.runner->setRecorder(journal.get(), 0);
-    if (in.view) in.view->setRecorder(journal.get());
+    auto journal =
+        std::make_unique<Journal>(dir, wall.checkpointSeconds, *in.start.canvas, sources,
+                                  in.start.sceneJson, &interface, wall.journalKeepHistory);
+    if (in.start.runner)
+        in.start.runner->setRecorder(journal.get(), 0);
+    if (in.view)
+        in.view->setRecorder(journal.get());
     in.touch.setRecorder(journal.get());
-    spdlog::info("journal in {} (checkpoint every {} s); after a crash: npr-master --config {} --resume {}", dir.string(),
-                 wall.checkpointSeconds, o.config.string(), dir.string());
+    spdlog::info(
+        "journal in {} (checkpoint every {} s); after a crash: npr-master --config {} --resume {}",
+        dir.string(), wall.checkpointSeconds, o.config.string(), dir.string());
     return journal;
 }
 
 /// Lets the tiles join first (each is in the barrier once it has drawn the snapshot).
-void waitForTiles(WallBroadcaster& broadcaster, const Canvas& canvas, const WallConfig& wall, double seconds) {
-    if (seconds <= 0) return;
-    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+void waitForTiles(WallBroadcaster& broadcaster, const Canvas& canvas, const WallConfig& wall,
+                  double seconds) {
+    if (seconds <= 0)
+        return;
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(seconds));
     while (Clock::now() < until && broadcaster.readyNodes() < wall.tiles.size())
         broadcaster.serve(canvas, std::min(until, Clock::now() + std::chrono::milliseconds(50)));
     spdlog::info("{} of {} tile(s) ready", broadcaster.readyNodes(), wall.tiles.size());
@@ -190,77 +223,98 @@ struct WallFrames {
         uint64_t inputMicros = 0;
         if (in.view) {
             in.view->pollEvents();
-            if (in.view->closed()) return false;
+            if (in.view->closed())
+                return false;
             inputMicros = in.view->takeInputMicros();
         }
-        if (in.start.runner) in.start.runner->applyFrame(f);
+        if (in.start.runner)
+            in.start.runner->applyFrame(f);
         inputMicros = oldest(inputMicros, in.touch.apply());
         publishOverlay();
         Canvas& canvas = *in.start.canvas;
         const ChangeSet& changes = canvas.step();
         broadcaster.logState(canvas);
-        if (journal) journal->stepped(canvas); // before it is published: what the wall shows survives a crash
+        if (journal)
+            journal->stepped(
+                canvas); // before it is published: what the wall shows survives a crash
         broadcaster.frame(canvas, changes, inputMicros);
-        if (in.view) in.view->show(changes, broadcaster.liveNodes());
+        if (in.view)
+            in.view->show(changes, broadcaster.liveNodes());
         return true;
     }
 
     /// Runs `frames` frames (0: until stopped) at the wall's rate; returns how many ran.
     uint64_t run(uint64_t frames, const WallConfig& wall) {
-        const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / wall.rate));
-        const uint64_t progressEvery = frames ? std::max<uint64_t>(1, frames / 10) : uint64_t(wall.rate * 10);
+        const auto period = std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(1.0 / wall.rate));
+        const uint64_t progressEvery =
+            frames ? std::max<uint64_t>(1, frames / 10) : uint64_t(wall.rate * 10);
         auto next = Clock::now();
         uint64_t f = 0;
         for (; (frames == 0 || f < frames) && !gStop; ++f) {
-            if (!frame(f)) break;
+            if (!frame(f))
+                break;
             next += period;
-            if (next < Clock::now()) next = Clock::now(); // behind: no catch-up burst
+            if (next < Clock::now())
+                next = Clock::now(); // behind: no catch-up burst
             broadcaster.serve(*in.start.canvas, next);
             if ((f + 1) % progressEvery == 0)
                 spdlog::info("frame {} of {}: {} node(s) live", f + 1,
-                             frames ? std::to_string(frames) : std::string("an open run"), broadcaster.liveNodes());
+                             frames ? std::to_string(frames) : std::string("an open run"),
+                             broadcaster.liveNodes());
         }
         return f;
     }
 };
 
 /// After the last frame: bye to the nodes, the document and the stats.
-void finishWall(const WallMasterOptions& o, WallBroadcaster& broadcaster, const Canvas& canvas, const TouchInput& touch,
-                uint64_t frames) {
+void finishWall(const WallMasterOptions& o, WallBroadcaster& broadcaster, const Canvas& canvas,
+                const TouchInput& touch, uint64_t frames) {
     broadcaster.bye(canvas);
-    if (!o.save.empty()) saveDocument(canvas, o.save);
+    if (!o.save.empty())
+        saveDocument(canvas, o.save);
     nlohmann::json stats = broadcaster.stats();
     stats["input"] = touch.statsJson();
     if (!o.statsJson.empty()) {
         std::ofstream out(o.statsJson, std::ios::trunc);
         out << stats.dump(2) << "\n";
-        if (!out) throw InputError(o.statsJson, "cannot write the stats file");
+        if (!out)
+            throw InputError(o.statsJson, "cannot write the stats file");
     }
-    spdlog::info("wall master done: {} frames, {} barrier timeouts, {} snapshots, {:.1f} KB on the wire", frames,
-                 stats["barrierTimeouts"].get<uint64_t>(), stats["snapshots"].get<uint64_t>(),
-                 double(stats["wireBytes"].get<uint64_t>()) / 1e3);
+    spdlog::info(
+        "wall master done: {} frames, {} barrier timeouts, {} snapshots, {:.1f} KB on the wire",
+        frames, stats["barrierTimeouts"].get<uint64_t>(), stats["snapshots"].get<uint64_t>(),
+        double(stats["wireBytes"].get<uint64_t>()) / 1e3);
 }
 
 int runWall(const MasterConfig& config, const WallMasterOptions& o) {
     const WallConfig& wall = config.wall;
-    if (!wall.hasWall()) throw InputError(o.config, "has no wall section");
+    if (!wall.hasWall())
+        throw InputError(o.config, "has no wall section");
     const DesktopConfig& desktop = config.desktop;
     const input::InputConfig& inputConfig = config.input;
     WallStart start = startCanvas(o, wall, desktop);
     Canvas& canvas = *start.canvas;
     ui::Interface interface(canvas, startInterface(start, config));
-    if (desktop.undo) canvas.enableUndo(desktop.undoOptions); // after a resume it starts empty
-    if (start.runner) start.runner->setInterface(&interface);
+    if (desktop.undo)
+        canvas.enableUndo(desktop.undoOptions); // after a resume it starts empty
+    if (start.runner)
+        start.runner->setInterface(&interface);
     const std::unique_ptr<MasterView> view = openView(o, desktop, start, inputConfig.windows);
     WallBroadcaster broadcaster(wall, {start.sceneJson, o.hashLog});
     broadcaster.reset(canvas);
     broadcaster.logState(canvas); // the hash log starts with the state the wall starts from
-    if (view && start.resumed) view->contacts().restore(start.resumed->contacts[MasterView::kMouseSource]);
-    if (view) view->setInterface(&interface);
-    TouchInput touch(canvas, inputConfig); // the config's sources, and the mouse in the tiles' windows
-    if (start.resumed) touch.contacts().restore(start.resumed->contacts[TouchInput::kSource]);
+    if (view && start.resumed)
+        view->contacts().restore(start.resumed->contacts[MasterView::kMouseSource]);
+    if (view)
+        view->setInterface(&interface);
+    TouchInput touch(canvas,
+                     inputConfig); // the config's sources, and the mouse in the tiles' windows
+    if (start.resumed)
+        touch.contacts().restore(start.resumed->contacts[TouchInput::kSource]);
     touch.setInterface(&interface);
-    if (inputConfig.windows) broadcaster.setInputHandler([&touch](const InputMessage& m) { touch.fromWindow(m); });
+    if (inputConfig.windows)
+        broadcaster.setInputHandler([&touch](const InputMessage& m) { touch.fromWindow(m); });
     const WallInputs inputs{start, view.get(), touch};
     const std::unique_ptr<Journal> journal = openJournal(o, wall, inputs, interface);
     const uint64_t frames = o.frames ? o.frames : (start.session ? start.session->length : 0);

@@ -23,13 +23,13 @@
 namespace npr {
 
 struct BroadcastOptions {
-    std::string scene;                ///< JSON the nodes load (textures, background)
-    std::filesystem::path hashLog;    ///< "frame hash" per frame, for tests (empty: none)
-    int hashEvery = 30;               ///< frames between state hashes carried in deltas (0: never)
+    std::string scene;             ///< JSON the nodes load (textures, background)
+    std::filesystem::path hashLog; ///< "frame hash" per frame, for tests (empty: none)
+    int hashEvery = 30;            ///< frames between state hashes carried in deltas (0: never)
 };
 
 class WallBroadcaster {
-public:
+  public:
     WallBroadcaster(const WallConfig& config, BroadcastOptions options);
     ~WallBroadcaster();
 
@@ -57,11 +57,11 @@ public:
     size_t readyNodes() const;
     nlohmann::json stats() const;
 
-private:
+  private:
     struct Node {
         uint32_t tile = 0;
         std::chrono::steady_clock::time_point lastSeen;
-        uint64_t ready = 0;   ///< last frame it was ready with
+        uint64_t ready = 0; ///< last frame it was ready with
         bool hasReady = false;
         bool degraded = false;
         bool live = true;
@@ -71,14 +71,16 @@ private:
     void handle(const Canvas& canvas, const MasterTransport::Incoming& in);
     /// handle's parts, one per message type: false when the message is dropped (`error` then
     /// says why when its decoding failed).
-    bool handleHello(const MasterTransport::Incoming& in, Node& node, bool known, std::string& error);
-    bool handleSnapshotRequest(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
-                               std::string& error);
+    bool handleHello(const MasterTransport::Incoming& in, Node& node, bool known,
+                     std::string& error);
+    bool handleSnapshotRequest(const Canvas& canvas, const MasterTransport::Incoming& in,
+                               Node& node, std::string& error);
     bool handleReady(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
                      std::string& error);
     bool handleHeartbeat(const MasterTransport::Incoming& in, Node& node, bool returning,
                          std::string& error);
-    bool handleStats(const MasterTransport::Incoming& in, Node& node, bool known, std::string& error);
+    bool handleStats(const MasterTransport::Incoming& in, Node& node, bool known,
+                     std::string& error);
     bool handleInput(const MasterTransport::Incoming& in, bool known, std::string& error);
     /// A node's [frame, microseconds] pairs into presentLatency_ (the worst tile per frame).
     void addPresentLatency(const nlohmann::json& pairs);

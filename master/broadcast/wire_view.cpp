@@ -12,17 +12,20 @@ std::vector<WireLayer> wireLayers(const Canvas& canvas) {
     const ParameterBuffer& p = canvas.parameters();
     for (const auto& l : canvas.layers()) {
         const bool active = canvas.hasActiveLayer() && canvas.activeLayer().id == l->id;
-        out.push_back({l->id, l->visible, p.dimInactiveLayers && !active ? p.inactiveLayerOpacity : 1.0f});
+        out.push_back(
+            {l->id, l->visible, p.dimInactiveLayers && !active ? p.inactiveLayerOpacity : 1.0f});
     }
     return out;
 }
 
 std::array<float, 3> background(const Canvas& canvas) {
-    const glm::vec3 b = glm::clamp(canvas.parameters().background, glm::vec3(0.0f), glm::vec3(1.0f));
+    const glm::vec3 b =
+        glm::clamp(canvas.parameters().background, glm::vec3(0.0f), glm::vec3(1.0f));
     return {b.x, b.y, b.z};
 }
 
-DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t session, uint64_t stateHash) {
+DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t session,
+                              uint64_t stateHash) {
     DeltaView d;
     d.session = session;
     d.frame = canvas.frame();
@@ -50,12 +53,14 @@ DeltaView DeltaBuilder::build(const Canvas& canvas, const ChangeSet& c, uint32_t
 }
 
 void DeltaBuilder::setOverlay(const std::vector<uint8_t>& overlay) {
-    if (overlay == overlay_) return;
+    if (overlay == overlay_)
+        return;
     overlay_ = overlay;
     overlayChanged_ = true;
 }
 
-Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene, std::span<const uint8_t> overlay) {
+Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene,
+                      std::span<const uint8_t> overlay) {
     Snapshot s;
     s.session = session;
     s.frame = canvas.frame();
@@ -68,7 +73,8 @@ Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene,
     s.overlay.assign(overlay.begin(), overlay.end());
     for (const auto& l : canvas.layers()) {
         std::vector<Primitive> records = l->primitives.liveRecords();
-        for (Primitive& p : records) p = wire::quantize(p);
+        for (Primitive& p : records)
+            p = wire::quantize(p);
         s.records.push_back(std::move(records));
     }
     return s;
@@ -79,7 +85,8 @@ uint64_t replicatedHash(const Canvas& canvas) {
     const std::vector<uint8_t> parameters = canvas.parameters().serialize();
     ReplicatedHasher h(canvas.frame(), layers, background(canvas), parameters);
     for (const auto& l : canvas.layers()) {
-        for (const Primitive& p : l->primitives.liveRecords()) h.addRecord(wire::quantize(p));
+        for (const Primitive& p : l->primitives.liveRecords())
+            h.addRecord(wire::quantize(p));
         h.endLayer();
     }
     return h.digest();

@@ -21,14 +21,15 @@ std::array<float, 3> background(const Canvas& canvas);
 /// Builds delta frames from step results, keeping the layer list and parameter bytes it
 /// points into.
 class DeltaBuilder {
-public:
+  public:
     /// The delta of the step that just ran (canvas.frame() is its frame number).
-    DeltaView build(const Canvas& canvas, const ChangeSet& changes, uint32_t session, uint64_t stateHash = 0);
+    DeltaView build(const Canvas& canvas, const ChangeSet& changes, uint32_t session,
+                    uint64_t stateHash = 0);
     /// The overlay now; the next delta carries it when it changed since the last one sent.
     void setOverlay(const std::vector<uint8_t>& overlay);
     const std::vector<uint8_t>& overlay() const { return overlay_; }
 
-private:
+  private:
     std::vector<WireLayer> layers_;
     std::vector<uint8_t> parameters_;
     std::vector<uint8_t> overlay_;
@@ -36,7 +37,8 @@ private:
 };
 
 /// The whole replicated state now (between steps: nothing may be pending).
-Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene, std::span<const uint8_t> overlay = {});
+Snapshot makeSnapshot(const Canvas& canvas, uint32_t session, std::string scene,
+                      std::span<const uint8_t> overlay = {});
 
 /// What a replica that applied every delta so far hashes to.
 uint64_t replicatedHash(const Canvas& canvas);

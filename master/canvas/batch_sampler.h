@@ -19,8 +19,8 @@ struct SampledFields {
     float* shape;
     uint32_t* rgba;
 };
-void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults, const Primitive* primitives,
-                 uint32_t count, const SampledFields& out);
+void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
+                 const Primitive* primitives, uint32_t count, const SampledFields& out);
 
 /// The instantaneous buffers at each primitive, sampled in the same pass.
 struct InstantFields {
@@ -31,7 +31,8 @@ struct InstantFields {
 /// sampleBatch that also samples the erase and motion buffers (for tiles where they were
 /// written). The persistent fields are read at the primitives' current places; the step
 /// resamples the few that move.
-void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults, const Primitive* primitives,
-                 uint32_t count, const SampledFields& out, const InstantFields& instant);
+void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
+                 const Primitive* primitives, uint32_t count, const SampledFields& out,
+                 const InstantFields& instant);
 
 } // namespace npr

@@ -1,4 +1,5 @@
-// Buffer<T>: one interaction buffer, a 2D grid over the canvas with bilinear sampling and dirty tiles.
+// Buffer<T>: one interaction buffer, a 2D grid over the canvas with bilinear sampling and dirty
+// tiles.
 #pragma once
 
 #include <glm/vec2.hpp>
@@ -64,7 +65,8 @@ struct BilinearTaps {
         const int x1 = std::min(x0 + 1, g.width - 1), y1 = std::min(y0 + 1, g.height - 1);
         const float fx = u - float(x0), fy = v - float(y0);
         BilinearTaps t;
-        const uint32_t row0 = uint32_t(y0) * uint32_t(g.width), row1 = uint32_t(y1) * uint32_t(g.width);
+        const uint32_t row0 = uint32_t(y0) * uint32_t(g.width),
+                       row1 = uint32_t(y1) * uint32_t(g.width);
         t.i00 = row0 + uint32_t(x0);
         t.i10 = row0 + uint32_t(x1);
         t.i01 = row1 + uint32_t(x0);
@@ -86,7 +88,7 @@ template <class T> struct TileLog {
 };
 
 template <class T> class Buffer {
-public:
+  public:
     using value_type = T;
 
     explicit Buffer(const BufferGeometry& geometry, T fillValue = T(0))
@@ -98,7 +100,9 @@ public:
     int height() const { return geometry_.height; }
 
     T& at(int x, int y) { return cells_[size_t(y) * size_t(geometry_.width) + size_t(x)]; }
-    const T& at(int x, int y) const { return cells_[size_t(y) * size_t(geometry_.width) + size_t(x)]; }
+    const T& at(int x, int y) const {
+        return cells_[size_t(y) * size_t(geometry_.width) + size_t(x)];
+    }
     T* row(int y) { return cells_.data() + size_t(y) * size_t(geometry_.width); }
     std::span<T> cells() { return cells_; }
     std::span<const T> cells() const { return cells_; }
@@ -113,7 +117,8 @@ public:
     /// Marks the tiles holding cells [x0, x1] x [y0, y1] (inclusive) dirty, grown by one cell:
     /// a primitive near a tile edge samples the neighbouring tile's cells bilinearly.
     void markDirtyCells(int x0, int y0, int x1, int y1) {
-        const int tx0 = std::max(0, (x0 - 1) / kTileCells), ty0 = std::max(0, (y0 - 1) / kTileCells);
+        const int tx0 = std::max(0, (x0 - 1) / kTileCells),
+                  ty0 = std::max(0, (y0 - 1) / kTileCells);
         const int tx1 = std::min(geometry_.tilesX - 1, (x1 + 1) / kTileCells);
         const int ty1 = std::min(geometry_.tilesY - 1, (y1 + 1) / kTileCells);
         for (int ty = ty0; ty <= ty1; ++ty)
@@ -130,20 +135,25 @@ public:
         const int x0 = tx * kTileCells, x1 = std::min(geometry_.width, x0 + kTileCells + 1);
         const int y0 = ty * kTileCells, y1 = std::min(geometry_.height, y0 + kTileCells + 1);
         for (int y = y0; y < y1; ++y) {
-            const char* begin = reinterpret_cast<const char*>(cells_.data() + size_t(y) * size_t(geometry_.width) + size_t(x0));
-            const char* end = reinterpret_cast<const char*>(cells_.data() + size_t(y) * size_t(geometry_.width) + size_t(x1));
-            for (const char* p = begin; p < end; p += 64) __builtin_prefetch(p, 0, 3);
+            const char* begin = reinterpret_cast<const char*>(
+                cells_.data() + size_t(y) * size_t(geometry_.width) + size_t(x0));
+            const char* end = reinterpret_cast<const char*>(
+                cells_.data() + size_t(y) * size_t(geometry_.width) + size_t(x1));
+            for (const char* p = begin; p < end; p += 64)
+                __builtin_prefetch(p, 0, 3);
         }
     }
     /// Zeroes one tile's cells and clears its flag (instantaneous buffers, after a step).
     void zeroTile(int tile) {
         uint8_t& d = dirty_[size_t(tile)];
-        if (!d) return;
+        if (!d)
+            return;
         d = 0;
         const int tx = tile % geometry_.tilesX, ty = tile / geometry_.tilesX;
         const int x0 = tx * kTileCells, x1 = std::min(geometry_.width, x0 + kTileCells);
         const int y0 = ty * kTileCells, y1 = std::min(geometry_.height, y0 + kTileCells);
-        for (int y = y0; y < y1; ++y) std::fill(row(y) + x0, row(y) + x1, T(0));
+        for (int y = y0; y < y1; ++y)
+            std::fill(row(y) + x0, row(y) + x1, T(0));
     }
     bool tileDirty(int tile) const { return dirty_[size_t(tile)] != 0; }
     void markTileDirty(int tile) { dirty_[size_t(tile)] = 1; }
@@ -153,7 +163,8 @@ public:
     /// For instantaneous buffers: zero the cells of every dirty tile, then clear the flags.
     /// Cost follows what was written, not the buffer's size.
     void zeroDirtyTiles() {
-        for (int t = 0; t < geometry_.tileCount(); ++t) zeroTile(t);
+        for (int t = 0; t < geometry_.tileCount(); ++t)
+            zeroTile(t);
     }
     void fill(T value) {
         beforeWrite(0, 0, geometry_.width - 1, geometry_.height - 1);
@@ -164,22 +175,28 @@ public:
     /// Undo: from now on every tile written is first copied into `log` (nullptr: no more).
     void setTileLog(TileLog<T>* log) {
         log_ = log;
-        if (log_) log_->saved.assign(size_t(geometry_.tileCount()), 0);
+        if (log_)
+            log_->saved.assign(size_t(geometry_.tileCount()), 0);
     }
     /// Called by every writer before it writes cells [x0, x1] x [y0, y1]: one branch when no
     /// log is attached, a tile copy the first time a tile is written when one is.
     void beforeWrite(int x0, int y0, int x1, int y1) {
-        if (!log_) [[likely]] return;
-        const int tx0 = std::max(0, x0) / kTileCells, tx1 = std::min(geometry_.width - 1, x1) / kTileCells;
-        const int ty0 = std::max(0, y0) / kTileCells, ty1 = std::min(geometry_.height - 1, y1) / kTileCells;
+        if (!log_) [[likely]]
+            return;
+        const int tx0 = std::max(0, x0) / kTileCells,
+                  tx1 = std::min(geometry_.width - 1, x1) / kTileCells;
+        const int ty0 = std::max(0, y0) / kTileCells,
+                  ty1 = std::min(geometry_.height - 1, y1) / kTileCells;
         for (int ty = ty0; ty <= ty1; ++ty)
             for (int tx = tx0; tx <= tx1; ++tx) {
                 const int t = ty * geometry_.tilesX + tx;
-                if (log_->saved[size_t(t)]) continue;
+                if (log_->saved[size_t(t)])
+                    continue;
                 log_->saved[size_t(t)] = 1;
                 log_->tiles.push_back(t);
                 log_->before.resize(log_->before.size() + size_t(kTileCells * kTileCells));
-                copyTile(t, log_->before.data() + log_->before.size() - size_t(kTileCells * kTileCells));
+                copyTile(t, log_->before.data() + log_->before.size() -
+                                size_t(kTileCells * kTileCells));
             }
     }
     /// A tile's cells into / from kTileCells * kTileCells values (edge tiles: the rest unused).
@@ -187,16 +204,20 @@ public:
         const int tx = tile % geometry_.tilesX, ty = tile / geometry_.tilesX;
         const int x0 = tx * kTileCells, w = std::min(geometry_.width, x0 + kTileCells) - x0;
         const int y0 = ty * kTileCells, h = std::min(geometry_.height, y0 + kTileCells) - y0;
-        for (int y = 0; y < h; ++y) std::copy_n(cells_.data() + size_t(y0 + y) * size_t(geometry_.width) + size_t(x0), w, out + y * kTileCells);
+        for (int y = 0; y < h; ++y)
+            std::copy_n(cells_.data() + size_t(y0 + y) * size_t(geometry_.width) + size_t(x0), w,
+                        out + y * kTileCells);
     }
     void writeTile(int tile, const T* in) {
         const int tx = tile % geometry_.tilesX, ty = tile / geometry_.tilesX;
         const int x0 = tx * kTileCells, w = std::min(geometry_.width, x0 + kTileCells) - x0;
         const int y0 = ty * kTileCells, h = std::min(geometry_.height, y0 + kTileCells) - y0;
-        for (int y = 0; y < h; ++y) std::copy_n(in + y * kTileCells, w, cells_.data() + size_t(y0 + y) * size_t(geometry_.width) + size_t(x0));
+        for (int y = 0; y < h; ++y)
+            std::copy_n(in + y * kTileCells, w,
+                        cells_.data() + size_t(y0 + y) * size_t(geometry_.width) + size_t(x0));
     }
 
-private:
+  private:
     BufferGeometry geometry_;
     std::vector<T> cells_;
     std::vector<uint8_t> dirty_;

@@ -9,17 +9,17 @@ namespace npr {
 
 /// Values a new layer's persistent buffers start with.
 struct LayerDefaults {
-    glm::vec3 colour{0.0f};       ///< RYB; (0,0,0) is white paper
-    float size = 16.0f;           ///< canvas pixels
-    glm::vec2 orientation{1, 0};  ///< unit vector
+    glm::vec3 colour{0.0f};      ///< RYB; (0,0,0) is white paper
+    float size = 16.0f;          ///< canvas pixels
+    glm::vec2 orientation{1, 0}; ///< unit vector
     float shape = 0.5f;
-    float opacity = 1.0f;         ///< alpha of the layer's primitives
-    float angleJitter = 0.0f;     ///< radians, each primitive turned by +-this (hash of its id)
-    float sizeJitter = 0.0f;      ///< fraction, each primitive scaled by 1 +- this
+    float opacity = 1.0f;     ///< alpha of the layer's primitives
+    float angleJitter = 0.0f; ///< radians, each primitive turned by +-this (hash of its id)
+    float sizeJitter = 0.0f;  ///< fraction, each primitive scaled by 1 +- this
 };
 
 class BufferStack {
-public:
+  public:
     /// Persistent buffers keep their values; instantaneous ones are zeroed after every step.
     explicit BufferStack(const BufferGeometry& geometry, const LayerDefaults& defaults = {});
 
@@ -57,7 +57,7 @@ public:
     /// Hash of the persistent contents (instantaneous ones are zero between steps).
     uint64_t contentHash() const;
 
-private:
+  private:
     BufferGeometry geometry_;
 };
 

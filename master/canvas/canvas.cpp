@@ -27,18 +27,21 @@ std::filesystem::path makeSpillDir() {
 
 std::string validateCanvasConfig(const CanvasConfig& c) {
     if (c.width <= 0 || c.height <= 0 || c.width > 32768 || c.height > 32768)
-        return "size " + std::to_string(c.width) + "x" + std::to_string(c.height) + " is outside 1..32768";
+        return "size " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+               " is outside 1..32768";
     if (c.bufferScale != 1.0f && c.bufferScale != 0.5f && c.bufferScale != 0.25f)
         return "buffer scale must be 1, 0.5 or 0.25";
     // One layer's buffer stack takes 40 bytes a cell; 2^26 cells (2.5 GiB) is the ceiling.
     const double cells = double(c.width) * c.height * c.bufferScale * c.bufferScale;
     if (cells > double(1 << 26))
-        return "buffers of " + std::to_string(size_t(cells)) + " cells exceed the limit of 67108864 (lower the size or bufferScale)";
+        return "buffers of " + std::to_string(size_t(cells)) +
+               " cells exceed the limit of 67108864 (lower the size or bufferScale)";
     return {};
 }
 
 Canvas::Canvas(const CanvasConfig& config)
-    : config_(config), geometry_(BufferGeometry::make(config.width, config.height, config.bufferScale)) {
+    : config_(config),
+      geometry_(BufferGeometry::make(config.width, config.height, config.bufferScale)) {
     if (const std::string problem = validateCanvasConfig(config); !problem.empty())
         throw CanvasError("canvas: " + problem);
     if (config.spillDir.empty()) {
@@ -54,13 +57,16 @@ Canvas::Canvas(const CanvasConfig& config)
 Canvas::~Canvas() {
     std::error_code ec;
     for (auto& layer : layers_)
-        if (!layer->spillFile.empty()) std::filesystem::remove(layer->spillFile, ec);
-    if (ownsSpillDir_) std::filesystem::remove_all(spillDir_, ec);
+        if (!layer->spillFile.empty())
+            std::filesystem::remove(layer->spillFile, ec);
+    if (ownsSpillDir_)
+        std::filesystem::remove_all(spillDir_, ec);
 }
 
 uint32_t Canvas::addLayer(std::string name, const LayerDefaults& defaults, bool activate) {
     const bool record = recording();
-    if (record) closePaint();
+    if (record)
+        closePaint();
     const uint32_t previous = active_ ? active_->id : 0;
     const uint32_t id = nextLayerId_++;
     auto layer = std::make_unique<Layer>(id, std::move(name), geometry_, defaults);
@@ -105,13 +111,15 @@ void Canvas::adoptLayer(std::unique_ptr<Layer> layer, bool makeActive) {
 
 Layer& Canvas::layerOrThrow(uint32_t id) {
     Layer* layer = findLayer(id);
-    if (!layer) throw CanvasError("no layer with id " + std::to_string(id));
+    if (!layer)
+        throw CanvasError("no layer with id " + std::to_string(id));
     return *layer;
 }
 
 void Canvas::removeLayer(uint32_t id) {
     Layer& layer = layerOrThrow(id);
-    if (layers_.size() == 1) throw CanvasError("cannot remove the only layer \"" + layer.name + "\"");
+    if (layers_.size() == 1)
+        throw CanvasError("cannot remove the only layer \"" + layer.name + "\"");
     const int index = layerIndex(id);
     if (recording()) {
         // Kept aside (spilled) while its record can still bring it back.
@@ -130,7 +138,8 @@ void Canvas::removeLayer(uint32_t id) {
         activateLayer(next.id);
     }
     std::error_code ec;
-    if (!layer.spillFile.empty()) std::filesystem::remove(layer.spillFile, ec);
+    if (!layer.spillFile.empty())
+        std::filesystem::remove(layer.spillFile, ec);
     layers_.erase(layers_.begin() + index);
     for (size_t i = changes_.created.size(); i-- > 0;)
         if (changes_.createdLayer[i] == id) {
@@ -142,10 +151,13 @@ void Canvas::removeLayer(uint32_t id) {
 
 void Canvas::moveLayer(uint32_t id, int index) {
     const int from = layerIndex(id);
-    if (from < 0) throw CanvasError("no layer with id " + std::to_string(id));
+    if (from < 0)
+        throw CanvasError("no layer with id " + std::to_string(id));
     index = std::clamp(index, 0, int(layers_.size()) - 1);
-    if (index == from) return;
-    if (recording()) closePaint();
+    if (index == from)
+        return;
+    if (recording())
+        closePaint();
     auto layer = std::move(layers_[size_t(from)]);
     layers_.erase(layers_.begin() + from);
     layers_.insert(layers_.begin() + index, std::move(layer));
@@ -162,9 +174,11 @@ void Canvas::moveLayer(uint32_t id, int index) {
 
 void Canvas::activateLayer(uint32_t id) {
     Layer& target = layerOrThrow(id);
-    if (active_ == &target) return;
+    if (active_ == &target)
+        return;
     const bool record = recording();
-    if (record) closePaint();
+    if (record)
+        closePaint();
     const uint32_t previous = active_ ? active_->id : 0;
     // Read the target first: if its file is unreadable the current layer stays active.
     restore(target);
@@ -191,8 +205,10 @@ void Canvas::activateLayer(uint32_t id) {
 
 void Canvas::setLayerVisible(uint32_t id, bool visible) {
     Layer& layer = layerOrThrow(id);
-    if (layer.visible == visible) return;
-    if (recording()) closePaint();
+    if (layer.visible == visible)
+        return;
+    if (recording())
+        closePaint();
     layer.visible = visible;
     changes_.layersChanged = true;
     if (recording()) {
@@ -206,31 +222,41 @@ void Canvas::setLayerVisible(uint32_t id, bool visible) {
 
 Layer* Canvas::findLayer(uint32_t id) {
     for (auto& layer : layers_)
-        if (layer->id == id) return layer.get();
+        if (layer->id == id)
+            return layer.get();
     return nullptr;
 }
-const Layer* Canvas::findLayer(uint32_t id) const { return const_cast<Canvas*>(this)->findLayer(id); }
+const Layer* Canvas::findLayer(uint32_t id) const {
+    return const_cast<Canvas*>(this)->findLayer(id);
+}
 Layer* Canvas::findLayer(const std::string& name) {
     for (auto& layer : layers_)
-        if (layer->name == name) return layer.get();
+        if (layer->name == name)
+            return layer.get();
     return nullptr;
 }
 
 int Canvas::layerIndex(uint32_t id) const {
     for (size_t i = 0; i < layers_.size(); ++i)
-        if (layers_[i]->id == id) return int(i);
+        if (layers_[i]->id == id)
+            return int(i);
     return -1;
 }
 
 Layer& Canvas::activeLayer() {
-    if (!active_) throw CanvasError("the canvas has no layer");
+    if (!active_)
+        throw CanvasError("the canvas has no layer");
     return *active_;
 }
-const Layer& Canvas::activeLayer() const { return const_cast<Canvas*>(this)->activeLayer(); }
+const Layer& Canvas::activeLayer() const {
+    return const_cast<Canvas*>(this)->activeLayer();
+}
 
 void Canvas::spill(Layer& layer) {
-    if (!layer.stack) return;
-    if (layer.spillFile.empty()) layer.spillFile = spillDir_ / ("layer-" + std::to_string(layer.id) + ".exr");
+    if (!layer.stack)
+        return;
+    if (layer.spillFile.empty())
+        layer.spillFile = spillDir_ / ("layer-" + std::to_string(layer.id) + ".exr");
     writeBufferStack(layer.spillFile, *layer.stack);
     layer.stackHash = layer.stack->contentHash();
     layer.stack.reset();
@@ -238,7 +264,8 @@ void Canvas::spill(Layer& layer) {
 }
 
 void Canvas::restore(Layer& layer) {
-    if (layer.stack) return;
+    if (layer.stack)
+        return;
     auto stack = readBufferStack(layer.spillFile, geometry_);
     // Restored values are identical to what was spilled, so no primitive needs revisiting.
     stack->finishStep();
@@ -283,15 +310,16 @@ Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store)
     for (int t = 0, n = geometry_.tileCount(); t < n; ++t)
         if (stack.tileDirty(t)) {
             ++dirty;
-            if (!store.tile(t).empty()) dirtyList_.push_back(t);
+            if (!store.tile(t).empty())
+                dirtyList_.push_back(t);
         }
     return dirty;
 }
 
 /// Prefetches a tile the thread will revisit soon: its buffer cells (the instantaneous ones
 /// too where they were written) and its records.
-__attribute__((always_inline)) inline void
-Canvas::prefetchDirtyTile(const StepContext& step, int ahead) const {
+__attribute__((always_inline)) inline void Canvas::prefetchDirtyTile(const StepContext& step,
+                                                                     int ahead) const {
     const BufferStack& stack = step.stack;
     stack.prefetchTile(ahead);
     if (stack.erase.tileDirty(ahead) || stack.motion.tileDirty(ahead)) {
@@ -300,14 +328,16 @@ Canvas::prefetchDirtyTile(const StepContext& step, int ahead) const {
     }
     const auto records = step.store.tile(ahead);
     const char* bytes = reinterpret_cast<const char*>(records.data());
-    for (size_t off = 0; off < records.size_bytes(); off += 64) __builtin_prefetch(bytes + off, 0, 3);
+    for (size_t off = 0; off < records.size_bytes(); off += 64)
+        __builtin_prefetch(bytes + off, 0, 3);
 }
 
 /// Samples the buffers for a tile's records into the thread's scratch; returns whether the
 /// instantaneous buffers (erase, motion) were written there and so sampled too.
-__attribute__((always_inline)) inline bool
-Canvas::sampleTile(const StepContext& step, ThreadScratch& sc, const Primitive* records, uint32_t n,
-                   int t) {
+__attribute__((always_inline)) inline bool Canvas::sampleTile(const StepContext& step,
+                                                              ThreadScratch& sc,
+                                                              const Primitive* records, uint32_t n,
+                                                              int t) {
     const BufferStack& stack = step.stack;
     sc.size.resize(n);
     sc.angle.resize(n);
@@ -331,8 +361,8 @@ Canvas::sampleTile(const StepContext& step, ThreadScratch& sc, const Primitive* 
 
 /// Revisits one dirty tile's records: the erase dice and motion where the instantaneous
 /// buffers were written, then the sampled fields; what changed goes to the thread's scratch.
-__attribute__((always_inline)) inline void
-Canvas::revisitTile(const StepContext& step, ThreadScratch& sc, int t) {
+__attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext& step,
+                                                               ThreadScratch& sc, int t) {
     // The names the loop below had in step().
     const BufferStack& stack = step.stack;
     const LayerDefaults& defaults = step.defaults;
@@ -348,7 +378,8 @@ Canvas::revisitTile(const StepContext& step, ThreadScratch& sc, int t) {
         if (instant && (sc.erase[j] != 0.0f || sc.motionX[j] != 0.0f || sc.motionY[j] != 0.0f)) {
             if (sc.erase[j] > 0.0f && hashUnit(seed, frame, p.id) < sc.erase[j]) {
                 sc.ops.push_back({t, j, false});
-                if (!(p.flags & kPrimitiveNew)) sc.removed.push_back(p.id);
+                if (!(p.flags & kPrimitiveNew))
+                    sc.removed.push_back(p.id);
                 continue;
             }
             const float nx = std::clamp(p.x + sc.motionX[j], 0.0f, maxX);
@@ -357,33 +388,40 @@ Canvas::revisitTile(const StepContext& step, ThreadScratch& sc, int t) {
                 p.x = nx;
                 p.y = ny;
                 moved = kFieldPosition;
-                if (geometry_.tileAt(nx, ny) != t) sc.ops.push_back({t, j, true});
-                sampleBatch(stack, defaults, &p, 1, {&sc.size[j], &sc.angle[j], &sc.shape[j], &sc.rgba[j]});
+                if (geometry_.tileAt(nx, ny) != t)
+                    sc.ops.push_back({t, j, true});
+                sampleBatch(stack, defaults, &p, 1,
+                            {&sc.size[j], &sc.angle[j], &sc.shape[j], &sc.rgba[j]});
             }
         }
-        const uint8_t mask = uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
-        if (!mask) continue;
+        const uint8_t mask =
+            uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
+        if (!mask)
+            continue;
         p.size = sc.size[j];
         p.angle = sc.angle[j];
         p.shape = sc.shape[j];
         p.rgba = sc.rgba[j];
-        if (!(p.flags & kPrimitiveNew)) sc.updates.push_back({mask, p});
+        if (!(p.flags & kPrimitiveNew))
+            sc.updates.push_back({mask, p});
     }
 }
 
 /// Revisits every tile of dirtyList_, in parallel when there is enough work; each thread's
 /// results go to its own scratch.
-__attribute__((always_inline)) inline void
-Canvas::revisitDirtyTiles(const StepContext& step) {
+__attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepContext& step) {
     const int tiles = int(dirtyList_.size());
     size_t work = 0;
-    for (int t : dirtyList_) work += step.store.tile(t).size();
+    for (int t : dirtyList_)
+        work += step.store.tile(t).size();
     const int threads = int(scratch_.size());
-    for (auto& sc : scratch_) sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.visited = 0;
+    for (auto& sc : scratch_)
+        sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.visited = 0;
 
-    // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
-    // thread order gives tile order whatever the thread count, so change sets are deterministic.
-    // A few hundred primitives are done before a second thread would have started.
+        // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
+        // thread order gives tile order whatever the thread count, so change sets are
+        // deterministic. A few hundred primitives are done before a second thread would have
+        // started.
 #pragma omp parallel num_threads(threads) if (work > 2048)
     {
         // A copy private to the thread: the compiler keeps its constants in registers across
@@ -391,7 +429,8 @@ Canvas::revisitDirtyTiles(const StepContext& step) {
         const StepContext own = step;
         const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
         ThreadScratch& sc = scratch_[size_t(tid)];
-        const int begin = int(int64_t(tiles) * tid / nt), end = int(int64_t(tiles) * (tid + 1) / nt);
+        const int begin = int(int64_t(tiles) * tid / nt),
+                  end = int(int64_t(tiles) * (tid + 1) / nt);
         for (int k = begin; k < end; ++k) {
             const int t = dirtyList_[size_t(k)];
             // Prefetch two tiles ahead, when that tile holds enough primitives to read most of
@@ -405,18 +444,18 @@ Canvas::revisitDirtyTiles(const StepContext& step) {
 
 /// The threads' removals and moves, last first: within a tile that is descending slot order,
 /// so a swap-removal never disturbs a slot still to be visited.
-__attribute__((always_inline)) inline void
-Canvas::applyStoreOps(PrimitiveStore& store) {
+__attribute__((always_inline)) inline void Canvas::applyStoreOps(PrimitiveStore& store) {
     for (auto sc = scratch_.rbegin(); sc != scratch_.rend(); ++sc)
         for (auto op = sc->ops.rbegin(); op != sc->ops.rend(); ++op) {
-            if (op->move) store.moveAt(op->tile, op->slot);
-            else store.removeAt(op->tile, op->slot);
+            if (op->move)
+                store.moveAt(op->tile, op->slot);
+            else
+                store.removeAt(op->tile, op->slot);
         }
 }
 
 /// The threads' results into the change set, in thread order (which is tile order).
-__attribute__((always_inline)) inline void
-Canvas::gatherStepResults(ChangeSet& out) const {
+__attribute__((always_inline)) inline void Canvas::gatherStepResults(ChangeSet& out) const {
     for (const ThreadScratch& sc : scratch_) {
         out.removed.insert(out.removed.end(), sc.removed.begin(), sc.removed.end());
         out.updated.insert(out.updated.end(), sc.updates.begin(), sc.updates.end());
@@ -441,11 +480,17 @@ const ChangeSet& Canvas::step() {
     out.dirtyTiles = collectDirtyTiles(stack, store);
     // An open undo record keeps every tile the step is about to revisit as it was.
     if (undo_ && undo_->open())
-        for (int t : dirtyList_) store.beforeWrite(t);
+        for (int t : dirtyList_)
+            store.beforeWrite(t);
 
     const LayerDefaults defaults = layer.defaults;
-    const StepContext context{stack, store, defaults, config_.seed, frame_,
-                              float(geometry_.canvasWidth), float(geometry_.canvasHeight)};
+    const StepContext context{stack,
+                              store,
+                              defaults,
+                              config_.seed,
+                              frame_,
+                              float(geometry_.canvasWidth),
+                              float(geometry_.canvasHeight)};
     revisitDirtyTiles(context);
     applyStoreOps(store);
     gatherStepResults(out);
@@ -457,13 +502,18 @@ const ChangeSet& Canvas::step() {
     ++frame_;
     if (closeAfterStep_) {
         closeAfterStep_ = false;
-        if (gestures_ == 0 && undo_) undo_->end();
+        if (gestures_ == 0 && undo_)
+            undo_->end();
     }
     return out;
 }
 
-uint64_t Canvas::stateHash() const { return hash(true); }
-uint64_t Canvas::contentHash() const { return hash(false); }
+uint64_t Canvas::stateHash() const {
+    return hash(true);
+}
+uint64_t Canvas::contentHash() const {
+    return hash(false);
+}
 
 uint64_t Canvas::hash(bool withCounters) const {
     StateHasher h;
@@ -477,7 +527,8 @@ uint64_t Canvas::hash(bool withCounters) const {
     }
     // The content leaves out the users' tool settings (what the hands hold, not the painting).
     ParameterBuffer parameters = parameters_;
-    if (!withCounters) parameters.users = {};
+    if (!withCounters)
+        parameters.users = {};
     const auto params = parameters.serialize();
     h.bytes(params.data(), params.size());
     for (const auto& layer : layers_) {

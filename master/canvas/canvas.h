@@ -34,7 +34,7 @@ class CanvasError : public std::runtime_error {
 };
 
 class Canvas {
-public:
+  public:
     explicit Canvas(const CanvasConfig& config);
     ~Canvas();
     Canvas(const Canvas&) = delete;
@@ -112,7 +112,7 @@ public:
     /// Adopts a fully built layer (document loading); an inactive one must be spilled already.
     void adoptLayer(std::unique_ptr<Layer> layer, bool makeActive);
 
-private:
+  private:
     Layer& layerOrThrow(uint32_t id);
     uint64_t hash(bool withCounters) const;
     /// Takes a layer out (activating a neighbour if it was active) without deleting its file.

@@ -11,7 +11,7 @@
 namespace npr {
 
 /// Reads the fields present over `config`, adding every problem to `errors` as "where.key ...".
-void readCanvasConfig(const nlohmann::json& j, CanvasConfig& config, std::vector<std::string>& errors,
-                      const std::string& where = "canvas");
+void readCanvasConfig(const nlohmann::json& j, CanvasConfig& config,
+                      std::vector<std::string>& errors, const std::string& where = "canvas");
 
 } // namespace npr

@@ -18,40 +18,49 @@ struct Flag {
 template <class T> void writeTiles(Buffer<T>& buffer, const TileImages<T>& images, bool before) {
     constexpr size_t n = size_t(kTileCells * kTileCells);
     const std::vector<T>& cells = before ? images.before : images.after;
-    for (size_t i = 0; i < images.tiles.size(); ++i) buffer.writeTile(images.tiles[i], cells.data() + i * n);
+    for (size_t i = 0; i < images.tiles.size(); ++i)
+        buffer.writeTile(images.tiles[i], cells.data() + i * n);
 }
 } // namespace
 
 void Canvas::enableUndo(const UndoOptions& options) {
     undo_ = std::make_unique<UndoHistory>(options);
-    if (gestures_ > 0 && active_) undo_->begin(*active_);
+    if (gestures_ > 0 && active_)
+        undo_->begin(*active_);
 }
 
 void Canvas::gestureBegan() {
-    if (++gestures_ == 1) closeAfterStep_ = false;
-    if (undo_ && !undo_->open() && active_ && !replaying_) undo_->begin(*active_);
+    if (++gestures_ == 1)
+        closeAfterStep_ = false;
+    if (undo_ && !undo_->open() && active_ && !replaying_)
+        undo_->begin(*active_);
 }
 
 void Canvas::gestureEnded() {
-    if (gestures_ > 0 && --gestures_ == 0) closeAfterStep_ = true; // after the step that shows the last dabs
+    if (gestures_ > 0 && --gestures_ == 0)
+        closeAfterStep_ = true; // after the step that shows the last dabs
 }
 
 void Canvas::closePaint() {
-    if (undo_ && undo_->open()) undo_->end();
+    if (undo_ && undo_->open())
+        undo_->end();
 }
 
 void Canvas::recordLayerOp(std::unique_ptr<UndoRecord> record) {
     undo_->push(std::move(record));
-    if (gestures_ > 0 && active_) undo_->begin(*active_); // hands still down paint on, in a record of their own
+    if (gestures_ > 0 && active_)
+        undo_->begin(*active_); // hands still down paint on, in a record of their own
 }
 
 std::unique_ptr<Layer> Canvas::detachLayer(uint32_t id) {
     Flag quiet(replaying_);
     const int index = layerIndex(id);
-    if (index < 0) return nullptr;
+    if (index < 0)
+        return nullptr;
     Layer& layer = *layers_[size_t(index)];
     if (active_ == &layer) {
-        if (layers_.size() == 1) return nullptr;
+        if (layers_.size() == 1)
+            return nullptr;
         activateLayer(layers_[size_t(index > 0 ? index - 1 : index + 1)]->id);
     }
     for (size_t i = changes_.created.size(); i-- > 0;)
@@ -66,7 +75,8 @@ std::unique_ptr<Layer> Canvas::detachLayer(uint32_t id) {
 }
 
 void Canvas::attachLayer(std::unique_ptr<Layer> layer, int index) {
-    if (!layer) return;
+    if (!layer)
+        return;
     index = std::clamp(index, 0, int(layers_.size()));
     Layer* raw = layer.get();
     layers_.insert(layers_.begin() + index, std::move(layer));
@@ -85,21 +95,30 @@ void Canvas::attachLayer(std::unique_ptr<Layer> layer, int index) {
     changes_.layersChanged = true;
 }
 
-bool Canvas::undo() { return travel(true); }
-bool Canvas::redo() { return travel(false); }
+bool Canvas::undo() {
+    return travel(true);
+}
+bool Canvas::redo() {
+    return travel(false);
+}
 
 bool Canvas::travel(bool back) {
-    if (!undo_) return false;
+    if (!undo_)
+        return false;
     closePaint();
     UndoRecord* r = back ? undo_->toUndo() : undo_->toRedo();
-    if (!r) return false;
+    if (!r)
+        return false;
     {
         Flag quiet(replaying_);
         apply(*r, back);
     }
-    if (back) undo_->undone();
-    else undo_->redone();
-    if (gestures_ > 0 && active_) undo_->begin(*active_);
+    if (back)
+        undo_->undone();
+    else
+        undo_->redone();
+    if (gestures_ > 0 && active_)
+        undo_->begin(*active_);
     return true;
 }
 
@@ -108,38 +127,46 @@ void Canvas::apply(UndoRecord& r, bool undoing) {
     switch (r.kind) {
     case K::Paint: {
         Layer* layer = findLayer(r.layer);
-        if (!layer) return;
-        if (layer != active_) activateLayer(layer->id);
+        if (!layer)
+            return;
+        if (layer != active_)
+            activateLayer(layer->id);
         swapPaint(*layer, r, undoing);
         return;
     }
     case K::AddLayer:
         if (undoing) {
             r.kept = detachLayer(r.layer);
-            if (r.flag && findLayer(r.other)) activateLayer(r.other);
+            if (r.flag && findLayer(r.other))
+                activateLayer(r.other);
         } else {
             attachLayer(std::move(r.kept), r.to);
-            if (r.flag && findLayer(r.layer)) activateLayer(r.layer);
+            if (r.flag && findLayer(r.layer))
+                activateLayer(r.layer);
         }
         return;
     case K::RemoveLayer:
         if (undoing) {
             attachLayer(std::move(r.kept), r.from);
-            if (r.flag && findLayer(r.layer)) activateLayer(r.layer);
+            if (r.flag && findLayer(r.layer))
+                activateLayer(r.layer);
         } else {
             r.kept = detachLayer(r.layer);
         }
         return;
     case K::MoveLayer:
-        if (findLayer(r.layer)) moveLayer(r.layer, undoing ? r.from : r.to);
+        if (findLayer(r.layer))
+            moveLayer(r.layer, undoing ? r.from : r.to);
         return;
     case K::ActivateLayer: {
         const uint32_t id = undoing ? r.other : r.layer;
-        if (findLayer(id)) activateLayer(id);
+        if (findLayer(id))
+            activateLayer(id);
         return;
     }
     case K::LayerVisibility:
-        if (findLayer(r.layer)) setLayerVisible(r.layer, undoing ? r.flag : !r.flag);
+        if (findLayer(r.layer))
+            setLayerVisible(r.layer, undoing ? r.flag : !r.flag);
         return;
     }
 }
@@ -167,7 +194,8 @@ void Canvas::swapPaint(Layer& layer, UndoRecord& r, bool toBefore) {
     std::vector<Primitive> created;
     while (a < now.size() || b < then.size()) {
         if (b == then.size() || (a < now.size() && now[a].id < then[b].id)) {
-            if (!(now[a].flags & kPrimitiveNew)) changes_.removed.push_back(now[a].id); // never shown: nothing to take back
+            if (!(now[a].flags & kPrimitiveNew))
+                changes_.removed.push_back(now[a].id); // never shown: nothing to take back
             ++a;
         } else if (a == now.size() || then[b].id < now[a].id) {
             Primitive p = then[b++];
@@ -179,20 +207,24 @@ void Canvas::swapPaint(Layer& layer, UndoRecord& r, bool toBefore) {
             Primitive q = now[a];
             q.flags = kPrimitiveAlive;
             if (std::memcmp(&p, &q, sizeof(Primitive)) != 0) {
-                if (now[a].flags & kPrimitiveNew) created.push_back(p);
-                else changes_.updated.push_back({kFieldAll, p});
+                if (now[a].flags & kPrimitiveNew)
+                    created.push_back(p);
+                else
+                    changes_.updated.push_back({kFieldAll, p});
             }
             ++a, ++b;
         }
     }
     for (size_t i = 0; i < r.primitiveTiles.size(); ++i)
-        store.replaceTile(r.primitiveTiles[i], toBefore ? r.primitivesBefore[i] : r.primitivesAfter[i]);
+        store.replaceTile(r.primitiveTiles[i],
+                          toBefore ? r.primitivesBefore[i] : r.primitivesAfter[i]);
     // Kept sorted: the wall inserts records older than its newest where they belong.
     std::vector<Primitive> merged;
     std::vector<uint32_t> mergedLayer;
     size_t i = 0, k = 0;
     while (i < changes_.created.size() || k < created.size()) {
-        if (k == created.size() || (i < changes_.created.size() && changes_.created[i].id < created[k].id)) {
+        if (k == created.size() ||
+            (i < changes_.created.size() && changes_.created[i].id < created[k].id)) {
             merged.push_back(changes_.created[i]);
             mergedLayer.push_back(changes_.createdLayer[i]);
             ++i;
@@ -205,7 +237,8 @@ void Canvas::swapPaint(Layer& layer, UndoRecord& r, bool toBefore) {
     changes_.createdLayer = std::move(mergedLayer);
     // Tiles the step had not revisited when the record closed: revisited now (after undo the
     // records already agree with the buffers, so nothing changes; after redo they catch up).
-    for (int t : r.pendingTiles) s.colour.markTileDirty(t);
+    for (int t : r.pendingTiles)
+        s.colour.markTileDirty(t);
 }
 
 } // namespace npr

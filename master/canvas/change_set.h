@@ -1,4 +1,5 @@
-// ChangeSet: what one step changed, as record snapshots and field masks: the input of a delta frame.
+// ChangeSet: what one step changed, as record snapshots and field masks: the input of a delta
+// frame.
 #pragma once
 
 #include "primitives/primitive.h"
@@ -10,7 +11,7 @@ namespace npr {
 
 struct ChangeSet {
     uint64_t frame = 0;
-    uint32_t layer = 0;                 ///< id of the layer that was stepped (updates, removals)
+    uint32_t layer = 0; ///< id of the layer that was stepped (updates, removals)
     /// Primitives created since the last step, as they are after it, sorted by id. Each is
     /// paired with its layer, which is the stepped layer unless layers were switched.
     std::vector<Primitive> created;
@@ -19,8 +20,8 @@ struct ChangeSet {
     std::vector<uint32_t> removed;        ///< ids
     bool layersChanged = false;           ///< added, removed, reordered, shown, hidden, activated
     bool parametersChanged = false;
-    uint32_t dirtyTiles = 0;              ///< tiles any buffer marked dirty before the step
-    uint32_t visited = 0;                 ///< primitives revisited by the step
+    uint32_t dirtyTiles = 0; ///< tiles any buffer marked dirty before the step
+    uint32_t visited = 0;    ///< primitives revisited by the step
 
     void clear() {
         created.clear();
@@ -31,7 +32,8 @@ struct ChangeSet {
         dirtyTiles = visited = 0;
     }
     bool empty() const {
-        return created.empty() && updated.empty() && removed.empty() && !layersChanged && !parametersChanged;
+        return created.empty() && updated.empty() && removed.empty() && !layersChanged &&
+               !parametersChanged;
     }
 };
 

@@ -28,20 +28,25 @@ json toJson(const LayerDefaults& d) {
             {"sizeJitter", d.sizeJitter}};
 }
 
-void fromJson(const json& j, LayerDefaults& d, std::vector<std::string>& errors, const std::string& where) {
+void fromJson(const json& j, LayerDefaults& d, std::vector<std::string>& errors,
+              const std::string& where) {
     if (!j.is_object()) {
         errors.push_back(where + ": layer defaults must be an object");
         return;
     }
     auto number = [&](const char* key, float& out, float lo, float hi) {
-        if (!j.contains(key)) return;
+        if (!j.contains(key))
+            return;
         if (!j[key].is_number() || !(j[key].get<double>() >= lo && j[key].get<double>() <= hi))
-            errors.push_back(where + ": \"" + key + "\" must be a number in [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "], got " + j[key].dump());
+            errors.push_back(where + ": \"" + key + "\" must be a number in [" +
+                             std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                             j[key].dump());
         else
             out = j[key].get<float>();
     };
-    reportUnknownKeys(j, where + ".", {"ryb", "size", "orientation", "shape", "opacity", "angleJitter", "sizeJitter"}, errors);
+    reportUnknownKeys(
+        j, where + ".",
+        {"ryb", "size", "orientation", "shape", "opacity", "angleJitter", "sizeJitter"}, errors);
     number("size", d.size, 0.5f, 2048.0f);
     number("shape", d.shape, 0.0f, 1.0f);
     number("opacity", d.opacity, 0.0f, 1.0f);
@@ -49,7 +54,8 @@ void fromJson(const json& j, LayerDefaults& d, std::vector<std::string>& errors,
     number("sizeJitter", d.sizeJitter, 0.0f, 0.99f);
     if (j.contains("ryb")) {
         const auto& c = j["ryb"];
-        if (c.is_array() && c.size() == 3 && c[0].is_number() && c[1].is_number() && c[2].is_number())
+        if (c.is_array() && c.size() == 3 && c[0].is_number() && c[1].is_number() &&
+            c[2].is_number())
             d.colour = {c[0].get<float>(), c[1].get<float>(), c[2].get<float>()};
         else
             errors.push_back(where + ": \"ryb\" must be three numbers");
@@ -70,30 +76,37 @@ namespace {
 void writeFile(const fs::path& file, const std::vector<uint8_t>& bytes) {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!out) throw InputError(file, "cannot write");
+    if (!out)
+        throw InputError(file, "cannot write");
 }
 
 std::vector<uint8_t> readFile(const fs::path& file) {
     std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) throw InputError(file, "missing");
+    if (!fs::is_regular_file(file, ec))
+        throw InputError(file, "missing");
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError(file, "cannot open");
+    if (!in)
+        throw InputError(file, "cannot open");
     return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
-std::string layerStem(uint32_t id) { return "layer-" + std::to_string(id); }
+std::string layerStem(uint32_t id) {
+    return "layer-" + std::to_string(id);
+}
 
 /// document.json parsed, once it is known to be a document of the version this build reads.
 json readDocumentJson(const fs::path& docFile) {
     const std::vector<uint8_t> bytes = readFile(docFile);
     json doc = json::parse(bytes.begin(), bytes.end(), nullptr, false);
-    if (doc.is_discarded()) throw InputError(docFile, "not valid JSON");
+    if (doc.is_discarded())
+        throw InputError(docFile, "not valid JSON");
     if (!doc.is_object() || !doc.contains("format") || doc["format"] != "npr-document")
         throw InputError(docFile, "not an npr document (missing \"format\": \"npr-document\")");
     if (!doc.contains("version") || !doc["version"].is_number_integer())
         throw InputError(docFile, "missing \"version\"");
     if (doc["version"].get<int>() != kDocumentVersion)
-        throw InputError(docFile, "document version " + doc["version"].dump() + " is not supported (this build reads " +
+        throw InputError(docFile, "document version " + doc["version"].dump() +
+                                      " is not supported (this build reads " +
                                       std::to_string(kDocumentVersion) + ")");
     return doc;
 }
@@ -101,7 +114,7 @@ json readDocumentJson(const fs::path& docFile) {
 /// Looks up the fields a document must have: j[key] when it is there and passes `check`, else
 /// nullptr with the problem noted.
 class RequiredFields {
-public:
+  public:
     explicit RequiredFields(std::vector<std::string>& errors) : errors_(errors) {}
 
     template <class Check>
@@ -118,12 +131,16 @@ public:
         return &j[key];
     }
 
-private:
+  private:
     std::vector<std::string>& errors_;
 };
 
-bool isUnsigned(const json& v) { return v.is_number_unsigned(); }
-bool isObject(const json& v) { return v.is_object(); }
+bool isUnsigned(const json& v) {
+    return v.is_number_unsigned();
+}
+bool isObject(const json& v) {
+    return v.is_object();
+}
 
 /// One entry of "layers": what to build the layer from.
 struct LayerEntry {
@@ -149,11 +166,15 @@ void readDocumentCanvas(const json& doc, CanvasConfig& config, std::vector<std::
     const RequiredFields need(errors);
     if (const json* c = need(doc, "canvas", isObject, "an object")) {
         reportUnknownKeys(*c, "canvas.", {"width", "height", "bufferScale", "seed"}, errors);
-        if (auto* w = need(*c, "width", isUnsigned, "a positive integer")) config.width = w->get<int>();
-        if (auto* h = need(*c, "height", isUnsigned, "a positive integer")) config.height = h->get<int>();
-        if (auto* s = need(*c, "bufferScale", [](const json& v) { return v.is_number(); }, "1, 0.5 or 0.25"))
+        if (auto* w = need(*c, "width", isUnsigned, "a positive integer"))
+            config.width = w->get<int>();
+        if (auto* h = need(*c, "height", isUnsigned, "a positive integer"))
+            config.height = h->get<int>();
+        if (auto* s = need(
+                *c, "bufferScale", [](const json& v) { return v.is_number(); }, "1, 0.5 or 0.25"))
             config.bufferScale = s->get<float>();
-        if (auto* s = need(*c, "seed", isUnsigned, "an unsigned integer")) config.seed = s->get<uint64_t>();
+        if (auto* s = need(*c, "seed", isUnsigned, "an unsigned integer"))
+            config.seed = s->get<uint64_t>();
     }
 }
 
@@ -165,20 +186,31 @@ LayerEntry readLayerEntry(const json& l, const std::string& where,
     LayerEntry e;
     auto isName = [](const json& v) { return v.is_string(); };
     auto isFile = [](const json& v) {
-        if (!v.is_string()) return false;
+        if (!v.is_string())
+            return false;
         const fs::path p(v.get<std::string>());
         return !p.empty() && p.is_relative() && p.filename() == p; // no escaping the folder
     };
-    reportUnknownKeys(l, "", {"id", "name", "visible", "defaults", "primitives", "buffers", "primitiveCount"}, errors);
-    if (auto* v = need(l, "id", isUnsigned, "a layer id")) e.id = v->get<uint32_t>();
-    if (auto* v = need(l, "name", isName, "a string")) e.name = v->get<std::string>();
-    if (auto* v = need(l, "visible", [](const json& x) { return x.is_boolean(); }, "true or false"))
+    reportUnknownKeys(
+        l, "", {"id", "name", "visible", "defaults", "primitives", "buffers", "primitiveCount"},
+        errors);
+    if (auto* v = need(l, "id", isUnsigned, "a layer id"))
+        e.id = v->get<uint32_t>();
+    if (auto* v = need(l, "name", isName, "a string"))
+        e.name = v->get<std::string>();
+    if (auto* v = need(
+            l, "visible", [](const json& x) { return x.is_boolean(); }, "true or false"))
         e.visible = v->get<bool>();
-    if (auto* v = need(l, "defaults", isObject, "an object")) fromJson(*v, e.defaults, errors, where + ".defaults");
-    if (auto* v = need(l, "primitives", isFile, "a file name in the document folder")) e.primitives = v->get<std::string>();
-    if (auto* v = need(l, "buffers", isFile, "a file name in the document folder")) e.buffers = v->get<std::string>();
-    if (auto* v = need(l, "primitiveCount", isUnsigned, "an unsigned integer")) e.count = v->get<uint64_t>();
-    for (size_t k = before; k < errors.size(); ++k) errors[k] = where + ": " + errors[k];
+    if (auto* v = need(l, "defaults", isObject, "an object"))
+        fromJson(*v, e.defaults, errors, where + ".defaults");
+    if (auto* v = need(l, "primitives", isFile, "a file name in the document folder"))
+        e.primitives = v->get<std::string>();
+    if (auto* v = need(l, "buffers", isFile, "a file name in the document folder"))
+        e.buffers = v->get<std::string>();
+    if (auto* v = need(l, "primitiveCount", isUnsigned, "an unsigned integer"))
+        e.count = v->get<uint64_t>();
+    for (size_t k = before; k < errors.size(); ++k)
+        errors[k] = where + ": " + errors[k];
     return e;
 }
 
@@ -189,12 +221,15 @@ void readLayerEntries(const json& layers, DocumentFields& f, std::vector<std::st
         const std::string where = "layers[" + std::to_string(i) + "]";
         LayerEntry e = readLayerEntry(layers[i], where, errors);
         for (const auto& other : f.entries)
-            if (other.id == e.id) errors.push_back(where + ": duplicate layer id " + std::to_string(e.id));
-        if (e.id >= f.nextLayerId) errors.push_back(where + ": layer id is not below nextLayerId");
+            if (other.id == e.id)
+                errors.push_back(where + ": duplicate layer id " + std::to_string(e.id));
+        if (e.id >= f.nextLayerId)
+            errors.push_back(where + ": layer id is not below nextLayerId");
         f.entries.push_back(std::move(e));
     }
     bool activeFound = false;
-    for (const auto& e : f.entries) activeFound |= e.id == f.activeLayer;
+    for (const auto& e : f.entries)
+        activeFound |= e.id == f.activeLayer;
     if (!activeFound)
         errors.push_back("\"activeLayer\" " + std::to_string(f.activeLayer) + " names no layer");
 }
@@ -207,8 +242,8 @@ DocumentFields readDocumentFields(const json& doc, const fs::path& spillDir,
     DocumentFields f;
     f.config.spillDir = spillDir;
     reportUnknownKeys(doc, "",
-                      {"format", "version", "canvas", "frame", "nextPrimitiveId", "nextLayerId", "activeLayer", "parameters",
-                       "layers"},
+                      {"format", "version", "canvas", "frame", "nextPrimitiveId", "nextLayerId",
+                       "activeLayer", "parameters", "layers"},
                       errors);
     readDocumentCanvas(doc, f.config, errors);
     if (auto* v = need(doc, "frame", isUnsigned, "an unsigned integer"))
@@ -221,12 +256,15 @@ DocumentFields readDocumentFields(const json& doc, const fs::path& spillDir,
         f.activeLayer = v->get<uint32_t>();
     if (auto* v = need(doc, "parameters", isObject, "an object"))
         fromJson(*v, f.parameters, errors, "parameters");
-    const json* layers = need(doc, "layers", [](const json& v) { return v.is_array() && !v.empty(); },
-                              "a non-empty array");
-    if (layers) readLayerEntries(*layers, f, errors);
+    const json* layers = need(
+        doc, "layers", [](const json& v) { return v.is_array() && !v.empty(); },
+        "a non-empty array");
+    if (layers)
+        readLayerEntries(*layers, f, errors);
     if (!errors.empty()) {
         std::string all;
-        for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+        for (const auto& e : errors)
+            all += (all.empty() ? "" : "; ") + e;
         throw InputError(docFile, std::to_string(errors.size()) + " problem(s): " + all);
     }
     return f;
@@ -237,16 +275,19 @@ void loadLayerPrimitives(const fs::path& primFile, const LayerEntry& e, const Do
                          Layer& layer) {
     std::vector<Primitive> records;
     std::string why;
-    if (!decodePrimitiveTable(readFile(primFile), records, why)) throw InputError(primFile, why);
+    if (!decodePrimitiveTable(readFile(primFile), records, why))
+        throw InputError(primFile, why);
     if (records.size() != e.count)
-        throw InputError(primFile, "holds " + std::to_string(records.size()) + " primitives, document.json says " +
+        throw InputError(primFile, "holds " + std::to_string(records.size()) +
+                                       " primitives, document.json says " +
                                        std::to_string(e.count));
     for (const Primitive& p : records) {
         if (p.id >= f.nextPrimitiveId)
             throw InputError(primFile, "primitive id " + std::to_string(p.id) +
                                            " is not below nextPrimitiveId");
         if (p.x < 0 || p.y < 0 || p.x > float(f.config.width) || p.y > float(f.config.height))
-            throw InputError(primFile, "primitive " + std::to_string(p.id) + " lies outside the canvas");
+            throw InputError(primFile,
+                             "primitive " + std::to_string(p.id) + " lies outside the canvas");
         Primitive q = p;
         q.flags = kPrimitiveAlive;
         layer.primitives.add(q);
@@ -266,7 +307,8 @@ void loadLayerBuffers(const fs::path& bufFile, const LayerEntry& e, bool active,
         layer.spillFile = canvas.spillDir() / (layerStem(e.id) + ".exr");
         std::error_code ec;
         fs::copy_file(bufFile, layer.spillFile, fs::copy_options::overwrite_existing, ec);
-        if (ec) throw InputError(layer.spillFile, "cannot copy layer buffers: " + ec.message());
+        if (ec)
+            throw InputError(layer.spillFile, "cannot copy layer buffers: " + ec.message());
         layer.stackHash = stack->contentHash();
     }
 }
@@ -292,7 +334,8 @@ void saveDocument(const Canvas& canvas, const fs::path& dir) {
     std::error_code ec;
     fs::remove_all(temp, ec);
     fs::create_directories(temp, ec);
-    if (ec) throw InputError(temp, "cannot create folder: " + ec.message());
+    if (ec)
+        throw InputError(temp, "cannot create folder: " + ec.message());
 
     json layers = json::array();
     for (const auto& layer : canvas.layers()) {
@@ -314,7 +357,11 @@ void saveDocument(const Canvas& canvas, const fs::path& dir) {
     const CanvasConfig& c = canvas.config();
     json doc = {{"format", "npr-document"},
                 {"version", kDocumentVersion},
-                {"canvas", {{"width", c.width}, {"height", c.height}, {"bufferScale", c.bufferScale}, {"seed", c.seed}}},
+                {"canvas",
+                 {{"width", c.width},
+                  {"height", c.height},
+                  {"bufferScale", c.bufferScale},
+                  {"seed", c.seed}}},
                 {"frame", canvas.frame()},
                 {"nextPrimitiveId", canvas.nextPrimitiveId()},
                 {"nextLayerId", canvas.nextLayerId()},
@@ -324,14 +371,16 @@ void saveDocument(const Canvas& canvas, const fs::path& dir) {
     {
         std::ofstream out(temp / "document.json", std::ios::trunc);
         out << doc.dump(2) << "\n";
-        if (!out) throw InputError(temp / "document.json", "cannot write");
+        if (!out)
+            throw InputError(temp / "document.json", "cannot write");
     }
     // Swap in: the old document survives until the new one is complete.
     const fs::path old = target.parent_path() / (target.filename().string() + ".old");
     fs::remove_all(old, ec);
     if (fs::exists(target)) {
         fs::rename(target, old, ec);
-        if (ec) throw InputError(target, "cannot replace existing document: " + ec.message());
+        if (ec)
+            throw InputError(target, "cannot replace existing document: " + ec.message());
     }
     fs::rename(temp, target, ec);
     if (ec) {
@@ -364,7 +413,8 @@ static std::unique_ptr<Canvas> loadDocumentChecked(const fs::path& dir, const fs
     }
     f.parameters.activeLayer = f.activeLayer;
     canvas->parameters() = f.parameters;
-    for (const LayerEntry& e : f.entries) loadDocumentLayer(dir, e, f, *canvas);
+    for (const LayerEntry& e : f.entries)
+        loadDocumentLayer(dir, e, f, *canvas);
     canvas->restoreCounters(f.frame, f.nextPrimitiveId, f.nextLayerId);
     for (const auto& layer : canvas->layers()) {
         std::vector<Primitive> loaded;

@@ -1,4 +1,5 @@
-// Documents: a saved canvas is a folder of document.json, one EXR and one primitive table per layer.
+// Documents: a saved canvas is a folder of document.json, one EXR and one primitive table per
+// layer.
 #pragma once
 
 #include "canvas/canvas.h"

@@ -12,10 +12,11 @@
 namespace npr {
 
 struct Layer {
-    Layer(uint32_t id, std::string name, const BufferGeometry& geometry, const LayerDefaults& defaults)
+    Layer(uint32_t id, std::string name, const BufferGeometry& geometry,
+          const LayerDefaults& defaults)
         : id(id), name(std::move(name)), defaults(defaults), primitives(geometry) {}
 
-    uint32_t id;          ///< stable, never reused within a canvas
+    uint32_t id; ///< stable, never reused within a canvas
     std::string name;
     bool visible = true;
     LayerDefaults defaults;

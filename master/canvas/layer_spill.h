@@ -14,6 +14,7 @@ void writeBufferStack(const std::filesystem::path& file, const BufferStack& stac
 
 /// Reads a stack of the given geometry. Throws InputError naming the file when it cannot be
 /// read or its size or channels do not match.
-std::unique_ptr<BufferStack> readBufferStack(const std::filesystem::path& file, const BufferGeometry& geometry);
+std::unique_ptr<BufferStack> readBufferStack(const std::filesystem::path& file,
+                                             const BufferGeometry& geometry);
 
 } // namespace npr

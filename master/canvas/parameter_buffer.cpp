@@ -21,8 +21,9 @@ void write(ByteWriter& w, const ToolSettings& s) {
     w.u8(uint8_t(s.orientationMode));
     w.u8(uint8_t(s.motionMode));
     w.u8(uint8_t(s.sizeMode));
-    for (float f : {s.radius, s.strength, s.falloff, s.colour.x, s.colour.y, s.colour.z, s.angle,
-                    s.sizeAmount, s.shapeTarget, s.motionStep, s.eraseProbability, s.density, s.spacing})
+    for (float f :
+         {s.radius, s.strength, s.falloff, s.colour.x, s.colour.y, s.colour.z, s.angle,
+          s.sizeAmount, s.shapeTarget, s.motionStep, s.eraseProbability, s.density, s.spacing})
         w.f32(f);
     w.u8(uint8_t(s.createKind));
     w.u8(0);
@@ -31,12 +32,14 @@ void write(ByteWriter& w, const ToolSettings& s) {
 
 bool read(ByteReader& r, ToolSettings& s, std::string& error) {
     const uint8_t tool = r.u8(), om = r.u8(), mm = r.u8(), sm = r.u8();
-    float* fields[] = {&s.radius, &s.strength, &s.falloff, &s.colour.x, &s.colour.y, &s.colour.z,
-                       &s.angle, &s.sizeAmount, &s.shapeTarget, &s.motionStep, &s.eraseProbability,
-                       &s.density, &s.spacing};
+    float* fields[] = {
+        &s.radius,           &s.strength, &s.falloff,    &s.colour.x,    &s.colour.y,
+        &s.colour.z,         &s.angle,    &s.sizeAmount, &s.shapeTarget, &s.motionStep,
+        &s.eraseProbability, &s.density,  &s.spacing};
     for (float* f : fields) {
         *f = r.f32();
-        if (!std::isfinite(*f)) return error = "non-finite tool setting", false;
+        if (!std::isfinite(*f))
+            return error = "non-finite tool setting", false;
     }
     const uint8_t kind = r.u8();
     r.u8();
@@ -58,7 +61,8 @@ std::vector<uint8_t> ParameterBuffer::serialize() const {
     std::vector<uint8_t> out;
     ByteWriter w(out);
     w.u32(kVersion);
-    for (const ToolSettings& s : users) write(w, s);
+    for (const ToolSettings& s : users)
+        write(w, s);
     w.u32(activeLayer);
     w.f32(inactiveLayerOpacity);
     w.u8(dimInactiveLayers ? 1 : 0);
@@ -73,7 +77,8 @@ size_t ParameterBuffer::serializedSize() {
     return size;
 }
 
-bool ParameterBuffer::deserialize(std::span<const uint8_t> bytes, ParameterBuffer& out, std::string& error) {
+bool ParameterBuffer::deserialize(std::span<const uint8_t> bytes, ParameterBuffer& out,
+                                  std::string& error) {
     if (bytes.size() != serializedSize()) {
         error = "parameter buffer has " + std::to_string(bytes.size()) + " bytes, expected " +
                 std::to_string(serializedSize());
@@ -82,9 +87,11 @@ bool ParameterBuffer::deserialize(std::span<const uint8_t> bytes, ParameterBuffe
     ByteReader r(bytes);
     ParameterBuffer p;
     const uint32_t version = r.u32();
-    if (version != kVersion) return error = "unsupported parameter buffer version " + std::to_string(version), false;
+    if (version != kVersion)
+        return error = "unsupported parameter buffer version " + std::to_string(version), false;
     for (ToolSettings& s : p.users)
-        if (!read(r, s, error)) return false;
+        if (!read(r, s, error))
+            return false;
     p.activeLayer = r.u32();
     p.inactiveLayerOpacity = r.f32();
     const uint8_t dim = r.u8();
@@ -127,7 +134,8 @@ namespace {
 template <class E>
 void readEnum(const nlohmann::json& j, const char* key, E& out, bool (*parse)(const char*, E&),
               std::vector<std::string>& errors, const std::string& where) {
-    if (!j.contains(key)) return;
+    if (!j.contains(key))
+        return;
     const auto& v = j[key];
     if (!v.is_string() || !parse(v.get_ref<const std::string&>().c_str(), out))
         errors.push_back(where + ": \"" + key + "\" has an unknown value " + v.dump());
@@ -135,7 +143,8 @@ void readEnum(const nlohmann::json& j, const char* key, E& out, bool (*parse)(co
 
 void readFloat(const nlohmann::json& j, const char* key, float& out, float lo, float hi,
                std::vector<std::string>& errors, const std::string& where) {
-    if (!j.contains(key)) return;
+    if (!j.contains(key))
+        return;
     const auto& v = j[key];
     if (!v.is_number()) {
         errors.push_back(where + ": \"" + key + "\" must be a number, got " + v.dump());
@@ -159,15 +168,17 @@ void fromJson(const nlohmann::json& j, ToolSettings& s, std::vector<std::string>
         return;
     }
     reportUnknownKeys(j, where + ".",
-                      {"tool", "orientationMode", "motionMode", "sizeMode", "radius", "strength", "falloff", "ryb", "rgb", "angle",
-                       "sizeAmount", "shapeTarget", "motionStep", "eraseProbability", "kind", "texture", "density", "spacing"},
+                      {"tool", "orientationMode", "motionMode", "sizeMode", "radius", "strength",
+                       "falloff", "ryb", "rgb", "angle", "sizeAmount", "shapeTarget", "motionStep",
+                       "eraseProbability", "kind", "texture", "density", "spacing"},
                       errors);
     readEnum(j, "tool", s.tool, parseToolKind, errors, where);
     readEnum(j, "orientationMode", s.orientationMode, parseOrientationMode, errors, where);
     readEnum(j, "motionMode", s.motionMode, parseMotionMode, errors, where);
     readEnum(j, "sizeMode", s.sizeMode, parseSizeMode, errors, where);
-    readEnum(j, "kind", s.createKind, +[](const char* t, PrimitiveKind& k) { return parsePrimitiveKind(t, k); },
-             errors, where);
+    readEnum(
+        j, "kind", s.createKind,
+        +[](const char* t, PrimitiveKind& k) { return parsePrimitiveKind(t, k); }, errors, where);
     readFloat(j, "radius", s.radius, 0.5f, 4096.0f, errors, where);
     readFloat(j, "strength", s.strength, 0.0f, 1.0f, errors, where);
     readFloat(j, "falloff", s.falloff, 0.0f, 16.0f, errors, where);
@@ -186,14 +197,17 @@ void fromJson(const nlohmann::json& j, ToolSettings& s, std::vector<std::string>
             errors.push_back(where + ": \"texture\" must be an index 0..65535, got " + t.dump());
     }
     auto readColour = [&](const char* key, bool rgb) {
-        if (!j.contains(key)) return;
+        if (!j.contains(key))
+            return;
         const auto& c = j[key];
-        if (!c.is_array() || c.size() != 3 || !c[0].is_number() || !c[1].is_number() || !c[2].is_number()) {
+        if (!c.is_array() || c.size() != 3 || !c[0].is_number() || !c[1].is_number() ||
+            !c[2].is_number()) {
             errors.push_back(where + ": \"" + key + "\" must be three numbers in 0..1");
             return;
         }
         glm::vec3 v(c[0].get<float>(), c[1].get<float>(), c[2].get<float>());
-        if (glm::any(glm::lessThan(v, glm::vec3(0))) || glm::any(glm::greaterThan(v, glm::vec3(1)))) {
+        if (glm::any(glm::lessThan(v, glm::vec3(0))) ||
+            glm::any(glm::greaterThan(v, glm::vec3(1)))) {
             errors.push_back(where + ": \"" + key + "\" components must be in 0..1");
             return;
         }
@@ -205,7 +219,8 @@ void fromJson(const nlohmann::json& j, ToolSettings& s, std::vector<std::string>
 
 nlohmann::json toJson(const ParameterBuffer& p) {
     nlohmann::json users = nlohmann::json::array();
-    for (const ToolSettings& s : p.users) users.push_back(toJson(s));
+    for (const ToolSettings& s : p.users)
+        users.push_back(toJson(s));
     return {{"version", ParameterBuffer::kVersion},
             {"users", users},
             {"activeLayer", p.activeLayer},
@@ -220,30 +235,39 @@ void fromJson(const nlohmann::json& j, ParameterBuffer& p, std::vector<std::stri
         errors.push_back(where + ": parameters must be an object");
         return;
     }
-    reportUnknownKeys(j, where + ".", {"version", "users", "activeLayer", "inactiveLayerOpacity", "dimInactiveLayers", "background"},
+    reportUnknownKeys(j, where + ".",
+                      {"version", "users", "activeLayer", "inactiveLayerOpacity",
+                       "dimInactiveLayers", "background"},
                       errors);
     if (j.contains("users")) {
         const auto& u = j["users"];
         if (!u.is_array() || u.size() > size_t(kMaxUsers))
-            errors.push_back(where + ": \"users\" must be an array of at most " + std::to_string(kMaxUsers));
+            errors.push_back(where + ": \"users\" must be an array of at most " +
+                             std::to_string(kMaxUsers));
         else
             for (size_t i = 0; i < u.size(); ++i)
                 fromJson(u[i], p.users[i], errors, where + ".users[" + std::to_string(i) + "]");
     }
     if (j.contains("activeLayer")) {
-        if (j["activeLayer"].is_number_unsigned()) p.activeLayer = j["activeLayer"].get<uint32_t>();
-        else errors.push_back(where + ": \"activeLayer\" must be a layer id");
+        if (j["activeLayer"].is_number_unsigned())
+            p.activeLayer = j["activeLayer"].get<uint32_t>();
+        else
+            errors.push_back(where + ": \"activeLayer\" must be a layer id");
     }
     readFloat(j, "inactiveLayerOpacity", p.inactiveLayerOpacity, 0.0f, 1.0f, errors, where);
     if (j.contains("dimInactiveLayers")) {
-        if (j["dimInactiveLayers"].is_boolean()) p.dimInactiveLayers = j["dimInactiveLayers"].get<bool>();
-        else errors.push_back(where + ": \"dimInactiveLayers\" must be true or false");
+        if (j["dimInactiveLayers"].is_boolean())
+            p.dimInactiveLayers = j["dimInactiveLayers"].get<bool>();
+        else
+            errors.push_back(where + ": \"dimInactiveLayers\" must be true or false");
     }
     if (j.contains("background")) {
         const auto& c = j["background"];
-        if (c.is_array() && c.size() == 3 && c[0].is_number() && c[1].is_number() && c[2].is_number())
+        if (c.is_array() && c.size() == 3 && c[0].is_number() && c[1].is_number() &&
+            c[2].is_number())
             p.background = {c[0].get<float>(), c[1].get<float>(), c[2].get<float>()};
-        else errors.push_back(where + ": \"background\" must be three numbers");
+        else
+            errors.push_back(where + ": \"background\" must be three numbers");
     }
 }
 

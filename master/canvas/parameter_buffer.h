@@ -19,7 +19,7 @@ inline constexpr int kMaxUsers = 8;
 /// other state. Fixed size, so it serialises to a fixed number of bytes.
 struct ParameterBuffer {
     std::array<ToolSettings, kMaxUsers> users{};
-    uint32_t activeLayer = 0;          ///< id of the layer tools paint into
+    uint32_t activeLayer = 0;           ///< id of the layer tools paint into
     float inactiveLayerOpacity = 0.35f; ///< how inactive layers are shown when dimmed
     bool dimInactiveLayers = false;     ///< show inactive layers at reduced opacity
     glm::vec3 background{1.0f};         ///< RGB behind all layers
@@ -28,7 +28,8 @@ struct ParameterBuffer {
     /// Little-endian, fixed layout: version, then every field in declaration order.
     std::vector<uint8_t> serialize() const;
     /// Strict decode: false (with the reason) for a wrong size, version or out-of-range value.
-    static bool deserialize(std::span<const uint8_t> bytes, ParameterBuffer& out, std::string& error);
+    static bool deserialize(std::span<const uint8_t> bytes, ParameterBuffer& out,
+                            std::string& error);
     static size_t serializedSize();
 
     bool operator==(const ParameterBuffer&) const;
@@ -39,7 +40,7 @@ nlohmann::json toJson(const ToolSettings& settings);
 void fromJson(const nlohmann::json& j, ToolSettings& settings, std::vector<std::string>& errors,
               const std::string& where);
 nlohmann::json toJson(const ParameterBuffer& parameters);
-void fromJson(const nlohmann::json& j, ParameterBuffer& parameters, std::vector<std::string>& errors,
-              const std::string& where);
+void fromJson(const nlohmann::json& j, ParameterBuffer& parameters,
+              std::vector<std::string>& errors, const std::string& where);
 
 } // namespace npr

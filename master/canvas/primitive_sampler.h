@@ -18,7 +18,9 @@ inline float fastAtan2(float y, float x) {
     const float ax = std::fabs(x), ay = std::fabs(y);
     const float mx = std::max(ax, ay), mn = std::min(ax, ay);
     const float a = mn / std::max(mx, 1e-30f), s = a * a;
-    float r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s * a +
+    float r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s -
+               0.33262347f) *
+                  s * a +
               a * 0.99997726f;
     r = ay > ax ? 1.57079637f - r : r;
     r = x < 0 ? 3.14159274f - r : r;
@@ -38,12 +40,17 @@ inline float idJitter(uint32_t id, uint32_t salt) {
 }
 
 /// The PrimitiveField mask of what differs between p's fields and the sampled ones.
-inline uint8_t changedFields(const Primitive& p, float size, float angle, float shape, uint32_t rgba) {
+inline uint8_t changedFields(const Primitive& p, float size, float angle, float shape,
+                             uint32_t rgba) {
     uint8_t mask = 0;
-    if (rgba != p.rgba) mask |= kFieldColour;
-    if (size != p.size) mask |= kFieldSize;
-    if (angle != p.angle) mask |= kFieldAngle;
-    if (shape != p.shape) mask |= kFieldShape;
+    if (rgba != p.rgba)
+        mask |= kFieldColour;
+    if (size != p.size)
+        mask |= kFieldSize;
+    if (angle != p.angle)
+        mask |= kFieldAngle;
+    if (shape != p.shape)
+        mask |= kFieldShape;
     return mask;
 }
 

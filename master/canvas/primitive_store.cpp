@@ -31,24 +31,28 @@ void PrimitiveStore::moveAt(int tile, uint32_t slot) {
     auto& from = tiles_[size_t(tile)];
     const Primitive p = from[slot];
     const int to = geometry_.tileAt(p.x, p.y);
-    if (to == tile) return;
+    if (to == tile)
+        return;
     beforeWrite(tile);
     beforeWrite(to);
     from[slot] = from.back();
     from.pop_back();
     tiles_[size_t(to)].push_back(p);
-    if (p.flags & kPrimitiveNew) newTiles_.push_back(to);
+    if (p.flags & kPrimitiveNew)
+        newTiles_.push_back(to);
 }
 
 void PrimitiveStore::replaceTile(int tile, const std::vector<Primitive>& records) {
     auto& list = tiles_[size_t(tile)];
     live_ = live_ - list.size() + records.size();
     list = records;
-    for (Primitive& p : list) p.flags = kPrimitiveAlive;
+    for (Primitive& p : list)
+        p.flags = kPrimitiveAlive;
 }
 
 void PrimitiveStore::clear() {
-    for (auto& list : tiles_) list.clear();
+    for (auto& list : tiles_)
+        list.clear();
     newTiles_.clear();
     live_ = 0;
 }
@@ -57,14 +61,16 @@ std::vector<Primitive> PrimitiveStore::liveRecords() const {
     std::vector<Primitive> out;
     out.reserve(live_);
     forEach([&](const Primitive& p) { out.push_back(p); });
-    std::sort(out.begin(), out.end(), [](const Primitive& a, const Primitive& b) { return a.id < b.id; });
+    std::sort(out.begin(), out.end(),
+              [](const Primitive& a, const Primitive& b) { return a.id < b.id; });
     return out;
 }
 
 const Primitive* PrimitiveStore::find(uint32_t id) const {
     for (const auto& list : tiles_)
         for (const Primitive& p : list)
-            if (p.id == id) return &p;
+            if (p.id == id)
+                return &p;
     return nullptr;
 }
 
@@ -79,7 +85,8 @@ void PrimitiveStore::takeNew(std::vector<Primitive>& out) {
                 out.push_back(p);
             }
     newTiles_.clear();
-    std::sort(out.begin() + long(first), out.end(), [](const Primitive& a, const Primitive& b) { return a.id < b.id; });
+    std::sort(out.begin() + long(first), out.end(),
+              [](const Primitive& a, const Primitive& b) { return a.id < b.id; });
 }
 
 template <class F> void PrimitiveStore::forTilesAround(glm::vec2 c, float r, F&& f) const {
@@ -89,7 +96,8 @@ template <class F> void PrimitiveStore::forTilesAround(glm::vec2 c, float r, F&&
     const int ty1 = geometry_.tileAt(c.x, c.y + r) / geometry_.tilesX;
     for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx)
-            if (!f(tiles_[size_t(ty * geometry_.tilesX + tx)])) return;
+            if (!f(tiles_[size_t(ty * geometry_.tilesX + tx)]))
+                return;
 }
 
 size_t PrimitiveStore::countInCircle(glm::vec2 centre, float radius) const {

@@ -24,7 +24,7 @@ struct PrimitiveTileLog {
 };
 
 class PrimitiveStore {
-public:
+  public:
     explicit PrimitiveStore(const BufferGeometry& geometry);
 
     const BufferGeometry& geometry() const { return geometry_; }
@@ -37,14 +37,17 @@ public:
     void moveAt(int tile, uint32_t slot);
     void clear();
 
-    /// Undo: every tile is copied into `log` before its first change from now on (nullptr: no more).
+    /// Undo: every tile is copied into `log` before its first change from now on (nullptr: no
+    /// more).
     void setTileLog(PrimitiveTileLog* log) {
         log_ = log;
-        if (log_) log_->saved.assign(tiles_.size(), 0);
+        if (log_)
+            log_->saved.assign(tiles_.size(), 0);
     }
     /// Before a tile's records change (the step calls it for the tiles it will revisit).
     void beforeWrite(int tile) {
-        if (!log_ || log_->saved[size_t(tile)]) [[likely]] return;
+        if (!log_ || log_->saved[size_t(tile)]) [[likely]]
+            return;
         log_->saved[size_t(tile)] = 1;
         log_->tiles.push_back(tile);
         log_->before.push_back(tiles_[size_t(tile)]);
@@ -62,7 +65,8 @@ public:
     /// Calls f(const Primitive&) for every record, in storage order.
     template <class F> void forEach(F&& f) const {
         for (const auto& list : tiles_)
-            for (const Primitive& p : list) f(p);
+            for (const Primitive& p : list)
+                f(p);
     }
     /// The record with this id, or nullptr (a scan: for tests and tools, not hot paths).
     const Primitive* find(uint32_t id) const;
@@ -75,7 +79,7 @@ public:
     /// Whether any live primitive lies closer than distance to p.
     bool anyWithin(glm::vec2 p, float distance) const;
 
-private:
+  private:
     template <class F> void forTilesAround(glm::vec2 centre, float radius, F&& f) const;
 
     BufferGeometry geometry_;

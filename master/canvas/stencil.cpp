@@ -18,11 +18,14 @@ Stencil Stencil::make(float radiusCells, float falloff) {
         auto& span = s.rowSpan[size_t(dy + s.extent)];
         for (int dx = -s.extent; dx <= s.extent; ++dx) {
             const float t2 = float(dx * dx + dy * dy) / (s.radius * s.radius);
-            if (t2 >= 1.0f) continue;
+            if (t2 >= 1.0f)
+                continue;
             const float w = s.falloff == 0.0f ? 1.0f : std::pow(1.0f - t2, s.falloff);
-            if (w <= 0.0f) continue;
+            if (w <= 0.0f)
+                continue;
             s.weights[size_t((dy + s.extent) * side + (dx + s.extent))] = w;
-            if (span.first > span.second) span = {int16_t(dx), int16_t(dx)};
+            if (span.first > span.second)
+                span = {int16_t(dx), int16_t(dx)};
             span.first = std::min<int16_t>(span.first, int16_t(dx));
             span.second = std::max<int16_t>(span.second, int16_t(dx));
         }
@@ -34,11 +37,13 @@ Stencil Stencil::make(float radiusCells, float falloff) {
 }
 
 const Stencil& StencilCache::get(float radiusCells, float falloff) {
-    const std::pair<int, int> key{int(std::lround(radiusCells * 4.0f)), int(std::lround(falloff * 64.0f))};
+    const std::pair<int, int> key{int(std::lround(radiusCells * 4.0f)),
+                                  int(std::lround(falloff * 64.0f))};
     auto it = cache_.find(key);
     if (it == cache_.end())
-        it = cache_.emplace(key, std::make_unique<Stencil>(Stencil::make(float(key.first) / 4.0f,
-                                                                         float(key.second) / 64.0f)))
+        it = cache_
+                 .emplace(key, std::make_unique<Stencil>(Stencil::make(float(key.first) / 4.0f,
+                                                                       float(key.second) / 64.0f)))
                  .first;
     return *it->second;
 }

@@ -14,14 +14,15 @@ namespace npr {
 /// applied by the caller. Rows store the span of cells with non-zero weight, so a dab loops over
 /// the disc and not its bounding square.
 struct Stencil {
-    float radius = 0;  ///< in cells
+    float radius = 0; ///< in cells
     float falloff = 0;
-    int extent = 0;    ///< the kernel covers [-extent, extent]^2
+    int extent = 0;             ///< the kernel covers [-extent, extent]^2
     std::vector<float> weights; ///< (2 extent + 1)^2, row-major, offset (-extent, -extent) first
     /// The same weights with each repeated three times: a vec3 buffer's row then blends as one
     /// contiguous run of floats, which vectorises without shuffles.
     std::vector<float> weights3;
-    std::vector<std::pair<int16_t, int16_t>> rowSpan; ///< per row: first and last dx with weight > 0
+    std::vector<std::pair<int16_t, int16_t>>
+        rowSpan; ///< per row: first and last dx with weight > 0
 
     static Stencil make(float radiusCells, float falloff);
     float at(int dx, int dy) const {
@@ -31,11 +32,11 @@ struct Stencil {
 
 /// Builds each kernel once. Keys are the radius in quarter cells and the falloff in 1/64ths.
 class StencilCache {
-public:
+  public:
     const Stencil& get(float radiusCells, float falloff);
     size_t size() const { return cache_.size(); }
 
-private:
+  private:
     std::map<std::pair<int, int>, std::unique_ptr<Stencil>> cache_;
 };
 

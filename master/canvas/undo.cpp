@@ -16,12 +16,18 @@ UndoRecord::~UndoRecord() {
 
 const char* UndoRecord::name() const {
     switch (kind) {
-    case Kind::Paint: return "painting";
-    case Kind::AddLayer: return "adding a layer";
-    case Kind::RemoveLayer: return "removing a layer";
-    case Kind::MoveLayer: return "moving a layer";
-    case Kind::ActivateLayer: return "activating a layer";
-    case Kind::LayerVisibility: return "showing or hiding a layer";
+    case Kind::Paint:
+        return "painting";
+    case Kind::AddLayer:
+        return "adding a layer";
+    case Kind::RemoveLayer:
+        return "removing a layer";
+    case Kind::MoveLayer:
+        return "moving a layer";
+    case Kind::ActivateLayer:
+        return "activating a layer";
+    case Kind::LayerVisibility:
+        return "showing or hiding a layer";
     }
     return "?";
 }
@@ -33,7 +39,8 @@ template <class T> void take(TileLog<T>& log, Buffer<T>& buffer, TileImages<T>& 
     out.before = std::move(log.before);
     out.after.resize(out.before.size());
     constexpr size_t n = size_t(kTileCells * kTileCells);
-    for (size_t i = 0; i < out.tiles.size(); ++i) buffer.copyTile(out.tiles[i], out.after.data() + i * n);
+    for (size_t i = 0; i < out.tiles.size(); ++i)
+        buffer.copyTile(out.tiles[i], out.after.data() + i * n);
     log = TileLog<T>{};
     buffer.setTileLog(nullptr);
 }
@@ -51,7 +58,8 @@ void UndoHistory::begin(Layer& layer) {
 }
 
 void UndoHistory::end() {
-    if (!openLayer_) return;
+    if (!openLayer_)
+        return;
     Layer& layer = *openLayer_;
     openLayer_ = nullptr;
     auto r = std::make_unique<UndoRecord>();
@@ -60,7 +68,8 @@ void UndoHistory::end() {
     // Tiles the step has not revisited yet (a layer operation closed the record between a
     // dab and the step): their records as they are, and a note to revisit them on redo.
     for (int t = 0; t < s.geometry().tileCount(); ++t)
-        if (s.colour.tileDirty(t) || s.size.tileDirty(t) || s.orientation.tileDirty(t) || s.shape.tileDirty(t)) {
+        if (s.colour.tileDirty(t) || s.size.tileDirty(t) || s.orientation.tileDirty(t) ||
+            s.shape.tileDirty(t)) {
             r->pendingTiles.push_back(t);
             layer.primitives.beforeWrite(t);
         }
@@ -76,12 +85,14 @@ void UndoHistory::end() {
     }
     primitiveLog_ = PrimitiveTileLog{};
     layer.primitives.setTileLog(nullptr);
-    if (r->colour.tiles.empty() && r->size.tiles.empty() && r->orientation.tiles.empty() && r->shape.tiles.empty() &&
-        r->primitiveTiles.empty())
+    if (r->colour.tiles.empty() && r->size.tiles.empty() && r->orientation.tiles.empty() &&
+        r->shape.tiles.empty() && r->primitiveTiles.empty())
         return; // a touch that changed nothing
     size_t bytes = r->colour.bytes() + r->size.bytes() + r->orientation.bytes() + r->shape.bytes();
     for (size_t i = 0; i < r->primitiveTiles.size(); ++i)
-        bytes += (r->primitivesBefore[i].size() + r->primitivesAfter[i].size()) * sizeof(Primitive) + 2 * sizeof(std::vector<Primitive>);
+        bytes +=
+            (r->primitivesBefore[i].size() + r->primitivesAfter[i].size()) * sizeof(Primitive) +
+            2 * sizeof(std::vector<Primitive>);
     r->bytes = bytes + sizeof(UndoRecord);
     push(std::move(r));
 }
@@ -91,7 +102,8 @@ void UndoHistory::push(std::unique_ptr<UndoRecord> record) {
         bytes_ -= records_.back()->bytes;
         records_.pop_back();
     }
-    if (!record->bytes) record->bytes = sizeof(UndoRecord);
+    if (!record->bytes)
+        record->bytes = sizeof(UndoRecord);
     bytes_ += record->bytes;
     records_.push_back(std::move(record));
     ++cursor_;
@@ -99,7 +111,8 @@ void UndoHistory::push(std::unique_ptr<UndoRecord> record) {
 }
 
 void UndoHistory::trim() {
-    while (records_.size() > 1 && (records_.size() > size_t(options_.levels) || bytes_ > options_.memoryBytes)) {
+    while (records_.size() > 1 &&
+           (records_.size() > size_t(options_.levels) || bytes_ > options_.memoryBytes)) {
         bytes_ -= records_.front()->bytes;
         records_.erase(records_.begin());
         --cursor_;

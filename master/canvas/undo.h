@@ -23,18 +23,27 @@
 namespace npr {
 
 struct UndoOptions {
-    int levels = 64;                          ///< records kept (at least 50 is the promise)
-    size_t memoryBytes = size_t(512) << 20;   ///< the oldest go first beyond this
+    int levels = 64;                        ///< records kept (at least 50 is the promise)
+    size_t memoryBytes = size_t(512) << 20; ///< the oldest go first beyond this
 };
 
 template <class T> struct TileImages {
     std::vector<int> tiles;
     std::vector<T> before, after; ///< kTileCells^2 cells per tile
-    size_t bytes() const { return tiles.size() * sizeof(int) + (before.size() + after.size()) * sizeof(T); }
+    size_t bytes() const {
+        return tiles.size() * sizeof(int) + (before.size() + after.size()) * sizeof(T);
+    }
 };
 
 struct UndoRecord {
-    enum class Kind : uint8_t { Paint, AddLayer, RemoveLayer, MoveLayer, ActivateLayer, LayerVisibility };
+    enum class Kind : uint8_t {
+        Paint,
+        AddLayer,
+        RemoveLayer,
+        MoveLayer,
+        ActivateLayer,
+        LayerVisibility
+    };
     Kind kind = Kind::Paint;
     uint32_t layer = 0;
     // Paint.
@@ -45,10 +54,11 @@ struct UndoRecord {
     std::vector<std::vector<Primitive>> primitivesBefore, primitivesAfter;
     std::vector<int> pendingTiles; ///< dirty when the record closed (the step had not seen them)
     // Layer operations.
-    std::unique_ptr<Layer> kept; ///< the layer while it is out of the canvas (removed, or its addition undone)
-    int from = 0, to = 0;        ///< indices (add, remove, move)
-    uint32_t other = 0;          ///< ActivateLayer: the layer active before
-    bool flag = false;           ///< RemoveLayer: it was active; LayerVisibility: visible before
+    std::unique_ptr<Layer>
+        kept; ///< the layer while it is out of the canvas (removed, or its addition undone)
+    int from = 0, to = 0; ///< indices (add, remove, move)
+    uint32_t other = 0;   ///< ActivateLayer: the layer active before
+    bool flag = false;    ///< RemoveLayer: it was active; LayerVisibility: visible before
     size_t bytes = 0;
 
     UndoRecord() = default;
@@ -60,7 +70,7 @@ struct UndoRecord {
 
 /// The history: records before the cursor can be undone, those after it redone.
 class UndoHistory {
-public:
+  public:
     explicit UndoHistory(UndoOptions options) : options_(options) {}
 
     const UndoOptions& options() const { return options_; }
@@ -86,7 +96,7 @@ public:
     /// Records dropped to stay within the levels and the memory.
     uint64_t dropped() const { return dropped_; }
 
-private:
+  private:
     void trim();
 
     UndoOptions options_;

@@ -15,16 +15,23 @@ enum class ReportType : uint8_t { Input, Output, Feature };
 const char* toString(ReportType type);
 
 /// A usage with its page: page << 16 | id.
-constexpr uint32_t usage(uint16_t page, uint16_t id) { return uint32_t(page) << 16 | id; }
+constexpr uint32_t usage(uint16_t page, uint16_t id) {
+    return uint32_t(page) << 16 | id;
+}
 
 namespace usages {
-inline constexpr uint32_t kPointer = usage(0x01, 0x01), kX = usage(0x01, 0x30), kY = usage(0x01, 0x31);
+inline constexpr uint32_t kPointer = usage(0x01, 0x01), kX = usage(0x01, 0x30),
+                          kY = usage(0x01, 0x31);
 inline constexpr uint32_t kTouchScreen = usage(0x0d, 0x04), kTouchPad = usage(0x0d, 0x05);
 inline constexpr uint32_t kDeviceConfiguration = usage(0x0d, 0x0e), kFinger = usage(0x0d, 0x22);
-inline constexpr uint32_t kTipPressure = usage(0x0d, 0x30), kInRange = usage(0x0d, 0x32), kTipSwitch = usage(0x0d, 0x42);
-inline constexpr uint32_t kConfidence = usage(0x0d, 0x47), kWidth = usage(0x0d, 0x48), kHeight = usage(0x0d, 0x49);
-inline constexpr uint32_t kContactId = usage(0x0d, 0x51), kInputMode = usage(0x0d, 0x52), kContactCount = usage(0x0d, 0x54);
-inline constexpr uint32_t kContactCountMaximum = usage(0x0d, 0x55), kScanTime = usage(0x0d, 0x56), kAzimuth = usage(0x0d, 0x3f);
+inline constexpr uint32_t kTipPressure = usage(0x0d, 0x30), kInRange = usage(0x0d, 0x32),
+                          kTipSwitch = usage(0x0d, 0x42);
+inline constexpr uint32_t kConfidence = usage(0x0d, 0x47), kWidth = usage(0x0d, 0x48),
+                          kHeight = usage(0x0d, 0x49);
+inline constexpr uint32_t kContactId = usage(0x0d, 0x51), kInputMode = usage(0x0d, 0x52),
+                          kContactCount = usage(0x0d, 0x54);
+inline constexpr uint32_t kContactCountMaximum = usage(0x0d, 0x55), kScanTime = usage(0x0d, 0x56),
+                          kAzimuth = usage(0x0d, 0x3f);
 } // namespace usages
 
 /// Main item data bits (HID 1.11, 6.2.2.5).
@@ -47,10 +54,11 @@ struct HidField {
     ReportType type = ReportType::Input;
     uint8_t reportId = 0;
     uint16_t flags = 0;
-    uint32_t usage = 0;      ///< for an array: the first usage of its range
-    uint32_t bitOffset = 0;  ///< from the start of the report's data (after the report id byte)
-    uint16_t bitSize = 0;    ///< 1..32
-    int64_t logicalMin = 0, logicalMax = 0;   ///< a maximum is unsigned unless the minimum is negative
+    uint32_t usage = 0;     ///< for an array: the first usage of its range
+    uint32_t bitOffset = 0; ///< from the start of the report's data (after the report id byte)
+    uint16_t bitSize = 0;   ///< 1..32
+    int64_t logicalMin = 0,
+            logicalMax = 0; ///< a maximum is unsigned unless the minimum is negative
     int64_t physicalMin = 0, physicalMax = 0; ///< both 0: the same as the logical range
     uint32_t unit = 0;
     int8_t unitExponent = 0;

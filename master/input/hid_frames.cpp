@@ -21,13 +21,17 @@ bool FrameAssembler::beginsFrame(const RawReport& r) const {
         // same scan time as the frame it continues.
         return !(pending_ && r.scanTime >= 0 && r.scanTime == pendingScan_);
     }
-    if (r.contactCount == 0) return !pending_;
+    if (r.contactCount == 0)
+        return !pending_;
     // No Contact Count: a new scan time starts a frame; without one, a contact id seen twice.
-    if (!pending_) return true;
-    if (r.scanTime >= 0) return r.scanTime != pendingScan_;
+    if (!pending_)
+        return true;
+    if (r.scanTime >= 0)
+        return r.scanTime != pendingScan_;
     for (const RawContact& s : r.slots)
         for (const RawContact& c : frame_.contacts)
-            if (c.id == s.id) return true;
+            if (c.id == s.id)
+                return true;
     return false;
 }
 
@@ -41,7 +45,8 @@ void FrameAssembler::start(const RawReport& r, double seconds) {
     if (r.scanTime >= 0 && layout_.scanTimeModulo) {
         if (lastScan_ >= 0) {
             const uint64_t m = layout_.scanTimeModulo;
-            deviceTicks_ += (uint64_t(r.scanTime) % m + m - uint64_t(lastScan_) % m) % m; // wraps around
+            deviceTicks_ +=
+                (uint64_t(r.scanTime) % m + m - uint64_t(lastScan_) % m) % m; // wraps around
         }
         lastScan_ = r.scanTime;
         frame_.deviceSeconds = double(deviceTicks_) / layout_.scanTimePerSecond;
@@ -52,7 +57,8 @@ void FrameAssembler::take(const RawReport& r) {
     if (r.contactCount >= 0) {
         // Hybrid and parallel: the first `remaining` slots across the frame's reports are valid.
         for (const RawContact& s : r.slots) {
-            if (remaining_ <= 0) break;
+            if (remaining_ <= 0)
+                break;
             frame_.contacts.push_back(s);
             --remaining_;
         }
@@ -60,11 +66,14 @@ void FrameAssembler::take(const RawReport& r) {
     }
     // Without a count, an all-zero slot is unused (a lifted contact still has its id or position).
     for (const RawContact& s : r.slots)
-        if ((s.tip || s.inRange || s.id != 0 || s.x != 0 || s.y != 0) && frame_.contacts.size() < kMaxFrameContacts) frame_.contacts.push_back(s);
+        if ((s.tip || s.inRange || s.id != 0 || s.x != 0 || s.y != 0) &&
+            frame_.contacts.size() < kMaxFrameContacts)
+            frame_.contacts.push_back(s);
 }
 
 bool FrameAssembler::complete(const RawReport& r) const {
-    if (r.contactCount >= 0) return remaining_ <= 0;
+    if (r.contactCount >= 0)
+        return remaining_ <= 0;
     // Parallel reporting without a count: each report is a frame; serial (one slot a report):
     // the frame ends when the next one begins, or at a flush.
     return layout_.slotsPerReport() > 1 || frame_.contacts.size() >= kMaxFrameContacts;
@@ -82,7 +91,8 @@ double OneEuroFilter::filter(double value, double t) {
     if (last < 0 || t <= last) {
         const bool first = last < 0;
         last = t;
-        if (first) x = value, dx = 0;
+        if (first)
+            x = value, dx = 0;
         return x;
     }
     const double dt = t - last;
@@ -101,8 +111,9 @@ double OneEuroFilter::filter(double value, double t) {
 
 ContactTracker::ContactTracker(const TouchLayout& layout, TrackerOptions options)
     : layout_(layout), options_(options),
-      notSeenMeansUp_(options.notSeenMeansUp < 0 ? !layout.reports.empty() && layout.reports.front().contactCount >= 0
-                                                 : options.notSeenMeansUp > 0),
+      notSeenMeansUp_(options.notSeenMeansUp < 0
+                          ? !layout.reports.empty() && layout.reports.front().contactCount >= 0
+                          : options.notSeenMeansUp > 0),
       pressureMax_(layout.pressureMax) {}
 
 TouchContact ContactTracker::contact(const RawContact& c, Active& a, ContactState state, double t) {
@@ -114,10 +125,13 @@ TouchContact ContactTracker::contact(const RawContact& c, Active& a, ContactStat
         out.x = double(c.x), out.y = double(c.y);
         double nx = (double(c.x) - double(layout_.xMin)) / double(layout_.xMax - layout_.xMin);
         double ny = (double(c.y) - double(layout_.yMin)) / double(layout_.yMax - layout_.yMin);
-        if (options_.filter && state != ContactState::Up) nx = a.fx.filter(nx, t), ny = a.fy.filter(ny, t);
+        if (options_.filter && state != ContactState::Up)
+            nx = a.fx.filter(nx, t), ny = a.fy.filter(ny, t);
         out.nx = float(std::clamp(nx, 0.0, 1.0)), out.ny = float(std::clamp(ny, 0.0, 1.0));
     }
-    out.pressure = pressureMax_ > 0 && c.pressure >= 0 ? float(std::clamp(double(c.pressure) / double(pressureMax_), 0.0, 1.0)) : -1.0f;
+    out.pressure = pressureMax_ > 0 && c.pressure >= 0
+                       ? float(std::clamp(double(c.pressure) / double(pressureMax_), 0.0, 1.0))
+                       : -1.0f;
     a.last = out;
     return out;
 }
@@ -126,16 +140,26 @@ void ContactTracker::update(const AssembledFrame& frame, TouchFrame& out) {
     out.contacts.clear();
     const double t = frame.deviceSeconds >= 0 ? frame.deviceSeconds : frame.seconds;
     out.t = frame.seconds;
-    for (Active& a : active_) a.seen = false;
+    for (Active& a : active_)
+        a.seen = false;
     for (const RawContact& c : frame.contacts) {
         const bool touching = c.hasTip ? c.tip : (c.hasInRange ? c.inRange : true);
         const bool palm = options_.dropPalms && !c.confidence;
-        auto it = std::find_if(active_.begin(), active_.end(), [&](const Active& a) { return a.deviceId == c.id; });
-        if (it != active_.end() && it->seen) continue; // the same id twice in one frame: the first counts
+        auto it = std::find_if(active_.begin(), active_.end(),
+                               [&](const Active& a) { return a.deviceId == c.id; });
+        if (it != active_.end() && it->seen)
+            continue; // the same id twice in one frame: the first counts
         if (touching && !palm) {
             if (it == active_.end()) {
-                if (c.positionNull) continue; // a touch with no place yet
-                Active a{c.id, next_++, frame.seconds, true, {options_.minCutoff, options_.beta}, {options_.minCutoff, options_.beta}, {}};
+                if (c.positionNull)
+                    continue; // a touch with no place yet
+                Active a{c.id,
+                         next_++,
+                         frame.seconds,
+                         true,
+                         {options_.minCutoff, options_.beta},
+                         {options_.minCutoff, options_.beta},
+                         {}};
                 active_.push_back(a);
                 out.contacts.push_back(contact(c, active_.back(), ContactState::Down, t));
             } else {
@@ -147,7 +171,8 @@ void ContactTracker::update(const AssembledFrame& frame, TouchFrame& out) {
             active_.erase(it);
         }
     }
-    if (notSeenMeansUp_) lift([](const Active& a) { return !a.seen; }, out);
+    if (notSeenMeansUp_)
+        lift([](const Active& a) { return !a.seen; }, out);
 }
 
 template <class F> void ContactTracker::lift(F&& which, TouchFrame& out) {

@@ -19,24 +19,28 @@ struct AssembledFrame {
 };
 
 class FrameAssembler {
-public:
+  public:
     explicit FrameAssembler(const TouchLayout& layout) : layout_(layout) {}
 
     /// Adds a decoded report read at `seconds`; calls `onFrame(const AssembledFrame&)` for
     /// every frame it completes (a report that starts a new frame while one is incomplete
     /// completes the old one first).
     template <class F> void add(const RawReport& r, double seconds, F&& onFrame) {
-        if (beginsFrame(r) && pending_) onFrame(finish());
-        if (!pending_) start(r, seconds);
+        if (beginsFrame(r) && pending_)
+            onFrame(finish());
+        if (!pending_)
+            start(r, seconds);
         take(r);
-        if (complete(r)) onFrame(finish());
+        if (complete(r))
+            onFrame(finish());
     }
     /// Completes an unfinished frame (the source fell silent).
     template <class F> void flush(F&& onFrame) {
-        if (pending_) onFrame(finish());
+        if (pending_)
+            onFrame(finish());
     }
 
-private:
+  private:
     bool beginsFrame(const RawReport& r) const;
     void start(const RawReport& r, double seconds);
     void take(const RawReport& r);
@@ -64,13 +68,13 @@ struct TrackerOptions {
     double releaseTimeout = 0.5; ///< seconds without a report after which a contact is lifted
     /// -1: when the device reports a Contact Count (every frame lists every contact).
     int notSeenMeansUp = -1;
-    bool dropPalms = true;       ///< Confidence 0: never down, or lifted
-    bool filter = false;         ///< the 1-euro filter on positions
+    bool dropPalms = true; ///< Confidence 0: never down, or lifted
+    bool filter = false;   ///< the 1-euro filter on positions
     double minCutoff = 1.0, beta = 10;
 };
 
 class ContactTracker {
-public:
+  public:
     ContactTracker(const TouchLayout& layout, TrackerOptions options);
 
     /// One device frame in, the frame of down/move/up contacts out (`out` is reused).
@@ -79,7 +83,7 @@ public:
     bool expire(double seconds, TouchFrame& out);
     size_t active() const { return active_.size(); }
 
-private:
+  private:
     struct Active {
         uint32_t deviceId, id;
         double lastSeen;

@@ -17,14 +17,16 @@ namespace npr::input {
 namespace {
 
 bool hexByte(const std::string& token, uint8_t& out) {
-    if (token.empty() || token.size() > 2) return false;
+    if (token.empty() || token.size() > 2)
+        return false;
     unsigned v = 0;
     for (char c : token) {
         const int d = std::isdigit(static_cast<unsigned char>(c)) ? c - '0'
-                      : (c >= 'a' && c <= 'f')                     ? c - 'a' + 10
-                      : (c >= 'A' && c <= 'F')                     ? c - 'A' + 10
-                                                                   : -1;
-        if (d < 0) return false;
+                      : (c >= 'a' && c <= 'f')                    ? c - 'a' + 10
+                      : (c >= 'A' && c <= 'F')                    ? c - 'A' + 10
+                                                                  : -1;
+        if (d < 0)
+            return false;
         v = v * 16 + unsigned(d);
     }
     out = uint8_t(v);
@@ -57,27 +59,35 @@ bool bytesWithLength(std::istringstream& in, std::vector<uint8_t>& out, std::str
 }
 
 class ReplayTransport final : public HidTransport {
-public:
-    ReplayTransport(HidRecording r, ReplayPace pace, bool loop) : r_(std::move(r)), pace_(pace), loop_(loop) {}
+  public:
+    ReplayTransport(HidRecording r, ReplayPace pace, bool loop)
+        : r_(std::move(r)), pace_(pace), loop_(loop) {}
     const std::vector<uint8_t>& descriptor() const override { return r_.descriptor; }
     std::string name() const override { return r_.file; }
 
     int read(std::span<uint8_t> buffer, int timeoutMs, double& seconds) override {
         if (next_ >= r_.events.size()) {
-            if (!loop_ || r_.events.empty()) return -1;
+            if (!loop_ || r_.events.empty())
+                return -1;
             next_ = 0;
-            offset_ += r_.events.back().seconds + 0.1; // a pause between rounds: every contact is released by then
+            offset_ += r_.events.back().seconds +
+                       0.1; // a pause between rounds: every contact is released by then
         }
         const HidRecording::Event& e = r_.events[next_];
         const double at = e.seconds + offset_;
         if (pace_ == ReplayPace::Recorded) {
             const auto now = std::chrono::steady_clock::now();
-            if (!started_) start_ = now, started_ = true;
-            const auto due = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(at));
+            if (!started_)
+                start_ = now, started_ = true;
+            const auto due =
+                start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(at));
             if (due > now) {
                 if (due - now > std::chrono::milliseconds(timeoutMs)) {
                     std::this_thread::sleep_for(std::chrono::milliseconds(timeoutMs));
-                    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+                    seconds =
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+                            .count();
                     return 0;
                 }
                 std::this_thread::sleep_until(due);
@@ -92,7 +102,7 @@ public:
     int getFeature(std::span<uint8_t>) override { return -1; } // a recording holds no features
     bool setFeature(std::span<const uint8_t>) override { return true; }
 
-private:
+  private:
     HidRecording r_;
     ReplayPace pace_;
     bool loop_;
@@ -115,8 +125,10 @@ HidRecording parseHidRecording(const std::string& text, const std::string& file)
     bool haveDescriptor = false;
     while (std::getline(lines, line)) {
         ++number;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.empty() || line[0] == '#') continue;
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        if (line.empty() || line[0] == '#')
+            continue;
         const std::string where = "line " + std::to_string(number) + ": ";
         if (line.size() < 2 || line[1] != ':') {
             errors.push_back(where + "expected R:, N:, I:, P:, D: or E:");
@@ -127,21 +139,29 @@ HidRecording parseHidRecording(const std::string& text, const std::string& file)
         switch (line[0]) {
         case 'R': {
             if (haveDescriptor) {
-                errors.push_back(where + "a second descriptor (recordings of several devices are not supported)");
+                errors.push_back(
+                    where +
+                    "a second descriptor (recordings of several devices are not supported)");
                 break;
             }
-            if (!bytesWithLength(in, r.descriptor, error)) errors.push_back(where + "descriptor " + error);
+            if (!bytesWithLength(in, r.descriptor, error))
+                errors.push_back(where + "descriptor " + error);
             haveDescriptor = true;
             break;
         }
-        case 'N': r.name = line.size() > 3 ? line.substr(3) : ""; break;
-        case 'P': break; // the physical path of the recorded device
+        case 'N':
+            r.name = line.size() > 3 ? line.substr(3) : "";
+            break;
+        case 'P':
+            break; // the physical path of the recorded device
         case 'D':
-            if (std::string d; !(in >> d) || d != "0") errors.push_back(where + "only device 0 of a recording is supported");
+            if (std::string d; !(in >> d) || d != "0")
+                errors.push_back(where + "only device 0 of a recording is supported");
             break;
         case 'I': {
             unsigned bus = 0, vendor = 0, product = 0;
-            if (!(in >> std::hex >> bus >> vendor >> product) || vendor > 0xffff || product > 0xffff)
+            if (!(in >> std::hex >> bus >> vendor >> product) || vendor > 0xffff ||
+                product > 0xffff)
                 errors.push_back(where + "expected \"I: bus vendor product\" in hex");
             r.bus = uint16_t(bus), r.vendor = uint16_t(vendor), r.product = uint16_t(product);
             break;
@@ -152,7 +172,8 @@ HidRecording parseHidRecording(const std::string& text, const std::string& file)
             const size_t dot = stamp.find('.');
             char* end = nullptr;
             const double seconds = std::strtod(stamp.c_str(), &end);
-            if (stamp.empty() || dot == std::string::npos || end != stamp.c_str() + stamp.size() || !(seconds >= 0) || seconds > 1e9) {
+            if (stamp.empty() || dot == std::string::npos || end != stamp.c_str() + stamp.size() ||
+                !(seconds >= 0) || seconds > 1e9) {
                 errors.push_back(where + "expected \"E: seconds.microseconds length bytes\"");
                 break;
             }
@@ -165,24 +186,29 @@ HidRecording parseHidRecording(const std::string& text, const std::string& file)
                 errors.push_back(where + "an empty report");
                 break;
             }
-            if (seconds < last) errors.push_back(where + "goes back in time");
+            if (seconds < last)
+                errors.push_back(where + "goes back in time");
             last = seconds;
             r.events.push_back({seconds, uint32_t(r.bytes.size()), uint32_t(bytes.size()), number});
             r.bytes.insert(r.bytes.end(), bytes.begin(), bytes.end());
             break;
         }
-        default: errors.push_back(where + "unknown line type '" + std::string(1, line[0]) + "'");
+        default:
+            errors.push_back(where + "unknown line type '" + std::string(1, line[0]) + "'");
         }
-        if (errors.size() > 50) break;
+        if (errors.size() > 50)
+            break;
     }
-    if (!haveDescriptor) errors.push_back("no R: line (the report descriptor)");
+    if (!haveDescriptor)
+        errors.push_back("no R: line (the report descriptor)");
     throwIfProblems(file, errors);
     return r;
 }
 
 HidRecording readHidRecording(const std::string& file) {
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError(file, "cannot be read");
+    if (!in)
+        throw InputError(file, "cannot be read");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return parseHidRecording(text, file);
 }

@@ -17,7 +17,7 @@ struct HidSourceOptions {
 };
 
 class HidTouchReader {
-public:
+  public:
     /// Throws InputError naming the device or file when its descriptor is not a digitizer's.
     HidTouchReader(std::unique_ptr<HidTransport> transport, HidSourceOptions options);
 
@@ -35,7 +35,7 @@ public:
     uint64_t reports() const { return reports_; }
     uint64_t rejected() const { return rejected_; } ///< short or foreign reports
 
-private:
+  private:
     void emit(const OnFrame& onFrame, const TouchFrame& frame);
     void setUp();
 

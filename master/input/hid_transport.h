@@ -13,14 +13,13 @@
 namespace npr::input {
 
 class HidTransport {
-public:
+  public:
     virtual ~HidTransport() = default;
     virtual const std::vector<uint8_t>& descriptor() const = 0;
     virtual std::string name() const = 0; ///< for logs and errors: the device or the file
     /// One input report into `buffer`: its size, 0 when none came within `timeoutMs`, -1 at
-    /// the end (a replay finished). `seconds` is when it was read (a replay: its recorded time), or the
-    /// source's clock now when nothing came.
-    /// Throws InputError when the device is gone.
+    /// the end (a replay finished). `seconds` is when it was read (a replay: its recorded time), or
+    /// the source's clock now when nothing came. Throws InputError when the device is gone.
     virtual int read(std::span<uint8_t> buffer, int timeoutMs, double& seconds) = 0;
     /// GET_FEATURE: `buffer[0]` is the report id; the size read, or -1 when not available.
     virtual int getFeature(std::span<uint8_t> buffer) = 0;
@@ -43,7 +42,9 @@ struct HidRecording {
     std::vector<Event> events;
     std::vector<uint8_t> bytes;
 
-    std::span<const uint8_t> report(const Event& e) const { return {bytes.data() + e.offset, e.size}; }
+    std::span<const uint8_t> report(const Event& e) const {
+        return {bytes.data() + e.offset, e.size};
+    }
 };
 
 /// Parses hid-recorder text; every malformed line is named (all of them, at once).
@@ -52,7 +53,8 @@ HidRecording readHidRecording(const std::string& file);
 
 enum class ReplayPace : uint8_t { Recorded, Fast };
 
-std::unique_ptr<HidTransport> openReplay(HidRecording recording, ReplayPace pace, bool loop = false);
+std::unique_ptr<HidTransport> openReplay(HidRecording recording, ReplayPace pace,
+                                         bool loop = false);
 
 // ---- devices ----
 
@@ -72,6 +74,7 @@ std::unique_ptr<HidTransport> openDevice(const std::string& spec);
 
 /// The descriptor of a hidraw node from sysfs (hidapi 0.13 has no call for it):
 /// <sysRoot>/class/hidraw/<node>/device/report_descriptor.
-std::vector<uint8_t> readSysfsDescriptor(const std::string& hidrawPath, const std::string& sysRoot = "/sys");
+std::vector<uint8_t> readSysfsDescriptor(const std::string& hidrawPath,
+                                         const std::string& sysRoot = "/sys");
 
 } // namespace npr::input

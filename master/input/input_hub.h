@@ -32,14 +32,15 @@ struct CanvasTouch {
 inline constexpr uint32_t kWindowTag = 0x80, kMasterWindow = 0x7f;
 
 class InputHub {
-public:
+  public:
     explicit InputHub(const InputConfig& config);
     ~InputHub();
     InputHub(const InputHub&) = delete;
     InputHub& operator=(const InputHub&) = delete;
 
     /// A window's pointer, already in canvas pixels (`tag`: kWindowTag + tile, kMasterWindow).
-    void pushWindow(uint32_t tag, uint32_t contact, ContactState state, glm::vec2 position, uint64_t readMicros);
+    void pushWindow(uint32_t tag, uint32_t contact, ContactState state, glm::vec2 position,
+                    uint64_t readMicros);
     /// Everything queued since the last call, in the order it was read (`out` is reused).
     void drain(std::vector<CanvasTouch>& out);
 
@@ -53,7 +54,7 @@ public:
     /// Sensor (0..1) to canvas through a source's 3x3 map.
     static glm::vec2 map(const std::array<double, 9>& h, double nx, double ny);
 
-private:
+  private:
     struct Source;
     void run(Source& s);
     void push(Source& s, const TouchFrame& frame);

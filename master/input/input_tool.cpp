@@ -19,7 +19,9 @@ namespace npr::input {
 namespace {
 
 volatile std::sig_atomic_t gStop = 0;
-void onSignal(int) { gStop = 1; }
+void onSignal(int) {
+    gStop = 1;
+}
 
 using OnFrameFn = std::function<void(const TouchFrame&)>;
 
@@ -51,14 +53,17 @@ int dumpDescriptor(const std::filesystem::path& file) {
 
 /// Reads the source's frames into `onFrame` until it ends, the time is up or Ctrl-C.
 void readFrames(const ToolSource& s, const OnFrameFn& onFrame) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                                  std::chrono::duration<double>(s.seconds > 0 ? s.seconds : 1e9));
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(s.seconds > 0 ? s.seconds : 1e9));
     if (s.tuioPort) {
         TuioReceiver receiver(s.tuioPort);
         spdlog::info("listening for TUIO on UDP port {}", receiver.port());
-        while (!gStop && std::chrono::steady_clock::now() < deadline) receiver.poll(100, onFrame);
-        spdlog::info("{} bundle(s), {} frame(s), {} late frame(s) dropped, {} malformed message(s)", receiver.stats().bundles,
-                     receiver.stats().frames, receiver.stats().lateFrames, receiver.stats().malformed);
+        while (!gStop && std::chrono::steady_clock::now() < deadline)
+            receiver.poll(100, onFrame);
+        spdlog::info("{} bundle(s), {} frame(s), {} late frame(s) dropped, {} malformed message(s)",
+                     receiver.stats().bundles, receiver.stats().frames, receiver.stats().lateFrames,
+                     receiver.stats().malformed);
         return;
     }
     HidSourceOptions options;
@@ -66,20 +71,21 @@ void readFrames(const ToolSource& s, const OnFrameFn& onFrame) {
     options.tracker.filter = s.filter;
     options.tracker.dropPalms = !s.keepPalms;
     options.tracker.releaseTimeout = s.releaseTimeout;
-    std::unique_ptr<HidTransport> transport = !s.replay.empty()
-        ? openReplay(readHidRecording(s.replay), s.fast ? ReplayPace::Fast : ReplayPace::Recorded)
-        : openDevice(s.device);
+    std::unique_ptr<HidTransport> transport =
+        !s.replay.empty() ? openReplay(readHidRecording(s.replay),
+                                       s.fast ? ReplayPace::Fast : ReplayPace::Recorded)
+                          : openDevice(s.device);
     HidTouchReader reader(std::move(transport), options);
-    spdlog::info("{}: {} touch report(s) of {} contact(s) each", reader.transport().name(), reader.layout().reports.size(),
-                 reader.layout().slotsPerReport());
+    spdlog::info("{}: {} touch report(s) of {} contact(s) each", reader.transport().name(),
+                 reader.layout().reports.size(), reader.layout().slotsPerReport());
     while (!gStop && std::chrono::steady_clock::now() < deadline && reader.poll(100, onFrame)) {
     }
     spdlog::info("{} report(s) read, {} not touch reports", reader.reports(), reader.rejected());
 }
 
 void askFor(const TouchPointRecorder& r, size_t k) {
-    spdlog::info("target {} of {}: touch the grid crossing at canvas ({}, {})", k + 1, r.count(), r.nextTarget().x,
-                 r.nextTarget().y);
+    spdlog::info("target {} of {}: touch the grid crossing at canvas ({}, {})", k + 1, r.count(),
+                 r.nextTarget().x, r.nextTarget().y);
 }
 
 /// One frame into the recorder, the technician told what happened and what comes next.
@@ -87,25 +93,32 @@ void feedRecorder(TouchPointRecorder& recorder, const TouchFrame& f) {
     std::string message;
     const size_t k = recorder.recorded();
     switch (recorder.feed(f, message)) {
-    case TouchPointRecorder::Result::None: return;
-    case TouchPointRecorder::Result::Rejected: spdlog::warn("target {}: {}; touch it again", k + 1, message); return;
+    case TouchPointRecorder::Result::None:
+        return;
+    case TouchPointRecorder::Result::Rejected:
+        spdlog::warn("target {}: {}; touch it again", k + 1, message);
+        return;
     case TouchPointRecorder::Result::Recorded:
         spdlog::info("target {} of {}: {}", k + 1, recorder.count(), message);
-        if (!recorder.done()) askFor(recorder, k + 1);
-        else gStop = 1;
+        if (!recorder.done())
+            askFor(recorder, k + 1);
+        else
+            gStop = 1;
     }
 }
 
 int writePoints(const TouchPointRecorder& recorder, const PointsOptions& p) {
     if (!recorder.done()) {
-        spdlog::error("{} of {} targets touched: {} not written", recorder.recorded(), recorder.count(), p.out.string());
+        spdlog::error("{} of {} targets touched: {} not written", recorder.recorded(),
+                      recorder.count(), p.out.string());
         return 1;
     }
     std::ofstream out(p.out, std::ios::trunc);
     out << recorder.toJson().dump(2) << "\n";
-    if (!out) throw InputError(p.out, "cannot be written");
-    spdlog::info("wrote {}; fit and store the mapping: npr-calibrate touch --config {} --points {}", p.out.string(),
-                 p.config.string(), p.out.string());
+    if (!out)
+        throw InputError(p.out, "cannot be written");
+    spdlog::info("wrote {}; fit and store the mapping: npr-calibrate touch --config {} --points {}",
+                 p.out.string(), p.config.string(), p.out.string());
     return 0;
 }
 
@@ -118,19 +131,25 @@ int listDevicesTool() {
         for (const HidDeviceInfo& d : devices) {
             char id[16];
             std::snprintf(id, sizeof id, "%04x:%04x", d.vendor, d.product);
-            out.push_back({{"id", id}, {"path", d.path}, {"usage", d.usage == 0x04 ? "touch screen" : "touch pad"},
-                           {"manufacturer", d.manufacturer}, {"product", d.productName}, {"interface", d.interfaceNumber}});
+            out.push_back({{"id", id},
+                           {"path", d.path},
+                           {"usage", d.usage == 0x04 ? "touch screen" : "touch pad"},
+                           {"manufacturer", d.manufacturer},
+                           {"product", d.productName},
+                           {"interface", d.interfaceNumber}});
         }
         std::printf("%s\n", out.dump(2).c_str());
         if (devices.empty())
-            spdlog::info("no touch screen or touch pad found (is the user allowed to read /dev/hidraw*? docs/INPUT.md)");
+            spdlog::info("no touch screen or touch pad found (is the user allowed to read "
+                         "/dev/hidraw*? docs/INPUT.md)");
         return 0;
     });
 }
 
 int dumpTool(const ToolSource& source) {
     return guarded([&] {
-        if (!source.descriptor.empty()) return dumpDescriptor(source.descriptor);
+        if (!source.descriptor.empty())
+            return dumpDescriptor(source.descriptor);
         readFrames(source, printLine);
         return 0;
     });
@@ -138,14 +157,18 @@ int dumpTool(const ToolSource& source) {
 
 int pointsTool(const ToolSource& source, const PointsOptions& p) {
     int cols = 0, rows = 0;
-    if (std::sscanf(p.grid.c_str(), "%dx%d", &cols, &rows) != 2 || cols < 2 || rows < 2 || cols * rows > 100) {
-        spdlog::error("--grid {}: expected COLSxROWS, at least 2x2 (four targets fit a homography)", p.grid);
+    if (std::sscanf(p.grid.c_str(), "%dx%d", &cols, &rows) != 2 || cols < 2 || rows < 2 ||
+        cols * rows > 100) {
+        spdlog::error("--grid {}: expected COLSxROWS, at least 2x2 (four targets fit a homography)",
+                      p.grid);
         return 2;
     }
     return guarded([&] {
         const WallConfig wall = loadWallConfig(p.config);
-        TouchPointRecorder recorder(gridTargets(cols, rows, wall.canvasWidth, wall.canvasHeight), p.aim);
-        spdlog::info("show the grid on the table (npr-render-node --config {} --tile N --pattern grid on every tile), then "
+        TouchPointRecorder recorder(gridTargets(cols, rows, wall.canvasWidth, wall.canvasHeight),
+                                    p.aim);
+        spdlog::info("show the grid on the table (npr-render-node --config {} --tile N --pattern "
+                     "grid on every tile), then "
                      "touch each target and hold still a moment",
                      p.config.string());
         askFor(recorder, 0);

@@ -29,12 +29,13 @@ struct TouchContact {
 };
 
 struct TouchFrame {
-    double t = 0;             ///< seconds on the source's clock (a recording's own time)
-    uint64_t readMicros = 0;  ///< when it was read, the master's monotonic clock in microseconds
+    double t = 0;            ///< seconds on the source's clock (a recording's own time)
+    uint64_t readMicros = 0; ///< when it was read, the master's monotonic clock in microseconds
     std::vector<TouchContact> contacts;
 };
 
-/// {"t": seconds, "contacts": [{"id", "x", "y", "nx", "ny", "state", "confidence", "pressure", "deviceId", "kind"}]}
+/// {"t": seconds, "contacts": [{"id", "x", "y", "nx", "ny", "state", "confidence", "pressure",
+/// "deviceId", "kind"}]}
 nlohmann::ordered_json toJson(const TouchFrame& frame);
 
 /// The monotonic clock every stamp uses (CLOCK_MONOTONIC: the same for every process of a machine).

@@ -19,10 +19,11 @@ struct TouchTarget {
 
 /// cols x rows targets from `margin` to 1 - margin of the canvas, each moved to the nearest
 /// crossing of the grid pattern's lines (every `snap` canvas pixels).
-std::vector<TouchTarget> gridTargets(int cols, int rows, int canvasWidth, int canvasHeight, double margin = 0.1, int snap = 100);
+std::vector<TouchTarget> gridTargets(int cols, int rows, int canvasWidth, int canvasHeight,
+                                     double margin = 0.1, int snap = 100);
 
 class TouchPointRecorder {
-public:
+  public:
     struct Options {
         double minSeconds = 0.15; ///< shorter touches are taken for brushes, not aims
         double maxTravel = 0.02;  ///< sensor units a resting finger may wander
@@ -39,7 +40,7 @@ public:
     /// {"format": "npr-touch-points", "points": [{"sensor": [nx, ny], "canvas": [x, y]}, ...]}
     nlohmann::ordered_json toJson() const;
 
-private:
+  private:
     std::vector<TouchTarget> targets_;
     Options options_;
     std::vector<std::pair<double, double>> points_;

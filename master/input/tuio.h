@@ -33,7 +33,7 @@ struct TuioStats {
 };
 
 class TuioDecoder {
-public:
+  public:
     using OnFrame = std::function<void(const TouchFrame&)>;
 
     void bundleStart(uint64_t readMicros);
@@ -42,7 +42,7 @@ public:
     void bundleEnd(const OnFrame& onFrame);
     const TuioStats& stats() const { return stats_; }
 
-private:
+  private:
     struct Session {
         uint32_t id = 0;
         TouchContact contact;
@@ -53,7 +53,7 @@ private:
         std::map<int64_t, Session> alive;
     };
     struct Pending {
-        std::string key;                   ///< source and profile
+        std::string key; ///< source and profile
         bool haveAlive = false, complete = false, late = false;
         std::vector<int64_t> alive;
         std::vector<std::pair<int64_t, TouchContact>> set;
@@ -65,7 +65,7 @@ private:
 
     std::map<std::string, Profile> profiles_;
     std::vector<Pending> pending_;
-    std::string source_;      ///< TUIO 1.1 "source" of this bundle, or the 2.0 frm's source
+    std::string source_; ///< TUIO 1.1 "source" of this bundle, or the 2.0 frm's source
     TouchFrame frame_;
     uint64_t readMicros_ = 0, firstMicros_ = 0;
     uint32_t next_ = 1;
@@ -74,7 +74,7 @@ private:
 
 /// A UDP port with liblo behind it.
 class TuioReceiver {
-public:
+  public:
     explicit TuioReceiver(int port); ///< throws InputError when the port cannot be bound
     ~TuioReceiver();
     TuioReceiver(const TuioReceiver&) = delete;
@@ -87,7 +87,7 @@ public:
     int port() const;
     const TuioStats& stats() const;
 
-private:
+  private:
     struct Impl;
     Impl* impl_;
 };

@@ -42,15 +42,16 @@ struct InterfaceState {
 
 nlohmann::json toJson(const InterfaceState& state);
 /// Reads `j` over `state`, every problem into `errors` (prefixed by `where`).
-void fromJson(const nlohmann::json& j, InterfaceState& state, std::vector<std::string>& errors, const std::string& where);
+void fromJson(const nlohmann::json& j, InterfaceState& state, std::vector<std::string>& errors,
+              const std::string& where);
 /// The same over a config already read, problems into `errors`.
-void readInterfaceSection(const nlohmann::json& doc, int canvasWidth, int canvasHeight, InterfaceState& state,
-                          std::vector<std::string>& errors);
+void readInterfaceSection(const nlohmann::json& doc, int canvasWidth, int canvasHeight,
+                          InterfaceState& state, std::vector<std::string>& errors);
 /// One palette for one person at the bottom left of the canvas (desktop mode's default).
 InterfaceState singlePalette(int canvasWidth, int canvasHeight);
 
 class Interface {
-public:
+  public:
     explicit Interface(Canvas& canvas, InterfaceState state = {});
     Interface(const Interface&) = delete;
     Interface& operator=(const Interface&) = delete;
@@ -80,13 +81,13 @@ public:
     /// Gestures carried out since construction (colour picks, mixes, menu choices, ...).
     uint64_t actions() const { return actions_; }
 
-private:
+  private:
     struct Grab {
         enum Kind : uint8_t { Rim, Paint, Gradient, Slider, Menu, Button, Body } kind = Body;
         size_t palette = 0;
-        PaletteHit hit;          ///< the part it went down on
-        uint32_t blob = 0;       ///< Paint from a blob: its id (0: from a well or the swatch)
-        glm::vec3 colour{0.0f};  ///< Paint: what it carries
+        PaletteHit hit;         ///< the part it went down on
+        uint32_t blob = 0;      ///< Paint from a blob: its id (0: from a well or the swatch)
+        glm::vec3 colour{0.0f}; ///< Paint: what it carries
         glm::vec2 start{0.0f}, last{0.0f};
         bool dragging = false;
     };
@@ -111,8 +112,8 @@ private:
     Canvas* canvas_;
     InterfaceState state_;
     MenuItem menuRoot_;
-    std::vector<PieMenu> menus_;          ///< one per palette
-    std::vector<size_t> order_;           ///< palettes bottom to top (the last touched on top)
+    std::vector<PieMenu> menus_; ///< one per palette
+    std::vector<size_t> order_;  ///< palettes bottom to top (the last touched on top)
     std::unordered_map<uint64_t, Grab> grabs_;
     std::unordered_map<int, size_t> lastPalette_; ///< per source
     uint64_t actions_ = 0;

@@ -1,4 +1,5 @@
-// The interface drawn: palettes, layer panels, pie menus and paint being dragged, as overlay shapes.
+// The interface drawn: palettes, layer panels, pie menus and paint being dragged, as overlay
+// shapes.
 #include "interface/interface.h"
 
 #include "canvas/canvas.h"
@@ -14,10 +15,12 @@ using namespace layout;
 
 namespace {
 
-const glm::vec3 kBody{0.86f, 0.76f, 0.60f}, kRimColour{0.52f, 0.38f, 0.25f}, kWell{0.96f, 0.94f, 0.90f};
+const glm::vec3 kBody{0.86f, 0.76f, 0.60f}, kRimColour{0.52f, 0.38f, 0.25f},
+    kWell{0.96f, 0.94f, 0.90f};
 const glm::vec3 kInk{0.16f, 0.12f, 0.09f}, kEdge{0.30f, 0.22f, 0.15f}, kAccent{0.93f, 0.58f, 0.24f};
-const glm::vec3 kUserColours[kMaxUsers] = {{0.85f, 0.25f, 0.20f}, {0.20f, 0.45f, 0.85f}, {0.20f, 0.65f, 0.30f}, {0.75f, 0.55f, 0.10f},
-                                           {0.60f, 0.30f, 0.70f}, {0.10f, 0.60f, 0.65f}, {0.80f, 0.35f, 0.55f}, {0.40f, 0.40f, 0.40f}};
+const glm::vec3 kUserColours[kMaxUsers] = {
+    {0.85f, 0.25f, 0.20f}, {0.20f, 0.45f, 0.85f}, {0.20f, 0.65f, 0.30f}, {0.75f, 0.55f, 0.10f},
+    {0.60f, 0.30f, 0.70f}, {0.10f, 0.60f, 0.65f}, {0.80f, 0.35f, 0.55f}, {0.40f, 0.40f, 0.40f}};
 
 /// Draws in one palette's frame.
 struct Painter {
@@ -31,9 +34,11 @@ struct Painter {
         s.angle = p.angle + angle;
         return s;
     }
-    void box(glm::vec2 at, glm::vec2 half, float corner, glm::vec3 fill, float outline = 2.0f, glm::vec3 line = kEdge, float alpha = 1.0f) {
+    void box(glm::vec2 at, glm::vec2 half, float corner, glm::vec3 fill, float outline = 2.0f,
+             glm::vec3 line = kEdge, float alpha = 1.0f) {
         OverlayShape& s = add(OverlayKind::Box, at);
-        s.a = half.x * p.scale, s.b = half.y * p.scale, s.c = corner * p.scale, s.outline = outline * p.scale;
+        s.a = half.x * p.scale, s.b = half.y * p.scale, s.c = corner * p.scale,
+        s.outline = outline * p.scale;
         s.fill = packRgba(fill, alpha), s.line = packRgba(line);
     }
     void disc(glm::vec2 at, float r, glm::vec3 fill, float outline = 2.0f, glm::vec3 line = kEdge) {
@@ -43,7 +48,8 @@ struct Painter {
     }
     void gradient(glm::vec2 at, glm::vec2 half, glm::vec3 from, glm::vec3 to) {
         OverlayShape& s = add(OverlayKind::Gradient, at);
-        s.a = half.x * p.scale, s.b = half.y * p.scale, s.c = 3.0f * p.scale, s.outline = 1.5f * p.scale;
+        s.a = half.x * p.scale, s.b = half.y * p.scale, s.c = 3.0f * p.scale,
+        s.outline = 1.5f * p.scale;
         s.line = packRgba(kEdge), s.fill = packRgba(glm::vec3(1.0f));
         s.from = from, s.to = to;
     }
@@ -57,14 +63,18 @@ struct Painter {
 
 std::string toolLabel(const ToolSettings& t) {
     switch (t.tool) {
-    case ToolKind::Size: return std::string("size: ") + toString(t.sizeMode);
-    case ToolKind::Orientation: return std::string("orient: ") + toString(t.orientationMode);
-    case ToolKind::Motion: return std::string("motion: ") + toString(t.motionMode);
+    case ToolKind::Size:
+        return std::string("size: ") + toString(t.sizeMode);
+    case ToolKind::Orientation:
+        return std::string("orient: ") + toString(t.orientationMode);
+    case ToolKind::Motion:
+        return std::string("motion: ") + toString(t.motionMode);
     case ToolKind::Create: {
         const char* kinds[] = {"strokes", "dots", "tiles", "images"};
         return std::string("create: ") + kinds[std::min(size_t(t.createKind), size_t(3))];
     }
-    default: return toString(t.tool);
+    default:
+        return toString(t.tool);
     }
 }
 
@@ -77,12 +87,15 @@ void Interface::drawPalette(Overlay& out, size_t i) const {
     Painter d{out, palette};
     // The body, its rim a wide outline; the user's name on the rim.
     d.box({0, 0}, kHalf, kCorner, kBody, kRim, kRimColour, 0.97f);
-    d.disc({-kHalf.x + kRim / 2 + 30, -kHalf.y + kRim / 2}, 8.0f, kUserColours[palette.user], 1.5f, kWell);
+    d.disc({-kHalf.x + kRim / 2 + 30, -kHalf.y + kRim / 2}, 8.0f, kUserColours[palette.user], 1.5f,
+           kWell);
     d.text({0, -kHalf.y + kRim / 2}, 18.0f, "user " + std::to_string(palette.user + 1), kWell);
-    for (int w = 0; w < kWells; ++w) d.disc(Palette::wellCentre(w), kWellRadius, rybToRgb(wellColours()[size_t(w)]));
+    for (int w = 0; w < kWells; ++w)
+        d.disc(Palette::wellCentre(w), kWellRadius, rybToRgb(wellColours()[size_t(w)]));
     d.box(kMixCentre, kMixHalf, 14.0f, kWell);
     for (const Blob& b : palette.blobs) {
-        if (b.mixed) d.gradient(b.at + kGradientOffset, kGradientHalf, b.original, b.colour);
+        if (b.mixed)
+            d.gradient(b.at + kGradientOffset, kGradientHalf, b.original, b.colour);
         d.disc(b.at, kBlobRadius, rybToRgb(b.colour));
     }
     d.box(kSwatch, kButtonHalf, 10.0f, rybToRgb(tool.colour));
@@ -102,11 +115,13 @@ void Interface::drawPalette(Overlay& out, size_t i) const {
         const float y = Palette::sliderY(s), t = sliderPosition(Slider(s), values[s]);
         const float x = kSliderX0 + t * (kSliderX1 - kSliderX0);
         d.text({(kSliderX0 - kHalf.x + kRim) / 2 - 4, y}, 19.0f, sliderName(Slider(s)));
-        d.box({(kSliderX0 + kSliderX1) / 2, y}, {(kSliderX1 - kSliderX0) / 2, 4.0f}, 4.0f, kRimColour, 0.0f);
+        d.box({(kSliderX0 + kSliderX1) / 2, y}, {(kSliderX1 - kSliderX0) / 2, 4.0f}, 4.0f,
+              kRimColour, 0.0f);
         d.box({(kSliderX0 + x) / 2, y}, {(x - kSliderX0) / 2 + 0.01f, 4.0f}, 4.0f, kAccent, 0.0f);
         d.disc({x, y}, 11.0f, kWell);
     }
-    if (palette.panelOpen) drawLayerPanel(out, palette);
+    if (palette.panelOpen)
+        drawLayerPanel(out, palette);
 }
 
 void Interface::drawLayerPanel(Overlay& out, const Palette& palette) const {
@@ -121,13 +136,15 @@ void Interface::drawLayerPanel(Overlay& out, const Palette& palette) const {
     d.text(cell(x0, third, 0), 19.0f, "add");
     d.box(cell(x0 + third, third, 0), half3, 8.0f, kWell);
     d.text(cell(x0 + third, third, 0), 19.0f, "remove");
-    d.box(cell(x0 + 2 * third, third, 0), half3, 8.0f, parameters.dimInactiveLayers ? kAccent : kWell);
+    d.box(cell(x0 + 2 * third, third, 0), half3, 8.0f,
+          parameters.dimInactiveLayers ? kAccent : kWell);
     d.text(cell(x0 + 2 * third, third, 0), 19.0f, "dim");
     const int rows = layerRows();
     const uint32_t active = canvas_->hasActiveLayer() ? canvas_->activeLayer().id : 0;
     for (int r = 0; r < rows; ++r) {
         const Layer* layer = canvas_->findLayer(layerAtRow(r));
-        d.box(cell(x0, w, r + 1), {w / 2 - 3, kRowHeight / 2 - 3}, 8.0f, layer->id == active ? kAccent : kWell);
+        d.box(cell(x0, w, r + 1), {w / 2 - 3, kRowHeight / 2 - 3}, 8.0f,
+              layer->id == active ? kAccent : kWell);
         d.box(cell(x0, 40, r + 1), {14, 12}, 4.0f, layer->visible ? kInk : kWell);
         d.text(cell(x0 + 40, w - 40, r + 1), 20.0f, layer->name);
     }
@@ -167,7 +184,8 @@ void Interface::drawMenu(Overlay& out, const PieMenu& menu) const {
 
 void Interface::drawCarriedPaint(Overlay& out) const {
     for (const auto& [k, g] : grabs_) {
-        if (g.kind != Grab::Paint || !g.dragging) continue;
+        if (g.kind != Grab::Paint || !g.dragging)
+            continue;
         OverlayShape& s = out.shapes.emplace_back();
         s.kind = OverlayKind::Disc;
         s.centre = g.last;
@@ -180,9 +198,11 @@ void Interface::drawCarriedPaint(Overlay& out) const {
 
 void Interface::buildOverlay(Overlay& out) const {
     out.clear();
-    for (size_t i : order_) drawPalette(out, i);
+    for (size_t i : order_)
+        drawPalette(out, i);
     for (size_t i : order_) // menus above every palette
-        if (menus_[i].isOpen()) drawMenu(out, menus_[i]);
+        if (menus_[i].isOpen())
+            drawMenu(out, menus_[i]);
     drawCarriedPaint(out); // paint being carried
 }
 

@@ -30,7 +30,7 @@ namespace npr::ui {
 namespace layout {
 inline constexpr glm::vec2 kHalf{290.0f, 225.0f}; ///< half the palette's size
 inline constexpr float kCorner = 46.0f;
-inline constexpr float kRim = 26.0f;              ///< width of the grab band along the edge
+inline constexpr float kRim = 26.0f; ///< width of the grab band along the edge
 inline constexpr int kWells = 8;
 inline constexpr float kWellY = -160.0f, kWellX0 = -217.0f, kWellStep = 62.0f, kWellRadius = 23.0f;
 inline constexpr glm::vec2 kMixCentre{-72.0f, -35.0f}, kMixHalf{188.0f, 88.0f};
@@ -38,13 +38,16 @@ inline constexpr float kBlobRadius = 22.0f;
 inline constexpr glm::vec2 kGradientOffset{0.0f, 36.0f}, kGradientHalf{46.0f, 8.0f};
 inline constexpr size_t kMaxBlobs = 12;
 inline constexpr glm::vec2 kButtonHalf{64.0f, 23.0f}, kSmallButtonHalf{31.0f, 21.0f};
-inline constexpr glm::vec2 kSwatch{196.0f, -100.0f}, kToolButton{196.0f, -48.0f}, kLayersButton{196.0f, 4.0f};
+inline constexpr glm::vec2 kSwatch{196.0f, -100.0f}, kToolButton{196.0f, -48.0f},
+    kLayersButton{196.0f, 4.0f};
 inline constexpr glm::vec2 kUndoButton{165.0f, 55.0f}, kRedoButton{229.0f, 55.0f};
 inline constexpr int kSliders = 4;
-inline constexpr float kSliderY0 = 100.0f, kSliderStep = 28.0f, kSliderX0 = -150.0f, kSliderX1 = 230.0f, kSliderHalfHeight = 13.0f;
+inline constexpr float kSliderY0 = 100.0f, kSliderStep = 28.0f, kSliderX0 = -150.0f,
+                       kSliderX1 = 230.0f, kSliderHalfHeight = 13.0f;
 inline constexpr float kDragThreshold = 8.0f; ///< canvas px before a touch on paint becomes a drag
 // The layer panel, beside the palette's right edge.
-inline constexpr float kPanelX0 = 300.0f, kPanelWidth = 270.0f, kPanelY0 = -225.0f, kRowHeight = 40.0f;
+inline constexpr float kPanelX0 = 300.0f, kPanelWidth = 270.0f, kPanelY0 = -225.0f,
+                       kRowHeight = 40.0f;
 inline constexpr int kPanelRows = 10; ///< header plus up to nine layers shown
 } // namespace layout
 
@@ -52,11 +55,11 @@ inline constexpr int kPanelRows = 10; ///< header plus up to nine layers shown
 const std::array<glm::vec3, layout::kWells>& wellColours();
 
 struct Blob {
-    uint32_t id = 0;           ///< stable while it lies on the palette
-    glm::vec2 at{0.0f};        ///< palette frame
-    glm::vec3 colour{0.0f};    ///< RYB
-    glm::vec3 original{0.0f};  ///< RYB before the last mix (the gradient's left end)
-    bool mixed = false;        ///< has a gradient bar
+    uint32_t id = 0;          ///< stable while it lies on the palette
+    glm::vec2 at{0.0f};       ///< palette frame
+    glm::vec3 colour{0.0f};   ///< RYB
+    glm::vec3 original{0.0f}; ///< RYB before the last mix (the gradient's left end)
+    bool mixed = false;       ///< has a gradient bar
     bool operator==(const Blob&) const = default;
 };
 
@@ -64,20 +67,37 @@ enum class Slider : uint8_t { Radius, Strength, Density, Size };
 
 /// What lies under a point of the palette (in its frame), topmost first.
 struct PaletteHit {
-    enum Part : uint8_t { None, Rim, Well, Blob, Gradient, Swatch, ToolButton, LayersButton, UndoButton, RedoButton, Slider, Body,
-                          PanelRow, PanelAdd, PanelRemove, PanelDim, PanelEye };
+    enum Part : uint8_t {
+        None,
+        Rim,
+        Well,
+        Blob,
+        Gradient,
+        Swatch,
+        ToolButton,
+        LayersButton,
+        UndoButton,
+        RedoButton,
+        Slider,
+        Body,
+        PanelRow,
+        PanelAdd,
+        PanelRemove,
+        PanelDim,
+        PanelEye
+    };
     Part part = None;
     int index = 0;  ///< well, blob, slider or row
     float t = 0.0f; ///< gradient or slider position, 0..1
 };
 
 struct Palette {
-    int user = 0;              ///< the parameter buffer's user slot it writes
-    glm::vec2 centre{0.0f};    ///< canvas pixels
-    float angle = 0.0f;        ///< radians
-    float scale = 1.0f;        ///< canvas pixels per palette unit (a small canvas, a big table)
-    std::vector<Blob> blobs;   ///< the mixing area
-    bool panelOpen = false;    ///< the layer panel beside it
+    int user = 0;            ///< the parameter buffer's user slot it writes
+    glm::vec2 centre{0.0f};  ///< canvas pixels
+    float angle = 0.0f;      ///< radians
+    float scale = 1.0f;      ///< canvas pixels per palette unit (a small canvas, a big table)
+    std::vector<Blob> blobs; ///< the mixing area
+    bool panelOpen = false;  ///< the layer panel beside it
 
     glm::vec2 toCanvas(glm::vec2 local) const;
     glm::vec2 toLocal(glm::vec2 canvas) const;

@@ -21,37 +21,50 @@ MenuItem sub(std::string label, std::vector<MenuItem> children) {
 }
 } // namespace
 
-MenuItem toolMenu(const std::vector<std::string>& strokeTextures, const std::vector<std::string>& imageTextures) {
+MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
+                  const std::vector<std::string>& imageTextures) {
     std::vector<MenuItem> strokes, images;
     for (size_t i = 0; i < strokeTextures.size() && i < 8; ++i)
-        strokes.push_back(leaf(strokeTextures[i], MenuAction::Create, int(PrimitiveKind::Stroke), int(i)));
+        strokes.push_back(
+            leaf(strokeTextures[i], MenuAction::Create, int(PrimitiveKind::Stroke), int(i)));
     for (size_t i = 0; i < imageTextures.size() && i < 8; ++i)
-        images.push_back(leaf(imageTextures[i], MenuAction::Create, int(PrimitiveKind::Image), int(i)));
+        images.push_back(
+            leaf(imageTextures[i], MenuAction::Create, int(PrimitiveKind::Image), int(i)));
     std::vector<MenuItem> create;
-    create.push_back(strokes.empty() ? leaf("strokes", MenuAction::Create, int(PrimitiveKind::Stroke)) : sub("strokes", strokes));
+    create.push_back(strokes.empty()
+                         ? leaf("strokes", MenuAction::Create, int(PrimitiveKind::Stroke))
+                         : sub("strokes", strokes));
     create.push_back(leaf("dots", MenuAction::Create, int(PrimitiveKind::Dot)));
     create.push_back(leaf("tiles", MenuAction::Create, int(PrimitiveKind::Mosaic)));
-    create.push_back(images.empty() ? leaf("images", MenuAction::Create, int(PrimitiveKind::Image)) : sub("images", images));
+    create.push_back(images.empty() ? leaf("images", MenuAction::Create, int(PrimitiveKind::Image))
+                                    : sub("images", images));
 
     // Wedge 0 is at the top, then clockwise: right, bottom, left are 2, 4, 6.
-    return sub("tools", {
-        leaf("colour", MenuAction::Tool, int(ToolKind::Colour)),
-        sub("size", {leaf("grow", MenuAction::SizeMode, int(SizeMode::Grow)), leaf("shrink", MenuAction::SizeMode, int(SizeMode::Shrink)),
-                     leaf("set", MenuAction::SizeMode, int(SizeMode::Set))}),
-        sub("orient", {leaf("follow", MenuAction::Orientation, int(OrientationMode::Follow)),
-                       leaf("fixed", MenuAction::Orientation, int(OrientationMode::Fixed)),
-                       leaf("radial", MenuAction::Orientation, int(OrientationMode::Radial)),
-                       leaf("circular", MenuAction::Orientation, int(OrientationMode::Circular))}),
-        leaf("shape", MenuAction::Tool, int(ToolKind::Shape)),
-        sub("motion", {leaf("follow", MenuAction::Motion, int(MotionMode::Follow)), leaf("attract", MenuAction::Motion, int(MotionMode::Attract)),
-                       leaf("repel", MenuAction::Motion, int(MotionMode::Repel))}),
-        leaf("eraser", MenuAction::Tool, int(ToolKind::Eraser)),
-        sub("create", create),
-        sub("layers", {leaf("add", MenuAction::AddLayer), leaf("remove", MenuAction::RemoveLayer), leaf("up", MenuAction::LayerUp),
-                       leaf("down", MenuAction::LayerDown), leaf("next", MenuAction::NextLayer),
-                       leaf("hide/show", MenuAction::ToggleLayerVisible), leaf("dim others", MenuAction::ToggleDim),
-                       leaf("panel", MenuAction::LayerPanel)}),
-    });
+    return sub(
+        "tools",
+        {
+            leaf("colour", MenuAction::Tool, int(ToolKind::Colour)),
+            sub("size", {leaf("grow", MenuAction::SizeMode, int(SizeMode::Grow)),
+                         leaf("shrink", MenuAction::SizeMode, int(SizeMode::Shrink)),
+                         leaf("set", MenuAction::SizeMode, int(SizeMode::Set))}),
+            sub("orient",
+                {leaf("follow", MenuAction::Orientation, int(OrientationMode::Follow)),
+                 leaf("fixed", MenuAction::Orientation, int(OrientationMode::Fixed)),
+                 leaf("radial", MenuAction::Orientation, int(OrientationMode::Radial)),
+                 leaf("circular", MenuAction::Orientation, int(OrientationMode::Circular))}),
+            leaf("shape", MenuAction::Tool, int(ToolKind::Shape)),
+            sub("motion", {leaf("follow", MenuAction::Motion, int(MotionMode::Follow)),
+                           leaf("attract", MenuAction::Motion, int(MotionMode::Attract)),
+                           leaf("repel", MenuAction::Motion, int(MotionMode::Repel))}),
+            leaf("eraser", MenuAction::Tool, int(ToolKind::Eraser)),
+            sub("create", create),
+            sub("layers",
+                {leaf("add", MenuAction::AddLayer), leaf("remove", MenuAction::RemoveLayer),
+                 leaf("up", MenuAction::LayerUp), leaf("down", MenuAction::LayerDown),
+                 leaf("next", MenuAction::NextLayer),
+                 leaf("hide/show", MenuAction::ToggleLayerVisible),
+                 leaf("dim others", MenuAction::ToggleDim), leaf("panel", MenuAction::LayerPanel)}),
+        });
 }
 
 void PieMenu::open(const MenuItem& root, glm::vec2 centre, float angle, float scale, uint64_t key) {
@@ -73,7 +86,8 @@ void PieMenu::close() {
 
 int PieMenu::wedgeAt(glm::vec2 p) const {
     const glm::vec2 d = p - centre_;
-    if (glm::dot(d, d) < inner() * inner() || !level_ || level_->children.empty()) return -1;
+    if (glm::dot(d, d) < inner() * inner() || !level_ || level_->children.empty())
+        return -1;
     // Into the menu's frame: its "up" is the palette's top.
     const float c = std::cos(angle_), s = std::sin(angle_);
     const glm::vec2 local{c * d.x + s * d.y, -s * d.x + c * d.y};
@@ -99,7 +113,8 @@ glm::vec2 PieMenu::labelAt(int i) const {
 }
 
 void PieMenu::move(glm::vec2 p) {
-    if (!open_) return;
+    if (!open_)
+        return;
     highlighted_ = wedgeAt(p);
     const glm::vec2 d = p - centre_;
     if (highlighted_ >= 0 && glm::dot(d, d) > outer() * outer()) {
@@ -113,10 +128,12 @@ void PieMenu::move(glm::vec2 p) {
 }
 
 const MenuItem* PieMenu::up(glm::vec2 p) {
-    if (!open_) return nullptr;
+    if (!open_)
+        return nullptr;
     move(p);
     key_ = 0;
-    if (highlighted_ < 0) return nullptr; // waits for another touch
+    if (highlighted_ < 0)
+        return nullptr; // waits for another touch
     const MenuItem& item = level_->children[size_t(highlighted_)];
     if (!item.children.empty()) {
         level_ = &item;
@@ -129,7 +146,8 @@ const MenuItem* PieMenu::up(glm::vec2 p) {
 }
 
 bool PieMenu::down(glm::vec2 p, uint64_t key) {
-    if (!open_ || key_) return false;
+    if (!open_ || key_)
+        return false;
     const glm::vec2 d = p - centre_;
     if (glm::dot(d, d) > 2.25f * outer() * outer()) {
         close();

@@ -20,7 +20,14 @@ enum class MenuAction : uint8_t {
     Orientation, ///< the orientation tool with arg: OrientationMode
     Motion,      ///< the motion tool with arg: MotionMode
     Create,      ///< the create tool with arg: PrimitiveKind, arg2: texture index
-    AddLayer, RemoveLayer, LayerUp, LayerDown, NextLayer, ToggleLayerVisible, ToggleDim, LayerPanel,
+    AddLayer,
+    RemoveLayer,
+    LayerUp,
+    LayerDown,
+    NextLayer,
+    ToggleLayerVisible,
+    ToggleDim,
+    LayerPanel,
 };
 
 struct MenuItem {
@@ -32,13 +39,15 @@ struct MenuItem {
 
 /// The tool menu: tools with their modes, create with kinds and textures, layer operations.
 /// Texture names fill the create submenus (at most eight each).
-MenuItem toolMenu(const std::vector<std::string>& strokeTextures, const std::vector<std::string>& imageTextures);
+MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
+                  const std::vector<std::string>& imageTextures);
 
 /// One open menu and the stroke choosing in it. Positions are canvas pixels; `angle` turns the
 /// menu with its palette (wedge 0 points to the palette's top, the others follow clockwise).
 class PieMenu {
-public:
-    static constexpr float kInner = 34.0f;  ///< the dead zone: nothing is highlighted inside (palette units)
+  public:
+    static constexpr float kInner =
+        34.0f; ///< the dead zone: nothing is highlighted inside (palette units)
     static constexpr float kOuter = 150.0f; ///< the menu's edge (marking ahead goes deeper here)
 
     bool isOpen() const { return open_; }
@@ -73,7 +82,7 @@ public:
     glm::vec2 labelAt(int i) const;
     void wedgeSpan(int i, float& start, float& sweep) const;
 
-private:
+  private:
     bool open_ = false;
     const MenuItem* root_ = nullptr;
     const MenuItem* level_ = nullptr;

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include <fstream>
 #include <fcntl.h>
+#include <fstream>
 #include <unistd.h>
 
 namespace npr {
@@ -25,24 +25,33 @@ std::string hexOf(const std::vector<uint8_t>& bytes) {
     static constexpr char kDigits[] = "0123456789abcdef";
     std::string s;
     s.reserve(bytes.size() * 2);
-    for (uint8_t b : bytes) s += kDigits[b >> 4], s += kDigits[b & 15];
+    for (uint8_t b : bytes)
+        s += kDigits[b >> 4], s += kDigits[b & 15];
     return s;
 }
 
 bool bytesOf(const std::string& hex, std::vector<uint8_t>& out) {
-    if (hex.size() % 2) return false;
+    if (hex.size() % 2)
+        return false;
     out.clear();
     for (size_t i = 0; i < hex.size(); i += 2) {
-        const auto digit = [](char c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1; };
+        const auto digit = [](char c) {
+            return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+        };
         const int hi = digit(hex[i]), lo = digit(hex[i + 1]);
-        if (hi < 0 || lo < 0) return false;
+        if (hi < 0 || lo < 0)
+            return false;
         out.push_back(uint8_t(hi * 16 + lo));
     }
     return true;
 }
 
-fs::path checkpointDir(const fs::path& dir, uint64_t frame) { return dir / ("checkpoint-" + std::to_string(frame)); }
-fs::path eventsFile(const fs::path& dir, uint64_t frame) { return dir / ("events-" + std::to_string(frame) + ".jsonl"); }
+fs::path checkpointDir(const fs::path& dir, uint64_t frame) {
+    return dir / ("checkpoint-" + std::to_string(frame));
+}
+fs::path eventsFile(const fs::path& dir, uint64_t frame) {
+    return dir / ("events-" + std::to_string(frame) + ".jsonl");
+}
 
 /// Frames of the complete checkpoints in `dir`, oldest first.
 std::vector<uint64_t> checkpoints(const fs::path& dir) {
@@ -50,7 +59,8 @@ std::vector<uint64_t> checkpoints(const fs::path& dir) {
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();
-        if (name.rfind("checkpoint-", 0) != 0 || !fs::exists(entry.path() / "COMPLETE")) continue;
+        if (name.rfind("checkpoint-", 0) != 0 || !fs::exists(entry.path() / "COMPLETE"))
+            continue;
         try {
             out.push_back(std::stoull(name.substr(11)));
         } catch (const std::exception&) {
@@ -63,23 +73,28 @@ std::vector<uint64_t> checkpoints(const fs::path& dir) {
 /// Flushes the file system holding `dir` (the document's files, contacts.json, the folder).
 void syncFolder(const fs::path& dir) {
     const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-    if (fd < 0) return;
+    if (fd < 0)
+        return;
     ::syncfs(fd);
     ::close(fd);
 }
 
 } // namespace
 
-Journal::Journal(fs::path dir, double checkpointSeconds, const Canvas& canvas, const std::map<int, const ContactTools*>& sources,
-                 const std::string& scene, const ui::Interface* ui, bool keepHistory)
-    : dir_(std::move(dir)), checkpointSeconds_(checkpointSeconds), sources_(sources), ui_(ui), keepHistory_(keepHistory) {
+Journal::Journal(fs::path dir, double checkpointSeconds, const Canvas& canvas,
+                 const std::map<int, const ContactTools*>& sources, const std::string& scene,
+                 const ui::Interface* ui, bool keepHistory)
+    : dir_(std::move(dir)), checkpointSeconds_(checkpointSeconds), sources_(sources), ui_(ui),
+      keepHistory_(keepHistory) {
     std::error_code ec;
     fs::create_directories(dir_, ec);
-    if (ec) throw InputError(dir_, "cannot create the journal folder: " + ec.message());
+    if (ec)
+        throw InputError(dir_, "cannot create the journal folder: " + ec.message());
     {
         std::ofstream out(dir_ / "scene.json", std::ios::trunc);
         out << scene << "\n";
-        if (!out) throw InputError(dir_ / "scene.json", "cannot write the journal");
+        if (!out)
+            throw InputError(dir_ / "scene.json", "cannot write the journal");
     }
     frame_ = canvas.frame();
     checkpoint(canvas);
@@ -94,7 +109,8 @@ Journal::~Journal() {
 }
 
 void Journal::write(json& event) {
-    if (!events_) return;
+    if (!events_)
+        return;
     event["f"] = frame_;
     const std::string line = event.dump() + "\n";
     std::fwrite(line.data(), 1, line.size(), events_);
@@ -122,13 +138,16 @@ void Journal::layerAdded(const std::string& name, const LayerDefaults& defaults)
 }
 void Journal::layerOp(const char* op, uint32_t layer, int to) {
     json e = {{"e", op}, {"layer", layer}};
-    if (std::string(op) == "moveLayer") e["to"] = to;
+    if (std::string(op) == "moveLayer")
+        e["to"] = to;
     write(e);
 }
 void Journal::imageLoaded(const fs::path& file, const SourceImageOptions& o) {
     std::error_code ec;
     const fs::path absolute = fs::absolute(file, ec);
-    json e = {{"e", "loadImage"}, {"file", (ec ? file : absolute).string()}, {"blur", o.blurSigma},
+    json e = {{"e", "loadImage"},
+              {"file", (ec ? file : absolute).string()},
+              {"blur", o.blurSigma},
               {"fit", o.fit == SourceImageFit::Stretch ? "stretch" : "cover"}};
     write(e);
 }
@@ -144,7 +163,9 @@ void Journal::stepped(const Canvas& canvas) {
         lastSync_ = now;
     }
     const uint64_t moves = canvas.history() ? canvas.history()->moves() : 0;
-    if (moves != undoMoves_ || std::chrono::duration<double>(now - lastCheckpoint_).count() >= checkpointSeconds_) checkpoint(canvas);
+    if (moves != undoMoves_ ||
+        std::chrono::duration<double>(now - lastCheckpoint_).count() >= checkpointSeconds_)
+        checkpoint(canvas);
 }
 
 void Journal::checkpoint(const Canvas& canvas) {
@@ -158,8 +179,13 @@ void Journal::checkpoint(const Canvas& canvas) {
         // A document needs a layer; before the first one the canvas is its config and frame.
         fs::create_directories(dir);
         const CanvasConfig& c = canvas.config();
-        std::ofstream(dir / "canvas.json") << json{{"canvas", {{"width", c.width}, {"height", c.height}, {"bufferScale", c.bufferScale}, {"seed", c.seed}}},
-                                                   {"frame", canvas.frame()}}.dump()
+        std::ofstream(dir / "canvas.json") << json{{"canvas",
+                                                    {{"width", c.width},
+                                                     {"height", c.height},
+                                                     {"bufferScale", c.bufferScale},
+                                                     {"seed", c.seed}}},
+                                                   {"frame", canvas.frame()}}
+                                                  .dump()
                                            << "\n";
     } else {
         saveDocument(canvas, dir / "document");
@@ -167,22 +193,27 @@ void Journal::checkpoint(const Canvas& canvas) {
     json contacts = json::object();
     for (const auto& [source, tools] : sources_) {
         json list = json::array();
-        for (const auto& [id, c] : tools->contacts()) list.push_back({{"c", id}, {"u", c.user}, {"last", {c.last.x, c.last.y}}, {"carry", c.carry}});
+        for (const auto& [id, c] : tools->contacts())
+            list.push_back(
+                {{"c", id}, {"u", c.user}, {"last", {c.last.x, c.last.y}}, {"carry", c.carry}});
         contacts[std::to_string(source)] = list;
     }
     {
         std::ofstream out(dir / "contacts.json", std::ios::trunc);
         out << contacts.dump() << "\n";
-        if (!out) throw InputError(dir / "contacts.json", "cannot write the journal checkpoint");
+        if (!out)
+            throw InputError(dir / "contacts.json", "cannot write the journal checkpoint");
     }
     if (ui_) {
         std::ofstream out(dir / "interface.json", std::ios::trunc);
         out << ui::toJson(ui_->state()).dump() << "\n";
-        if (!out) throw InputError(dir / "interface.json", "cannot write the journal checkpoint");
+        if (!out)
+            throw InputError(dir / "interface.json", "cannot write the journal checkpoint");
     }
     // Inputs from here on go to a new file; the checkpoint counts once COMPLETE exists.
     std::FILE* next = std::fopen(eventsFile(dir_, frame).c_str(), "w");
-    if (!next) throw InputError(eventsFile(dir_, frame), "cannot write the journal");
+    if (!next)
+        throw InputError(eventsFile(dir_, frame), "cannot write the journal");
     // On disk before it counts: a power cut must not leave a COMPLETE checkpoint half written.
     syncFolder(dir);
     std::ofstream(dir / "COMPLETE") << frame << "\n";
@@ -199,12 +230,16 @@ void Journal::checkpoint(const Canvas& canvas) {
     const auto all = checkpoints(dir_);
     for (size_t i = keepHistory_ ? 1 : 0; i + 2 < all.size(); ++i) {
         fs::remove_all(checkpointDir(dir_, all[i]), ec);
-        if (!keepHistory_) fs::remove(eventsFile(dir_, all[i]), ec);
+        if (!keepHistory_)
+            fs::remove(eventsFile(dir_, all[i]), ec);
     }
-    spdlog::debug("journal checkpoint at frame {} in {:.0f} ms", frame, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    spdlog::debug("journal checkpoint at frame {} in {:.0f} ms", frame,
+                  std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
 }
 
-bool hasJournal(const fs::path& dir) { return !checkpoints(dir).empty(); }
+bool hasJournal(const fs::path& dir) {
+    return !checkpoints(dir).empty();
+}
 
 namespace {
 
@@ -214,10 +249,12 @@ std::vector<uint64_t> eventFiles(const fs::path& dir, uint64_t frame) {
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();
-        if (name.rfind("events-", 0) != 0 || entry.path().extension() != ".jsonl") continue;
+        if (name.rfind("events-", 0) != 0 || entry.path().extension() != ".jsonl")
+            continue;
         try {
             const uint64_t f = std::stoull(name.substr(7));
-            if (f >= frame) out.push_back(f);
+            if (f >= frame)
+                out.push_back(f);
         } catch (const std::exception&) {
         }
     }
@@ -229,15 +266,18 @@ using ContactsBySource = decltype(Resumed::contacts);
 
 /// The checkpoint's canvas: its document, or before the first layer its config and frame.
 std::unique_ptr<Canvas> loadCheckpointCanvas(const fs::path& cp) {
-    if (!fs::exists(cp / "canvas.json")) return loadDocument(cp / "document");
+    if (!fs::exists(cp / "canvas.json"))
+        return loadDocument(cp / "document");
     std::ifstream in(cp / "canvas.json");
     const json j = json::parse(in, nullptr, false);
     CanvasConfig config;
     std::vector<std::string> errors;
-    if (!j.is_object() || !j.contains("canvas") || !j.contains("frame") || !j["frame"].is_number_unsigned())
+    if (!j.is_object() || !j.contains("canvas") || !j.contains("frame") ||
+        !j["frame"].is_number_unsigned())
         throw InputError(cp / "canvas.json", "not a journal canvas record");
     readCanvasConfig(j["canvas"], config, errors);
-    if (!errors.empty()) throw InputError(cp / "canvas.json", errors.front());
+    if (!errors.empty())
+        throw InputError(cp / "canvas.json", errors.front());
     auto canvas = std::make_unique<Canvas>(config);
     canvas->restoreCounters(j["frame"].get<uint64_t>(), 1, 1);
     return canvas;
@@ -247,7 +287,8 @@ std::unique_ptr<Canvas> loadCheckpointCanvas(const fs::path& cp) {
 void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
     std::ifstream in(cp / "contacts.json");
     const json contacts = json::parse(in, nullptr, false);
-    if (!contacts.is_object()) throw InputError(cp / "contacts.json", "not a JSON object of contacts per source");
+    if (!contacts.is_object())
+        throw InputError(cp / "contacts.json", "not a JSON object of contacts per source");
     try {
         for (auto it = contacts.begin(); it != contacts.end(); ++it) {
             auto& map = out[std::stoi(it.key())];
@@ -266,13 +307,16 @@ void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
 
 /// The palettes as the checkpoint saved them (interface.json), if it did.
 void readCheckpointInterface(const fs::path& cp, ui::InterfaceState& state) {
-    if (!fs::exists(cp / "interface.json")) return;
+    if (!fs::exists(cp / "interface.json"))
+        return;
     std::ifstream in(cp / "interface.json");
     const json j = json::parse(in, nullptr, false);
     std::vector<std::string> errors;
     ui::fromJson(j, state, errors, (cp / "interface.json").string());
-    if (j.is_discarded()) errors.push_back((cp / "interface.json").string() + ": not JSON");
-    if (!errors.empty()) throw InputError(cp / "interface.json", errors.front());
+    if (j.is_discarded())
+        errors.push_back((cp / "interface.json").string() + ": not JSON");
+    if (!errors.empty())
+        throw InputError(cp / "interface.json", errors.front());
 }
 
 /// Every journaled input from a checkpoint on, with where each came from.
@@ -294,15 +338,18 @@ JournalEvents readJournalEvents(const fs::path& dir, uint64_t checkpointFrame) {
         while (std::getline(in, line)) {
             ++lineNo;
             json e = json::parse(line, nullptr, false);
-            if (e.is_discarded() || !e.is_object() || !e.contains("e") || !e["e"].is_string() || !e.contains("f") ||
-                !e["f"].is_number_unsigned()) {
+            if (e.is_discarded() || !e.is_object() || !e.contains("e") || !e["e"].is_string() ||
+                !e.contains("f") || !e["f"].is_number_unsigned()) {
                 // A torn last line is what a crash leaves; anything earlier is damage.
-                if (in.peek() != EOF || k + 1 < files.size()) throw InputError(file, "line " + std::to_string(lineNo) + " is not a journal event");
+                if (in.peek() != EOF || k + 1 < files.size())
+                    throw InputError(file,
+                                     "line " + std::to_string(lineNo) + " is not a journal event");
                 break;
             }
             out.events.push_back(std::move(e));
             out.origin.emplace_back(file, lineNo);
-            if (out.events.back()["e"] == "step") out.lastStep = out.events.size();
+            if (out.events.back()["e"] == "step")
+                out.lastStep = out.events.size();
         }
     }
     return out;
@@ -311,7 +358,7 @@ JournalEvents readJournalEvents(const fs::path& dir, uint64_t checkpointFrame) {
 /// Plays journaled events into the resumed canvas as the run did: contacts through the
 /// palettes and each source's contact tools, everything else straight to the canvas.
 class JournalReplay {
-public:
+  public:
     JournalReplay(Resumed& r, ui::Interface& ui, const StepCallback& onStep)
         : r_(r), canvas_(*r.canvas), ui_(ui), onStep_(onStep) {}
 
@@ -328,12 +375,13 @@ public:
     /// One event; throws what it cannot apply (the caller names the file and line).
     void apply(const json& e, const std::string& op) {
         if (e["f"].get<uint64_t>() != canvas_.frame())
-            throw std::runtime_error("belongs to frame " + std::to_string(e["f"].get<uint64_t>()) + " but the canvas is at " +
-                                     std::to_string(canvas_.frame()));
+            throw std::runtime_error("belongs to frame " + std::to_string(e["f"].get<uint64_t>()) +
+                                     " but the canvas is at " + std::to_string(canvas_.frame()));
         if (op == "step") {
             const ChangeSet& changes = canvas_.step();
             ++r_.replayedFrames;
-            if (onStep_) onStep_(canvas_, changes);
+            if (onStep_)
+                onStep_(canvas_, changes);
         } else if (op == "down") {
             const int s = e.at("s").get<int>();
             ui_.down(toolsOf(s), s, e.at("c").get<uint32_t>(),
@@ -357,7 +405,8 @@ public:
             LayerDefaults defaults;
             std::vector<std::string> errors;
             fromJson(e.at("defaults"), defaults, errors, "defaults");
-            if (!errors.empty()) throw std::runtime_error(errors.front());
+            if (!errors.empty())
+                throw std::runtime_error(errors.front());
             canvas_.addLayer(e.at("name").get<std::string>(), defaults);
         } else if (op == "removeLayer") {
             canvas_.removeLayer(e.at("layer").get<uint32_t>());
@@ -368,7 +417,9 @@ public:
         } else if (op == "moveLayer") {
             canvas_.moveLayer(e.at("layer").get<uint32_t>(), e.at("to").get<int>());
         } else if (op == "loadImage") {
-            SourceImageOptions o{e.at("blur").get<float>(), e.at("fit") == "stretch" ? SourceImageFit::Stretch : SourceImageFit::Cover};
+            SourceImageOptions o{e.at("blur").get<float>(), e.at("fit") == "stretch"
+                                                                ? SourceImageFit::Stretch
+                                                                : SourceImageFit::Cover};
             loadSourceImage(e.at("file").get<std::string>(), canvas_.activeStack(), o);
         } else {
             throw std::runtime_error("unknown event \"" + op + "\"");
@@ -377,10 +428,11 @@ public:
 
     /// The contacts still down when the replay ends.
     void saveContacts() {
-        for (auto& [source, t] : tools_) r_.contacts[source] = t->contacts();
+        for (auto& [source, t] : tools_)
+            r_.contacts[source] = t->contacts();
     }
 
-private:
+  private:
     Resumed& r_;
     Canvas& canvas_;
     ui::Interface& ui_;
@@ -405,8 +457,8 @@ void replayJournalEvents(const JournalEvents& journal, JournalReplay& replay) {
 }
 
 /// From checkpoint all[index], replaying its inputs and those of every later checkpoint.
-Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t index, const UndoOptions& undo,
-                   const StepCallback& onStep) {
+Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t index,
+                   const UndoOptions& undo, const StepCallback& onStep) {
     Resumed r;
     r.checkpointFrame = all[index];
     const fs::path cp = checkpointDir(dir, r.checkpointFrame);
@@ -420,7 +472,8 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
     ui::Interface ui(*r.canvas, r.interface);
     r.canvas->enableUndo(undo);
     JournalReplay replay(r, ui, onStep);
-    for (const auto& [source, contacts] : r.contacts) replay.toolsOf(source);
+    for (const auto& [source, contacts] : r.contacts)
+        replay.toolsOf(source);
 
     const JournalEvents journal = readJournalEvents(dir, all[index]);
     r.droppedEvents = journal.events.size() - journal.lastStep;
@@ -434,32 +487,37 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
 
 Resumed replayJournal(const fs::path& dir, const StepCallback& onStep, const UndoOptions& undo) {
     const auto all = checkpoints(dir);
-    if (all.empty()) throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
+    if (all.empty())
+        throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
     return resumeFrom(dir, all, 0, undo, onStep);
 }
 
 JournalSpan journalSpan(const fs::path& dir) {
     JournalSpan span;
     const auto all = checkpoints(dir);
-    if (all.empty()) return span;
+    if (all.empty())
+        return span;
     span.firstFrame = span.lastFrame = all.front();
     for (uint64_t f : eventFiles(dir, all.front())) {
         std::ifstream in(eventsFile(dir, f));
         std::string line;
         while (std::getline(in, line))
-            if (line.find("\"e\":\"step\"") != std::string::npos) ++span.lastFrame;
+            if (line.find("\"e\":\"step\"") != std::string::npos)
+                ++span.lastFrame;
     }
     return span;
 }
 
 Resumed resumeJournal(const fs::path& dir, const UndoOptions& undo) {
     const auto all = checkpoints(dir);
-    if (all.empty()) throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
+    if (all.empty())
+        throw InputError(dir, "holds no complete journal checkpoint (is it a wall.journal.dir?)");
     for (size_t i = all.size(); i-- > 0;) {
         try {
             return resumeFrom(dir, all, i, undo, {});
         } catch (const InputError& e) {
-            if (i == 0) throw;
+            if (i == 0)
+                throw;
             spdlog::warn("{} (trying the checkpoint before it)", e.what());
         }
     }

@@ -41,14 +41,14 @@
 namespace npr {
 
 class Journal final : public InputRecorder {
-public:
+  public:
     /// Starts a journal in `dir` from the canvas as it is now (a checkpoint is written at once).
     /// `scene` (the render nodes' textures and background) is kept beside, for the resume.
     /// `keepHistory`: the first checkpoint and every input file stay (a time-lapse of the
     /// whole session can be made from them); otherwise only the two newest checkpoints do.
     Journal(std::filesystem::path dir, double checkpointSeconds, const Canvas& canvas,
-            const std::map<int, const ContactTools*>& sources, const std::string& scene, const ui::Interface* ui = nullptr,
-            bool keepHistory = true);
+            const std::map<int, const ContactTools*>& sources, const std::string& scene,
+            const ui::Interface* ui = nullptr, bool keepHistory = true);
     ~Journal() override;
 
     void contactDown(int source, uint32_t contact, glm::vec2 position, int user) override;
@@ -62,7 +62,7 @@ public:
     /// After every step: the step marker, a flush, a sync once a second, a checkpoint when due.
     void stepped(const Canvas& canvas);
 
-private:
+  private:
     void write(nlohmann::json& event);
     void checkpoint(const Canvas& canvas);
 
@@ -101,7 +101,8 @@ Resumed resumeJournal(const std::filesystem::path& dir, const UndoOptions& undo 
 /// Replays the journal from its oldest checkpoint to its last step, calling `onStep` after
 /// every step (a time-lapse renders from there). Returns what a resume would have.
 using StepCallback = std::function<void(const Canvas&, const ChangeSet&)>;
-Resumed replayJournal(const std::filesystem::path& dir, const StepCallback& onStep, const UndoOptions& undo = {});
+Resumed replayJournal(const std::filesystem::path& dir, const StepCallback& onStep,
+                      const UndoOptions& undo = {});
 
 /// The frames a journal spans: its oldest checkpoint and its last step (a quick scan).
 struct JournalSpan {

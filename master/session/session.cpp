@@ -26,15 +26,16 @@ struct OpName {
     SessionOp op;
 };
 constexpr OpName kOps[] = {
-    {"addLayer", SessionOp::AddLayer},       {"removeLayer", SessionOp::RemoveLayer},
-    {"moveLayer", SessionOp::MoveLayer},     {"activateLayer", SessionOp::ActivateLayer},
-    {"showLayer", SessionOp::ShowLayer},     {"hideLayer", SessionOp::HideLayer},
-    {"tool", SessionOp::Tool},               {"parameters", SessionOp::Parameters},
-    {"loadImage", SessionOp::LoadImage},     {"path", SessionOp::Path},
+    {"addLayer", SessionOp::AddLayer},   {"removeLayer", SessionOp::RemoveLayer},
+    {"moveLayer", SessionOp::MoveLayer}, {"activateLayer", SessionOp::ActivateLayer},
+    {"showLayer", SessionOp::ShowLayer}, {"hideLayer", SessionOp::HideLayer},
+    {"tool", SessionOp::Tool},           {"parameters", SessionOp::Parameters},
+    {"loadImage", SessionOp::LoadImage}, {"path", SessionOp::Path},
 };
 
 bool readPoint(const json& j, glm::vec2& out) {
-    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) return false;
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
+        return false;
     out = {j[0].get<float>(), j[1].get<float>()};
     return std::isfinite(out.x) && std::isfinite(out.y);
 }
@@ -81,7 +82,8 @@ void parseSessionBackground(const json& b, const std::filesystem::path& base, Se
         errors.push_back("\"background\" must be {\"image\": \"file\"}");
     else if (b.contains("image")) {
         s.backgroundImage = b["image"].get<std::string>();
-        if (s.backgroundImage.is_relative()) s.backgroundImage = base / s.backgroundImage;
+        if (s.backgroundImage.is_relative())
+            s.backgroundImage = base / s.backgroundImage;
         std::error_code ec;
         if (!std::filesystem::is_regular_file(s.backgroundImage, ec))
             errors.push_back("background.image: " + s.backgroundImage.string() + " does not exist");
@@ -92,14 +94,16 @@ void parseSessionBackground(const json& b, const std::filesystem::path& base, Se
 void parseSessionInterface(const json& j, Session& s, std::vector<std::string>& errors) {
     s.hasInterface = true;
     ui::fromJson(j, s.interface, errors, "interface");
-    if (s.interface.palettes.empty()) errors.push_back("interface: \"palettes\" lists no palette");
+    if (s.interface.palettes.empty())
+        errors.push_back("interface: \"palettes\" lists no palette");
 }
 
 /// One set of "textures" ("strokes" or "images"): names mapped to image files.
 void parseTextureSet(const json& t, const char* key, const std::filesystem::path& base,
                      std::vector<std::pair<std::string, std::filesystem::path>>& out,
                      std::vector<std::string>& errors) {
-    if (!t.contains(key)) return;
+    if (!t.contains(key))
+        return;
     if (!t[key].is_object()) {
         errors.push_back(std::string("textures.") + key + " must map names to image files");
         return;
@@ -110,7 +114,8 @@ void parseTextureSet(const json& t, const char* key, const std::filesystem::path
             continue;
         }
         std::filesystem::path p = it.value().get<std::string>();
-        if (p.is_relative()) p = base / p;
+        if (p.is_relative())
+            p = base / p;
         out.emplace_back(it.key(), p); // an unreadable file is named when the renderer loads it
     }
 }
@@ -119,7 +124,8 @@ void parseTextureSet(const json& t, const char* key, const std::filesystem::path
 void parseSessionTextures(const json& t, const std::filesystem::path& base, Session& s,
                           std::vector<std::string>& errors) {
     reportUnknownKeys(t, "textures.", {"strokes", "images"}, errors);
-    if (!t.is_object()) errors.push_back("\"textures\" must be an object");
+    if (!t.is_object())
+        errors.push_back("\"textures\" must be an object");
     else {
         parseTextureSet(t, "strokes", base, s.strokeTextures, errors);
         parseTextureSet(t, "images", base, s.imageTextures, errors);
@@ -131,31 +137,38 @@ void readEventLayer(const json& j, const std::string& where, SessionEvent& e,
                     std::vector<std::string>& errors) {
     if (j.contains("layer") && j["layer"].is_string() && !j["layer"].get<std::string>().empty())
         e.layer = j["layer"].get<std::string>();
-    else errors.push_back(where + ": \"layer\" must name a layer");
+    else
+        errors.push_back(where + ": \"layer\" must name a layer");
 }
 
 /// "user": whose tool a tool change or a path uses (optional).
 void readEventUser(const json& j, const std::string& where, SessionEvent& e,
                    std::vector<std::string>& errors) {
-    if (!j.contains("user")) return;
+    if (!j.contains("user"))
+        return;
     if (j["user"].is_number_unsigned() && j["user"].get<uint64_t>() < uint64_t(kMaxUsers))
         e.user = j["user"].get<int>();
-    else errors.push_back(where + ": \"user\" must be 0.." + std::to_string(kMaxUsers - 1));
+    else
+        errors.push_back(where + ": \"user\" must be 0.." + std::to_string(kMaxUsers - 1));
 }
 
 void parseAddLayerEvent(const json& j, const std::string& where, SessionEvent& e,
                         std::vector<std::string>& errors) {
     if (j.contains("name") && j["name"].is_string() && !j["name"].get<std::string>().empty())
         e.layer = j["name"].get<std::string>();
-    else errors.push_back(where + ": addLayer needs a \"name\"");
-    if (j.contains("defaults")) fromJson(j["defaults"], e.defaults, errors, where + ".defaults");
+    else
+        errors.push_back(where + ": addLayer needs a \"name\"");
+    if (j.contains("defaults"))
+        fromJson(j["defaults"], e.defaults, errors, where + ".defaults");
 }
 
 void parseMoveLayerEvent(const json& j, const std::string& where, SessionEvent& e,
                          std::vector<std::string>& errors) {
     readEventLayer(j, where, e, errors);
-    if (j.contains("to") && j["to"].is_number_integer()) e.to = j["to"].get<int>();
-    else errors.push_back(where + ": moveLayer needs \"to\", the new index");
+    if (j.contains("to") && j["to"].is_number_integer())
+        e.to = j["to"].get<int>();
+    else
+        errors.push_back(where + ": moveLayer needs \"to\", the new index");
 }
 
 /// A texture by name: the built-in ones, then the session's own, in order; the settings get
@@ -165,11 +178,15 @@ void resolveTextureName(const Session& s, const std::string& where, SessionEvent
     const std::string name = e.settings["texture"].get<std::string>();
     const bool image = e.settings.value("kind", std::string()) == "image";
     std::vector<std::string> names;
-    if (image) names = {"leaf", "teapot"};
-    else names = {"bristle-1", "bristle-2", "bristle-3", "bristle-4"};
-    for (const auto& t : image ? s.imageTextures : s.strokeTextures) names.push_back(t.first);
+    if (image)
+        names = {"leaf", "teapot"};
+    else
+        names = {"bristle-1", "bristle-2", "bristle-3", "bristle-4"};
+    for (const auto& t : image ? s.imageTextures : s.strokeTextures)
+        names.push_back(t.first);
     const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) errors.push_back(where + ": no texture named \"" + name + "\"");
+    if (it == names.end())
+        errors.push_back(where + ": no texture named \"" + name + "\"");
     e.settings["texture"] = it == names.end() ? 0 : size_t(it - names.begin());
 }
 
@@ -195,20 +212,25 @@ void parseLoadImageEvent(const json& j, const std::string& where, const std::fil
                          SessionEvent& e, std::vector<std::string>& errors) {
     if (j.contains("path") && j["path"].is_string()) {
         e.file = j["path"].get<std::string>();
-        if (e.file.is_relative()) e.file = base / e.file;
+        if (e.file.is_relative())
+            e.file = base / e.file;
         std::error_code ec;
         if (!std::filesystem::is_regular_file(e.file, ec))
             errors.push_back(where + ": image " + e.file.string() + " does not exist");
-    } else errors.push_back(where + ": loadImage needs a \"path\"");
+    } else
+        errors.push_back(where + ": loadImage needs a \"path\"");
     if (j.contains("fit")) {
         const std::string fit = j["fit"].is_string() ? j["fit"].get<std::string>() : "";
-        if (fit == "cover" || fit == "stretch") e.stretch = fit == "stretch";
-        else errors.push_back(where + ": \"fit\" must be \"cover\" or \"stretch\"");
+        if (fit == "cover" || fit == "stretch")
+            e.stretch = fit == "stretch";
+        else
+            errors.push_back(where + ": \"fit\" must be \"cover\" or \"stretch\"");
     }
     if (j.contains("blur")) {
         if (j["blur"].is_number() && j["blur"].get<double>() >= 0 && j["blur"].get<double>() <= 256)
             e.blur = j["blur"].get<float>();
-        else errors.push_back(where + ": \"blur\" must be a sigma in 0..256 canvas pixels");
+        else
+            errors.push_back(where + ": \"blur\" must be a sigma in 0..256 canvas pixels");
     }
 }
 
@@ -217,33 +239,50 @@ void parsePathPoints(const json& j, const std::string& where, SessionEvent& e,
                      std::vector<std::string>& errors) {
     if (j.contains("points")) {
         const json& pts = j["points"];
-        if (!pts.is_array() || pts.empty()) errors.push_back(where + ": \"points\" must be a non-empty array");
+        if (!pts.is_array() || pts.empty())
+            errors.push_back(where + ": \"points\" must be a non-empty array");
         else
             for (size_t k = 0; k < pts.size(); ++k) {
                 glm::vec2 p;
-                if (readPoint(pts[k], p)) e.points.push_back(p);
-                else errors.push_back(where + ".points[" + std::to_string(k) + "] must be [x, y]");
+                if (readPoint(pts[k], p))
+                    e.points.push_back(p);
+                else
+                    errors.push_back(where + ".points[" + std::to_string(k) + "] must be [x, y]");
             }
     } else if (j.contains("raster")) {
         const json& r = j["raster"];
         const json rect = r.is_object() && r.contains("rect") ? r["rect"] : json();
-        const float step = r.is_object() && r.contains("step") && r["step"].is_number() ? r["step"].get<float>() : 0;
-        auto inRange = [](const json& v) { return v.is_number() && std::fabs(v.get<double>()) <= 65536; };
-        if (!rect.is_array() || rect.size() != 4 || !std::all_of(rect.begin(), rect.end(), inRange) || !(step >= 1) ||
+        const float step = r.is_object() && r.contains("step") && r["step"].is_number()
+                               ? r["step"].get<float>()
+                               : 0;
+        auto inRange = [](const json& v) {
+            return v.is_number() && std::fabs(v.get<double>()) <= 65536;
+        };
+        if (!rect.is_array() || rect.size() != 4 ||
+            !std::all_of(rect.begin(), rect.end(), inRange) || !(step >= 1) ||
             rect[3].get<float>() / step > 10000.0f)
-            errors.push_back(where + ": \"raster\" needs \"rect\": [x, y, w, h] within +-65536 and \"step\" >= 1 "
-                                     "(at most 10000 rows)");
-        else e.points = rasterPath(rect[0], rect[1], rect[2], rect[3], step);
+            errors.push_back(
+                where +
+                ": \"raster\" needs \"rect\": [x, y, w, h] within +-65536 and \"step\" >= 1 "
+                "(at most 10000 rows)");
+        else
+            e.points = rasterPath(rect[0], rect[1], rect[2], rect[3], step);
     } else if (j.contains("spiral")) {
         const json& r = j["spiral"];
         glm::vec2 c;
         const bool ok = r.is_object() && r.contains("centre") && readPoint(r["centre"], c) &&
-                        r.contains("radius") && r["radius"].is_number() && r["radius"].get<float>() > 0 &&
-                        r["radius"].get<float>() <= 65536 && r.contains("step") && r["step"].is_number() &&
-                        r["step"].get<float>() >= 1 && r["radius"].get<float>() / r["step"].get<float>() <= 10000;
-        if (!ok) errors.push_back(where + ": \"spiral\" needs \"centre\": [x, y], \"radius\" in (0, 65536] and \"step\" >= 1 "
-                                  "(at most 10000 turns)");
-        else e.points = spiralPath(c, r["radius"].get<float>(), r["step"].get<float>());
+                        r.contains("radius") && r["radius"].is_number() &&
+                        r["radius"].get<float>() > 0 && r["radius"].get<float>() <= 65536 &&
+                        r.contains("step") && r["step"].is_number() &&
+                        r["step"].get<float>() >= 1 &&
+                        r["radius"].get<float>() / r["step"].get<float>() <= 10000;
+        if (!ok)
+            errors.push_back(
+                where +
+                ": \"spiral\" needs \"centre\": [x, y], \"radius\" in (0, 65536] and \"step\" >= 1 "
+                "(at most 10000 turns)");
+        else
+            e.points = spiralPath(c, r["radius"].get<float>(), r["step"].get<float>());
     } else {
         errors.push_back(where + ": path needs \"points\", \"raster\" or \"spiral\"");
     }
@@ -253,41 +292,56 @@ void parsePathPoints(const json& j, const std::string& where, SessionEvent& e,
 void parsePathDuration(const json& j, const std::string& where, SessionEvent& e,
                        std::vector<std::string>& errors) {
     if (j.contains("frames")) {
-        if (j["frames"].is_number_unsigned() && j["frames"].get<uint64_t>() >= 1 && j["frames"].get<uint64_t>() <= kMaxFrames)
+        if (j["frames"].is_number_unsigned() && j["frames"].get<uint64_t>() >= 1 &&
+            j["frames"].get<uint64_t>() <= kMaxFrames)
             e.frames = j["frames"].get<uint64_t>();
-        else errors.push_back(where + ": \"frames\" must be 1.." + std::to_string(kMaxFrames));
+        else
+            errors.push_back(where + ": \"frames\" must be 1.." + std::to_string(kMaxFrames));
     } else if (j.contains("speed")) {
         if (j["speed"].is_number() && j["speed"].get<double>() >= 1e-3)
-            e.frames = std::clamp<uint64_t>(uint64_t(std::ceil(pathLength(e.points) / j["speed"].get<float>())), 1, kMaxFrames);
-        else errors.push_back(where + ": \"speed\" must be pixels per frame > 0");
+            e.frames = std::clamp<uint64_t>(
+                uint64_t(std::ceil(pathLength(e.points) / j["speed"].get<float>())), 1, kMaxFrames);
+        else
+            errors.push_back(where + ": \"speed\" must be pixels per frame > 0");
     }
 }
 
 void parsePathEvent(const json& j, const std::string& where, SessionEvent& e,
                     std::vector<std::string>& errors) {
     readEventUser(j, where, e, errors);
-    if (j.contains("contact") && j["contact"].is_number_unsigned()) e.contact = j["contact"].get<uint32_t>();
-    else errors.push_back(where + ": path needs a \"contact\" id");
+    if (j.contains("contact") && j["contact"].is_number_unsigned())
+        e.contact = j["contact"].get<uint32_t>();
+    else
+        errors.push_back(where + ": path needs a \"contact\" id");
     parsePathPoints(j, where, e, errors);
     parsePathDuration(j, where, e, errors);
 }
 
 /// A key the event's op does not read is a problem: {"op": "loadImage", "into": ...} must not
 /// quietly load into the colour buffer.
-void reportUnknownEventKeys(const json& j, const std::string& where, SessionOp op, std::vector<std::string>& errors) {
+void reportUnknownEventKeys(const json& j, const std::string& where, SessionOp op,
+                            std::vector<std::string>& errors) {
     const std::string at = where + ".";
     switch (op) {
-    case SessionOp::AddLayer: return reportUnknownKeys(j, at, {"op", "at", "name", "defaults"}, errors);
-    case SessionOp::MoveLayer: return reportUnknownKeys(j, at, {"op", "at", "layer", "to"}, errors);
+    case SessionOp::AddLayer:
+        return reportUnknownKeys(j, at, {"op", "at", "name", "defaults"}, errors);
+    case SessionOp::MoveLayer:
+        return reportUnknownKeys(j, at, {"op", "at", "layer", "to"}, errors);
     case SessionOp::RemoveLayer:
     case SessionOp::ActivateLayer:
     case SessionOp::ShowLayer:
-    case SessionOp::HideLayer: return reportUnknownKeys(j, at, {"op", "at", "layer"}, errors);
-    case SessionOp::Tool: return reportUnknownKeys(j, at, {"op", "at", "user", "settings"}, errors);
-    case SessionOp::Parameters: return reportUnknownKeys(j, at, {"op", "at", "set"}, errors);
-    case SessionOp::LoadImage: return reportUnknownKeys(j, at, {"op", "at", "path", "fit", "blur"}, errors);
+    case SessionOp::HideLayer:
+        return reportUnknownKeys(j, at, {"op", "at", "layer"}, errors);
+    case SessionOp::Tool:
+        return reportUnknownKeys(j, at, {"op", "at", "user", "settings"}, errors);
+    case SessionOp::Parameters:
+        return reportUnknownKeys(j, at, {"op", "at", "set"}, errors);
+    case SessionOp::LoadImage:
+        return reportUnknownKeys(j, at, {"op", "at", "path", "fit", "blur"}, errors);
     case SessionOp::Path:
-        return reportUnknownKeys(j, at, {"op", "at", "user", "contact", "points", "raster", "spiral", "frames", "speed"}, errors);
+        return reportUnknownKeys(
+            j, at, {"op", "at", "user", "contact", "points", "raster", "spiral", "frames", "speed"},
+            errors);
     }
 }
 
@@ -296,16 +350,30 @@ void parseEventFields(const json& j, const std::string& where, const std::filesy
                       const Session& s, SessionEvent& e, std::vector<std::string>& errors) {
     reportUnknownEventKeys(j, where, e.op, errors);
     switch (e.op) {
-    case SessionOp::AddLayer: parseAddLayerEvent(j, where, e, errors); break;
-    case SessionOp::MoveLayer: parseMoveLayerEvent(j, where, e, errors); break;
+    case SessionOp::AddLayer:
+        parseAddLayerEvent(j, where, e, errors);
+        break;
+    case SessionOp::MoveLayer:
+        parseMoveLayerEvent(j, where, e, errors);
+        break;
     case SessionOp::RemoveLayer:
     case SessionOp::ActivateLayer:
     case SessionOp::ShowLayer:
-    case SessionOp::HideLayer: readEventLayer(j, where, e, errors); break;
-    case SessionOp::Tool: parseToolEvent(j, where, s, e, errors); break;
-    case SessionOp::Parameters: parseParametersEvent(j, where, e, errors); break;
-    case SessionOp::LoadImage: parseLoadImageEvent(j, where, base, e, errors); break;
-    case SessionOp::Path: parsePathEvent(j, where, e, errors); break;
+    case SessionOp::HideLayer:
+        readEventLayer(j, where, e, errors);
+        break;
+    case SessionOp::Tool:
+        parseToolEvent(j, where, s, e, errors);
+        break;
+    case SessionOp::Parameters:
+        parseParametersEvent(j, where, e, errors);
+        break;
+    case SessionOp::LoadImage:
+        parseLoadImageEvent(j, where, base, e, errors);
+        break;
+    case SessionOp::Path:
+        parsePathEvent(j, where, e, errors);
+        break;
     }
 }
 
@@ -317,16 +385,22 @@ bool parseSessionEvent(const json& j, const std::string& where, const std::files
         errors.push_back(where + " must be an object");
         return false;
     }
-    const std::string opName = j.contains("op") && j["op"].is_string() ? j["op"].get<std::string>() : std::string();
-    const OpName* op = std::find_if(std::begin(kOps), std::end(kOps), [&](const OpName& o) { return opName == o.name; });
+    const std::string opName =
+        j.contains("op") && j["op"].is_string() ? j["op"].get<std::string>() : std::string();
+    const OpName* op = std::find_if(std::begin(kOps), std::end(kOps),
+                                    [&](const OpName& o) { return opName == o.name; });
     if (op == std::end(kOps)) {
-        errors.push_back(where + ": unknown \"op\" " + (j.contains("op") ? j["op"].dump() : "(missing)"));
+        errors.push_back(where + ": unknown \"op\" " +
+                         (j.contains("op") ? j["op"].dump() : "(missing)"));
         return false;
     }
     e.op = op->op;
     if (j.contains("at")) {
-        if (j["at"].is_number_unsigned() && j["at"].get<uint64_t>() <= kMaxFrames) e.at = j["at"].get<uint64_t>();
-        else errors.push_back(where + ": \"at\" must be a frame number up to " + std::to_string(kMaxFrames));
+        if (j["at"].is_number_unsigned() && j["at"].get<uint64_t>() <= kMaxFrames)
+            e.at = j["at"].get<uint64_t>();
+        else
+            errors.push_back(where + ": \"at\" must be a frame number up to " +
+                             std::to_string(kMaxFrames));
     }
     parseEventFields(j, where, base, s, e, errors);
     return true;
@@ -362,7 +436,8 @@ Session parseSession(const std::string& text, const std::filesystem::path& file)
     if (!doc.is_object() || !doc.contains("format") || doc["format"] != "npr-session")
         throw InputError(file, "not a session (missing \"format\": \"npr-session\")");
     if (!doc.contains("version") || doc["version"] != 1)
-        throw InputError(file, "unsupported session version " + (doc.contains("version") ? doc["version"].dump() : "(none)"));
+        throw InputError(file, "unsupported session version " +
+                                   (doc.contains("version") ? doc["version"].dump() : "(none)"));
     try {
         return parseSessionDocument(doc, file);
     } catch (const json::exception& e) {
@@ -376,29 +451,40 @@ Session parseSessionDocument(const json& doc, const std::filesystem::path& file)
     Session s;
     s.file = file;
     const std::filesystem::path base = file.parent_path();
-    reportUnknownKeys(doc, "", {"format", "version", "description", "canvas", "background", "interface", "textures", "events"},
+    reportUnknownKeys(doc, "",
+                      {"format", "version", "description", "canvas", "background", "interface",
+                       "textures", "events"},
                       errors);
-    if (doc.contains("canvas")) readCanvasConfig(doc["canvas"], s.canvas, errors);
-    else if (const std::string problem = validateCanvasConfig(s.canvas); !problem.empty()) errors.push_back("canvas: " + problem);
-    if (doc.contains("background")) parseSessionBackground(doc["background"], base, s, errors);
-    if (doc.contains("interface")) parseSessionInterface(doc["interface"], s, errors);
-    if (doc.contains("textures")) parseSessionTextures(doc["textures"], base, s, errors);
+    if (doc.contains("canvas"))
+        readCanvasConfig(doc["canvas"], s.canvas, errors);
+    else if (const std::string problem = validateCanvasConfig(s.canvas); !problem.empty())
+        errors.push_back("canvas: " + problem);
+    if (doc.contains("background"))
+        parseSessionBackground(doc["background"], base, s, errors);
+    if (doc.contains("interface"))
+        parseSessionInterface(doc["interface"], s, errors);
+    if (doc.contains("textures"))
+        parseSessionTextures(doc["textures"], base, s, errors);
     if (!doc.contains("events") || !doc["events"].is_array()) {
         errors.push_back("missing \"events\" array");
     } else {
         parseSessionEvents(doc["events"], base, s, errors);
     }
     throwIfProblems(file, errors);
-    std::stable_sort(s.events.begin(), s.events.end(), [](const SessionEvent& a, const SessionEvent& b) { return a.at < b.at; });
-    for (const auto& e : s.events) s.length = std::max(s.length, e.at + (e.op == SessionOp::Path ? e.frames + 1 : 1));
+    std::stable_sort(s.events.begin(), s.events.end(),
+                     [](const SessionEvent& a, const SessionEvent& b) { return a.at < b.at; });
+    for (const auto& e : s.events)
+        s.length = std::max(s.length, e.at + (e.op == SessionOp::Path ? e.frames + 1 : 1));
     return s;
 }
 
 Session loadSession(const std::filesystem::path& file) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such session file");
+    if (!std::filesystem::is_regular_file(file, ec))
+        throw InputError(file, "no such session file");
     std::ifstream in(file);
-    if (!in) throw InputError(file, "cannot open");
+    if (!in)
+        throw InputError(file, "cannot open");
     std::stringstream text;
     text << in.rdbuf();
     return parseSession(text.str(), file);

@@ -18,24 +18,32 @@
 namespace npr {
 
 enum class SessionOp : uint8_t {
-    AddLayer, RemoveLayer, MoveLayer, ActivateLayer, ShowLayer, HideLayer,
-    Tool, Parameters, LoadImage, Path,
+    AddLayer,
+    RemoveLayer,
+    MoveLayer,
+    ActivateLayer,
+    ShowLayer,
+    HideLayer,
+    Tool,
+    Parameters,
+    LoadImage,
+    Path,
 };
 
 struct SessionEvent {
     SessionOp op = SessionOp::Path;
-    uint64_t at = 0;                 ///< frame the event starts on
-    std::string layer;               ///< layer name (layer operations)
-    LayerDefaults defaults;          ///< AddLayer
-    int to = 0;                      ///< MoveLayer: new index, 0 is the bottom
-    int user = 0;                    ///< Tool, Path
-    nlohmann::json settings;         ///< Tool: fields over the user's current settings; Parameters
-    std::filesystem::path file;      ///< LoadImage, resolved against the session's folder
-    float blur = 0;                  ///< LoadImage: Gaussian sigma in canvas pixels
-    bool stretch = false;            ///< LoadImage: "fit": "stretch" instead of "cover"
-    uint32_t contact = 0;            ///< Path
-    std::vector<glm::vec2> points;   ///< Path polyline, canvas pixels
-    uint64_t frames = 1;             ///< Path: frames from down to up
+    uint64_t at = 0;               ///< frame the event starts on
+    std::string layer;             ///< layer name (layer operations)
+    LayerDefaults defaults;        ///< AddLayer
+    int to = 0;                    ///< MoveLayer: new index, 0 is the bottom
+    int user = 0;                  ///< Tool, Path
+    nlohmann::json settings;       ///< Tool: fields over the user's current settings; Parameters
+    std::filesystem::path file;    ///< LoadImage, resolved against the session's folder
+    float blur = 0;                ///< LoadImage: Gaussian sigma in canvas pixels
+    bool stretch = false;          ///< LoadImage: "fit": "stretch" instead of "cover"
+    uint32_t contact = 0;          ///< Path
+    std::vector<glm::vec2> points; ///< Path polyline, canvas pixels
+    uint64_t frames = 1;           ///< Path: frames from down to up
 };
 
 struct Session {

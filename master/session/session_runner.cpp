@@ -17,49 +17,71 @@ SessionRunner::SessionRunner(const Session& session, Canvas& canvas)
 uint32_t SessionRunner::layerId(const SessionEvent& e, size_t index) {
     Layer* layer = canvas_.findLayer(e.layer);
     if (!layer)
-        throw InputError(session_.file, "events[" + std::to_string(index) + "] (frame " + std::to_string(e.at) +
-                                            "): no layer named \"" + e.layer + "\"");
+        throw InputError(session_.file, "events[" + std::to_string(index) + "] (frame " +
+                                            std::to_string(e.at) + "): no layer named \"" +
+                                            e.layer + "\"");
     return layer->id;
 }
 
 template <class F> void SessionRunner::layerOp(const char* op, uint32_t id, F&& apply, int to) {
     apply(id);
-    if (recorder_) recorder_->layerOp(op, id, to);
+    if (recorder_)
+        recorder_->layerOp(op, id, to);
 }
 
 void SessionRunner::apply(const SessionEvent& e, size_t index) {
-    const std::string where = "events[" + std::to_string(index) + "] (frame " + std::to_string(e.at) + ")";
+    const std::string where =
+        "events[" + std::to_string(index) + "] (frame " + std::to_string(e.at) + ")";
     try {
         switch (e.op) {
         case SessionOp::AddLayer:
             canvas_.addLayer(e.layer, e.defaults);
-            if (recorder_) recorder_->layerAdded(e.layer, e.defaults);
+            if (recorder_)
+                recorder_->layerAdded(e.layer, e.defaults);
             break;
-        case SessionOp::RemoveLayer: layerOp("removeLayer", layerId(e, index), [&](uint32_t id) { canvas_.removeLayer(id); }); break;
+        case SessionOp::RemoveLayer:
+            layerOp("removeLayer", layerId(e, index),
+                    [&](uint32_t id) { canvas_.removeLayer(id); });
+            break;
         case SessionOp::MoveLayer:
-            layerOp("moveLayer", layerId(e, index), [&](uint32_t id) { canvas_.moveLayer(id, e.to); }, e.to);
+            layerOp(
+                "moveLayer", layerId(e, index), [&](uint32_t id) { canvas_.moveLayer(id, e.to); },
+                e.to);
             break;
-        case SessionOp::ActivateLayer: layerOp("activateLayer", layerId(e, index), [&](uint32_t id) { canvas_.activateLayer(id); }); break;
-        case SessionOp::ShowLayer: layerOp("showLayer", layerId(e, index), [&](uint32_t id) { canvas_.setLayerVisible(id, true); }); break;
-        case SessionOp::HideLayer: layerOp("hideLayer", layerId(e, index), [&](uint32_t id) { canvas_.setLayerVisible(id, false); }); break;
+        case SessionOp::ActivateLayer:
+            layerOp("activateLayer", layerId(e, index),
+                    [&](uint32_t id) { canvas_.activateLayer(id); });
+            break;
+        case SessionOp::ShowLayer:
+            layerOp("showLayer", layerId(e, index),
+                    [&](uint32_t id) { canvas_.setLayerVisible(id, true); });
+            break;
+        case SessionOp::HideLayer:
+            layerOp("hideLayer", layerId(e, index),
+                    [&](uint32_t id) { canvas_.setLayerVisible(id, false); });
+            break;
         case SessionOp::Tool: {
             std::vector<std::string> errors;
             fromJson(e.settings, canvas_.parameters().users[size_t(e.user)], errors, where);
             canvas_.markParametersChanged();
-            if (recorder_) recorder_->parametersChanged(canvas_.parameters());
+            if (recorder_)
+                recorder_->parametersChanged(canvas_.parameters());
             break;
         }
         case SessionOp::Parameters: {
             std::vector<std::string> errors;
             fromJson(e.settings, canvas_.parameters(), errors, where);
             canvas_.markParametersChanged();
-            if (recorder_) recorder_->parametersChanged(canvas_.parameters());
+            if (recorder_)
+                recorder_->parametersChanged(canvas_.parameters());
             break;
         }
         case SessionOp::LoadImage: {
-            const SourceImageOptions options{e.blur, e.stretch ? SourceImageFit::Stretch : SourceImageFit::Cover};
+            const SourceImageOptions options{e.blur, e.stretch ? SourceImageFit::Stretch
+                                                               : SourceImageFit::Cover};
             loadSourceImage(e.file, canvas_.activeStack(), options);
-            if (recorder_) recorder_->imageLoaded(e.file, options);
+            if (recorder_)
+                recorder_->imageLoaded(e.file, options);
             break;
         }
         case SessionOp::Path: {
@@ -69,7 +91,8 @@ void SessionRunner::apply(const SessionEvent& e, size_t index) {
                 path.lengths.push_back(path.lengths.back() + std::sqrt(d.x * d.x + d.y * d.y));
             }
             ui::routeDown(ui_, contacts_, source_, e.contact, e.points.front(), e.user);
-            if (recorder_) recorder_->contactDown(source_, e.contact, e.points.front(), e.user);
+            if (recorder_)
+                recorder_->contactDown(source_, e.contact, e.points.front(), e.user);
             paths_.push_back(std::move(path));
             break;
         }
@@ -87,7 +110,8 @@ void SessionRunner::applyFrame(uint64_t frame) {
         const double t = std::min(1.0, double(frame - e.at) / double(e.frames));
         const float target = float(t) * lengths.back();
         size_t k = 1;
-        while (k < lengths.size() && lengths[k] < target) ++k;
+        while (k < lengths.size() && lengths[k] < target)
+            ++k;
         glm::vec2 p = e.points.back();
         if (k < lengths.size()) {
             const float seg = lengths[k] - lengths[k - 1];
@@ -95,10 +119,12 @@ void SessionRunner::applyFrame(uint64_t frame) {
             p = e.points[k - 1] + f * (e.points[k] - e.points[k - 1]);
         }
         ui::routeMove(ui_, contacts_, source_, e.contact, p);
-        if (recorder_) recorder_->contactMove(source_, e.contact, p);
+        if (recorder_)
+            recorder_->contactMove(source_, e.contact, p);
         if (t >= 1.0) {
             ui::routeUp(ui_, contacts_, source_, e.contact);
-            if (recorder_) recorder_->contactUp(source_, e.contact);
+            if (recorder_)
+                recorder_->contactUp(source_, e.contact);
             paths_.erase(paths_.begin() + long(i));
         } else {
             ++i;

@@ -1,9 +1,9 @@
 // SessionRunner: plays a session's events frame by frame into a canvas.
 #pragma once
 
-#include "session/session.h"
-#include "journal/input_recorder.h"
 #include "interface/interface.h"
+#include "journal/input_recorder.h"
+#include "session/session.h"
 #include "tools/contact_tools.h"
 
 #include <vector>
@@ -11,7 +11,7 @@
 namespace npr {
 
 class SessionRunner {
-public:
+  public:
     SessionRunner(const Session& session, Canvas& canvas);
 
     /// Applies the events of the current frame (instant ones first, then every contact path's
@@ -22,11 +22,13 @@ public:
     bool finished(uint64_t frame) const { return frame >= session_.length; }
     ContactTools& contacts() { return contacts_; }
     /// Reports every input it applies (the journal); its contacts are source `source`.
-    void setRecorder(InputRecorder* recorder, int source = 0) { recorder_ = recorder, source_ = source; }
+    void setRecorder(InputRecorder* recorder, int source = 0) {
+        recorder_ = recorder, source_ = source;
+    }
     /// Contacts go through the palettes first (gestures on them, owners for the rest).
     void setInterface(ui::Interface* ui) { ui_ = ui; }
 
-private:
+  private:
     void apply(const SessionEvent& e, size_t index);
     uint32_t layerId(const SessionEvent& e, size_t index);
     template <class F> void layerOp(const char* op, uint32_t id, F&& apply, int to = 0);

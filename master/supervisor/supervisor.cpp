@@ -17,18 +17,21 @@ namespace {
 
 pid_t spawn(const std::vector<std::string>& args) {
     std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    for (const auto& a : args)
+        argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     pid_t pid = 0;
     if (args.empty() || posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-        throw std::runtime_error("cannot start " + (args.empty() ? std::string("(nothing)") : args[0]));
+        throw std::runtime_error("cannot start " +
+                                 (args.empty() ? std::string("(nothing)") : args[0]));
     return pid;
 }
 
 } // namespace
 
 std::string describeExit(int status) {
-    if (WIFSIGNALED(status)) return "signal " + std::to_string(WTERMSIG(status));
+    if (WIFSIGNALED(status))
+        return "signal " + std::to_string(WTERMSIG(status));
     return "exit " + std::to_string(WEXITSTATUS(status));
 }
 
@@ -36,7 +39,8 @@ Supervisor::Supervisor(std::chrono::milliseconds stopDeadline) : stopDeadline_(s
 
 Supervisor::~Supervisor() {
     for (Child& c : children_) {
-        if (c.pid <= 0) continue;
+        if (c.pid <= 0)
+            continue;
         ::kill(c.pid, SIGKILL);
         waitpid(c.pid, nullptr, 0);
     }
@@ -51,18 +55,22 @@ size_t Supervisor::start(std::string name, std::vector<std::string> args, bool r
 
 int Supervisor::totalRestarts() const {
     int n = 0;
-    for (const Child& c : children_) n += c.restarts;
+    for (const Child& c : children_)
+        n += c.restarts;
     return n;
 }
 
 void Supervisor::exited(pid_t pid, int status, bool leaderDone) {
     for (Child& c : children_) {
-        if (c.pid != pid) continue;
+        if (c.pid != pid)
+            continue;
         c.pid = -1;
         const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-        if (leaderDone || clean || !c.restart) return;
+        if (leaderDone || clean || !c.restart)
+            return;
         ++c.restarts;
-        spdlog::warn("{} died ({}): restarting it (restart {})", c.name, describeExit(status), c.restarts);
+        spdlog::warn("{} died ({}): restarting it (restart {})", c.name, describeExit(status),
+                     c.restarts);
         c.pid = spawn(c.args);
         return;
     }
@@ -70,14 +78,17 @@ void Supervisor::exited(pid_t pid, int status, bool leaderDone) {
 
 bool Supervisor::anyRunning(size_t except) const {
     for (size_t i = 0; i < children_.size(); ++i)
-        if (i != except && children_[i].pid > 0) return true;
+        if (i != except && children_[i].pid > 0)
+            return true;
     return false;
 }
 
 void Supervisor::killLate(size_t leader) {
     for (size_t i = 0; i < children_.size(); ++i) {
-        if (i == leader || children_[i].pid <= 0) continue;
-        spdlog::warn("{} did not stop after {}: killing it", children_[i].name, children_[leader].name);
+        if (i == leader || children_[i].pid <= 0)
+            continue;
+        spdlog::warn("{} did not stop after {}: killing it", children_[i].name,
+                     children_[leader].name);
         ::kill(children_[i].pid, SIGKILL);
     }
 }
@@ -103,9 +114,12 @@ int Supervisor::run(size_t leader, const std::function<bool()>& stopRequested) {
         } else if (pid > 0) {
             exited(pid, status, leaderDone || forwarded || (stopRequested && stopRequested()));
         } else {
-            if (leaderDone && !anyRunning(leader)) return leaderStatus;
-            if (leaderDone && !killed && Clock::now() > deadline) killLate(leader), killed = true;
-            if (pid < 0 && !anyRunning(children_.size())) return leaderStatus; // nothing left to wait for
+            if (leaderDone && !anyRunning(leader))
+                return leaderStatus;
+            if (leaderDone && !killed && Clock::now() > deadline)
+                killLate(leader), killed = true;
+            if (pid < 0 && !anyRunning(children_.size()))
+                return leaderStatus; // nothing left to wait for
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
     }

@@ -13,7 +13,7 @@
 namespace npr {
 
 class Supervisor {
-public:
+  public:
     /// `stopDeadline`: how long the other children may take to stop after the leader.
     explicit Supervisor(std::chrono::milliseconds stopDeadline = std::chrono::seconds(5));
     ~Supervisor(); ///< kills and reaps any child still running
@@ -34,7 +34,7 @@ public:
     int totalRestarts() const;
     pid_t pid(size_t child) const { return children_[child].pid; }
 
-private:
+  private:
     struct Child {
         std::string name;
         std::vector<std::string> args;

@@ -15,10 +15,12 @@ Image simulatedLight(const WallConfig& wall, const std::vector<Image>& shown) {
     const auto cal = calib::loadWallCalibration(wall);
     const double b = wall.calibration.blackLevel;
     std::vector<calib::CanvasRect> rects;
-    for (const auto& t : cal.tiles) rects.push_back(t.rect);
+    for (const auto& t : cal.tiles)
+        rects.push_back(t.rect);
     const int n = calib::BlendLayout(rects, {}).maxCoverage();
-    return calib::lightToSignal(calib::simulateProjection(cal, shown, wall.canvasWidth, wall.canvasHeight, {b, 1}), n * b, b,
-                                wall.calibration.contentGamma);
+    return calib::lightToSignal(
+        calib::simulateProjection(cal, shown, wall.canvasWidth, wall.canvasHeight, {b, 1}), n * b,
+        b, wall.calibration.contentGamma);
 }
 
 } // namespace
@@ -32,13 +34,17 @@ Image placeTiles(const WallConfig& wall, const std::vector<Image>& shown) {
     for (size_t i = 0; i < wall.tiles.size() && i < shown.size(); ++i) {
         const auto& t = wall.tiles[i];
         Image image = shown[i];
-        if (image.pixels.empty()) continue;
-        if (image.width != t.width || image.height != t.height) image = resizeImage(image, t.width, t.height);
+        if (image.pixels.empty())
+            continue;
+        if (image.width != t.width || image.height != t.height)
+            image = resizeImage(image, t.width, t.height);
         for (int y = 0; y < t.height; ++y)
             for (int x = 0; x < t.width; ++x)
                 for (int c = 0; c < 4; ++c)
                     composite.row(t.y + y)[size_t(t.x + x) * 4 + size_t(c)] =
-                        c < image.channels ? image.row(y)[size_t(x) * size_t(image.channels) + size_t(c)] : 1.0f;
+                        c < image.channels
+                            ? image.row(y)[size_t(x) * size_t(image.channels) + size_t(c)]
+                            : 1.0f;
     }
     return composite;
 }
@@ -66,10 +72,12 @@ bool writeWallPicture(const WallConfig& wall, const std::filesystem::path& out) 
             spdlog::error("wall.png: {}", e.what());
         }
     }
-    if (composite.pixels.empty()) return false;
+    if (composite.pixels.empty())
+        return false;
     writeImage(out / "wall.png", composite);
-    spdlog::info("wrote {} ({} of {} tiles{})", (out / "wall.png").string(), placed, wall.tiles.size(),
-                 wall.calibration.present ? ", the simulated light of the calibrated projectors" : "");
+    spdlog::info(
+        "wrote {} ({} of {} tiles{})", (out / "wall.png").string(), placed, wall.tiles.size(),
+        wall.calibration.present ? ", the simulated light of the calibrated projectors" : "");
     return true;
 }
 

@@ -19,7 +19,9 @@ namespace npr {
 namespace {
 
 volatile std::sig_atomic_t gStop = 0;
-void onSignal(int) { gStop = 1; }
+void onSignal(int) {
+    gStop = 1;
+}
 
 /// A sibling program: beside this one (installed), or in the build tree's folder for it.
 std::filesystem::path program(const std::string& name, const std::string& buildFolder) {
@@ -27,50 +29,76 @@ std::filesystem::path program(const std::string& name, const std::string& buildF
     const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     const auto dir = ec ? std::filesystem::current_path() : exe.parent_path();
     for (const auto& candidate : {dir / name, dir.parent_path() / buildFolder / name})
-        if (std::filesystem::exists(candidate)) return candidate;
+        if (std::filesystem::exists(candidate))
+            return candidate;
     return name; // from PATH
 }
 
-std::vector<std::string> masterArgs(const WallRunOptions& o, const std::filesystem::path& statsFile) {
-    std::vector<std::string> a{program("npr-master", "master").string(), "--config", o.config.string(), "--log-level",
-                               o.logLevel, "--start-delay", std::to_string(o.startDelay)};
-    if (!o.session.empty()) a.insert(a.end(), {"--session", o.session.string()});
-    if (o.frames) a.insert(a.end(), {"--frames", std::to_string(o.frames)});
-    if (o.headless) a.push_back("--headless");
-    if (!o.save.empty()) a.insert(a.end(), {"--save", o.save.string()});
+std::vector<std::string> masterArgs(const WallRunOptions& o,
+                                    const std::filesystem::path& statsFile) {
+    std::vector<std::string> a{program("npr-master", "master").string(),
+                               "--config",
+                               o.config.string(),
+                               "--log-level",
+                               o.logLevel,
+                               "--start-delay",
+                               std::to_string(o.startDelay)};
+    if (!o.session.empty())
+        a.insert(a.end(), {"--session", o.session.string()});
+    if (o.frames)
+        a.insert(a.end(), {"--frames", std::to_string(o.frames)});
+    if (o.headless)
+        a.push_back("--headless");
+    if (!o.save.empty())
+        a.insert(a.end(), {"--save", o.save.string()});
     a.insert(a.end(), {"--stats-json", statsFile.string()});
-    if (o.trace && !o.out.empty()) a.insert(a.end(), {"--hash-log", (o.out / "master.hash").string()});
+    if (o.trace && !o.out.empty())
+        a.insert(a.end(), {"--hash-log", (o.out / "master.hash").string()});
     return a;
 }
 
 /// `tile` is a tile id or "canvas" (the reference node).
 std::vector<std::string> nodeArgs(const WallRunOptions& o, const std::string& tile) {
-    std::vector<std::string> a{program("npr-render-node", "render_node").string(), "--config", o.config.string(), "--tile",
-                               tile, "--log-level", o.logLevel};
-    if (o.headless) a.push_back("--headless");
+    std::vector<std::string> a{program("npr-render-node", "render_node").string(),
+                               "--config",
+                               o.config.string(),
+                               "--tile",
+                               tile,
+                               "--log-level",
+                               o.logLevel};
+    if (o.headless)
+        a.push_back("--headless");
     if (!o.out.empty())
-        a.insert(a.end(), {"--last-frame", (o.out / (tile == "canvas" ? "reference.png" : "tile-" + tile + ".png")).string()});
-    if (o.trace && !o.out.empty()) a.insert(a.end(), {"--present-log", (o.out / ("present-" + tile + ".log")).string()});
+        a.insert(
+            a.end(),
+            {"--last-frame",
+             (o.out / (tile == "canvas" ? "reference.png" : "tile-" + tile + ".png")).string()});
+    if (o.trace && !o.out.empty())
+        a.insert(a.end(), {"--present-log", (o.out / ("present-" + tile + ".log")).string()});
     return a;
 }
 
 nlohmann::json readStats(const std::filesystem::path& file, bool keep) {
     nlohmann::json stats = nlohmann::json::object();
-    if (std::ifstream in(file); in) stats = nlohmann::json::parse(in, nullptr, false);
-    if (!keep) std::filesystem::remove(file);
+    if (std::ifstream in(file); in)
+        stats = nlohmann::json::parse(in, nullptr, false);
+    if (!keep)
+        std::filesystem::remove(file);
     return stats;
 }
 
 void printStats(nlohmann::json stats, int restarts) {
     stats["nodeRestarts"] = restarts;
     std::printf("%s\n", stats.dump(2).c_str());
-    const nlohmann::json& l =
-        stats.is_object() && stats.contains("inputToPresentMs") ? stats["inputToPresentMs"] : nlohmann::json();
+    const nlohmann::json& l = stats.is_object() && stats.contains("inputToPresentMs")
+                                  ? stats["inputToPresentMs"]
+                                  : nlohmann::json();
     if (l.is_object() && l.value("frames", 0) > 0)
-        spdlog::info("input to present over {} frame(s) with input: p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms (a frame "
+        spdlog::info("input to present over {} frame(s) with input: p50 {:.1f} ms, p99 {:.1f} ms, "
+                     "max {:.1f} ms (a frame "
                      "is {:.1f} ms; goal: at most two)",
-                     l["frames"].get<int>(), l["p50"].get<double>(), l["p99"].get<double>(), l["max"].get<double>(),
-                     l["framePeriodMs"].get<double>());
+                     l["frames"].get<int>(), l["p50"].get<double>(), l["p99"].get<double>(),
+                     l["max"].get<double>(), l["framePeriodMs"].get<double>());
     else
         spdlog::info("input to present: no input reached the wall");
 }
@@ -82,14 +110,20 @@ int superviseWall(const WallRunOptions& o, const WallConfig& wall) {
     Supervisor supervisor;
     const size_t master = supervisor.start("the master", masterArgs(o, statsFile), false);
     std::vector<std::string> tiles;
-    for (const auto& t : wall.tiles) tiles.push_back(std::to_string(t.id));
-    if (o.reference) tiles.push_back("canvas");
-    for (const auto& t : tiles) supervisor.start("tile " + t, nodeArgs(o, t), true);
-    spdlog::info("started the master (pid {}) and {} render node(s)", supervisor.pid(master), tiles.size());
+    for (const auto& t : wall.tiles)
+        tiles.push_back(std::to_string(t.id));
+    if (o.reference)
+        tiles.push_back("canvas");
+    for (const auto& t : tiles)
+        supervisor.start("tile " + t, nodeArgs(o, t), true);
+    spdlog::info("started the master (pid {}) and {} render node(s)", supervisor.pid(master),
+                 tiles.size());
     const int status = supervisor.run(master, [] { return gStop != 0; });
     const nlohmann::json stats = readStats(statsFile, !o.out.empty());
-    if (!o.out.empty()) writeWallPicture(wall, o.out);
-    if (o.stats) printStats(stats, supervisor.totalRestarts());
+    if (!o.out.empty())
+        writeWallPicture(wall, o.out);
+    if (o.stats)
+        printStats(stats, supervisor.totalRestarts());
     return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
@@ -100,8 +134,11 @@ int runWall(const WallRunOptions& o) {
     std::signal(SIGTERM, onSignal);
     try {
         const WallConfig wall = loadWallConfig(o.config);
-        if (!wall.hasWall()) throw InputError(o.config, "has no wall section (configs/small-2x2.json is an example)");
-        if (!o.out.empty()) std::filesystem::create_directories(o.out);
+        if (!wall.hasWall())
+            throw InputError(o.config,
+                             "has no wall section (configs/small-2x2.json is an example)");
+        if (!o.out.empty())
+            std::filesystem::create_directories(o.out);
         return superviseWall(o, wall);
     } catch (const std::exception& e) {
         spdlog::error("{}", e.what());

@@ -13,7 +13,8 @@
 namespace npr {
 
 void ContactTools::dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm::vec2 delta) {
-    if (!canvas_.hasActiveLayer()) return;
+    if (!canvas_.hasActiveLayer())
+        return;
     const ToolSettings& t = canvas_.parameters().users[size_t(c.user)];
     ++dabs_;
     if (t.tool == ToolKind::Create) {
@@ -24,17 +25,21 @@ void ContactTools::dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm:
 }
 
 ContactTools::~ContactTools() {
-    for (size_t i = 0; i < contacts_.size(); ++i) canvas_.gestureEnded();
+    for (size_t i = 0; i < contacts_.size(); ++i)
+        canvas_.gestureEnded();
 }
 
 void ContactTools::restore(std::unordered_map<uint32_t, Contact> contacts) {
-    for (size_t i = 0; i < contacts_.size(); ++i) canvas_.gestureEnded();
+    for (size_t i = 0; i < contacts_.size(); ++i)
+        canvas_.gestureEnded();
     contacts_ = std::move(contacts);
-    for (size_t i = 0; i < contacts_.size(); ++i) canvas_.gestureBegan();
+    for (size_t i = 0; i < contacts_.size(); ++i)
+        canvas_.gestureBegan();
 }
 
 void ContactTools::down(uint32_t contact, glm::vec2 position, int user) {
-    if (!contacts_.count(contact)) canvas_.gestureBegan();
+    if (!contacts_.count(contact))
+        canvas_.gestureBegan();
     Contact c;
     c.user = std::clamp(user, 0, kMaxUsers - 1);
     c.last = position;
@@ -44,24 +49,28 @@ void ContactTools::down(uint32_t contact, glm::vec2 position, int user) {
 
 void ContactTools::move(uint32_t contact, glm::vec2 position) {
     auto it = contacts_.find(contact);
-    if (it == contacts_.end()) return; // a move without a down: ignore, the tracker will send one
+    if (it == contacts_.end())
+        return; // a move without a down: ignore, the tracker will send one
     Contact& c = it->second;
     const glm::vec2 delta = position - c.last;
     const float length = std::sqrt(glm::dot(delta, delta));
-    if (length <= 0.0f) return;
+    if (length <= 0.0f)
+        return;
     const ToolSettings& t = canvas_.parameters().users[size_t(c.user)];
     const float cell = 1.0f / canvas_.geometry().scale;
     const float spacing = std::max(t.radius * 0.25f, cell);
     const glm::vec2 direction = delta / length;
     // Dabs at every `spacing` along the path, carrying the remainder to the next move.
     float s = spacing - c.carry;
-    for (; s <= length; s += spacing) dab(c, c.last + direction * s, direction, delta);
+    for (; s <= length; s += spacing)
+        dab(c, c.last + direction * s, direction, delta);
     c.carry = length - (s - spacing);
     c.last = position;
 }
 
 void ContactTools::up(uint32_t contact) {
-    if (contacts_.erase(contact)) canvas_.gestureEnded();
+    if (contacts_.erase(contact))
+        canvas_.gestureEnded();
 }
 
 } // namespace npr

@@ -15,7 +15,7 @@ class Canvas;
 /// radius (at least one buffer cell), so a fast stroke leaves no gaps; each dab knows the
 /// contact's direction (follow orientation) and its travel this frame (follow motion).
 class ContactTools {
-public:
+  public:
     explicit ContactTools(Canvas& canvas) : canvas_(canvas) {}
     /// Contacts still down end their gesture (the canvas must outlive its tools).
     ~ContactTools();
@@ -38,7 +38,7 @@ public:
     const std::unordered_map<uint32_t, Contact>& contacts() const { return contacts_; }
     void restore(std::unordered_map<uint32_t, Contact> contacts);
 
-private:
+  private:
     void dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm::vec2 delta);
 
     Canvas& canvas_;

@@ -22,12 +22,14 @@ void forDiscRows(Buffer<T>& buffer, const Stencil& s, int cx, int cy, RowOp&& ro
         const int dy = y - cy;
         const auto span = s.rowSpan[size_t(dy + s.extent)];
         const int x0 = std::max(cx + span.first, 0), x1 = std::min(cx + span.second, w - 1);
-        if (x0 > x1) continue;
+        if (x0 > x1)
+            continue;
         rowOp(y, dy, x0, x1);
         minX = std::min(minX, x0);
         maxX = std::max(maxX, x1);
     }
-    if (maxX >= 0) buffer.markDirtyCells(minX, y0, maxX, y1);
+    if (maxX >= 0)
+        buffer.markDirtyCells(minX, y0, maxX, y1);
 }
 
 /// Runs op(cell, weight, dx, dy) over every cell of the disc inside the buffer.
@@ -37,7 +39,8 @@ void forDisc(Buffer<T>& buffer, const Stencil& s, int cx, int cy, Op&& op) {
     forDiscRows(buffer, s, cx, cy, [&](int y, int dy, int x0, int x1) {
         T* row = buffer.row(y);
         const float* weights = &s.weights[size_t((dy + s.extent) * side + s.extent - cx)];
-        for (int x = x0; x <= x1; ++x) op(row[x], weights[x], x - cx, dy);
+        for (int x = x0; x <= x1; ++x)
+            op(row[x], weights[x], x - cx, dy);
     });
 }
 
@@ -55,10 +58,12 @@ void colourDisc(RybBuffer& buffer, const Stencil& s, int cx, int cy, glm::vec3 t
     }
     forDiscRows(buffer, s, cx, cy, [&](int y, int dy, int x0, int x1) {
         float* __restrict cells = &buffer.row(y)[x0].x;
-        const float* __restrict weights = &s.weights3[size_t(3 * ((dy + s.extent) * side + (x0 - cx + s.extent)))];
+        const float* __restrict weights =
+            &s.weights3[size_t(3 * ((dy + s.extent) * side + (x0 - cx + s.extent)))];
         const float* __restrict t = target3.data();
         const int n = 3 * (x1 - x0 + 1);
-        for (int i = 0; i < n; ++i) cells[i] += (k * weights[i]) * (t[i] - cells[i]);
+        for (int i = 0; i < n; ++i)
+            cells[i] += (k * weights[i]) * (t[i] - cells[i]);
     });
 }
 
@@ -71,8 +76,8 @@ glm::vec2 unitOr(glm::vec2 v, glm::vec2 fallback) {
 
 // Cloned for AVX2 (chosen at run time): the per-cell blends vectorise twice as wide. Contraction
 // is off project-wide, so both clones write the same bits.
-__attribute__((target_clones("avx2", "default"))) void applyDab(BufferStack& stack, const ToolSettings& t,
-                                                                 const DabInput& in, StencilCache& stencils) {
+__attribute__((target_clones("avx2", "default"))) void
+applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilCache& stencils) {
     const BufferGeometry& g = stack.geometry();
     const Stencil& s = stencils.get(t.radius * g.scale, t.falloff);
     const int cx = int(std::floor(in.centre.x * g.scale));
@@ -88,10 +93,12 @@ __attribute__((target_clones("avx2", "default"))) void applyDab(BufferStack& sta
         const float amount = t.sizeAmount;
         auto clampSize = [](float v) { return std::clamp(v, 0.5f, 2048.0f); };
         if (t.sizeMode == SizeMode::Set)
-            forDisc(stack.size, s, cx, cy, [&](float& v, float w, int, int) { v = clampSize(v + k * w * (amount - v)); });
+            forDisc(stack.size, s, cx, cy,
+                    [&](float& v, float w, int, int) { v = clampSize(v + k * w * (amount - v)); });
         else {
             const float sign = t.sizeMode == SizeMode::Grow ? 1.0f : -1.0f;
-            forDisc(stack.size, s, cx, cy, [&](float& v, float w, int, int) { v = clampSize(v + sign * k * w * amount); });
+            forDisc(stack.size, s, cx, cy,
+                    [&](float& v, float w, int, int) { v = clampSize(v + sign * k * w * amount); });
         }
         break;
     }
@@ -99,24 +106,29 @@ __attribute__((target_clones("avx2", "default"))) void applyDab(BufferStack& sta
         auto blend = [&](glm::vec2& o, float w, glm::vec2 target) { o += (k * w) * (target - o); };
         switch (t.orientationMode) {
         case OrientationMode::Follow: {
-            if (glm::dot(in.direction, in.direction) < 1e-12f) return; // not moving: no direction
+            if (glm::dot(in.direction, in.direction) < 1e-12f)
+                return; // not moving: no direction
             const glm::vec2 d = unitOr(in.direction, {1, 0});
-            forDisc(stack.orientation, s, cx, cy, [&](glm::vec2& o, float w, int, int) { blend(o, w, d); });
+            forDisc(stack.orientation, s, cx, cy,
+                    [&](glm::vec2& o, float w, int, int) { blend(o, w, d); });
             break;
         }
         case OrientationMode::Fixed: {
             const glm::vec2 d(std::cos(t.angle), std::sin(t.angle));
-            forDisc(stack.orientation, s, cx, cy, [&](glm::vec2& o, float w, int, int) { blend(o, w, d); });
+            forDisc(stack.orientation, s, cx, cy,
+                    [&](glm::vec2& o, float w, int, int) { blend(o, w, d); });
             break;
         }
         case OrientationMode::Radial:
             forDisc(stack.orientation, s, cx, cy, [&](glm::vec2& o, float w, int dx, int dy) {
-                if (dx || dy) blend(o, w, unitOr({float(dx), float(dy)}, {1, 0}));
+                if (dx || dy)
+                    blend(o, w, unitOr({float(dx), float(dy)}, {1, 0}));
             });
             break;
         case OrientationMode::Circular:
             forDisc(stack.orientation, s, cx, cy, [&](glm::vec2& o, float w, int dx, int dy) {
-                if (dx || dy) blend(o, w, unitOr({float(-dy), float(dx)}, {1, 0}));
+                if (dx || dy)
+                    blend(o, w, unitOr({float(-dy), float(dx)}, {1, 0}));
             });
             break;
         }
@@ -124,22 +136,26 @@ __attribute__((target_clones("avx2", "default"))) void applyDab(BufferStack& sta
     }
     case ToolKind::Shape: {
         const float target = t.shapeTarget;
-        forDisc(stack.shape, s, cx, cy, [&](float& v, float w, int, int) { v += k * w * (target - v); });
+        forDisc(stack.shape, s, cx, cy,
+                [&](float& v, float w, int, int) { v += k * w * (target - v); });
         break;
     }
     case ToolKind::Motion: {
         auto blend = [&](glm::vec2& m, float w, glm::vec2 target) { m += (k * w) * (target - m); };
         if (t.motionMode == MotionMode::Follow) {
             const glm::vec2 target = in.delta;
-            if (glm::dot(target, target) < 1e-12f) return;
-            forDisc(stack.motion, s, cx, cy, [&](glm::vec2& m, float w, int, int) { blend(m, w, target); });
+            if (glm::dot(target, target) < 1e-12f)
+                return;
+            forDisc(stack.motion, s, cx, cy,
+                    [&](glm::vec2& m, float w, int, int) { blend(m, w, target); });
         } else {
             // Toward (attract) or away from (repel) the centre by motionStep pixels per step,
             // never past the centre.
             const float sign = t.motionMode == MotionMode::Attract ? -1.0f : 1.0f;
             const float cellPx = 1.0f / g.scale;
             forDisc(stack.motion, s, cx, cy, [&](glm::vec2& m, float w, int dx, int dy) {
-                if (!dx && !dy) return;
+                if (!dx && !dy)
+                    return;
                 const glm::vec2 off{float(dx), float(dy)};
                 const float len = std::sqrt(glm::dot(off, off)); // cells
                 const float step = sign < 0 ? std::min(t.motionStep, len * cellPx) : t.motionStep;
@@ -150,7 +166,8 @@ __attribute__((target_clones("avx2", "default"))) void applyDab(BufferStack& sta
     }
     case ToolKind::Eraser: {
         const float p = t.eraseProbability * k;
-        forDisc(stack.erase, s, cx, cy, [&](float& e, float w, int, int) { e = std::max(e, p * w); });
+        forDisc(stack.erase, s, cx, cy,
+                [&](float& e, float w, int, int) { e = std::max(e, p * w); });
         break;
     }
     case ToolKind::Create:

@@ -16,9 +16,12 @@ namespace {
 /// The largest centred crop of the image with the given width / height.
 Image cropToAspect(const Image& image, float aspect) {
     int w = image.width, h = image.height;
-    if (float(w) / float(h) > aspect) w = std::max(1, int(std::lround(float(h) * aspect)));
-    else h = std::max(1, int(std::lround(float(w) / aspect)));
-    if (w == image.width && h == image.height) return image;
+    if (float(w) / float(h) > aspect)
+        w = std::max(1, int(std::lround(float(h) * aspect)));
+    else
+        h = std::max(1, int(std::lround(float(w) / aspect)));
+    if (w == image.width && h == image.height)
+        return image;
     Image out;
     out.width = w;
     out.height = h;
@@ -27,16 +30,19 @@ Image cropToAspect(const Image& image, float aspect) {
     out.pixels.resize(size_t(w) * size_t(h) * size_t(image.channels));
     const int x0 = (image.width - w) / 2, y0 = (image.height - h) / 2;
     for (int y = 0; y < h; ++y)
-        std::copy_n(image.row(y0 + y) + size_t(x0) * size_t(image.channels), size_t(w) * size_t(image.channels), out.row(y));
+        std::copy_n(image.row(y0 + y) + size_t(x0) * size_t(image.channels),
+                    size_t(w) * size_t(image.channels), out.row(y));
     return out;
 }
 
 } // namespace
 
-void loadSourceImage(const std::filesystem::path& file, BufferStack& stack, const SourceImageOptions& options) {
+void loadSourceImage(const std::filesystem::path& file, BufferStack& stack,
+                     const SourceImageOptions& options) {
     const BufferGeometry& g = stack.geometry();
     Image image = readImage(file);
-    if (options.fit == SourceImageFit::Cover) image = cropToAspect(image, float(g.canvasWidth) / float(g.canvasHeight));
+    if (options.fit == SourceImageFit::Cover)
+        image = cropToAspect(image, float(g.canvasWidth) / float(g.canvasHeight));
     // Blur at the source's own resolution: the same sigma in canvas pixels costs far less there.
     image = blurImage(image, options.blurSigma * float(image.width) / float(g.canvasWidth));
     image = resizeImage(image, g.width, g.height);
@@ -51,11 +57,13 @@ void loadSourceImage(const std::filesystem::path& file, BufferStack& stack, cons
             const float* px = row + size_t(x) * size_t(channels);
             // Grey images repeat their one channel; alpha is ignored.
             const glm::vec3 rgb = channels >= 3 ? glm::vec3(px[0], px[1], px[2]) : glm::vec3(px[0]);
-            cells[size_t(y) * size_t(g.width) + size_t(x)] = table.convert(glm::clamp(rgb, 0.0f, 1.0f));
+            cells[size_t(y) * size_t(g.width) + size_t(x)] =
+                table.convert(glm::clamp(rgb, 0.0f, 1.0f));
         }
     }
     stack.colour.markAllDirty();
-    spdlog::info("loaded source image {} into the colour buffer ({}x{} cells)", file.string(), g.width, g.height);
+    spdlog::info("loaded source image {} into the colour buffer ({}x{} cells)", file.string(),
+                 g.width, g.height);
 }
 
 } // namespace npr

@@ -10,7 +10,9 @@ namespace {
 
 using ryb_detail::corner;
 
-glm::vec3 clamp01(glm::vec3 v) { return glm::clamp(v, glm::vec3(0.0f), glm::vec3(1.0f)); }
+glm::vec3 clamp01(glm::vec3 v) {
+    return glm::clamp(v, glm::vec3(0.0f), glm::vec3(1.0f));
+}
 
 } // namespace
 
@@ -39,7 +41,8 @@ namespace {
 glm::vec3 refine(glm::vec3 rgb, glm::vec3 ryb, int iterations) {
     for (int it = 0; it < iterations; ++it) {
         const glm::vec3 residual = rybToRgb(ryb) - rgb;
-        if (glm::dot(residual, residual) < 1e-13f) break; // float precision: nothing left to gain
+        if (glm::dot(residual, residual) < 1e-13f)
+            break; // float precision: nothing left to gain
         glm::vec3 cols[3];
         rybToRgbJacobian(ryb, cols);
         const glm::mat3 J(cols[0], cols[1], cols[2]);
@@ -63,7 +66,8 @@ RgbToRybTable::RgbToRybTable() {
     for (int b = 0; b < kSize; ++b)
         for (int g = 0; g < kSize; ++g)
             for (int r = 0; r < kSize; ++r) {
-                const glm::vec3 rgb(r / float(kSize - 1), g / float(kSize - 1), b / float(kSize - 1));
+                const glm::vec3 rgb(r / float(kSize - 1), g / float(kSize - 1),
+                                    b / float(kSize - 1));
                 table_[(b * kSize + g) * kSize + r] = rgbToRyb(rgb);
             }
 }
@@ -82,6 +86,8 @@ glm::vec3 RgbToRybTable::lookup(glm::vec3 rgb) const {
     return glm::mix(glm::mix(x00, x10, f.y), glm::mix(x01, x11, f.y), f.z);
 }
 
-glm::vec3 RgbToRybTable::convert(glm::vec3 rgb) const { return refine(rgb, lookup(rgb), 2); }
+glm::vec3 RgbToRybTable::convert(glm::vec3 rgb) const {
+    return refine(rgb, lookup(rgb), 2);
+}
 
 } // namespace npr

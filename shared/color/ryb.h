@@ -1,8 +1,8 @@
 // RYB <-> RGB conversion on the Gossett and Chen (2004) trilinear colour cube.
 #pragma once
 
-#include <glm/vec3.hpp>
 #include <glm/glm.hpp>
+#include <glm/vec3.hpp>
 
 namespace npr {
 
@@ -18,7 +18,9 @@ inline constexpr float kCorners[8][3] = {
     {0.0f, 0.66f, 0.2f},    // 011 green
     {0.2f, 0.094f, 0.0f},   // 111 near black
 };
-inline glm::vec3 corner(int i) { return {kCorners[i][0], kCorners[i][1], kCorners[i][2]}; }
+inline glm::vec3 corner(int i) {
+    return {kCorners[i][0], kCorners[i][1], kCorners[i][2]};
+}
 } // namespace ryb_detail
 
 /// RYB (red, yellow, blue paint amounts, each 0..1) to display RGB by trilinear interpolation
@@ -46,11 +48,11 @@ glm::vec3 rgbToRyb(glm::vec3 rgb);
 /// A 33^3 lookup table baked from rgbToRyb, refined by one Gauss-Newton step per call: the
 /// fast path for converting whole images (a source photograph into the colour buffer).
 class RgbToRybTable {
-public:
+  public:
     RgbToRybTable();
     glm::vec3 convert(glm::vec3 rgb) const;
 
-private:
+  private:
     static constexpr int kSize = 33;
     glm::vec3 lookup(glm::vec3 rgb) const;
     glm::vec3 table_[kSize * kSize * kSize];

@@ -10,7 +10,7 @@
 namespace npr {
 
 class ByteWriter {
-public:
+  public:
     explicit ByteWriter(std::vector<uint8_t>& out) : out_(out) {}
     void u8(uint8_t v) { out_.push_back(v); }
     void u16(uint16_t v) { le(v, 2); }
@@ -27,9 +27,10 @@ public:
     }
     size_t size() const { return out_.size(); }
 
-private:
+  private:
     void le(uint64_t v, int n) {
-        for (int i = 0; i < n; ++i) out_.push_back(uint8_t(v >> (8 * i)));
+        for (int i = 0; i < n; ++i)
+            out_.push_back(uint8_t(v >> (8 * i)));
     }
     std::vector<uint8_t>& out_;
 };
@@ -37,7 +38,7 @@ private:
 /// Reads little-endian values; every read checks the remaining length first. A failed read
 /// sets the error flag and returns zero, so a decoder checks ok() once per record, not per field.
 class ByteReader {
-public:
+  public:
     explicit ByteReader(std::span<const uint8_t> in) : in_(in) {}
     uint8_t u8() { return uint8_t(le(1)); }
     uint16_t u16() { return uint16_t(le(2)); }
@@ -50,7 +51,8 @@ public:
         return v;
     }
     bool skip(size_t n) {
-        if (!need(n)) return false;
+        if (!need(n))
+            return false;
         pos_ += n;
         return true;
     }
@@ -58,7 +60,7 @@ public:
     size_t position() const { return pos_; }
     size_t remaining() const { return in_.size() - pos_; }
 
-private:
+  private:
     bool need(size_t n) {
         if (!ok_ || in_.size() - pos_ < n) {
             ok_ = false;
@@ -67,9 +69,11 @@ private:
         return true;
     }
     uint64_t le(int n) {
-        if (!need(size_t(n))) return 0;
+        if (!need(size_t(n)))
+            return 0;
         uint64_t v = 0;
-        for (int i = 0; i < n; ++i) v |= uint64_t(in_[pos_ + i]) << (8 * i);
+        for (int i = 0; i < n; ++i)
+            v |= uint64_t(in_[pos_ + i]) << (8 * i);
         pos_ += size_t(n);
         return v;
     }

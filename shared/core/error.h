@@ -10,7 +10,7 @@ namespace npr {
 
 /// Thrown when a file, message or config cannot be read. what() reads "<source>: <problem>".
 class InputError : public std::runtime_error {
-public:
+  public:
     InputError(std::string source, std::string problem)
         : std::runtime_error(source + ": " + problem), source_(std::move(source)),
           problem_(std::move(problem)) {}
@@ -20,17 +20,20 @@ public:
     const std::string& source() const { return source_; }
     const std::string& problem() const { return problem_; }
 
-private:
+  private:
     std::string source_;
     std::string problem_;
 };
 
 /// Throws one InputError listing every problem (configs and sessions report all at once);
 /// does nothing when there are none.
-inline void throwIfProblems(const std::filesystem::path& file, const std::vector<std::string>& problems) {
-    if (problems.empty()) return;
+inline void throwIfProblems(const std::filesystem::path& file,
+                            const std::vector<std::string>& problems) {
+    if (problems.empty())
+        return;
     std::string all;
-    for (const auto& p : problems) all += "\n  " + p;
+    for (const auto& p : problems)
+        all += "\n  " + p;
     throw InputError(file, std::to_string(problems.size()) + " problem(s):" + all);
 }
 

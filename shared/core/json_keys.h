@@ -15,14 +15,19 @@ namespace npr {
 /// `object` that is not in `known`. `where` is the path with its trailing dot ("wall.",
 /// "events[3]."), empty at the top. Does nothing when `object` is not an object.
 inline void reportUnknownKeys(const nlohmann::json& object, const std::string& where,
-                              std::initializer_list<std::string_view> known, std::vector<std::string>& problems) {
-    if (!object.is_object()) return;
+                              std::initializer_list<std::string_view> known,
+                              std::vector<std::string>& problems) {
+    if (!object.is_object())
+        return;
     for (auto it = object.begin(); it != object.end(); ++it) {
         bool found = false;
-        for (std::string_view k : known) found = found || it.key() == k;
-        if (found) continue;
+        for (std::string_view k : known)
+            found = found || it.key() == k;
+        if (found)
+            continue;
         std::string list;
-        for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+        for (std::string_view k : known)
+            list += (list.empty() ? "" : ", ") + std::string(k);
         problems.push_back(where + it.key() + " is not a setting (known: " + list + ")");
     }
 }

@@ -16,7 +16,9 @@ struct Image {
     std::vector<std::string> channelNames; ///< filled by reads; used by EXR writes when set
 
     float* row(int y) { return pixels.data() + size_t(y) * size_t(width) * size_t(channels); }
-    const float* row(int y) const { return pixels.data() + size_t(y) * size_t(width) * size_t(channels); }
+    const float* row(int y) const {
+        return pixels.data() + size_t(y) * size_t(width) * size_t(channels);
+    }
 };
 
 /// Reads any file OpenImageIO reads, converted to float. Throws InputError naming the file.
@@ -35,7 +37,7 @@ void writeImage(const std::filesystem::path& file, const Image& image);
 /// 8 bits per sample (16 for TIFF and PNG would need the caller's floats; not offered).
 /// Rows must come top to bottom, every row once. Throws InputError naming the file.
 class ImageRowWriter {
-public:
+  public:
     ImageRowWriter(const std::filesystem::path& file, int width, int height, int channels);
     ~ImageRowWriter();
     ImageRowWriter(const ImageRowWriter&) = delete;
@@ -45,7 +47,7 @@ public:
     void close(); ///< finishes the file (the destructor does, without reporting errors)
     int rowsWritten() const { return next_; }
 
-private:
+  private:
     struct Impl;
     Impl* impl_;
     std::filesystem::path file_;
@@ -55,8 +57,8 @@ private:
 /// Decodes an image held in memory (a member of an archive); `name` picks the format by its
 /// extension and names the source in errors. `bitsPerSample`, when given, receives the
 /// file's sample depth (8, 16, 32). Refuses images over `maxPixels` before decoding them.
-Image decodeImage(std::span<const uint8_t> bytes, const std::string& name, int* bitsPerSample = nullptr,
-                  size_t maxPixels = size_t(1) << 26);
+Image decodeImage(std::span<const uint8_t> bytes, const std::string& name,
+                  int* bitsPerSample = nullptr, size_t maxPixels = size_t(1) << 26);
 /// Encodes an image into memory in the format of `name`'s extension with `bits` per sample
 /// (8 or 16 for PNG). Throws InputError naming `name`.
 std::vector<uint8_t> encodeImage(const Image& image, const std::string& name, int bits = 8);
@@ -70,9 +72,9 @@ Image blurImage(const Image& image, float sigma);
 
 /// How two images of the same size differ (OpenImageIO's ImageBufAlgo::compare).
 struct ImageDifference {
-    double maxError = 0;      ///< largest channel difference, 0..1
+    double maxError = 0; ///< largest channel difference, 0..1
     double meanError = 0;
-    size_t pixelsOver = 0;    ///< pixels with a channel differing by more than the threshold
+    size_t pixelsOver = 0; ///< pixels with a channel differing by more than the threshold
     bool sizeMismatch = false;
 };
 ImageDifference compareImages(const Image& a, const Image& b, float threshold);

@@ -10,14 +10,14 @@
 namespace npr {
 
 struct TextAtlas {
-    static constexpr int kPixelHeight = 40;   ///< the font's nominal size in atlas pixels
-    static constexpr int kCellHeight = 52;    ///< every label's cell: ascent and descent with room
+    static constexpr int kPixelHeight = 40; ///< the font's nominal size in atlas pixels
+    static constexpr int kCellHeight = 52;  ///< every label's cell: ascent and descent with room
     int width = 0, height = 0;
-    std::vector<uint8_t> coverage;            ///< one byte a pixel, rows top to bottom
+    std::vector<uint8_t> coverage; ///< one byte a pixel, rows top to bottom
     struct Entry {
-        int x = 0, y = 0, width = 0;          ///< the label's cell, atlas pixels (kCellHeight high)
+        int x = 0, y = 0, width = 0; ///< the label's cell, atlas pixels (kCellHeight high)
     };
-    std::vector<Entry> entries;               ///< per label, in order
+    std::vector<Entry> entries; ///< per label, in order
 };
 
 /// The font labels use: DejaVu Sans from the system's fonts (fonts-dejavu-core), found once.

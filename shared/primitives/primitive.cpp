@@ -7,10 +7,14 @@ namespace npr {
 
 const char* toString(PrimitiveKind kind) {
     switch (kind) {
-    case PrimitiveKind::Stroke: return "stroke";
-    case PrimitiveKind::Dot: return "dot";
-    case PrimitiveKind::Mosaic: return "mosaic";
-    case PrimitiveKind::Image: return "image";
+    case PrimitiveKind::Stroke:
+        return "stroke";
+    case PrimitiveKind::Dot:
+        return "dot";
+    case PrimitiveKind::Mosaic:
+        return "mosaic";
+    case PrimitiveKind::Image:
+        return "image";
     }
     return "unknown";
 }

@@ -32,12 +32,12 @@ enum PrimitiveField : uint8_t {
 /// buffer: a step touches one cache line per primitive instead of one per field, and there are
 /// no per-primitive objects or virtual calls anywhere.
 struct Primitive {
-    float x = 0, y = 0;   ///< canvas position, pixels, y down
-    float size = 0;       ///< canvas pixels across
-    float angle = 0;      ///< radians, counter-clockwise from +x in canvas coordinates
-    float shape = 0;      ///< 0..1: stretch for strokes, roundness for dots, bevel for tiles
-    uint32_t rgba = 0;    ///< straight-alpha RGBA8, red in the low byte; alpha is opacity
-    uint32_t id = 0;      ///< stable across the canvas's life, never reused
+    float x = 0, y = 0; ///< canvas position, pixels, y down
+    float size = 0;     ///< canvas pixels across
+    float angle = 0;    ///< radians, counter-clockwise from +x in canvas coordinates
+    float shape = 0;    ///< 0..1: stretch for strokes, roundness for dots, bevel for tiles
+    uint32_t rgba = 0;  ///< straight-alpha RGBA8, red in the low byte; alpha is opacity
+    uint32_t id = 0;    ///< stable across the canvas's life, never reused
     PrimitiveKind kind = PrimitiveKind::Stroke;
     uint8_t flags = 0;    ///< kPrimitiveAlive, ...
     uint16_t texture = 0; ///< index into the kind's texture set

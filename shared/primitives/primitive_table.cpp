@@ -48,7 +48,8 @@ bool decodePrimitiveTable(std::span<const uint8_t> bytes, std::vector<Primitive>
         return false;
     };
     if (bytes.size() < kHeaderSize + 8)
-        return fail("truncated: " + std::to_string(bytes.size()) + " bytes is shorter than the header");
+        return fail("truncated: " + std::to_string(bytes.size()) +
+                    " bytes is shorter than the header");
     if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
         return fail("not a primitive table (bad magic)");
     ByteReader r(bytes.subspan(8));
@@ -65,7 +66,8 @@ bool decodePrimitiveTable(std::span<const uint8_t> bytes, std::vector<Primitive>
                     " primitives but the file holds " + std::to_string(bytes.size()) + " bytes");
     const size_t body = bytes.size() - 8;
     ByteReader tail(bytes.subspan(body));
-    if (tail.u64() != hashBytes(bytes.data(), body)) return fail("checksum mismatch (corrupt file)");
+    if (tail.u64() != hashBytes(bytes.data(), body))
+        return fail("checksum mismatch (corrupt file)");
 
     out.resize(size_t(count));
     uint32_t lastId = 0;
@@ -85,13 +87,17 @@ bool decodePrimitiveTable(std::span<const uint8_t> bytes, std::vector<Primitive>
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.size) ||
             !std::isfinite(p.angle) || !std::isfinite(p.shape))
             return fail(where + " has a non-finite value");
-        if (kind >= kPrimitiveKindCount) return fail(where + " has unknown kind " + std::to_string(kind));
-        if (!(p.flags & kPrimitiveAlive)) return fail(where + " is not alive");
-        if (i > 0 && p.id <= lastId) return fail(where + " breaks the increasing id order");
+        if (kind >= kPrimitiveKindCount)
+            return fail(where + " has unknown kind " + std::to_string(kind));
+        if (!(p.flags & kPrimitiveAlive))
+            return fail(where + " is not alive");
+        if (i > 0 && p.id <= lastId)
+            return fail(where + " breaks the increasing id order");
         p.kind = PrimitiveKind(kind);
         lastId = p.id;
     }
-    if (!r.ok()) return fail("truncated records");
+    if (!r.ok())
+        return fail("truncated records");
     return true;
 }
 

@@ -26,12 +26,13 @@ struct WireLayer {
 struct DeltaView {
     uint32_t session = 0; ///< the master's run: a node that sees another one resynchronises
     uint64_t frame = 0;   ///< consecutive: a node that misses one asks for a snapshot
-    uint64_t stateHash = 0; ///< the replicated state after this frame, when the master sent it (0: not)
+    uint64_t stateHash =
+        0; ///< the replicated state after this frame, when the master sent it (0: not)
     const std::vector<WireLayer>* layers = nullptr; ///< the whole list, when it or the look changed
-    std::array<float, 3> background{1, 1, 1};       ///< RGB behind every layer (sent with the layers)
-    std::span<const uint8_t> parameters;            ///< the parameter buffer, when it changed
-    bool hasOverlay = false;                        ///< the overlay changed: `overlay` is all of it
-    std::span<const uint8_t> overlay;               ///< encodeOverlay's bytes (empty: no interface)
+    std::array<float, 3> background{1, 1, 1}; ///< RGB behind every layer (sent with the layers)
+    std::span<const uint8_t> parameters;      ///< the parameter buffer, when it changed
+    bool hasOverlay = false;                  ///< the overlay changed: `overlay` is all of it
+    std::span<const uint8_t> overlay;         ///< encodeOverlay's bytes (empty: no interface)
     std::span<const Primitive> created;
     std::span<const uint32_t> createdLayer; ///< per created record; empty: all in `layer`
     uint32_t layer = 0;                     ///< the layer of the updates and removals
@@ -47,7 +48,8 @@ struct DeltaFrame {
     std::vector<WireLayer> layers;
     std::array<float, 3> background{1, 1, 1};
     std::vector<uint8_t> parameters;
-    std::vector<uint8_t> overlay; ///< encodeOverlay's bytes, when hasOverlay (decodeOverlay reads them)
+    std::vector<uint8_t>
+        overlay; ///< encodeOverlay's bytes, when hasOverlay (decodeOverlay reads them)
     std::vector<Primitive> created; ///< quantised, alive
     std::vector<uint32_t> createdLayer;
     uint32_t layer = 0;

@@ -11,17 +11,28 @@ namespace npr {
 
 const char* toString(MessageType type) {
     switch (type) {
-    case MessageType::Hello: return "hello";
-    case MessageType::SnapshotRequest: return "snapshot request";
-    case MessageType::Snapshot: return "snapshot";
-    case MessageType::Delta: return "delta";
-    case MessageType::Ready: return "ready";
-    case MessageType::Swap: return "swap";
-    case MessageType::Heartbeat: return "heartbeat";
-    case MessageType::Stats: return "stats";
-    case MessageType::Bye: return "bye";
-    case MessageType::Pattern: return "pattern";
-    case MessageType::Input: return "input";
+    case MessageType::Hello:
+        return "hello";
+    case MessageType::SnapshotRequest:
+        return "snapshot request";
+    case MessageType::Snapshot:
+        return "snapshot";
+    case MessageType::Delta:
+        return "delta";
+    case MessageType::Ready:
+        return "ready";
+    case MessageType::Swap:
+        return "swap";
+    case MessageType::Heartbeat:
+        return "heartbeat";
+    case MessageType::Stats:
+        return "stats";
+    case MessageType::Bye:
+        return "bye";
+    case MessageType::Pattern:
+        return "pattern";
+    case MessageType::Input:
+        return "input";
     }
     return "unknown";
 }
@@ -47,19 +58,31 @@ void sealMessage(MessageType type, std::span<uint8_t> message) {
 }
 
 bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& error) {
-    if (bytes.size() < kWireHeaderSize) return error = "message of " + std::to_string(bytes.size()) + " bytes is shorter than its header", false;
+    if (bytes.size() < kWireHeaderSize)
+        return error = "message of " + std::to_string(bytes.size()) +
+                       " bytes is shorter than its header",
+               false;
     ByteReader r(bytes);
     const uint32_t magic = r.u32();
     const uint16_t version = r.u16(), type = r.u16();
     const uint32_t size = r.u32(), checksum = r.u32();
-    if (magic != kWireMagic) return error = "not an npr wire message (bad magic)", false;
-    if (version != kWireVersion) return error = "protocol version " + std::to_string(version) + ", this build speaks " + std::to_string(kWireVersion), false;
-    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Input)) return error = "unknown message type " + std::to_string(type), false;
-    if (size > kWireMaxPayload) return error = "payload of " + std::to_string(size) + " bytes exceeds the limit", false;
+    if (magic != kWireMagic)
+        return error = "not an npr wire message (bad magic)", false;
+    if (version != kWireVersion)
+        return error = "protocol version " + std::to_string(version) + ", this build speaks " +
+                       std::to_string(kWireVersion),
+               false;
+    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Input))
+        return error = "unknown message type " + std::to_string(type), false;
+    if (size > kWireMaxPayload)
+        return error = "payload of " + std::to_string(size) + " bytes exceeds the limit", false;
     if (size != bytes.size() - kWireHeaderSize)
-        return error = "payload size " + std::to_string(size) + " does not match the " + std::to_string(bytes.size() - kWireHeaderSize) + " bytes received", false;
+        return error = "payload size " + std::to_string(size) + " does not match the " +
+                       std::to_string(bytes.size() - kWireHeaderSize) + " bytes received",
+               false;
     const auto payload = bytes.subspan(kWireHeaderSize);
-    if (XXH32(payload.data(), payload.size(), 0) != checksum) return error = "checksum mismatch", false;
+    if (XXH32(payload.data(), payload.size(), 0) != checksum)
+        return error = "checksum mismatch", false;
     out.type = MessageType(type);
     out.payload = payload;
     return true;
@@ -76,11 +99,20 @@ template <class F> std::vector<uint8_t> build(MessageType type, F&& fill) {
 
 /// Frames and type-checks, then reads a payload of exactly `size` bytes.
 template <class F>
-bool parse(std::span<const uint8_t> bytes, MessageType type, size_t size, std::string& error, F&& read) {
+bool parse(std::span<const uint8_t> bytes, MessageType type, size_t size, std::string& error,
+           F&& read) {
     Message m;
-    if (!decodeMessage(bytes, m, error)) return false;
-    if (m.type != type) return error = std::string("expected a ") + toString(type) + " message, got " + toString(m.type), false;
-    if (m.payload.size() != size) return error = std::string(toString(type)) + " payload has " + std::to_string(m.payload.size()) + " bytes, expected " + std::to_string(size), false;
+    if (!decodeMessage(bytes, m, error))
+        return false;
+    if (m.type != type)
+        return error = std::string("expected a ") + toString(type) + " message, got " +
+                       toString(m.type),
+               false;
+    if (m.payload.size() != size)
+        return error = std::string(toString(type)) + " payload has " +
+                       std::to_string(m.payload.size()) + " bytes, expected " +
+                       std::to_string(size),
+               false;
     ByteReader r(m.payload);
     read(r);
     return r.ok() || (error = "truncated payload", false);
@@ -98,36 +130,46 @@ std::vector<uint8_t> encode(const SwapMessage& m) {
     return build(MessageType::Swap, [&](ByteWriter& w) { w.u64(m.frame), w.u64(m.inputMicros); });
 }
 std::vector<uint8_t> encode(const HeartbeatMessage& m) {
-    return build(MessageType::Heartbeat, [&](ByteWriter& w) { w.u32(m.node), w.u64(m.microseconds); });
+    return build(MessageType::Heartbeat,
+                 [&](ByteWriter& w) { w.u32(m.node), w.u64(m.microseconds); });
 }
 
 bool decode(std::span<const uint8_t> b, HelloMessage& o, std::string& e) {
     HelloMessage m;
-    if (!parse(b, MessageType::Hello, 6, e, [&](ByteReader& r) { m.node = r.u32(), m.protocol = r.u16(); })) return false;
+    if (!parse(b, MessageType::Hello, 6, e,
+               [&](ByteReader& r) { m.node = r.u32(), m.protocol = r.u16(); }))
+        return false;
     o = m;
     return true;
 }
 bool decode(std::span<const uint8_t> b, ReadyMessage& o, std::string& e) {
     ReadyMessage m;
-    if (!parse(b, MessageType::Ready, 12, e, [&](ByteReader& r) { m.frame = r.u64(), m.node = r.u32(); })) return false;
+    if (!parse(b, MessageType::Ready, 12, e,
+               [&](ByteReader& r) { m.frame = r.u64(), m.node = r.u32(); }))
+        return false;
     o = m;
     return true;
 }
 bool decode(std::span<const uint8_t> b, SwapMessage& o, std::string& e) {
     SwapMessage m;
-    if (!parse(b, MessageType::Swap, 16, e, [&](ByteReader& r) { m.frame = r.u64(), m.inputMicros = r.u64(); })) return false;
+    if (!parse(b, MessageType::Swap, 16, e,
+               [&](ByteReader& r) { m.frame = r.u64(), m.inputMicros = r.u64(); }))
+        return false;
     o = m;
     return true;
 }
 bool decode(std::span<const uint8_t> b, HeartbeatMessage& o, std::string& e) {
     HeartbeatMessage m;
-    if (!parse(b, MessageType::Heartbeat, 12, e, [&](ByteReader& r) { m.node = r.u32(), m.microseconds = r.u64(); })) return false;
+    if (!parse(b, MessageType::Heartbeat, 12, e,
+               [&](ByteReader& r) { m.node = r.u32(), m.microseconds = r.u64(); }))
+        return false;
     o = m;
     return true;
 }
 std::vector<uint8_t> encode(const StatsMessage& m) {
     std::vector<uint8_t> message(kWireHeaderSize + 4 + m.json.size());
-    for (int i = 0; i < 4; ++i) message[kWireHeaderSize + size_t(i)] = uint8_t(m.node >> (8 * i));
+    for (int i = 0; i < 4; ++i)
+        message[kWireHeaderSize + size_t(i)] = uint8_t(m.node >> (8 * i));
     std::copy(m.json.begin(), m.json.end(), message.begin() + kWireHeaderSize + 4);
     sealMessage(MessageType::Stats, message);
     return message;
@@ -152,9 +194,12 @@ bool decode(std::span<const uint8_t> b, PatternMessage& o, std::string& e) {
             m.shifts = r.u16();
         }))
         return false;
-    if (m.index < PatternMessage::kPatternEnd) return e = "pattern index " + std::to_string(m.index) + " is not a pattern", false;
+    if (m.index < PatternMessage::kPatternEnd)
+        return e = "pattern index " + std::to_string(m.index) + " is not a pattern", false;
     if (m.period < 2 || m.period > 1024 || m.shifts < 3 || m.shifts > 64)
-        return e = "pattern period " + std::to_string(m.period) + " / shifts " + std::to_string(m.shifts) + " out of range", false;
+        return e = "pattern period " + std::to_string(m.period) + " / shifts " +
+                   std::to_string(m.shifts) + " out of range",
+               false;
     o = m;
     return true;
 }
@@ -174,7 +219,8 @@ bool decode(std::span<const uint8_t> b, InputMessage& o, std::string& e) {
             m.x = r.f32(), m.y = r.f32();
         }))
         return false;
-    if (state > 2) return e = "input state " + std::to_string(state) + " is not down, move or up", false;
+    if (state > 2)
+        return e = "input state " + std::to_string(state) + " is not down, move or up", false;
     if (!std::isfinite(m.x) || !std::isfinite(m.y) || std::abs(m.x) > 1e7f || std::abs(m.y) > 1e7f)
         return e = "input position is not a canvas position", false;
     m.state = InputMessage::State(state);
@@ -190,9 +236,12 @@ std::vector<uint8_t> encode(const SnapshotRequestMessage& m) {
 }
 bool decode(std::span<const uint8_t> b, StatsMessage& o, std::string& e) {
     Message m;
-    if (!decodeMessage(b, m, e)) return false;
-    if (m.type != MessageType::Stats) return e = std::string("expected a stats message, got ") + toString(m.type), false;
-    if (m.payload.size() < 4) return e = "stats payload shorter than its node id", false;
+    if (!decodeMessage(b, m, e))
+        return false;
+    if (m.type != MessageType::Stats)
+        return e = std::string("expected a stats message, got ") + toString(m.type), false;
+    if (m.payload.size() < 4)
+        return e = "stats payload shorter than its node id", false;
     ByteReader r(m.payload);
     o.node = r.u32();
     o.json.assign(reinterpret_cast<const char*>(m.payload.data()) + 4, m.payload.size() - 4);
@@ -200,13 +249,15 @@ bool decode(std::span<const uint8_t> b, StatsMessage& o, std::string& e) {
 }
 bool decode(std::span<const uint8_t> b, ByeMessage& o, std::string& e) {
     ByeMessage m;
-    if (!parse(b, MessageType::Bye, 8, e, [&](ByteReader& r) { m.frame = r.u64(); })) return false;
+    if (!parse(b, MessageType::Bye, 8, e, [&](ByteReader& r) { m.frame = r.u64(); }))
+        return false;
     o = m;
     return true;
 }
 bool decode(std::span<const uint8_t> b, SnapshotRequestMessage& o, std::string& e) {
     SnapshotRequestMessage m;
-    if (!parse(b, MessageType::SnapshotRequest, 4, e, [&](ByteReader& r) { m.node = r.u32(); })) return false;
+    if (!parse(b, MessageType::SnapshotRequest, 4, e, [&](ByteReader& r) { m.node = r.u32(); }))
+        return false;
     o = m;
     return true;
 }

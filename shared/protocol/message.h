@@ -11,7 +11,7 @@
 namespace npr {
 
 inline constexpr uint32_t kWireMagic = 0x5752504e; // "NPRW" little-endian
-inline constexpr uint16_t kWireVersion = 2; ///< 2: deltas and snapshots carry the overlay
+inline constexpr uint16_t kWireVersion = 2;        ///< 2: deltas and snapshots carry the overlay
 inline constexpr size_t kWireHeaderSize = 16;
 inline constexpr size_t kWireMaxPayload = size_t(256) << 20;
 
@@ -24,7 +24,7 @@ enum class MessageType : uint16_t {
     Swap = 6,
     Heartbeat = 7,
     Stats = 8,
-    Bye = 9, ///< the master is stopping: nodes write what they were asked to and exit
+    Bye = 9,      ///< the master is stopping: nodes write what they were asked to and exit
     Pattern = 10, ///< npr-calibrate capture: show a structured-light pattern (READY answers)
     Input = 11,   ///< a node's window: the pointer, in canvas pixels, for the master's tools
 };

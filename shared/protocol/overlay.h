@@ -19,7 +19,8 @@ enum class OverlayKind : uint8_t {
     Sector,   ///< a ring sector: a inner radius, b outer radius, angle start, c sweep (radians)
     Box,      ///< a rounded rectangle: a, b half width and height, c corner radius, turned by angle
     Gradient, ///< a box whose fill runs from `from` to `to` (RYB) along its width
-    Label,    ///< text `label`, b high (a: half width, filled in by whoever lays it out), turned by angle
+    Label,    ///< text `label`, b high (a: half width, filled in by whoever lays it out), turned by
+              ///< angle
 };
 inline constexpr int kOverlayKindCount = 5;
 
@@ -28,11 +29,11 @@ struct OverlayShape {
     glm::vec2 centre{0.0f}; ///< canvas pixels
     float angle = 0.0f;     ///< radians, clockwise on screen (canvas y runs down)
     float a = 0.0f, b = 0.0f, c = 0.0f;
-    float outline = 0.0f;   ///< width of the outline inside the edge, canvas pixels
-    uint32_t fill = 0;      ///< RGBA8, red in the low byte, straight alpha
-    uint32_t line = 0;      ///< outline colour
+    float outline = 0.0f;           ///< width of the outline inside the edge, canvas pixels
+    uint32_t fill = 0;              ///< RGBA8, red in the low byte, straight alpha
+    uint32_t line = 0;              ///< outline colour
     glm::vec3 from{0.0f}, to{0.0f}; ///< Gradient: RYB at the left and right ends
-    uint16_t label = 0;     ///< Label: index into Overlay::labels
+    uint16_t label = 0;             ///< Label: index into Overlay::labels
 
     bool operator==(const OverlayShape&) const = default;
 };

@@ -25,23 +25,31 @@ bool failSnapshot(std::string& error, const std::string& what) {
 }
 
 // The payload's header (session, frame, body size) into `s`, its zstd body into `body`.
-bool readHeaderAndInflate(std::span<const uint8_t> payload, Snapshot& s, std::vector<uint8_t>& body, std::string& error) {
+bool readHeaderAndInflate(std::span<const uint8_t> payload, Snapshot& s, std::vector<uint8_t>& body,
+                          std::string& error) {
     using namespace wire;
     const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
     Reader h{payload.data(), payload.data() + payload.size()};
     s.session = h.u32();
     s.frame = h.u64();
     const uint32_t rawSize = h.u32();
-    if (!h.ok) return fail("shorter than its header");
+    if (!h.ok)
+        return fail("shorter than its header");
     // 64 MiB of body is some six million primitives; a larger one is refused before it can
     // make the node allocate several times that.
-    if (rawSize > kSnapshotMaxBody) return fail("body of " + std::to_string(rawSize) + " bytes exceeds the limit");
+    if (rawSize > kSnapshotMaxBody)
+        return fail("body of " + std::to_string(rawSize) + " bytes exceeds the limit");
     const unsigned long long declared = ZSTD_getFrameContentSize(h.p, h.left());
-    if (declared != rawSize) return fail("compressed body does not declare its size of " + std::to_string(rawSize) + " bytes");
+    if (declared != rawSize)
+        return fail("compressed body does not declare its size of " + std::to_string(rawSize) +
+                    " bytes");
     body.resize(rawSize);
     const size_t got = ZSTD_decompress(body.data(), body.size(), h.p, h.left());
-    if (ZSTD_isError(got)) return fail(std::string("zstd: ") + ZSTD_getErrorName(got));
-    if (got != rawSize) return fail("body decompressed to " + std::to_string(got) + " bytes, not " + std::to_string(rawSize));
+    if (ZSTD_isError(got))
+        return fail(std::string("zstd: ") + ZSTD_getErrorName(got));
+    if (got != rawSize)
+        return fail("body decompressed to " + std::to_string(got) + " bytes, not " +
+                    std::to_string(rawSize));
     return true;
 }
 
@@ -52,7 +60,9 @@ bool readLayerRecords(wire::Reader& r, Snapshot& s, std::string& error) {
     s.records.resize(s.layers.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
         size_t n = r.varint();
-        if (!r.ok || n > r.left() / 5) return fail("layer " + std::to_string(s.layers[i].id) + ": record count exceeds what the body holds");
+        if (!r.ok || n > r.left() / 5)
+            return fail("layer " + std::to_string(s.layers[i].id) +
+                        ": record count exceeds what the body holds");
         auto& records = s.records[i];
         records.resize(n);
         RecordPredictor predictor;
@@ -61,9 +71,11 @@ bool readLayerRecords(wire::Reader& r, Snapshot& s, std::string& error) {
             uint32_t layer = 0;
             if (!readPredicted(r, records[k], layer, predictor) || layer != 0)
                 return fail("layer " + std::to_string(s.layers[i].id) + ": unknown primitive kind");
-            if (k > 0 && records[k].id <= before) return fail("layer " + std::to_string(s.layers[i].id) + ": ids not increasing");
+            if (k > 0 && records[k].id <= before)
+                return fail("layer " + std::to_string(s.layers[i].id) + ": ids not increasing");
         }
-        if (!r.ok) return fail("truncated in layer " + std::to_string(s.layers[i].id));
+        if (!r.ok)
+            return fail("truncated in layer " + std::to_string(s.layers[i].id));
     }
     return true;
 }
@@ -73,9 +85,11 @@ bool readLayerRecords(wire::Reader& r, Snapshot& s, std::string& error) {
 std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     using namespace wire;
     size_t records = 0;
-    for (const auto& layer : s.records) records += layer.size();
-    std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 + s.parameters.size() + 5 + s.overlay.size() +
-                              s.layers.size() * 5 + records * kMaxCreated);
+    for (const auto& layer : s.records)
+        records += layer.size();
+    std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 +
+                              s.parameters.size() + 5 + s.overlay.size() + s.layers.size() * 5 +
+                              records * kMaxCreated);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
     w.u32(uint32_t(s.canvasHeight));
@@ -87,16 +101,20 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
         w.u8(l.visible ? 1 : 0);
         w.f32(l.opacity);
     }
-    for (float c : s.background) w.f32(c);
+    for (float c : s.background)
+        w.f32(c);
     w.varint(uint32_t(s.parameters.size()));
     w.bytes(s.parameters.data(), s.parameters.size());
     w.varint(uint32_t(s.overlay.size()));
     w.bytes(s.overlay.data(), s.overlay.size());
     for (size_t i = 0; i < s.layers.size(); ++i) {
-        const std::span<const Primitive> layer = i < s.records.size() ? std::span<const Primitive>(s.records[i]) : std::span<const Primitive>();
+        const std::span<const Primitive> layer = i < s.records.size()
+                                                     ? std::span<const Primitive>(s.records[i])
+                                                     : std::span<const Primitive>();
         w.varint(uint32_t(layer.size()));
         RecordPredictor predictor;
-        for (const Primitive& p : layer) writePredicted(w, p, 0, predictor);
+        for (const Primitive& p : layer)
+            writePredicted(w, p, 0, predictor);
     }
     body.resize(size_t(w.p - body.data()));
 
@@ -105,9 +123,11 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     h.u32(s.session);
     h.u64(s.frame);
     h.u32(uint32_t(body.size()));
-    const size_t packed = ZSTD_compress(out.data() + kWireHeaderSize + kSnapshotHeader, out.size() - kWireHeaderSize - kSnapshotHeader,
-                                        body.data(), body.size(), zstdLevel);
-    if (ZSTD_isError(packed)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(packed));
+    const size_t packed = ZSTD_compress(out.data() + kWireHeaderSize + kSnapshotHeader,
+                                        out.size() - kWireHeaderSize - kSnapshotHeader, body.data(),
+                                        body.size(), zstdLevel);
+    if (ZSTD_isError(packed))
+        throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(packed));
     out.resize(kWireHeaderSize + kSnapshotHeader + packed);
     sealMessage(MessageType::Snapshot, out);
     return out;
@@ -117,54 +137,69 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     using namespace wire;
     const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
     Message m;
-    if (!decodeMessage(bytes, m, error)) return false;
-    if (m.type != MessageType::Snapshot) return fail(std::string("expected a snapshot message, got ") + toString(m.type));
+    if (!decodeMessage(bytes, m, error))
+        return false;
+    if (m.type != MessageType::Snapshot)
+        return fail(std::string("expected a snapshot message, got ") + toString(m.type));
     Snapshot s;
     std::vector<uint8_t> body;
-    if (!readHeaderAndInflate(m.payload, s, body, error)) return false;
+    if (!readHeaderAndInflate(m.payload, s, body, error))
+        return false;
 
     Reader r{body.data(), body.data() + body.size()};
     s.canvasWidth = int(r.u32());
     s.canvasHeight = int(r.u32());
-    if (!r.ok || s.canvasWidth <= 0 || s.canvasHeight <= 0 || s.canvasWidth > 65536 || s.canvasHeight > 65536)
+    if (!r.ok || s.canvasWidth <= 0 || s.canvasHeight <= 0 || s.canvasWidth > 65536 ||
+        s.canvasHeight > 65536)
         return fail("canvas size out of range");
     size_t n = r.varint();
-    if (!r.ok || n > r.left()) return fail("scene text runs past the end");
+    if (!r.ok || n > r.left())
+        return fail("scene text runs past the end");
     s.scene.assign(reinterpret_cast<const char*>(r.p), n);
     r.p += n;
     n = r.varint();
-    if (!r.ok || n > r.left() / 6) return fail("layer count exceeds what the body holds");
+    if (!r.ok || n > r.left() / 6)
+        return fail("layer count exceeds what the body holds");
     s.layers.resize(n);
     for (WireLayer& l : s.layers) {
         l.id = r.varint();
         const uint8_t v = r.u8();
         l.opacity = r.f32();
-        if (v > 1 || !(l.opacity >= 0.0f && l.opacity <= 1.0f)) return fail("layer visibility or opacity out of range");
+        if (v > 1 || !(l.opacity >= 0.0f && l.opacity <= 1.0f))
+            return fail("layer visibility or opacity out of range");
         l.visible = v == 1;
     }
-    for (float& c : s.background) c = r.f32();
+    for (float& c : s.background)
+        c = r.f32();
     for (float c : s.background)
-        if (!(c >= 0.0f && c <= 1.0f)) return fail("background colour out of 0..1");
+        if (!(c >= 0.0f && c <= 1.0f))
+            return fail("background colour out of 0..1");
     n = r.varint();
-    if (!r.ok || n > r.left()) return fail("parameter bytes run past the end");
+    if (!r.ok || n > r.left())
+        return fail("parameter bytes run past the end");
     s.parameters.assign(r.p, r.p + n);
     r.p += n;
     n = r.varint();
-    if (!r.ok || n > r.left()) return fail("overlay bytes run past the end");
+    if (!r.ok || n > r.left())
+        return fail("overlay bytes run past the end");
     s.overlay.assign(r.p, r.p + n);
     r.p += n;
     if (!s.overlay.empty()) {
         Overlay check;
         std::string why;
-        if (!decodeOverlay(s.overlay, check, why)) return fail(why);
+        if (!decodeOverlay(s.overlay, check, why))
+            return fail(why);
     }
-    if (!readLayerRecords(r, s, error)) return false;
-    if (r.left()) return fail(std::to_string(r.left()) + " bytes after the end");
+    if (!readLayerRecords(r, s, error))
+        return false;
+    if (r.left())
+        return fail(std::to_string(r.left()) + " bytes after the end");
     out = std::move(s);
     return true;
 }
 
-ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers, const std::array<float, 3>& background,
+ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers,
+                                   const std::array<float, 3>& background,
                                    std::span<const uint8_t> parameters)
     : state_(XXH3_createState()) {
     auto* st = static_cast<XXH3_state_t*>(state_);
@@ -182,7 +217,9 @@ ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> la
     XXH3_64bits_update(st, parameters.data(), parameters.size());
 }
 
-ReplicatedHasher::~ReplicatedHasher() { XXH3_freeState(static_cast<XXH3_state_t*>(state_)); }
+ReplicatedHasher::~ReplicatedHasher() {
+    XXH3_freeState(static_cast<XXH3_state_t*>(state_));
+}
 
 void ReplicatedHasher::addRecord(const Primitive& p) {
     Primitive c = p;
@@ -191,7 +228,8 @@ void ReplicatedHasher::addRecord(const Primitive& p) {
 }
 
 void ReplicatedHasher::addRecords(std::span<const Primitive> records) {
-    for (const Primitive& p : records) addRecord(p);
+    for (const Primitive& p : records)
+        addRecord(p);
 }
 
 void ReplicatedHasher::endLayer() {
@@ -199,6 +237,8 @@ void ReplicatedHasher::endLayer() {
     XXH3_64bits_update(static_cast<XXH3_state_t*>(state_), kEnd, sizeof kEnd);
 }
 
-uint64_t ReplicatedHasher::digest() { return XXH3_64bits_digest(static_cast<XXH3_state_t*>(state_)); }
+uint64_t ReplicatedHasher::digest() {
+    return XXH3_64bits_digest(static_cast<XXH3_state_t*>(state_));
+}
 
 } // namespace npr

@@ -33,9 +33,9 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
 /// The replicated state's hash: frame, layer list, parameter bytes and every layer's records
 /// (quantised, in id order). Master and replica feed it the same values.
 class ReplicatedHasher {
-public:
-    ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers, const std::array<float, 3>& background,
-                     std::span<const uint8_t> parameters);
+  public:
+    ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers,
+                     const std::array<float, 3>& background, std::span<const uint8_t> parameters);
     ~ReplicatedHasher();
     ReplicatedHasher(const ReplicatedHasher&) = delete;
     ReplicatedHasher& operator=(const ReplicatedHasher&) = delete;
@@ -45,7 +45,7 @@ public:
     void endLayer();
     uint64_t digest();
 
-private:
+  private:
     void* state_;
 };
 

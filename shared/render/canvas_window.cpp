@@ -22,7 +22,8 @@ std::string absolutePath(const std::filesystem::path& p) {
 
 NamedFiles namedFiles(const nlohmann::json& scene, const char* key) {
     NamedFiles files;
-    if (!scene.contains(key) || !scene[key].is_array()) return files;
+    if (!scene.contains(key) || !scene[key].is_array())
+        return files;
     for (const auto& entry : scene[key])
         if (entry.is_array() && entry.size() == 2 && entry[0].is_string() && entry[1].is_string())
             files.emplace_back(entry[0].get<std::string>(), entry[1].get<std::string>());
@@ -32,17 +33,23 @@ NamedFiles namedFiles(const nlohmann::json& scene, const char* key) {
 } // namespace
 
 std::string sceneToJson(const SceneFiles& scene) {
-    nlohmann::json j = {{"strokes", nlohmann::json::array()}, {"images", nlohmann::json::array()}, {"background", ""}};
-    for (const auto& [name, file] : scene.strokes) j["strokes"].push_back({name, absolutePath(file)});
-    for (const auto& [name, file] : scene.images) j["images"].push_back({name, absolutePath(file)});
-    if (!scene.background.empty()) j["background"] = absolutePath(scene.background);
+    nlohmann::json j = {{"strokes", nlohmann::json::array()},
+                        {"images", nlohmann::json::array()},
+                        {"background", ""}};
+    for (const auto& [name, file] : scene.strokes)
+        j["strokes"].push_back({name, absolutePath(file)});
+    for (const auto& [name, file] : scene.images)
+        j["images"].push_back({name, absolutePath(file)});
+    if (!scene.background.empty())
+        j["background"] = absolutePath(scene.background);
     return j.dump();
 }
 
 SceneFiles sceneFromJson(const std::string& text) {
     const nlohmann::json scene = nlohmann::json::parse(text, nullptr, false);
     if (!scene.is_object()) {
-        spdlog::error("the master's scene description is not a JSON object: drawing without user textures");
+        spdlog::error(
+            "the master's scene description is not a JSON object: drawing without user textures");
         return {};
     }
     SceneFiles s{namedFiles(scene, "strokes"), namedFiles(scene, "images"), {}};
@@ -53,12 +60,16 @@ SceneFiles sceneFromJson(const std::string& text) {
 
 void loadScene(Renderer& renderer, const SceneFiles& scene, int canvasWidth, int canvasHeight) {
     for (const auto& [name, file] : scene.strokes)
-        if (renderer.strokeTexture(name) < 0) renderer.addTextureFile(name, file, true);
+        if (renderer.strokeTexture(name) < 0)
+            renderer.addTextureFile(name, file, true);
     for (const auto& [name, file] : scene.images)
-        if (renderer.imageTexture(name) < 0) renderer.addTextureFile(name, file, false);
-    if (scene.background.empty()) return;
+        if (renderer.imageTexture(name) < 0)
+            renderer.addTextureFile(name, file, false);
+    if (scene.background.empty())
+        return;
     try {
-        renderer.setBackgroundImage(readImage(scene.background), float(canvasWidth), float(canvasHeight));
+        renderer.setBackgroundImage(readImage(scene.background), float(canvasWidth),
+                                    float(canvasHeight));
     } catch (const InputError& e) {
         spdlog::error("{} (no background picture)", e.what());
     }
@@ -67,7 +78,8 @@ void loadScene(Renderer& renderer, const SceneFiles& scene, int canvasWidth, int
 WindowPointer::WindowPointer(GlfwWindow& window, MapFn toCanvas, SendFn sendContact)
     : window_(window), map_(std::move(toCanvas)), send_(std::move(sendContact)) {
     window_.onMouseButton = [this](int button, bool pressed) {
-        if (button != 0) return; // the left button
+        if (button != 0)
+            return; // the left button
         double x = 0, y = 0;
         window_.cursor(x, y);
         if (pressed && !down_) {
@@ -79,14 +91,17 @@ WindowPointer::WindowPointer(GlfwWindow& window, MapFn toCanvas, SendFn sendCont
         }
     };
     window_.onCursor = [this](double x, double y) {
-        if (down_) send(State::Move, x, y);
+        if (down_)
+            send(State::Move, x, y);
     };
 }
 
 bool WindowPointer::send(State state, double x, double y) {
     const auto p = map_(x / std::max(1, window_.width()), y / std::max(1, window_.height()));
-    if (!p && state != State::Up) return false;
-    if (p) last_ = *p;
+    if (!p && state != State::Up)
+        return false;
+    if (p)
+        last_ = *p;
     send_(contact_, state, last_);
     return true;
 }

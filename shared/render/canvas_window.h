@@ -41,7 +41,7 @@ void loadScene(Renderer& renderer, const SceneFiles& scene, int canvasWidth, int
 /// per window, like fingers on a touch frame), moves are sent only while it is down, and the
 /// release where it last was on the canvas.
 class WindowPointer {
-public:
+  public:
     enum class State { Down, Move, Up };
     /// From a point of the window (0..1 across its framebuffer, y down) to canvas pixels;
     /// nothing where the window does not show the canvas.
@@ -54,7 +54,7 @@ public:
     WindowPointer& operator=(const WindowPointer&) = delete;
     bool down() const { return down_; }
 
-private:
+  private:
     bool send(State state, double x, double y);
 
     GlfwWindow& window_;

@@ -42,7 +42,8 @@ void main() {
 } // namespace
 
 FillRateProbe::FillRateProbe(int layers) {
-    program_ = buildProgram("fill-rate probe", {{GL_VERTEX_SHADER, kVertex}, {GL_FRAGMENT_SHADER, kFragment}});
+    program_ = buildProgram("fill-rate probe",
+                            {{GL_VERTEX_SHADER, kVertex}, {GL_FRAGMENT_SHADER, kFragment}});
     uView_ = glGetUniformLocation(program_, "uView");
     vao_ = createPrimitiveVertexArray(); // the renderer's layout: the same bytes per instance
     glCreateBuffers(1, &buffer_);
@@ -51,7 +52,8 @@ FillRateProbe::FillRateProbe(int layers) {
     glTextureStorage3D(texture_, 9, GL_R8, 256, 256, layers);
     std::vector<uint8_t> grey(256 * 256, 160);
     for (int l = 0; l < layers; ++l)
-        glTextureSubImage3D(texture_, 0, 0, 0, l, 256, 256, 1, GL_RED, GL_UNSIGNED_BYTE, grey.data());
+        glTextureSubImage3D(texture_, 0, 0, 0, l, 256, 256, 1, GL_RED, GL_UNSIGNED_BYTE,
+                            grey.data());
     glGenerateTextureMipmap(texture_);
     glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -84,6 +86,8 @@ void FillRateProbe::draw(float canvasWidth, float canvasHeight, int w, int h) {
     glBindVertexArray(0);
 }
 
-void FillRateProbe::finish() { glFinish(); }
+void FillRateProbe::finish() {
+    glFinish();
+}
 
 } // namespace npr

@@ -9,7 +9,7 @@
 namespace npr {
 
 class FillRateProbe {
-public:
+  public:
     /// Needs a current OpenGL 4.5 core context; a mipmapped 256x256 R8 texture array of `layers`.
     explicit FillRateProbe(int layers = 4);
     ~FillRateProbe();
@@ -23,7 +23,7 @@ public:
     /// Waits for the GPU to finish (for timing).
     static void finish();
 
-private:
+  private:
     unsigned program_ = 0, vao_ = 0, buffer_ = 0, texture_ = 0;
     int count_ = 0, uView_ = -1;
 };

@@ -5,7 +5,7 @@
 namespace npr {
 
 class GlContext {
-public:
+  public:
     virtual ~GlContext() = default;
     virtual void makeCurrent() = 0;
     virtual int width() const = 0;

@@ -9,7 +9,8 @@
 
 namespace npr {
 
-unsigned buildProgram(const std::string& what, std::initializer_list<std::pair<unsigned, std::string>> stages) {
+unsigned buildProgram(const std::string& what,
+                      std::initializer_list<std::pair<unsigned, std::string>> stages) {
     const unsigned program = glCreateProgram();
     std::vector<unsigned> shaders;
     for (const auto& [type, source] : stages) {
@@ -23,7 +24,8 @@ unsigned buildProgram(const std::string& what, std::initializer_list<std::pair<u
             char log[2048];
             glGetShaderInfoLog(shader, sizeof log, nullptr, log);
             glDeleteShader(shader);
-            for (unsigned s : shaders) glDeleteShader(s);
+            for (unsigned s : shaders)
+                glDeleteShader(s);
             glDeleteProgram(program);
             throw GlError(what + ": shader does not compile: " + log);
         }
@@ -31,7 +33,8 @@ unsigned buildProgram(const std::string& what, std::initializer_list<std::pair<u
         shaders.push_back(shader);
     }
     glLinkProgram(program);
-    for (unsigned s : shaders) glDeleteShader(s);
+    for (unsigned s : shaders)
+        glDeleteShader(s);
     GLint ok = 0;
     glGetProgramiv(program, GL_LINK_STATUS, &ok);
     if (!ok) {

@@ -8,6 +8,7 @@
 namespace npr {
 
 /// (shader type, source) pairs -> a linked program id. Throws GlError naming `what`.
-unsigned buildProgram(const std::string& what, std::initializer_list<std::pair<unsigned, std::string>> stages);
+unsigned buildProgram(const std::string& what,
+                      std::initializer_list<std::pair<unsigned, std::string>> stages);
 
 } // namespace npr

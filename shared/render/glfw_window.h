@@ -20,7 +20,7 @@ struct WindowOptions {
 };
 
 class GlfwWindow final : public GlContext {
-public:
+  public:
     /// Throws GlError when there is no display or no OpenGL 4.5 core context.
     explicit GlfwWindow(const WindowOptions& options);
     ~GlfwWindow() override;
@@ -43,11 +43,11 @@ public:
     void cursor(double& x, double& y) const;
 
     std::function<void(int button, bool pressed)> onMouseButton;
-    std::function<void(double x, double y)> onCursor;   ///< framebuffer pixels
+    std::function<void(double x, double y)> onCursor; ///< framebuffer pixels
     std::function<void(double dy)> onScroll;
-    std::function<void(int key, bool pressed)> onKey;   ///< GLFW key codes
+    std::function<void(int key, bool pressed)> onKey; ///< GLFW key codes
 
-private:
+  private:
     GLFWwindow* window_ = nullptr;
 };
 

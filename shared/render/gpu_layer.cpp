@@ -30,7 +30,8 @@ void main() {
 } // namespace
 
 GpuLayer::GpuLayer() {
-    for (Kind& k : kinds_) glCreateBuffers(1, &k.buffer);
+    for (Kind& k : kinds_)
+        glCreateBuffers(1, &k.buffer);
     scatterProgram_ = buildProgram("scatter", {{GL_COMPUTE_SHADER, kScatter}});
     uScatterCount_ = glGetUniformLocation(scatterProgram_, "uCount");
     glCreateBuffers(1, &scatterIndices_);
@@ -38,7 +39,8 @@ GpuLayer::GpuLayer() {
 }
 
 GpuLayer::~GpuLayer() {
-    for (Kind& k : kinds_) glDeleteBuffers(1, &k.buffer);
+    for (Kind& k : kinds_)
+        glDeleteBuffers(1, &k.buffer);
     glDeleteBuffers(1, &scatterIndices_);
     glDeleteBuffers(1, &scatterRecords_);
     glDeleteProgram(scatterProgram_);
@@ -51,12 +53,14 @@ void GpuLayer::reset(std::span<const Primitive> sortedById) {
         k.removed = 0;
         k.full = true;
     }
-    for (const Primitive& p : sortedById) kinds_[size_t(p.kind)].records.push_back(p);
+    for (const Primitive& p : sortedById)
+        kinds_[size_t(p.kind)].records.push_back(p);
 }
 
 void GpuLayer::touch(Kind& k, size_t index) {
     // Records past what the GPU has go up with the appended range anyway.
-    if (!k.full && index < k.uploadedSize) k.changed.push_back(uint32_t(index));
+    if (!k.full && index < k.uploadedSize)
+        k.changed.push_back(uint32_t(index));
 }
 
 void GpuLayer::create(const Primitive& p) {
@@ -65,8 +69,10 @@ void GpuLayer::create(const Primitive& p) {
         // Out of order (not expected from the master): insert where it belongs, upload all.
         auto it = std::lower_bound(k.records.begin(), k.records.end(), p.id,
                                    [](const Primitive& r, uint32_t id) { return r.id < id; });
-        if (it != k.records.end() && it->id == p.id) { // its removed record, not compacted yet: revived
-            if (!(it->flags & kPrimitiveAlive) && k.removed) --k.removed;
+        if (it != k.records.end() &&
+            it->id == p.id) { // its removed record, not compacted yet: revived
+            if (!(it->flags & kPrimitiveAlive) && k.removed)
+                --k.removed;
             *it = p;
         } else {
             k.records.insert(it, p);
@@ -92,7 +98,8 @@ Primitive* GpuLayer::find(uint32_t id, Kind** owner) {
 void GpuLayer::update(const Primitive& p) {
     Kind* k = nullptr;
     Primitive* r = find(p.id, &k);
-    if (!r) return create(p);
+    if (!r)
+        return create(p);
     if (r->kind != p.kind) {
         remove(p.id);
         return create(p);
@@ -104,7 +111,8 @@ void GpuLayer::update(const Primitive& p) {
 void GpuLayer::remove(uint32_t id) {
     Kind* k = nullptr;
     Primitive* r = find(id, &k);
-    if (!r) return;
+    if (!r)
+        return;
     // Transparent and dead until compaction: order and indices of the rest stay put.
     r->rgba &= 0x00ffffffu;
     r->flags &= uint8_t(~kPrimitiveAlive);
@@ -117,14 +125,18 @@ void GpuLayer::scatter(Kind& k) {
     k.changed.erase(std::unique(k.changed.begin(), k.changed.end()), k.changed.end());
     const size_t n = k.changed.size();
     scatterStaging_.resize(n);
-    for (size_t i = 0; i < n; ++i) scatterStaging_[i] = k.records[k.changed[i]];
+    for (size_t i = 0; i < n; ++i)
+        scatterStaging_[i] = k.records[k.changed[i]];
     if (n > scatterCapacity_) {
         scatterCapacity_ = std::max<size_t>(256, n * 2);
-        glNamedBufferData(scatterIndices_, GLsizeiptr(scatterCapacity_ * sizeof(uint32_t)), nullptr, GL_STREAM_DRAW);
-        glNamedBufferData(scatterRecords_, GLsizeiptr(scatterCapacity_ * sizeof(Primitive)), nullptr, GL_STREAM_DRAW);
+        glNamedBufferData(scatterIndices_, GLsizeiptr(scatterCapacity_ * sizeof(uint32_t)), nullptr,
+                          GL_STREAM_DRAW);
+        glNamedBufferData(scatterRecords_, GLsizeiptr(scatterCapacity_ * sizeof(Primitive)),
+                          nullptr, GL_STREAM_DRAW);
     }
     glNamedBufferSubData(scatterIndices_, 0, GLsizeiptr(n * sizeof(uint32_t)), k.changed.data());
-    glNamedBufferSubData(scatterRecords_, 0, GLsizeiptr(n * sizeof(Primitive)), scatterStaging_.data());
+    glNamedBufferSubData(scatterRecords_, 0, GLsizeiptr(n * sizeof(Primitive)),
+                         scatterStaging_.data());
     glUseProgram(scatterProgram_);
     glUniform1ui(uScatterCount_, GLuint(n));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, scatterIndices_);
@@ -139,27 +151,32 @@ void GpuLayer::flush() {
     uploaded_ = 0;
     for (Kind& k : kinds_) {
         if (k.removed * 4 > k.records.size() && k.removed > 64) {
-            std::erase_if(k.records, [](const Primitive& p) { return !(p.flags & kPrimitiveAlive); });
+            std::erase_if(k.records,
+                          [](const Primitive& p) { return !(p.flags & kPrimitiveAlive); });
             k.removed = 0;
             k.full = true;
         }
         if (k.records.size() > k.capacity) {
             k.capacity = std::max<size_t>(1024, k.records.size() * 3 / 2);
-            glNamedBufferData(k.buffer, GLsizeiptr(k.capacity * sizeof(Primitive)), nullptr, GL_DYNAMIC_DRAW);
+            glNamedBufferData(k.buffer, GLsizeiptr(k.capacity * sizeof(Primitive)), nullptr,
+                              GL_DYNAMIC_DRAW);
             k.full = true;
         }
         // Many scattered changes cost more as a list than as one upload of everything.
-        if (k.changed.size() * 8 > k.uploadedSize) k.full = true;
+        if (k.changed.size() * 8 > k.uploadedSize)
+            k.full = true;
         if (k.full) {
             if (!k.records.empty())
-                glNamedBufferSubData(k.buffer, 0, GLsizeiptr(k.records.size() * sizeof(Primitive)), k.records.data());
+                glNamedBufferSubData(k.buffer, 0, GLsizeiptr(k.records.size() * sizeof(Primitive)),
+                                     k.records.data());
             uploaded_ += k.records.size() * sizeof(Primitive);
         } else {
-            if (!k.changed.empty()) scatter(k);
+            if (!k.changed.empty())
+                scatter(k);
             if (k.records.size() > k.uploadedSize) {
                 const size_t bytes = (k.records.size() - k.uploadedSize) * sizeof(Primitive);
-                glNamedBufferSubData(k.buffer, GLintptr(k.uploadedSize * sizeof(Primitive)), GLsizeiptr(bytes),
-                                     k.records.data() + k.uploadedSize);
+                glNamedBufferSubData(k.buffer, GLintptr(k.uploadedSize * sizeof(Primitive)),
+                                     GLsizeiptr(bytes), k.records.data() + k.uploadedSize);
                 uploaded_ += bytes;
             }
         }
@@ -171,7 +188,8 @@ void GpuLayer::flush() {
 
 size_t GpuLayer::size() const {
     size_t n = 0;
-    for (const Kind& k : kinds_) n += k.records.size() - k.removed;
+    for (const Kind& k : kinds_)
+        n += k.records.size() - k.removed;
     return n;
 }
 

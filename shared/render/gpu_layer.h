@@ -12,7 +12,7 @@
 namespace npr {
 
 class GpuLayer {
-public:
+  public:
     GpuLayer();
     ~GpuLayer();
     GpuLayer(const GpuLayer&) = delete;
@@ -43,14 +43,14 @@ public:
         return {kinds_[size_t(k)].buffer, int(kinds_[size_t(k)].records.size())};
     }
 
-private:
+  private:
     struct Kind {
         std::vector<Primitive> records; ///< sorted by id; removed ones have alpha 0 until compacted
         unsigned buffer = 0;
-        size_t capacity = 0;            ///< records the GPU buffer holds
-        size_t uploadedSize = 0;        ///< records the GPU has (valid up to here)
-        std::vector<uint32_t> changed;  ///< indices below uploadedSize written since the flush
-        bool full = true;               ///< re-upload everything at the next flush
+        size_t capacity = 0;           ///< records the GPU buffer holds
+        size_t uploadedSize = 0;       ///< records the GPU has (valid up to here)
+        std::vector<uint32_t> changed; ///< indices below uploadedSize written since the flush
+        bool full = true;              ///< re-upload everything at the next flush
         size_t removed = 0;
     };
     Primitive* find(uint32_t id, Kind** owner);

@@ -14,7 +14,7 @@ class GlError : public std::runtime_error {
 };
 
 class HeadlessEgl final : public GlContext {
-public:
+  public:
     /// Throws GlError saying what EGL refused (no surfaceless platform, no 4.5 core context).
     HeadlessEgl(int width, int height);
     ~HeadlessEgl() override;
@@ -28,7 +28,7 @@ public:
     /// The offscreen framebuffer drawn into (bound as the draw target by makeCurrent).
     unsigned framebuffer() const { return framebuffer_; }
 
-private:
+  private:
     int width_, height_;
     void* display_ = nullptr;
     void* context_ = nullptr;

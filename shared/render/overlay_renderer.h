@@ -11,7 +11,7 @@
 namespace npr {
 
 class OverlayRenderer {
-public:
+  public:
     OverlayRenderer();
     ~OverlayRenderer();
     OverlayRenderer(const OverlayRenderer&) = delete;
@@ -20,9 +20,10 @@ public:
     void set(const Overlay& overlay);
     bool empty() const { return count_ == 0; }
     /// Draws with the viewport the renderer set up (its span and margin), blending as it does.
-    void draw(float viewX, float viewY, float viewW, float viewH, int targetW, int targetH, int span, int margin);
+    void draw(float viewX, float viewY, float viewW, float viewH, int targetW, int targetH,
+              int span, int margin);
 
-private:
+  private:
     unsigned program_ = 0, buffer_ = 0, atlas_ = 0, vao_ = 0;
     int uView_ = -1, uTarget_ = -1, uInvHalfSpan_ = -1, uMargin_ = -1, uAtlasSize_ = -1;
     size_t count_ = 0, capacity_ = 0;

@@ -60,12 +60,16 @@ void main() {
 } // namespace
 
 bool parsePattern(const std::string& text, Pattern& out, std::string& error) {
-    if (text == "grid") out.kind = PatternKind::Grid;
-    else if (text == "ramps") out.kind = PatternKind::Ramps;
-    else if (text == "white") out.kind = PatternKind::White;
+    if (text == "grid")
+        out.kind = PatternKind::Grid;
+    else if (text == "ramps")
+        out.kind = PatternKind::Ramps;
+    else if (text == "white")
+        out.kind = PatternKind::White;
     else if (text.rfind("gray:", 0) == 0 || text.rfind("grey:", 0) == 0) {
         const std::string n = text.substr(5);
-        if (n.empty() || n.size() > 3 || n.find_first_not_of("0123456789") != std::string::npos || std::stoi(n) > 255) {
+        if (n.empty() || n.size() > 3 || n.find_first_not_of("0123456789") != std::string::npos ||
+            std::stoi(n) > 255) {
             error = "pattern \"" + text + "\": the grey level must be 0..255";
             return false;
         }
@@ -79,19 +83,23 @@ bool parsePattern(const std::string& text, Pattern& out, std::string& error) {
 }
 
 PatternRenderer::PatternRenderer() {
-    program_ = buildProgram("set-up patterns", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex}, {GL_FRAGMENT_SHADER, kPattern}});
-    imageProgram_ = buildProgram("raw picture", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex}, {GL_FRAGMENT_SHADER, kImage}});
+    program_ = buildProgram("set-up patterns", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex},
+                                                {GL_FRAGMENT_SHADER, kPattern}});
+    imageProgram_ = buildProgram("raw picture", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex},
+                                                 {GL_FRAGMENT_SHADER, kImage}});
     glCreateVertexArrays(1, &vao_);
 }
 
 PatternRenderer::~PatternRenderer() {
-    if (texture_) glDeleteTextures(1, &texture_);
+    if (texture_)
+        glDeleteTextures(1, &texture_);
     glDeleteVertexArrays(1, &vao_);
     glDeleteProgram(program_);
     glDeleteProgram(imageProgram_);
 }
 
-void PatternRenderer::draw(const Pattern& p, const RenderView& view, float canvasWidth, float canvasHeight, int w, int h) {
+void PatternRenderer::draw(const Pattern& p, const RenderView& view, float canvasWidth,
+                           float canvasHeight, int w, int h) {
     glViewport(0, 0, w, h);
     glDisable(GL_BLEND);
     glUseProgram(program_);
@@ -106,16 +114,20 @@ void PatternRenderer::draw(const Pattern& p, const RenderView& view, float canva
 
 void PatternRenderer::drawImage(const Image& image, int w, int h) {
     if (image.width != textureWidth_ || image.height != textureHeight_) {
-        if (texture_) glDeleteTextures(1, &texture_);
+        if (texture_)
+            glDeleteTextures(1, &texture_);
         glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
         glTextureStorage2D(texture_, 1, GL_RGBA32F, image.width, image.height);
         textureWidth_ = image.width, textureHeight_ = image.height;
     }
     std::vector<float> rgba(size_t(image.width) * size_t(image.height) * 4, 1.0f);
     for (size_t i = 0; i < size_t(image.width) * size_t(image.height); ++i)
-        for (int c = 0; c < 3; ++c) rgba[i * 4 + size_t(c)] = image.pixels[i * size_t(image.channels) + size_t(std::min(c, image.channels - 1))];
+        for (int c = 0; c < 3; ++c)
+            rgba[i * 4 + size_t(c)] =
+                image.pixels[i * size_t(image.channels) + size_t(std::min(c, image.channels - 1))];
     // Rows top first in memory; the texture's row 0 is read for the framebuffer's top.
-    glTextureSubImage2D(texture_, 0, 0, 0, image.width, image.height, GL_RGBA, GL_FLOAT, rgba.data());
+    glTextureSubImage2D(texture_, 0, 0, 0, image.width, image.height, GL_RGBA, GL_FLOAT,
+                        rgba.data());
     glViewport(0, 0, w, h);
     glDisable(GL_BLEND);
     glUseProgram(imageProgram_);

@@ -22,18 +22,19 @@ bool parsePattern(const std::string& text, Pattern& out, std::string& error);
 
 /// Needs a current OpenGL 4.5 core context for its whole life.
 class PatternRenderer {
-public:
+  public:
     PatternRenderer();
     ~PatternRenderer();
     PatternRenderer(const PatternRenderer&) = delete;
     PatternRenderer& operator=(const PatternRenderer&) = delete;
 
     /// The pattern over `view` of a canvas of canvasWidth x canvasHeight, into the bound target.
-    void draw(const Pattern& pattern, const RenderView& view, float canvasWidth, float canvasHeight, int targetWidth, int targetHeight);
+    void draw(const Pattern& pattern, const RenderView& view, float canvasWidth, float canvasHeight,
+              int targetWidth, int targetHeight);
     /// The picture stretched over the bound target, nearest texel (pixel-exact at equal sizes).
     void drawImage(const Image& image, int targetWidth, int targetHeight);
 
-private:
+  private:
     unsigned program_ = 0, imageProgram_ = 0, vao_ = 0, texture_ = 0;
     int textureWidth_ = 0, textureHeight_ = 0;
 };

@@ -16,8 +16,10 @@ unsigned createPrimitiveVertexArray() {
     glVertexArrayAttribFormat(vao, kAttrSize, 1, GL_FLOAT, GL_FALSE, offsetof(Primitive, size));
     glVertexArrayAttribFormat(vao, kAttrAngle, 1, GL_FLOAT, GL_FALSE, offsetof(Primitive, angle));
     glVertexArrayAttribFormat(vao, kAttrShape, 1, GL_FLOAT, GL_FALSE, offsetof(Primitive, shape));
-    glVertexArrayAttribFormat(vao, kAttrColour, 4, GL_UNSIGNED_BYTE, GL_TRUE, offsetof(Primitive, rgba));
-    glVertexArrayAttribIFormat(vao, kAttrTexture, 1, GL_UNSIGNED_SHORT, offsetof(Primitive, texture));
+    glVertexArrayAttribFormat(vao, kAttrColour, 4, GL_UNSIGNED_BYTE, GL_TRUE,
+                              offsetof(Primitive, rgba));
+    glVertexArrayAttribIFormat(vao, kAttrTexture, 1, GL_UNSIGNED_SHORT,
+                               offsetof(Primitive, texture));
     for (unsigned a = kAttrPosition; a <= kAttrTexture; ++a) {
         glEnableVertexArrayAttrib(vao, a);
         glVertexArrayAttribBinding(vao, a, 0);

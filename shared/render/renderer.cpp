@@ -25,10 +25,14 @@ constexpr int kImageSize = 128;
 /// Target pixels the viewport reaches beyond each edge of the target.
 constexpr int kViewportMargin = 512;
 
-void GLAPIENTRY onGlMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message, const void*) {
-    if (severity == GL_DEBUG_SEVERITY_NOTIFICATION) return;
-    if (type == GL_DEBUG_TYPE_ERROR) spdlog::error("OpenGL: {}", message);
-    else spdlog::debug("OpenGL: {}", message);
+void GLAPIENTRY onGlMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsizei,
+                            const GLchar* message, const void*) {
+    if (severity == GL_DEBUG_SEVERITY_NOTIFICATION)
+        return;
+    if (type == GL_DEBUG_TYPE_ERROR)
+        spdlog::error("OpenGL: {}", message);
+    else
+        spdlog::debug("OpenGL: {}", message);
 }
 
 /// Resized to side x side and reduced to 8-bit channels.
@@ -39,10 +43,14 @@ std::vector<uint8_t> toBytes(const Image& image, int side, int channels) {
         const float* px = &sized.pixels[i * size_t(sized.channels)];
         for (int c = 0; c < channels; ++c) {
             float v;
-            if (channels == 1) v = sized.channels == 4 || sized.channels == 2 ? px[sized.channels - 1] : px[0];
-            else if (c < 3) v = sized.channels >= 3 ? px[c] : px[0];
-            else v = sized.channels == 4 ? px[3] : (sized.channels == 2 ? px[1] : 1.0f);
-            out[i * size_t(channels) + size_t(c)] = uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+            if (channels == 1)
+                v = sized.channels == 4 || sized.channels == 2 ? px[sized.channels - 1] : px[0];
+            else if (c < 3)
+                v = sized.channels >= 3 ? px[c] : px[0];
+            else
+                v = sized.channels == 4 ? px[3] : (sized.channels == 2 ? px[1] : 1.0f);
+            out[i * size_t(channels) + size_t(c)] =
+                uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
         }
     }
     return out;
@@ -50,12 +58,15 @@ std::vector<uint8_t> toBytes(const Image& image, int side, int channels) {
 
 } // namespace
 
-int Renderer::addTextureFile(const std::string& name, const std::filesystem::path& file, bool stroke) {
+int Renderer::addTextureFile(const std::string& name, const std::filesystem::path& file,
+                             bool stroke) {
     Image image;
     try {
         image = readImage(file);
     } catch (const InputError& e) {
-        spdlog::error("{} texture \"{}\": {} (drawn as a plain square; the other textures are loaded)", stroke ? "stroke" : "image", name, e.what());
+        spdlog::error(
+            "{} texture \"{}\": {} (drawn as a plain square; the other textures are loaded)",
+            stroke ? "stroke" : "image", name, e.what());
         image.width = image.height = 4;
         image.channels = 4;
         image.pixels.assign(64, 1.0f);
@@ -65,7 +76,8 @@ int Renderer::addTextureFile(const std::string& name, const std::filesystem::pat
 
 Renderer::ViewUniforms Renderer::viewUniforms(unsigned program) {
     return {glGetUniformLocation(program, "uView"), glGetUniformLocation(program, "uTarget"),
-            glGetUniformLocation(program, "uInvHalfSpan"), glGetUniformLocation(program, "uMargin")};
+            glGetUniformLocation(program, "uInvHalfSpan"),
+            glGetUniformLocation(program, "uMargin")};
 }
 
 Renderer::Renderer() {
@@ -73,7 +85,8 @@ Renderer::Renderer() {
     glDebugMessageCallback(onGlMessage, nullptr);
     for (int kind = 0; kind < kPrimitiveKindCount; ++kind) {
         const std::string header = "#version 450 core\n#define KIND " + std::to_string(kind) + "\n";
-        const std::string vsSource = header + "#define NPR_VERTEX\n" + shaders::kViewCommon + shaders::kPrimitiveVertex;
+        const std::string vsSource =
+            header + "#define NPR_VERTEX\n" + shaders::kViewCommon + shaders::kPrimitiveVertex;
         const std::string fsSource = header + shaders::kViewCommon + shaders::kPrimitiveFragment;
         Program& p = programs_[size_t(kind)];
         p.id = buildProgram(std::string(toString(PrimitiveKind(kind))) + " program",
@@ -86,8 +99,10 @@ Renderer::Renderer() {
 
     const std::string version = "#version 450 core\n";
     backgroundProgram_ = buildProgram(
-        "background", {{GL_VERTEX_SHADER, version + "#define NPR_VERTEX\n" + shaders::kViewCommon + shaders::kBackgroundVertex},
-                       {GL_FRAGMENT_SHADER, version + shaders::kViewCommon + shaders::kBackgroundFragment}});
+        "background",
+        {{GL_VERTEX_SHADER,
+          version + "#define NPR_VERTEX\n" + shaders::kViewCommon + shaders::kBackgroundVertex},
+         {GL_FRAGMENT_SHADER, version + shaders::kViewCommon + shaders::kBackgroundFragment}});
     backgroundView_ = viewUniforms(backgroundProgram_);
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport_);
     uBackgroundRect_ = glGetUniformLocation(backgroundProgram_, "uRect");
@@ -105,11 +120,15 @@ Renderer::~Renderer() {
     scratchLayers_.clear();
     overlay_.reset();
     glDeleteVertexArrays(1, &vao_);
-    for (const Program& p : programs_) glDeleteProgram(p.id);
+    for (const Program& p : programs_)
+        glDeleteProgram(p.id);
     glDeleteProgram(backgroundProgram_);
-    if (backgroundTexture_) glDeleteTextures(1, &backgroundTexture_);
-    if (strokeArray_) glDeleteTextures(1, &strokeArray_);
-    if (imageArray_) glDeleteTextures(1, &imageArray_);
+    if (backgroundTexture_)
+        glDeleteTextures(1, &backgroundTexture_);
+    if (strokeArray_)
+        glDeleteTextures(1, &strokeArray_);
+    if (imageArray_)
+        glDeleteTextures(1, &imageArray_);
 }
 
 int Renderer::addStrokeTexture(const std::string& name, const Image& image) {
@@ -142,13 +161,13 @@ namespace {
 unsigned makeTextureArray(const std::vector<Image>& images, int side, int channels) {
     unsigned texture = 0;
     glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &texture);
-    glTextureStorage3D(texture, int(std::log2(side)) + 1, channels == 1 ? GL_R8 : GL_RGBA8, side, side,
-                       GLsizei(images.size()));
+    glTextureStorage3D(texture, int(std::log2(side)) + 1, channels == 1 ? GL_R8 : GL_RGBA8, side,
+                       side, GLsizei(images.size()));
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (size_t i = 0; i < images.size(); ++i) {
         const auto bytes = toBytes(images[i], side, channels);
-        glTextureSubImage3D(texture, 0, 0, 0, GLint(i), side, side, 1, channels == 1 ? GL_RED : GL_RGBA,
-                            GL_UNSIGNED_BYTE, bytes.data());
+        glTextureSubImage3D(texture, 0, 0, 0, GLint(i), side, side, 1,
+                            channels == 1 ? GL_RED : GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
     }
     glGenerateTextureMipmap(texture);
     glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
@@ -161,15 +180,18 @@ unsigned makeTextureArray(const std::vector<Image>& images, int side, int channe
 } // namespace
 
 void Renderer::setBackgroundImage(const Image& image, float canvasWidth, float canvasHeight) {
-    if (backgroundTexture_) glDeleteTextures(1, &backgroundTexture_);
+    if (backgroundTexture_)
+        glDeleteTextures(1, &backgroundTexture_);
     backgroundTexture_ = 0;
-    if (image.width <= 0 || image.height <= 0) return;
+    if (image.width <= 0 || image.height <= 0)
+        return;
     const int side = 1024; // enough behind strokes; resampled by OpenImageIO, mipmapped by GL
     const auto bytes = toBytes(image, side, 4);
     glCreateTextures(GL_TEXTURE_2D, 1, &backgroundTexture_);
     glTextureStorage2D(backgroundTexture_, int(std::log2(side)) + 1, GL_RGBA8, side, side);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTextureSubImage2D(backgroundTexture_, 0, 0, 0, side, side, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    glTextureSubImage2D(backgroundTexture_, 0, 0, 0, side, side, GL_RGBA, GL_UNSIGNED_BYTE,
+                        bytes.data());
     glGenerateTextureMipmap(backgroundTexture_);
     glTextureParameteri(backgroundTexture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTextureParameteri(backgroundTexture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -181,15 +203,19 @@ void Renderer::setBackgroundImage(const Image& image, float canvasWidth, float c
 void Renderer::uploadTextures() {
     // Immutable storage: a new texture is a new array. This happens when textures are
     // registered, not per frame.
-    if (strokeArray_) glDeleteTextures(1, &strokeArray_);
-    if (imageArray_) glDeleteTextures(1, &imageArray_);
+    if (strokeArray_)
+        glDeleteTextures(1, &strokeArray_);
+    if (imageArray_)
+        glDeleteTextures(1, &imageArray_);
     strokeArray_ = makeTextureArray(strokeImages_, kStrokeSize, 1);
     imageArray_ = makeTextureArray(imageImages_, kImageSize, 4);
     texturesDirty_ = false;
 }
 
-void Renderer::draw(std::span<const RenderLayer> layers, const RenderView& view, int w, int h, glm::vec3 background) {
-    while (scratchLayers_.size() < layers.size()) scratchLayers_.push_back(std::make_unique<GpuLayer>());
+void Renderer::draw(std::span<const RenderLayer> layers, const RenderView& view, int w, int h,
+                    glm::vec3 background) {
+    while (scratchLayers_.size() < layers.size())
+        scratchLayers_.push_back(std::make_unique<GpuLayer>());
     std::vector<GpuLayerRef> refs;
     refs.reserve(layers.size());
     for (size_t i = 0; i < layers.size(); ++i) {
@@ -202,15 +228,18 @@ void Renderer::draw(std::span<const RenderLayer> layers, const RenderView& view,
     draw(refs, view, w, h, background);
 }
 
-void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view, int w, int h, glm::vec3 background) {
-    if (texturesDirty_) uploadTextures();
+void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view, int w, int h,
+                    glm::vec3 background) {
+    if (texturesDirty_)
+        uploadTextures();
     // A power-of-two viewport anchored at the target's top-left corner: see shaders.h for why
     // this makes tiles bit-exact crops of the whole canvas.
     // It reaches a margin beyond every edge so a primitive crossing the target's edge is not
     // clipped (clipping would move its vertices differently in different tiles).
     const int largest = std::max(w, h), limit = std::min(maxViewport_[0], maxViewport_[1]);
     int span = 1;
-    while (span < largest + 2 * kViewportMargin && span < limit) span *= 2;
+    while (span < largest + 2 * kViewportMargin && span < limit)
+        span *= 2;
     span = std::min(span, limit);
     const int margin = std::clamp((span - largest) / 2, 0, kViewportMargin);
     glViewport(-margin, h - span + margin, span, span);
@@ -236,15 +265,20 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
     glBindTextureUnit(1, imageArray_);
     for (const Program& p : programs_) {
         setView(p.id, p.view);
-        if (p.uStrokeCount >= 0) glProgramUniform1i(p.id, p.uStrokeCount, int(strokeImages_.size()));
-        if (p.uImageCount >= 0) glProgramUniform1i(p.id, p.uImageCount, int(imageImages_.size()));
+        if (p.uStrokeCount >= 0)
+            glProgramUniform1i(p.id, p.uStrokeCount, int(strokeImages_.size()));
+        if (p.uImageCount >= 0)
+            glProgramUniform1i(p.id, p.uImageCount, int(imageImages_.size()));
     }
-    constexpr PrimitiveKind kOrder[] = {PrimitiveKind::Mosaic, PrimitiveKind::Stroke, PrimitiveKind::Dot, PrimitiveKind::Image};
+    constexpr PrimitiveKind kOrder[] = {PrimitiveKind::Mosaic, PrimitiveKind::Stroke,
+                                        PrimitiveKind::Dot, PrimitiveKind::Image};
     for (const GpuLayerRef& layer : layers) {
-        if (!layer.visible || !layer.layer) continue;
+        if (!layer.visible || !layer.layer)
+            continue;
         for (PrimitiveKind kind : kOrder) {
             const GpuLayer::KindView k = layer.layer->kind(kind);
-            if (k.count == 0) continue;
+            if (k.count == 0)
+                continue;
             glVertexArrayVertexBuffer(vao_, 0, k.buffer, 0, sizeof(Primitive));
             const Program& program = programs_[size_t(kind)];
             glUseProgram(program.id);
@@ -253,18 +287,22 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
         }
     }
     glBindVertexArray(0);
-    if (overlay_ && overlayShown_) overlay_->draw(view.x, view.y, view.width, view.height, w, h, span, margin);
+    if (overlay_ && overlayShown_)
+        overlay_->draw(view.x, view.y, view.width, view.height, w, h, span, margin);
 }
 
 void Renderer::setOverlay(const Overlay& overlay) {
     if (!overlay_) {
-        if (overlay.shapes.empty()) return;
+        if (overlay.shapes.empty())
+            return;
         overlay_ = std::make_unique<OverlayRenderer>();
     }
     overlay_->set(overlay);
 }
 
-void Renderer::finish() { glFinish(); }
+void Renderer::finish() {
+    glFinish();
+}
 
 Image Renderer::readPixels(int w, int h) {
     std::vector<uint8_t> bytes(size_t(w) * size_t(h) * 4);
@@ -279,7 +317,8 @@ Image Renderer::readPixels(int w, int h) {
     for (int y = 0; y < h; ++y) {
         const uint8_t* src = &bytes[size_t(h - 1 - y) * size_t(w) * 4];
         float* dst = image.row(y);
-        for (int i = 0; i < w * 4; ++i) dst[i] = float(src[i]) / 255.0f;
+        for (int i = 0; i < w * 4; ++i)
+            dst[i] = float(src[i]) / 255.0f;
     }
     return image;
 }

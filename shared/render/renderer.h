@@ -2,9 +2,9 @@
 #pragma once
 
 #include "image/image_io.h"
-#include "render/gpu_layer.h"
 #include "primitives/primitive.h"
 #include "protocol/overlay.h"
+#include "render/gpu_layer.h"
 
 #include <glm/vec3.hpp>
 
@@ -41,7 +41,7 @@ struct RenderView {
 /// live in a mipmapped array (256x256, one channel), image primitives in an RGBA array; the
 /// project's generated ones come first, user textures are appended by name.
 class Renderer {
-public:
+  public:
     Renderer();
     ~Renderer();
     Renderer(const Renderer&) = delete;
@@ -66,11 +66,11 @@ public:
 
     /// Clears to the background and draws the visible layers bottom to top: one instanced
     /// draw per kind and layer, from buffers that only receive what changed.
-    void draw(std::span<const GpuLayerRef> layers, const RenderView& view, int targetWidth, int targetHeight,
-              glm::vec3 background);
+    void draw(std::span<const GpuLayerRef> layers, const RenderView& view, int targetWidth,
+              int targetHeight, glm::vec3 background);
     /// The same for layers given as records (uploaded whole; headless renders and tests).
-    void draw(std::span<const RenderLayer> layers, const RenderView& view, int targetWidth, int targetHeight,
-              glm::vec3 background);
+    void draw(std::span<const RenderLayer> layers, const RenderView& view, int targetWidth,
+              int targetHeight, glm::vec3 background);
     /// The interface drawn over the layers by every draw from now on (an empty overlay: none).
     void setOverlay(const Overlay& overlay);
     /// Draws without the overlay (prints and exports show the painting only).
@@ -81,7 +81,7 @@ public:
     /// Reads the current framebuffer back, rows top to bottom, RGBA in 0..1.
     static Image readPixels(int width, int height);
 
-private:
+  private:
     void uploadTextures();
 
     struct ViewUniforms {

@@ -21,7 +21,8 @@ GlxWindow glxOf(GlfwWindow& window) {
     window.makeCurrent();
     GlxWindow g;
     g.display = glXGetCurrentDisplay();
-    if (!g.display) return g;
+    if (!g.display)
+        return g;
     g.drawable = glXGetCurrentDrawable();
     g.screen = DefaultScreen(g.display);
     return g;
@@ -33,13 +34,14 @@ SwapGroupSupport querySwapGroup(GlfwWindow& window) {
     SwapGroupSupport s;
     const GlxWindow g = glxOf(window);
     if (!g.display || !g.drawable) {
-        s.why = "the window is not an X11 window with a GLX context (swap groups are a GLX extension)";
+        s.why =
+            "the window is not an X11 window with a GLX context (swap groups are a GLX extension)";
         return s;
     }
     if (!epoxy_has_glx_extension(g.display, g.screen, "GLX_NV_swap_group")) {
         const char* vendor = glXQueryServerString(g.display, g.screen, GLX_VENDOR);
-        s.why = "the OpenGL driver does not offer GLX_NV_swap_group (" + std::string(vendor ? vendor : "this") +
-                " GLX has no swap groups)";
+        s.why = "the OpenGL driver does not offer GLX_NV_swap_group (" +
+                std::string(vendor ? vendor : "this") + " GLX has no swap groups)";
         return s;
     }
     GLuint groups = 0, barriers = 0;

@@ -13,8 +13,8 @@ class GlfwWindow;
 
 struct SwapGroupSupport {
     bool available = false;
-    std::string why;          ///< when not available: what is missing, in words
-    unsigned maxGroups = 0;   ///< from glXQueryMaxSwapGroupsNV
+    std::string why;        ///< when not available: what is missing, in words
+    unsigned maxGroups = 0; ///< from glXQueryMaxSwapGroupsNV
     unsigned maxBarriers = 0;
 };
 

@@ -2,8 +2,8 @@
 #include "render/warp_blend_pass.h"
 
 #include "render/gl_program.h"
-#include "render/shaders.h"
 #include "render/headless_egl.h"
+#include "render/shaders.h"
 
 #include <epoxy/gl.h>
 
@@ -62,8 +62,10 @@ void main() {
 }
 )";
 
-unsigned floatTexture(unsigned old, int width, int height, GLenum format, GLenum internal, const float* data, GLenum filter) {
-    if (old) glDeleteTextures(1, &old);
+unsigned floatTexture(unsigned old, int width, int height, GLenum format, GLenum internal,
+                      const float* data, GLenum filter) {
+    if (old)
+        glDeleteTextures(1, &old);
     unsigned t = 0;
     glCreateTextures(GL_TEXTURE_2D, 1, &t);
     glTextureStorage2D(t, 1, internal, width, height);
@@ -78,14 +80,17 @@ unsigned floatTexture(unsigned old, int width, int height, GLenum format, GLenum
 } // namespace
 
 WarpBlendPass::WarpBlendPass() {
-    program_ = buildProgram("warp and blend pass", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex}, {GL_FRAGMENT_SHADER, kFragment}});
+    program_ = buildProgram("warp and blend pass", {{GL_VERTEX_SHADER, shaders::kFullscreenVertex},
+                                                    {GL_FRAGMENT_SHADER, kFragment}});
     glCreateVertexArrays(1, &vao_);
 }
 
 WarpBlendPass::~WarpBlendPass() {
     for (unsigned t : {tile_, map_, alpha_, beta_, lut_})
-        if (t) glDeleteTextures(1, &t);
-    if (framebuffer_) glDeleteFramebuffers(1, &framebuffer_);
+        if (t)
+            glDeleteTextures(1, &t);
+    if (framebuffer_)
+        glDeleteFramebuffers(1, &framebuffer_);
     glDeleteVertexArrays(1, &vao_);
     glDeleteProgram(program_);
 }
@@ -95,24 +100,33 @@ void WarpBlendPass::set(const PassCalibration& c) {
     homography_ = c.homography;
     contentGamma_ = c.contentGamma, projectorGamma_ = c.projectorGamma;
     if (c.warp == PassCalibration::Warp::Map) {
-        if (c.mapWidth < 1 || c.mapHeight < 1 || c.map.size() != size_t(c.mapWidth) * size_t(c.mapHeight) * 2)
+        if (c.mapWidth < 1 || c.mapHeight < 1 ||
+            c.map.size() != size_t(c.mapWidth) * size_t(c.mapHeight) * 2)
             throw GlError("warp and blend pass: the warp map's size does not match its values");
-        map_ = floatTexture(map_, c.mapWidth, c.mapHeight, GL_RG, GL_RG32F, c.map.data(), GL_LINEAR);
+        map_ =
+            floatTexture(map_, c.mapWidth, c.mapHeight, GL_RG, GL_RG32F, c.map.data(), GL_LINEAR);
         mapSize_[0] = c.mapWidth, mapSize_[1] = c.mapHeight;
     }
     hasAlpha_ = !c.alpha.empty() && c.alpha.size() == size_t(c.alphaWidth) * size_t(c.alphaHeight);
-    if (hasAlpha_) alpha_ = floatTexture(alpha_, c.alphaWidth, c.alphaHeight, GL_RED, GL_R32F, c.alpha.data(), GL_LINEAR);
+    if (hasAlpha_)
+        alpha_ = floatTexture(alpha_, c.alphaWidth, c.alphaHeight, GL_RED, GL_R32F, c.alpha.data(),
+                              GL_LINEAR);
     hasBeta_ = !c.beta.empty() && c.beta.size() == size_t(c.betaWidth) * size_t(c.betaHeight);
-    if (hasBeta_) beta_ = floatTexture(beta_, c.betaWidth, c.betaHeight, GL_RED, GL_R32F, c.beta.data(), GL_LINEAR);
+    if (hasBeta_)
+        beta_ = floatTexture(beta_, c.betaWidth, c.betaHeight, GL_RED, GL_R32F, c.beta.data(),
+                             GL_LINEAR);
     lutSize_ = c.lutSize > 1 && c.encodeLut.size() == size_t(c.lutSize) * 3 ? c.lutSize : 0;
-    if (lutSize_) lut_ = floatTexture(lut_, lutSize_, 1, GL_RGB, GL_RGB32F, c.encodeLut.data(), GL_LINEAR);
+    if (lutSize_)
+        lut_ = floatTexture(lut_, lutSize_, 1, GL_RGB, GL_RGB32F, c.encodeLut.data(), GL_LINEAR);
 }
 
 void WarpBlendPass::begin(int width, int height) {
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_);
     if (width != tileWidth_ || height != tileHeight_) {
-        if (tile_) glDeleteTextures(1, &tile_);
-        if (!framebuffer_) glCreateFramebuffers(1, &framebuffer_);
+        if (tile_)
+            glDeleteTextures(1, &tile_);
+        if (!framebuffer_)
+            glCreateFramebuffers(1, &framebuffer_);
         glCreateTextures(GL_TEXTURE_2D, 1, &tile_);
         glTextureStorage2D(tile_, 1, GL_RGBA8, width, height);
         glTextureParameteri(tile_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);

@@ -14,13 +14,16 @@ struct PassCalibration {
     /// Map: the warp evaluated once per framebuffer pixel (a mesh, bilinear or bicubic, made a
     /// lookup table: one fetch per pixel instead of sixteen, which llvmpipe needs).
     enum class Warp { Identity, Homography, Map } warp = Warp::Identity;
-    std::array<float, 9> homography{1, 0, 0, 0, 1, 0, 0, 0, 1}; ///< row-major, framebuffer (0..1, y down) -> region (0..1, y down)
+    std::array<float, 9> homography{
+        1, 0, 0, 0, 1,
+        0, 0, 0, 1}; ///< row-major, framebuffer (0..1, y down) -> region (0..1, y down)
     int mapWidth = 0, mapHeight = 0;
-    std::vector<float> map; ///< (u, v) per framebuffer pixel centre, rows top first; NaN where unlit
+    std::vector<float>
+        map; ///< (u, v) per framebuffer pixel centre, rows top first; NaN where unlit
     int alphaWidth = 0, alphaHeight = 0;
     std::vector<float> alpha; ///< linear weights over the framebuffer, rows top first (empty: 1)
     int betaWidth = 0, betaHeight = 0;
-    std::vector<float> beta;  ///< linear black lift (empty: 0)
+    std::vector<float> beta;     ///< linear black lift (empty: 0)
     float contentGamma = 2.2f;   ///< how the canvas colours are meant to be seen
     float projectorGamma = 2.2f; ///< the projector's response when there is no table
     int lutSize = 0;
@@ -29,7 +32,7 @@ struct PassCalibration {
 
 /// Needs a current OpenGL 4.5 core context for its whole life.
 class WarpBlendPass {
-public:
+  public:
     WarpBlendPass();
     ~WarpBlendPass();
     WarpBlendPass(const WarpBlendPass&) = delete;
@@ -43,7 +46,7 @@ public:
     /// targetWidth x targetHeight pixels, and leaves that framebuffer bound.
     void apply(int targetWidth, int targetHeight);
 
-private:
+  private:
     unsigned program_ = 0, vao_ = 0;
     unsigned framebuffer_ = 0, tile_ = 0;
     unsigned map_ = 0, alpha_ = 0, beta_ = 0, lut_ = 0;

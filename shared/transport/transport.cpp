@@ -20,10 +20,13 @@ namespace npr {
 namespace {
 
 constexpr const char* kZapEndpoint = "inproc://zeromq.zap.01";
-constexpr int kHighWater = 100000; // messages queued per peer before ZeroMQ drops (a gap, then a snapshot)
+constexpr int kHighWater =
+    100000; // messages queued per peer before ZeroMQ drops (a gap, then a snapshot)
 
 int msUntil(std::chrono::steady_clock::time_point deadline) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
     return int(std::clamp<int64_t>(left, 0, 1000));
 }
 
@@ -34,13 +37,15 @@ bool pollOnce(zmq::pollitem_t* items, size_t n, std::chrono::steady_clock::time_
         zmq::poll(items, n, std::chrono::milliseconds(msUntil(deadline)));
         return true;
     } catch (const zmq::error_t& e) {
-        if (e.num() == EINTR) return false;
+        if (e.num() == EINTR)
+            return false;
         throw;
     }
 }
 
 bool validZ85Key(const std::string& key) {
-    if (key.size() != 40) return false;
+    if (key.size() != 40)
+        return false;
     uint8_t bytes[32];
     return zmq_z85_decode(bytes, key.c_str()) != nullptr;
 }
@@ -55,21 +60,29 @@ std::string keyField(const nlohmann::json& j, const char* key, std::vector<std::
 
 } // namespace
 
-std::pair<std::filesystem::path, std::filesystem::path> generateKeys(const std::filesystem::path& dir) {
+std::pair<std::filesystem::path, std::filesystem::path>
+generateKeys(const std::filesystem::path& dir) {
     char masterPublic[41], masterSecret[41], nodePublic[41], nodeSecret[41];
-    if (zmq_curve_keypair(masterPublic, masterSecret) != 0 || zmq_curve_keypair(nodePublic, nodeSecret) != 0)
+    if (zmq_curve_keypair(masterPublic, masterSecret) != 0 ||
+        zmq_curve_keypair(nodePublic, nodeSecret) != 0)
         throw std::runtime_error("this libzmq cannot make CURVE keys (built without libsodium?)");
     std::filesystem::create_directories(dir);
     const auto master = dir / "master.keys", node = dir / "node.keys";
-    const nlohmann::json m = {{"format", "npr-master-keys"}, {"publicKey", masterPublic}, {"secretKey", masterSecret},
+    const nlohmann::json m = {{"format", "npr-master-keys"},
+                              {"publicKey", masterPublic},
+                              {"secretKey", masterSecret},
                               {"nodePublicKeys", {nodePublic}}};
-    const nlohmann::json n = {{"format", "npr-node-keys"}, {"masterPublicKey", masterPublic}, {"publicKey", nodePublic},
+    const nlohmann::json n = {{"format", "npr-node-keys"},
+                              {"masterPublicKey", masterPublic},
+                              {"publicKey", nodePublic},
                               {"secretKey", nodeSecret}};
     for (const auto& [file, j] : {std::pair{master, m}, std::pair{node, n}}) {
         std::ofstream out(file, std::ios::trunc);
         out << j.dump(2) << "\n";
-        if (!out) throw InputError(file, "cannot write the key file");
-        std::filesystem::permissions(file, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+        if (!out)
+            throw InputError(file, "cannot write the key file");
+        std::filesystem::permissions(file, std::filesystem::perms::owner_read |
+                                               std::filesystem::perms::owner_write);
     }
     return {master, node};
 }
@@ -80,12 +93,15 @@ MasterKeys loadMasterKeys(const std::filesystem::path& file) {
     MasterKeys k;
     k.publicKey = keyField(j, "publicKey", errors);
     k.secretKey = keyField(j, "secretKey", errors);
-    if (!j.contains("nodePublicKeys") || !j["nodePublicKeys"].is_array() || j["nodePublicKeys"].empty())
+    if (!j.contains("nodePublicKeys") || !j["nodePublicKeys"].is_array() ||
+        j["nodePublicKeys"].empty())
         errors.push_back("nodePublicKeys must list the public keys of the nodes to admit");
     else
         for (const auto& key : j["nodePublicKeys"]) {
-            if (key.is_string() && validZ85Key(key.get<std::string>())) k.nodePublicKeys.push_back(key.get<std::string>());
-            else errors.push_back("nodePublicKeys holds something that is not a Z85 CURVE key");
+            if (key.is_string() && validZ85Key(key.get<std::string>()))
+                k.nodePublicKeys.push_back(key.get<std::string>());
+            else
+                errors.push_back("nodePublicKeys holds something that is not a Z85 CURVE key");
         }
     throwIfProblems(file, errors);
     return k;
@@ -122,14 +138,16 @@ struct MasterTransport::Impl {
         Refusals& r = refusals[address];
         ++r.count;
         const auto now = std::chrono::steady_clock::now();
-        if (r.logged && now - r.last < std::chrono::seconds(10)) return false;
+        if (r.logged && now - r.last < std::chrono::seconds(10))
+            return false;
         r.logged = r.count;
         r.last = now;
         return true;
     }
 };
 
-MasterTransport::MasterTransport(const std::string& publishEndpoint, const std::string& controlEndpoint, const MasterKeys* keys)
+MasterTransport::MasterTransport(const std::string& publishEndpoint,
+                                 const std::string& controlEndpoint, const MasterKeys* keys)
     : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.pub.set(zmq::sockopt::sndhwm, kHighWater);
@@ -138,7 +156,8 @@ MasterTransport::MasterTransport(const std::string& publishEndpoint, const std::
     m.router.set(zmq::sockopt::rcvhwm, kHighWater);
     m.router.set(zmq::sockopt::linger, 200);
     m.router.set(zmq::sockopt::router_mandatory, 0);
-    m.router.set(zmq::sockopt::maxmsgsize, int64_t(1) << 20); // control messages are small: a peer sending more is cut off
+    m.router.set(zmq::sockopt::maxmsgsize,
+                 int64_t(1) << 20); // control messages are small: a peer sending more is cut off
     if (keys) {
         m.zap = std::make_unique<zmq::socket_t>(m.context, zmq::socket_type::rep);
         m.zap->bind(kZapEndpoint);
@@ -150,18 +169,22 @@ MasterTransport::MasterTransport(const std::string& publishEndpoint, const std::
         }
     }
     zmq_socket_monitor(m.router.handle(), "inproc://npr-control-monitor",
-                       ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL | ZMQ_EVENT_HANDSHAKE_FAILED_AUTH);
+                       ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
+                           ZMQ_EVENT_HANDSHAKE_FAILED_AUTH);
     m.monitor = std::make_unique<zmq::socket_t>(m.context, zmq::socket_type::pair);
     m.monitor->connect("inproc://npr-control-monitor");
-    for (auto [socket, endpoint] : {std::pair{&m.pub, &publishEndpoint}, std::pair{&m.router, &controlEndpoint}}) {
+    for (auto [socket, endpoint] :
+         {std::pair{&m.pub, &publishEndpoint}, std::pair{&m.router, &controlEndpoint}}) {
         try {
             socket->bind(*endpoint);
         } catch (const zmq::error_t& e) {
             throw InputError(*endpoint, std::string("cannot listen: ") + e.what());
         }
     }
-    spdlog::info("master listening: deltas on {}, control on {}{}", publishEndpoint, controlEndpoint,
-                 keys ? " (CURVE: encrypted, only listed node keys admitted)" : " (no keys: open and unencrypted)");
+    spdlog::info("master listening: deltas on {}, control on {}{}", publishEndpoint,
+                 controlEndpoint,
+                 keys ? " (CURVE: encrypted, only listed node keys admitted)"
+                      : " (no keys: open and unencrypted)");
 }
 
 MasterTransport::~MasterTransport() = default;
@@ -179,14 +202,18 @@ void MasterTransport::send(const std::string& peer, std::span<const uint8_t> mes
 bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_point deadline) {
     Impl& m = *impl_;
     for (;;) {
-        std::vector<zmq::pollitem_t> items{{m.router.handle(), 0, ZMQ_POLLIN, 0}, {m.monitor->handle(), 0, ZMQ_POLLIN, 0}};
-        if (m.zap) items.push_back({m.zap->handle(), 0, ZMQ_POLLIN, 0});
-        if (!pollOnce(items.data(), items.size(), deadline)) return false;
+        std::vector<zmq::pollitem_t> items{{m.router.handle(), 0, ZMQ_POLLIN, 0},
+                                           {m.monitor->handle(), 0, ZMQ_POLLIN, 0}};
+        if (m.zap)
+            items.push_back({m.zap->handle(), 0, ZMQ_POLLIN, 0});
+        if (!pollOnce(items.data(), items.size(), deadline))
+            return false;
         if (items.size() > 2 && (items[2].revents & ZMQ_POLLIN)) {
             // ZAP request: version, request id, domain, address, routing id, mechanism, key.
             std::vector<zmq::message_t> request;
             if (zmq::recv_multipart(*m.zap, std::back_inserter(request)) && request.size() >= 7) {
-                const std::string address = request[3].to_string(), mechanism = request[5].to_string();
+                const std::string address = request[3].to_string(),
+                                  mechanism = request[5].to_string();
                 bool ok = false;
                 std::string key;
                 if (mechanism == "CURVE" && request[6].size() == 32) {
@@ -198,13 +225,18 @@ bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_poi
                 if (!ok) {
                     ++refused_;
                     if (m.shouldLog(address))
-                        spdlog::warn("refused a node at {}: its {} key {} is not in the master's key file ({} attempt(s))", address,
-                                     mechanism, key.empty() ? "(none)" : key, m.refusals[address].count);
+                        spdlog::warn("refused a node at {}: its {} key {} is not in the master's "
+                                     "key file ({} attempt(s))",
+                                     address, mechanism, key.empty() ? "(none)" : key,
+                                     m.refusals[address].count);
                 }
-                std::array<zmq::const_buffer, 6> reply{zmq::buffer(std::string_view("1.0")), zmq::buffer(request[1].data(), request[1].size()),
-                                                       zmq::buffer(std::string_view(ok ? "200" : "400")),
-                                                       zmq::buffer(std::string_view(ok ? "OK" : "unknown key")), zmq::buffer(std::string_view("")),
-                                                       zmq::buffer(std::string_view(""))};
+                std::array<zmq::const_buffer, 6> reply{
+                    zmq::buffer(std::string_view("1.0")),
+                    zmq::buffer(request[1].data(), request[1].size()),
+                    zmq::buffer(std::string_view(ok ? "200" : "400")),
+                    zmq::buffer(std::string_view(ok ? "OK" : "unknown key")),
+                    zmq::buffer(std::string_view("")),
+                    zmq::buffer(std::string_view(""))};
                 zmq::send_multipart(*m.zap, reply);
             }
             continue;
@@ -215,7 +247,8 @@ bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_poi
                 ++refused_;
                 const std::string address = event[1].to_string();
                 if (m.shouldLog(address))
-                    spdlog::warn("refused a connection to the control socket from {}: the CURVE handshake failed (wrong master key?) "
+                    spdlog::warn("refused a connection to the control socket from {}: the CURVE "
+                                 "handshake failed (wrong master key?) "
                                  "({} attempt(s))",
                                  address, m.refusals[address].count);
             }
@@ -223,9 +256,12 @@ bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_poi
         }
         if (items[0].revents & ZMQ_POLLIN) {
             std::vector<zmq::message_t> parts;
-            if (!zmq::recv_multipart(m.router, std::back_inserter(parts), zmq::recv_flags::dontwait)) continue;
+            if (!zmq::recv_multipart(m.router, std::back_inserter(parts),
+                                     zmq::recv_flags::dontwait))
+                continue;
             if (parts.size() != 2) {
-                spdlog::warn("dropped a control message of {} parts (expected one)", parts.empty() ? 0 : parts.size() - 1);
+                spdlog::warn("dropped a control message of {} parts (expected one)",
+                             parts.empty() ? 0 : parts.size() - 1);
                 continue;
             }
             out.peer = parts[0].to_string();
@@ -233,7 +269,8 @@ bool MasterTransport::receive(Incoming& out, std::chrono::steady_clock::time_poi
             out.bytes.assign(data, data + parts[1].size());
             return true;
         }
-        if (std::chrono::steady_clock::now() >= deadline) return false;
+        if (std::chrono::steady_clock::now() >= deadline)
+            return false;
     }
 }
 
@@ -245,14 +282,16 @@ struct NodeTransport::Impl {
     zmq::socket_t dealer{context, zmq::socket_type::dealer};
 };
 
-NodeTransport::NodeTransport(const std::string& publishEndpoint, const std::string& controlEndpoint, const NodeKeys* keys)
+NodeTransport::NodeTransport(const std::string& publishEndpoint, const std::string& controlEndpoint,
+                             const NodeKeys* keys)
     : impl_(std::make_unique<Impl>()) {
     Impl& n = *impl_;
     n.sub.set(zmq::sockopt::rcvhwm, kHighWater);
     n.sub.set(zmq::sockopt::subscribe, "");
     n.dealer.set(zmq::sockopt::linger, 200); // the last stats reach the master
     n.sub.set(zmq::sockopt::linger, 0);
-    for (zmq::socket_t* s : {&n.sub, &n.dealer}) s->set(zmq::sockopt::maxmsgsize, int64_t(kWireHeaderSize + kWireMaxPayload));
+    for (zmq::socket_t* s : {&n.sub, &n.dealer})
+        s->set(zmq::sockopt::maxmsgsize, int64_t(kWireHeaderSize + kWireMaxPayload));
     n.dealer.set(zmq::sockopt::sndhwm, 1000);
     if (keys)
         for (zmq::socket_t* s : {&n.sub, &n.dealer}) {
@@ -260,7 +299,8 @@ NodeTransport::NodeTransport(const std::string& publishEndpoint, const std::stri
             s->set(zmq::sockopt::curve_publickey, keys->publicKey);
             s->set(zmq::sockopt::curve_secretkey, keys->secretKey);
         }
-    for (auto [socket, endpoint] : {std::pair{&n.sub, &publishEndpoint}, std::pair{&n.dealer, &controlEndpoint}}) {
+    for (auto [socket, endpoint] :
+         {std::pair{&n.sub, &publishEndpoint}, std::pair{&n.dealer, &controlEndpoint}}) {
         try {
             socket->connect(*endpoint);
         } catch (const zmq::error_t& e) {
@@ -275,16 +315,21 @@ void NodeTransport::send(std::span<const uint8_t> message) {
     impl_->dealer.send(zmq::buffer(message.data(), message.size()), zmq::send_flags::dontwait);
 }
 
-NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out, std::chrono::steady_clock::time_point deadline) {
+NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out,
+                                             std::chrono::steady_clock::time_point deadline) {
     Impl& n = *impl_;
     for (;;) {
-        zmq::pollitem_t items[] = {{n.dealer.handle(), 0, ZMQ_POLLIN, 0}, {n.sub.handle(), 0, ZMQ_POLLIN, 0}};
-        if (!pollOnce(items, 2, deadline)) return Source::None;
+        zmq::pollitem_t items[] = {{n.dealer.handle(), 0, ZMQ_POLLIN, 0},
+                                   {n.sub.handle(), 0, ZMQ_POLLIN, 0}};
+        if (!pollOnce(items, 2, deadline))
+            return Source::None;
         for (int i = 0; i < 2; ++i) {
-            if (!(items[i].revents & ZMQ_POLLIN)) continue;
+            if (!(items[i].revents & ZMQ_POLLIN))
+                continue;
             zmq::socket_t& s = i == 0 ? n.dealer : n.sub;
             zmq::message_t m;
-            if (!s.recv(m, zmq::recv_flags::dontwait)) continue;
+            if (!s.recv(m, zmq::recv_flags::dontwait))
+                continue;
             if (m.more()) { // every wire message is one part: drop the rest of a stranger's
                 while (m.more() && s.recv(m, zmq::recv_flags::dontwait)) {
                 }
@@ -292,11 +337,13 @@ NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out, std::chr
                 continue;
             }
             const auto* data = static_cast<const uint8_t*>(m.data());
-            if (i == 1 && drop_ && drop_(std::span(data, m.size()))) continue;
+            if (i == 1 && drop_ && drop_(std::span(data, m.size())))
+                continue;
             out.assign(data, data + m.size());
             return i == 0 ? Source::Control : Source::Broadcast;
         }
-        if (std::chrono::steady_clock::now() >= deadline) return Source::None;
+        if (std::chrono::steady_clock::now() >= deadline)
+            return Source::None;
     }
 }
 

@@ -29,15 +29,17 @@ struct NodeKeys {
 
 /// Writes master.keys and node.keys (JSON) into `dir`: one master key pair, one node key
 /// pair, each file holding what its side needs. Returns the two paths.
-std::pair<std::filesystem::path, std::filesystem::path> generateKeys(const std::filesystem::path& dir);
+std::pair<std::filesystem::path, std::filesystem::path>
+generateKeys(const std::filesystem::path& dir);
 /// Read and validate a key file; InputError naming the file otherwise.
 MasterKeys loadMasterKeys(const std::filesystem::path& file);
 NodeKeys loadNodeKeys(const std::filesystem::path& file);
 
 class MasterTransport {
-public:
+  public:
     /// Binds both sockets; throws InputError naming the endpoint when it cannot.
-    MasterTransport(const std::string& publishEndpoint, const std::string& controlEndpoint, const MasterKeys* keys);
+    MasterTransport(const std::string& publishEndpoint, const std::string& controlEndpoint,
+                    const MasterKeys* keys);
     ~MasterTransport();
     MasterTransport(const MasterTransport&) = delete;
     MasterTransport& operator=(const MasterTransport&) = delete;
@@ -56,15 +58,16 @@ public:
 
     size_t refusedConnections() const { return refused_; }
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     size_t refused_ = 0;
 };
 
 class NodeTransport {
-public:
-    NodeTransport(const std::string& publishEndpoint, const std::string& controlEndpoint, const NodeKeys* keys);
+  public:
+    NodeTransport(const std::string& publishEndpoint, const std::string& controlEndpoint,
+                  const NodeKeys* keys);
     ~NodeTransport();
     NodeTransport(const NodeTransport&) = delete;
     NodeTransport& operator=(const NodeTransport&) = delete;
@@ -77,9 +80,11 @@ public:
 
     /// A test hook: broadcast messages for which it returns true are dropped on arrival, as
     /// if the network had lost them.
-    void setDropHook(std::function<bool(std::span<const uint8_t>)> hook) { drop_ = std::move(hook); }
+    void setDropHook(std::function<bool(std::span<const uint8_t>)> hook) {
+        drop_ = std::move(hook);
+    }
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     std::function<bool(std::span<const uint8_t>)> drop_;

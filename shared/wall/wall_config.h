@@ -15,10 +15,11 @@ namespace npr {
 struct TileConfig {
     int id = 0;
     int x = 0, y = 0, width = 0, height = 0; ///< the canvas rectangle, canvas pixels
-    int outputWidth = 0, outputHeight = 0;   ///< the projector's pixels (default: the rectangle's size)
+    int outputWidth = 0,
+        outputHeight = 0; ///< the projector's pixels (default: the rectangle's size)
     int monitor = 0;
     bool fullscreen = false;
-    std::string host; ///< the machine that drives it (documentation and npr-wall's check)
+    std::string host;   ///< the machine that drives it (documentation and npr-wall's check)
     std::string region; ///< its region in the calibration's MPCDI file (default "tile<ID>")
 };
 
@@ -35,8 +36,9 @@ struct CalibrationConfig {
     bool mpcdiLenient = false;       ///< read a file from another tool with warnings
     bool pfmTopFirst = false;        ///< the file's PFM rows are stored top first (SGCT)
     double mapScale = 1.0;           ///< computed maps: texels per projector pixel
-    std::vector<double> touch;       ///< 9 numbers, row-major: touch sensor (0..1) -> canvas pixels; empty: the identity scaled to the canvas
-    double touchRmsError = 0;        ///< of the fit that made it, canvas pixels
+    std::vector<double> touch; ///< 9 numbers, row-major: touch sensor (0..1) -> canvas pixels;
+                               ///< empty: the identity scaled to the canvas
+    double touchRmsError = 0;  ///< of the fit that made it, canvas pixels
 };
 
 /// How the tiles' swaps are aligned (render_node/swap_sync.h): the network barrier
@@ -45,18 +47,18 @@ enum class SwapSyncMode { Auto, Software, Hardware };
 const char* toString(SwapSyncMode mode);
 
 struct WallConfig {
-    std::filesystem::path file;          ///< where it was read from
+    std::filesystem::path file;            ///< where it was read from
     int canvasWidth = 0, canvasHeight = 0; ///< from the config's canvas section
     std::string masterHost = "127.0.0.1";
     int publishPort = 5601, controlPort = 5602;
-    double rate = 30;                  ///< master ticks per second
-    int barrierTimeoutMs = 250;        ///< longest wait for a late node's READY
-    int heartbeatMs = 250;             ///< how often a node says it is alive
-    int heartbeatTimeoutMs = 2000;     ///< silence after which a node is dropped
+    double rate = 30;                           ///< master ticks per second
+    int barrierTimeoutMs = 250;                 ///< longest wait for a late node's READY
+    int heartbeatMs = 250;                      ///< how often a node says it is alive
+    int heartbeatTimeoutMs = 2000;              ///< silence after which a node is dropped
     SwapSyncMode swapSync = SwapSyncMode::Auto; ///< wall.swapSync: "auto", "software" or "hardware"
-    std::filesystem::path masterKeys;  ///< CURVE: both set or neither
+    std::filesystem::path masterKeys;           ///< CURVE: both set or neither
     std::filesystem::path nodeKeys;
-    std::filesystem::path journalDir;  ///< empty: no journal
+    std::filesystem::path journalDir; ///< empty: no journal
     double checkpointSeconds = 10;
     bool journalKeepHistory = true; ///< the first checkpoint and every input stay (time-lapses)
     std::vector<TileConfig> tiles;
@@ -75,7 +77,7 @@ WallConfig loadWallConfig(const std::filesystem::path& file);
 /// The canvas size and wall section of a config already read: problems are added to
 /// `problems` (the master's one config loader validates every section into one list).
 /// `canvasReported`: the caller checks the canvas section itself (its problems once).
-WallConfig parseWallConfig(const nlohmann::json& doc, const std::filesystem::path& file, std::vector<std::string>& problems,
-                           bool canvasReported = false);
+WallConfig parseWallConfig(const nlohmann::json& doc, const std::filesystem::path& file,
+                           std::vector<std::string>& problems, bool canvasReported = false);
 
 } // namespace npr

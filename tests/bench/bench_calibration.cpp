@@ -1,12 +1,12 @@
 // Calibration benchmarks: what the warp-and-blend pass adds to every frame of a 1400x1050
 // projector (identity, homography, bicubic mesh), computing a table's blend maps at start-up,
 // and decoding one projector's structured-light captures.
+#include "calibration/structured_light.h"
+#include "calibration/wall_calibration.h"
 #include "render/headless_egl.h"
 #include "render/renderer.h"
 #include "render/warp_blend_pass.h"
-#include "calibration/structured_light.h"
 #include "tile_calibration.h"
-#include "calibration/wall_calibration.h"
 
 #include <benchmark/benchmark.h>
 
@@ -21,7 +21,8 @@ WallConfig table() {
     for (int i = 0; i < 4; ++i) {
         TileConfig t;
         t.id = i, t.region = "tile" + std::to_string(i);
-        t.x = i % 2 ? 1280 : 0, t.y = i / 2 ? 960 : 0, t.width = 1520, t.height = 1140, t.outputWidth = 1400, t.outputHeight = 1050;
+        t.x = i % 2 ? 1280 : 0, t.y = i / 2 ? 960 : 0, t.width = 1520, t.height = 1140,
+        t.outputWidth = 1400, t.outputHeight = 1050;
         w.tiles.push_back(t);
     }
     w.calibration.present = true;
@@ -36,7 +37,8 @@ void BM_WarpBlendPass(benchmark::State& state) {
     calib::Homography h;
     h.m = {1.05, 0.01, -0.03, 0.01, 1.05, -0.02, 0.02, -0.01, 1};
     std::vector<std::pair<int, calib::TileWarp>> warps;
-    if (kind == 1) warps.push_back({0, calib::TileWarp::homography(h)});
+    if (kind == 1)
+        warps.push_back({0, calib::TileWarp::homography(h)});
     if (kind == 2) {
         calib::WarpMesh mesh = calib::TileWarp::homography(h).toMesh(45, 34);
         mesh.interpolation = calib::Interpolation::Cubic;
@@ -53,17 +55,20 @@ void BM_WarpBlendPass(benchmark::State& state) {
         pass.begin(1400, 1050);
         pass.apply(1400, 1050);
         Renderer::finish();
-        state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        state.SetIterationTime(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     state.SetLabel(kind == 0 ? "identity" : kind == 1 ? "homography" : "bicubic mesh 45x34");
-    state.counters["megapixels_per_s"] = benchmark::Counter(1400.0 * 1050 * double(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
+    state.counters["megapixels_per_s"] = benchmark::Counter(
+        1400.0 * 1050 * double(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WarpBlendPass)->Arg(0)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 /// A render node's start-up: the table's alpha and beta maps at full projector resolution.
 void BM_LayoutCalibration(benchmark::State& state) {
     const WallConfig w = table();
-    for (auto _ : state) benchmark::DoNotOptimize(calib::layoutCalibration(w));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(calib::layoutCalibration(w));
     state.SetLabel("4 tiles, 1400x1050 alpha + beta");
 }
 BENCHMARK(BM_LayoutCalibration)->Unit(benchmark::kMillisecond);
@@ -75,10 +80,12 @@ void BM_DecodeCaptures(benchmark::State& state) {
     for (int k = 0; k < s.count(); ++k) {
         Image full = s.light(k), crop;
         crop.width = 1280, crop.height = 960, crop.channels = 1;
-        for (int y = 0; y < 960; ++y) crop.pixels.insert(crop.pixels.end(), full.row(y + 40), full.row(y + 40) + 1280);
+        for (int y = 0; y < 960; ++y)
+            crop.pixels.insert(crop.pixels.end(), full.row(y + 40), full.row(y + 40) + 1280);
         shots.push_back(std::move(crop));
     }
-    for (auto _ : state) benchmark::DoNotOptimize(calib::decodeCaptures(s, shots));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(calib::decodeCaptures(s, shots));
     state.SetLabel("50 pictures of 1280x960");
 }
 BENCHMARK(BM_DecodeCaptures)->Unit(benchmark::kMillisecond);

@@ -22,15 +22,26 @@ void stepAllDirty(benchmark::State& state, int64_t n, float scale) {
     state.counters["primitives"] = double(n);
 }
 
-void BM_StepAllDirty(benchmark::State& state) { stepAllDirty(state, state.range(0), 0.5f); }
-BENCHMARK(BM_StepAllDirty)->Arg(16000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_StepAllDirty(benchmark::State& state) {
+    stepAllDirty(state, state.range(0), 0.5f);
+}
+BENCHMARK(BM_StepAllDirty)
+    ->Arg(16000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 /// The same at 1M primitives for each buffer resolution: /1 full, /2 (the default), /4.
 void BM_StepAllDirtyScale(benchmark::State& state) {
     stepAllDirty(state, state.range(0), 1.0f / float(state.range(1)));
 }
-BENCHMARK(BM_StepAllDirtyScale)->Args({1000000, 1})->Args({1000000, 2})->Args({1000000, 4})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StepAllDirtyScale)
+    ->Args({1000000, 1})
+    ->Args({1000000, 2})
+    ->Args({1000000, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_StepOneDab(benchmark::State& state) {
     auto canvas = populated(state.range(0));
@@ -44,15 +55,23 @@ void BM_StepOneDab(benchmark::State& state) {
     for (auto _ : state) {
         // One dab somewhere new each step (and a colour that keeps changing), then the step.
         tool.colour = {float(state.iterations() % 7) / 7.0f, 0.5f, 0.2f};
-        applyDab(canvas->activeStack(), tool, {{ux(rng), uy(rng)}, {0, 0}, {0, 0}}, canvas->stencils());
+        applyDab(canvas->activeStack(), tool, {{ux(rng), uy(rng)}, {0, 0}, {0, 0}},
+                 canvas->stencils());
         const ChangeSet& c = canvas->step();
         visited += c.visited;
         updated += c.updated.size();
     }
-    state.counters["visited_per_step"] = benchmark::Counter(double(visited), benchmark::Counter::kAvgIterations);
-    state.counters["updated_per_step"] = benchmark::Counter(double(updated), benchmark::Counter::kAvgIterations);
+    state.counters["visited_per_step"] =
+        benchmark::Counter(double(visited), benchmark::Counter::kAvgIterations);
+    state.counters["updated_per_step"] =
+        benchmark::Counter(double(updated), benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_StepOneDab)->Arg(16000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_StepOneDab)
+    ->Arg(16000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 /// One colour dab (three floats a cell, the widest buffer) with buffers at full canvas
 /// resolution, so R is in cells too.

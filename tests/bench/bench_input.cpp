@@ -17,9 +17,11 @@ const std::filesystem::path kSource = NPR_SOURCE_DIR;
 
 /// Every report of a recording, decoded, assembled and tracked; items = reports.
 void BM_HidReportToFrame(benchmark::State& state) {
-    static const char* const kFiles[] = {"3m_0596_0506", "egalax_0eef_790a", "elo_04e7_0080", "ilitek_222a_001c"};
+    static const char* const kFiles[] = {"3m_0596_0506", "egalax_0eef_790a", "elo_04e7_0080",
+                                         "ilitek_222a_001c"};
     const std::string name = kFiles[state.range(0)];
-    const HidRecording rec = readHidRecording((kSource / "tests/data/fixtures/hid" / (name + ".synthetic.hid")).string());
+    const HidRecording rec = readHidRecording(
+        (kSource / "tests/data/fixtures/hid" / (name + ".synthetic.hid")).string());
     const HidDescriptor d = parseHidDescriptor(rec.descriptor, name);
     const TouchLayout layout = findTouchLayout(d, name);
     FrameAssembler assembler(layout);
@@ -31,7 +33,8 @@ void BM_HidReportToFrame(benchmark::State& state) {
     double t = 0;
     for (auto _ : state) {
         for (const auto& e : rec.events) {
-            if (!decodeTouchReport(d, layout, rec.report(e), r, error)) state.SkipWithError(error.c_str());
+            if (!decodeTouchReport(d, layout, rec.report(e), r, error))
+                state.SkipWithError(error.c_str());
             assembler.add(r, t += 0.008, [&](const AssembledFrame& f) {
                 tracker.update(f, out);
                 contacts += out.contacts.size();
@@ -57,7 +60,8 @@ void BM_TuioBundle(benchmark::State& state) {
     size_t contacts = 0;
     const TuioDecoder::OnFrame count = [&](const TouchFrame& f) { contacts += f.contacts.size(); };
     for (auto _ : state) {
-        for (const auto& b : bundles) receiver.dispatch(b, count);
+        for (const auto& b : bundles)
+            receiver.dispatch(b, count);
         benchmark::DoNotOptimize(contacts);
     }
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(bundles.size()));

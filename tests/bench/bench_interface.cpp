@@ -23,12 +23,14 @@ struct Table {
         for (size_t p = 0; p < 2; ++p)
             for (int w = 0; w < 6; ++w) {
                 const glm::vec2 from = ui.palettes()[p].toCanvas(ui::Palette::wellCentre(w));
-                const glm::vec2 to = ui.palettes()[p].toCanvas({-220.0f + 60.0f * float(w), -40.0f});
+                const glm::vec2 to =
+                    ui.palettes()[p].toCanvas({-220.0f + 60.0f * float(w), -40.0f});
                 ui.down(tools, 0, 1, from);
                 ui.move(tools, 0, 1, to);
                 ui.up(tools, 0, 1);
             }
-        ui.down(tools, 0, 2, ui.palettes()[1].toCanvas(ui::layout::kToolButton)); // the menu stays open
+        ui.down(tools, 0, 2,
+                ui.palettes()[1].toCanvas(ui::layout::kToolButton)); // the menu stays open
     }
 };
 
@@ -53,7 +55,8 @@ void BM_InterfaceOverlayDecode(benchmark::State& state) {
     t.ui.buildOverlay(overlay);
     encodeOverlay(overlay, bytes);
     std::string error;
-    for (auto _ : state) benchmark::DoNotOptimize(decodeOverlay(bytes, decoded, error));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(decodeOverlay(bytes, decoded, error));
 }
 BENCHMARK(BM_InterfaceOverlayDecode)->Unit(benchmark::kMicrosecond);
 
@@ -61,7 +64,8 @@ BENCHMARK(BM_InterfaceOverlayDecode)->Unit(benchmark::kMicrosecond);
 /// tiles it touches first are copied.
 void paintSteps(benchmark::State& state, bool undo) {
     auto canvas = populated(100000);
-    if (undo) canvas->enableUndo();
+    if (undo)
+        canvas->enableUndo();
     ContactTools hand(*canvas);
     ToolSettings& t = canvas->parameters().users[0];
     t.tool = ToolKind::Colour, t.radius = 64;
@@ -69,16 +73,22 @@ void paintSteps(benchmark::State& state, bool undo) {
     hand.down(1, at, 0);
     for (auto _ : state) {
         at.x += 24.0f;
-        if (at.x > 2600) at = {200, at.y + 150 > 1900 ? 300.0f : at.y + 150};
+        if (at.x > 2600)
+            at = {200, at.y + 150 > 1900 ? 300.0f : at.y + 150};
         hand.move(1, at);
         canvas->step();
     }
     hand.up(1);
     canvas->step();
-    if (undo) state.counters["history_MiB"] = double(canvas->history()->bytes()) / double(1 << 20);
+    if (undo)
+        state.counters["history_MiB"] = double(canvas->history()->bytes()) / double(1 << 20);
 }
-void BM_PaintStep(benchmark::State& state) { paintSteps(state, false); }
-void BM_PaintStepWithUndo(benchmark::State& state) { paintSteps(state, true); }
+void BM_PaintStep(benchmark::State& state) {
+    paintSteps(state, false);
+}
+void BM_PaintStepWithUndo(benchmark::State& state) {
+    paintSteps(state, true);
+}
 BENCHMARK(BM_PaintStep)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_PaintStepWithUndo)->Unit(benchmark::kMicrosecond)->UseRealTime();
 

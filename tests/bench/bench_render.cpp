@@ -19,7 +19,8 @@ namespace {
 HeadlessEgl& contextFor(int w, int h) {
     static std::map<std::pair<int, int>, std::unique_ptr<HeadlessEgl>> contexts;
     auto& c = contexts[{w, h}];
-    if (!c) c = std::make_unique<HeadlessEgl>(w, h);
+    if (!c)
+        c = std::make_unique<HeadlessEgl>(w, h);
     c->makeCurrent();
     return *c;
 }
@@ -48,7 +49,8 @@ template <class F> double secondsPerFrame(F&& frame, int frames) {
     frame(); // warm up: shader compilation, texture upload
     Renderer::finish();
     const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < frames; ++i) frame();
+    for (int i = 0; i < frames; ++i)
+        frame();
     Renderer::finish();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / frames;
 }
@@ -69,12 +71,14 @@ void BM_Table1(benchmark::State& state) {
         const auto t0 = std::chrono::steady_clock::now();
         renderer.draw(std::span(&layer, 1), view, w, h, {1, 1, 1});
         Renderer::finish();
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         state.SetIterationTime(s);
         ours += s;
         ++frames;
     }
-    const double limit = secondsPerFrame([&] { probe.draw(float(w), float(h), w, h); }, std::max(2, frames));
+    const double limit =
+        secondsPerFrame([&] { probe.draw(float(w), float(h), w, h); }, std::max(2, frames));
     const double perFrame = ours / frames;
     state.counters["fps"] = 1.0 / perFrame;
     state.counters["limit_fps"] = 1.0 / limit;
@@ -88,7 +92,6 @@ BENCHMARK(BM_Table1)
 
 } // namespace
 } // namespace npr
-
 
 namespace npr {
 namespace {
@@ -127,8 +130,10 @@ void BM_RenderCpu(benchmark::State& state) {
         llvmpipe += std::chrono::duration<double, std::milli>(t2 - t1).count();
         uploaded += layer.uploadedBytes();
     }
-    state.counters["uploaded_bytes_per_frame"] = benchmark::Counter(double(uploaded), benchmark::Counter::kAvgIterations);
-    state.counters["llvmpipe_frame_ms"] = benchmark::Counter(llvmpipe, benchmark::Counter::kAvgIterations);
+    state.counters["uploaded_bytes_per_frame"] =
+        benchmark::Counter(double(uploaded), benchmark::Counter::kAvgIterations);
+    state.counters["llvmpipe_frame_ms"] =
+        benchmark::Counter(llvmpipe, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_RenderCpu)->Arg(100000)->UseManualTime()->Unit(benchmark::kMicrosecond);
 

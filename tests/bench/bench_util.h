@@ -28,7 +28,8 @@ inline std::unique_ptr<Canvas> populated(int64_t n, float scale = 0.5f) {
         }
     std::mt19937 rng(12345);
     std::uniform_real_distribution<float> ux(0.0f, 2800.0f), uy(0.0f, 2100.0f);
-    for (int64_t i = 0; i < n; ++i) canvas->createPrimitive(PrimitiveKind::Stroke, 0, ux(rng), uy(rng));
+    for (int64_t i = 0; i < n; ++i)
+        canvas->createPrimitive(PrimitiveKind::Stroke, 0, ux(rng), uy(rng));
     canvas->step();
     return canvas;
 }

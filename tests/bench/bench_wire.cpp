@@ -13,9 +13,9 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
-#include <zstd.h>
 #include <memory>
 #include <random>
+#include <zstd.h>
 
 namespace npr {
 namespace {
@@ -23,7 +23,8 @@ namespace {
 /// The figure1 session from start to end, every step's delta encoded: bytes on the wire per
 /// changed primitive (created, updated or removed), message headers included.
 void BM_Figure1Wire(benchmark::State& state) {
-    const Session session = loadSession(std::filesystem::path(NPR_SOURCE_DIR) / "configs/sessions/figure1.json");
+    const Session session =
+        loadSession(std::filesystem::path(NPR_SOURCE_DIR) / "configs/sessions/figure1.json");
     for (auto _ : state) {
         Canvas canvas(session.canvas);
         SessionRunner runner(session, canvas);
@@ -35,11 +36,14 @@ void BM_Figure1Wire(benchmark::State& state) {
             const ChangeSet& c = canvas.step();
             const auto t0 = std::chrono::steady_clock::now();
             encodeDelta(builder.build(canvas, c, 1), bytes);
-            encodeSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            encodeSeconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             total += double(bytes.size());
             {
                 std::vector<uint8_t> z(ZSTD_compressBound(bytes.size()));
-                zsum += double(bytes.size() > 64 ? ZSTD_compress(z.data(), z.size(), bytes.data(), bytes.size(), 1) : bytes.size());
+                zsum += double(bytes.size() > 64 ? ZSTD_compress(z.data(), z.size(), bytes.data(),
+                                                                 bytes.size(), 1)
+                                                 : bytes.size());
             }
             created += double(c.created.size());
             updated += double(c.updated.size());
@@ -67,7 +71,8 @@ std::vector<PrimitiveUpdate> paintingUpdates(size_t n) {
     uint32_t id = 1;
     for (size_t i = 0; i < n; ++i) {
         id += 1 + rng() % 6;
-        if (i % 64 == 0) id -= rng() % 4000; // the next tile
+        if (i % 64 == 0)
+            id -= rng() % 4000; // the next tile
         Primitive& p = out[i].state;
         p.id = id;
         p.x = float(rng() % 2800) + 0.37f;
@@ -77,7 +82,9 @@ std::vector<PrimitiveUpdate> paintingUpdates(size_t n) {
         p.shape = 0.5f;
         p.rgba = uint32_t(rng());
         const uint32_t r = rng() % 10;
-        out[i].mask = uint8_t(r < 5 ? kFieldColour : r < 8 ? kFieldAngle : kFieldColour | kFieldSize | kFieldAngle);
+        out[i].mask = uint8_t(r < 5   ? kFieldColour
+                              : r < 8 ? kFieldAngle
+                                      : kFieldColour | kFieldSize | kFieldAngle);
     }
     return out;
 }
@@ -105,7 +112,8 @@ void BM_DeltaDecode(benchmark::State& state) {
     DeltaFrame frame;
     std::string error;
     for (auto _ : state) {
-        if (!decodeDelta(bytes, frame, error)) state.SkipWithError(error.c_str());
+        if (!decodeDelta(bytes, frame, error))
+            state.SkipWithError(error.c_str());
         benchmark::DoNotOptimize(frame.updated.data());
     }
     state.SetItemsProcessed(state.iterations() * state.range(0));
@@ -124,7 +132,8 @@ void BM_LateJoin(benchmark::State& state) {
         snapshotBytes = bytes.size();
         Snapshot s;
         std::string error;
-        if (!decodeSnapshot(bytes, s, error)) state.SkipWithError(error.c_str());
+        if (!decodeSnapshot(bytes, s, error))
+            state.SkipWithError(error.c_str());
         Replica replica;
         replica.load(std::move(s));
         std::vector<std::unique_ptr<GpuLayer>> gpu;

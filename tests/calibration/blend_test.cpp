@@ -10,7 +10,10 @@ using namespace npr::calib;
 namespace {
 
 // The synthetic fixture's table: 2800x2100, four 1600x1200 projectors overlapping 400/300 px.
-std::vector<CanvasRect> table() { return {{0, 0, 1600, 1200}, {1200, 0, 1600, 1200}, {0, 900, 1600, 1200}, {1200, 900, 1600, 1200}}; }
+std::vector<CanvasRect> table() {
+    return {
+        {0, 0, 1600, 1200}, {1200, 0, 1600, 1200}, {0, 900, 1600, 1200}, {1200, 900, 1600, 1200}};
+}
 
 } // namespace
 
@@ -19,7 +22,8 @@ TEST(Bourke, EndsMiddleAndSymmetry) {
         EXPECT_DOUBLE_EQ(bourke(0, 0.5, p), 0);
         EXPECT_DOUBLE_EQ(bourke(1, 0.5, p), 1);
         EXPECT_DOUBLE_EQ(bourke(0.5, 0.5, p), 0.5);
-        for (double t = 0; t <= 1; t += 0.05) EXPECT_NEAR(bourke(t, 0.5, p) + bourke(1 - t, 0.5, p), 1, 1e-12) << t;
+        for (double t = 0; t <= 1; t += 0.05)
+            EXPECT_NEAR(bourke(t, 0.5, p) + bourke(1 - t, 0.5, p), 1, 1e-12) << t;
     }
     EXPECT_DOUBLE_EQ(bourke(0.5, 0.3, 2), 0.3);
     EXPECT_NEAR(bourke(0.25, 0.5, 2), 0.125, 1e-12); // a (2t)^p
@@ -35,7 +39,8 @@ TEST(BlendLayout, WeightsSumToOneEverywhereIncludingTheFourProjectorCentre) {
         for (double y = 0.5; y < 2100; y += 37)
             for (double x = 0.5; x < 2800; x += 41) {
                 double sum = 0;
-                for (size_t t = 0; t < 4; ++t) sum += layout.weight(t, x, y);
+                for (size_t t = 0; t < 4; ++t)
+                    sum += layout.weight(t, x, y);
                 ASSERT_NEAR(sum, 1.0, 1e-12) << "a " << a << " at " << x << "," << y;
             }
         // In the centre the four share; at the middle of the overlap, one pair shares half each.
@@ -46,13 +51,17 @@ TEST(BlendLayout, WeightsSumToOneEverywhereIncludingTheFourProjectorCentre) {
 
 TEST(BlendLayout, IrregularWallStillNormalised) {
     // Three projectors, one across the bottom of two (not a grid), plus a lone one to the side.
-    const BlendLayout layout({{0, 0, 1000, 800}, {900, 0, 1000, 800}, {300, 700, 1200, 600}, {2500, 0, 400, 400}}, {});
+    const BlendLayout layout(
+        {{0, 0, 1000, 800}, {900, 0, 1000, 800}, {300, 700, 1200, 600}, {2500, 0, 400, 400}}, {});
     for (double y = 0.5; y < 1300; y += 13)
         for (double x = 0.5; x < 2900; x += 17) {
             double sum = 0;
-            for (size_t t = 0; t < 4; ++t) sum += layout.weight(t, x, y);
-            if (layout.coverage(x, y) > 0) ASSERT_NEAR(sum, 1.0, 1e-12) << x << "," << y;
-            else ASSERT_EQ(sum, 0);
+            for (size_t t = 0; t < 4; ++t)
+                sum += layout.weight(t, x, y);
+            if (layout.coverage(x, y) > 0)
+                ASSERT_NEAR(sum, 1.0, 1e-12) << x << "," << y;
+            else
+                ASSERT_EQ(sum, 0);
         }
     EXPECT_EQ(layout.weight(3, 2600, 200), 1.0); // no neighbours: no ramp
 }
@@ -92,10 +101,12 @@ TEST(BlendLayout, MapsFollowTheWarp) {
     const TileWarp half = TileWarp::homography(Homography::scaleOffset(0.5, 1, 0, 0));
     const Map a = layout.alphaMap(0, half, 64, 48);
     for (int j = 0; j < 36; ++j)
-        for (int i = 0; i < 64; ++i) ASSERT_FLOAT_EQ(a.at(i, j), 1.0f) << i << "," << j;
+        for (int i = 0; i < 64; ++i)
+            ASSERT_FLOAT_EQ(a.at(i, j), 1.0f) << i << "," << j;
     EXPECT_LT(a.at(10, 47), 0.1f);
     // One that reaches past the region: those texels are dark.
-    const Map b = layout.alphaMap(0, TileWarp::homography(Homography::scaleOffset(2, 1, 0, 0)), 64, 48);
+    const Map b =
+        layout.alphaMap(0, TileWarp::homography(Homography::scaleOffset(2, 1, 0, 0)), 64, 48);
     EXPECT_EQ(b.at(63, 10), 0.0f);
     EXPECT_EQ(b.at(10, 10), 1.0f);
 }

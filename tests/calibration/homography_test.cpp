@@ -32,7 +32,8 @@ std::vector<Correspondence> grid(const Homography& h, int n, double noise, uint6
 double worst(const Homography& a, const Homography& b) {
     double w = 0;
     for (double y = 0; y <= 1050; y += 75)
-        for (double x = 0; x <= 1400; x += 100) w = std::max(w, glm::length(a.apply({x, y}) - b.apply({x, y})));
+        for (double x = 0; x <= 1400; x += 100)
+            w = std::max(w, glm::length(a.apply({x, y}) - b.apply({x, y})));
     return w;
 }
 
@@ -63,7 +64,8 @@ TEST(Homography, RansacIgnoresOutliers) {
     auto points = grid(truth(), 10, 0.3, 3);
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(0, 1500);
-    for (size_t i = 0; i < points.size(); i += 3) points[i].to = {u(rng), u(rng)}; // a third are wrong
+    for (size_t i = 0; i < points.size(); i += 3)
+        points[i].to = {u(rng), u(rng)};                     // a third are wrong
     EXPECT_GT(worst(fitHomographyDlt(points), truth()), 20); // least squares is dragged away
     const HomographyFit fit = fitHomographyRansac(points);
     EXPECT_LT(worst(fit.h, truth()), 0.6);
@@ -74,13 +76,16 @@ TEST(Homography, RansacIgnoresOutliers) {
 
 TEST(Homography, DegeneratePointsAreRefused) {
     std::vector<Correspondence> line;
-    for (int i = 0; i < 6; ++i) line.push_back({{i * 10.0, i * 5.0}, {i * 3.0, i * 7.0 + 1}});
+    for (int i = 0; i < 6; ++i)
+        line.push_back({{i * 10.0, i * 5.0}, {i * 3.0, i * 7.0 + 1}});
     EXPECT_THROW(fitHomographyDlt(line), DegenerateError);
     EXPECT_THROW(fitHomographyRansac(line), DegenerateError);
-    const std::vector<Correspondence> three = {{{0, 0}, {0, 0}}, {{1, 0}, {1, 0}}, {{0, 1}, {0, 1}}};
+    const std::vector<Correspondence> three = {
+        {{0, 0}, {0, 0}}, {{1, 0}, {1, 0}}, {{0, 1}, {0, 1}}};
     EXPECT_THROW(fitHomographyDlt(three), DegenerateError);
     // Three of four on a line: no unique map.
-    const std::vector<Correspondence> bent = {{{0, 0}, {0, 0}}, {{1, 0}, {1, 0}}, {{2, 0}, {2, 0}}, {{0, 1}, {0, 1}}};
+    const std::vector<Correspondence> bent = {
+        {{0, 0}, {0, 0}}, {{1, 0}, {1, 0}}, {{2, 0}, {2, 0}}, {{0, 1}, {0, 1}}};
     try {
         fitHomographyDlt(bent);
         FAIL() << "three collinear points of four gave a homography";

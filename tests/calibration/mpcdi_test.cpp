@@ -1,10 +1,10 @@
 // MPCDI and PFM against real files from other tools and against our own writes.
-#include "core/error.h"
-#include "image/image_io.h"
 #include "calibration/mpcdi.h"
 #include "calibration/pfm.h"
 #include "calibration/response.h"
 #include "calibration/zip_archive.h"
+#include "core/error.h"
+#include "image/image_io.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -18,7 +18,8 @@ using namespace npr::calib;
 
 namespace {
 
-const std::filesystem::path kFixtures = std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/fixtures/calibration";
+const std::filesystem::path kFixtures =
+    std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/fixtures/calibration";
 std::filesystem::path scratch(const std::string& name) {
     const auto dir = std::filesystem::path(NPR_TEST_OUT) / "calibration";
     std::filesystem::create_directories(dir);
@@ -65,16 +66,24 @@ TEST(Pfm, ByteOrderFromTheScaleAndClearErrors) {
         for (int x = 0; x < 3; ++x) {
             uint32_t u;
             std::memcpy(&u, &m.values[size_t(row * 3 + x)], 4);
-            for (int b = 3; b >= 0; --b) big.push_back(uint8_t(u >> (8 * b)));
+            for (int b = 3; b >= 0; --b)
+                big.push_back(uint8_t(u >> (8 * b)));
         }
     EXPECT_EQ(readPfm(big, "big.pfm").values, m.values);
     auto truncated = little;
     truncated.resize(truncated.size() - 5);
-    EXPECT_NE(errorOf([&] { readPfm(truncated, "short.pfm"); }).find("short.pfm: PFM truncated"), std::string::npos);
+    EXPECT_NE(errorOf([&] { readPfm(truncated, "short.pfm"); }).find("short.pfm: PFM truncated"),
+              std::string::npos);
     const std::string text = "P6\n3 2\n255\n";
-    EXPECT_NE(errorOf([&] { readPfm(std::vector<uint8_t>(text.begin(), text.end()), "p6.pfm"); }).find("not a PFM"), std::string::npos);
+    EXPECT_NE(errorOf([&] {
+                  readPfm(std::vector<uint8_t>(text.begin(), text.end()), "p6.pfm");
+              }).find("not a PFM"),
+              std::string::npos);
     const std::string zero = "PF\n0 2\n-1\n";
-    EXPECT_NE(errorOf([&] { readPfm(std::vector<uint8_t>(zero.begin(), zero.end()), "z.pfm"); }).find("width"), std::string::npos);
+    EXPECT_NE(errorOf([&] {
+                  readPfm(std::vector<uint8_t>(zero.begin(), zero.end()), "z.pfm");
+              }).find("width"),
+              std::string::npos);
 }
 
 TEST(Mpcdi, SyntheticTableReadsStrictWithTheDocumentedValues) {
@@ -96,7 +105,8 @@ TEST(Mpcdi, SyntheticTableReadsStrictWithTheDocumentedValues) {
     ASSERT_TRUE(fs && fs->warp && fs->alpha && fs->beta);
     EXPECT_EQ(fs->warp->map.width, 17);
     EXPECT_EQ(fs->warp->map.height, 13);
-    // Identity: file row k holds v = k / 12 bottom to top, so the top row (read first here) is v = 1.
+    // Identity: file row k holds v = k / 12 bottom to top, so the top row (read first here) is v
+    // = 1.
     EXPECT_NEAR(fs->warp->map.at(4, 0, 0), 4.0 / 16, 1e-6);
     EXPECT_NEAR(fs->warp->map.at(4, 0, 1), 1.0, 1e-6);
     EXPECT_NEAR(fs->warp->map.at(4, 12, 1), 0.0, 1e-6);
@@ -126,7 +136,8 @@ TEST(Mpcdi, SgctFileIsRefusedStrictAndReadLenient) {
     EXPECT_EQ(d.xmlMember, "mpcdi1_.xml");
     EXPECT_EQ(d.profile, "3d");
     const auto has = [&](const std::string& what) {
-        return std::any_of(d.violations.begin(), d.violations.end(), [&](const std::string& v) { return v.find(what) != std::string::npos; });
+        return std::any_of(d.violations.begin(), d.violations.end(),
+                           [&](const std::string& v) { return v.find(what) != std::string::npos; });
     };
     EXPECT_TRUE(has("mpcdi.xml"));
     EXPECT_TRUE(has("color level \"TBD\""));
@@ -172,8 +183,10 @@ TEST(Mpcdi, OurWritesRoundTripUnchanged) {
             }
         }
         ASSERT_EQ(fa.alpha->values.size(), fb.alpha->values.size());
-        for (size_t k = 0; k < fa.alpha->values.size(); ++k) ASSERT_NEAR(fa.alpha->values[k], fb.alpha->values[k], 1e-5) << k;
-        for (size_t k = 0; k < fa.beta->values.size(); ++k) ASSERT_NEAR(fa.beta->values[k], fb.beta->values[k], 1e-7);
+        for (size_t k = 0; k < fa.alpha->values.size(); ++k)
+            ASSERT_NEAR(fa.alpha->values[k], fb.alpha->values[k], 1e-5) << k;
+        for (size_t k = 0; k < fa.beta->values.size(); ++k)
+            ASSERT_NEAR(fa.beta->values[k], fb.beta->values[k], 1e-7);
         EXPECT_EQ(fa.alpha->bitDepth, fb.alpha->bitDepth);
     }
 }
@@ -195,8 +208,10 @@ TEST(Mpcdi, ThreeDimensionalProfilesRoundTrip) {
         MpcdiDocument p = d;
         p.profile = profile;
         if (std::string(profile) != "3d") {
-            p.buffers[0].regions[0].coordinateFrame = {{"posx", 1}, {"posy", 2}, {"posz", 3}, {"yawx", 0.5}, {"yawy", 0}, {"yawz", 0},
-                                                       {"pitchx", 0}, {"pitchy", 1}, {"pitchz", 0}, {"rollx", 0}, {"rolly", 0}, {"rollz", 1}};
+            p.buffers[0].regions[0].coordinateFrame = {{"posx", 1},   {"posy", 2},   {"posz", 3},
+                                                       {"yawx", 0.5}, {"yawy", 0},   {"yawz", 0},
+                                                       {"pitchx", 0}, {"pitchy", 1}, {"pitchz", 0},
+                                                       {"rollx", 0},  {"rolly", 0},  {"rollz", 1}};
             MpcdiWarp distortion;
             distortion.path = "surface1_distortion.pfm";
             distortion.map.width = 3, distortion.map.height = 2, distortion.map.channels = 3;
@@ -230,13 +245,18 @@ TEST(Mpcdi, ThreeDimensionalProfilesRoundTrip) {
 }
 
 TEST(Mpcdi, BadFilesGiveClearErrors) {
-    const std::string notZip = errorOf([&] { readMpcdi(kFixtures / "tide_configuration_2x2.json"); });
-    EXPECT_NE(notZip.find("tide_configuration_2x2.json: not a zip archive"), std::string::npos) << notZip;
+    const std::string notZip =
+        errorOf([&] { readMpcdi(kFixtures / "tide_configuration_2x2.json"); });
+    EXPECT_NE(notZip.find("tide_configuration_2x2.json: not a zip archive"), std::string::npos)
+        << notZip;
 
     ZipWriter noXml;
     noXml.add("readme.txt", {'h', 'i'});
     noXml.write(scratch("no-xml.mpcdi"));
-    EXPECT_NE(errorOf([&] { readMpcdi(scratch("no-xml.mpcdi")); }).find("without mpcdi.xml: not an MPCDI file"), std::string::npos);
+    EXPECT_NE(errorOf([&] {
+                  readMpcdi(scratch("no-xml.mpcdi"));
+              }).find("without mpcdi.xml: not an MPCDI file"),
+              std::string::npos);
 
     // A good document whose warp is cut short, and one whose alpha map is the wrong shape.
     const MpcdiDocument good = readMpcdi(kFixtures / "synthetic_2x2_tabletop.mpcdi");
@@ -245,19 +265,25 @@ TEST(Mpcdi, BadFilesGiveClearErrors) {
         ZipWriter w;
         for (const auto& name : zip.names()) {
             auto bytes = zip.read(name);
-            if (name == "proj_r0c1_warp.pfm") bytes.resize(bytes.size() / 2);
+            if (name == "proj_r0c1_warp.pfm")
+                bytes.resize(bytes.size() / 2);
             w.add(name, std::move(bytes));
         }
         w.write(scratch("truncated.mpcdi"));
     }
     const std::string truncated = errorOf([&] { readMpcdi(scratch("truncated.mpcdi")); });
-    EXPECT_NE(truncated.find("truncated.mpcdi:proj_r0c1_warp.pfm: PFM truncated"), std::string::npos) << truncated;
+    EXPECT_NE(truncated.find("truncated.mpcdi:proj_r0c1_warp.pfm: PFM truncated"),
+              std::string::npos)
+        << truncated;
     MpcdiDocument wrong = good;
     wrong.filesets[2].alpha->width = 100, wrong.filesets[2].alpha->height = 20;
     wrong.filesets[2].alpha->values.assign(2000, 1.0f);
     writeMpcdi(scratch("wrong-size.mpcdi"), wrong);
     const std::string size = errorOf([&] { readMpcdi(scratch("wrong-size.mpcdi")); });
-    EXPECT_NE(size.find("alpha map \"proj_r1c0_alpha.png\" is 100x20, which does not fit region \"proj_r1c0\" of 1600x1200"), std::string::npos) << size;
+    EXPECT_NE(size.find("alpha map \"proj_r1c0_alpha.png\" is 100x20, which does not fit region "
+                        "\"proj_r1c0\" of 1600x1200"),
+              std::string::npos)
+        << size;
 
     MpcdiDocument flat = good;
     flat.filesets[3].warp->map.channels = 1;
@@ -265,13 +291,17 @@ TEST(Mpcdi, BadFilesGiveClearErrors) {
     writeMpcdi(scratch("one-channel-warp.mpcdi"), flat);
     MpcdiReadOptions lenient;
     lenient.strict = false;
-    const std::string channels = errorOf([&] { readMpcdi(scratch("one-channel-warp.mpcdi"), lenient); });
-    EXPECT_NE(channels.find("one-channel-warp.mpcdi:proj_r1c1_warp.pfm: a warp has three channels (PF); this one has one (Pf)"), std::string::npos)
+    const std::string channels =
+        errorOf([&] { readMpcdi(scratch("one-channel-warp.mpcdi"), lenient); });
+    EXPECT_NE(channels.find("one-channel-warp.mpcdi:proj_r1c1_warp.pfm: a warp has three channels "
+                            "(PF); this one has one (Pf)"),
+              std::string::npos)
         << channels;
 
     const std::string xml = "<MPCDI profile='4d' geometry='9' version='3'><display/></MPCDI>";
     const std::string many = errorOf([&] {
-        MpcdiDocument x = parseMpcdiXml(std::span(reinterpret_cast<const uint8_t*>(xml.data()), xml.size()), "x.xml", true);
+        MpcdiDocument x = parseMpcdiXml(
+            std::span(reinterpret_cast<const uint8_t*>(xml.data()), xml.size()), "x.xml", true);
         throwIfProblems("x.xml", x.violations);
     });
     EXPECT_NE(many.find("profile \"4d\""), std::string::npos) << many;
@@ -282,13 +312,20 @@ TEST(Mpcdi, BadFilesGiveClearErrors) {
 
 TEST(Response, GammaAndTablesInvert) {
     const Response g = Response::gamma(2.2);
-    for (double s = 0; s <= 1; s += 0.1) EXPECT_NEAR(g.encode(g.decode(s, 0), 0), s, 1e-12);
-    const Response t = Response::table({std::vector<double>{0.01, 0.1, 0.3, 0.6, 1.0}, {0, 0.2, 0.4, 0.7, 1.0}, {0, 0.25, 0.5, 0.75, 1}}, "lut");
+    for (double s = 0; s <= 1; s += 0.1)
+        EXPECT_NEAR(g.encode(g.decode(s, 0), 0), s, 1e-12);
+    const Response t = Response::table({std::vector<double>{0.01, 0.1, 0.3, 0.6, 1.0},
+                                        {0, 0.2, 0.4, 0.7, 1.0},
+                                        {0, 0.25, 0.5, 0.75, 1}},
+                                       "lut");
     EXPECT_DOUBLE_EQ(t.decode(0, 0), 0); // black is beta's job: the table starts at 0
     EXPECT_NEAR(t.decode(0.5, 2), 0.5, 1e-12);
     for (double l = 0; l <= 1; l += 0.05)
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(t.decode(t.encode(l, c), c), l, 1e-9);
-    const std::string bad = errorOf([] { Response::table({std::vector<double>{0, 0.5, 0.4}, {0}, {0, 1}}, "bad.json"); });
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(t.decode(t.encode(l, c), c), l, 1e-9);
+    const std::string bad = errorOf([] {
+        Response::table({std::vector<double>{0, 0.5, 0.4}, {0}, {0, 1}}, "bad.json");
+    });
     EXPECT_NE(bad.find("bad.json: 2 problem"), std::string::npos) << bad;
     EXPECT_NE(bad.find("red: light must increase"), std::string::npos);
 }

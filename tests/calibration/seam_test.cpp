@@ -3,13 +3,13 @@
 // blended projectors.
 #include "app/render_canvas.h"
 #include "calibration/projection.h"
+#include "calibration/wall_calibration.h"
 #include "render/headless_egl.h"
 #include "render/pattern_renderer.h"
 #include "render/renderer.h"
 #include "render/warp_blend_pass.h"
 #include "session/session_runner.h"
 #include "tile_calibration.h"
-#include "calibration/wall_calibration.h"
 
 #include <gtest/gtest.h>
 
@@ -62,8 +62,10 @@ std::vector<Image> gpuWhite(const WallCalibration& cal, const WallConfig& wall) 
         WarpBlendPass pass;
         pass.set(toPass(t));
         pass.begin(t.outputWidth, t.outputHeight);
-        patterns.draw({PatternKind::White, 255}, RenderView{float(t.rect.x), float(t.rect.y), float(t.rect.width), float(t.rect.height)},
-                      float(wall.canvasWidth), float(wall.canvasHeight), t.outputWidth, t.outputHeight);
+        patterns.draw(
+            {PatternKind::White, 255},
+            RenderView{float(t.rect.x), float(t.rect.y), float(t.rect.width), float(t.rect.height)},
+            float(wall.canvasWidth), float(wall.canvasHeight), t.outputWidth, t.outputHeight);
         pass.apply(t.outputWidth, t.outputHeight);
         out.push_back(Renderer().readPixels(t.outputWidth, t.outputHeight));
     }
@@ -76,13 +78,15 @@ TEST(CalibrationPass, GpuMatchesTheCpuTwin) {
     h.m = {0.96, 0.03, 0.01, -0.02, 0.97, 0.02, 0.04, -0.03, 1};
     WarpMesh mesh = TileWarp::homography(h).toMesh(9, 7);
     mesh.interpolation = Interpolation::Cubic;
-    const WallCalibration cal = layoutCalibration(wall, {{0, TileWarp::homography(h)}, {1, TileWarp::fromMesh(mesh)}});
+    const WallCalibration cal =
+        layoutCalibration(wall, {{0, TileWarp::homography(h)}, {1, TileWarp::fromMesh(mesh)}});
     // Smooth content, so the two samplers' small differences stay small.
     Image content;
     content.width = 480, content.height = 360, content.channels = 4;
     for (int y = 0; y < 360; ++y)
         for (int x = 0; x < 480; ++x)
-            content.pixels.insert(content.pixels.end(), {float(x) / 479, float(y) / 359, 0.5f + 0.4f * std::sin(x * 0.02f), 1});
+            content.pixels.insert(content.pixels.end(), {float(x) / 479, float(y) / 359,
+                                                         0.5f + 0.4f * std::sin(x * 0.02f), 1});
     for (int tile : {0, 1, 3}) {
         const TileCalibration& t = cal.tiles[size_t(tile)];
         HeadlessEgl context(t.outputWidth, t.outputHeight);
@@ -98,11 +102,13 @@ TEST(CalibrationPass, GpuMatchesTheCpuTwin) {
         for (int y = 0; y < gpu.height; ++y)
             for (int x = 0; x < gpu.width; ++x)
                 for (int c = 0; c < 3; ++c) {
-                    const double d = std::abs(gpu.row(y)[size_t(x) * 4 + size_t(c)] - cpu.row(y)[size_t(x) * 3 + size_t(c)]);
+                    const double d = std::abs(gpu.row(y)[size_t(x) * 4 + size_t(c)] -
+                                              cpu.row(y)[size_t(x) * 3 + size_t(c)]);
                     worst = std::max(worst, d), sum += d;
                 }
         const double mean = sum / (double(gpu.width) * gpu.height * 3);
-        std::printf("tile %d: GPU vs CPU pass mean %.3f, worst %.2f of 255\n", tile, mean * 255, worst * 255);
+        std::printf("tile %d: GPU vs CPU pass mean %.3f, worst %.2f of 255\n", tile, mean * 255,
+                    worst * 255);
         EXPECT_LT(mean * 255, 0.6) << "tile " << tile;
         // Region edges (a texel in or out) may differ by a step; nothing else by more than 2.
         EXPECT_LT(worst * 255, 60) << "tile " << tile;
@@ -119,15 +125,21 @@ TEST(Seams, WhiteIsUniformOnTheSimulatedTable) {
         if (warped) {
             // Each projector keystoned a little differently; its framebuffer reaches past its
             // rectangle, so the region is covered and the edge falls inside the picture.
-            const double k[4][3] = {{0.02, -0.015, 0.01}, {-0.015, 0.02, -0.01}, {0.01, 0.02, 0.008}, {-0.02, -0.01, -0.008}};
+            const double k[4][3] = {{0.02, -0.015, 0.01},
+                                    {-0.015, 0.02, -0.01},
+                                    {0.01, 0.02, 0.008},
+                                    {-0.02, -0.01, -0.008}};
             for (int i = 0; i < 4; ++i) {
                 Homography h;
                 h.m = {1.1, k[i][2], -0.05, k[i][2], 1.1, -0.05, k[i][0], k[i][1], 1};
-                for (glm::dvec2 corner : {glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(0, 1), glm::dvec2(1, 1)}) {
-                    const glm::dvec2 r = h.apply(corner); // the framebuffer's corners lie outside the region
+                for (glm::dvec2 corner :
+                     {glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(0, 1), glm::dvec2(1, 1)}) {
+                    const glm::dvec2 r =
+                        h.apply(corner); // the framebuffer's corners lie outside the region
                     ASSERT_TRUE((r.x < 0 || r.x > 1) && (r.y < 0 || r.y > 1)) << i;
                 }
-                if (mode == 1) warps.push_back({i, TileWarp::homography(h)});
+                if (mode == 1)
+                    warps.push_back({i, TileWarp::homography(h)});
                 else {
                     WarpMesh mesh = TileWarp::homography(h).toMesh(26, 20);
                     mesh.interpolation = Interpolation::Cubic;
@@ -136,24 +148,30 @@ TEST(Seams, WhiteIsUniformOnTheSimulatedTable) {
             }
         }
         const WallCalibration cal = layoutCalibration(wall, warps);
-        const Image light = simulateProjection(cal, gpuWhite(cal, wall), wall.canvasWidth, wall.canvasHeight, {b, 1});
+        const Image light = simulateProjection(cal, gpuWhite(cal, wall), wall.canvasWidth,
+                                               wall.canvasHeight, {b, 1});
         // The target: one projector's white above the black of the most-covered point.
         const double target = (1 - b) + 4 * b;
         double mean = 0;
         const double worst = worstWhite(light, target, 2, mean);
-        std::printf("%s: white luminance mean %.5f of target, worst deviation %.3f%%\n", name, mean / target, worst * 100);
+        std::printf("%s: white luminance mean %.5f of target, worst deviation %.3f%%\n", name,
+                    mean / target, worst * 100);
         EXPECT_LT(worst, 0.01) << name;
     }
     // Without the blend the overlaps are twice as bright: the test can fail.
     WallConfig wall = wall2x2(1400, 1050, 800, 600, 0);
     WallCalibration unblended = layoutCalibration(wall);
-    for (auto& t : unblended.tiles) t.alpha.values.clear();
+    for (auto& t : unblended.tiles)
+        t.alpha.values.clear();
     double mean = 0;
-    EXPECT_GT(worstWhite(simulateProjection(unblended, gpuWhite(unblended, wall), 1400, 1050), 1.0, 2, mean), 0.9);
+    EXPECT_GT(worstWhite(simulateProjection(unblended, gpuWhite(unblended, wall), 1400, 1050), 1.0,
+                         2, mean),
+              0.9);
 }
 
 TEST(Seams, Figure1SurvivesFourBlendedProjectors) {
-    const Session s = loadSession(std::filesystem::path(NPR_SOURCE_DIR) / "configs/sessions/figure1.json");
+    const Session s =
+        loadSession(std::filesystem::path(NPR_SOURCE_DIR) / "configs/sessions/figure1.json");
     Canvas canvas(s.canvas);
     SessionRunner runner(s, canvas);
     for (uint64_t f = 0; !runner.finished(f); ++f) {
@@ -181,8 +199,10 @@ TEST(Seams, Figure1SurvivesFourBlendedProjectors) {
         WarpBlendPass pass;
         pass.set(toPass(t));
         pass.begin(t.outputWidth, t.outputHeight);
-        renderer.draw(scene.layers(), RenderView{float(t.rect.x), float(t.rect.y), float(t.rect.width), float(t.rect.height)},
-                      t.outputWidth, t.outputHeight, background);
+        renderer.draw(
+            scene.layers(),
+            RenderView{float(t.rect.x), float(t.rect.y), float(t.rect.width), float(t.rect.height)},
+            t.outputWidth, t.outputHeight, background);
         pass.apply(t.outputWidth, t.outputHeight);
         framebuffers.push_back(renderer.readPixels(t.outputWidth, t.outputHeight));
     }
@@ -193,8 +213,11 @@ TEST(Seams, Figure1SurvivesFourBlendedProjectors) {
     EXPECT_GE(db, 40.0);
     // And the test can tell: one projector a little too bright is far below.
     std::vector<Image> off = framebuffers;
-    for (float& v : off[3].pixels) v = std::min(1.0f, v * 1.08f);
-    EXPECT_LT(psnr(lightToSignal(simulateProjection(cal, off, W, H, {b, 1}), 4 * b, b, 2.2), reference), 40.0);
+    for (float& v : off[3].pixels)
+        v = std::min(1.0f, v * 1.08f);
+    EXPECT_LT(
+        psnr(lightToSignal(simulateProjection(cal, off, W, H, {b, 1}), 4 * b, b, 2.2), reference),
+        40.0);
 }
 
 } // namespace

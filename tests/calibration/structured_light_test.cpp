@@ -1,10 +1,10 @@
 // Structured light end to end with a simulated camera: four projectors, each with a known
 // keystone and barrel distortion, seen by a camera at an angle with vignetting, blur and
 // noise; the recovered projector-to-canvas maps must land within 0.5 px mean, 1.5 px max.
-#include "core/error.h"
-#include "simulated_camera.h"
 #include "calibration/structured_light.h"
 #include "calibration/wall_calibration.h"
+#include "core/error.h"
+#include "simulated_camera.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -16,13 +16,15 @@
 namespace npr::calib {
 namespace {
 
-constexpr int kCanvasW = 1400, kCanvasH = 1050, kProjW = 800, kProjH = 600, kCamW = 1280, kCamH = 960;
+constexpr int kCanvasW = 1400, kCanvasH = 1050, kProjW = 800, kProjH = 600, kCamW = 1280,
+              kCamH = 960;
 
 TEST(StructuredLight, PatternsDecodeExactlyWithoutACamera) {
     const PatternSequence s = PatternSequence::make(200, 120);
     EXPECT_EQ(s.count(), 2 + 2 * (5 + 4) + 16);
     std::vector<Image> shots;
-    for (int k = 0; k < s.count(); ++k) shots.push_back(s.light(k));
+    for (int k = 0; k < s.count(); ++k)
+        shots.push_back(s.light(k));
     const Decoded d = decodeCaptures(s, shots);
     EXPECT_EQ(d.valid, size_t(200 * 120));
     for (int y = 0; y < 120; y += 7)
@@ -54,9 +56,20 @@ TEST(StructuredLight, SimulatedCameraRecoversFourProjectors) {
         const Decoded decoded = decodeCaptures(seq, shots);
         const ProjectorMapping m = mapProjector(decoded, cameraToCanvas, kProjW, kProjH);
         double mean, worst, meanGlobal, worstGlobal;
-        table.compare(t, [&](int x, int y) { return m.mesh.sample({float(x) / kProjW, float(y) / kProjH}); }, 4, mean, worst);
-        table.compare(t, [&](int x, int y) { return m.global.apply({double(x), double(y)}); }, 4, meanGlobal, worstGlobal);
-        std::printf("projector %zu: %zu of %d camera pixels decode, %zu correspondences kept; error mean %.3f px, max %.3f px "
+        table.compare(
+            t,
+            [&](int x, int y) {
+                return m.mesh.sample({float(x) / kProjW, float(y) / kProjH});
+            },
+            4, mean, worst);
+        table.compare(
+            t,
+            [&](int x, int y) {
+                return m.global.apply({double(x), double(y)});
+            },
+            4, meanGlobal, worstGlobal);
+        std::printf("projector %zu: %zu of %d camera pixels decode, %zu correspondences kept; "
+                    "error mean %.3f px, max %.3f px "
                     "(a homography alone: max %.2f px)\n",
                     t, decoded.valid, kCamW * kCamH, m.inliers, mean, worst, worstGlobal);
         EXPECT_LE(mean, 0.5) << "projector " << t;
@@ -74,17 +87,20 @@ TEST(StructuredLight, SimulatedCameraRecoversFourProjectors) {
     for (int t = 0; t < 4; ++t) {
         TileConfig tile;
         tile.id = t, tile.region = "tile" + std::to_string(t);
-        tile.x = t % 2 ? 600 : 0, tile.y = t / 2 ? 450 : 0, tile.width = tile.outputWidth = kProjW, tile.height = tile.outputHeight = kProjH;
+        tile.x = t % 2 ? 600 : 0, tile.y = t / 2 ? 450 : 0, tile.width = tile.outputWidth = kProjW,
+        tile.height = tile.outputHeight = kProjH;
         wall.tiles.push_back(tile);
     }
     wall.calibration.present = true;
-    const auto file = std::filesystem::path(NPR_TEST_OUT) / "calibration" / "simulated-capture.mpcdi";
+    const auto file =
+        std::filesystem::path(NPR_TEST_OUT) / "calibration" / "simulated-capture.mpcdi";
     std::filesystem::create_directories(file.parent_path());
     writeMpcdi(file, toMpcdi(layoutCalibration(wall, recovered), wall));
     const WallCalibration back = fromMpcdi(readMpcdi(file), wall, file.string());
     ASSERT_EQ(back.tiles.size(), 4u);
     EXPECT_EQ(back.tiles[2].warp.kind, TileWarp::Kind::Mesh);
-    const glm::vec2 a = back.tiles[2].warp.map({0.3f, 0.6f}), b = recovered[2].second.map({0.3f, 0.6f});
+    const glm::vec2 a = back.tiles[2].warp.map({0.3f, 0.6f}),
+                    b = recovered[2].second.map({0.3f, 0.6f});
     EXPECT_LT(glm::length(a - b) * 800, 0.05f); // the file keeps the warp to a twentieth of a pixel
 }
 

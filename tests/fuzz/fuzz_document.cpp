@@ -12,7 +12,8 @@ namespace {
 std::filesystem::path folder() {
     static const std::filesystem::path dir = [] {
         spdlog::set_level(spdlog::level::off);
-        auto d = std::filesystem::temp_directory_path() / ("npr-fuzz-document-" + std::to_string(::getpid()));
+        auto d = std::filesystem::temp_directory_path() /
+                 ("npr-fuzz-document-" + std::to_string(::getpid()));
         npr::CanvasConfig c;
         c.width = 64;
         c.height = 48;

@@ -11,14 +11,17 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const std::filesystem::path dir = [] {
         spdlog::set_level(spdlog::level::off);
-        const auto d = std::filesystem::temp_directory_path() / ("npr-fuzz-journal-" + std::to_string(::getpid()));
+        const auto d = std::filesystem::temp_directory_path() /
+                       ("npr-fuzz-journal-" + std::to_string(::getpid()));
         std::filesystem::create_directories(d / "checkpoint-0");
-        std::ofstream(d / "checkpoint-0/canvas.json") << R"({"canvas": {"width": 64, "height": 48, "bufferScale": 0.5, "seed": 1}, "frame": 0})";
+        std::ofstream(d / "checkpoint-0/canvas.json")
+            << R"({"canvas": {"width": 64, "height": 48, "bufferScale": 0.5, "seed": 1}, "frame": 0})";
         std::ofstream(d / "checkpoint-0/contacts.json") << "{}";
         std::ofstream(d / "checkpoint-0/COMPLETE") << "0";
         return d;
     }();
-    std::ofstream(dir / "events-0.jsonl", std::ios::trunc | std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    std::ofstream(dir / "events-0.jsonl", std::ios::trunc | std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     try {
         const npr::Resumed r = npr::resumeJournal(dir);
         (void)r.canvas->stateHash();

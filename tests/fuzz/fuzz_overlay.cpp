@@ -8,12 +8,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     npr::Overlay overlay, again;
     std::string error;
     if (!npr::decodeOverlay(std::span(data, size), overlay, error)) {
-        if (error.empty()) std::abort();
+        if (error.empty())
+            std::abort();
         return 0;
     }
     std::vector<uint8_t> bytes;
     npr::encodeOverlay(overlay, bytes);
-    if (bytes.size() != size || !std::equal(bytes.begin(), bytes.end(), data)) std::abort();
-    if (!npr::decodeOverlay(bytes, again, error) || !(again == overlay)) std::abort();
+    if (bytes.size() != size || !std::equal(bytes.begin(), bytes.end(), data))
+        std::abort();
+    if (!npr::decodeOverlay(bytes, again, error) || !(again == overlay))
+        std::abort();
     return 0;
 }

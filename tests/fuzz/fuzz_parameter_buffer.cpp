@@ -8,7 +8,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::string error;
     if (npr::ParameterBuffer::deserialize({data, size}, p, error)) {
         npr::ParameterBuffer q;
-        if (!npr::ParameterBuffer::deserialize(p.serialize(), q, error) || !(q == p)) std::abort();
+        if (!npr::ParameterBuffer::deserialize(p.serialize(), q, error) || !(q == p))
+            std::abort();
     }
     return 0;
 }

@@ -4,7 +4,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
-        const npr::Session s = npr::parseSession(std::string(reinterpret_cast<const char*>(data), size), "fuzz/session.json");
+        const npr::Session s = npr::parseSession(
+            std::string(reinterpret_cast<const char*>(data), size), "fuzz/session.json");
         (void)s;
     } catch (const npr::InputError&) {
     }

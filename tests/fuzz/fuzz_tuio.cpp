@@ -5,10 +5,12 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using namespace npr::input;
-    static auto receiver = std::make_unique<TuioReceiver>(0); // any free port; nothing is sent to it
+    static auto receiver =
+        std::make_unique<TuioReceiver>(0); // any free port; nothing is sent to it
     receiver->dispatch(std::span(data, size), [](const TouchFrame& f) {
         for (const TouchContact& c : f.contacts)
-            if (!(c.nx >= 0 && c.nx <= 1 && c.ny >= 0 && c.ny <= 1)) std::abort();
+            if (!(c.nx >= 0 && c.nx <= 1 && c.ny >= 0 && c.ny <= 1))
+                std::abort();
     });
     return 0;
 }

@@ -9,12 +9,16 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const std::filesystem::path file =
-        std::filesystem::temp_directory_path() / ("npr-fuzz-wall-" + std::to_string(::getpid()) + ".json");
-    std::ofstream(file, std::ios::trunc | std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+        std::filesystem::temp_directory_path() /
+        ("npr-fuzz-wall-" + std::to_string(::getpid()) + ".json");
+    std::ofstream(file, std::ios::trunc | std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     try {
         const npr::WallConfig c = npr::loadWallConfig(file);
         for (const auto& t : c.tiles)
-            if (t.width <= 0 || t.height <= 0 || t.x + t.width > c.canvasWidth || t.y + t.height > c.canvasHeight) std::abort();
+            if (t.width <= 0 || t.height <= 0 || t.x + t.width > c.canvasWidth ||
+                t.y + t.height > c.canvasHeight)
+                std::abort();
     } catch (const npr::InputError&) {
     }
     try {

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
         const std::filesystem::path p(argv[i]);
         if (std::filesystem::is_directory(p)) {
             for (const auto& e : std::filesystem::directory_iterator(p))
-                if (e.is_regular_file()) run(e.path());
+                if (e.is_regular_file())
+                    run(e.path());
         } else {
             run(p);
         }

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <cstdio>
 #include <set>
 #include <sstream>
 
@@ -18,18 +18,22 @@ using namespace npr::input;
 namespace fs = std::filesystem;
 
 const fs::path kDir = fs::path(NPR_SOURCE_DIR) / "tests/data/fixtures/hid";
-const char* const kDevices[] = {"3m_0596_0506", "egalax_0eef_790a", "elo_04e7_0080", "ilitek_222a_001c"};
+const char* const kDevices[] = {"3m_0596_0506", "egalax_0eef_790a", "elo_04e7_0080",
+                                "ilitek_222a_001c"};
 
 std::vector<std::string> lines(const fs::path& file) {
     std::ifstream in(file);
     std::vector<std::string> out;
-    for (std::string l; std::getline(in, l);) out.push_back(l);
+    for (std::string l; std::getline(in, l);)
+        out.push_back(l);
     return out;
 }
 
-const HidField* firstField(const HidDescriptor& d, ReportType type, uint8_t id, const std::string& name) {
+const HidField* firstField(const HidDescriptor& d, ReportType type, uint8_t id,
+                           const std::string& name) {
     for (const HidField& f : d.fields)
-        if (f.type == type && f.reportId == id && usageName(f.usage) == name) return &f;
+        if (f.type == type && f.reportId == id && usageName(f.usage) == name)
+            return &f;
     return nullptr;
 }
 
@@ -50,10 +54,13 @@ TEST_P(Fixture, DescriptorMatchesTheIndependentSummary) {
         int reportId = 0;
         unsigned bytes = 0;
         const size_t colon = l.find("): ");
-        if (std::sscanf(l.c_str(), "#   %15s report id %d (app", kind, &reportId) == 2 && colon != std::string::npos &&
+        if (std::sscanf(l.c_str(), "#   %15s report id %d (app", kind, &reportId) == 2 &&
+            colon != std::string::npos &&
             std::sscanf(l.c_str() + colon + 3, "%u bytes", &bytes) == 1) {
             const std::string k = kind;
-            type = k == "Input" ? ReportType::Input : k == "Output" ? ReportType::Output : ReportType::Feature;
+            type = k == "Input"    ? ReportType::Input
+                   : k == "Output" ? ReportType::Output
+                                   : ReportType::Feature;
             id = reportId;
             const HidReport* r = d.report(type, uint8_t(id));
             ASSERT_NE(r, nullptr) << l;
@@ -62,13 +69,16 @@ TEST_P(Fixture, DescriptorMatchesTheIndependentSummary) {
             continue;
         }
         const size_t at = l.find(": bit offset ");
-        if (l.rfind("#      ", 0) != 0 || at == std::string::npos) continue;
+        if (l.rfind("#      ", 0) != 0 || at == std::string::npos)
+            continue;
         const std::string name = l.substr(7, at - 7);
         unsigned offset = 0, size = 0, unit = 0;
         long long lmin = 0, lmax = 0, pmin = 0, pmax = 0;
         int exponent = 0;
-        const int n = std::sscanf(l.c_str() + at + 2, "bit offset %u size %u logical %lld..%lld physical %lld..%lld unit 0x%x exp %d", &offset,
-                                  &size, &lmin, &lmax, &pmin, &pmax, &unit, &exponent);
+        const int n = std::sscanf(
+            l.c_str() + at + 2,
+            "bit offset %u size %u logical %lld..%lld physical %lld..%lld unit 0x%x exp %d",
+            &offset, &size, &lmin, &lmax, &pmin, &pmax, &unit, &exponent);
         ASSERT_GE(n, 4) << l;
         ASSERT_GE(id, 0);
         const HidField* f = firstField(d, type, uint8_t(id), name);
@@ -99,12 +109,15 @@ struct Decoded {
 Decoded parseDecoded(const std::string& line) {
     Decoded d;
     std::string text = line.substr(line.find("hid-tools:") + 10);
-    if (auto slash = text.find(" / "); slash != std::string::npos && text.find("ReportID") != std::string::npos) text = text.substr(slash + 3);
+    if (auto slash = text.find(" / ");
+        slash != std::string::npos && text.find("ReportID") != std::string::npos)
+        text = text.substr(slash + 3);
     std::stringstream in(text);
     std::map<std::string, int64_t> slot;
     for (std::string token; std::getline(in, token, '|');) {
         const auto colon = token.find(':');
-        if (colon == std::string::npos) continue;
+        if (colon == std::string::npos)
+            continue;
         std::string name = token.substr(0, colon);
         name.erase(0, name.find_first_not_of(' '));
         name.erase(name.find_last_not_of(' ') + 1);
@@ -113,10 +126,12 @@ Decoded parseDecoded(const std::string& line) {
             d.report[name] = value;
             continue;
         }
-        if (slot.count(name)) d.slots.push_back(slot), slot.clear();
+        if (slot.count(name))
+            d.slots.push_back(slot), slot.clear();
         slot[name] = value;
     }
-    if (!slot.empty()) d.slots.push_back(slot);
+    if (!slot.empty())
+        d.slots.push_back(slot);
     return d;
 }
 
@@ -134,7 +149,8 @@ TEST_P(Fixture, ReplayYieldsTheDecodedContacts) {
     // Field by field: every value hid-tools decoded.
     std::vector<Decoded> decoded;
     for (const std::string& l : lines(file))
-        if (l.find("decoded by hid-tools:") != std::string::npos) decoded.push_back(parseDecoded(l));
+        if (l.find("decoded by hid-tools:") != std::string::npos)
+            decoded.push_back(parseDecoded(l));
     ASSERT_EQ(decoded.size(), rec.events.size());
     RawReport r;
     std::string error;
@@ -157,10 +173,14 @@ TEST_P(Fixture, ReplayYieldsTheDecodedContacts) {
                 }
             };
             check("Tip Switch", c.tip), check("Contact Id", c.id), check("X", c.x), check("Y", c.y);
-            if (c.hasInRange) check("In Range", c.inRange);
-            if (c.hasConfidence) check("Confidence", c.confidence);
-            if (c.width >= 0) check("Width", c.width);
-            if (c.height >= 0) check("Height", c.height);
+            if (c.hasInRange)
+                check("In Range", c.inRange);
+            if (c.hasConfidence)
+                check("Confidence", c.confidence);
+            if (c.width >= 0)
+                check("Width", c.width);
+            if (c.height >= 0)
+                check("Height", c.height);
         }
     }
     // Frame by frame: the first Contact Count slots of a frame (across its reports) are its
@@ -170,14 +190,19 @@ TEST_P(Fixture, ReplayYieldsTheDecodedContacts) {
     int64_t remaining = 0;
     for (const Decoded& want : decoded) {
         const int64_t count = want.report.at("Contact Count");
-        if (remaining == 0) frames.emplace_back(), remaining = count;
+        if (remaining == 0)
+            frames.emplace_back(), remaining = count;
         for (const auto& s : want.slots) {
-            if (remaining == 0) break;
+            if (remaining == 0)
+                break;
             --remaining;
             const uint32_t id = uint32_t(s.at("Contact Id"));
             const bool tip = s.at("Tip Switch") != 0;
-            if (tip) frames.back().push_back({id, s.at("X"), s.at("Y"), down[id] ? "move" : "down"}), down[id] = true;
-            else if (down[id]) frames.back().push_back({id, s.at("X"), s.at("Y"), "up"}), down[id] = false;
+            if (tip)
+                frames.back().push_back({id, s.at("X"), s.at("Y"), down[id] ? "move" : "down"}),
+                    down[id] = true;
+            else if (down[id])
+                frames.back().push_back({id, s.at("X"), s.at("Y"), "up"}), down[id] = false;
         }
     }
     ASSERT_GE(frames.size(), 8u);
@@ -215,30 +240,31 @@ INSTANTIATE_TEST_SUITE_P(Devices, Fixture, ::testing::ValuesIn(kDevices));
 TEST(HidFixtures, TheirTraps) {
     const auto layoutOf = [](const char* name) {
         const fs::path file = kDir / (std::string(name) + ".txt");
-        const HidDescriptor d = parseHidDescriptor(readDescriptorFile(file.string()), file.string());
+        const HidDescriptor d =
+            parseHidDescriptor(readDescriptorFile(file.string()), file.string());
         return std::pair{d, findTouchLayout(d, file.string())};
     };
-    {   // 3M: six fingers a report; the Contact Id's logical maximum (1) is not a clamp.
+    { // 3M: six fingers a report; the Contact Id's logical maximum (1) is not a clamp.
         auto [d, t] = layoutOf("3m_0596_0506");
         EXPECT_EQ(t.slotsPerReport(), 6u);
         EXPECT_EQ(d.fields[size_t(t.reports[0].slots[0].contactId)].logicalMax, 1);
         EXPECT_LT(t.reports[0].scanTime, 0);
         EXPECT_GE(t.inputMode, 0);
     }
-    {   // eGalax: Contact Count first in the report, 32-bit Scan Time; the maximum is only a bound.
+    { // eGalax: Contact Count first in the report, 32-bit Scan Time; the maximum is only a bound.
         auto [d, t] = layoutOf("egalax_0eef_790a");
         EXPECT_EQ(d.fields[size_t(t.reports[0].contactCount)].bitOffset, 0u);
         EXPECT_EQ(d.fields[size_t(t.contactCountMaximum)].logicalMax, 255);
         EXPECT_EQ(t.scanTimeModulo, 2147483648ull);
     }
-    {   // Elo: no report ids; a 16-bit scan time in 100 us units.
+    { // Elo: no report ids; a 16-bit scan time in 100 us units.
         auto [d, t] = layoutOf("elo_04e7_0080");
         EXPECT_FALSE(d.usesReportIds);
         EXPECT_EQ(t.reports[0].id, 0);
         EXPECT_EQ(t.scanTimeModulo, 65536u);
         EXPECT_DOUBLE_EQ(t.scanTimePerSecond, 10000.0);
     }
-    {   // ILITEK: ten fingers a report, X and Y with the Null State flag.
+    { // ILITEK: ten fingers a report, X and Y with the Null State flag.
         auto [d, t] = layoutOf("ilitek_222a_001c");
         EXPECT_EQ(t.slotsPerReport(), 10u);
         EXPECT_TRUE(d.fields[size_t(t.reports[0].slots[0].x)].flags & kNullState);

@@ -20,12 +20,16 @@ struct Items {
     Items& item(int type, int tag, int64_t v, bool isSigned = false) {
         int size = 0;
         if (v != 0 || tag == 0x8 /* report id never empty */) {
-            if (isSigned ? (v >= -128 && v <= 127) : (v >= 0 && v <= 0xff)) size = 1;
-            else if (isSigned ? (v >= -32768 && v <= 32767) : (v >= 0 && v <= 0xffff)) size = 2;
-            else size = 4;
+            if (isSigned ? (v >= -128 && v <= 127) : (v >= 0 && v <= 0xff))
+                size = 1;
+            else if (isSigned ? (v >= -32768 && v <= 32767) : (v >= 0 && v <= 0xffff))
+                size = 2;
+            else
+                size = 4;
         }
         b.push_back(uint8_t(tag << 4 | type << 2 | (size == 4 ? 3 : size)));
-        for (int i = 0; i < size; ++i) b.push_back(uint8_t(uint64_t(v) >> (8 * i)));
+        for (int i = 0; i < size; ++i)
+            b.push_back(uint8_t(uint64_t(v) >> (8 * i)));
         return *this;
     }
     Items& page(int p) { return item(1, 0x0, p); }
@@ -47,7 +51,8 @@ struct Items {
 
 struct TouchOptions {
     int slots = 2;
-    bool fingerCollections = true, fingerUsage = true, contactCount = true, scanTime = false, confidence = false, nullState = false;
+    bool fingerCollections = true, fingerUsage = true, contactCount = true, scanTime = false,
+         confidence = false, nullState = false;
     int scanBits = 16;
 };
 
@@ -58,19 +63,30 @@ std::vector<uint8_t> touchScreen(const TouchOptions& o) {
     d.page(0x0d).use(0x04).collection(1).id(1);
     for (int s = 0; s < o.slots; ++s) {
         if (o.fingerCollections) {
-            if (o.fingerUsage) d.use(0x22);
+            if (o.fingerUsage)
+                d.use(0x22);
             d.collection(2);
         }
         d.page(0x0d).lmin(0).lmax(1).size(1).count(1).use(0x42).input();
-        if (o.confidence) d.use(0x47).input();
+        if (o.confidence)
+            d.use(0x47).input();
         d.count(o.confidence ? 6 : 7).input(0x03); // padding
         d.size(8).count(1).lmax(255).use(0x51).input();
-        d.page(0x01).size(16).lmax(1000).use(0x30).input(o.nullState ? 0x42 : 0x02).use(0x31).input(o.nullState ? 0x42 : 0x02);
-        if (o.fingerCollections) d.end();
+        d.page(0x01)
+            .size(16)
+            .lmax(1000)
+            .use(0x30)
+            .input(o.nullState ? 0x42 : 0x02)
+            .use(0x31)
+            .input(o.nullState ? 0x42 : 0x02);
+        if (o.fingerCollections)
+            d.end();
     }
     d.page(0x0d);
-    if (o.scanTime) d.size(o.scanBits).lmin(0).lmax(o.scanBits == 16 ? 65535 : 255).count(1).use(0x56).input();
-    if (o.contactCount) d.size(8).lmin(0).lmax(o.slots * 4).count(1).use(0x54).input();
+    if (o.scanTime)
+        d.size(o.scanBits).lmin(0).lmax(o.scanBits == 16 ? 65535 : 255).count(1).use(0x56).input();
+    if (o.contactCount)
+        d.size(8).lmin(0).lmax(o.slots * 4).count(1).use(0x54).input();
     d.size(8).lmax(o.slots * 4).count(1).id(2).use(0x55).feature();
     d.end();
     return d.b;
@@ -83,7 +99,8 @@ struct Slot {
     bool confidence = true;
 };
 
-std::vector<uint8_t> touchReport(const TouchOptions& o, const std::vector<Slot>& slots, int contactCount, int scanTime = 0) {
+std::vector<uint8_t> touchReport(const TouchOptions& o, const std::vector<Slot>& slots,
+                                 int contactCount, int scanTime = 0) {
     std::vector<uint8_t> r{1};
     for (int s = 0; s < o.slots; ++s) {
         const Slot v = size_t(s) < slots.size() ? slots[size_t(s)] : Slot{false, 0, 0, 0};
@@ -94,9 +111,11 @@ std::vector<uint8_t> touchReport(const TouchOptions& o, const std::vector<Slot>&
     }
     if (o.scanTime) {
         r.push_back(uint8_t(scanTime));
-        if (o.scanBits == 16) r.push_back(uint8_t(scanTime >> 8));
+        if (o.scanBits == 16)
+            r.push_back(uint8_t(scanTime >> 8));
     }
-    if (o.contactCount) r.push_back(uint8_t(contactCount));
+    if (o.contactCount)
+        r.push_back(uint8_t(contactCount));
     return r;
 }
 
@@ -109,7 +128,8 @@ struct Pipeline {
     ContactTracker tracker;
     std::vector<TouchFrame> frames;
     Pipeline(const std::vector<uint8_t>& bytes, TrackerOptions options = {})
-        : d(parseHidDescriptor(bytes, "test")), layout(findTouchLayout(d, "test")), assembler(layout), tracker(layout, options) {}
+        : d(parseHidDescriptor(bytes, "test")), layout(findTouchLayout(d, "test")),
+          assembler(layout), tracker(layout, options) {}
     void feed(const std::vector<uint8_t>& report, double t) {
         RawReport r;
         std::string error;
@@ -119,7 +139,8 @@ struct Pipeline {
     void deliver(const AssembledFrame& f) {
         TouchFrame out;
         tracker.update(f, out);
-        if (!out.contacts.empty()) frames.push_back(out);
+        if (!out.contacts.empty())
+            frames.push_back(out);
     }
     void flush() {
         assembler.flush([&](const AssembledFrame& f) { deliver(f); });
@@ -127,7 +148,8 @@ struct Pipeline {
     std::string states() const {
         std::string s;
         for (const TouchFrame& f : frames) {
-            for (const TouchContact& c : f.contacts) s += std::to_string(c.deviceId) + toString(c.state)[0];
+            for (const TouchContact& c : f.contacts)
+                s += std::to_string(c.deviceId) + toString(c.state)[0];
             s += ' ';
         }
         return s;
@@ -153,7 +175,17 @@ TEST(HidDescriptor, PushPopRestoresTheGlobalState) {
 
 TEST(HidDescriptor, TheLastUsageStandsForTheRestOfTheCount) {
     Items d;
-    d.page(0x01).use(0x01).collection(1).use(0x30).use(0x31).lmin(0).lmax(10).size(4).count(4).input().end();
+    d.page(0x01)
+        .use(0x01)
+        .collection(1)
+        .use(0x30)
+        .use(0x31)
+        .lmin(0)
+        .lmax(10)
+        .size(4)
+        .count(4)
+        .input()
+        .end();
     const HidDescriptor h = parseHidDescriptor(d.b, "test");
     ASSERT_EQ(h.fields.size(), 4u);
     EXPECT_EQ(h.fields[0].usage, usages::kX);
@@ -166,7 +198,15 @@ TEST(HidDescriptor, TheLastUsageStandsForTheRestOfTheCount) {
 
 TEST(HidDescriptor, UsageRangesAndAPageGivenAfterTheUsage) {
     Items d;
-    d.page(0x09).useMin(1).useMax(3).lmin(0).lmax(1).size(1).count(3).collection(1).end(); // a collection eats its usages
+    d.page(0x09)
+        .useMin(1)
+        .useMax(3)
+        .lmin(0)
+        .lmax(1)
+        .size(1)
+        .count(3)
+        .collection(1)
+        .end(); // a collection eats its usages
     d.page(0x09).useMin(1).useMax(3).count(3).input();
     d.use(0x30).page(0x01).size(8).count(1).input(); // "Usage (X), Usage Page (Generic Desktop)"
     const HidDescriptor h = parseHidDescriptor(d.b, "test");
@@ -179,8 +219,8 @@ TEST(HidDescriptor, UsageRangesAndAPageGivenAfterTheUsage) {
 TEST(HidDescriptor, LogicalMaximaAreUnsignedUnlessTheMinimumIsNegative) {
     Items d;
     d.page(0x01).use(0x01).collection(1);
-    d.lmin(0).item(1, 0x2, 0xff).size(8).count(1).use(0x30).input();             // 0..255
-    d.lmin(-1).item(1, 0x2, 0xff).use(0x31).input();                             // -1..-1 (0xff signed)
+    d.lmin(0).item(1, 0x2, 0xff).size(8).count(1).use(0x30).input(); // 0..255
+    d.lmin(-1).item(1, 0x2, 0xff).use(0x31).input();                 // -1..-1 (0xff signed)
     d.lmin(-127).lmax(127).use(0x38).input().end();
     const HidDescriptor h = parseHidDescriptor(d.b, "test");
     EXPECT_EQ(h.fields[0].logicalMax, 255);
@@ -199,16 +239,24 @@ TEST(HidDescriptor, BadBytesAreNamedWithTheirOffset) {
         }
         return std::string("parsed");
     };
-    EXPECT_NE(message({0x05, 0x0d, 0x26, 0xff}).find("dev.txt: report descriptor byte 2: item 0x26 needs 2 data byte(s)"), std::string::npos);
+    EXPECT_NE(message({0x05, 0x0d, 0x26, 0xff})
+                  .find("dev.txt: report descriptor byte 2: item 0x26 needs 2 data byte(s)"),
+              std::string::npos);
     EXPECT_NE(message({0xb4}).find("Pop without a Push"), std::string::npos);
     EXPECT_NE(message({0xc0}).find("End Collection without a Collection"), std::string::npos);
     EXPECT_NE(message({0xa1, 0x01}).find("1 collection(s) not closed"), std::string::npos);
     EXPECT_NE(message({0x85, 0x00}).find("Report ID 0"), std::string::npos);
     EXPECT_NE(message({}).find("empty"), std::string::npos);
-    EXPECT_NE(message({0x75, 0x08, 0x96, 0xff, 0x7f, 0x81, 0x02}).find("input report 0 grows past 4096 bytes"), std::string::npos);
-    EXPECT_NE(message({0x75, 0x08, 0x95, 0x01, 0x05, 0x01, 0x09, 0x01, 0xa1, 0x01, 0x81, 0x02, 0xc0}).find("parsed"), std::string::npos);
+    EXPECT_NE(message({0x75, 0x08, 0x96, 0xff, 0x7f, 0x81, 0x02})
+                  .find("input report 0 grows past 4096 bytes"),
+              std::string::npos);
+    EXPECT_NE(
+        message({0x75, 0x08, 0x95, 0x01, 0x05, 0x01, 0x09, 0x01, 0xa1, 0x01, 0x81, 0x02, 0xc0})
+            .find("parsed"),
+        std::string::npos);
     // Not a digitizer: a clear word, not a crash.
-    const std::vector<uint8_t> mouseBytes{0x05, 0x01, 0x09, 0x02, 0xa1, 0x01, 0x09, 0x30, 0x75, 0x08, 0x95, 0x01, 0x81, 0x06, 0xc0};
+    const std::vector<uint8_t> mouseBytes{0x05, 0x01, 0x09, 0x02, 0xa1, 0x01, 0x09, 0x30,
+                                          0x75, 0x08, 0x95, 0x01, 0x81, 0x06, 0xc0};
     const HidDescriptor mouse = parseHidDescriptor(mouseBytes, "mouse");
     EXPECT_THROW(findTouchLayout(mouse, "mouse"), npr::InputError);
 }
@@ -223,7 +271,9 @@ TEST(HidTouch, FingersWithoutCollectionsOrUsages) {
         EXPECT_EQ(d.fields[size_t(t.reports[0].slots[2].x)].bitOffset, 2 * 48u + 16u);
         RawReport r;
         std::string error;
-        ASSERT_TRUE(decodeTouchReport(d, t, touchReport(o, {{true, 4, 10, 20}, {true, 7, 300, 400}, {false, 0, 0, 0}}, 2), r, error));
+        ASSERT_TRUE(decodeTouchReport(
+            d, t, touchReport(o, {{true, 4, 10, 20}, {true, 7, 300, 400}, {false, 0, 0, 0}}, 2), r,
+            error));
         EXPECT_EQ(r.contactCount, 2);
         EXPECT_EQ(r.slots[1].id, 7u);
         EXPECT_EQ(r.slots[1].x, 300);
@@ -239,7 +289,8 @@ TEST(HidFrames, HybridFramesAcrossReportsAndRepeatedCounts) {
     TouchOptions o;
     o.slots = 2, o.scanTime = true;
     Pipeline p(touchScreen(o));
-    // Three contacts in two reports; the second repeats the count (some firmware) with the same scan time.
+    // Three contacts in two reports; the second repeats the count (some firmware) with the same
+    // scan time.
     p.feed(touchReport(o, {{true, 1, 10, 10}, {true, 2, 20, 20}}, 3, 100), 0.0);
     EXPECT_TRUE(p.frames.empty());
     p.feed(touchReport(o, {{true, 3, 30, 30}}, 3, 100), 0.001);
@@ -303,8 +354,10 @@ TEST(HidFrames, PalmsAreDroppedByConfidence) {
     TouchOptions o;
     o.confidence = true;
     Pipeline p(touchScreen(o));
-    p.feed(touchReport(o, {{true, 1, 10, 10}, {true, 2, 500, 500, false}}, 2), 0.000); // 2 is a palm from the start
-    p.feed(touchReport(o, {{true, 1, 11, 11, false}, {true, 2, 501, 501, false}}, 2), 0.008); // 1 becomes one
+    p.feed(touchReport(o, {{true, 1, 10, 10}, {true, 2, 500, 500, false}}, 2),
+           0.000); // 2 is a palm from the start
+    p.feed(touchReport(o, {{true, 1, 11, 11, false}, {true, 2, 501, 501, false}}, 2),
+           0.008); // 1 becomes one
     EXPECT_EQ(p.states(), "1d 1u ");
     TrackerOptions keep;
     keep.dropPalms = false;
@@ -320,7 +373,8 @@ TEST(HidFrames, NullPositionsKeepTheLastPlace) {
     Pipeline p(touchScreen(o));
     p.feed(touchReport(o, {{true, 1, 100, 200}}, 1), 0.000);
     p.feed(touchReport(o, {{true, 1, 0xffff, 0xffff}}, 1), 0.008); // out of 0..1000: null
-    p.feed(touchReport(o, {{true, 2, 0xffff, 0xffff}}, 1), 0.016); // a new touch with no place yet: not down
+    p.feed(touchReport(o, {{true, 2, 0xffff, 0xffff}}, 1),
+           0.016); // a new touch with no place yet: not down
     ASSERT_EQ(p.frames.size(), 3u);
     EXPECT_EQ(p.frames[1].contacts[0].x, 100);
     EXPECT_FLOAT_EQ(p.frames[1].contacts[0].ny, 0.2f);
@@ -342,7 +396,8 @@ TEST(HidFrames, ScanTimeWrapsAround) {
         a.add(r, i * 0.008, [&](const AssembledFrame& f) { device.push_back(f.deviceSeconds); });
     }
     ASSERT_EQ(device.size(), 10u);
-    for (size_t i = 0; i < device.size(); ++i) EXPECT_NEAR(device[i], double(i) * 0.008, 1e-9);
+    for (size_t i = 0; i < device.size(); ++i)
+        EXPECT_NEAR(device[i], double(i) * 0.008, 1e-9);
 }
 
 TEST(HidFrames, OneEuroFilterSmoothsJitterAndFollowsMotion) {
@@ -353,12 +408,14 @@ TEST(HidFrames, OneEuroFilterSmoothsJitterAndFollowsMotion) {
     for (int i = 0; i < 200; ++i) {
         const double v = 0.5 + noise(rng);
         const double out = f.filter(v, i * 0.008);
-        if (i > 20) rawVar += (v - 0.5) * (v - 0.5), filteredVar += (out - 0.5) * (out - 0.5);
+        if (i > 20)
+            rawVar += (v - 0.5) * (v - 0.5), filteredVar += (out - 0.5) * (out - 0.5);
     }
     EXPECT_LT(filteredVar, rawVar / 4);
     // A fast move: the filter catches up within a few frames (beta opens the cutoff).
     double out = 0;
-    for (int i = 200; i < 215; ++i) out = f.filter(0.5 + (i - 199) * 0.02, i * 0.008);
+    for (int i = 200; i < 215; ++i)
+        out = f.filter(0.5 + (i - 199) * 0.02, i * 0.008);
     EXPECT_NEAR(out, 0.5 + 15 * 0.02, 0.03);
 }
 
@@ -368,15 +425,20 @@ TEST(HidFrames, ADeviceThatClaimsTooManyContactsCannotGrowAFrameForever) {
     Pipeline p(touchScreen(o));
     // A count of 8 (the descriptor allows it) and then only continuations: 4 reports finish it.
     p.feed(touchReport(o, {{true, 1, 1, 1}, {true, 2, 2, 2}}, 8), 0.0);
-    for (int i = 0; i < 3; ++i) p.feed(touchReport(o, {{true, uint8_t(3 + 2 * i), 3, 3}, {true, uint8_t(4 + 2 * i), 4, 4}}, 0), 0.001);
+    for (int i = 0; i < 3; ++i)
+        p.feed(
+            touchReport(o, {{true, uint8_t(3 + 2 * i), 3, 3}, {true, uint8_t(4 + 2 * i), 4, 4}}, 0),
+            0.001);
     ASSERT_EQ(p.frames.size(), 1u);
     EXPECT_EQ(p.frames[0].contacts.size(), 8u);
     // Serial reports with a new id each time and no scan time: a frame stops at 256 contacts.
     TouchOptions serial;
     serial.slots = 1, serial.contactCount = false;
     Pipeline q(touchScreen(serial));
-    for (int i = 0; i < 600; ++i) q.feed(touchReport(serial, {{true, uint8_t(1 + i % 255), uint16_t(i), 1}}, 0), 0.0001 * i);
-    for (const TouchFrame& f : q.frames) EXPECT_LE(f.contacts.size(), 256u);
+    for (int i = 0; i < 600; ++i)
+        q.feed(touchReport(serial, {{true, uint8_t(1 + i % 255), uint16_t(i), 1}}, 0), 0.0001 * i);
+    for (const TouchFrame& f : q.frames)
+        EXPECT_LE(f.contacts.size(), 256u);
 }
 
 } // namespace

@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 
 fs::path write(const std::string& name, const std::string& input) {
     const fs::path file = fs::temp_directory_path() / ("npr-input-" + name + ".json");
-    std::ofstream(file) << R"({"format": "npr-config", "version": 1, "canvas": {"width": 1000, "height": 500}, "input": )" << input << "}";
+    std::ofstream(file)
+        << R"({"format": "npr-config", "version": 1, "canvas": {"width": 1000, "height": 500}, "input": )"
+        << input << "}";
     return file;
 }
 
@@ -36,16 +38,19 @@ TEST(InputConfig, EveryProblemAtOnceNamingTheFile) {
     } catch (const npr::InputError& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find(file.string() + ": 12 problem(s)"), std::string::npos) << m;
-        for (const char* p : {"input.windows must be true or false", "sources[0].type must be", "sources[1].device must be VID:PID",
-                              "nowhere.hid does not exist", "sources[2].pace must be", "sources[3].port must be a UDP port",
-                              "sources[3].user must be a user slot 0..7", "no wall.calibration.touch", "port 3333 is used by another",
+        for (const char* p : {"input.windows must be true or false", "sources[0].type must be",
+                              "sources[1].device must be VID:PID", "nowhere.hid does not exist",
+                              "sources[2].pace must be", "sources[3].port must be a UDP port",
+                              "sources[3].user must be a user slot 0..7",
+                              "no wall.calibration.touch", "port 3333 is used by another",
                               "rectangle needs a positive width", "sources[6] must be an object"})
             EXPECT_NE(m.find(p), std::string::npos) << p << " in\n" << m;
     }
 }
 
 TEST(InputConfig, MapsToTheCanvasARectangleOrTheTouchCalibration) {
-    const std::vector<double> calibration{1000, 0, 0, 0, -500, 500, 0, 0, 1}; // a sensor mounted upside down
+    const std::vector<double> calibration{1000, 0, 0, 0, -500,
+                                          500,  0, 0, 1}; // a sensor mounted upside down
     const InputConfig c = loadInputConfig(write("good", R"({"sources": [
         {"type": "tuio", "port": 4000},
         {"type": "tuio", "port": 4001, "map": [100, 50, 200, 100], "user": 3},
@@ -86,17 +91,21 @@ TEST(InputHub, AReplayedDigitizerArrivesInCanvasPixelsWithStamps) {
     InputHub hub(c);
     std::vector<CanvasTouch> all, some;
     // Until the recording has played to its end (fast: at once).
-    for (int i = 0; i < 250 && (i < 5 || hub.stats()[0].running); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 250 && (i < 5 || hub.stats()[0].running); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
     hub.drain(some);
     all.insert(all.end(), some.begin(), some.end());
-    ASSERT_EQ(all.size(), 29u); // every contact event of the recording (its down, move and up lines)
+    ASSERT_EQ(all.size(),
+              29u); // every contact event of the recording (its down, move and up lines)
     EXPECT_EQ(all[0].state, ContactState::Down);
-    EXPECT_NEAR(all[0].position.x, 250, 0.5); // the fixture's first touch is at a quarter of the sensor
+    EXPECT_NEAR(all[0].position.x, 250,
+                0.5); // the fixture's first touch is at a quarter of the sensor
     EXPECT_NEAR(all[0].position.y, 125, 0.5);
     EXPECT_EQ(all[0].user, 2);
     EXPECT_EQ(all[0].key >> 24, 1u);
     EXPECT_GT(all[0].readMicros, 0u);
-    for (size_t i = 1; i < all.size(); ++i) EXPECT_GE(all[i].readMicros, all[i - 1].readMicros);
+    for (size_t i = 1; i < all.size(); ++i)
+        EXPECT_GE(all[i].readMicros, all[i - 1].readMicros);
     const auto stats = hub.stats();
     EXPECT_GE(stats[1].failures, 1u);
     EXPECT_FALSE(stats[1].running);

@@ -35,20 +35,27 @@ TEST(TouchPoints, TapsWanderingAndOtherFingersAreNotAims) {
     TouchPointRecorder r({{100, 100}, {500, 100}}, {0.15, 0.02});
     std::string message;
     // A tap.
-    EXPECT_EQ(r.feed(frame(0.0, {at(1, 0.1f, 0.1f, ContactState::Down)}), message), TouchPointRecorder::Result::None);
-    EXPECT_EQ(r.feed(frame(0.05, {at(1, 0.1f, 0.1f, ContactState::Up)}), message), TouchPointRecorder::Result::Rejected);
+    EXPECT_EQ(r.feed(frame(0.0, {at(1, 0.1f, 0.1f, ContactState::Down)}), message),
+              TouchPointRecorder::Result::None);
+    EXPECT_EQ(r.feed(frame(0.05, {at(1, 0.1f, 0.1f, ContactState::Up)}), message),
+              TouchPointRecorder::Result::Rejected);
     EXPECT_NE(message.find("a tap of 0.05 s"), std::string::npos);
     // A finger that slides.
     r.feed(frame(1.0, {at(2, 0.1f, 0.1f, ContactState::Down)}), message);
     r.feed(frame(1.1, {at(2, 0.15f, 0.1f, ContactState::Move)}), message);
-    EXPECT_EQ(r.feed(frame(1.3, {at(2, 0.15f, 0.1f, ContactState::Up)}), message), TouchPointRecorder::Result::Rejected);
+    EXPECT_EQ(r.feed(frame(1.3, {at(2, 0.15f, 0.1f, ContactState::Up)}), message),
+              TouchPointRecorder::Result::Rejected);
     EXPECT_NE(message.find("hold it still"), std::string::npos);
     // A good aim, with a second hand on the table meanwhile; one sample off: the median holds.
     r.feed(frame(2.0, {at(3, 0.100f, 0.100f, ContactState::Down)}), message);
-    r.feed(frame(2.1, {at(3, 0.101f, 0.100f, ContactState::Move), at(4, 0.7f, 0.7f, ContactState::Down)}), message);
+    r.feed(frame(2.1, {at(3, 0.101f, 0.100f, ContactState::Move),
+                       at(4, 0.7f, 0.7f, ContactState::Down)}),
+           message);
     r.feed(frame(2.2, {at(3, 0.115f, 0.100f, ContactState::Move)}), message);
-    EXPECT_EQ(r.feed(frame(2.3, {at(3, 0.100f, 0.100f, ContactState::Up)}), message), TouchPointRecorder::Result::Recorded);
-    EXPECT_EQ(r.feed(frame(2.4, {at(4, 0.7f, 0.7f, ContactState::Up)}), message), TouchPointRecorder::Result::None);
+    EXPECT_EQ(r.feed(frame(2.3, {at(3, 0.100f, 0.100f, ContactState::Up)}), message),
+              TouchPointRecorder::Result::Recorded);
+    EXPECT_EQ(r.feed(frame(2.4, {at(4, 0.7f, 0.7f, ContactState::Up)}), message),
+              TouchPointRecorder::Result::None);
     EXPECT_EQ(r.recorded(), 1u);
     EXPECT_FALSE(r.done());
     EXPECT_DOUBLE_EQ(r.nextTarget().x, 500);

@@ -27,7 +27,9 @@ struct Seen {
 std::vector<Seen> flatten(const std::vector<TouchFrame>& frames) {
     std::vector<Seen> out;
     for (const TouchFrame& f : frames)
-        for (const TouchContact& c : f.contacts) out.push_back({c.id, c.deviceId, toString(c.state), toString(c.kind), c.nx, c.ny, c.pressure});
+        for (const TouchContact& c : f.contacts)
+            out.push_back(
+                {c.id, c.deviceId, toString(c.state), toString(c.kind), c.nx, c.ny, c.pressure});
     return out;
 }
 
@@ -38,15 +40,19 @@ TEST(Tuio, BundlesFromASeparateProcessOverLoopback) {
     TuioReceiver receiver(0);
     const std::string port = std::to_string(receiver.port());
     const std::string scriptPath = script.string();
-    std::vector<char*> argv{const_cast<char*>("node"), const_cast<char*>(scriptPath.c_str()), const_cast<char*>(port.c_str()), nullptr};
+    std::vector<char*> argv{const_cast<char*>("node"), const_cast<char*>(scriptPath.c_str()),
+                            const_cast<char*>(port.c_str()), nullptr};
     pid_t pid = 0;
-    ASSERT_EQ(posix_spawnp(&pid, "node", nullptr, nullptr, argv.data(), environ), 0) << "node (Node.js) is not on PATH: scripts/setup installs it";
+    ASSERT_EQ(posix_spawnp(&pid, "node", nullptr, nullptr, argv.data(), environ), 0)
+        << "node (Node.js) is not on PATH: scripts/setup installs it";
     std::vector<TouchFrame> frames;
     const auto collect = [&](const TouchFrame& f) { frames.push_back(f); };
     int status = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (waitpid(pid, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline) receiver.poll(20, collect);
-    for (int i = 0; i < 10; ++i) receiver.poll(20, collect); // what is still in the socket
+    while (waitpid(pid, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline)
+        receiver.poll(20, collect);
+    for (int i = 0; i < 10; ++i)
+        receiver.poll(20, collect); // what is still in the socket
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the sender failed";
     const std::vector<Seen> got = flatten(frames);
     // 13 bundles: 12 frames, one late one dropped (fseq 2 after 3: its positions never show).
@@ -54,9 +60,11 @@ TEST(Tuio, BundlesFromASeparateProcessOverLoopback) {
     EXPECT_EQ(receiver.stats().lateFrames, 1u);
     EXPECT_EQ(receiver.stats().malformed, 0u);
     const std::vector<std::tuple<uint32_t, const char*, const char*>> want = {
-        {10, "down", "finger"}, {10, "move", "finger"}, {10, "move", "finger"}, {11, "down", "finger"}, {10, "up", "finger"},
-        {11, "move", "finger"}, {11, "up", "finger"},   {20, "down", "object"}, {20, "up", "object"},   {30, "down", "blob"},
-        {30, "up", "blob"},     {40, "down", "finger"}, {40, "move", "finger"}, {40, "up", "finger"}};
+        {10, "down", "finger"}, {10, "move", "finger"}, {10, "move", "finger"},
+        {11, "down", "finger"}, {10, "up", "finger"},   {11, "move", "finger"},
+        {11, "up", "finger"},   {20, "down", "object"}, {20, "up", "object"},
+        {30, "down", "blob"},   {30, "up", "blob"},     {40, "down", "finger"},
+        {40, "move", "finger"}, {40, "up", "finger"}};
     ASSERT_EQ(got.size(), want.size());
     for (size_t i = 0; i < want.size(); ++i) {
         EXPECT_EQ(got[i].deviceId, std::get<0>(want[i])) << i;
@@ -75,11 +83,13 @@ TEST(Tuio, BundlesFromASeparateProcessOverLoopback) {
 }
 
 /// A TUIO 1.1 cursor bundle serialised by liblo.
-std::vector<uint8_t> cursorBundle(int fseq, const std::vector<int>& alive, const std::vector<std::tuple<int, float, float>>& sets) {
+std::vector<uint8_t> cursorBundle(int fseq, const std::vector<int>& alive,
+                                  const std::vector<std::tuple<int, float, float>>& sets) {
     lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
     lo_message a = lo_message_new();
     lo_message_add_string(a, "alive");
-    for (int s : alive) lo_message_add_int32(a, s);
+    for (int s : alive)
+        lo_message_add_int32(a, s);
     lo_bundle_add_message(b, "/tuio/2Dcur", a);
     for (auto [s, x, y] : sets) {
         lo_message m = lo_message_new();
@@ -108,8 +118,10 @@ TEST(Tuio, LateFramesAreDroppedAndARestartedTrackerIsTaken) {
     r.dispatch(cursorBundle(500, {1}, {{1, 0.1f, 0.1f}}), collect);
     r.dispatch(cursorBundle(499, {1}, {{1, 0.9f, 0.9f}}), collect); // late: dropped
     r.dispatch(cursorBundle(501, {1}, {{1, 0.2f, 0.2f}}), collect);
-    r.dispatch(cursorBundle(3, {1}, {{1, 0.3f, 0.3f}}), collect);   // back by more than 100: a restarted tracker
-    r.dispatch(cursorBundle(-1, {1}, {{1, 0.4f, 0.4f}}), collect);  // -1: a sender that does not count
+    r.dispatch(cursorBundle(3, {1}, {{1, 0.3f, 0.3f}}),
+               collect); // back by more than 100: a restarted tracker
+    r.dispatch(cursorBundle(-1, {1}, {{1, 0.4f, 0.4f}}),
+               collect); // -1: a sender that does not count
     r.dispatch(cursorBundle(4, {}, {}), collect);
     const auto got = flatten(frames);
     ASSERT_EQ(got.size(), 5u);
@@ -128,7 +140,7 @@ TEST(Tuio, MalformedPacketsLoseNothing) {
     r.dispatch(cursorBundle(1, {7}, {{7, 0.5f, 0.5f}}), collect);
     std::vector<uint8_t> cut = cursorBundle(2, {7}, {{7, 0.6f, 0.6f}});
     cut.resize(cut.size() / 2);
-    r.dispatch(cut, collect);                                   // cut short
+    r.dispatch(cut, collect);                                      // cut short
     r.dispatch(std::vector<uint8_t>{'#', 'b', 'u', 'n'}, collect); // nonsense
     // "set" with a string for the session id: dropped and counted, the frame goes on.
     lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);

@@ -29,19 +29,22 @@ inline void checkGolden(const std::string& name, const Image& actual) {
         std::printf("approved %s\n", golden.string().c_str());
         return;
     }
-    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " is missing: run scripts/approve-goldens";
+    ASSERT_TRUE(std::filesystem::exists(golden))
+        << golden << " is missing: run scripts/approve-goldens";
     const Image expected = readImage(golden);
     const ImageDifference d = compareImages(actual, expected, kChannelTolerance);
     const double fraction = double(d.pixelsOver) / double(actual.width * actual.height);
     if (d.sizeMismatch || fraction > kPixelFraction) {
         const char* named = std::getenv("NPR_GOLDEN_OUT");
-        const std::filesystem::path out = named && *named ? std::filesystem::path(named)
-                                                          : std::filesystem::path(NPR_GOLDEN_OUT);
+        const std::filesystem::path out =
+            named && *named ? std::filesystem::path(named) : std::filesystem::path(NPR_GOLDEN_OUT);
         std::filesystem::create_directories(out);
         writeImage(out / (name + ".actual.png"), actual);
-        if (!d.sizeMismatch) writeImage(out / (name + ".diff.png"), differenceImage(actual, expected));
-        ADD_FAILURE() << name << ": " << d.pixelsOver << " pixels (" << fraction * 100 << "%) differ by more than "
-                      << kChannelTolerance * 255 << "/255, max " << d.maxError * 255 << "/255; actual and diff in " << out;
+        if (!d.sizeMismatch)
+            writeImage(out / (name + ".diff.png"), differenceImage(actual, expected));
+        ADD_FAILURE() << name << ": " << d.pixelsOver << " pixels (" << fraction * 100
+                      << "%) differ by more than " << kChannelTolerance * 255 << "/255, max "
+                      << d.maxError * 255 << "/255; actual and diff in " << out;
     }
 }
 

@@ -5,7 +5,8 @@
 
 namespace npr::test {
 
-inline Primitive primitive(PrimitiveKind kind, float x, float y, float size, uint32_t rgba, float shape, uint32_t id) {
+inline Primitive primitive(PrimitiveKind kind, float x, float y, float size, uint32_t rgba,
+                           float shape, uint32_t id) {
     Primitive p;
     p.kind = kind;
     p.x = x;

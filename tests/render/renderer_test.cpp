@@ -1,8 +1,8 @@
 // GL tests: the renderer on a headless EGL context (llvmpipe without a GPU).
 #include "render/gpu_layer.h"
 #include "render/headless_egl.h"
-#include "render/renderer.h"
 #include "render/render_test_util.h"
+#include "render/renderer.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,8 @@ namespace npr {
 namespace {
 
 using test::primitive;
-constexpr auto make = [](PrimitiveKind kind, float x, float y, float size, uint32_t rgba, float shape = 1.0f,
+constexpr auto make = [](PrimitiveKind kind, float x, float y, float size, uint32_t rgba,
+                         float shape = 1.0f,
                          uint32_t id = 1) { return primitive(kind, x, y, size, rgba, shape, id); };
 
 glm::vec4 pixel(const Image& image, int x, int y) {
@@ -38,7 +39,8 @@ TEST_F(RendererTest, DotLandsWhereTheViewPutsIt) {
     const glm::vec4 centre = pixel(image, 50, 30); // canvas (100, 60) at half scale
     EXPECT_NEAR(centre.r, 1.0f, 0.01f);
     EXPECT_NEAR(centre.g, 0.0f, 0.01f);
-    EXPECT_NEAR(pixel(image, 50, 45).g, 1.0f, 0.01f); // 30 canvas px below: outside the dot's radius of 20
+    EXPECT_NEAR(pixel(image, 50, 45).g, 1.0f,
+                0.01f); // 30 canvas px below: outside the dot's radius of 20
     EXPECT_NEAR(pixel(image, 150, 100).g, 1.0f, 0.01f);
 }
 
@@ -54,9 +56,12 @@ TEST_F(RendererTest, HiddenLayersAreSkippedAndOpacityDims) {
 }
 
 TEST_F(RendererTest, LayersDrawBottomToTop) {
-    const Primitive below = make(PrimitiveKind::Mosaic, 200, 150, 120, packRgba(0, 1, 0, 1), 0.0f, 1);
-    const Primitive above = make(PrimitiveKind::Mosaic, 200, 150, 120, packRgba(1, 0, 0, 1), 0.0f, 2);
-    const RenderLayer layers[] = {{std::span(&below, 1), true, 1.0f}, {std::span(&above, 1), true, 1.0f}};
+    const Primitive below =
+        make(PrimitiveKind::Mosaic, 200, 150, 120, packRgba(0, 1, 0, 1), 0.0f, 1);
+    const Primitive above =
+        make(PrimitiveKind::Mosaic, 200, 150, 120, packRgba(1, 0, 0, 1), 0.0f, 2);
+    const RenderLayer layers[] = {{std::span(&below, 1), true, 1.0f},
+                                  {std::span(&above, 1), true, 1.0f}};
     const glm::vec4 c = pixel(draw(layers, whole), 100, 75);
     EXPECT_GT(c.r, 0.9f);
     EXPECT_LT(c.g, 0.1f);
@@ -112,12 +117,14 @@ TEST_F(RendererTest, IncrementalLayerMatchesAFreshUpload) {
     // records uploaded whole.
     std::vector<Primitive> records;
     for (uint32_t i = 0; i < 300; ++i)
-        records.push_back(make(PrimitiveKind(i % 3), 10.0f + float(i % 20) * 19.0f, 10.0f + float(i / 20) * 19.0f, 24,
+        records.push_back(make(PrimitiveKind(i % 3), 10.0f + float(i % 20) * 19.0f,
+                               10.0f + float(i / 20) * 19.0f, 24,
                                packRgba(float(i % 7) / 7.0f, 0.5f, 0.2f, 1), 0.5f, i + 1));
     GpuLayer incremental;
     incremental.reset(std::span(records).first(270));
     incremental.flush();
-    for (size_t i = 270; i < records.size(); ++i) incremental.create(records[i]);
+    for (size_t i = 270; i < records.size(); ++i)
+        incremental.create(records[i]);
     for (size_t i = 0; i < records.size(); i += 20) {
         records[i].rgba = packRgba(0, 0, 1, 1);
         records[i].x += 3;
@@ -125,8 +132,10 @@ TEST_F(RendererTest, IncrementalLayerMatchesAFreshUpload) {
     }
     std::vector<Primitive> kept;
     for (size_t i = 0; i < records.size(); ++i) {
-        if (i % 25 == 3) incremental.remove(records[i].id);
-        else kept.push_back(records[i]);
+        if (i % 25 == 3)
+            incremental.remove(records[i].id);
+        else
+            kept.push_back(records[i]);
     }
     incremental.flush();
     EXPECT_EQ(incremental.size(), kept.size());
@@ -152,9 +161,11 @@ TEST_F(RendererTest, BackgroundImageShowsWhereNoPrimitiveIs) {
     green.width = green.height = 16;
     green.channels = 3;
     green.pixels.assign(16 * 16 * 3, 0.0f);
-    for (size_t i = 0; i < 256; ++i) green.pixels[i * 3 + 1] = 1.0f;
+    for (size_t i = 0; i < 256; ++i)
+        green.pixels[i * 3 + 1] = 1.0f;
     renderer.setBackgroundImage(green, 400, 300);
-    const Primitive dot = test::primitive(PrimitiveKind::Dot, 200, 150, 60, packRgba(1, 0, 0, 1), 1.0f, 1);
+    const Primitive dot =
+        test::primitive(PrimitiveKind::Dot, 200, 150, 60, packRgba(1, 0, 0, 1), 1.0f, 1);
     const RenderLayer layer{std::span(&dot, 1), true, 1.0f};
     const Image image = draw(std::span(&layer, 1), whole);
     EXPECT_NEAR(pixel(image, 10, 10).g, 1.0f, 0.01f); // the picture, not the white clear colour

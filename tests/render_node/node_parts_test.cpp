@@ -25,7 +25,9 @@ TEST(NodeTestHooks, AnUnknownHookOrABadNumberIsNamed) {
         parseNodeTestHooks("drop-delta=30,explode=1");
         FAIL() << "an unknown hook was taken";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("NPR_NODE_TEST_HOOKS: explode is not a hook"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("NPR_NODE_TEST_HOOKS: explode is not a hook"),
+                  std::string::npos)
+            << e.what();
     }
     EXPECT_THROW(parseNodeTestHooks("drop-delta=3x"), InputError);
     EXPECT_THROW(parseNodeTestHooks("drop-delta"), InputError);

@@ -1,11 +1,11 @@
 // A render node's calibration: from the config's MPCDI file or its layout; a file that goes
 // bad while the wall runs is refused and the calibration shown stays.
-#include "core/error.h"
 #include "calibration/mpcdi.h"
+#include "calibration/zip_archive.h"
+#include "core/error.h"
 #include "test_util.h"
 #include "tile_calibration.h"
 #include "wall/wall_config.h"
-#include "calibration/zip_archive.h"
 
 #include <cmath>
 #include <fstream>
@@ -15,14 +15,16 @@ namespace npr {
 namespace {
 
 std::filesystem::path scratch() {
-    const auto dir = std::filesystem::temp_directory_path() / ("npr-tile-calibration-" + std::to_string(::getpid()));
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("npr-tile-calibration-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     return dir;
 }
 
 void writeConfig(const std::filesystem::path& file, const std::string& calibration) {
-    std::ofstream(file) << R"({"format": "npr-config", "version": 1, "canvas": {"width": 2800, "height": 2100}, "wall": {)" << calibration
-                        << R"("tiles": [
+    std::ofstream(file)
+        << R"({"format": "npr-config", "version": 1, "canvas": {"width": 2800, "height": 2100}, "wall": {)"
+        << calibration << R"("tiles": [
       {"id": 0, "region": "proj_r0c0", "rect": [0, 0, 1600, 1200], "output": {"width": 1600, "height": 1200}},
       {"id": 1, "region": "proj_r0c1", "rect": [1200, 0, 1600, 1200], "output": {"width": 1600, "height": 1200}},
       {"id": 2, "region": "proj_r1c0", "rect": [0, 900, 1600, 1200], "output": {"width": 1600, "height": 1200}},
@@ -47,8 +49,9 @@ TEST(TileCalibration, NoSectionNoPassLayoutOtherwise) {
 TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
     const auto dir = scratch();
     const auto file = dir / "wall.mpcdi";
-    std::filesystem::copy_file(test::sourceDir() / "tests/data/fixtures/calibration/synthetic_2x2_tabletop.mpcdi", file,
-                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(test::sourceDir() /
+                                   "tests/data/fixtures/calibration/synthetic_2x2_tabletop.mpcdi",
+                               file, std::filesystem::copy_options::overwrite_existing);
     writeConfig(dir / "wall.json", R"("calibration": {"mpcdi": "wall.mpcdi"},)");
     const WallConfig wall = loadWallConfig(dir / "wall.json");
     TileCalibrationSource source(wall, 2);
@@ -61,14 +64,18 @@ TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
     // The file is overwritten with something that is not MPCDI: refused, nothing new.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::ofstream(file, std::ios::trunc) << "not a zip";
-    std::filesystem::last_write_time(file, std::filesystem::last_write_time(file) + std::chrono::seconds(1));
+    std::filesystem::last_write_time(file, std::filesystem::last_write_time(file) +
+                                               std::chrono::seconds(1));
     EXPECT_FALSE(source.poll());
     // A good file again (our own export, 16-bit maps): taken.
-    const calib::MpcdiDocument doc = calib::readMpcdi(test::sourceDir() / "tests/data/fixtures/calibration/synthetic_2x2_tabletop.mpcdi");
+    const calib::MpcdiDocument doc = calib::readMpcdi(
+        test::sourceDir() / "tests/data/fixtures/calibration/synthetic_2x2_tabletop.mpcdi");
     calib::MpcdiDocument changed = doc;
-    for (auto& fs : changed.filesets) fs.alpha->bitDepth = 16;
+    for (auto& fs : changed.filesets)
+        fs.alpha->bitDepth = 16;
     calib::writeMpcdi(file, changed);
-    std::filesystem::last_write_time(file, std::filesystem::last_write_time(file) + std::chrono::seconds(2));
+    std::filesystem::last_write_time(file, std::filesystem::last_write_time(file) +
+                                               std::chrono::seconds(2));
     const auto again = source.poll();
     ASSERT_TRUE(again && again->pass);
     EXPECT_EQ(again->pass->alphaWidth, 160);
@@ -77,7 +84,9 @@ TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
 
     // The config changes (an import): the node takes its new calibration and rectangle.
     writeConfig(dir / "wall.json", R"("calibration": {"blend": {}},)");
-    std::filesystem::last_write_time(dir / "wall.json", std::filesystem::last_write_time(dir / "wall.json") + std::chrono::seconds(3));
+    std::filesystem::last_write_time(dir / "wall.json",
+                                     std::filesystem::last_write_time(dir / "wall.json") +
+                                         std::chrono::seconds(3));
     const auto layout = source.poll();
     ASSERT_TRUE(layout && layout->pass);
     EXPECT_EQ(layout->pass->alphaWidth, 1600);
@@ -94,7 +103,9 @@ TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
 
 TEST(TileCalibration, ConfigProblemsAreReportedTogether) {
     const auto dir = scratch();
-    writeConfig(dir / "bad.json", R"("calibration": {"blend": {"a": 3, "gamma": "x", "blackLevel": -1}, "mpcdi": 5, "lenient": "yes",
+    writeConfig(
+        dir / "bad.json",
+        R"("calibration": {"blend": {"a": 3, "gamma": "x", "blackLevel": -1}, "mpcdi": 5, "lenient": "yes",
                                        "touch": {"sensorToCanvas": [1, 2]}},)");
     try {
         loadWallConfig(dir / "bad.json");
@@ -102,7 +113,9 @@ TEST(TileCalibration, ConfigProblemsAreReportedTogether) {
     } catch (const InputError& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find("bad.json: 6 problem"), std::string::npos) << m;
-        EXPECT_NE(m.find("wall.calibration.blend.a must be a number in 0.01..0.99"), std::string::npos) << m;
+        EXPECT_NE(m.find("wall.calibration.blend.a must be a number in 0.01..0.99"),
+                  std::string::npos)
+            << m;
         EXPECT_NE(m.find("wall.calibration.mpcdi must be a path"), std::string::npos) << m;
         EXPECT_NE(m.find("sensorToCanvas must be 9 numbers"), std::string::npos) << m;
     }

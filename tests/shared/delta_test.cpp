@@ -36,8 +36,10 @@ TEST(Quantize, ErrorsStayWithinHalfAStepAndQuantizingTwiceChangesNothing) {
         const Primitive p = randomPrimitive(rng, i), q = wire::quantize(p);
         EXPECT_LE(std::abs(q.x - p.x), 0.5f / wire::kPositionScale + 1e-4f);
         EXPECT_LE(std::abs(q.size - p.size), 0.5f / wire::kSizeScale + 1e-5f);
-        EXPECT_NEAR(std::cos(q.angle), std::cos(p.angle), 0.5f * wire::kTurn / wire::kAngleSteps + 1e-5f);
-        EXPECT_NEAR(std::sin(q.angle), std::sin(p.angle), 0.5f * wire::kTurn / wire::kAngleSteps + 1e-5f);
+        EXPECT_NEAR(std::cos(q.angle), std::cos(p.angle),
+                    0.5f * wire::kTurn / wire::kAngleSteps + 1e-5f);
+        EXPECT_NEAR(std::sin(q.angle), std::sin(p.angle),
+                    0.5f * wire::kTurn / wire::kAngleSteps + 1e-5f);
         EXPECT_NEAR(q.shape, p.shape, 1e-4f);
         const Primitive qq = wire::quantize(q);
         EXPECT_EQ(std::memcmp(&qq, &q, sizeof q), 0);
@@ -63,7 +65,9 @@ struct DeltaFixture : ::testing::Test {
     std::vector<WireLayer> layers{{3, true, 1.0f}, {1, false, 0.35f}};
     std::vector<uint8_t> parameters{1, 2, 3, 4, 5};
     DeltaView view() {
-        for (uint32_t i = 0; i < 50; ++i) created.push_back(randomPrimitive(rng, 1000 + i)), createdLayer.push_back(i % 2 ? 3 : 1);
+        for (uint32_t i = 0; i < 50; ++i)
+            created.push_back(randomPrimitive(rng, 1000 + i)),
+                createdLayer.push_back(i % 2 ? 3 : 1);
         for (uint32_t i = 0; i < 300; ++i) {
             const uint8_t mask = uint8_t(1 + rng() % kFieldAll);
             updated.push_back({mask, randomPrimitive(rng, uint32_t(rng() % 990))});
@@ -118,7 +122,8 @@ TEST_F(DeltaFixture, RoundTripCarriesEveryMaskedFieldQuantised) {
 
 TEST_F(DeltaFixture, AColourUpdateCostsAboutSixBytes) {
     std::vector<PrimitiveUpdate> colours;
-    for (uint32_t i = 0; i < 1000; ++i) colours.push_back({kFieldColour, randomPrimitive(rng, 10 + 3 * i)});
+    for (uint32_t i = 0; i < 1000; ++i)
+        colours.push_back({kFieldColour, randomPrimitive(rng, 10 + 3 * i)});
     DeltaView d;
     d.updated = colours;
     std::vector<uint8_t> bytes;
@@ -129,7 +134,8 @@ TEST_F(DeltaFixture, AColourUpdateCostsAboutSixBytes) {
 TEST_F(DeltaFixture, NeighboursThatDifferOnlyByIdCostFiveBytes) {
     // Found by the fuzzer: the decoder's count check once assumed six bytes a record.
     std::vector<Primitive> same(100, randomPrimitive(rng, 1));
-    for (uint32_t i = 0; i < same.size(); ++i) same[i].id = 500 + i;
+    for (uint32_t i = 0; i < same.size(); ++i)
+        same[i].id = 500 + i;
     DeltaView d;
     d.created = same;
     std::vector<uint8_t> bytes;
@@ -161,8 +167,10 @@ TEST_F(DeltaFixture, EveryTruncationIsRefusedWithAReason) {
 }
 
 TEST_F(DeltaFixture, LyingCountsCannotMakeTheDecoderAllocate) {
-    std::vector<uint8_t> payload{1, 0, 0, 0, 5, 8}; // session 1, frame 5, flags: created primitives follow
-    for (uint8_t b : {0xff, 0xff, 0xff, 0xff, 0x0f}) payload.push_back(b);           // 4 billion of them
+    std::vector<uint8_t> payload{1, 0, 0,
+                                 0, 5, 8}; // session 1, frame 5, flags: created primitives follow
+    for (uint8_t b : {0xff, 0xff, 0xff, 0xff, 0x0f})
+        payload.push_back(b); // 4 billion of them
     DeltaFrame f;
     std::string error;
     EXPECT_FALSE(decodeDeltaPayload(payload, f, error));
@@ -180,7 +188,8 @@ TEST(Snapshot, RoundTripAndValidation) {
     s.layers = {{1, true, 1.0f}, {4, true, 0.35f}};
     s.parameters = {9, 8, 7};
     s.records.resize(2);
-    for (uint32_t i = 1; i < 3000; ++i) s.records[i % 2].push_back(wire::quantize(randomPrimitive(rng, i)));
+    for (uint32_t i = 1; i < 3000; ++i)
+        s.records[i % 2].push_back(wire::quantize(randomPrimitive(rng, i)));
     const auto bytes = encodeSnapshot(s);
     Snapshot out;
     std::string error;
@@ -194,7 +203,9 @@ TEST(Snapshot, RoundTripAndValidation) {
     ASSERT_EQ(out.records.size(), 2u);
     for (size_t l = 0; l < 2; ++l) {
         ASSERT_EQ(out.records[l].size(), s.records[l].size());
-        EXPECT_EQ(std::memcmp(out.records[l].data(), s.records[l].data(), s.records[l].size() * sizeof(Primitive)), 0);
+        EXPECT_EQ(std::memcmp(out.records[l].data(), s.records[l].data(),
+                              s.records[l].size() * sizeof(Primitive)),
+                  0);
     }
     // A truncated message, and a well-framed but damaged body, are refused and `out` is kept.
     EXPECT_FALSE(decodeSnapshot(std::span(bytes).first(bytes.size() - 3), out, error));
@@ -212,7 +223,8 @@ TEST(Snapshot, HashesDependOnEveryPart) {
     const std::vector<uint8_t> params{1, 2};
     Primitive p;
     p.id = 4;
-    auto hash = [&](uint64_t frame, std::vector<WireLayer> ls, std::vector<uint8_t> ps, Primitive r) {
+    auto hash = [&](uint64_t frame, std::vector<WireLayer> ls, std::vector<uint8_t> ps,
+                    Primitive r) {
         ReplicatedHasher h(frame, ls, {1, 1, 1}, ps);
         h.addRecord(r);
         h.endLayer();
@@ -228,7 +240,8 @@ TEST(Snapshot, HashesDependOnEveryPart) {
     EXPECT_NE(base, hash(1, layers, params, moved));
     Primitive flagged = p;
     flagged.flags = kPrimitiveAlive | kPrimitiveNew; // flags are not replicated state
-    EXPECT_EQ(hash(1, layers, params, wire::quantize(p)), hash(1, layers, params, wire::quantize(flagged)));
+    EXPECT_EQ(hash(1, layers, params, wire::quantize(p)),
+              hash(1, layers, params, wire::quantize(flagged)));
 }
 
 } // namespace

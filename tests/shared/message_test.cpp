@@ -47,7 +47,8 @@ TEST(Message, FixedMessagesRoundTrip) {
     bad = frameMessage(MessageType::Input, std::span(bad).subspan(kWireHeaderSize));
     EXPECT_FALSE(decode(bad, in2, error));
     EXPECT_NE(error.find("input state 7"), std::string::npos);
-    EXPECT_FALSE(decode(encode(InputMessage{3, 1, InputMessage::State::Move, std::nanf(""), 0}), in2, error));
+    EXPECT_FALSE(decode(encode(InputMessage{3, 1, InputMessage::State::Move, std::nanf(""), 0}),
+                        in2, error));
 }
 
 TEST(Message, BrokenMessagesAreRefusedWithAReason) {

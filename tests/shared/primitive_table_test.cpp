@@ -34,7 +34,8 @@ TEST(PrimitiveTable, RoundTrip) {
     std::string error;
     ASSERT_TRUE(decodePrimitiveTable(bytes, out, error)) << error;
     ASSERT_EQ(out.size(), in.size());
-    for (size_t i = 0; i < in.size(); ++i) EXPECT_EQ(std::memcmp(&in[i], &out[i], sizeof(Primitive)), 0) << i;
+    for (size_t i = 0; i < in.size(); ++i)
+        EXPECT_EQ(std::memcmp(&in[i], &out[i], sizeof(Primitive)), 0) << i;
 }
 
 TEST(PrimitiveTable, EmptyTableRoundTrips) {

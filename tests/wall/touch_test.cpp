@@ -10,8 +10,8 @@
 
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 namespace npr {
 namespace {
@@ -24,40 +24,55 @@ std::string onPath(const std::string& name) {
     const char* path = std::getenv("PATH");
     std::stringstream dirs(path ? path : "");
     for (std::string d; std::getline(dirs, d, ':');)
-        if (std::filesystem::exists(std::filesystem::path(d) / name)) return (std::filesystem::path(d) / name).string();
+        if (std::filesystem::exists(std::filesystem::path(d) / name))
+            return (std::filesystem::path(d) / name).string();
     return name;
 }
 
 TEST(WallTouch, DigitizerAndTuioPaintOnTheWall) {
     const auto dir = test::testDir("touch");
-    const auto config = test::writeWallConfig(dir, test::freePorts(), {{"journal", {{"dir", (dir / "journal").string()}}}});
+    const auto config = test::writeWallConfig(dir, test::freePorts(),
+                                              {{"journal", {{"dir", (dir / "journal").string()}}}});
     // The touch sources go beside the wall section.
     const int tuioPort = test::freePorts().first;
     nlohmann::json c;
     std::ifstream(config) >> c;
-    const std::string replay = std::string(NPR_SOURCE_DIR) + "/tests/data/fixtures/hid/egalax_0eef_790a.synthetic.hid";
-    c["input"] = {{"sources",
-                   {{{"type", "hid-replay"}, {"file", replay}, {"loop", true}, {"user", 6}, {"map", "canvas"}},
-                    {{"type", "tuio"}, {"port", tuioPort}, {"user", 7}, {"map", {0, 0, 640, 480}}}}}};
+    const std::string replay =
+        std::string(NPR_SOURCE_DIR) + "/tests/data/fixtures/hid/egalax_0eef_790a.synthetic.hid";
+    c["input"] = {
+        {"sources",
+         {{{"type", "hid-replay"},
+           {"file", replay},
+           {"loop", true},
+           {"user", 6},
+           {"map", "canvas"}},
+          {{"type", "tuio"}, {"port", tuioPort}, {"user", 7}, {"map", {0, 0, 640, 480}}}}}};
     std::ofstream(config) << c.dump(2);
 
     const std::string session = std::string(NPR_SOURCE_DIR) + "/tests/data/touch_session.json";
-    Process master({test::masterBinary(), "--config", config.string(), "--session", session, "--frames", "140", "--start-delay", "20",
-                    "--hash-log", (dir / "master.hash").string(), "--stats-json", (dir / "stats.json").string(), "--save",
-                    (dir / "doc").string()},
+    Process master({test::masterBinary(), "--config", config.string(), "--session", session,
+                    "--frames", "140", "--start-delay", "20", "--hash-log",
+                    (dir / "master.hash").string(), "--stats-json", (dir / "stats.json").string(),
+                    "--save", (dir / "doc").string()},
                    dir / "master.log");
     std::vector<std::unique_ptr<Process>> nodes;
     for (int t = 0; t < 4; ++t)
         nodes.push_back(std::make_unique<Process>(
-            std::vector<std::string>{test::nodeBinary(), "--config", config.string(), "--tile", std::to_string(t), "--headless",
-                                     "--present-log", (dir / ("present-" + std::to_string(t) + ".log")).string()},
+            std::vector<std::string>{test::nodeBinary(), "--config", config.string(), "--tile",
+                                     std::to_string(t), "--headless", "--present-log",
+                                     (dir / ("present-" + std::to_string(t) + ".log")).string()},
             dir / ("node-" + std::to_string(t) + ".log")));
     // Once the wall runs, a second hand arrives over TUIO.
-    ASSERT_TRUE(test::eventually([&] { return test::readHashLog(dir / "master.hash").size() > 30; }, 60s)) << master.log();
-    Process sender({onPath("node"), std::string(NPR_SOURCE_DIR) + "/tests/tuio/send_tuio.js", std::to_string(tuioPort)}, dir / "sender.log");
+    ASSERT_TRUE(
+        test::eventually([&] { return test::readHashLog(dir / "master.hash").size() > 30; }, 60s))
+        << master.log();
+    Process sender({onPath("node"), std::string(NPR_SOURCE_DIR) + "/tests/tuio/send_tuio.js",
+                    std::to_string(tuioPort)},
+                   dir / "sender.log");
     EXPECT_EQ(sender.wait(30s), 0) << sender.log();
     ASSERT_EQ(master.wait(120s), 0) << master.log();
-    for (auto& n : nodes) EXPECT_EQ(n->wait(20s), 0) << n->log();
+    for (auto& n : nodes)
+        EXPECT_EQ(n->wait(20s), 0) << n->log();
 
     nlohmann::json stats;
     std::ifstream(dir / "stats.json") >> stats;
@@ -78,14 +93,16 @@ TEST(WallTouch, DigitizerAndTuioPaintOnTheWall) {
     const auto doc = loadDocument(dir / "doc");
     ASSERT_EQ(doc->layers().size(), 1u);
     size_t dots = 0, strokes = 0;
-    doc->layers()[0]->primitives.forEach([&](const Primitive& p) { (p.kind == PrimitiveKind::Dot ? dots : strokes)++; });
+    doc->layers()[0]->primitives.forEach(
+        [&](const Primitive& p) { (p.kind == PrimitiveKind::Dot ? dots : strokes)++; });
     EXPECT_GT(dots, 20u);
     EXPECT_GT(strokes, 3u);
 
     // Every presented frame is the master's frame (the tiles saw the painting as it was made).
     const auto hashes = test::readHashLog(dir / "master.hash");
     for (int t = 0; t < 4; ++t) {
-        const auto presented = test::readPresentLog(dir / ("present-" + std::to_string(t) + ".log"));
+        const auto presented =
+            test::readPresentLog(dir / ("present-" + std::to_string(t) + ".log"));
         ASSERT_GT(presented.size(), 50u);
         for (const auto& p : presented) {
             ASSERT_TRUE(hashes.count(p.frame));
@@ -95,11 +112,13 @@ TEST(WallTouch, DigitizerAndTuioPaintOnTheWall) {
     // Journaled as source 2, so a crash loses no touch.
     std::set<std::string> kinds;
     for (const auto& f : std::filesystem::directory_iterator(dir / "journal")) {
-        if (f.path().extension() != ".jsonl") continue;
+        if (f.path().extension() != ".jsonl")
+            continue;
         std::ifstream in(f.path());
         for (std::string line; std::getline(in, line);) {
             const auto e = nlohmann::json::parse(line);
-            if (e.contains("s") && e["s"] == 2) kinds.insert(e["e"].get<std::string>());
+            if (e.contains("s") && e["s"] == 2)
+                kinds.insert(e["e"].get<std::string>());
         }
     }
     EXPECT_TRUE(kinds.count("down") && kinds.count("move") && kinds.count("up"));

@@ -17,10 +17,12 @@ extern char** environ;
 
 namespace npr::test {
 
-Process::Process(std::vector<std::string> args, const std::filesystem::path& log, const std::vector<std::string>& extra)
+Process::Process(std::vector<std::string> args, const std::filesystem::path& log,
+                 const std::vector<std::string>& extra)
     : log_(log) {
     std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
+    for (auto& a : args)
+        argv.push_back(a.data());
     argv.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -29,13 +31,16 @@ Process::Process(std::vector<std::string> args, const std::filesystem::path& log
     // llvmpipe would start a thread per core in each of the wall's processes.
     std::vector<std::string> env;
     for (char** e = environ; *e; ++e)
-        if (std::string(*e).rfind("LP_NUM_THREADS=", 0) != 0) env.emplace_back(*e);
+        if (std::string(*e).rfind("LP_NUM_THREADS=", 0) != 0)
+            env.emplace_back(*e);
     env.emplace_back("LP_NUM_THREADS=1");
     env.insert(env.end(), extra.begin(), extra.end());
     std::vector<char*> envp;
-    for (auto& e : env) envp.push_back(e.data());
+    for (auto& e : env)
+        envp.push_back(e.data());
     envp.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) != 0) pid_ = -1;
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) != 0)
+        pid_ = -1;
     posix_spawn_file_actions_destroy(&actions);
 }
 
@@ -47,7 +52,8 @@ Process::~Process() {
 }
 
 bool Process::running() {
-    if (pid_ <= 0 || exited_) return false;
+    if (pid_ <= 0 || exited_)
+        return false;
     int status = 0;
     const pid_t r = waitpid(pid_, &status, WNOHANG);
     if (r == pid_) {
@@ -59,16 +65,19 @@ bool Process::running() {
 }
 
 void Process::kill(int signal) {
-    if (running()) ::kill(pid_, signal);
+    if (running())
+        ::kill(pid_, signal);
 }
 
 int Process::wait(std::chrono::milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (running()) {
-        if (std::chrono::steady_clock::now() > until) return INT_MIN;
+        if (std::chrono::steady_clock::now() > until)
+            return INT_MIN;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    if (pid_ <= 0) return INT_MIN;
+    if (pid_ <= 0)
+        return INT_MIN;
     return WIFEXITED(status_) ? WEXITSTATUS(status_) : -WTERMSIG(status_);
 }
 
@@ -83,7 +92,8 @@ std::vector<Presented> readPresentLog(const std::filesystem::path& file) {
     std::vector<Presented> out;
     std::ifstream in(file);
     Presented p{};
-    while (in >> std::dec >> p.frame >> std::hex >> p.hash >> std::dec >> p.micros) out.push_back(p);
+    while (in >> std::dec >> p.frame >> std::hex >> p.hash >> std::dec >> p.micros)
+        out.push_back(p);
     return out;
 }
 
@@ -91,7 +101,8 @@ std::map<uint64_t, uint64_t> readHashLog(const std::filesystem::path& file) {
     std::map<uint64_t, uint64_t> out;
     std::ifstream in(file);
     uint64_t frame = 0, hash = 0;
-    while (in >> std::dec >> frame >> std::hex >> hash) out[frame] = hash;
+    while (in >> std::dec >> frame >> std::hex >> hash)
+        out[frame] = hash;
     return out;
 }
 
@@ -116,39 +127,56 @@ std::pair<int, int> freePorts() {
     };
     for (;;) {
         const int a = next++, b = next++;
-        if (next > 60000) next = 20000;
-        if (free(a) && free(b)) return {a, b};
+        if (next > 60000)
+            next = 20000;
+        if (free(a) && free(b))
+            return {a, b};
     }
 }
 
-std::filesystem::path writeWallConfig(const std::filesystem::path& dir, const std::pair<int, int>& ports, const nlohmann::json& extra) {
-    nlohmann::json wall = {{"master", {{"host", "127.0.0.1"}, {"publishPort", ports.first}, {"controlPort", ports.second}}},
-                           {"rate", 20},
-                           {"barrierTimeoutMs", 400},
-                           {"heartbeatMs", 200},
-                           {"heartbeatTimeoutMs", 1500},
-                           {"tiles",
-                            {{{"id", 0}, {"rect", {0, 0, 336, 252}}},
-                             {{"id", 1}, {"rect", {304, 0, 336, 252}}},
-                             {{"id", 2}, {"rect", {0, 228, 336, 252}}},
-                             {{"id", 3}, {"rect", {304, 228, 336, 252}}}}}};
+std::filesystem::path writeWallConfig(const std::filesystem::path& dir,
+                                      const std::pair<int, int>& ports,
+                                      const nlohmann::json& extra) {
+    nlohmann::json wall = {
+        {"master",
+         {{"host", "127.0.0.1"}, {"publishPort", ports.first}, {"controlPort", ports.second}}},
+        {"rate", 20},
+        {"barrierTimeoutMs", 400},
+        {"heartbeatMs", 200},
+        {"heartbeatTimeoutMs", 1500},
+        {"tiles",
+         {{{"id", 0}, {"rect", {0, 0, 336, 252}}},
+          {{"id", 1}, {"rect", {304, 0, 336, 252}}},
+          {{"id", 2}, {"rect", {0, 228, 336, 252}}},
+          {{"id", 3}, {"rect", {304, 228, 336, 252}}}}}};
     wall.merge_patch(extra);
-    const nlohmann::json config = {{"format", "npr-config"},
-                                   {"version", 1},
-                                   {"canvas", {{"width", 640}, {"height", 480}, {"bufferScale", 0.5}, {"seed", 5}}},
-                                   {"wall", wall}};
+    const nlohmann::json config = {
+        {"format", "npr-config"},
+        {"version", 1},
+        {"canvas", {{"width", 640}, {"height", 480}, {"bufferScale", 0.5}, {"seed", 5}}},
+        {"wall", wall}};
     const auto file = dir / "wall.json";
     std::ofstream(file) << config.dump(2) << "\n";
     return file;
 }
 
-std::string masterBinary() { return NPR_MASTER_BIN; }
-std::string nodeBinary() { return NPR_NODE_BIN; }
-std::string wallBinary() { return NPR_WALL_BIN; }
-std::filesystem::path sessionFile() { return std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/wall_session.json"; }
+std::string masterBinary() {
+    return NPR_MASTER_BIN;
+}
+std::string nodeBinary() {
+    return NPR_NODE_BIN;
+}
+std::string wallBinary() {
+    return NPR_WALL_BIN;
+}
+std::filesystem::path sessionFile() {
+    return std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/wall_session.json";
+}
 
 uint64_t nowMicros() {
-    return uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
+    return uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(
+                        std::chrono::steady_clock::now().time_since_epoch())
+                        .count());
 }
 
 } // namespace npr::test

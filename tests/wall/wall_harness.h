@@ -19,9 +19,10 @@ namespace npr::test {
 
 /// A child process with its output in a log file.
 class Process {
-public:
+  public:
     /// `env`: NAME=value entries added to this process's environment.
-    Process(std::vector<std::string> args, const std::filesystem::path& log, const std::vector<std::string>& env = {});
+    Process(std::vector<std::string> args, const std::filesystem::path& log,
+            const std::vector<std::string>& env = {});
     ~Process(); ///< kills it if still running
     Process(const Process&) = delete;
     Process& operator=(const Process&) = delete;
@@ -33,7 +34,7 @@ public:
     int wait(std::chrono::milliseconds timeout);
     std::string log() const;
 
-private:
+  private:
     pid_t pid_ = -1;
     int status_ = 0;
     bool exited_ = false;
@@ -55,7 +56,8 @@ std::filesystem::path testDir(const std::string& name);
 std::pair<int, int> freePorts();
 /// The 640x480 canvas of tests/data/wall_session.json in 2x2 tiles with overlaps, at the
 /// given ports; `extra` is merged into the wall section.
-std::filesystem::path writeWallConfig(const std::filesystem::path& dir, const std::pair<int, int>& ports,
+std::filesystem::path writeWallConfig(const std::filesystem::path& dir,
+                                      const std::pair<int, int>& ports,
                                       const nlohmann::json& extra = nlohmann::json::object());
 
 std::string masterBinary();
@@ -76,7 +78,8 @@ uint64_t nowMicros();
 template <class F> bool npr::test::eventually(F&& condition, std::chrono::milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < until) {
-        if (condition()) return true;
+        if (condition())
+            return true;
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     return condition();

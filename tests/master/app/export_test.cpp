@@ -14,7 +14,8 @@ namespace npr {
 namespace {
 
 std::unique_ptr<Canvas> paintedCanvas() {
-    static const Session session = loadSession(std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/tiny_session.json");
+    static const Session session =
+        loadSession(std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/tiny_session.json");
     auto canvas = std::make_unique<Canvas>(session.canvas);
     SessionRunner runner(session, *canvas);
     for (uint64_t f = 0; f < session.length; ++f) {
@@ -35,7 +36,8 @@ TEST(Export, TilesEqualOneRenderOfTheWholeCanvas) {
     o.width = w, o.height = h, o.tile = 128;
     renderTiled(*canvas, o, [&](int y, int n, const uint8_t* pixels) {
         EXPECT_EQ(y, rows);
-        std::copy(pixels, pixels + size_t(n) * size_t(w) * 4, tiled.begin() + long(size_t(y) * size_t(w) * 4));
+        std::copy(pixels, pixels + size_t(n) * size_t(w) * 4,
+                  tiled.begin() + long(size_t(y) * size_t(w) * 4));
         rows += n, ++bands;
     });
     EXPECT_EQ(rows, h);
@@ -53,7 +55,8 @@ TEST(Export, TilesEqualOneRenderOfTheWholeCanvas) {
     // llvmpipe then rounds a few edge pixels of primitives crossing a seam the other way (seen:
     // 23 of 1.47 million samples, by one level). Anything more is a seam.
     EXPECT_LE(differ, tiled.size() / 10000) << "worst " << worst;
-    std::printf("tiled vs whole: %zu of %zu samples differ, by at most %d\n", differ, tiled.size(), worst);
+    std::printf("tiled vs whole: %zu of %zu samples differ, by at most %d\n", differ, tiled.size(),
+                worst);
 }
 
 TEST(Export, TheFileIsWrittenBandByBand) {
@@ -66,7 +69,8 @@ TEST(Export, TheFileIsWrittenBandByBand) {
     ASSERT_EQ(back.width, 400);
     ASSERT_EQ(back.height, 300);
     const Image whole = renderCanvasHeadless(*canvas, 400, 300);
-    EXPECT_LE(compareImages(back, whole, 0.5f / 255).pixelsOver, 400u * 300u / 2500u); // the seams' few edge pixels, as above
+    EXPECT_LE(compareImages(back, whole, 0.5f / 255).pixelsOver,
+              400u * 300u / 2500u); // the seams' few edge pixels, as above
     // Sizes outside 1..65536 are refused before anything is drawn.
     o.width = 70000;
     EXPECT_THROW(exportCanvas(*canvas, file.parent_path() / "huge.png", o), InputError);

@@ -8,7 +8,8 @@
 namespace npr {
 namespace {
 
-std::filesystem::path write(const test::TempDir& dir, const std::string& name, const std::string& text) {
+std::filesystem::path write(const test::TempDir& dir, const std::string& name,
+                            const std::string& text) {
     const auto file = dir / name;
     std::ofstream(file, std::ios::trunc) << text;
     return file;
@@ -47,7 +48,8 @@ TEST(MasterConfig, EverySectionFromOneFile) {
 
 TEST(MasterConfig, AWallWithoutAnInterfaceSectionHasNoPalettesButTheDesktopHasOne) {
     test::TempDir dir;
-    const MasterConfig c = loadMasterConfig(write(dir, "plain.json", R"({"format": "npr-config", "version": 1,
+    const MasterConfig c =
+        loadMasterConfig(write(dir, "plain.json", R"({"format": "npr-config", "version": 1,
       "canvas": {"width": 400, "height": 300}, "wall": {"tiles": [{"rect": [0, 0, 400, 300]}]}})"));
     EXPECT_TRUE(c.interface.palettes.empty());
     EXPECT_EQ(c.desktop.interface.palettes.size(), 1u);
@@ -56,7 +58,8 @@ TEST(MasterConfig, AWallWithoutAnInterfaceSectionHasNoPalettesButTheDesktopHasOn
 
 TEST(MasterConfig, ProblemsOfEverySectionInOneList) {
     test::TempDir dir;
-    const auto file = write(dir, "bad.json", R"({"format": "npr-config", "version": 1, "sourceImag": "x.png",
+    const auto file =
+        write(dir, "bad.json", R"({"format": "npr-config", "version": 1, "sourceImag": "x.png",
       "window": {"vsync": "yes"},
       "wall": {"rate": 0, "tiles": [{"rect": [0, 0, 10, 10], "hots": "a"}]},
       "input": {"sources": [{"type": "hid"}]}})");
@@ -67,11 +70,14 @@ TEST(MasterConfig, ProblemsOfEverySectionInOneList) {
         const std::string what = e.what();
         EXPECT_EQ(what.rfind(file.string() + ": 5 problem(s)", 0), 0u) << what;
         size_t at = 0;
-        for (const char* needle : {"sourceImag is not a setting", "window.vsync must be true or false", "wall.rate must be",
-                                   "wall.tiles[0].hots is not a setting", "input.sources[0].device must be"}) {
+        for (const char* needle :
+             {"sourceImag is not a setting", "window.vsync must be true or false",
+              "wall.rate must be", "wall.tiles[0].hots is not a setting",
+              "input.sources[0].device must be"}) {
             const size_t found = what.find(needle, at);
             EXPECT_NE(found, std::string::npos) << needle << " (in order) in " << what;
-            if (found != std::string::npos) at = found;
+            if (found != std::string::npos)
+                at = found;
         }
     }
 }

@@ -2,8 +2,8 @@
 // a replica's state hash equal to the master's every frame; a late replica joins from a
 // snapshot; a missed delta is detected.
 #include "broadcast/wire_view.h"
-#include "replica.h"
 #include "interface/interface.h"
+#include "replica.h"
 #include "session/session_runner.h"
 
 #include <gtest/gtest.h>
@@ -16,7 +16,8 @@ const std::filesystem::path kData = std::filesystem::path(NPR_SOURCE_DIR) / "tes
 Replica replicaOf(const Canvas& canvas, uint64_t session) {
     std::string error;
     Snapshot s;
-    EXPECT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, session, "{}")), s, error)) << error;
+    EXPECT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, session, "{}")), s, error))
+        << error;
     Replica r;
     r.load(std::move(s));
     return r;
@@ -40,12 +41,14 @@ TEST(Replication, EveryFrameTheReplicaHashesLikeTheMaster) {
         const uint64_t master = replicatedHash(canvas);
         encodeDelta(builder.build(canvas, changes, kSession, f % 10 == 0 ? master : 0), bytes);
         ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied) << "frame " << f << ": " << error;
+        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied)
+            << "frame " << f << ": " << error;
         ASSERT_EQ(replica.stateHash(), master) << "frame " << f;
         if (late.valid()) {
             ASSERT_EQ(late.apply(frame, error), Replica::Result::Applied) << error;
         }
-        if (f == 60) late = replicaOf(canvas, kSession); // joins mid-session from a snapshot
+        if (f == 60)
+            late = replicaOf(canvas, kSession); // joins mid-session from a snapshot
         created += frame.created.size();
         updated += frame.updated.size();
         removed += frame.removed.size();
@@ -76,9 +79,12 @@ TEST(Replication, TheInterfaceReachesTheReplicaWhenItChangesAndInSnapshots) {
     size_t carried = 0;
     const glm::vec2 rim = ui.palettes()[0].toCanvas({0, -ui::layout::kHalf.y + 8});
     for (uint64_t f = 0; f < 20; ++f) {
-        if (f == 5) ui.down(tools, 0, 1, rim);
-        if (f > 5 && f < 10) ui.move(tools, 0, 1, rim + glm::vec2(float(f - 5) * 10.0f, 0.0f)); // moves the palette
-        if (f == 10) ui.up(tools, 0, 1);
+        if (f == 5)
+            ui.down(tools, 0, 1, rim);
+        if (f > 5 && f < 10)
+            ui.move(tools, 0, 1, rim + glm::vec2(float(f - 5) * 10.0f, 0.0f)); // moves the palette
+        if (f == 10)
+            ui.up(tools, 0, 1);
         ui.buildOverlay(overlay);
         encodeOverlay(overlay, overlayBytes);
         builder.setOverlay(overlayBytes);
@@ -91,7 +97,9 @@ TEST(Replication, TheInterfaceReachesTheReplicaWhenItChangesAndInSnapshots) {
     EXPECT_EQ(carried, 5u) << "the first frame and the four that moved the palette, no others";
     // A node joining now gets the overlay in its snapshot.
     Snapshot s;
-    ASSERT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, 7, "{}", builder.overlay())), s, error)) << error;
+    ASSERT_TRUE(
+        decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, 7, "{}", builder.overlay())), s, error))
+        << error;
     Replica late;
     late.load(std::move(s));
     EXPECT_EQ(late.overlay(), overlay);
@@ -120,7 +128,8 @@ TEST(Replication, AMissedOrForeignDeltaAsksForASnapshot) {
         const ChangeSet& changes = canvas.step();
         encodeDelta(builder.build(canvas, changes, 7), bytes);
         ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-        if (f == 2) continue; // lost on the way
+        if (f == 2)
+            continue; // lost on the way
         const Replica::Result r = replica.apply(frame, error);
         if (f < 2) {
             EXPECT_EQ(r, Replica::Result::Applied);

@@ -2,8 +2,8 @@
 // the open canvas alone.
 #include "canvas/document.h"
 #include "core/error.h"
-#include "tools/contact_tools.h"
 #include "test_util.h"
+#include "tools/contact_tools.h"
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -25,7 +25,8 @@ std::unique_ptr<Canvas> painted() {
         c->step();
     }
     contacts.up(1);
-    const uint32_t top = c->addLayer("top", LayerDefaults{{0.2f, 0.5f, 0.1f}, 9, {0, 1}, 0.8f, 0.7f, 0.1f, 0.2f});
+    const uint32_t top =
+        c->addLayer("top", LayerDefaults{{0.2f, 0.5f, 0.1f}, 9, {0, 1}, 0.8f, 0.7f, 0.1f, 0.2f});
     c->activateLayer(top);
     t.createKind = PrimitiveKind::Mosaic;
     c->parameters().users[0] = t;
@@ -82,7 +83,8 @@ struct BrokenDocument : ::testing::Test {
             auto loaded = loadDocument(doc);
             ADD_FAILURE() << "loaded a broken document";
         } catch (const InputError& e) {
-            EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos)
+                << e.what();
             EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
         }
         EXPECT_EQ(open->stateHash(), openHash); // the open canvas is untouched

@@ -2,8 +2,8 @@
 #include "canvas/canvas.h"
 #include "canvas/layer_spill.h"
 #include "core/error.h"
-#include "tools/dab.h"
 #include "test_util.h"
+#include "tools/dab.h"
 
 #include <cstring>
 
@@ -80,7 +80,8 @@ TEST(Layer, OperationsAndErrors) {
 
 TEST(Layer, InactiveLayersKeepTheirPrimitives) {
     auto c = test::smallCanvas(256, 256, 1.0f);
-    for (int i = 0; i < 20; ++i) c->createPrimitive(PrimitiveKind::Stroke, 0, 10.0f * float(i) + 5, 100);
+    for (int i = 0; i < 20; ++i)
+        c->createPrimitive(PrimitiveKind::Stroke, 0, 10.0f * float(i) + 5, 100);
     c->step();
     const auto before = c->layers()[0]->primitives.liveRecords();
     const uint32_t top = c->addLayer("top");
@@ -93,7 +94,8 @@ TEST(Layer, InactiveLayersKeepTheirPrimitives) {
     c->step();
     const auto after = c->layers()[0]->primitives.liveRecords();
     ASSERT_EQ(before.size(), after.size());
-    for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(std::memcmp(&before[i], &after[i], sizeof(Primitive)), 0);
+    for (size_t i = 0; i < before.size(); ++i)
+        EXPECT_EQ(std::memcmp(&before[i], &after[i], sizeof(Primitive)), 0);
 }
 
 TEST(Layer, UnreadableSpillKeepsTheCurrentLayerActive) {

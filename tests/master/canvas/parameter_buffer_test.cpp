@@ -53,7 +53,8 @@ TEST(ParameterBuffer, JsonRoundTripAndValidation) {
     fromJson(toJson(p), q, errors, "p");
     EXPECT_TRUE(errors.empty());
     EXPECT_EQ(q, p);
-    fromJson(nlohmann::json{{"users", {{{"tool", "hammer"}, {"radius", -3}, {"strength", 2}}}}}, q, errors, "p");
+    fromJson(nlohmann::json{{"users", {{{"tool", "hammer"}, {"radius", -3}, {"strength", 2}}}}}, q,
+             errors, "p");
     ASSERT_EQ(errors.size(), 3u); // every problem, not just the first
     EXPECT_NE(errors[0].find("hammer"), std::string::npos);
 }

@@ -2,10 +2,10 @@
 #include "canvas/canvas.h"
 #include "canvas/primitive_sampler.h"
 #include "color/ryb.h"
+#include "test_util.h"
 #include "tools/contact_tools.h"
 #include "tools/create_tool.h"
 #include "tools/dab.h"
-#include "test_util.h"
 
 #include <glm/glm.hpp>
 
@@ -15,7 +15,9 @@
 namespace npr {
 namespace {
 
-const Primitive* findById(const Canvas& c, uint32_t id) { return c.activeLayer().primitives.find(id); }
+const Primitive* findById(const Canvas& c, uint32_t id) {
+    return c.activeLayer().primitives.find(id);
+}
 
 struct StepFixture : ::testing::Test {
     std::unique_ptr<Canvas> canvas = test::smallCanvas(512, 384, 1.0f);
@@ -27,7 +29,8 @@ struct StepFixture : ::testing::Test {
         applyDab(canvas->activeStack(), tool, {at, dir, delta}, canvas->stencils());
     }
     /// A motion tool of the given mode; hard-edged and at full strength unless told otherwise.
-    void motion(MotionMode mode, float step, float radius, float strength = 1.0f, float falloff = 0.0f) {
+    void motion(MotionMode mode, float step, float radius, float strength = 1.0f,
+                float falloff = 0.0f) {
         tool.tool = ToolKind::Motion;
         tool.motionMode = mode;
         tool.motionStep = step;
@@ -92,9 +95,12 @@ TEST_F(StepFixture, InstantaneousBuffersAreZeroAfterAStep) {
     BufferStack& s = canvas->activeStack();
     ASSERT_GT(glm::length(s.motion.at(120, 100)), 0.0f);
     canvas->step();
-    for (const glm::vec2& m : s.motion.cells()) ASSERT_EQ(m, glm::vec2(0));
-    for (float e : s.erase.cells()) ASSERT_EQ(e, 0.0f);
-    for (int t = 0; t < s.geometry().tileCount(); ++t) ASSERT_FALSE(s.tileDirty(t));
+    for (const glm::vec2& m : s.motion.cells())
+        ASSERT_EQ(m, glm::vec2(0));
+    for (float e : s.erase.cells())
+        ASSERT_EQ(e, 0.0f);
+    for (int t = 0; t < s.geometry().tileCount(); ++t)
+        ASSERT_FALSE(s.tileDirty(t));
 }
 
 TEST_F(StepFixture, MovedPrimitivesChangeTile) {
@@ -106,7 +112,8 @@ TEST_F(StepFixture, MovedPrimitivesChangeTile) {
     const auto& store = canvas->activeLayer().primitives;
     const int tile = store.geometry().tileAt(70.5f, 30.5f);
     bool found = false;
-    for (const Primitive& p : store.tile(tile)) found |= p.id == a;
+    for (const Primitive& p : store.tile(tile))
+        found |= p.id == a;
     EXPECT_TRUE(found);
     EXPECT_TRUE(store.tile(store.geometry().tileAt(30.5f, 30.5f)).empty());
 }
@@ -115,7 +122,8 @@ TEST_F(StepFixture, EraserOfOneRemovesEverythingInsideAndNothingOutside) {
     // A grid of primitives every 4 px; the eraser's radius is 50 px around (256, 192).
     std::vector<std::pair<uint32_t, float>> placed;
     for (float y = 2; y < 384; y += 4)
-        for (float x = 2; x < 512; x += 4) placed.push_back({place(x, y), std::hypot(x - 256.5f, y - 192.5f)});
+        for (float x = 2; x < 512; x += 4)
+            placed.push_back({place(x, y), std::hypot(x - 256.5f, y - 192.5f)});
     canvas->step();
     tool.tool = ToolKind::Eraser;
     tool.eraseProbability = 1.0f;
@@ -142,7 +150,8 @@ TEST_F(StepFixture, EraserOfOneHalfRemovesAboutHalf) {
     std::vector<uint32_t> ids;
     for (float y = 100; y < 280; y += 3)
         for (float x = 160; x < 350; x += 3)
-            if (std::hypot(x - 256, y - 192) < 80) ids.push_back(place(x, y));
+            if (std::hypot(x - 256, y - 192) < 80)
+                ids.push_back(place(x, y));
     canvas->step();
     tool.tool = ToolKind::Eraser;
     tool.eraseProbability = 0.5f;
@@ -159,7 +168,8 @@ TEST_F(StepFixture, EraserOfOneHalfRemovesAboutHalf) {
 
 TEST_F(StepFixture, StepRevisitsOnlyDirtyTiles) {
     for (float y = 5; y < 384; y += 10)
-        for (float x = 5; x < 512; x += 10) place(x, y);
+        for (float x = 5; x < 512; x += 10)
+            place(x, y);
     canvas->step();
     const ChangeSet& idle = canvas->step();
     EXPECT_EQ(idle.visited, 0u);
@@ -274,9 +284,12 @@ uint64_t paint(uint64_t seed) {
     for (int f = 0; f < 60; ++f) {
         contacts.move(1, {50 + 9.0f * float(f), 50 + 6.0f * float(f)});
         contacts.move(2, {600 - 8.0f * float(f), 400 - 3.0f * float(f)});
-        if (f == 30) c->parameters().users[1] = swirl;
-        if (f == 40) c->parameters().users[0] = erase;
-        if (f == 50) c->parameters().users[0] = push;
+        if (f == 30)
+            c->parameters().users[1] = swirl;
+        if (f == 40)
+            c->parameters().users[0] = erase;
+        if (f == 50)
+            c->parameters().users[0] = push;
         c->step();
     }
     return c->stateHash();
@@ -298,7 +311,8 @@ TEST(BatchSampler, VectorLanesMatchSingleLanes) {
         t.tool = ToolKind(i);
         t.orientationMode = OrientationMode::Circular;
         t.colour = {0.3f, 0.8f, 0.1f};
-        applyDab(c->activeStack(), t, {{320.0f + 40.0f * float(i), 240}, {1, 0}, {0, 0}}, c->stencils());
+        applyDab(c->activeStack(), t, {{320.0f + 40.0f * float(i), 240}, {1, 0}, {0, 0}},
+                 c->stencils());
     }
     LayerDefaults d;
     d.angleJitter = 0.2f;
@@ -311,7 +325,8 @@ TEST(BatchSampler, VectorLanesMatchSingleLanes) {
     }
     std::vector<float> size(ps.size()), angle(ps.size()), shape(ps.size());
     std::vector<uint32_t> rgba(ps.size());
-    sampleBatch(c->activeStack(), d, ps.data(), uint32_t(ps.size()), {size.data(), angle.data(), shape.data(), rgba.data()});
+    sampleBatch(c->activeStack(), d, ps.data(), uint32_t(ps.size()),
+                {size.data(), angle.data(), shape.data(), rgba.data()});
     for (size_t i = 0; i < ps.size(); ++i) {
         float s1, a1, h1;
         uint32_t c1;

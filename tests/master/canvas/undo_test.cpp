@@ -37,17 +37,20 @@ struct Painted {
         step();
         std::string error;
         Snapshot s;
-        EXPECT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, 1, "{}")), s, error)) << error;
+        EXPECT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, 1, "{}")), s, error))
+            << error;
         replica.load(std::move(s));
     }
     ToolSettings& tool() { return canvas.parameters().users[0]; }
     void step() {
         const ChangeSet& changes = canvas.step();
-        if (!replica.valid()) return;
+        if (!replica.valid())
+            return;
         std::string error;
         encodeDelta(builder.build(canvas, changes, 1), bytes);
         ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied) << "frame " << frame.frame << ": " << error;
+        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied)
+            << "frame " << frame.frame << ": " << error;
     }
     /// One stroke along a line, a frame per segment; the record closes at the step after it lifts.
     void stroke(glm::vec2 a, glm::vec2 b, int frames = 10) {
@@ -187,7 +190,8 @@ TEST(Undo, KeepsItsLevelsAndTwoHandsMakeOneRecord) {
     canvas.step();
     hands.up(3);
     canvas.step();
-    EXPECT_EQ(canvas.history()->dropped(), before + 1) << "a colour dab at strength 0 still writes its tiles";
+    EXPECT_EQ(canvas.history()->dropped(), before + 1)
+        << "a colour dab at strength 0 still writes its tiles";
 }
 
 // The memory promise: 50 levels of typical painting on the table's 2800x2100 canvas. Typical
@@ -200,7 +204,8 @@ TEST(Undo, FiftyLevelsOfTypicalPaintingFitIn512MiB) {
     ContactTools hands(canvas);
     ToolSettings& t = canvas.parameters().users[0];
     t.radius = 100, t.density = 25;
-    const ToolKind kinds[] = {ToolKind::Create, ToolKind::Colour, ToolKind::Orientation, ToolKind::Create, ToolKind::Eraser};
+    const ToolKind kinds[] = {ToolKind::Create, ToolKind::Colour, ToolKind::Orientation,
+                              ToolKind::Create, ToolKind::Eraser};
     for (int s = 0; s < 50; ++s) {
         t.tool = kinds[s % 5];
         const float y = 150.0f + float((s * 137) % 1800), x = 100.0f + float((s * 311) % 2000);

@@ -44,7 +44,8 @@ struct Scene {
     glm::vec2 at(glm::vec2 local) const { return ui.palettes()[0].toCanvas(local); }
     void drag(uint32_t id, glm::vec2 from, glm::vec2 to, int steps = 6) {
         ui.down(tools, 0, id, from);
-        for (int i = 1; i <= steps; ++i) ui.move(tools, 0, id, from + (to - from) * (float(i) / float(steps)));
+        for (int i = 1; i <= steps; ++i)
+            ui.move(tools, 0, id, from + (to - from) * (float(i) / float(steps)));
         ui.up(tools, 0, id);
     }
 };
@@ -53,10 +54,10 @@ TEST(InterfaceGolden, PaletteWithPaintAndLayerPanel) {
     HeadlessEgl context(880, 480);
     Scene s;
     using namespace ui::layout;
-    s.drag(1, s.at(ui::Palette::wellCentre(0)), s.at({-200, -60}));  // red into the mixing area
-    s.drag(2, s.at(ui::Palette::wellCentre(4)), s.at({-120, -60}));  // blue beside it
-    s.drag(3, s.at(ui::Palette::wellCentre(2)), s.at({-200, -60}));  // yellow onto the red: orange
-    s.drag(4, s.at(ui::Palette::wellCentre(6)), s.at({-30, -10}));   // white
+    s.drag(1, s.at(ui::Palette::wellCentre(0)), s.at({-200, -60})); // red into the mixing area
+    s.drag(2, s.at(ui::Palette::wellCentre(4)), s.at({-120, -60})); // blue beside it
+    s.drag(3, s.at(ui::Palette::wellCentre(2)), s.at({-200, -60})); // yellow onto the red: orange
+    s.drag(4, s.at(ui::Palette::wellCentre(6)), s.at({-30, -10}));  // white
     s.drag(5, s.at(kLayersButton), s.at(kLayersButton), 1);         // a tap opens the layer panel
     ASSERT_EQ(s.ui.palettes()[0].blobs.size(), 3u);
     ASSERT_TRUE(s.ui.palettes()[0].panelOpen);
@@ -69,14 +70,16 @@ TEST(InterfaceGolden, PaletteWithPaintAndLayerPanel) {
 TEST(InterfaceGolden, PieMenuOnATurnedPalette) {
     HeadlessEgl context(480, 480);
     Scene s;
-    s.ui.addPalette(1, {1100, 800}, std::numbers::pi_v<float> / 6); // a second user, turned 30 degrees
+    s.ui.addPalette(1, {1100, 800},
+                    std::numbers::pi_v<float> / 6); // a second user, turned 30 degrees
     const glm::vec2 button = s.ui.palettes()[1].toCanvas(ui::layout::kToolButton);
     s.ui.down(s.tools, 0, 7, button);
     // Toward the palette's lower right: wedge 3 ("shape"), highlighted while the finger rests.
     s.ui.move(s.tools, 0, 7, button + glm::vec2(std::cos(1.3f), std::sin(1.3f)) * 90.0f);
     ASSERT_TRUE(s.ui.menu(1).isOpen());
     ASSERT_EQ(s.ui.menu(1).highlighted(), 3);
-    test::checkGolden("pie_menu", renderOverlay(s.ui, {button.x - 240, button.y - 240, 480, 480}, 480, 480));
+    test::checkGolden("pie_menu",
+                      renderOverlay(s.ui, {button.x - 240, button.y - 240, 480, 480}, 480, 480));
 }
 
 } // namespace

@@ -34,13 +34,16 @@ struct Table {
     uint32_t next = 1;
     Table() { canvas.addLayer("paint"); }
 
-    glm::vec2 at(size_t palette, glm::vec2 local) const { return ui.palettes()[palette].toCanvas(local); }
+    glm::vec2 at(size_t palette, glm::vec2 local) const {
+        return ui.palettes()[palette].toCanvas(local);
+    }
     const ToolSettings& user(int u) const { return canvas.parameters().users[size_t(u)]; }
     /// Touch down at `from`, move in steps to `to`, lift.
     void drag(glm::vec2 from, glm::vec2 to, int steps = 8, int source = 0) {
         const uint32_t id = next++;
         ui.down(tools, source, id, from);
-        for (int i = 1; i <= steps; ++i) ui.move(tools, source, id, from + (to - from) * (float(i) / float(steps)));
+        for (int i = 1; i <= steps; ++i)
+            ui.move(tools, source, id, from + (to - from) * (float(i) / float(steps)));
         ui.up(tools, source, id);
     }
     void tap(glm::vec2 p) { drag(p, p, 1); }
@@ -49,7 +52,8 @@ struct Table {
         const uint32_t id = next++;
         auto it = points.begin();
         ui.down(tools, 0, id, *it);
-        for (++it; it != points.end(); ++it) ui.move(tools, 0, id, *it);
+        for (++it; it != points.end(); ++it)
+            ui.move(tools, 0, id, *it);
         ui.up(tools, 0, id);
     }
 };
@@ -80,7 +84,8 @@ TEST(Interface, DragPaintFromAWellIntoTheMixingArea) {
     EXPECT_EQ(t.tools.dabCount(), 0u) << "a gesture on the palette must not paint";
 
     // A touch that does not travel past the threshold only picks: nothing is placed.
-    t.drag(t.at(0, ui::Palette::wellCentre(0)), t.at(0, ui::Palette::wellCentre(0)) + glm::vec2(3, 0));
+    t.drag(t.at(0, ui::Palette::wellCentre(0)),
+           t.at(0, ui::Palette::wellCentre(0)) + glm::vec2(3, 0));
     EXPECT_EQ(t.ui.palettes()[0].blobs.size(), 1u);
     expectNear(t.user(0).colour, ui::wellColours()[0]);
     // Paint dropped outside the mixing area (on the sliders) is not placed.
@@ -91,8 +96,8 @@ TEST(Interface, DragPaintFromAWellIntoTheMixingArea) {
 TEST(Interface, DropOnPaintMixesInRybAndPicksFromTheGradient) {
     Table t;
     t.ui.addPalette(0, {500, 400}, 0.0f);
-    t.drag(t.at(0, ui::Palette::wellCentre(0)), t.at(0, {-150, -50}));  // red
-    t.drag(t.at(0, ui::Palette::wellCentre(4)), t.at(0, {-145, -48}));  // blue onto it
+    t.drag(t.at(0, ui::Palette::wellCentre(0)), t.at(0, {-150, -50})); // red
+    t.drag(t.at(0, ui::Palette::wellCentre(4)), t.at(0, {-145, -48})); // blue onto it
     ASSERT_EQ(t.ui.palettes()[0].blobs.size(), 1u);
     const ui::Blob b = t.ui.palettes()[0].blobs[0];
     const glm::vec3 red = ui::wellColours()[0], blue = ui::wellColours()[4];
@@ -156,7 +161,8 @@ TEST(Interface, SlidersSetRadiusStrengthDensityAndSize) {
     EXPECT_NEAR(t.user(0).density, 1.0f, 1e-3);
     slide(ui::Slider::Size, 1.0f);
     EXPECT_NEAR(t.user(0).sizeAmount, 64.0f, 1e-3);
-    EXPECT_NEAR(ui::sliderPosition(ui::Slider::Radius, ui::sliderValue(ui::Slider::Radius, 0.3f)), 0.3f, 1e-5);
+    EXPECT_NEAR(ui::sliderPosition(ui::Slider::Radius, ui::sliderValue(ui::Slider::Radius, 0.3f)),
+                0.3f, 1e-5);
 }
 
 TEST(Interface, MarkingAheadChoosesInASubmenuInOneStroke) {
@@ -167,7 +173,8 @@ TEST(Interface, MarkingAheadChoosesInASubmenuInOneStroke) {
     // "orient" is wedge 2 of 8 (to the palette's right); leaving through its edge opens the
     // submenu there; "radial" is wedge 2 of its 4.
     const glm::vec2 edge = wedgePoint(button, angle, 2, 8, ui::PieMenu::kOuter + 10);
-    t.stroke({button, wedgePoint(button, angle, 2, 8, 80), edge, wedgePoint(edge, angle, 2, 4, 60)});
+    t.stroke(
+        {button, wedgePoint(button, angle, 2, 8, 80), edge, wedgePoint(edge, angle, 2, 4, 60)});
     EXPECT_EQ(t.user(0).tool, ToolKind::Orientation);
     EXPECT_EQ(t.user(0).orientationMode, OrientationMode::Radial);
     EXPECT_FALSE(t.ui.menu(0).isOpen());
@@ -217,7 +224,8 @@ TEST(Interface, AScaledPaletteWorksTheSame) {
     EXPECT_NEAR(glm::distance(p.toLocal(p.toCanvas({-70, 33})), glm::vec2(-70, 33)), 0.0f, 1e-3);
     const auto drag = [&](glm::vec2 a, glm::vec2 b) {
         small.down(t.tools, 0, 1, a);
-        for (int i = 1; i <= 8; ++i) small.move(t.tools, 0, 1, a + (b - a) * (float(i) / 8.0f));
+        for (int i = 1; i <= 8; ++i)
+            small.move(t.tools, 0, 1, a + (b - a) * (float(i) / 8.0f));
         small.up(t.tools, 0, 1);
     };
     drag(p.toCanvas(ui::Palette::wellCentre(5)), p.toCanvas({-100, -40}));
@@ -259,7 +267,9 @@ TEST(Interface, LayerPanelAddsRemovesReordersActivatesAndHides) {
     t.ui.addPalette(0, {500, 500}, 0.0f);
     t.tap(t.at(0, kLayersButton));
     ASSERT_TRUE(t.ui.palettes()[0].panelOpen);
-    const auto cell = [&](int row, float x) { return t.at(0, {kPanelX0 + x, ui::Palette::rowTop(row) + kRowHeight / 2}); };
+    const auto cell = [&](int row, float x) {
+        return t.at(0, {kPanelX0 + x, ui::Palette::rowTop(row) + kRowHeight / 2});
+    };
     t.tap(cell(0, 20)); // add
     ASSERT_EQ(t.canvas.layers().size(), 2u);
     EXPECT_EQ(t.canvas.activeLayer().name, "layer 2");
@@ -289,15 +299,19 @@ TEST(Interface, AGestureTheCanvasCannotCarryOutLeavesItAsItWas) {
     const uint32_t paint = t.canvas.activeLayer().id;
     std::filesystem::remove(t.canvas.layers()[1]->spillFile); // the disk lost it
     t.tap(t.at(0, kLayersButton));
-    const auto row = [&](int r) { return t.at(0, {kPanelX0 + 120, ui::Palette::rowTop(r) + kRowHeight / 2}); };
-    EXPECT_NO_THROW(t.tap(row(1))) << "activating the unreadable layer is refused, not thrown through the wall";
+    const auto row = [&](int r) {
+        return t.at(0, {kPanelX0 + 120, ui::Palette::rowTop(r) + kRowHeight / 2});
+    };
+    EXPECT_NO_THROW(t.tap(row(1)))
+        << "activating the unreadable layer is refused, not thrown through the wall";
     EXPECT_EQ(t.canvas.activeLayer().id, paint);
     const uint64_t before = t.canvas.contentHash();
     // Undoing its addition is fine (nothing needs reading); the palette goes on working.
     t.tap(t.at(0, kUndoButton));
     EXPECT_EQ(t.canvas.layers().size(), 1u);
     EXPECT_NE(t.canvas.contentHash(), before);
-    t.drag(t.at(0, ui::Palette::wellCentre(3)), t.at(0, ui::Palette::wellCentre(3)) + glm::vec2(2, 0));
+    t.drag(t.at(0, ui::Palette::wellCentre(3)),
+           t.at(0, ui::Palette::wellCentre(3)) + glm::vec2(2, 0));
     expectNear(t.user(0).colour, ui::wellColours()[3]);
 }
 
@@ -305,8 +319,10 @@ TEST(Interface, SeveralPalettesEachWithItsOwnToolAndOwner) {
     Table t;
     t.ui.addPalette(0, {350, 900}, 0.0f); // a user at the bottom edge
     t.ui.addPalette(1, {1250, 300}, kPi); // one at the top edge, facing them
-    t.drag(t.at(0, ui::Palette::wellCentre(0)), t.at(0, ui::Palette::wellCentre(0)) + glm::vec2(1, 0));
-    t.drag(t.at(1, ui::Palette::wellCentre(4)), t.at(1, ui::Palette::wellCentre(4)) + glm::vec2(1, 0));
+    t.drag(t.at(0, ui::Palette::wellCentre(0)),
+           t.at(0, ui::Palette::wellCentre(0)) + glm::vec2(1, 0));
+    t.drag(t.at(1, ui::Palette::wellCentre(4)),
+           t.at(1, ui::Palette::wellCentre(4)) + glm::vec2(1, 0));
     expectNear(t.user(0).colour, ui::wellColours()[0]);
     expectNear(t.user(1).colour, ui::wellColours()[4]);
     // Nearest: a contact near each palette paints with that palette's user.
@@ -316,7 +332,8 @@ TEST(Interface, SeveralPalettesEachWithItsOwnToolAndOwner) {
     EXPECT_EQ(t.tools.contacts().at(501).user, 0) << "(700, 700) is nearer the bottom palette";
     t.ui.down(t.tools, 0, 502, {1300, 600});
     EXPECT_EQ(t.tools.contacts().at(502).user, 1);
-    for (uint32_t id : {500u, 501u, 502u}) t.ui.up(t.tools, 0, id);
+    for (uint32_t id : {500u, 501u, 502u})
+        t.ui.up(t.tools, 0, id);
 
     // Last touched: a source keeps the palette it last used, wherever it paints.
     ui::InterfaceState state = t.ui.state();
@@ -407,9 +424,11 @@ TEST(Interface, StateRoundTripsThroughJsonAndBadConfigsListEveryProblem) {
     errors.clear();
     fromJson(bad, back, errors, "cfg.json: interface");
     EXPECT_EQ(errors.size(), 7u);
-    for (const char* needle : {"ownership", "\"user\"", "\"at\" (the palette", "\"angle\"", "outside the mixing area", "\"colour\"", "unknown key"}) {
+    for (const char* needle : {"ownership", "\"user\"", "\"at\" (the palette", "\"angle\"",
+                               "outside the mixing area", "\"colour\"", "unknown key"}) {
         bool found = false;
-        for (const auto& e : errors) found = found || e.find(needle) != std::string::npos;
+        for (const auto& e : errors)
+            found = found || e.find(needle) != std::string::npos;
         EXPECT_TRUE(found) << needle;
     }
 }

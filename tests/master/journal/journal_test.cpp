@@ -14,17 +14,20 @@ namespace {
 const std::filesystem::path kData = std::filesystem::path(NPR_SOURCE_DIR) / "tests/data";
 
 std::filesystem::path freshDir(const std::string& name) {
-    const auto dir = std::filesystem::temp_directory_path() / ("npr-journal-test-" + name + "-" + std::to_string(::getpid()));
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("npr-journal-test-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     return dir;
 }
 
 /// Plays `frames` frames of the wall session with a journal, returns the canvas's hash.
-uint64_t playJournaled(const std::filesystem::path& dir, double checkpointSeconds, uint64_t frames) {
+uint64_t playJournaled(const std::filesystem::path& dir, double checkpointSeconds,
+                       uint64_t frames) {
     const Session session = loadSession(kData / "wall_session.json");
     Canvas canvas(session.canvas);
     SessionRunner runner(session, canvas);
-    Journal journal(dir, checkpointSeconds, canvas, {{0, &runner.contacts()}}, R"({"strokes": []})");
+    Journal journal(dir, checkpointSeconds, canvas, {{0, &runner.contacts()}},
+                    R"({"strokes": []})");
     runner.setRecorder(&journal, 0);
     for (uint64_t f = 0; f < frames; ++f) {
         runner.applyFrame(f);
@@ -64,10 +67,18 @@ TEST(Journal, GesturesOnAPaletteReplayToTheSameCanvasAndPalette) {
         const ui::Palette& p = ui.palettes()[0];
         // Frame by frame: paint dragged into the mixing area, a slider, the rim, a menu choice.
         std::vector<std::pair<const char*, glm::vec2>> script = {
-            {"down", p.toCanvas(ui::Palette::wellCentre(1))}, {"move", p.toCanvas({-120, -40})}, {"up", {}},
-            {"down", p.toCanvas({ui::layout::kSliderX0, ui::Palette::sliderY(0)})}, {"move", p.toCanvas({0, ui::Palette::sliderY(0)})}, {"up", {}},
-            {"down", p.toCanvas({0, -ui::layout::kHalf.y + 6})}, {"move", p.toCanvas({0, -ui::layout::kHalf.y + 6}) + glm::vec2(-40, 10)}, {"up", {}},
-            {"down", {100, 100}}, {"move", {160, 120}}, {"up", {}},
+            {"down", p.toCanvas(ui::Palette::wellCentre(1))},
+            {"move", p.toCanvas({-120, -40})},
+            {"up", {}},
+            {"down", p.toCanvas({ui::layout::kSliderX0, ui::Palette::sliderY(0)})},
+            {"move", p.toCanvas({0, ui::Palette::sliderY(0)})},
+            {"up", {}},
+            {"down", p.toCanvas({0, -ui::layout::kHalf.y + 6})},
+            {"move", p.toCanvas({0, -ui::layout::kHalf.y + 6}) + glm::vec2(-40, 10)},
+            {"up", {}},
+            {"down", {100, 100}},
+            {"move", {160, 120}},
+            {"up", {}},
         };
         uint32_t id = 1;
         glm::vec2 last{};
@@ -76,9 +87,12 @@ TEST(Journal, GesturesOnAPaletteReplayToTheSameCanvasAndPalette) {
             if (f >= 20 && f - 20 < script.size()) {
                 const auto& [op, at] = script[f - 20];
                 const std::string o = op;
-                if (o == "down") ui.down(hand, 1, id, at), journal.contactDown(1, id, at, 0), last = at;
-                if (o == "move") ui.move(hand, 1, id, at), journal.contactMove(1, id, at), last = at;
-                if (o == "up") ui.up(hand, 1, id), journal.contactUp(1, id), ++id;
+                if (o == "down")
+                    ui.down(hand, 1, id, at), journal.contactDown(1, id, at, 0), last = at;
+                if (o == "move")
+                    ui.move(hand, 1, id, at), journal.contactMove(1, id, at), last = at;
+                if (o == "up")
+                    ui.up(hand, 1, id), journal.contactUp(1, id), ++id;
             }
             canvas.step();
             journal.stepped(canvas);
@@ -86,7 +100,8 @@ TEST(Journal, GesturesOnAPaletteReplayToTheSameCanvasAndPalette) {
         ASSERT_EQ(ui.palettes()[0].blobs.size(), 1u);
         ASSERT_NE(ui.palettes()[0].centre, glm::vec2(470, 330)) << "the rim drag moved it";
         const Resumed r = resumeJournal(dir);
-        EXPECT_EQ(r.canvas->stateHash(), canvas.stateHash()) << "checkpoints every " << every << " s";
+        EXPECT_EQ(r.canvas->stateHash(), canvas.stateHash())
+            << "checkpoints every " << every << " s";
         EXPECT_EQ(r.interface, ui.state());
         EXPECT_EQ(r.canvas->parameters(), canvas.parameters());
         std::filesystem::remove_all(dir);
@@ -101,7 +116,8 @@ TEST(Journal, ACheckpointMidStrokeKeepsTheContactsDown) {
     EXPECT_EQ(r.checkpointFrame, 75u);
     EXPECT_EQ(r.canvas->stateHash(), expected);
     size_t down = 0;
-    for (const auto& [source, contacts] : r.contacts) down += contacts.size();
+    for (const auto& [source, contacts] : r.contacts)
+        down += contacts.size();
     EXPECT_GT(down, 0u); // frame 75 is inside the colour stroke (frames 80..110) or the motion one
     // The first checkpoint (the history, for a time-lapse) and the two newest are kept.
     size_t kept = 0, inputs = 0;
@@ -136,12 +152,14 @@ TEST(Journal, ATornLastLineIsDroppedAndDamageIsNamed) {
     std::vector<std::string> lines;
     {
         std::ifstream in(events);
-        for (std::string l; std::getline(in, l);) lines.push_back(l);
+        for (std::string l; std::getline(in, l);)
+            lines.push_back(l);
     }
     lines[3] = "{not json";
     {
         std::ofstream out(events, std::ios::trunc);
-        for (const auto& l : lines) out << l << "\n";
+        for (const auto& l : lines)
+            out << l << "\n";
     }
     try {
         resumeJournal(dir);

@@ -28,8 +28,8 @@ TEST(Session, ReportsEveryProblemWithTheFileName) {
     } catch (const InputError& e) {
         const std::string what = e.what();
         EXPECT_EQ(what.rfind("broken.json: 7 problem(s)", 0), 0u) << what;
-        for (const char* needle : {"canvas.width", "bufferScale", "events[0]", "events[1]", "events[2]",
-                                   "no-such-image.png", "events[4]"})
+        for (const char* needle : {"canvas.width", "bufferScale", "events[0]", "events[1]",
+                                   "events[2]", "no-such-image.png", "events[4]"})
             EXPECT_NE(what.find(needle), std::string::npos) << needle << " in " << what;
     }
 }
@@ -51,9 +51,11 @@ TEST(Session, UnknownKeysAreProblemsWithTheOthers) {
     } catch (const InputError& e) {
         const std::string what = e.what();
         EXPECT_EQ(what.rfind("typos.json: 6 problem(s)", 0), 0u) << what;
-        for (const char* needle : {"descripton is not a setting", "canvas.sead is not a setting",
-                                   "events[0].into is not a setting (known: op, at, path, fit, blur)", "no-such-image.png",
-                                   "events[1].presure is not a setting", "events[2].settings.radious is not a setting"})
+        for (const char* needle :
+             {"descripton is not a setting", "canvas.sead is not a setting",
+              "events[0].into is not a setting (known: op, at, path, fit, blur)",
+              "no-such-image.png", "events[1].presure is not a setting",
+              "events[2].settings.radious is not a setting"})
             EXPECT_NE(what.find(needle), std::string::npos) << needle << " in " << what;
     }
 }
@@ -74,14 +76,16 @@ TEST(Session, PathsDriveContacts) {
         {"at": 1, "op": "path", "contact": 9, "user": 2, "points": [[50, 150], [350, 150]], "frames": 10},
         {"at": 5, "op": "addLayer", "name": "two"},
         {"at": 6, "op": "hideLayer", "layer": "one"}
-      ]})", "inline.json");
+      ]})",
+                                   "inline.json");
     EXPECT_EQ(s.length, 12u);
     Canvas canvas(s.canvas);
     SessionRunner runner(s, canvas);
     std::set<int> activeAt;
     for (uint64_t f = 0; !runner.finished(f); ++f) {
         runner.applyFrame(f);
-        if (runner.contacts().activeContacts()) activeAt.insert(int(f));
+        if (runner.contacts().activeContacts())
+            activeAt.insert(int(f));
         canvas.step();
     }
     EXPECT_EQ(activeAt, (std::set<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
@@ -91,7 +95,8 @@ TEST(Session, PathsDriveContacts) {
     const double expected = 50.0 * (300.0 * 60.0 + 3.14159 * 30.0 * 30.0) / 10000.0;
     EXPECT_NEAR(double(one.primitives.liveCount()), expected, expected * 0.1);
     EXPECT_EQ(canvas.layers()[1]->primitives.liveCount(), 0u);
-    for (const Primitive& p : one.primitives.liveRecords()) EXPECT_NEAR(p.y, 150, 30.5f);
+    for (const Primitive& p : one.primitives.liveRecords())
+        EXPECT_NEAR(p.y, 150, 30.5f);
 }
 
 TEST(Session, TexturesByName) {
@@ -100,20 +105,24 @@ TEST(Session, TexturesByName) {
       "events": [
         {"op": "tool", "settings": {"tool": "create", "texture": "bristle-3"}},
         {"op": "tool", "settings": {"tool": "create", "texture": "mine"}},
-        {"op": "tool", "settings": {"tool": "create", "kind": "image", "texture": "cup"}}]})", "/tmp/t.json");
+        {"op": "tool", "settings": {"tool": "create", "kind": "image", "texture": "cup"}}]})",
+                                   "/tmp/t.json");
     ASSERT_EQ(s.strokeTextures.size(), 1u);
     EXPECT_EQ(s.strokeTextures[0].second, std::filesystem::path("/tmp/brush.png"));
     EXPECT_EQ(s.events[0].settings["texture"], 2);
     EXPECT_EQ(s.events[1].settings["texture"], 4); // after the four built-in bristles
     EXPECT_EQ(s.events[2].settings["texture"], 2); // after leaf and teapot
     EXPECT_THROW(parseSession(R"({"format": "npr-session", "version": 1,
-      "events": [{"op": "tool", "settings": {"texture": "nope"}}]})", "x.json"), InputError);
+      "events": [{"op": "tool", "settings": {"texture": "nope"}}]})",
+                              "x.json"),
+                 InputError);
 }
 
 TEST(Session, UnknownLayerAtRunTimeNamesTheEvent) {
     const Session s = parseSession(R"({"format": "npr-session", "version": 1,
       "canvas": {"width": 64, "height": 64, "bufferScale": 1},
-      "events": [{"op": "addLayer", "name": "a"}, {"at": 2, "op": "activateLayer", "layer": "b"}]})", "x.json");
+      "events": [{"op": "addLayer", "name": "a"}, {"at": 2, "op": "activateLayer", "layer": "b"}]})",
+                                   "x.json");
     Canvas canvas(s.canvas);
     SessionRunner runner(s, canvas);
     runner.applyFrame(0);
@@ -122,7 +131,9 @@ TEST(Session, UnknownLayerAtRunTimeNamesTheEvent) {
         runner.applyFrame(2);
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("x.json: events[1] (frame 2): no layer named \"b\""), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("x.json: events[1] (frame 2): no layer named \"b\""),
+                  std::string::npos)
+            << e.what();
     }
 }
 
@@ -162,20 +173,24 @@ TEST(Session, TwoPeoplePaintThroughTheirPalettes) {
     EXPECT_TRUE(interface.palettes()[0].blobs[0].mixed);
     // The canvas: dots in user 0's band in its colour, tiles along user 1's stroke in theirs.
     const auto near = [](const Primitive& p, glm::vec3 rgb) {
-        const glm::vec3 c{float(p.rgba & 0xff) / 255.0f, float((p.rgba >> 8) & 0xff) / 255.0f, float((p.rgba >> 16) & 0xff) / 255.0f};
+        const glm::vec3 c{float(p.rgba & 0xff) / 255.0f, float((p.rgba >> 8) & 0xff) / 255.0f,
+                          float((p.rgba >> 16) & 0xff) / 255.0f};
         return glm::length(c - rgb) < 0.08f;
     };
     size_t dots = 0, dotsInColour = 0, tiles = 0, tilesInColour = 0;
     for (const Primitive& p : canvas.layers()[0]->primitives.liveRecords()) {
-        if (p.kind == PrimitiveKind::Dot) ++dots, dotsInColour += near(p, rybToRgb(picked));
-        if (p.kind == PrimitiveKind::Mosaic) ++tiles, tilesInColour += near(p, rybToRgb(b.colour));
+        if (p.kind == PrimitiveKind::Dot)
+            ++dots, dotsInColour += near(p, rybToRgb(picked));
+        if (p.kind == PrimitiveKind::Mosaic)
+            ++tiles, tilesInColour += near(p, rybToRgb(b.colour));
     }
     EXPECT_GT(dots, 200u);
     EXPECT_GT(tiles, 50u);
     // Most in the colour itself (the rest under the brush's soft edge, mixed with the paper).
     EXPECT_GT(dotsInColour, dots / 2);
     EXPECT_GT(tilesInColour, tiles / 2);
-    EXPECT_EQ(canvas.layers()[0]->primitives.liveCount(), dots + tiles) << "nothing painted by a gesture meant for a palette";
+    EXPECT_EQ(canvas.layers()[0]->primitives.liveCount(), dots + tiles)
+        << "nothing painted by a gesture meant for a palette";
 }
 
 TEST(Session, Figure1Plays) {
@@ -191,25 +206,30 @@ TEST(Session, Figure1Plays) {
     for (const auto& layer : canvas.layers()) {
         names.insert(layer->name);
         EXPECT_GT(layer->primitives.liveCount(), 100u) << layer->name;
-        for (const Primitive& p : layer->primitives.liveRecords()) ++kinds[int(p.kind)];
+        for (const Primitive& p : layer->primitives.liveRecords())
+            ++kinds[int(p.kind)];
     }
-    EXPECT_EQ(names, (std::set<std::string>{"background", "middle-unified", "middle-radial", "mosaic",
-                                            "pointillism", "foreground"}));
+    EXPECT_EQ(names, (std::set<std::string>{"background", "middle-unified", "middle-radial",
+                                            "mosaic", "pointillism", "foreground"}));
     EXPECT_GT(kinds[int(PrimitiveKind::Stroke)], 4000u);
     EXPECT_GT(kinds[int(PrimitiveKind::Dot)], 1000u);
     EXPECT_GT(kinds[int(PrimitiveKind::Mosaic)], 100u);
     // Background strokes are large, foreground strokes fine.
     auto meanSize = [](const Layer& l) {
         double s = 0;
-        for (const Primitive& p : l.primitives.liveRecords()) s += p.size;
+        for (const Primitive& p : l.primitives.liveRecords())
+            s += p.size;
         return s / double(l.primitives.liveRecords().size());
     };
-    EXPECT_GT(meanSize(*canvas.findLayer(std::string("background"))), 3 * meanSize(*canvas.findLayer(std::string("foreground"))));
+    EXPECT_GT(meanSize(*canvas.findLayer(std::string("background"))),
+              3 * meanSize(*canvas.findLayer(std::string("foreground"))));
     // Radial orientation around the muzzle at (1655, 1650): strokes point away from it.
     int aligned = 0, total = 0;
-    for (const Primitive& p : canvas.findLayer(std::string("middle-radial"))->primitives.liveRecords()) {
+    for (const Primitive& p :
+         canvas.findLayer(std::string("middle-radial"))->primitives.liveRecords()) {
         const glm::vec2 d(p.x - 1655, p.y - 1650);
-        if (glm::length(d) < 100 || glm::length(d) > 800) continue;
+        if (glm::length(d) < 100 || glm::length(d) > 800)
+            continue;
         const glm::vec2 dir = glm::normalize(d);
         ++total;
         aligned += std::abs(dir.x * std::cos(p.angle) + dir.y * std::sin(p.angle)) > 0.9f;

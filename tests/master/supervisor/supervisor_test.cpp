@@ -16,12 +16,15 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::vector<std::string> sh(const std::string& script) { return {"/bin/sh", "-c", script}; }
+std::vector<std::string> sh(const std::string& script) {
+    return {"/bin/sh", "-c", script};
+}
 
 size_t linesOf(const std::filesystem::path& file) {
     std::ifstream in(file);
     size_t n = 0;
-    for (std::string line; std::getline(in, line);) ++n;
+    for (std::string line; std::getline(in, line);)
+        ++n;
     return n;
 }
 
@@ -30,7 +33,8 @@ TEST(Supervisor, AChildThatDiesIsRestartedWhileTheLeaderRuns) {
     const auto runs = dir / "runs";
     Supervisor s(2s);
     const size_t leader = s.start("leader", sh("sleep 1.5"), false);
-    const size_t node = s.start("node", sh("echo run >> " + runs.string() + "; sleep 0.2; exit 3"), true);
+    const size_t node =
+        s.start("node", sh("echo run >> " + runs.string() + "; sleep 0.2; exit 3"), true);
     const int status = s.run(leader, [] { return false; });
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     EXPECT_GE(s.restarts(node), 2);
@@ -60,10 +64,10 @@ TEST(Supervisor, AChildThatDoesNotStopIsKilledAfterItsDeadline) {
     const auto took = std::chrono::steady_clock::now() - t0;
     EXPECT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 4);
-    EXPECT_LT(took, 30s); // long before its sleep would have ended
+    EXPECT_LT(took, 30s);   // long before its sleep would have ended
     EXPECT_GE(took, 300ms); // not before the deadline
     EXPECT_EQ(s.pid(stubborn), -1);
-    EXPECT_NE(::kill(pid, 0), 0); // reaped: gone
+    EXPECT_NE(::kill(pid, 0), 0);       // reaped: gone
     EXPECT_EQ(s.restarts(stubborn), 0); // killed at the end, not restarted
 }
 
@@ -76,7 +80,8 @@ TEST(Supervisor, AStopRequestReachesTheLeaderAndNothingIsRestartedAfter) {
     // The node is killed from outside once the stop is asked for: the supervisor must not
     // bring it back (the wall is stopping), and must kill it at the deadline otherwise.
     const int status = s.run(leader, [&] {
-        if (++polls == 5) ::kill(s.pid(node), SIGKILL);
+        if (++polls == 5)
+            ::kill(s.pid(node), SIGKILL);
         return polls >= 5;
     });
     EXPECT_TRUE(WIFSIGNALED(status));
@@ -98,15 +103,17 @@ TEST(WallPicture, TilesArePlacedAtTheirRectangles) {
     right.id = 1, right.x = 2, right.y = 0, right.width = 2, right.height = 2;
     wall.tiles = {left, right};
     Image red, blue;
-    for (Image* im : {&red, &blue}) im->width = 2, im->height = 2, im->channels = 3;
+    for (Image* im : {&red, &blue})
+        im->width = 2, im->height = 2, im->channels = 3;
     red.pixels = std::vector<float>(12, 0.0f), blue.pixels = std::vector<float>(12, 0.0f);
-    for (int p = 0; p < 4; ++p) red.pixels[size_t(p) * 3] = 1.0f, blue.pixels[size_t(p) * 3 + 2] = 1.0f;
+    for (int p = 0; p < 4; ++p)
+        red.pixels[size_t(p) * 3] = 1.0f, blue.pixels[size_t(p) * 3 + 2] = 1.0f;
     const Image wallPicture = placeTiles(wall, {red, blue});
     ASSERT_EQ(wallPicture.width, 4);
-    EXPECT_EQ(wallPicture.row(1)[0], 1.0f);           // red at x 0
-    EXPECT_EQ(wallPicture.row(1)[3 * 4 + 2], 1.0f);   // blue at x 3
+    EXPECT_EQ(wallPicture.row(1)[0], 1.0f);         // red at x 0
+    EXPECT_EQ(wallPicture.row(1)[3 * 4 + 2], 1.0f); // blue at x 3
     EXPECT_EQ(wallPicture.row(1)[3 * 4 + 0], 0.0f);
-    EXPECT_EQ(wallPicture.row(0)[3 * 4 + 3], 1.0f);   // opaque where a tile without alpha lies
+    EXPECT_EQ(wallPicture.row(0)[3 * 4 + 3], 1.0f); // opaque where a tile without alpha lies
 }
 
 } // namespace

@@ -1,8 +1,8 @@
 // Source images into the colour buffer: colours arrive in RYB, bad files leave the buffer alone.
 #include "color/ryb.h"
 #include "core/error.h"
-#include "tools/source_image.h"
 #include "test_util.h"
+#include "tools/source_image.h"
 
 #include <fstream>
 #include <glm/glm.hpp>
@@ -18,13 +18,15 @@ TEST(SourceImage, FillsTheColourBufferInRyb) {
     loadSourceImage(kChelsea, s);
     // Chelsea is a tabby cat: warm browns and greys, nowhere near white paper or pure paint.
     glm::dvec3 mean(0);
-    for (const glm::vec3& ryb : s.colour.cells()) mean += glm::dvec3(rybToRgb(ryb));
+    for (const glm::vec3& ryb : s.colour.cells())
+        mean += glm::dvec3(rybToRgb(ryb));
     mean /= double(s.colour.cells().size());
     EXPECT_GT(mean.x, mean.z); // more red than blue
     EXPECT_GT(mean.x, 0.3);
     EXPECT_LT(mean.x, 0.9);
     // Every tile is dirty, so every primitive takes the picture's colour on the next step.
-    for (int t = 0; t < s.geometry().tileCount(); ++t) ASSERT_TRUE(s.colour.tileDirty(t));
+    for (int t = 0; t < s.geometry().tileCount(); ++t)
+        ASSERT_TRUE(s.colour.tileDirty(t));
 }
 
 TEST(SourceImage, BlurSmoothsNeighbours) {
@@ -52,7 +54,8 @@ TEST(SourceImage, BadFilesNameThemselvesAndLeaveTheBufferAlone) {
             loadSourceImage(file, c->activeStack());
             ADD_FAILURE() << "loaded " << file;
         } catch (const InputError& e) {
-            EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos)
+                << e.what();
         }
         EXPECT_EQ(c->activeStack().contentHash(), before);
     }

@@ -1,8 +1,8 @@
 // The buffer tools: stencil weights, orientation modes, colour mixing, size and shape.
 #include "canvas/canvas.h"
-#include "tools/dab.h"
 #include "color/ryb.h"
 #include "test_util.h"
+#include "tools/dab.h"
 
 #include <glm/glm.hpp>
 
@@ -131,7 +131,8 @@ TEST_F(ToolFixture, DabsMarkOnlyTheirTiles) {
     dab({200.5f, 200.5f});
     const auto& g = stack.geometry();
     int dirty = 0;
-    for (int t = 0; t < g.tileCount(); ++t) dirty += stack.shape.tileDirty(t);
+    for (int t = 0; t < g.tileCount(); ++t)
+        dirty += stack.shape.tileDirty(t);
     EXPECT_GT(dirty, 0);
     EXPECT_LE(dirty, 9); // cells 189..211 (disc plus one-cell margin) span tiles 11..13 each way
     EXPECT_TRUE(stack.shape.tileDirty(g.tileAt(200, 200)));
