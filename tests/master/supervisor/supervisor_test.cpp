@@ -57,8 +57,8 @@ TEST(Supervisor, AChildThatDoesNotStopIsKilledAfterItsDeadline) {
     Supervisor s(300ms);
     const size_t leader = s.start("leader", sh("exit 4"), false);
     // Ignores SIGTERM and would sleep a minute: only SIGKILL at the deadline ends it.
-    const size_t stubborn = s.start("stubborn", sh("trap '' TERM; exec sleep 60"), true);
-    const pid_t pid = s.pid(stubborn);
+    const size_t ignoresTerm = s.start("ignoresTerm", sh("trap '' TERM; exec sleep 60"), true);
+    const pid_t pid = s.pid(ignoresTerm);
     const auto t0 = std::chrono::steady_clock::now();
     const int status = s.run(leader, [] { return false; });
     const auto took = std::chrono::steady_clock::now() - t0;
@@ -66,9 +66,9 @@ TEST(Supervisor, AChildThatDoesNotStopIsKilledAfterItsDeadline) {
     EXPECT_EQ(WEXITSTATUS(status), 4);
     EXPECT_LT(took, 30s);   // long before its sleep would have ended
     EXPECT_GE(took, 300ms); // not before the deadline
-    EXPECT_EQ(s.pid(stubborn), -1);
-    EXPECT_NE(::kill(pid, 0), 0);       // reaped: gone
-    EXPECT_EQ(s.restarts(stubborn), 0); // killed at the end, not restarted
+    EXPECT_EQ(s.pid(ignoresTerm), -1);
+    EXPECT_NE(::kill(pid, 0), 0);          // reaped: gone
+    EXPECT_EQ(s.restarts(ignoresTerm), 0); // killed at the end, not restarted
 }
 
 TEST(Supervisor, AStopRequestReachesTheLeaderAndNothingIsRestartedAfter) {
