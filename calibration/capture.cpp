@@ -114,7 +114,7 @@ class PatternDriver {
         const auto bytes = encode(m);
         const auto deadline = Clock::now() + std::chrono::seconds(20);
         while (true) {
-            transport_.publish(bytes);
+            transport_.publish(globalTopic(), bytes);
             const auto resend = Clock::now() + std::chrono::milliseconds(500);
             while (Clock::now() < resend) {
                 pump(resend);
@@ -134,7 +134,7 @@ class PatternDriver {
         PatternMessage m;
         m.sequence = ++sequence_, m.index = PatternMessage::kPatternEnd;
         for (int i = 0; i < 3; ++i)
-            transport_.publish(encode(m)),
+            transport_.publish(globalTopic(), encode(m)),
                 std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
 

@@ -70,6 +70,7 @@ add_library(npr_master STATIC
   app/master_view.cpp
   app/master_program.cpp
   app/touch_input.cpp
+  broadcast/region_router.cpp
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
   journal/journal.cpp
@@ -92,6 +93,7 @@ add_library(npr_supervisor STATIC
   supervisor/supervisor.cpp
   supervisor/wall_picture.cpp
   supervisor/wall_run.cpp
+  supervisor/netns.cpp
 )
 target_include_directories(npr_supervisor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_supervisor PUBLIC npr_shared npr_calibration PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog npr_warnings)

@@ -37,14 +37,45 @@ FrameOutput::FrameOutput(const NodeOptions& o) : options_(o) {
         std::filesystem::create_directories(o.dump);
 }
 
-void FrameOutput::presented(uint64_t frame, uint64_t stateHash, Image&& image) {
+void FrameOutput::line(uint64_t frame, uint64_t stateHash, uint64_t micros) {
+    if (presentLog_.is_open())
+        presentLog_ << frame << " " << std::hex << stateHash << std::dec << " " << micros << "\n"
+                    << std::flush;
+    loggedFrame_ = frame, loggedHash_ = stateHash;
+}
+
+void FrameOutput::unchangedUntil(uint64_t until) {
+    if (!logging_)
+        return;
+    if (pending_ && pendingFrame_ < until) // drawn, then overtaken by a later frame
+        unchangedUntil(pendingFrame_), line(pendingFrame_, pendingHash_, 0), pending_ = false;
+    for (uint64_t f = loggedFrame_ + 1; f < until; ++f)
+        line(f, loggedHash_, 0);
+}
+
+void FrameOutput::started(uint64_t frame, uint64_t stateHash) {
+    logging_ = true, pending_ = false;
+    loggedFrame_ = frame, loggedHash_ = stateHash;
+}
+
+void FrameOutput::drawn(uint64_t frame, uint64_t stateHash) {
+    if (!logging_ || frame <= loggedFrame_ || (pending_ && frame == pendingFrame_))
+        return; // drawn again (a calibration reload): nothing new for the log
+    unchangedUntil(frame);
+    pending_ = true, pendingFrame_ = frame, pendingHash_ = stateHash;
+}
+
+void FrameOutput::ended(uint64_t frame) {
+    unchangedUntil(frame + 1);
+}
+
+void FrameOutput::presented(uint64_t frame, Image&& image) {
     lastFrame_ = frame;
-    if (presentLog_.is_open()) {
+    if (pending_ && pendingFrame_ == frame) {
         const auto now = std::chrono::duration_cast<std::chrono::microseconds>(
             std::chrono::steady_clock::now().time_since_epoch());
-        presentLog_ << frame << " " << std::hex << stateHash << std::dec << " " << now.count()
-                    << "\n"
-                    << std::flush;
+        line(frame, pendingHash_, uint64_t(now.count()));
+        pending_ = false;
     }
     if (!options_.dump.empty()) {
         char name[32];

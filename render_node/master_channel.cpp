@@ -23,16 +23,33 @@ std::unique_ptr<NodeKeys> keysOf(const WallConfig& wall) {
 } // namespace
 
 MasterChannel::MasterChannel(const WallConfig& wall, const std::string& masterHost, uint32_t nodeId,
-                             int tileId)
+                             int tileId, const NodeRect& rect)
     : keys_(keysOf(wall)),
       transport_(wall.publishEndpoint(masterHost), wall.controlEndpoint(masterHost), keys_.get()),
-      id_(nodeId), tile_(tileId) {}
+      id_(nodeId), tile_(tileId), rect_(rect) {
+    transport_.subscribe(globalTopic());
+    transport_.subscribe(nodeTopic(id_));
+}
+
+void MasterChannel::hold(const std::vector<uint32_t>& regions) {
+    // Both lists increasing: a merge finds what to drop and what to add.
+    size_t i = 0, k = 0;
+    while (i < held_.size() || k < regions.size()) {
+        if (k == regions.size() || (i < held_.size() && held_[i] < regions[k]))
+            transport_.unsubscribe(regionTopic(held_[i++]));
+        else if (i == held_.size() || regions[k] < held_[i])
+            transport_.subscribe(regionTopic(regions[k++]));
+        else
+            ++i, ++k;
+    }
+    held_ = regions;
+}
 
 void MasterChannel::hello() {
-    transport_.send(encode(HelloMessage{id_, kWireVersion}));
+    transport_.send(encode(HelloMessage{id_, kWireVersion, rect_}));
 }
 void MasterChannel::requestSnapshot() {
-    transport_.send(encode(SnapshotRequestMessage{id_}));
+    transport_.send(encode(SnapshotRequestMessage{id_, rect_}));
 }
 void MasterChannel::heartbeat() {
     transport_.send(encode(HeartbeatMessage{id_, micros()}));
@@ -56,7 +73,7 @@ void MasterChannel::malformed(const std::string& what) {
 bool MasterChannel::receive(ChannelListener& listener,
                             std::chrono::steady_clock::time_point deadline) {
     try {
-        switch (transport_.receive(bytes_, deadline)) {
+        switch (transport_.receive(bytes_, topic_, deadline)) {
         case NodeTransport::Source::Control:
             dispatchControl(listener);
             return true;
@@ -92,8 +109,12 @@ void MasterChannel::dispatchBroadcast(ChannelListener& listener) {
     if (!decodeMessage(bytes_, m, error))
         return malformed(error);
     switch (m.type) {
-    case MessageType::Delta:
-        return listener.onDelta(bytes_);
+    case MessageType::Delta: {
+        TopicName topic;
+        if (!parseTopic(topic_, topic) || topic.kind == TopicName::Kind::Node)
+            return malformed("a frame part under a topic that is no region's");
+        return listener.onPart(topic.kind == TopicName::Kind::Global, topic.index, bytes_);
+    }
     case MessageType::Swap: {
         SwapMessage s;
         if (!decode(bytes_, s, error))
@@ -106,8 +127,12 @@ void MasterChannel::dispatchBroadcast(ChannelListener& listener) {
             return malformed(error);
         return listener.onPattern(p);
     }
-    case MessageType::Bye:
-        return listener.onBye();
+    case MessageType::Bye: {
+        ByeMessage b;
+        if (!decode(bytes_, b, error))
+            return malformed(error);
+        return listener.onBye(b);
+    }
     default:
         return malformed(std::string("unexpected ") + toString(m.type) +
                          " on the broadcast socket");
@@ -118,7 +143,7 @@ void MasterChannel::dropDeltaOnce(uint64_t frame) {
     transport_.setDropHook([this, frame](std::span<const uint8_t> bytes) {
         DeltaFrame peek;
         std::string error;
-        if (dropped_ || !decodeDelta(bytes, peek, error) || peek.frame != frame)
+        if (dropped_ || !decodeDelta(bytes, peek, error) || peek.frame != frame || !peek.commit)
             return false;
         spdlog::warn("test hook: dropping the delta of frame {}", frame);
         dropped_ = true;

@@ -23,10 +23,12 @@ namespace npr {
 class ChannelListener {
   public:
     virtual void onSnapshot(Snapshot&& snapshot) = 0;
-    virtual void onDelta(const std::vector<uint8_t>& bytes) = 0;
+    /// A part of a frame (shared/protocol/delta.h), with the region its topic names (the grid's
+    /// global part: `global`).
+    virtual void onPart(bool global, uint32_t region, const std::vector<uint8_t>& bytes) = 0;
     virtual void onSwap(const SwapMessage& swap) = 0;
     virtual void onPattern(const PatternMessage& pattern) = 0;
-    virtual void onBye() = 0;
+    virtual void onBye(const ByeMessage& bye) = 0;
 
   protected:
     ~ChannelListener() = default;
@@ -36,10 +38,16 @@ class MasterChannel {
   public:
     /// Connects to the config's master (`masterHost` overrides its host), with CURVE keys
     /// when the config has them.
+    /// `rect`: the canvas rectangle the node shows (the master sends it the regions around it).
     MasterChannel(const WallConfig& wall, const std::string& masterHost, uint32_t nodeId,
-                  int tileId);
+                  int tileId, const NodeRect& rect);
 
     uint32_t nodeId() const { return id_; }
+    void setRect(const NodeRect& rect) { rect_ = rect; }
+    /// Subscribes to these regions' parts (increasing), and to no others; the global topic and
+    /// the node's own always.
+    void hold(const std::vector<uint32_t>& regions);
+    const std::vector<uint32_t>& held() const { return held_; }
     void hello();
     void requestSnapshot();
     void heartbeat();
@@ -53,6 +61,7 @@ class MasterChannel {
     /// Counts and logs (the first 20) a message the node could not use.
     void malformed(const std::string& what);
     uint64_t malformedCount() const { return malformed_; }
+    uint64_t bytesReceived() const { return transport_.bytesReceived(); }
 
     /// Test hook (render_node/test_hooks.h): the delta of this frame is lost once on arrival.
     void dropDeltaOnce(uint64_t frame);
@@ -65,6 +74,9 @@ class MasterChannel {
     NodeTransport transport_;
     uint32_t id_;
     int tile_;
+    NodeRect rect_;
+    std::vector<uint32_t> held_;
+    Topic topic_{};
     uint64_t malformed_ = 0;
     bool dropped_ = false;
     std::vector<uint8_t> bytes_; ///< reused: deltas arrive every frame

@@ -44,16 +44,26 @@ uint64_t micros() {
             .count());
 }
 
+NodeRect rectOf(const TileConfig& t) {
+    return {float(t.x), float(t.y), float(t.width), float(t.height)};
+}
+
 class Node final : public ChannelListener {
   public:
     Node(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context,
          GlfwWindow* window)
         : wall_(wall), tile_(tile), context_(context), hooks_(nodeTestHooksFromEnvironment()),
-          channel_(wall, o.masterHost, uint32_t(tile.id < 0 ? 1023 : tile.id), tile.id), output_(o),
+          channel_(wall, o.masterHost, uint32_t(tile.id < 0 ? 1023 : tile.id), tile.id,
+                   rectOf(tile)),
+          output_(o),
           pass_(wall, tile.id), patterns_(wall), window_(window),
           sync_(mirror_, channel_, tile.id, [this] { render(); }) {
         if (hooks_.dropDelta)
             channel_.dropDeltaOnce(*hooks_.dropDelta);
+        // The regions the config says this tile holds; the snapshot says what the master's
+        // grid makes of it.
+        channel_.hold(wall.regionGrid().around(
+            {float(tile.x), float(tile.y), float(tile.width), float(tile.height)}));
         channel_.hello();
         sync_.requestSnapshot();
         context_.makeCurrent();
@@ -111,8 +121,11 @@ class Node final : public ChannelListener {
                           replica.canvasHeight());
                 sceneLoaded_ = true;
             }
-            if (tile_.id == kWholeCanvas)
+            if (tile_.id == kWholeCanvas) {
                 tile_.width = replica.canvasWidth(), tile_.height = replica.canvasHeight();
+                channel_.setRect(rectOf(tile_));
+            }
+            output_.started(replica.frame(), replica.stateHash()); // the present log goes on
         });
         if (sync_.lostFrame())
             rendered_ = false;
@@ -120,9 +133,9 @@ class Node final : public ChannelListener {
             render();
     }
 
-    void onDelta(const std::vector<uint8_t>& bytes) override {
+    void onPart(bool global, uint32_t region, const std::vector<uint8_t>& bytes) override {
         context_.makeCurrent();
-        sync_.delta(bytes);
+        sync_.part(global, region, bytes);
         if (sync_.lostFrame())
             rendered_ = false;
     }
@@ -139,13 +152,15 @@ class Node final : public ChannelListener {
             render();
     }
 
-    void onBye() override {
+    void onBye(const ByeMessage& bye) override {
+        lastFrame_ = bye.frame;
         if (patternMode_) { // the capture is over
             patterns_.stop();
             patternMode_ = false;
             return;
         }
         spdlog::info("tile {}: the master is stopping", tile_.id);
+        output_.ended(lastFrame_);
         quit_ = true;
     }
 
@@ -171,6 +186,9 @@ class Node final : public ChannelListener {
                             {"resyncs", sync_.resyncs()},
                             {"malformed", channel_.malformedCount()},
                             {"renderMs", presented_ ? renderMs_ / double(presented_) : 0.0},
+                            {"bytesReceived", channel_.bytesReceived()},
+                            {"primitivesHeld", mirror_.replica().primitiveCount()},
+                            {"regionsHeld", mirror_.replica().regions().size()},
                             {"swapSync", swapSync_ ? swapSync_->name() : "software"}};
         j["presentLatency"] = presentLatency_; // [frame, microseconds from input read to present]
         presentLatency_.clear();
@@ -198,6 +216,7 @@ class Node final : public ChannelListener {
         renderMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         rendered_ = true;
         renderedFrame_ = replica.frame();
+        output_.drawn(renderedFrame_, replica.stateHash());
         swapSync_->ready(renderedFrame_);
     }
 
@@ -216,7 +235,7 @@ class Node final : public ChannelListener {
         ++presented_;
         lastPresented_ = frame;
         rendered_ = false;
-        output_.presented(frame, mirror_.replica().stateHash(), std::move(pixels));
+        output_.presented(frame, std::move(pixels));
         if (hooks_.exitAfter && presented_ >= hooks_.exitAfter)
             quit_ = true;
     }
@@ -238,6 +257,7 @@ class Node final : public ChannelListener {
     std::vector<std::array<uint64_t, 2>> presentLatency_;
     bool patternMode_ = false, quit_ = false, rendered_ = false, sceneLoaded_ = false;
     uint64_t renderedFrame_ = 0, presented_ = 0, lastPresented_ = 0;
+    uint64_t lastFrame_ = 0; ///< the master's last frame (its bye)
     uint64_t overlayVersion_ = 0; ///< the replica's overlay the renderer has
     double renderMs_ = 0;
     Clock::time_point lastStats_{};

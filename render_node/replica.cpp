@@ -6,6 +6,19 @@
 
 namespace npr {
 
+namespace {
+
+bool byId(const Primitive& a, const Primitive& b) {
+    return a.id < b.id;
+}
+
+std::vector<Primitive>::iterator lowerBound(std::vector<Primitive>& records, uint32_t id) {
+    return std::lower_bound(records.begin(), records.end(), id,
+                            [](const Primitive& p, uint32_t v) { return p.id < v; });
+}
+
+} // namespace
+
 const Primitive* ReplicaLayer::find(uint32_t id) const {
     auto it = std::lower_bound(records.begin(), records.end(), id,
                                [](const Primitive& p, uint32_t v) { return p.id < v; });
@@ -24,25 +37,72 @@ size_t Replica::primitiveCount() const {
 
 void Replica::setOverlay(std::span<const uint8_t> bytes) {
     // The decoders checked these bytes already; empty is no interface.
+    overlayBytes_.assign(bytes.begin(), bytes.end());
     std::string error;
     if (bytes.empty() || !decodeOverlay(bytes, overlay_, error))
         overlay_.clear();
     ++overlayVersion_;
 }
 
-void Replica::load(Snapshot&& s) {
+Replica::Result Replica::fail(uint64_t frame, std::string& why, Result r) {
+    why = "frame " + std::to_string(frame) + ": " + why;
+    valid_ = false;
+    return r;
+}
+
+void Replica::recomputeSums() {
+    std::fill(sums_.begin(), sums_.end(), 0);
+    for (const ReplicaLayer& l : layers_)
+        for (const Primitive& p : l.records)
+            if (p.flags)
+                sums_[grid_.home(p)] += recordHash(l.info.id, p);
+}
+
+uint64_t Replica::recomputedSum() const {
+    uint64_t sum = 0;
+    for (const ReplicaLayer& l : layers_)
+        for (const Primitive& p : l.records)
+            if (p.flags)
+                sum += recordHash(l.info.id, p);
+    return sum;
+}
+
+bool Replica::load(Snapshot&& s, std::string& why) {
+    valid_ = false;
     session_ = s.session;
     frame_ = s.frame;
     width_ = s.canvasWidth;
     height_ = s.canvasHeight;
     scene_ = std::move(s.scene);
-    parameters_ = std::move(s.parameters);
     setOverlay(s.overlay);
     background_ = s.background;
     layers_.clear();
     for (size_t i = 0; i < s.layers.size(); ++i)
         layers_.push_back({s.layers[i], std::move(s.records[i]), 0});
+    grid_ = std::move(s.grid);
+    regions_ = std::move(s.regions);
+    holds_.assign(size_t(grid_.global()) + 1, 0);
+    versions_.assign(holds_.size(), 0);
+    sums_.assign(holds_.size(), 0);
+    for (size_t i = 0; i < regions_.size(); ++i)
+        holds_[regions_[i]] = 1, versions_[regions_[i]] = s.versions[i];
+    holds_[grid_.global()] = 1;
+    versions_[grid_.global()] = s.versions.back();
+    for (const ReplicaLayer& l : layers_)
+        for (const Primitive& p : l.records)
+            if (!holds_[grid_.home(p)])
+                return why = "snapshot: primitive " + std::to_string(p.id) +
+                             " belongs to a region not asked for",
+                       false;
+    recomputeSums();
+    for (size_t i = 0; i <= regions_.size(); ++i) {
+        const uint32_t r = i < regions_.size() ? regions_[i] : grid_.global();
+        if (sums_[r] != s.sums[i])
+            return why = "snapshot: region " + std::to_string(r) + "'s records differ from its sum",
+                   false;
+    }
     valid_ = true;
+    return true;
 }
 
 ReplicaLayer* Replica::findLayer(uint32_t id) {
@@ -52,22 +112,40 @@ ReplicaLayer* Replica::findLayer(uint32_t id) {
     return nullptr;
 }
 
-Replica::Result Replica::apply(const DeltaFrame& d, std::string& why) {
-    if (!valid_)
-        return why = "no snapshot yet", Result::Gap;
-    if (d.session != session_)
-        return why = "a new master run", valid_ = false, Result::Gap;
-    if (d.frame <= frame_)
-        return Result::Stale;
-    if (d.frame != frame_ + 1)
-        return why = "frame " + std::to_string(d.frame) + " after " + std::to_string(frame_),
-               valid_ = false, Result::Gap;
-    const auto inconsistent = [&](std::string what) {
-        why = "frame " + std::to_string(d.frame) + ": " + std::move(what);
-        valid_ = false;
-        return Result::Inconsistent;
-    };
+Replica::Result Replica::checkParts(std::span<const DeltaFrame* const> parts,
+                                    std::string& why) const {
+    const uint64_t frame = parts.front()->frame;
+    bool committed = false;
+    for (const DeltaFrame* p : parts) {
+        const uint32_t r = homeOf(*p);
+        if (p->frame != frame)
+            return why = "parts of frames " + std::to_string(frame) + " and " +
+                         std::to_string(p->frame) + " together",
+                   Result::Gap;
+        if (!holds(r))
+            return why = "a part of region " + std::to_string(r) + ", which it does not hold",
+                   Result::Inconsistent;
+        if (p->previous != versions_[r])
+            return why = "frame " + std::to_string(frame) + ": region " + std::to_string(r) +
+                         "'s part of frame " + std::to_string(p->previous) +
+                         " did not arrive (it holds frame " + std::to_string(versions_[r]) + ")",
+                   Result::Gap;
+        if (p->commit && p->session != session_)
+            return why = "a new master run", Result::Gap;
+        committed = committed || p->commit;
+    }
+    if (!committed)
+        return why = "frame " + std::to_string(frame) + " without its commit", Result::Gap;
+    return Result::Applied;
+}
+
+bool Replica::applyHeader(const DeltaFrame& d) {
+    bool gone = false;
     if (d.hasLayers) {
+        for (const ReplicaLayer& l : layers_)
+            gone = gone || std::none_of(d.layers.begin(), d.layers.end(), [&](const WireLayer& w) {
+                       return w.id == l.info.id;
+                   });
         std::vector<ReplicaLayer> next;
         next.reserve(d.layers.size());
         for (const WireLayer& info : d.layers) {
@@ -78,58 +156,141 @@ Replica::Result Replica::apply(const DeltaFrame& d, std::string& why) {
         layers_ = std::move(next);
         background_ = d.background;
     }
-    if (d.hasParameters)
-        parameters_ = d.parameters;
     if (d.hasOverlay)
         setOverlay(d.overlay);
-    for (size_t i = 0; i < d.created.size(); ++i) {
-        ReplicaLayer* l = findLayer(d.createdLayer[i]);
-        if (!l)
-            return inconsistent("a primitive created in unknown layer " +
-                                std::to_string(d.createdLayer[i]));
-        if (l->records.empty() || l->records.back().id < d.created[i].id) {
-            l->records.push_back(d.created[i]);
+    return gone;
+}
+
+bool Replica::removeAll(std::span<const DeltaFrame* const> parts, std::string& why) {
+    for (const DeltaFrame* d : parts) {
+        if (d->removed.empty())
             continue;
-        }
-        // Older than the newest: an undo brought it back. Into its place by id (or over its
-        // removed record, still there until the layer is compacted).
-        const auto it = std::lower_bound(l->records.begin(), l->records.end(), d.created[i].id,
-                                         [](const Primitive& r, uint32_t id) { return r.id < id; });
-        if (it != l->records.end() && it->id == d.created[i].id) {
-            if (it->flags != 0)
-                return inconsistent("created primitive " + std::to_string(d.created[i].id) +
-                                    " exists already");
-            *it = d.created[i];
-            --l->removed;
-        } else {
-            l->records.insert(it, d.created[i]);
-        }
-    }
-    if (!d.updated.empty() || !d.removed.empty()) {
-        ReplicaLayer* l = findLayer(d.layer);
+        ReplicaLayer* l = findLayer(d->layer);
         if (!l)
-            return inconsistent("changes to unknown layer " + std::to_string(d.layer));
-        for (const PrimitiveUpdate& u : d.updated) {
-            Primitive* p = l->find(u.state.id);
-            if (!p)
-                return inconsistent("an update of unknown primitive " + std::to_string(u.state.id));
-            applyUpdate(*p, u);
-        }
-        for (uint32_t id : d.removed) {
+            return why = "removals in unknown layer " + std::to_string(d->layer), false;
+        for (uint32_t id : d->removed) {
             Primitive* p = l->find(id);
             if (!p)
-                return inconsistent("the removal of unknown primitive " + std::to_string(id));
+                return why = "the removal of unknown primitive " + std::to_string(id), false;
+            sums_[homeOf(*d)] -= recordHash(l->info.id, *p);
             p->flags = 0;
             ++l->removed;
         }
-        if (l->removed * 4 > l->records.size()) {
-            std::erase_if(l->records, [](const Primitive& p) { return p.flags == 0; });
-            l->removed = 0;
+    }
+    return true;
+}
+
+bool Replica::createAll(std::span<const DeltaFrame* const> parts, std::string& why) {
+    // Records older than a layer's newest (an undo, or one arriving from a region it does not
+    // hold) are gathered per layer and merged in once, not inserted one by one.
+    std::vector<std::pair<ReplicaLayer*, std::vector<Primitive>>> late;
+    for (const DeltaFrame* d : parts)
+        for (size_t i = 0; i < d->created.size(); ++i) {
+            const Primitive& p = d->created[i];
+            ReplicaLayer* l = findLayer(d->createdLayer[i]);
+            if (!l)
+                return why = "a primitive created in unknown layer " +
+                             std::to_string(d->createdLayer[i]),
+                       false;
+            sums_[homeOf(*d)] += recordHash(l->info.id, p);
+            if (l->records.empty() || l->records.back().id < p.id) {
+                l->records.push_back(p);
+                continue;
+            }
+            const auto it = lowerBound(l->records, p.id);
+            if (it != l->records.end() && it->id == p.id) {
+                if (it->flags != 0)
+                    return why = "created primitive " + std::to_string(p.id) + " exists already",
+                           false;
+                *it = p; // over its removed record, still there until the layer is compacted
+                --l->removed;
+                continue;
+            }
+            auto entry = std::find_if(late.begin(), late.end(),
+                                      [&](const auto& e) { return e.first == l; });
+            if (entry == late.end())
+                entry = late.insert(late.end(), {l, {}});
+            entry->second.push_back(p);
+        }
+    for (auto& [l, records] : late) {
+        std::sort(records.begin(), records.end(), byId);
+        if (std::adjacent_find(records.begin(), records.end(), [](auto& a, auto& b) {
+                return a.id == b.id;
+            }) != records.end())
+            return why = "a primitive created twice in one frame", false;
+        const auto middle = long(l->records.size());
+        l->records.insert(l->records.end(), records.begin(), records.end());
+        std::inplace_merge(l->records.begin(), l->records.begin() + middle, l->records.end(),
+                           byId);
+    }
+    return true;
+}
+
+bool Replica::updateAll(std::span<const DeltaFrame* const> parts, std::string& why) {
+    for (const DeltaFrame* d : parts) {
+        if (d->updated.empty())
+            continue;
+        ReplicaLayer* l = findLayer(d->layer);
+        if (!l)
+            return why = "changes to unknown layer " + std::to_string(d->layer), false;
+        uint64_t& sum = sums_[homeOf(*d)];
+        for (const PrimitiveUpdate& u : d->updated) {
+            Primitive* p = l->find(u.state.id);
+            if (!p)
+                return why = "an update of unknown primitive " + std::to_string(u.state.id),
+                       false;
+            sum -= recordHash(l->info.id, *p);
+            applyUpdate(*p, u);
+            sum += recordHash(l->info.id, *p);
         }
     }
-    frame_ = d.frame;
-    if (d.stateHash && d.stateHash != stateHash())
-        return inconsistent("state hash differs from the master's");
+    for (ReplicaLayer& l : layers_)
+        if (l.removed * 4 > l.records.size()) {
+            std::erase_if(l.records, [](const Primitive& p) { return p.flags == 0; });
+            l.removed = 0;
+        }
+    return true;
+}
+
+bool Replica::checkSums(std::span<const DeltaFrame* const> parts, std::string& why) const {
+    for (const DeltaFrame* d : parts) {
+        if (!d->hasSum)
+            continue;
+        const uint32_t r = homeOf(*d);
+        if (sums_[r] != d->sum)
+            return why = "region " + std::to_string(r) + "'s records differ from the master's",
+                   false;
+        if (d->global) {
+            std::vector<WireLayer> infos;
+            for (const ReplicaLayer& l : layers_)
+                infos.push_back(l.info);
+            if (headerDigest(infos, background_, overlayBytes_) != d->headerDigest)
+                return why = "the layers, background or overlay differ from the master's", false;
+        }
+    }
+    return true;
+}
+
+Replica::Result Replica::apply(std::span<const DeltaFrame* const> parts, std::string& why) {
+    if (!valid_)
+        return why = "no snapshot yet", Result::Gap;
+    if (parts.empty() || parts.front()->frame <= frame_)
+        return Result::Stale;
+    if (const Result r = checkParts(parts, why); r != Result::Applied)
+        return valid_ = false, r;
+    bool layerGone = false;
+    for (const DeltaFrame* d : parts)
+        if (d->global)
+            layerGone = applyHeader(*d) || layerGone;
+    if (!removeAll(parts, why) || !createAll(parts, why) || !updateAll(parts, why))
+        return fail(parts.front()->frame, why, Result::Inconsistent);
+    if (layerGone) // its records went with it, unlisted: the sums start again
+        recomputeSums();
+    frame_ = parts.front()->frame;
+    for (const DeltaFrame* d : parts)
+        versions_[homeOf(*d)] = frame_;
+    if (!checkSums(parts, why))
+        return fail(frame_, why, Result::Inconsistent);
     return Result::Applied;
 }
 
@@ -138,14 +299,11 @@ uint64_t Replica::stateHash() const {
     infos.reserve(layers_.size());
     for (const ReplicaLayer& l : layers_)
         infos.push_back(l.info);
-    ReplicatedHasher h(frame_, infos, background_, parameters_);
-    for (const ReplicaLayer& l : layers_) {
-        for (const Primitive& p : l.records)
-            if (p.flags)
-                h.addRecord(p);
-        h.endLayer();
-    }
-    return h.digest();
+    uint64_t sum = 0;
+    for (uint32_t r = 0; r < sums_.size(); ++r)
+        if (holds_[r])
+            sum += sums_[r];
+    return combineStateHash(headerDigest(infos, background_, overlayBytes_), sum);
 }
 
 } // namespace npr

@@ -1,9 +1,11 @@
-// Replica: a render node's copy of the wall state, loaded from a snapshot and advanced by
-// delta frames in order. It knows nothing of GL; the node mirrors it onto the GPU.
+// Replica: a render node's copy of the wall state in the regions it holds, loaded from a
+// snapshot and advanced frame by frame by the parts it receives. It knows nothing of GL; the
+// node mirrors it onto the GPU.
 #pragma once
 
 #include "protocol/delta.h"
 #include "protocol/overlay.h"
+#include "protocol/regions.h"
 #include "protocol/snapshot.h"
 
 #include <cstdint>
@@ -27,8 +29,8 @@ class Replica {
     enum class Result {
         Applied,
         Stale,        ///< an old frame (already in the snapshot): ignored
-        Gap,          ///< not the next frame, or another master run: a snapshot is needed
-        Inconsistent, ///< refers to what the replica does not hold: a snapshot is needed
+        Gap,          ///< a part was lost, or another master run: a snapshot is needed
+        Inconsistent, ///< refers to what the replica does not hold, or a sum differs
     };
 
     bool valid() const { return valid_; }
@@ -38,35 +40,63 @@ class Replica {
     int canvasHeight() const { return height_; }
     const std::string& scene() const { return scene_; }
     const std::vector<ReplicaLayer>& layers() const { return layers_; }
-    std::span<const uint8_t> parameters() const { return parameters_; }
     const std::array<float, 3>& background() const { return background_; }
     /// The interface drawn over the canvas, and a count that moves each time it changes.
     const Overlay& overlay() const { return overlay_; }
     uint64_t overlayVersion() const { return overlayVersion_; }
     size_t primitiveCount() const;
+    const RegionGrid& grid() const { return grid_; }
+    /// The regions held (increasing; the global part is always held too).
+    const std::vector<uint32_t>& regions() const { return regions_; }
+    bool holds(uint32_t region) const { return region < holds_.size() && holds_[region]; }
 
-    void load(Snapshot&& snapshot);
-    /// Applies the next frame; anything but Applied leaves the replica needing a snapshot
-    /// (Stale excepted), with `why` saying what was wrong.
-    Result apply(const DeltaFrame& delta, std::string& why);
+    /// The replica becomes the snapshot's state; false (with why) when its sums say otherwise.
+    bool load(Snapshot&& snapshot, std::string& why);
+    /// Applies the parts of one frame together (all of the same frame, the commit among
+    /// them): removals first, then creations, then updates, so a primitive that moves between
+    /// two regions held leaves one and arrives in the other. Anything but Applied or Stale
+    /// leaves the replica needing a snapshot, with `why` saying what was wrong.
+    Result apply(std::span<const DeltaFrame* const> parts, std::string& why);
     /// Marks the replica unusable until the next snapshot.
     void invalidate() { valid_ = false; }
 
     ReplicaLayer* findLayer(uint32_t id);
+    /// The hash of what it holds (the header and every held region's sum): the master's hash
+    /// of the same regions. Kept as parts arrive, not recomputed.
     uint64_t stateHash() const;
+    /// The held regions' sums computed again from the records (tests compare the two).
+    uint64_t recomputedSum() const;
 
   private:
+    Result checkParts(std::span<const DeltaFrame* const> parts, std::string& why) const;
+    /// The global part's layers and overlay; true when a layer went.
+    bool applyHeader(const DeltaFrame& global);
+    bool removeAll(std::span<const DeltaFrame* const> parts, std::string& why);
+    bool createAll(std::span<const DeltaFrame* const> parts, std::string& why);
+    bool updateAll(std::span<const DeltaFrame* const> parts, std::string& why);
+    bool checkSums(std::span<const DeltaFrame* const> parts, std::string& why) const;
+    void recomputeSums();
+    uint32_t homeOf(const DeltaFrame& part) const {
+        return part.global ? grid_.global() : part.region;
+    }
+    void setOverlay(std::span<const uint8_t> bytes);
+    Result fail(uint64_t frame, std::string& why, Result r);
+
     bool valid_ = false;
     uint32_t session_ = 0;
     uint64_t frame_ = 0;
     int width_ = 0, height_ = 0;
     std::string scene_;
     std::vector<ReplicaLayer> layers_;
-    std::vector<uint8_t> parameters_;
     std::array<float, 3> background_{1, 1, 1};
+    std::vector<uint8_t> overlayBytes_;
     Overlay overlay_;
     uint64_t overlayVersion_ = 0;
-    void setOverlay(std::span<const uint8_t> bytes);
+    RegionGrid grid_;
+    std::vector<uint32_t> regions_;
+    std::vector<uint8_t> holds_;     ///< by region, the global part last
+    std::vector<uint64_t> sums_;     ///< by region: the held records' sum
+    std::vector<uint64_t> versions_; ///< by region: the frame of its last part
 };
 
 } // namespace npr

@@ -5,45 +5,55 @@
 
 namespace npr {
 
-void ReplicaMirror::load(Snapshot&& snapshot) {
-    replica_.load(std::move(snapshot));
+bool ReplicaMirror::load(Snapshot&& snapshot, std::string& why) {
     gpu_.clear();
+    if (!replica_.load(std::move(snapshot), why))
+        return false;
     for (const ReplicaLayer& l : replica_.layers()) {
         auto& g = gpu_[l.info.id];
         g = std::make_unique<GpuLayer>();
         g->reset(l.records);
         g->flush();
     }
+    return true;
 }
 
-Replica::Result ReplicaMirror::apply(const DeltaFrame& delta, std::string& why) {
-    const Replica::Result r = replica_.apply(delta, why);
+Replica::Result ReplicaMirror::apply(std::span<const DeltaFrame* const> parts, std::string& why) {
+    const Replica::Result r = replica_.apply(parts, why);
     if (r == Replica::Result::Applied)
-        mirror(delta);
+        mirror(parts);
     return r;
 }
 
-void ReplicaMirror::mirror(const DeltaFrame& d) {
-    if (d.hasLayers) {
-        std::erase_if(gpu_, [&](const auto& entry) {
-            return std::none_of(d.layers.begin(), d.layers.end(),
-                                [&](const WireLayer& l) { return l.id == entry.first; });
-        });
-        for (const WireLayer& l : d.layers)
-            if (!gpu_[l.id])
-                gpu_[l.id] = std::make_unique<GpuLayer>();
-    }
-    for (size_t i = 0; i < d.created.size(); ++i)
-        gpu_[d.createdLayer[i]]->create(d.created[i]);
-    if (!d.updated.empty() || !d.removed.empty()) {
-        GpuLayer& g = *gpu_[d.layer];
-        ReplicaLayer* l = replica_.findLayer(d.layer);
-        for (const PrimitiveUpdate& u : d.updated)
-            if (const Primitive* p = l->find(u.state.id))
-                g.update(*p);
-        for (uint32_t id : d.removed)
-            g.remove(id);
-    }
+void ReplicaMirror::mirror(std::span<const DeltaFrame* const> parts) {
+    for (const DeltaFrame* d : parts)
+        if (d->global && d->hasLayers) {
+            std::erase_if(gpu_, [&](const auto& entry) {
+                return std::none_of(d->layers.begin(), d->layers.end(),
+                                    [&](const WireLayer& l) { return l.id == entry.first; });
+            });
+            for (const WireLayer& l : d->layers)
+                if (!gpu_[l.id])
+                    gpu_[l.id] = std::make_unique<GpuLayer>();
+        }
+    // As the replica applied them: departures before arrivals.
+    for (const DeltaFrame* d : parts)
+        if (!d->removed.empty()) {
+            GpuLayer& g = *gpu_[d->layer];
+            for (uint32_t id : d->removed)
+                g.remove(id);
+        }
+    for (const DeltaFrame* d : parts)
+        for (size_t i = 0; i < d->created.size(); ++i)
+            gpu_[d->createdLayer[i]]->create(d->created[i]);
+    for (const DeltaFrame* d : parts)
+        if (!d->updated.empty()) {
+            GpuLayer& g = *gpu_[d->layer];
+            ReplicaLayer* l = replica_.findLayer(d->layer);
+            for (const PrimitiveUpdate& u : d->updated)
+                if (const Primitive* p = l->find(u.state.id))
+                    g.update(*p);
+        }
     for (auto& [id, g] : gpu_)
         g->flush();
 }

@@ -20,15 +20,16 @@ class ReplicaMirror {
     bool valid() const { return replica_.valid(); }
     void invalidate() { replica_.invalidate(); }
 
-    /// The replica becomes the snapshot; every layer is uploaded whole.
-    void load(Snapshot&& snapshot);
-    /// Applies the next delta to the replica and, when it applies, to the GPU layers.
-    Replica::Result apply(const DeltaFrame& delta, std::string& why);
+    /// The replica becomes the snapshot; every layer is uploaded whole. False (with why) when
+    /// the snapshot does not hold together.
+    bool load(Snapshot&& snapshot, std::string& why);
+    /// Applies one frame's parts to the replica and, when they apply, to the GPU layers.
+    Replica::Result apply(std::span<const DeltaFrame* const> parts, std::string& why);
     /// The layers in drawing order, for Renderer::draw.
     const std::vector<GpuLayerRef>& drawList();
 
   private:
-    void mirror(const DeltaFrame& delta);
+    void mirror(std::span<const DeltaFrame* const> parts);
 
     Replica replica_;
     std::map<uint32_t, std::unique_ptr<GpuLayer>> gpu_;

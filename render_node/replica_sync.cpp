@@ -1,4 +1,4 @@
-// ReplicaSync: snapshot, held deltas, resynchronisation.
+// ReplicaSync: snapshot, held parts, commits, resynchronisation.
 #include "replica_sync.h"
 
 #include "master_channel.h"
@@ -9,7 +9,7 @@
 namespace npr {
 namespace {
 
-constexpr size_t kMaxPending = 4096; ///< deltas kept while a snapshot is on its way
+constexpr size_t kMaxHeld = 4096; ///< parts kept while a snapshot is on its way
 
 } // namespace
 
@@ -28,52 +28,121 @@ void ReplicaSync::retryIfLost() {
         requestSnapshot();
 }
 
+DeltaFrame& ReplicaSync::take() {
+    if (spare_.empty())
+        return held_.emplace_back();
+    held_.push_back(std::move(spare_.back()));
+    spare_.pop_back();
+    return held_.back();
+}
+
+void ReplicaSync::release(size_t count) {
+    for (size_t i = 0; i < count && !held_.empty(); ++i) {
+        spare_.push_back(std::move(held_.front()));
+        held_.pop_front();
+    }
+}
+
 int ReplicaSync::snapshot(Snapshot&& s, const std::function<void()>& loaded) {
     const Replica& replica = mirror_.replica();
     if (!waiting_ && replica.valid() && s.session == replica.session() &&
         s.frame <= replica.frame())
         return -1;
-    mirror_.load(std::move(s));
+    std::string why;
+    if (!mirror_.load(std::move(s), why)) {
+        spdlog::warn("tile {}: {}: asking again", tile_, why);
+        requestSnapshot();
+        return -1;
+    }
     waiting_ = false;
     ++snapshots_;
+    channel_.hold(replica.regions());
     loaded();
-    spdlog::info("tile {}: snapshot of frame {} ({} primitives in {} layers)", tile_,
-                 replica.frame(), replica.primitiveCount(), replica.layers().size());
-    // Deltas that arrived while waiting, in order; older ones are in the snapshot already.
-    std::deque<std::vector<uint8_t>> pending;
-    pending.swap(pending_);
+    spdlog::info("tile {}: snapshot of frame {} ({} primitives in {} layers, {} of {} regions)",
+                 tile_, replica.frame(), replica.primitiveCount(), replica.layers().size(),
+                 replica.regions().size(), replica.grid().count());
+    return commitHeld();
+}
+
+int ReplicaSync::commitHeld() {
     int applied = 0;
-    for (auto& p : pending) {
-        if (!mirror_.valid()) { // a gap among them: keep the rest for the next snapshot
-            if (pending_.size() < kMaxPending)
-                pending_.push_back(std::move(p));
+    for (size_t i = 0; i < held_.size() && mirror_.valid();) {
+        if (held_[i].frame <= mirror_.replica().frame()) { // in the snapshot already
+            if (i == 0) {
+                release(1);
+                continue;
+            }
+            ++i;
             continue;
         }
-        applied += apply(p) ? 1 : 0;
+        if (held_[i].commitsTo(channel_.nodeId())) {
+            applied += commit(held_[i].frame) ? 1 : 0;
+            i = 0;
+            continue;
+        }
+        ++i;
     }
     return applied;
 }
 
-bool ReplicaSync::delta(const std::vector<uint8_t>& bytes) {
-    if (mirror_.valid())
-        return apply(bytes);
-    if (pending_.size() < kMaxPending)
-        pending_.push_back(bytes);
-    return false;
-}
-
-bool ReplicaSync::apply(const std::vector<uint8_t>& bytes) {
+bool ReplicaSync::part(bool global, uint32_t region, const std::vector<uint8_t>& bytes) {
+    DeltaFrame& d = take();
     std::string error;
-    if (!decodeDelta(bytes, frame_, error)) {
-        channel_.malformed(error);
+    if (!decodeDelta(bytes, d, error) || d.global != global) {
+        channel_.malformed(error.empty() ? "a frame part under the wrong topic" : error);
+        spare_.push_back(std::move(held_.back()));
+        held_.pop_back();
         return false;
     }
-    switch (mirror_.apply(frame_, error)) {
+    d.region = region;
+    spdlog::debug("tile {}: part of frame {} ({} {}), previous {}, commit {} all {} ({} ids), {} created, {} updated, {} removed",
+                  tile_, d.frame, global ? "global" : "region", region, d.previous, d.commit, d.commitAll, d.commits.size(),
+                  d.created.size(), d.updated.size(), d.removed.size());
+    const Replica& replica = mirror_.replica();
+    if (replica.valid() && d.frame <= replica.frame()) { // stale: in the snapshot already
+        spare_.push_back(std::move(held_.back()));
+        held_.pop_back();
+        return false;
+    }
+    if (held_.size() > kMaxHeld)
+        release(held_.size() - kMaxHeld);
+    if (!replica.valid() || !d.commitsTo(channel_.nodeId()))
+        return false;
+    return commit(d.frame);
+}
+
+bool ReplicaSync::commit(uint64_t frame) {
+    frame_.clear();
+    size_t older = 0;
+    for (const DeltaFrame& d : held_) {
+        if (d.frame < frame)
+            ++older;
+        else if (d.frame == frame)
+            frame_.push_back(&d);
+    }
+    if (older) {
+        // Parts of a frame whose commit never came (it was lost): the replica cannot know
+        // what else that frame held.
+        resynchronise("frame " + std::to_string(frame) + " after parts of an earlier frame " +
+                      "whose commit did not arrive");
+        return false;
+    }
+    std::string error;
+    const Replica::Result r = mirror_.apply(frame_, error);
+    // The frame's parts go back to the spares; later frames' stay, in order.
+    std::deque<DeltaFrame> later;
+    for (DeltaFrame& d : held_)
+        if (d.frame == frame)
+            spare_.push_back(std::move(d));
+        else
+            later.push_back(std::move(d));
+    held_.swap(later);
+    switch (r) {
     case Replica::Result::Stale:
         return false;
     case Replica::Result::Gap:
     case Replica::Result::Inconsistent:
-        resynchronise(bytes, error);
+        resynchronise(error);
         return false;
     case Replica::Result::Applied:
         break;
@@ -82,10 +151,9 @@ bool ReplicaSync::apply(const std::vector<uint8_t>& bytes) {
     return true;
 }
 
-void ReplicaSync::resynchronise(const std::vector<uint8_t>& bytes, const std::string& why) {
+void ReplicaSync::resynchronise(const std::string& why) {
     lost_ = true;
-    pending_.clear();
-    pending_.push_back(bytes); // it may follow the snapshot that comes
+    // Parts after the frame drawn may follow the snapshot that comes: they stay.
     if (waiting_)
         return;
     ++resyncs_;

@@ -9,6 +9,7 @@ add_library(npr_shared STATIC
   protocol/delta.cpp
   protocol/message.cpp
   protocol/overlay.cpp
+  protocol/regions.cpp
   protocol/snapshot.cpp
   transport/transport.cpp
   wall/wall_config.cpp

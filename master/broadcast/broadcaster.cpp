@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 #include "protocol/message.h"
+#include "protocol/quantize.h"
 
 #include <spdlog/spdlog.h>
 
@@ -29,23 +30,45 @@ uint32_t newSession() {
     return s;
 }
 
+/// By region (the global part last): whether a node with this rectangle holds it.
+std::vector<uint8_t> holdsAround(const RegionGrid& grid, const NodeRect& r) {
+    std::vector<uint8_t> holds(size_t(grid.global()) + 1, 0);
+    for (uint32_t region : grid.around({r.x, r.y, r.width, r.height}))
+        holds[region] = 1;
+    holds[grid.global()] = 1;
+    return holds;
+}
+
 } // namespace
 
 WallBroadcaster::WallBroadcaster(const WallConfig& config, BroadcastOptions options)
     : config_(config), options_(std::move(options)),
       transport_(config.publishEndpoint("*"), config.controlEndpoint("*"), keysOf(config).get()),
-      session_(newSession()) {
+      encoder_(config.regionGrid()), session_(newSession()) {
     if (!options_.hashLog.empty()) {
         hashLog_.open(options_.hashLog, std::ios::trunc);
         if (!hashLog_)
             throw InputError(options_.hashLog, "cannot write the hash log");
     }
+    const RegionGrid& grid = encoder_.grid();
+    tilesOfRegion_.resize(size_t(grid.global()) + 1);
+    for (size_t t = 0; t < config.tiles.size(); ++t) {
+        const TileConfig& tile = config.tiles[t];
+        tileHolds_.push_back(holdsAround(
+            grid, {float(tile.x), float(tile.y), float(tile.width), float(tile.height)}));
+        for (uint32_t r = 0; r <= grid.global(); ++r)
+            if (tileHolds_.back()[r])
+                tilesOfRegion_[r].push_back(uint16_t(t));
+    }
+    spdlog::info("{} regions in {} size classes up to {:.0f} px for {} tiles", grid.count(),
+                 grid.classes().size(), grid.margin(), config.tiles.size());
 }
 
 WallBroadcaster::~WallBroadcaster() = default;
 
 void WallBroadcaster::reset(const Canvas& canvas) {
     session_ = newSession();
+    encoder_.reset(canvas);
     spdlog::info("wall session {:08x} from frame {}: nodes will resynchronise", session_,
                  canvas.frame());
 }
@@ -78,9 +101,13 @@ void WallBroadcaster::updateLiveness() {
 
 bool WallBroadcaster::barrierMet(uint64_t frame) const {
     for (const auto& [id, node] : nodes_)
-        if (node.live && node.hasReady && !node.degraded && node.ready < frame)
+        if (node.inFrame && node.live && node.hasReady && !node.degraded && node.ready < frame)
             return false;
     return true;
+}
+
+void WallBroadcaster::setRegions(Node& node, const NodeRect& rect) {
+    node.holds = holdsAround(encoder_.grid(), rect);
 }
 
 void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incoming& in) {
@@ -136,6 +163,7 @@ bool WallBroadcaster::handleHello(const MasterTransport::Incoming& in, Node& nod
     node.tile = h.node;
     node.hasReady = false;
     node.degraded = false;
+    setRegions(node, h.rect);
     spdlog::info("tile {} joined{}", h.node, known ? " again" : "");
     return true;
 }
@@ -147,14 +175,21 @@ bool WallBroadcaster::handleSnapshotRequest(const Canvas& canvas,
     if (!decode(in.bytes, r, error))
         return false;
     node.tile = r.node;
+    setRegions(node, r.rect);
     const auto t0 = Clock::now();
-    const std::vector<uint8_t> bytes =
-        encodeSnapshot(makeSnapshot(canvas, session_, options_.scene, builder_.overlay()));
+    std::vector<uint32_t> regions;
+    for (uint32_t region = 0; region < encoder_.grid().global(); ++region)
+        if (node.holds[region])
+            regions.push_back(region);
+    const Snapshot snapshot = makeSnapshot(canvas, encoder_, session_, options_.scene, regions);
+    const std::vector<uint8_t> bytes = encodeSnapshot(snapshot);
     transport_.send(in.peer, bytes);
     ++node.snapshots, ++snapshots_;
     wireBytes_ += bytes.size();
-    spdlog::info("snapshot for tile {} at frame {}: {} bytes in {:.1f} ms", r.node, canvas.frame(),
-                 bytes.size(),
+    egressBytes_ += bytes.size();
+    node.bytesSent += bytes.size();
+    spdlog::info("snapshot for tile {} at frame {}: {} of {} regions, {} bytes in {:.1f} ms",
+                 r.node, canvas.frame(), regions.size(), encoder_.grid().count(), bytes.size(),
                  std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     return true;
 }
@@ -167,7 +202,8 @@ bool WallBroadcaster::handleReady(const Canvas& canvas, const MasterTransport::I
     node.tile = r.node;
     node.hasReady = true;
     node.ready = std::max(node.ready, r.frame);
-    if (node.degraded && r.frame >= canvas.frame()) {
+    (void)canvas;
+    if (node.degraded && r.frame >= node.committed) {
         node.degraded = false;
         spdlog::info("tile {} caught up at frame {}", node.tile, r.frame);
     }
@@ -236,15 +272,57 @@ void WallBroadcaster::serve(const Canvas& canvas, Clock::time_point deadline) {
     updateLiveness();
 }
 
-void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros) {
-    const uint64_t f = canvas.frame();
-    const bool withHash = options_.hashEvery > 0 && f % uint64_t(options_.hashEvery) == 0;
-    const uint64_t hash = withHash ? replicatedHash(canvas) : 0;
-    encodeDelta(builder_.build(canvas, changes, session_, hash), bytes_);
-    transport_.publish(bytes_);
-    wireBytes_ += bytes_.size();
+void WallBroadcaster::publish(const Topic& topic, std::span<const uint8_t> bytes,
+                              uint32_t region) {
+    transport_.publish(topic, bytes);
+    const uint64_t n = bytes.size() + topic.size();
+    wireBytes_ += n;
+    TopicName name;
+    parseTopic(topic, name);
+    for (auto& [id, node] : nodes_) {
+        if (!node.live || node.holds.empty())
+            continue;
+        const bool receives = name.kind == TopicName::Kind::Global ||
+                              (name.kind == TopicName::Kind::Node && name.index == node.tile) ||
+                              (name.kind == TopicName::Kind::Region && node.holds[region]);
+        if (receives)
+            node.bytesSent += n, egressBytes_ += n;
+    }
+}
 
-    // The barrier.
+void WallBroadcaster::countIdeal(const WirePart& part) {
+    const RoutedPart& p = encoder_.router().part(part.region);
+    const std::vector<uint16_t>& tiles = tilesOfRegion_[part.region];
+    const auto count = [&](std::span<const uint16_t> sizes, std::span<const Extent> extents) {
+        for (size_t i = 0; i < sizes.size() && i < extents.size(); ++i)
+            for (uint16_t t : tiles) {
+                const TileConfig& tile = config_.tiles[t];
+                if (extents[i].touches(float(tile.x), float(tile.y), float(tile.width),
+                                       float(tile.height)))
+                    idealBytes_ += sizes[i];
+            }
+    };
+    count(part.sizes.created, p.createdExtent);
+    count(part.sizes.updated, p.updatedExtent);
+    count(part.sizes.removed, p.removedExtent);
+}
+
+void WallBroadcaster::publishParts(std::span<const WirePart> parts) {
+    for (const WirePart& part : parts) {
+        publish(part.topic, part.bytes, part.region);
+        streamBytes_ += part.bytes.size() + part.topic.size();
+        countIdeal(part);
+        for (auto& [id, node] : nodes_) {
+            const bool committed =
+                part.commitAll || std::find(part.commits.begin(), part.commits.end(),
+                                            node.tile) != part.commits.end();
+            if (committed && node.live && !node.holds.empty())
+                node.inFrame = true;
+        }
+    }
+}
+
+void WallBroadcaster::waitAtBarrier(const Canvas& canvas, uint64_t f) {
     const auto t0 = Clock::now(),
                deadline = t0 + std::chrono::milliseconds(config_.barrierTimeoutMs);
     MasterTransport::Incoming in;
@@ -260,7 +338,7 @@ void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint
     if (!barrierMet(f)) {
         ++timeouts_;
         for (auto& [id, node] : nodes_)
-            if (node.live && node.hasReady && !node.degraded && node.ready < f) {
+            if (node.inFrame && node.live && node.hasReady && !node.degraded && node.ready < f) {
                 node.degraded = true;
                 spdlog::warn(
                     "tile {} missed the barrier of frame {} ({} ms): degraded, the others go on",
@@ -270,20 +348,73 @@ void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint
     const double waited = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     barrierWaitMs_ += waited;
     barrierWaitMaxMs_ = std::max(barrierWaitMaxMs_, waited);
+}
+
+void WallBroadcaster::swap(uint64_t f, uint64_t inputMicros, bool everyone) {
     const std::vector<uint8_t> swap = encode(SwapMessage{f, inputMicros});
-    transport_.publish(swap);
-    wireBytes_ += swap.size();
+    streamBytes_ += swap.size() + 2;
+    if (everyone)
+        return publish(globalTopic(), swap, 0);
+    std::vector<uint32_t> tiles; // one copy per tile, even when a tile's node is there twice
+    for (const auto& [id, node] : nodes_)
+        if (node.inFrame && std::find(tiles.begin(), tiles.end(), node.tile) == tiles.end())
+            tiles.push_back(node.tile);
+    for (uint32_t tile : tiles)
+        publish(nodeTopic(tile), swap, 0);
+}
+
+void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros) {
+    const uint64_t f = canvas.frame();
+    const bool check = options_.hashEvery > 0 && f % uint64_t(options_.hashEvery) == 0;
+    nodeRegions_.clear();
+    for (auto& [id, node] : nodes_) {
+        node.inFrame = false;
+        if (node.live && !node.holds.empty())
+            nodeRegions_.push_back({node.tile, &node.holds});
+    }
+    const std::span<const WirePart> parts =
+        encoder_.encode(canvas, changes, session_, check, nodeRegions_);
+    publishParts(parts);
     ++frames_;
+    size_t taking = 0;
+    for (auto& [id, node] : nodes_)
+        if (node.inFrame)
+            node.committed = f, ++taking;
+    if (parts.empty() || taking == 0)
+        return; // no tile changed: nothing to draw, nothing to swap
+    ++framesPublished_, participants_ += taking;
+    waitAtBarrier(canvas, f);
+    swap(f, inputMicros, parts.back().commitAll);
 }
 
 void WallBroadcaster::logState(const Canvas& canvas) {
-    if (hashLog_.is_open())
-        hashLog_ << canvas.frame() << " " << std::hex << replicatedHash(canvas) << std::dec << "\n"
-                 << std::flush;
+    if (!hashLog_.is_open())
+        return;
+    // From scratch, independently of the encoder's running sums.
+    const RegionGrid& grid = encoder_.grid();
+    std::vector<uint64_t> sums(size_t(grid.global()) + 1, 0);
+    uint64_t total = 0;
+    for (const auto& l : canvas.layers())
+        l->primitives.forEach([&](const Primitive& p) {
+            const Primitive q = wire::quantize(p);
+            const uint64_t h = recordHash(l->id, q);
+            sums[grid.home(q)] += h, total += h;
+        });
+    const uint64_t header =
+        headerDigest(wireLayers(canvas), background(canvas), encoder_.overlay());
+    hashLog_ << canvas.frame() << " " << std::hex << combineStateHash(header, total);
+    for (size_t t = 0; t < config_.tiles.size(); ++t) {
+        uint64_t held = 0;
+        for (uint32_t r = 0; r <= grid.global(); ++r)
+            held += tileHolds_[t][r] ? sums[r] : 0;
+        hashLog_ << " " << std::dec << config_.tiles[t].id << ":" << std::hex
+                 << combineStateHash(header, held);
+    }
+    hashLog_ << std::dec << "\n" << std::flush;
 }
 
 void WallBroadcaster::bye(const Canvas& canvas) {
-    transport_.publish(encode(ByeMessage{canvas.frame()}));
+    publish(globalTopic(), encode(ByeMessage{canvas.frame()}), 0);
     // Let the nodes' last stats arrive, and the PUB queue drain.
     serve(canvas, Clock::now() + std::chrono::milliseconds(300));
 }
@@ -317,6 +448,7 @@ nlohmann::json WallBroadcaster::stats() const {
                          {"live", n.live},
                          {"degraded", n.degraded},
                          {"snapshots", n.snapshots},
+                         {"bytesSent", n.bytesSent},
                          {"stats", n.stats}});
     return {
         {"frames", frames_},
@@ -324,6 +456,16 @@ nlohmann::json WallBroadcaster::stats() const {
         {"barrierWaitMs",
          {{"mean", frames_ ? barrierWaitMs_ / double(frames_) : 0.0}, {"max", barrierWaitMaxMs_}}},
         {"wireBytes", wireBytes_},
+        {"egressBytes", egressBytes_},
+        {"streamBytes", streamBytes_},
+        {"idealEgressBytes", idealBytes_},
+        {"idealEgressRatio", streamBytes_ ? double(idealBytes_) / double(streamBytes_) : 0.0},
+        {"regions",
+         {{"count", encoder_.grid().count()},
+          {"classes", encoder_.grid().classes().size()},
+          {"margin", encoder_.grid().margin()}}},
+        {"framesWithChanges", framesPublished_},
+        {"tilesPerFrame", framesPublished_ ? double(participants_) / double(framesPublished_) : 0.0},
         {"snapshots", snapshots_},
         {"malformedMessages", malformed_},
         {"inputToPresentMs", latencyJson()},

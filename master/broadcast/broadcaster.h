@@ -1,6 +1,8 @@
-// WallBroadcaster: the master's side of the wall. After every step it publishes the delta
-// frame, keeps the swap barrier (SWAP N once every live node is READY N, or at the barrier
-// timeout, marking the late ones degraded), serves snapshots and tracks node liveness.
+// WallBroadcaster: the master's side of the wall. After every step it publishes the frame's
+// parts (each node receives those of the regions it holds), keeps the swap barrier among the
+// tiles the frame changed (SWAP N once each of them is READY N, or at the barrier timeout,
+// marking the late ones degraded), serves snapshots of a node's regions, tracks liveness and
+// counts what leaves the master for every node.
 #pragma once
 
 #include "broadcast/wire_view.h"
@@ -24,8 +26,10 @@ namespace npr {
 
 struct BroadcastOptions {
     std::string scene;             ///< JSON the nodes load (textures, background)
-    std::filesystem::path hashLog; ///< "frame hash" per frame, for tests (empty: none)
-    int hashEvery = 30;            ///< frames between state hashes carried in deltas (0: never)
+    /// "frame hash tile:hash ..." per frame (the whole state, and what each tile of the config
+    /// holds), for tests (empty: none)
+    std::filesystem::path hashLog;
+    int hashEvery = 30; ///< frames between checks of the regions' sums (0: never)
 };
 
 class WallBroadcaster {
@@ -35,15 +39,16 @@ class WallBroadcaster {
 
     /// A new master run or a newly opened canvas: nodes resynchronise from a snapshot.
     void reset(const Canvas& canvas);
-    /// Publishes the step's delta, waits at the barrier (serving control traffic), swaps.
+    /// Publishes the step's parts, waits at the barrier (serving control traffic), swaps.
     void frame(const Canvas& canvas, const ChangeSet& changes, uint64_t inputMicros = 0);
-    /// The interface as it is now (encodeOverlay's bytes): sent with the next delta when it
+    /// The interface as it is now (encodeOverlay's bytes): sent with the next frame when it
     /// differs from what the nodes have, and in every snapshot.
-    void setOverlay(const std::vector<uint8_t>& overlay) { builder_.setOverlay(overlay); }
+    void setOverlay(const std::vector<uint8_t>& overlay) { encoder_.setOverlay(overlay); }
     /// Serves control traffic until `deadline` (between ticks).
     void serve(const Canvas& canvas, std::chrono::steady_clock::time_point deadline);
-    /// Writes the canvas's replicated hash to the hash log (tests): the state a run starts
-    /// from, then after every step, before it is journaled and published.
+    /// Writes the canvas's replicated hashes to the hash log (tests), computed from scratch:
+    /// the state a run starts from, then after every step, before it is journaled and
+    /// published.
     void logState(const Canvas& canvas);
     /// Tells the nodes the wall is stopping.
     void bye(const Canvas& canvas);
@@ -62,10 +67,14 @@ class WallBroadcaster {
         uint32_t tile = 0;
         std::chrono::steady_clock::time_point lastSeen;
         uint64_t ready = 0; ///< last frame it was ready with
+        uint64_t committed = 0; ///< last frame committed to it (it took part in)
         bool hasReady = false;
         bool degraded = false;
         bool live = true;
+        bool inFrame = false; ///< takes part in the frame being published
         uint64_t snapshots = 0;
+        uint64_t bytesSent = 0; ///< every part, swap and snapshot it was sent
+        std::vector<uint8_t> holds; ///< by region (the global part last): what it receives
         nlohmann::json stats;
     };
     void handle(const Canvas& canvas, const MasterTransport::Incoming& in);
@@ -73,6 +82,14 @@ class WallBroadcaster {
     /// says why when its decoding failed).
     bool handleHello(const MasterTransport::Incoming& in, Node& node, bool known,
                      std::string& error);
+    /// The regions around a node's rectangle become what it holds.
+    void setRegions(Node& node, const NodeRect& rect);
+    /// Publishes one part or message and counts its bytes for the nodes that receive it.
+    void publish(const Topic& topic, std::span<const uint8_t> bytes, uint32_t region);
+    void publishParts(std::span<const WirePart> parts);
+    void countIdeal(const WirePart& part);
+    void swap(uint64_t frame, uint64_t inputMicros, bool everyone);
+    void waitAtBarrier(const Canvas& canvas, uint64_t frame);
     bool handleSnapshotRequest(const Canvas& canvas, const MasterTransport::Incoming& in,
                                Node& node, std::string& error);
     bool handleReady(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
@@ -91,9 +108,12 @@ class WallBroadcaster {
     WallConfig config_;
     BroadcastOptions options_;
     MasterTransport transport_;
-    DeltaBuilder builder_;
-    std::vector<uint8_t> bytes_;
+    FrameEncoder encoder_;
     std::map<std::string, Node> nodes_; ///< by routing id
+    std::vector<NodeRegions> nodeRegions_; ///< reused: the nodes the encoder commits to
+    /// The config's tiles: their rectangles and, by region, which of them hold it (the ideal).
+    std::vector<std::vector<uint8_t>> tileHolds_;
+    std::vector<std::vector<uint16_t>> tilesOfRegion_;
     uint32_t session_ = 0;
     std::ofstream hashLog_;
     InputHandler onInput_;
@@ -103,6 +123,10 @@ class WallBroadcaster {
     std::map<uint64_t, uint64_t> presentLatency_;
     // Stats.
     uint64_t frames_ = 0, timeouts_ = 0, wireBytes_ = 0, snapshots_ = 0, malformed_ = 0;
+    uint64_t egressBytes_ = 0; ///< the sum over nodes of what was sent to each
+    uint64_t streamBytes_ = 0; ///< what one node holding everything would have been sent
+    uint64_t idealBytes_ = 0;  ///< each record's bytes times the tiles its bounds touch
+    uint64_t framesPublished_ = 0, participants_ = 0;
     double barrierWaitMs_ = 0, barrierWaitMaxMs_ = 0;
 };
 

@@ -21,6 +21,12 @@ class ByteWriter {
         std::memcpy(&bits, &v, 4);
         u32(bits);
     }
+    /// LEB128: seven bits a byte, low first.
+    void varint(uint64_t v) {
+        while (v >= 0x80)
+            out_.push_back(uint8_t(v | 0x80)), v >>= 7;
+        out_.push_back(uint8_t(v));
+    }
     void raw(const void* data, size_t n) {
         auto p = static_cast<const uint8_t*>(data);
         out_.insert(out_.end(), p, p + n);
@@ -49,6 +55,20 @@ class ByteReader {
         float v;
         std::memcpy(&v, &bits, 4);
         return v;
+    }
+    /// LEB128 of at most ten bytes; a longer or truncated one fails the reader.
+    uint64_t varint() {
+        uint64_t v = 0;
+        for (int shift = 0; shift < 70; shift += 7) {
+            if (!need(1))
+                return 0;
+            const uint8_t b = in_[pos_++];
+            v |= uint64_t(b & 0x7f) << shift;
+            if (!(b & 0x80))
+                return v;
+        }
+        ok_ = false;
+        return 0;
     }
     bool skip(size_t n) {
         if (!need(n))

@@ -16,43 +16,49 @@ namespace {
 
 /// Header flags: which optional parts follow (absent lists cost nothing).
 enum : uint8_t {
-    kHasLayers = 1,
-    kHasParameters = 2,
-    kHasHash = 4,
-    kHasCreated = 8,
-    kHasChanges = 16,
-    kHasRemoved = 32,
-    kHasOverlay = 64
+    kGlobal = 1,
+    kHasCreated = 2,
+    kHasChanges = 4,
+    kHasRemoved = 8,
+    kHasSum = 16,
+    kHasCommit = 32,
+    kHasLayers = 64,
+    kHasOverlay = 128,
 };
-constexpr uint8_t kKnownFlags = 127;
-constexpr size_t kHeader = 4 + 10 + 8 + 1;
+constexpr uint8_t kGlobalOnly = kHasLayers | kHasOverlay;
+constexpr size_t kHeader = 1 + 10 + 10 + 16 + 4 + 5;
 
 void finish(const wire::Writer& w, std::vector<uint8_t>& out) {
     out.resize(size_t(w.p - out.data()));
     sealMessage(MessageType::Delta, out);
 }
 
-} // namespace
+uint8_t flagsOf(const DeltaView& d) {
+    uint8_t f = uint8_t((d.created.empty() ? 0 : kHasCreated) |
+                        (d.updated.empty() && d.removed.empty() ? 0 : kHasChanges) |
+                        (d.removed.empty() ? 0 : kHasRemoved) | (d.hasSum ? kHasSum : 0) |
+                        (d.commitAll || !d.commits.empty() ? kHasCommit : 0));
+    if (d.global)
+        f |= uint8_t(kGlobal | (d.layers ? kHasLayers : 0) | (d.hasOverlay ? kHasOverlay : 0));
+    return f;
+}
 
-void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
-    using namespace wire;
-    const size_t layers = d.layers ? d.layers->size() : 0;
-    const size_t worst = kWireHeaderSize + kHeader + 5 + layers * 10 + 12 + 5 +
-                         d.parameters.size() + 5 + d.overlay.size() + 5 +
-                         d.created.size() * kMaxCreated + 10 + d.updated.size() * kMaxUpdate + 5 +
-                         d.removed.size() * 5;
-    out.resize(worst);
-    Writer w{out.data() + kWireHeaderSize};
-    w.u32(d.session);
-    w.varint64(d.frame);
-    w.u8(uint8_t((d.layers ? kHasLayers : 0) | (d.parameters.empty() ? 0 : kHasParameters) |
-                 (d.stateHash ? kHasHash : 0) | (d.created.empty() ? 0 : kHasCreated) |
-                 (d.updated.empty() && d.removed.empty() ? 0 : kHasChanges) |
-                 (d.removed.empty() ? 0 : kHasRemoved) | (d.hasOverlay ? kHasOverlay : 0)));
-    if (d.stateHash)
-        w.u64(d.stateHash);
-    if (d.layers) {
-        w.varint(uint32_t(layers));
+/// The check, the commit, and the global part's layers and overlay.
+void writeHead(wire::Writer& w, const DeltaView& d) {
+    if (d.hasSum) {
+        w.u64(d.sum);
+        if (d.global)
+            w.u64(d.headerDigest);
+    }
+    if (d.commitAll || !d.commits.empty()) {
+        w.u32(d.session);
+        w.varint(d.commitAll ? 0 : uint32_t(d.commits.size()));
+        if (!d.commitAll)
+            for (uint32_t node : d.commits)
+                w.varint(node);
+    }
+    if (d.global && d.layers) {
+        w.varint(uint32_t(d.layers->size()));
         for (const WireLayer& l : *d.layers) {
             w.varint(l.id);
             w.u8(l.visible ? 1 : 0);
@@ -61,49 +67,92 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out) {
         for (float c : d.background)
             w.f32(c);
     }
-    if (!d.parameters.empty()) {
-        w.varint(uint32_t(d.parameters.size()));
-        w.bytes(d.parameters.data(), d.parameters.size());
-    }
-    if (d.hasOverlay) {
+    if (d.global && d.hasOverlay) {
         w.varint(uint32_t(d.overlay.size()));
         w.bytes(d.overlay.data(), d.overlay.size());
     }
+}
+
+void writeUpdate(wire::Writer& w, const PrimitiveUpdate& u, uint32_t& previous) {
+    using namespace wire;
+    const Primitive& p = u.state;
+    const uint8_t mask = u.mask & kFieldAll;
+    w.idDelta(p.id, previous);
+    w.u8(mask);
+    if (mask & kFieldPosition)
+        w.position(p.x, p.y);
+    if (mask & kFieldSize)
+        w.u16(quantizeSize(p.size));
+    if (mask & kFieldAngle)
+        w.u16(quantizeAngle(p.angle));
+    if (mask & kFieldShape)
+        w.u16(quantizeShape(p.shape));
+    if (mask & kFieldColour)
+        w.u32(p.rgba);
+    if (mask & kFieldStyle)
+        w.u8(uint8_t(p.kind)), w.u16(p.texture);
+}
+
+/// Bytes written since `mark`, as an entry size (and the mark moved on).
+uint16_t advance(const wire::Writer& w, const uint8_t*& mark) {
+    const auto n = uint16_t(w.p - mark);
+    mark = w.p;
+    return n;
+}
+
+/// Created records, then the updates and removals of one layer.
+void writeRecords(wire::Writer& w, const DeltaView& d, DeltaEntrySizes* sizes) {
+    const uint8_t* mark = w.p;
     if (!d.created.empty())
         w.varint(uint32_t(d.created.size()));
-    RecordPredictor predictor;
-    for (size_t i = 0; i < d.created.size(); ++i)
+    wire::RecordPredictor predictor;
+    for (size_t i = 0; i < d.created.size(); ++i) {
+        mark = w.p;
         writePredicted(w, d.created[i], i < d.createdLayer.size() ? d.createdLayer[i] : d.layer,
                        predictor);
+        if (sizes)
+            sizes->created.push_back(advance(w, mark));
+    }
     if (d.updated.empty() && d.removed.empty())
-        return finish(w, out);
+        return;
     w.varint(d.layer);
     w.varint(uint32_t(d.updated.size()));
     uint32_t previous = 0;
     for (const PrimitiveUpdate& u : d.updated) {
-        const Primitive& p = u.state;
-        const uint8_t mask = u.mask & kFieldAll;
-        w.idDelta(p.id, previous);
-        w.u8(mask);
-        if (mask & kFieldPosition)
-            w.position(p.x, p.y);
-        if (mask & kFieldSize)
-            w.u16(quantizeSize(p.size));
-        if (mask & kFieldAngle)
-            w.u16(quantizeAngle(p.angle));
-        if (mask & kFieldShape)
-            w.u16(quantizeShape(p.shape));
-        if (mask & kFieldColour)
-            w.u32(p.rgba);
-        if (mask & kFieldStyle)
-            w.u8(uint8_t(p.kind)), w.u16(p.texture);
+        mark = w.p;
+        writeUpdate(w, u, previous);
+        if (sizes)
+            sizes->updated.push_back(advance(w, mark));
     }
-    if (!d.removed.empty()) {
-        w.varint(uint32_t(d.removed.size()));
-        previous = 0;
-        for (uint32_t id : d.removed)
-            w.idDelta(id, previous);
+    if (d.removed.empty())
+        return;
+    w.varint(uint32_t(d.removed.size()));
+    previous = 0;
+    for (uint32_t id : d.removed) {
+        mark = w.p;
+        w.idDelta(id, previous);
+        if (sizes)
+            sizes->removed.push_back(advance(w, mark));
     }
+}
+
+} // namespace
+
+void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out, DeltaEntrySizes* sizes) {
+    using namespace wire;
+    if (sizes)
+        sizes->created.clear(), sizes->updated.clear(), sizes->removed.clear();
+    const size_t layers = d.global && d.layers ? d.layers->size() : 0;
+    const size_t worst = kWireHeaderSize + kHeader + d.commits.size() * 5 + 5 + layers * 10 +
+                         12 + 5 + d.overlay.size() + 5 + d.created.size() * kMaxCreated + 10 +
+                         d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5;
+    out.resize(worst);
+    Writer w{out.data() + kWireHeaderSize};
+    w.u8(flagsOf(d));
+    w.varint64(d.frame);
+    w.varint64(d.previous <= d.frame ? d.frame - d.previous : d.frame);
+    writeHead(w, d);
+    writeRecords(w, d, sizes);
     finish(w, out);
 }
 
@@ -143,19 +192,47 @@ struct DeltaDecoder {
     bool end() { return r.left() ? fail(std::to_string(r.left()) + " bytes after the end") : true; }
 
     bool header() {
-        out.session = r.u32();
-        out.frame = r.varint64();
         flags = r.u8();
-        out.stateHash = flags & kHasHash ? r.u64() : 0;
+        out.frame = r.varint64();
+        const uint64_t back = r.varint64();
         if (!r.ok)
             return fail("shorter than its header");
-        if (flags & ~kKnownFlags)
-            return fail("unknown flags " + std::to_string(flags));
+        if (back > out.frame)
+            return fail("a previous part before frame 0");
+        out.previous = out.frame - back;
+        out.global = flags & kGlobal;
         if ((flags & kHasRemoved) && !(flags & kHasChanges))
             return fail("removals without the changes part");
+        if (!out.global && (flags & kGlobalOnly))
+            return fail("a region's part carries what only the global part may");
         out.hasLayers = flags & kHasLayers;
-        out.hasParameters = flags & kHasParameters;
         out.hasOverlay = flags & kHasOverlay;
+        out.hasSum = flags & kHasSum;
+        out.commit = flags & kHasCommit;
+        return true;
+    }
+
+    /// The check and the commit.
+    bool checkAndCommit() {
+        out.sum = out.hasSum ? r.u64() : 0;
+        out.headerDigest = out.hasSum && out.global ? r.u64() : 0;
+        out.session = 0;
+        out.commitAll = false;
+        out.commits.clear();
+        if (!r.ok)
+            return fail("truncated in the sums");
+        if (!out.commit)
+            return true;
+        out.session = r.u32();
+        size_t n = 0;
+        if (!count(1, "commit", n))
+            return false;
+        out.commitAll = n == 0;
+        out.commits.resize(n);
+        for (uint32_t& node : out.commits)
+            node = r.varint();
+        if (!r.ok)
+            return fail("truncated in the commit");
         return true;
     }
 
@@ -289,9 +366,8 @@ struct DeltaDecoder {
 
 bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::string& error) {
     DeltaDecoder d{wire::Reader{payload.data(), payload.data() + payload.size()}, out, error};
-    return d.header() && d.layers() &&
-           d.bytes(out.hasParameters, "parameter byte", out.parameters) && d.overlay() &&
-           d.created() && d.changes() && d.end();
+    return d.header() && d.checkAndCommit() && d.layers() && d.overlay() && d.created() &&
+           d.changes() && d.end();
 }
 
 void applyUpdate(Primitive& record, const PrimitiveUpdate& u) {

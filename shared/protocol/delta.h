@@ -6,6 +6,7 @@
 
 #include "primitives/primitive.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -23,16 +24,29 @@ struct WireLayer {
 };
 
 /// What an encoder reads: views into the master's change set, nothing copied.
+///
+/// A frame travels as parts (shared/protocol/regions.h): one per region that changed, each on
+/// its region's topic, and, when the frame changes the layers, the overlay or the records too
+/// large for a region, a global part every node receives. Each part names the frame of its
+/// region's previous part, so a node sees a lost one; the last part a node receives of a
+/// frame says so (the commit), and the node applies the frame's parts together.
 struct DeltaView {
-    uint32_t session = 0; ///< the master's run: a node that sees another one resynchronises
-    uint64_t frame = 0;   ///< consecutive: a node that misses one asks for a snapshot
-    uint64_t stateHash =
-        0; ///< the replicated state after this frame, when the master sent it (0: not)
+    uint32_t session = 0; ///< the master's run (in commits): another one means resynchronise
+    uint64_t frame = 0;
+    bool global = false;   ///< the global part; otherwise a region's (its topic says which)
+    uint64_t previous = 0; ///< the frame of this region's previous part (0: none yet)
+    bool hasSum = false;   ///< a check: the part's records sum (and the header digest) now
+    uint64_t sum = 0;
+    uint64_t headerDigest = 0; ///< the global part's, with the sum
+    /// The nodes (by id) for which this is the frame's last part; commitAll: every node.
+    bool commitAll = false;
+    std::span<const uint32_t> commits;
+    // The global part's.
     const std::vector<WireLayer>* layers = nullptr; ///< the whole list, when it or the look changed
     std::array<float, 3> background{1, 1, 1}; ///< RGB behind every layer (sent with the layers)
-    std::span<const uint8_t> parameters;      ///< the parameter buffer, when it changed
     bool hasOverlay = false;                  ///< the overlay changed: `overlay` is all of it
     std::span<const uint8_t> overlay;         ///< encodeOverlay's bytes (empty: no interface)
+    // Every part's.
     std::span<const Primitive> created;
     std::span<const uint32_t> createdLayer; ///< per created record; empty: all in `layer`
     uint32_t layer = 0;                     ///< the layer of the updates and removals
@@ -40,14 +54,26 @@ struct DeltaView {
     std::span<const uint32_t> removed;
 };
 
-/// A decoded frame; reused from frame to frame so decoding allocates nothing once warm.
+/// The encoded size of each entry of a part, in the order of its lists (what filtering
+/// record by record would send).
+struct DeltaEntrySizes {
+    std::vector<uint16_t> created, updated, removed;
+};
+
+/// A decoded part; reused from frame to frame so decoding allocates nothing once warm.
 struct DeltaFrame {
-    uint32_t session = 0;
-    uint64_t frame = 0, stateHash = 0;
-    bool hasLayers = false, hasParameters = false, hasOverlay = false;
+    uint32_t region = 0; ///< from the topic (the global part: the grid's global())
+    uint64_t frame = 0;
+    bool global = false;
+    uint64_t previous = 0;
+    bool hasSum = false;
+    uint64_t sum = 0, headerDigest = 0;
+    bool commit = false, commitAll = false;
+    uint32_t session = 0; ///< with a commit
+    std::vector<uint32_t> commits;
+    bool hasLayers = false, hasOverlay = false;
     std::vector<WireLayer> layers;
     std::array<float, 3> background{1, 1, 1};
-    std::vector<uint8_t> parameters;
     std::vector<uint8_t>
         overlay; ///< encodeOverlay's bytes, when hasOverlay (decodeOverlay reads them)
     std::vector<Primitive> created; ///< quantised, alive
@@ -56,11 +82,18 @@ struct DeltaFrame {
     /// Only the masked fields of `state` are meaningful, and its id.
     std::vector<PrimitiveUpdate> updated;
     std::vector<uint32_t> removed;
+    /// Whether the frame's commit names this node.
+    bool commitsTo(uint32_t node) const {
+        return commit && (commitAll || std::find(commits.begin(), commits.end(), node) !=
+                                           commits.end());
+    }
 };
 
-/// Appends the framed delta message to `out` (cleared first).
-void encodeDelta(const DeltaView& delta, std::vector<uint8_t>& out);
-/// Decodes a whole framed delta message; false with the reason for anything malformed.
+/// Writes the framed delta message into `out` (its old contents replaced); with `sizes`, each
+/// entry's encoded size too.
+void encodeDelta(const DeltaView& delta, std::vector<uint8_t>& out,
+                 DeltaEntrySizes* sizes = nullptr);
+/// Decodes a whole framed delta message (one part); false with the reason for anything malformed.
 bool decodeDelta(std::span<const uint8_t> bytes, DeltaFrame& out, std::string& error);
 /// Decodes a delta payload (the bytes after the message header).
 bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::string& error);

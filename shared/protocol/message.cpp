@@ -46,15 +46,12 @@ std::vector<uint8_t> frameMessage(MessageType type, std::span<const uint8_t> pay
 
 void sealMessage(MessageType type, std::span<uint8_t> message) {
     const auto payload = message.subspan(kWireHeaderSize);
-    std::vector<uint8_t> header;
-    header.reserve(kWireHeaderSize);
-    ByteWriter w(header);
-    w.u32(kWireMagic);
-    w.u16(kWireVersion);
-    w.u16(uint16_t(type));
-    w.u32(uint32_t(payload.size()));
-    w.u32(XXH32(payload.data(), payload.size(), 0));
-    std::copy(header.begin(), header.end(), message.begin());
+    const uint32_t checksum = XXH32(payload.data(), payload.size(), 0);
+    message[0] = kWireMagic;
+    message[1] = kWireVersion;
+    message[2] = uint8_t(type);
+    for (int i = 0; i < 4; ++i)
+        message[3 + size_t(i)] = uint8_t(checksum >> (8 * i));
 }
 
 bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& error) {
@@ -63,24 +60,20 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
                        " bytes is shorter than its header",
                false;
     ByteReader r(bytes);
-    const uint32_t magic = r.u32();
-    const uint16_t version = r.u16(), type = r.u16();
-    const uint32_t size = r.u32(), checksum = r.u32();
+    const uint8_t magic = r.u8(), version = r.u8(), type = r.u8();
+    const uint32_t checksum = r.u32();
     if (magic != kWireMagic)
         return error = "not an npr wire message (bad magic)", false;
     if (version != kWireVersion)
         return error = "protocol version " + std::to_string(version) + ", this build speaks " +
                        std::to_string(kWireVersion),
                false;
-    if (type < uint16_t(MessageType::Hello) || type > uint16_t(MessageType::Input))
+    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::Input))
         return error = "unknown message type " + std::to_string(type), false;
-    if (size > kWireMaxPayload)
-        return error = "payload of " + std::to_string(size) + " bytes exceeds the limit", false;
-    if (size != bytes.size() - kWireHeaderSize)
-        return error = "payload size " + std::to_string(size) + " does not match the " +
-                       std::to_string(bytes.size() - kWireHeaderSize) + " bytes received",
-               false;
     const auto payload = bytes.subspan(kWireHeaderSize);
+    if (payload.size() > kWireMaxPayload)
+        return error = "payload of " + std::to_string(payload.size()) + " bytes exceeds the limit",
+               false;
     if (XXH32(payload.data(), payload.size(), 0) != checksum)
         return error = "checksum mismatch", false;
     out.type = MessageType(type);
@@ -120,14 +113,39 @@ bool parse(std::span<const uint8_t> bytes, MessageType type, size_t size, std::s
 
 } // namespace
 
+namespace {
+
+void writeRect(ByteWriter& w, const NodeRect& r) {
+    w.f32(r.x), w.f32(r.y), w.f32(r.width), w.f32(r.height);
+}
+NodeRect readRect(ByteReader& r) {
+    NodeRect n;
+    n.x = r.f32(), n.y = r.f32(), n.width = r.f32(), n.height = r.f32();
+    return n;
+}
+bool rectOk(const NodeRect& r, std::string& e) {
+    const bool ok = std::isfinite(r.x) && std::isfinite(r.y) && std::abs(r.x) < 1e7f &&
+                    std::abs(r.y) < 1e7f && r.width >= 0 && r.width < 1e7f && r.height >= 0 &&
+                    r.height < 1e7f;
+    return ok || (e = "a node rectangle that is not a canvas rectangle", false);
+}
+
+} // namespace
+
 std::vector<uint8_t> encode(const HelloMessage& m) {
-    return build(MessageType::Hello, [&](ByteWriter& w) { w.u32(m.node), w.u16(m.protocol); });
+    return build(MessageType::Hello, [&](ByteWriter& w) {
+        w.u32(m.node), w.u16(m.protocol);
+        writeRect(w, m.rect);
+    });
 }
 std::vector<uint8_t> encode(const ReadyMessage& m) {
     return build(MessageType::Ready, [&](ByteWriter& w) { w.u64(m.frame), w.u32(m.node); });
 }
 std::vector<uint8_t> encode(const SwapMessage& m) {
-    return build(MessageType::Swap, [&](ByteWriter& w) { w.u64(m.frame), w.u64(m.inputMicros); });
+    return build(MessageType::Swap, [&](ByteWriter& w) {
+        w.varint(m.frame);
+        w.varint(m.inputMicros);
+    });
 }
 std::vector<uint8_t> encode(const HeartbeatMessage& m) {
     return build(MessageType::Heartbeat,
@@ -136,8 +154,11 @@ std::vector<uint8_t> encode(const HeartbeatMessage& m) {
 
 bool decode(std::span<const uint8_t> b, HelloMessage& o, std::string& e) {
     HelloMessage m;
-    if (!parse(b, MessageType::Hello, 6, e,
-               [&](ByteReader& r) { m.node = r.u32(), m.protocol = r.u16(); }))
+    if (!parse(b, MessageType::Hello, 22, e, [&](ByteReader& r) {
+            m.node = r.u32(), m.protocol = r.u16();
+            m.rect = readRect(r);
+        }) ||
+        !rectOk(m.rect, e))
         return false;
     o = m;
     return true;
@@ -152,9 +173,16 @@ bool decode(std::span<const uint8_t> b, ReadyMessage& o, std::string& e) {
 }
 bool decode(std::span<const uint8_t> b, SwapMessage& o, std::string& e) {
     SwapMessage m;
-    if (!parse(b, MessageType::Swap, 16, e,
-               [&](ByteReader& r) { m.frame = r.u64(), m.inputMicros = r.u64(); }))
+    Message message;
+    if (!decodeMessage(b, message, e))
         return false;
+    if (message.type != MessageType::Swap)
+        return e = std::string("expected a swap message, got ") + toString(message.type), false;
+    ByteReader r(message.payload);
+    m.frame = r.varint();
+    m.inputMicros = r.varint();
+    if (!r.ok() || r.position() != message.payload.size())
+        return e = "swap payload is not two varints", false;
     o = m;
     return true;
 }
@@ -232,7 +260,10 @@ std::vector<uint8_t> encode(const ByeMessage& m) {
     return build(MessageType::Bye, [&](ByteWriter& w) { w.u64(m.frame); });
 }
 std::vector<uint8_t> encode(const SnapshotRequestMessage& m) {
-    return build(MessageType::SnapshotRequest, [&](ByteWriter& w) { w.u32(m.node); });
+    return build(MessageType::SnapshotRequest, [&](ByteWriter& w) {
+        w.u32(m.node);
+        writeRect(w, m.rect);
+    });
 }
 bool decode(std::span<const uint8_t> b, StatsMessage& o, std::string& e) {
     Message m;
@@ -256,7 +287,9 @@ bool decode(std::span<const uint8_t> b, ByeMessage& o, std::string& e) {
 }
 bool decode(std::span<const uint8_t> b, SnapshotRequestMessage& o, std::string& e) {
     SnapshotRequestMessage m;
-    if (!parse(b, MessageType::SnapshotRequest, 4, e, [&](ByteReader& r) { m.node = r.u32(); }))
+    if (!parse(b, MessageType::SnapshotRequest, 20, e,
+               [&](ByteReader& r) { m.node = r.u32(), m.rect = readRect(r); }) ||
+        !rectOk(m.rect, e))
         return false;
     o = m;
     return true;

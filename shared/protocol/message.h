@@ -10,9 +10,9 @@
 
 namespace npr {
 
-inline constexpr uint32_t kWireMagic = 0x5752504e; // "NPRW" little-endian
-inline constexpr uint16_t kWireVersion = 2;        ///< 2: deltas and snapshots carry the overlay
-inline constexpr size_t kWireHeaderSize = 16;
+inline constexpr uint8_t kWireMagic = 0x4e;  // 'N'
+inline constexpr uint8_t kWireVersion = 3;   ///< 3: frames in region parts; 2: the overlay
+inline constexpr size_t kWireHeaderSize = 7; ///< every part of every frame carries one
 inline constexpr size_t kWireMaxPayload = size_t(256) << 20;
 
 enum class MessageType : uint16_t {
@@ -30,8 +30,8 @@ enum class MessageType : uint16_t {
 };
 const char* toString(MessageType type);
 
-/// Header (little-endian): magic u32, version u16, type u16, payload size u32, XXH32 of the
-/// payload u32; then the payload.
+/// Header: magic u8, version u8, type u8, XXH32 of the payload u32 (little-endian); then the
+/// payload, to the end of the ZeroMQ message (whose framing carries the length).
 std::vector<uint8_t> frameMessage(MessageType type, std::span<const uint8_t> payload);
 /// Writes the header into the first kWireHeaderSize bytes of `message`, whose payload follows
 /// them (for encoders that write the payload in place).
@@ -45,14 +45,21 @@ struct Message {
 /// returns false and says why, so the receiver can log the reason and drop the message.
 bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& error);
 
+/// A node's canvas rectangle: the master works out the regions it holds from it.
+struct NodeRect {
+    float x = 0, y = 0, width = 0, height = 0;
+};
 struct HelloMessage {
     uint32_t node = 0;
     uint16_t protocol = kWireVersion;
+    NodeRect rect;
 };
 struct ReadyMessage {
     uint64_t frame = 0;
     uint32_t node = 0;
 };
+/// Sent to the tiles that drew the frame (on their own topics, or on the global one when every
+/// tile did): varints, since a wall sends one per tile and frame.
 struct SwapMessage {
     uint64_t frame = 0;
     /// When the oldest input event first shown by this frame was read (master's monotonic
@@ -98,9 +105,10 @@ struct InputMessage {
 std::vector<uint8_t> encode(const InputMessage& m);
 bool decode(std::span<const uint8_t> bytes, InputMessage& out, std::string& error);
 
-/// An empty request; the node is known by its connection.
+/// The regions around `rect` (the master's grid), the node known by its connection.
 struct SnapshotRequestMessage {
     uint32_t node = 0;
+    NodeRect rect;
 };
 
 std::vector<uint8_t> encode(const StatsMessage& m);

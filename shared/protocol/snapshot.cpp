@@ -80,6 +80,82 @@ bool readLayerRecords(wire::Reader& r, Snapshot& s, std::string& error) {
     return true;
 }
 
+void writeRegions(wire::Writer& w, const Snapshot& s) {
+    const auto& classes = s.grid.classes();
+    w.varint(uint32_t(classes.size()));
+    for (const RegionClass& c : classes) {
+        w.f32(c.margin);
+        for (const auto* cuts : {&c.xCuts, &c.yCuts}) {
+            w.varint(uint32_t(cuts->size()));
+            for (float v : *cuts)
+                w.f32(v);
+        }
+    }
+    w.varint(uint32_t(s.regions.size()));
+    uint32_t previous = 0;
+    for (uint32_t r : s.regions)
+        w.idDelta(r, previous);
+    for (size_t i = 0; i <= s.regions.size(); ++i) {
+        w.u64(i < s.sums.size() ? s.sums[i] : 0);
+        w.varint64(i < s.versions.size() ? s.versions[i] : 0);
+    }
+}
+
+bool readGrid(wire::Reader& r, Snapshot& s, std::string& error) {
+    const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
+    size_t n = r.varint();
+    if (!r.ok || n > RegionGrid::kMaxClasses)
+        return fail("region class count out of range");
+    std::vector<RegionClass> classes(n);
+    for (RegionClass& c : classes) {
+        c.margin = r.f32();
+        for (auto* cuts : {&c.xCuts, &c.yCuts}) {
+            const size_t k = r.varint();
+            if (!r.ok || k > r.left() / 4)
+                return fail("region cuts run past the end");
+            cuts->resize(k);
+            for (float& v : *cuts)
+                v = r.f32();
+        }
+    }
+    if (!r.ok)
+        return fail("truncated in the region grid");
+    try {
+        s.grid = RegionGrid::fromClasses(std::move(classes));
+    } catch (const std::invalid_argument& e) {
+        return fail(e.what());
+    }
+    return true;
+}
+
+// The grid, the regions held, their sums and versions.
+bool readRegions(wire::Reader& r, Snapshot& s, std::string& error) {
+    const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
+    if (!readGrid(r, s, error))
+        return false;
+    const size_t n = r.varint();
+    if (!r.ok || n > s.grid.count() || n > r.left())
+        return fail("the count of regions held is out of range");
+    s.regions.resize(n);
+    uint32_t previous = 0;
+    for (size_t i = 0; i < n; ++i) {
+        s.regions[i] = r.idDelta(previous);
+        if (s.regions[i] >= s.grid.count() || (i > 0 && s.regions[i] <= s.regions[i - 1]))
+            return fail("the regions held are not increasing regions of the grid");
+    }
+    if (!r.ok || (n + 1) > r.left() / 9)
+        return fail("region sums run past the end");
+    s.sums.resize(n + 1);
+    s.versions.resize(n + 1);
+    for (size_t i = 0; i <= n; ++i) {
+        s.sums[i] = r.u64();
+        s.versions[i] = r.varint64();
+        if (s.versions[i] > s.frame)
+            return fail("a region's last part is after the snapshot's frame");
+    }
+    return r.ok || fail("truncated in the region sums");
+}
+
 } // namespace
 
 std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
@@ -87,9 +163,12 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     size_t records = 0;
     for (const auto& layer : s.records)
         records += layer.size();
+    size_t grid = 5;
+    for (const RegionClass& c : s.grid.classes())
+        grid += 14 + (c.xCuts.size() + c.yCuts.size()) * 4;
     std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 +
-                              s.parameters.size() + 5 + s.overlay.size() + s.layers.size() * 5 +
-                              records * kMaxCreated);
+                              s.overlay.size() + grid + 5 + s.regions.size() * 5 +
+                              (s.regions.size() + 1) * 18 + s.layers.size() * 5 + records * kMaxCreated);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
     w.u32(uint32_t(s.canvasHeight));
@@ -103,10 +182,9 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     }
     for (float c : s.background)
         w.f32(c);
-    w.varint(uint32_t(s.parameters.size()));
-    w.bytes(s.parameters.data(), s.parameters.size());
     w.varint(uint32_t(s.overlay.size()));
     w.bytes(s.overlay.data(), s.overlay.size());
+    writeRegions(w, s);
     for (size_t i = 0; i < s.layers.size(); ++i) {
         const std::span<const Primitive> layer = i < s.records.size()
                                                      ? std::span<const Primitive>(s.records[i])
@@ -176,11 +254,6 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
             return fail("background colour out of 0..1");
     n = r.varint();
     if (!r.ok || n > r.left())
-        return fail("parameter bytes run past the end");
-    s.parameters.assign(r.p, r.p + n);
-    r.p += n;
-    n = r.varint();
-    if (!r.ok || n > r.left())
         return fail("overlay bytes run past the end");
     s.overlay.assign(r.p, r.p + n);
     r.p += n;
@@ -190,7 +263,7 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
         if (!decodeOverlay(s.overlay, check, why))
             return fail(why);
     }
-    if (!readLayerRecords(r, s, error))
+    if (!readRegions(r, s, error) || !readLayerRecords(r, s, error))
         return false;
     if (r.left())
         return fail(std::to_string(r.left()) + " bytes after the end");
@@ -198,13 +271,10 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
     return true;
 }
 
-ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers,
-                                   const std::array<float, 3>& background,
-                                   std::span<const uint8_t> parameters)
-    : state_(XXH3_createState()) {
-    auto* st = static_cast<XXH3_state_t*>(state_);
+uint64_t headerDigest(std::span<const WireLayer> layers, const std::array<float, 3>& background,
+                      std::span<const uint8_t> overlay) {
+    XXH3_state_t* st = XXH3_createState();
     XXH3_64bits_reset(st);
-    XXH3_64bits_update(st, &frame, sizeof frame);
     for (const WireLayer& l : layers) {
         const uint8_t v = l.visible;
         XXH3_64bits_update(st, &l.id, 4);
@@ -212,33 +282,12 @@ ReplicatedHasher::ReplicatedHasher(uint64_t frame, std::span<const WireLayer> la
         XXH3_64bits_update(st, &l.opacity, 4);
     }
     XXH3_64bits_update(st, background.data(), sizeof background);
-    const uint64_t n = parameters.size();
+    const uint64_t n = overlay.size();
     XXH3_64bits_update(st, &n, 8);
-    XXH3_64bits_update(st, parameters.data(), parameters.size());
-}
-
-ReplicatedHasher::~ReplicatedHasher() {
-    XXH3_freeState(static_cast<XXH3_state_t*>(state_));
-}
-
-void ReplicatedHasher::addRecord(const Primitive& p) {
-    Primitive c = p;
-    c.flags = kPrimitiveAlive;
-    XXH3_64bits_update(static_cast<XXH3_state_t*>(state_), &c, sizeof c);
-}
-
-void ReplicatedHasher::addRecords(std::span<const Primitive> records) {
-    for (const Primitive& p : records)
-        addRecord(p);
-}
-
-void ReplicatedHasher::endLayer() {
-    static constexpr uint8_t kEnd[4] = {0xff, 0xff, 0xff, 0xff};
-    XXH3_64bits_update(static_cast<XXH3_state_t*>(state_), kEnd, sizeof kEnd);
-}
-
-uint64_t ReplicatedHasher::digest() {
-    return XXH3_64bits_digest(static_cast<XXH3_state_t*>(state_));
+    XXH3_64bits_update(st, overlay.data(), overlay.size());
+    const uint64_t digest = XXH3_64bits_digest(st);
+    XXH3_freeState(st);
+    return digest;
 }
 
 } // namespace npr

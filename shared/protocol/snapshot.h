@@ -1,8 +1,10 @@
-// Snapshots: the whole replicated state at one frame, zstd-compressed, for a node that joins
-// late, restarts or missed a delta. And the state hash both sides compute over that state.
+// Snapshots: the replicated state at one frame, zstd-compressed, for a node that joins late,
+// restarts or missed a delta: the header state and the records of the regions the node asked
+// for (shared/protocol/regions.h). And the header digest both sides hash that state with.
 #pragma once
 
 #include "protocol/delta.h"
+#include "protocol/regions.h"
 
 #include <cstdint>
 #include <span>
@@ -13,40 +15,31 @@ namespace npr {
 
 struct Snapshot {
     uint32_t session = 0;
-    uint64_t frame = 0; ///< the state after this frame's delta
+    uint64_t frame = 0; ///< the state after this frame's parts
     int canvasWidth = 0, canvasHeight = 0;
     /// What the nodes load before drawing (textures, background picture), as JSON text; the
     /// master writes it, the node reads it (render_node/scene).
     std::string scene;
-    std::vector<WireLayer> layers;               ///< bottom to top
-    std::array<float, 3> background{1, 1, 1};    ///< RGB behind every layer
-    std::vector<uint8_t> parameters;             ///< the parameter buffer
-    std::vector<uint8_t> overlay;                ///< encodeOverlay's bytes (empty: no interface)
+    std::vector<WireLayer> layers;            ///< bottom to top
+    std::array<float, 3> background{1, 1, 1}; ///< RGB behind every layer
+    std::vector<uint8_t> overlay;             ///< encodeOverlay's bytes (empty: no interface)
+    RegionGrid grid;                          ///< the master's
+    /// The regions it holds (increasing), and the global part; per each of them and then the
+    /// global part, the sum of its records and the frame of its last part.
+    std::vector<uint32_t> regions;
+    std::vector<uint64_t> sums, versions;
     std::vector<std::vector<Primitive>> records; ///< per layer, sorted by id, quantised
 };
 
 /// The framed snapshot message.
 std::vector<uint8_t> encodeSnapshot(const Snapshot& snapshot, int zstdLevel = 3);
-/// Decodes and validates (sizes, counts, ids increasing within a layer, known kinds).
+/// Decodes and validates (sizes, counts, ids increasing within a layer, known kinds, the grid
+/// and the regions held).
 bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& error);
 
-/// The replicated state's hash: frame, layer list, parameter bytes and every layer's records
-/// (quantised, in id order). Master and replica feed it the same values.
-class ReplicatedHasher {
-  public:
-    ReplicatedHasher(uint64_t frame, std::span<const WireLayer> layers,
-                     const std::array<float, 3>& background, std::span<const uint8_t> parameters);
-    ~ReplicatedHasher();
-    ReplicatedHasher(const ReplicatedHasher&) = delete;
-    ReplicatedHasher& operator=(const ReplicatedHasher&) = delete;
-    /// One layer's live records, in the order of `layers`, each already quantised.
-    void addRecords(std::span<const Primitive> records);
-    void addRecord(const Primitive& record);
-    void endLayer();
-    uint64_t digest();
-
-  private:
-    void* state_;
-};
+/// The digest of the state outside the records (layer list, background, overlay): with the
+/// records' sum it makes the replicated state hash (combineStateHash).
+uint64_t headerDigest(std::span<const WireLayer> layers, const std::array<float, 3>& background,
+                      std::span<const uint8_t> overlay);
 
 } // namespace npr

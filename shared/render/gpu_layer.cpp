@@ -70,13 +70,14 @@ void GpuLayer::create(const Primitive& p) {
         auto it = std::lower_bound(k.records.begin(), k.records.end(), p.id,
                                    [](const Primitive& r, uint32_t id) { return r.id < id; });
         if (it != k.records.end() &&
-            it->id == p.id) { // its removed record, not compacted yet: revived
+            it->id == p.id) { // its removed record, not compacted yet: revived in place
             if (!(it->flags & kPrimitiveAlive) && k.removed)
                 --k.removed;
             *it = p;
-        } else {
-            k.records.insert(it, p);
+            touch(k, size_t(it - k.records.begin()));
+            return;
         }
+        k.records.insert(it, p);
         k.full = true;
         return;
     }

@@ -11,6 +11,7 @@
 #include <zmq_addon.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -189,8 +190,11 @@ MasterTransport::MasterTransport(const std::string& publishEndpoint,
 
 MasterTransport::~MasterTransport() = default;
 
-void MasterTransport::publish(std::span<const uint8_t> message) {
-    impl_->pub.send(zmq::buffer(message.data(), message.size()), zmq::send_flags::dontwait);
+void MasterTransport::publish(const Topic& topic, std::span<const uint8_t> message) {
+    Impl& m = *impl_;
+    m.pub.send(zmq::buffer(topic.data(), topic.size()),
+               zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+    m.pub.send(zmq::buffer(message.data(), message.size()), zmq::send_flags::dontwait);
 }
 
 void MasterTransport::send(const std::string& peer, std::span<const uint8_t> message) {
@@ -287,7 +291,6 @@ NodeTransport::NodeTransport(const std::string& publishEndpoint, const std::stri
     : impl_(std::make_unique<Impl>()) {
     Impl& n = *impl_;
     n.sub.set(zmq::sockopt::rcvhwm, kHighWater);
-    n.sub.set(zmq::sockopt::subscribe, "");
     n.dealer.set(zmq::sockopt::linger, 200); // the last stats reach the master
     n.sub.set(zmq::sockopt::linger, 0);
     for (zmq::socket_t* s : {&n.sub, &n.dealer})
@@ -315,7 +318,58 @@ void NodeTransport::send(std::span<const uint8_t> message) {
     impl_->dealer.send(zmq::buffer(message.data(), message.size()), zmq::send_flags::dontwait);
 }
 
-NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out,
+void NodeTransport::subscribe(const Topic& topic) {
+    impl_->sub.set(zmq::sockopt::subscribe,
+                   std::string_view(reinterpret_cast<const char*>(topic.data()), topic.size()));
+}
+
+void NodeTransport::unsubscribe(const Topic& topic) {
+    impl_->sub.set(zmq::sockopt::unsubscribe,
+                   std::string_view(reinterpret_cast<const char*>(topic.data()), topic.size()));
+}
+
+namespace {
+
+/// Reads the rest of a multi-part message and drops it.
+void discardRest(zmq::socket_t& s, zmq::message_t& m) {
+    while (m.more() && s.recv(m, zmq::recv_flags::dontwait)) {
+    }
+}
+
+} // namespace
+
+bool NodeTransport::take(int socket, std::vector<uint8_t>& out, Topic& topic) {
+    Impl& n = *impl_;
+    zmq::socket_t& s = socket == 0 ? n.dealer : n.sub;
+    zmq::message_t m;
+    if (!s.recv(m, zmq::recv_flags::dontwait))
+        return false;
+    // The control socket's messages are one part; the broadcast's two: topic, message.
+    if (socket == 1) {
+        if (!m.more() || m.size() != topic.size()) {
+            discardRest(s, m);
+            spdlog::warn("dropped a broadcast message without a topic");
+            return false;
+        }
+        std::memcpy(topic.data(), m.data(), topic.size());
+        bytesReceived_ += m.size();
+        if (!s.recv(m, zmq::recv_flags::dontwait))
+            return false;
+    }
+    bytesReceived_ += m.size();
+    if (m.more()) { // a stranger's: drop the rest
+        discardRest(s, m);
+        spdlog::warn("dropped a multi-part message");
+        return false;
+    }
+    const auto* data = static_cast<const uint8_t*>(m.data());
+    if (socket == 1 && drop_ && drop_(std::span(data, m.size())))
+        return false;
+    out.assign(data, data + m.size());
+    return true;
+}
+
+NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out, Topic& topic,
                                              std::chrono::steady_clock::time_point deadline) {
     Impl& n = *impl_;
     for (;;) {
@@ -323,25 +377,9 @@ NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out,
                                    {n.sub.handle(), 0, ZMQ_POLLIN, 0}};
         if (!pollOnce(items, 2, deadline))
             return Source::None;
-        for (int i = 0; i < 2; ++i) {
-            if (!(items[i].revents & ZMQ_POLLIN))
-                continue;
-            zmq::socket_t& s = i == 0 ? n.dealer : n.sub;
-            zmq::message_t m;
-            if (!s.recv(m, zmq::recv_flags::dontwait))
-                continue;
-            if (m.more()) { // every wire message is one part: drop the rest of a stranger's
-                while (m.more() && s.recv(m, zmq::recv_flags::dontwait)) {
-                }
-                spdlog::warn("dropped a multi-part message");
-                continue;
-            }
-            const auto* data = static_cast<const uint8_t*>(m.data());
-            if (i == 1 && drop_ && drop_(std::span(data, m.size())))
-                continue;
-            out.assign(data, data + m.size());
-            return i == 0 ? Source::Control : Source::Broadcast;
-        }
+        for (int i = 0; i < 2; ++i)
+            if ((items[i].revents & ZMQ_POLLIN) && take(i, out, topic))
+                return i == 0 ? Source::Control : Source::Broadcast;
         if (std::chrono::steady_clock::now() >= deadline)
             return Source::None;
     }

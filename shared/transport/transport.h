@@ -1,10 +1,13 @@
 // ZeroMQ transport between the master and its render nodes (cppzmq).
 //
-// The master binds a PUB socket (deltas, swaps, bye: one copy for every node) and a ROUTER
+// The master binds a PUB socket (frame parts, swaps, bye: under topics, one copy for every
+// node subscribed) and a ROUTER
 // socket (hello, snapshot requests and snapshots, ready, heartbeats, stats: per node). A node
 // connects a SUB and a DEALER. With CURVE keys both master sockets are CURVE servers and a
 // ZAP handler admits only the node keys the master's key file lists; refusals are logged.
 #pragma once
+
+#include "protocol/regions.h"
 
 #include <chrono>
 #include <cstdint>
@@ -44,7 +47,9 @@ class MasterTransport {
     MasterTransport(const MasterTransport&) = delete;
     MasterTransport& operator=(const MasterTransport&) = delete;
 
-    void publish(std::span<const uint8_t> message);
+    /// Publishes `message` under `topic` (shared/protocol/regions.h): the PUB socket sends it
+    /// only to the nodes subscribed to the topic.
+    void publish(const Topic& topic, std::span<const uint8_t> message);
 
     struct Incoming {
         std::string peer; ///< the ROUTER's routing id of the sender
@@ -73,10 +78,18 @@ class NodeTransport {
     NodeTransport& operator=(const NodeTransport&) = delete;
 
     void send(std::span<const uint8_t> message);
+    /// What the broadcast socket receives: nothing until subscribed.
+    void subscribe(const Topic& topic);
+    void unsubscribe(const Topic& topic);
 
     enum class Source { None, Broadcast, Control };
-    /// Waits until `deadline` for one message from either socket.
-    Source receive(std::vector<uint8_t>& out, std::chrono::steady_clock::time_point deadline);
+    /// Waits until `deadline` for one message from either socket; a broadcast message's topic
+    /// goes into `topic`.
+    Source receive(std::vector<uint8_t>& out, Topic& topic,
+                   std::chrono::steady_clock::time_point deadline);
+    /// Every byte received on both sockets (topics included), as the master counts what it
+    /// sends.
+    uint64_t bytesReceived() const { return bytesReceived_; }
 
     /// A test hook: broadcast messages for which it returns true are dropped on arrival, as
     /// if the network had lost them.
@@ -85,9 +98,12 @@ class NodeTransport {
     }
 
   private:
+    bool take(int socket, std::vector<uint8_t>& out, Topic& topic);
+
     struct Impl;
     std::unique_ptr<Impl> impl_;
     std::function<bool(std::span<const uint8_t>)> drop_;
+    uint64_t bytesReceived_ = 0;
 };
 
 } // namespace npr

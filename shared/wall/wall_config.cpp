@@ -284,18 +284,37 @@ struct WallParser {
         touch(*k);
     }
 
+    void regions(const json& w) {
+        const json* r = section(w, "wall.", "regions");
+        if (!r)
+            return;
+        reportUnknownKeys(*r, "wall.regions.", {"margin", "smallestMargin"}, errors);
+        number(*r, "wall.regions.", "margin", c.regionMargin, 1, 100000);
+        number(*r, "wall.regions.", "smallestMargin", c.regionSmallestMargin, 1, 100000);
+        if (c.regionSmallestMargin > c.regionMargin)
+            errors.push_back("wall.regions.smallestMargin must not exceed wall.regions.margin");
+    }
+
     void wall(const json& w) {
         reportUnknownKeys(w, "wall.",
                           {"master", "rate", "barrierTimeoutMs", "heartbeatMs",
                            "heartbeatTimeoutMs", "swapSync", "security", "journal", "tiles",
-                           "calibration"},
+                           "calibration", "regions"},
                           errors);
         master(w);
         timing(w);
+        regions(w);
         security(w);
         journal(w);
         tiles(w);
         calibration(w);
+        if (!c.tiles.empty() && c.regionSmallestMargin <= c.regionMargin) {
+            try {
+                (void)c.regionGrid();
+            } catch (const std::invalid_argument& e) {
+                errors.push_back(std::string("wall.regions: ") + e.what());
+            }
+        }
     }
 };
 
@@ -320,6 +339,13 @@ WallConfig parseWallConfig(const json& doc, const std::filesystem::path& file,
     else
         parser.wall(doc["wall"]);
     return c;
+}
+
+RegionGrid WallConfig::regionGrid() const {
+    std::vector<CanvasRect> rects;
+    for (const TileConfig& t : tiles)
+        rects.push_back({float(t.x), float(t.y), float(t.width), float(t.height)});
+    return RegionGrid(rects, float(regionSmallestMargin), float(regionMargin));
 }
 
 WallConfig loadWallConfig(const std::filesystem::path& file) {

@@ -3,6 +3,8 @@
 // node on one output). Read by the master, npr-wall and every render node.
 #pragma once
 
+#include "protocol/regions.h"
+
 #include <nlohmann/json_fwd.hpp>
 
 #include <filesystem>
@@ -61,10 +63,16 @@ struct WallConfig {
     std::filesystem::path journalDir; ///< empty: no journal
     double checkpointSeconds = 10;
     bool journalKeepHistory = true; ///< the first checkpoint and every input stay (time-lapses)
+    /// wall.regions: what a node receives (shared/protocol/regions.h). Primitives up to
+    /// `margin` px in bounding radius travel in regions, larger ones to every node.
+    double regionMargin = RegionGrid::kDefaultMargin;
+    double regionSmallestMargin = RegionGrid::kDefaultSmallestMargin;
     std::vector<TileConfig> tiles;
     CalibrationConfig calibration;
 
     bool hasWall() const { return !tiles.empty(); }
+    /// The regions of this wall's tiles.
+    RegionGrid regionGrid() const;
     const TileConfig* tile(int id) const;
     std::string publishEndpoint(const std::string& host = {}) const;
     std::string controlEndpoint(const std::string& host = {}) const;

@@ -20,26 +20,31 @@
 namespace npr {
 namespace {
 
-/// The figure1 session from start to end, every step's delta encoded: bytes on the wire per
-/// changed primitive (created, updated or removed), message headers included.
+/// The figure1 session from start to end, every step's parts encoded (one node holding the
+/// whole canvas): bytes on the wire per changed primitive (created, updated or removed),
+/// message headers included.
 void BM_Figure1Wire(benchmark::State& state) {
     const Session session =
         loadSession(std::filesystem::path(NPR_SOURCE_DIR) / "configs/sessions/figure1.json");
     for (auto _ : state) {
         Canvas canvas(session.canvas);
         SessionRunner runner(session, canvas);
-        DeltaBuilder builder;
-        std::vector<uint8_t> bytes;
+        const CanvasRect whole{0, 0, float(session.canvas.width), float(session.canvas.height)};
+        FrameEncoder encoder(RegionGrid(std::span(&whole, 1), 16, 256));
+        encoder.reset(canvas);
+        std::vector<uint8_t> holds(encoder.grid().global() + 1, 1);
+        const NodeRegions node{0, &holds};
         double total = 0, created = 0, updated = 0, removed = 0, encodeSeconds = 0, zsum = 0;
         for (uint64_t f = 0; f < session.length; ++f) {
             runner.applyFrame(f);
             const ChangeSet& c = canvas.step();
             const auto t0 = std::chrono::steady_clock::now();
-            encodeDelta(builder.build(canvas, c, 1), bytes);
+            const auto parts = encoder.encode(canvas, c, 1, f % 30 == 0, std::span(&node, 1));
             encodeSeconds +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            total += double(bytes.size());
-            {
+            for (const WirePart& part : parts) {
+                const std::vector<uint8_t>& bytes = part.bytes;
+                total += double(bytes.size() + part.topic.size());
                 std::vector<uint8_t> z(ZSTD_compressBound(bytes.size()));
                 zsum += double(bytes.size() > 64 ? ZSTD_compress(z.data(), z.size(), bytes.data(),
                                                                  bytes.size(), 1)
@@ -127,15 +132,20 @@ void BM_LateJoin(benchmark::State& state) {
     HeadlessEgl context(1400, 1050);
     Renderer renderer;
     size_t snapshotBytes = 0;
+    const CanvasRect whole{0, 0, float(canvas->config().width), float(canvas->config().height)};
+    FrameEncoder encoder(RegionGrid(std::span(&whole, 1), 16, 256));
+    encoder.reset(*canvas);
     for (auto _ : state) {
-        const std::vector<uint8_t> bytes = encodeSnapshot(makeSnapshot(*canvas, 1, "{}"));
+        const std::vector<uint8_t> bytes =
+            encodeSnapshot(makeSnapshot(*canvas, encoder, 1, "{}", encoder.grid().all()));
         snapshotBytes = bytes.size();
         Snapshot s;
         std::string error;
         if (!decodeSnapshot(bytes, s, error))
             state.SkipWithError(error.c_str());
         Replica replica;
-        replica.load(std::move(s));
+        if (!replica.load(std::move(s), error))
+            state.SkipWithError(error.c_str());
         std::vector<std::unique_ptr<GpuLayer>> gpu;
         std::vector<GpuLayerRef> refs;
         for (const ReplicaLayer& l : replica.layers()) {

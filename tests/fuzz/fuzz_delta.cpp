@@ -1,5 +1,6 @@
-// Fuzz target: the delta frame decoder, reached past the checksum by sealing the input as a
-// delta payload. What decodes must encode to bytes that decode to the same frame.
+// Fuzz target: the frame part decoder (a region's part or the global part, with its check and
+// commit), reached past the checksum by sealing the input as a delta payload. What decodes
+// must encode to bytes that decode to the same part.
 #include "protocol/delta.h"
 #include "protocol/message.h"
 
@@ -21,9 +22,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     npr::DeltaView view;
     view.session = frame.session;
     view.frame = frame.frame;
-    view.stateHash = frame.stateHash;
+    view.previous = frame.previous;
+    view.global = frame.global;
+    view.hasSum = frame.hasSum;
+    view.sum = frame.sum;
+    view.headerDigest = frame.headerDigest;
+    view.commitAll = frame.commitAll;
+    view.commits = frame.commits;
     view.layers = frame.hasLayers ? &frame.layers : nullptr;
-    view.parameters = frame.parameters;
+    view.background = frame.background;
     view.hasOverlay = frame.hasOverlay;
     view.overlay = frame.overlay;
     view.created = frame.created;
@@ -35,7 +42,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     npr::encodeDelta(view, bytes);
     if (!npr::decodeDelta(bytes, again, error))
         std::abort();
-    if (again.frame != frame.frame || again.created.size() != frame.created.size() ||
+    if (again.frame != frame.frame || again.previous != frame.previous ||
+        again.global != frame.global || again.sum != frame.sum ||
+        again.headerDigest != frame.headerDigest || again.commit != frame.commit ||
+        again.commitAll != frame.commitAll || again.commits != frame.commits ||
+        again.session != frame.session || again.created.size() != frame.created.size() ||
         again.updated.size() != frame.updated.size() || again.removed != frame.removed ||
         again.layers != frame.layers || again.hasOverlay != frame.hasOverlay ||
         again.overlay != frame.overlay)

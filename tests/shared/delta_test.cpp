@@ -63,7 +63,7 @@ struct DeltaFixture : ::testing::Test {
     std::vector<PrimitiveUpdate> updated;
     std::vector<uint32_t> removed{900, 17, 18, 5000};
     std::vector<WireLayer> layers{{3, true, 1.0f}, {1, false, 0.35f}};
-    std::vector<uint8_t> parameters{1, 2, 3, 4, 5};
+    std::vector<uint32_t> commits{2, 7, 1023};
     DeltaView view() {
         for (uint32_t i = 0; i < 50; ++i)
             created.push_back(randomPrimitive(rng, 1000 + i)),
@@ -75,10 +75,14 @@ struct DeltaFixture : ::testing::Test {
         DeltaView d;
         d.session = 0xabcdef;
         d.frame = 77;
-        d.stateHash = 0x1234;
+        d.previous = 70;
+        d.global = true;
+        d.hasSum = true;
+        d.sum = 0x1234;
+        d.headerDigest = 0x5678;
+        d.commits = commits;
         d.layers = &layers;
         d.background = {0.25f, 0.5f, 1.0f};
-        d.parameters = parameters;
         d.created = created;
         d.createdLayer = createdLayer;
         d.layer = 3;
@@ -96,11 +100,15 @@ TEST_F(DeltaFixture, RoundTripCarriesEveryMaskedFieldQuantised) {
     ASSERT_TRUE(decodeDelta(bytes, f, error)) << error;
     EXPECT_EQ(f.session, 0xabcdefu);
     EXPECT_EQ(f.frame, 77u);
-    EXPECT_EQ(f.stateHash, 0x1234u);
-    ASSERT_TRUE(f.hasLayers && f.hasParameters);
+    EXPECT_EQ(f.previous, 70u);
+    EXPECT_TRUE(f.global && f.hasSum && f.commit && !f.commitAll);
+    EXPECT_EQ(f.sum, 0x1234u);
+    EXPECT_EQ(f.headerDigest, 0x5678u);
+    EXPECT_EQ(f.commits, commits);
+    EXPECT_TRUE(f.commitsTo(1023) && !f.commitsTo(3));
+    ASSERT_TRUE(f.hasLayers);
     EXPECT_EQ(f.layers, layers);
     EXPECT_EQ(f.background, (std::array<float, 3>{0.25f, 0.5f, 1.0f}));
-    EXPECT_EQ(f.parameters, parameters);
     EXPECT_EQ(f.layer, 3u);
     ASSERT_EQ(f.created.size(), created.size());
     for (size_t i = 0; i < created.size(); ++i) {
@@ -118,6 +126,34 @@ TEST_F(DeltaFixture, RoundTripCarriesEveryMaskedFieldQuantised) {
         EXPECT_EQ(std::memcmp(&got, &expect, sizeof got), 0) << i;
     }
     EXPECT_EQ(f.removed, removed);
+}
+
+TEST_F(DeltaFixture, ARegionsPartIsSmallAndCarriesNoGlobalState) {
+    // A region's part without a check: flags, frame and the step back to its previous part,
+    // then the records; a frame where one region changed costs the header and a few bytes.
+    DeltaView d;
+    d.frame = 100000;
+    d.previous = 99999;
+    std::vector<PrimitiveUpdate> one{{kFieldColour, randomPrimitive(rng, 5)}};
+    d.updated = one;
+    std::vector<uint8_t> bytes;
+    encodeDelta(d, bytes);
+    EXPECT_LE(bytes.size(), kWireHeaderSize + 1 + 3 + 1 + 3 + 6);
+    // Layers are the global part's: a region's part that carries them is refused.
+    DeltaView bad = view();
+    bad.global = false;
+    encodeDelta(bad, bytes);
+    DeltaFrame f;
+    std::string error;
+    EXPECT_FALSE(decodeDelta(bytes, f, error));
+    EXPECT_NE(error.find("only the global part"), std::string::npos) << error;
+    // Every node at once, in the commit: no list.
+    DeltaView all;
+    all.commitAll = true;
+    all.frame = 3;
+    encodeDelta(all, bytes);
+    ASSERT_TRUE(decodeDelta(bytes, f, error)) << error;
+    EXPECT_TRUE(f.commitsTo(12345));
 }
 
 TEST_F(DeltaFixture, AColourUpdateCostsAboutSixBytes) {
@@ -167,8 +203,7 @@ TEST_F(DeltaFixture, EveryTruncationIsRefusedWithAReason) {
 }
 
 TEST_F(DeltaFixture, LyingCountsCannotMakeTheDecoderAllocate) {
-    std::vector<uint8_t> payload{1, 0, 0,
-                                 0, 5, 8}; // session 1, frame 5, flags: created primitives follow
+    std::vector<uint8_t> payload{2, 5, 0}; // flags: created primitives follow; frame 5, back 0
     for (uint8_t b : {0xff, 0xff, 0xff, 0xff, 0x0f})
         payload.push_back(b); // 4 billion of them
     DeltaFrame f;
@@ -186,7 +221,11 @@ TEST(Snapshot, RoundTripAndValidation) {
     s.canvasHeight = 2100;
     s.scene = R"({"strokes": []})";
     s.layers = {{1, true, 1.0f}, {4, true, 0.35f}};
-    s.parameters = {9, 8, 7};
+    const std::vector<CanvasRect> tiles{{0, 0, 1500, 1100}, {1300, 1000, 1500, 1100}};
+    s.grid = RegionGrid(tiles, 16, 256);
+    s.regions = {3, 9, 40};
+    s.sums = {1, 2, 3, 4};
+    s.versions = {1000, 1100, 1200, 1234};
     s.records.resize(2);
     for (uint32_t i = 1; i < 3000; ++i)
         s.records[i % 2].push_back(wire::quantize(randomPrimitive(rng, i)));
@@ -199,7 +238,10 @@ TEST(Snapshot, RoundTripAndValidation) {
     EXPECT_EQ(out.canvasWidth, 2800);
     EXPECT_EQ(out.scene, s.scene);
     EXPECT_EQ(out.layers, s.layers);
-    EXPECT_EQ(out.parameters, s.parameters);
+    EXPECT_EQ(out.grid, s.grid);
+    EXPECT_EQ(out.regions, s.regions);
+    EXPECT_EQ(out.sums, s.sums);
+    EXPECT_EQ(out.versions, s.versions);
     ASSERT_EQ(out.records.size(), 2u);
     for (size_t l = 0; l < 2; ++l) {
         ASSERT_EQ(out.records[l].size(), s.records[l].size());
@@ -218,30 +260,44 @@ TEST(Snapshot, RoundTripAndValidation) {
     EXPECT_EQ(out.records[0].size(), s.records[0].size());
 }
 
+TEST(Snapshot, ARegionHeldThatIsNoRegionOfTheGridIsRefused) {
+    Snapshot s;
+    s.canvasWidth = 800, s.canvasHeight = 600;
+    const std::vector<CanvasRect> tiles{{0, 0, 800, 600}};
+    s.grid = RegionGrid(tiles, 16, 64);
+    s.regions = {s.grid.count()}; // one past the last
+    s.sums = {0, 0};
+    s.versions = {0, 0};
+    Snapshot out;
+    std::string error;
+    EXPECT_FALSE(decodeSnapshot(encodeSnapshot(s), out, error));
+    EXPECT_NE(error.find("regions held"), std::string::npos) << error;
+    s.regions = {0};
+    s.versions = {5, 0}; // a part after the snapshot's frame 0
+    EXPECT_FALSE(decodeSnapshot(encodeSnapshot(s), out, error));
+    EXPECT_NE(error.find("after the snapshot"), std::string::npos) << error;
+}
+
 TEST(Snapshot, HashesDependOnEveryPart) {
     const std::vector<WireLayer> layers{{1, true, 1.0f}};
-    const std::vector<uint8_t> params{1, 2};
+    const std::vector<uint8_t> overlay{1, 2};
     Primitive p;
     p.id = 4;
-    auto hash = [&](uint64_t frame, std::vector<WireLayer> ls, std::vector<uint8_t> ps,
-                    Primitive r) {
-        ReplicatedHasher h(frame, ls, {1, 1, 1}, ps);
-        h.addRecord(r);
-        h.endLayer();
-        return h.digest();
+    auto hash = [&](std::vector<WireLayer> ls, std::vector<uint8_t> o, Primitive r,
+                    uint32_t layer = 1) {
+        return combineStateHash(headerDigest(ls, {1, 1, 1}, o), recordHash(layer, r));
     };
-    const uint64_t base = hash(1, layers, params, p);
-    EXPECT_EQ(base, hash(1, layers, params, p));
-    EXPECT_NE(base, hash(2, layers, params, p));
-    EXPECT_NE(base, hash(1, {{1, false, 1.0f}}, params, p));
-    EXPECT_NE(base, hash(1, layers, {1, 3}, p));
+    const uint64_t base = hash(layers, overlay, p);
+    EXPECT_EQ(base, hash(layers, overlay, p));
+    EXPECT_NE(base, hash({{1, false, 1.0f}}, overlay, p));
+    EXPECT_NE(base, hash(layers, {1, 3}, p));
+    EXPECT_NE(base, hash(layers, overlay, p, 2));
     Primitive moved = p;
     moved.x = 1;
-    EXPECT_NE(base, hash(1, layers, params, moved));
+    EXPECT_NE(base, hash(layers, overlay, moved));
     Primitive flagged = p;
     flagged.flags = kPrimitiveAlive | kPrimitiveNew; // flags are not replicated state
-    EXPECT_EQ(hash(1, layers, params, wire::quantize(p)),
-              hash(1, layers, params, wire::quantize(flagged)));
+    EXPECT_EQ(hash(layers, overlay, wire::quantize(p)), hash(layers, overlay, wire::quantize(flagged)));
 }
 
 } // namespace

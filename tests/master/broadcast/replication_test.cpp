@@ -1,82 +1,67 @@
-// Replication in one process, without sockets: the master's deltas, encoded and decoded, keep
-// a replica's state hash equal to the master's every frame; a late replica joins from a
-// snapshot; a missed delta is detected.
-#include "broadcast/wire_view.h"
+// Replication in one process, without sockets: the master's frame parts, encoded and decoded,
+// keep every tile's replica on the master's hash of the regions it holds, every frame; a tile
+// holds only what lies near it; a late replica joins from a snapshot of its regions; a lost
+// part or a wrong sum is caught.
 #include "interface/interface.h"
-#include "replica.h"
 #include "session/session_runner.h"
+#include "wall_sim.h"
 
 #include <gtest/gtest.h>
 
 namespace npr {
 namespace {
 
+using test::WallSim;
+
 const std::filesystem::path kData = std::filesystem::path(NPR_SOURCE_DIR) / "tests/data";
 
-Replica replicaOf(const Canvas& canvas, uint64_t session) {
-    std::string error;
-    Snapshot s;
-    EXPECT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, session, "{}")), s, error))
-        << error;
-    Replica r;
-    r.load(std::move(s));
-    return r;
-}
-
-TEST(Replication, EveryFrameTheReplicaHashesLikeTheMaster) {
+TEST(Replication, EveryFrameEveryTileHashesLikeTheMaster) {
     const Session session = loadSession(kData / "wall_session.json");
     Canvas canvas(session.canvas);
     SessionRunner runner(session, canvas);
-    constexpr uint64_t kSession = 42;
-    Replica replica = replicaOf(canvas, kSession), late;
-    EXPECT_EQ(replica.stateHash(), replicatedHash(canvas));
-    DeltaBuilder builder;
-    std::vector<uint8_t> bytes;
-    DeltaFrame frame;
-    std::string error;
-    size_t created = 0, updated = 0, removed = 0, layerChanges = 0;
+    WallSim wall(canvas, test::twoByTwo(640, 480, 40), 64);
+    size_t created = 0, layerChanges = 0;
     for (uint64_t f = 0; f < session.length; ++f) {
         runner.applyFrame(f);
         const ChangeSet& changes = canvas.step();
-        const uint64_t master = replicatedHash(canvas);
-        encodeDelta(builder.build(canvas, changes, kSession, f % 10 == 0 ? master : 0), bytes);
-        ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied)
-            << "frame " << f << ": " << error;
-        ASSERT_EQ(replica.stateHash(), master) << "frame " << f;
-        if (late.valid()) {
-            ASSERT_EQ(late.apply(frame, error), Replica::Result::Applied) << error;
-        }
-        if (f == 60)
-            late = replicaOf(canvas, kSession); // joins mid-session from a snapshot
-        created += frame.created.size();
-        updated += frame.updated.size();
-        removed += frame.removed.size();
-        layerChanges += frame.hasLayers;
+        created += changes.created.size();
+        layerChanges += changes.layersChanged;
+        ASSERT_NO_FATAL_FAILURE(wall.frame(canvas, changes, f % 10 == 0)) << "frame " << f;
+        if (f == 60) // a tile joins again mid-session from a snapshot of its regions
+            ASSERT_NO_FATAL_FAILURE(wall.join(wall.nodes()[1], canvas));
     }
-    EXPECT_EQ(late.stateHash(), replicatedHash(canvas));
-    EXPECT_EQ(replica.primitiveCount(), late.primitiveCount());
+    // The whole-canvas replica holds the master's whole state; its running sums are right.
+    EXPECT_EQ(wall.whole().replica.stateHash(), replicatedHash(canvas));
+    EXPECT_EQ(wall.encoder().stateHash(), replicatedHash(canvas));
+    size_t live = 0;
+    for (const auto& l : canvas.layers())
+        live += l->primitives.liveCount();
+    EXPECT_EQ(wall.whole().replica.primitiveCount(), live);
+    // Each tile holds less than the whole canvas, and all of it together more than once (the
+    // overlaps and margins), but not four times.
+    size_t held = 0;
+    for (size_t t = 0; t < 4; ++t) {
+        const Replica& r = wall.nodes()[t].replica;
+        EXPECT_LT(r.primitiveCount(), live) << "tile " << t;
+        EXPECT_GT(r.primitiveCount(), 0u) << "tile " << t;
+        held += r.primitiveCount();
+    }
+    EXPECT_GT(held, live);
+    EXPECT_LT(held, live * 3);
     // The session exercised every kind of change.
     EXPECT_GT(created, 500u);
-    EXPECT_GT(updated, 1000u);
-    EXPECT_GT(removed, 10u);
     EXPECT_GE(layerChanges, 6u);
-    EXPECT_EQ(replica.layers().size(), 2u);
 }
 
-TEST(Replication, TheInterfaceReachesTheReplicaWhenItChangesAndInSnapshots) {
+TEST(Replication, TheInterfaceReachesEveryReplicaWhenItChangesAndInSnapshots) {
     const Session session = loadSession(kData / "wall_session.json");
     Canvas canvas(session.canvas);
     ui::Interface ui(canvas);
     ui.addPalette(0, {320, 240}, 0.5f);
     ContactTools tools(canvas);
-    Replica replica = replicaOf(canvas, 7);
-    DeltaBuilder builder;
+    WallSim wall(canvas, test::twoByTwo(640, 480, 40), 64);
     Overlay overlay;
-    std::vector<uint8_t> overlayBytes, bytes;
-    DeltaFrame frame;
-    std::string error;
-    size_t carried = 0;
+    std::vector<uint8_t> overlayBytes;
     const glm::vec2 rim = ui.palettes()[0].toCanvas({0, -ui::layout::kHalf.y + 8});
     for (uint64_t f = 0; f < 20; ++f) {
         if (f == 5)
@@ -87,84 +72,123 @@ TEST(Replication, TheInterfaceReachesTheReplicaWhenItChangesAndInSnapshots) {
             ui.up(tools, 0, 1);
         ui.buildOverlay(overlay);
         encodeOverlay(overlay, overlayBytes);
-        builder.setOverlay(overlayBytes);
-        encodeDelta(builder.build(canvas, canvas.step(), 7), bytes);
-        ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-        carried += frame.hasOverlay;
-        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied) << error;
-        EXPECT_EQ(replica.overlay(), overlay) << "frame " << f;
+        wall.encoder().setOverlay(overlayBytes);
+        ASSERT_NO_FATAL_FAILURE(wall.frame(canvas, canvas.step()));
+        for (const auto& n : wall.nodes())
+            EXPECT_EQ(n.replica.overlay(), overlay) << "frame " << f << ", node " << n.id;
     }
-    EXPECT_EQ(carried, 5u) << "the first frame and the four that moved the palette, no others";
     // A node joining now gets the overlay in its snapshot.
-    Snapshot s;
-    ASSERT_TRUE(
-        decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, 7, "{}", builder.overlay())), s, error))
-        << error;
-    Replica late;
-    late.load(std::move(s));
-    EXPECT_EQ(late.overlay(), overlay);
-    // A delta whose overlay bytes are malformed is refused whole.
+    ASSERT_NO_FATAL_FAILURE(wall.join(wall.nodes()[2], canvas));
+    EXPECT_EQ(wall.nodes()[2].replica.overlay(), overlay);
+    // A part whose overlay bytes are malformed is refused whole.
     DeltaView bad;
     bad.frame = 99;
+    bad.global = true;
     const uint8_t junk[] = {1, 0, 0, 1, 0, 9};
     bad.hasOverlay = true;
     bad.overlay = junk;
+    std::vector<uint8_t> bytes;
     encodeDelta(bad, bytes);
+    DeltaFrame frame;
+    std::string error;
     EXPECT_FALSE(decodeDelta(bytes, frame, error));
     EXPECT_NE(error.find("overlay"), std::string::npos) << error;
 }
 
-TEST(Replication, AMissedOrForeignDeltaAsksForASnapshot) {
-    const Session session = loadSession(kData / "wall_session.json");
-    Canvas canvas(session.canvas);
-    SessionRunner runner(session, canvas);
-    Replica replica = replicaOf(canvas, 7);
-    DeltaBuilder builder;
-    std::vector<uint8_t> bytes;
-    DeltaFrame frame;
-    std::string error;
-    for (uint64_t f = 0; f < 5; ++f) {
-        runner.applyFrame(f);
-        const ChangeSet& changes = canvas.step();
-        encodeDelta(builder.build(canvas, changes, 7), bytes);
-        ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-        if (f == 2)
-            continue; // lost on the way
-        const Replica::Result r = replica.apply(frame, error);
-        if (f < 2) {
-            EXPECT_EQ(r, Replica::Result::Applied);
+/// A frame's parts for one node, decoded, as a node would get them.
+std::vector<DeltaFrame> partsFor(std::span<const WirePart> parts, const std::vector<uint8_t>& holds) {
+    std::vector<DeltaFrame> out;
+    for (const WirePart& p : parts)
+        if (holds[p.region]) {
+            std::string error;
+            EXPECT_TRUE(decodeDelta(p.bytes, out.emplace_back(), error)) << error;
+            out.back().region = p.region;
         }
-        if (f == 3) {
-            EXPECT_EQ(r, Replica::Result::Gap);
-            EXPECT_NE(error.find("frame 4 after 2"), std::string::npos) << error;
-        }
-    }
-    EXPECT_FALSE(replica.valid());
-    replica = replicaOf(canvas, 7);
-    ASSERT_TRUE(replica.valid());
-    EXPECT_EQ(replica.stateHash(), replicatedHash(canvas));
-    EXPECT_EQ(replica.apply(frame, error), Replica::Result::Stale); // already in the snapshot
-    frame.frame = replica.frame() + 1;
-    frame.session = 8; // another master run
-    EXPECT_EQ(replica.apply(frame, error), Replica::Result::Gap);
+    return out;
 }
 
-TEST(Replication, AHashMismatchIsCaught) {
+Replica::Result applyTo(Replica& r, const std::vector<DeltaFrame>& parts, std::string& error) {
+    std::vector<const DeltaFrame*> ptrs;
+    for (const DeltaFrame& d : parts)
+        ptrs.push_back(&d);
+    return r.apply(ptrs, error);
+}
+
+TEST(Replication, ALostPartOrAForeignRunAsksForASnapshot) {
     const Session session = loadSession(kData / "wall_session.json");
     Canvas canvas(session.canvas);
     SessionRunner runner(session, canvas);
-    Replica replica = replicaOf(canvas, 1);
-    runner.applyFrame(0);
-    runner.applyFrame(1);
-    const ChangeSet& changes = canvas.step();
-    DeltaBuilder builder;
-    std::vector<uint8_t> bytes;
-    encodeDelta(builder.build(canvas, changes, 1, replicatedHash(canvas) ^ 1), bytes);
-    DeltaFrame frame;
+    WallSim wall(canvas, test::twoByTwo(640, 480, 40), 64);
+    test::SimNode& node = wall.whole(); // every region
+    const NodeRegions view{node.id, &node.holds};
     std::string error;
-    ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-    EXPECT_EQ(replica.apply(frame, error), Replica::Result::Inconsistent);
-    EXPECT_NE(error.find("state hash"), std::string::npos) << error;
+    std::vector<DeltaFrame> lost;
+    for (uint64_t f = 0; f < 40; ++f) {
+        runner.applyFrame(f);
+        const auto parts = wall.encoder().encode(canvas, canvas.step(), WallSim::kSession, false,
+                                                 std::span(&view, 1));
+        std::vector<DeltaFrame> got = partsFor(parts, node.holds);
+        if (got.size() > 1 && lost.empty()) { // one region's part of this frame is lost
+            lost.push_back(got.front());
+            got.erase(got.begin());
+            EXPECT_EQ(applyTo(node.replica, got, error), Replica::Result::Applied) << error;
+            continue;
+        }
+        if (got.empty())
+            continue;
+        if (lost.empty()) {
+            ASSERT_EQ(applyTo(node.replica, got, error), Replica::Result::Applied) << error;
+            continue;
+        }
+        const Replica::Result r = applyTo(node.replica, got, error);
+        if (r == Replica::Result::Gap)
+            break;
+    }
+    ASSERT_FALSE(lost.empty()) << "no frame had two parts";
+    EXPECT_FALSE(node.replica.valid()) << "the lost part went unnoticed";
+    EXPECT_NE(error.find("did not arrive"), std::string::npos) << error;
+    ASSERT_NO_FATAL_FAILURE(wall.join(node, canvas));
+    EXPECT_EQ(node.replica.stateHash(), replicatedHash(canvas));
+    EXPECT_EQ(applyTo(node.replica, lost, error), Replica::Result::Stale); // in the snapshot
+    // The next frame of another master run is refused.
+    runner.applyFrame(40);
+    const auto parts = wall.encoder().encode(canvas, canvas.step(), WallSim::kSession + 1, false,
+                                             std::span(&view, 1));
+    std::vector<DeltaFrame> got = partsFor(parts, node.holds);
+    ASSERT_FALSE(got.empty());
+    EXPECT_EQ(applyTo(node.replica, got, error), Replica::Result::Gap);
+    EXPECT_NE(error.find("master run"), std::string::npos) << error;
+}
+
+TEST(Replication, ARegionWhoseRecordsDifferFromTheMastersIsCaught) {
+    const Session session = loadSession(kData / "wall_session.json");
+    Canvas canvas(session.canvas);
+    SessionRunner runner(session, canvas);
+    WallSim wall(canvas, test::twoByTwo(640, 480, 40), 64);
+    test::SimNode& node = wall.whole();
+    const NodeRegions view{node.id, &node.holds};
+    std::string error;
+    for (uint64_t f = 0; f < session.length; ++f) {
+        runner.applyFrame(f);
+        const auto parts = wall.encoder().encode(canvas, canvas.step(), WallSim::kSession, true,
+                                                 std::span(&view, 1));
+        std::vector<DeltaFrame> got = partsFor(parts, node.holds);
+        if (f < 50) {
+            ASSERT_EQ(applyTo(node.replica, got, error), Replica::Result::Applied) << error;
+            continue;
+        }
+        // A colour the master never sent: the region's sum says so.
+        for (DeltaFrame& d : got)
+            if (!d.updated.empty() && d.hasSum) {
+                d.updated[0].mask |= kFieldColour;
+                d.updated[0].state.rgba ^= 0x00010000u;
+                EXPECT_EQ(applyTo(node.replica, got, error), Replica::Result::Inconsistent);
+                EXPECT_NE(error.find("differ from the master's"), std::string::npos) << error;
+                return;
+            }
+        EXPECT_EQ(applyTo(node.replica, got, error), Replica::Result::Applied) << error;
+    }
+    FAIL() << "no checked part with an update";
 }
 
 } // namespace

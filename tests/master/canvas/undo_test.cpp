@@ -1,9 +1,8 @@
 // Undo and redo: every tool and layer operation taken back to the very start gives the start's
 // content hash, and redone gives the final one, while a replica fed the deltas follows; the
 // history keeps its levels and its memory; a typical painting's 50 levels fit in 512 MiB.
-#include "broadcast/wire_view.h"
 #include "canvas/canvas.h"
-#include "replica.h"
+#include "master/broadcast/wall_sim.h"
 #include "tools/contact_tools.h"
 
 #include <gtest/gtest.h>
@@ -19,14 +18,12 @@ CanvasConfig config(int w, int h) {
     return c;
 }
 
-/// A canvas with its wall: every step's delta goes through the codec into a replica.
+/// A canvas with its wall: every step's parts go through the codec into the replicas of four
+/// tiles and of the whole canvas (master/broadcast/wall_sim.h).
 struct Painted {
     Canvas canvas;
     ContactTools hands{canvas};
-    DeltaBuilder builder;
-    Replica replica;
-    std::vector<uint8_t> bytes;
-    DeltaFrame frame;
+    std::unique_ptr<test::WallSim> wall;
     uint32_t next = 1;
 
     explicit Painted(CanvasConfig c) : canvas(c) {
@@ -35,22 +32,15 @@ struct Painted {
         canvas.addLayer("paper", d);
         canvas.enableUndo();
         step();
-        std::string error;
-        Snapshot s;
-        EXPECT_TRUE(decodeSnapshot(encodeSnapshot(makeSnapshot(canvas, 1, "{}")), s, error))
-            << error;
-        replica.load(std::move(s));
+        wall = std::make_unique<test::WallSim>(
+            canvas, test::twoByTwo(float(c.width), float(c.height), 40), 64);
     }
+    uint64_t wallHash() { return wall->whole().replica.stateHash(); }
     ToolSettings& tool() { return canvas.parameters().users[0]; }
     void step() {
         const ChangeSet& changes = canvas.step();
-        if (!replica.valid())
-            return;
-        std::string error;
-        encodeDelta(builder.build(canvas, changes, 1), bytes);
-        ASSERT_TRUE(decodeDelta(bytes, frame, error)) << error;
-        ASSERT_EQ(replica.apply(frame, error), Replica::Result::Applied)
-            << "frame " << frame.frame << ": " << error;
+        if (wall)
+            ASSERT_NO_FATAL_FAILURE(wall->frame(canvas, changes));
     }
     /// One stroke along a line, a frame per segment; the record closes at the step after it lifts.
     void stroke(glm::vec2 a, glm::vec2 b, int frames = 10) {
@@ -111,7 +101,7 @@ TEST(Undo, BackToTheStartAndForwardToTheEndWhileTheWallFollows) {
         ASSERT_TRUE(p.canvas.undo());
         p.step();
         ASSERT_EQ(p.canvas.contentHash(), hashes[i]) << "after undoing back to record " << i;
-        ASSERT_EQ(p.replica.stateHash(), replicatedHash(p.canvas)) << "the wall, record " << i;
+        ASSERT_EQ(p.wallHash(), replicatedHash(p.canvas)) << "the wall, record " << i;
     }
     EXPECT_FALSE(p.canvas.undo());
     EXPECT_EQ(p.canvas.layers().size(), 1u);
@@ -120,7 +110,7 @@ TEST(Undo, BackToTheStartAndForwardToTheEndWhileTheWallFollows) {
         ASSERT_TRUE(p.canvas.redo());
         p.step();
         ASSERT_EQ(p.canvas.contentHash(), hashes[i]) << "after redoing record " << i;
-        ASSERT_EQ(p.replica.stateHash(), replicatedHash(p.canvas)) << "the wall, record " << i;
+        ASSERT_EQ(p.wallHash(), replicatedHash(p.canvas)) << "the wall, record " << i;
     }
     EXPECT_FALSE(p.canvas.redo());
     EXPECT_EQ(p.canvas.contentHash(), end);
@@ -153,7 +143,7 @@ TEST(Undo, AnUndoWhilePaintingTakesBackWhatWasPaintedSoFar) {
     EXPECT_GT(p.canvas.activeLayer().primitives.liveCount(), 0u);
     EXPECT_EQ(p.canvas.history()->undoable(), 1u);
     EXPECT_EQ(p.canvas.history()->redoable(), 0u);
-    EXPECT_EQ(p.replica.stateHash(), replicatedHash(p.canvas));
+    EXPECT_EQ(p.wallHash(), replicatedHash(p.canvas));
 }
 
 TEST(Undo, KeepsItsLevelsAndTwoHandsMakeOneRecord) {

@@ -1,0 +1,186 @@
+// The region router.
+#include "broadcast/region_router.h"
+
+#include "protocol/quantize.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace npr {
+
+Extent extentOf(const Primitive& q) {
+    const HalfSize h = halfSize(q);
+    const float c = std::abs(std::cos(q.angle)), s = std::abs(std::sin(q.angle));
+    const float ex = c * h.x + s * h.y, ey = s * h.x + c * h.y;
+    return {q.x - ex, q.y - ey, q.x + ex, q.y + ey};
+}
+
+namespace {
+
+Extent unite(const Extent& a, const Extent& b) {
+    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1),
+            std::max(a.y1, b.y1)};
+}
+
+} // namespace
+
+void RoutedPart::clear() {
+    created.clear();
+    createdLayer.clear();
+    createdExtent.clear();
+    updated.clear();
+    updatedExtent.clear();
+    removed.clear();
+    removedExtent.clear();
+}
+
+RegionRouter::RegionRouter(const RegionGrid& grid)
+    : grid_(grid), sums_(grid.count() + 1, 0), parts_(grid.count() + 1),
+      isChanged_(grid.count() + 1, 0), versions_(grid.count() + 1, 0),
+      isUnchecked_(grid.count() + 1, 0), checking_(grid.count() + 1, 0) {}
+
+void RegionRouter::unchecked(uint32_t region) {
+    if (!isUnchecked_[region])
+        isUnchecked_[region] = 1, unchecked_.push_back(region);
+}
+
+RegionRouter::Entry& RegionRouter::entry(uint32_t id) {
+    if (id >= entries_.size())
+        entries_.resize(std::max<size_t>(size_t(id) + 1, entries_.size() * 2));
+    return entries_[id];
+}
+
+RoutedPart& RegionRouter::touch(uint32_t region) {
+    unchecked(region);
+    if (!isChanged_[region]) {
+        isChanged_[region] = 1;
+        if (region != grid_.global())
+            changed_.push_back(region);
+    }
+    return parts_[region];
+}
+
+void RegionRouter::place(Entry& e, uint32_t layer, const Primitive& q) {
+    e.hash = recordHash(layer, q);
+    e.extent = extentOf(q);
+    e.home = grid_.home(q);
+    e.alive = 1;
+    sums_[e.home] += e.hash;
+    total_ += e.hash;
+}
+
+void RegionRouter::rebuild(const Canvas& canvas) {
+    // Every region is checked at the next check: what the nodes hold was sent before.
+    for (uint32_t r = 0; r <= grid_.global(); ++r)
+        unchecked(r);
+    std::fill(entries_.begin(), entries_.end(), Entry{});
+    std::fill(sums_.begin(), sums_.end(), 0);
+    total_ = 0;
+    layers_.clear();
+    for (const auto& l : canvas.layers()) {
+        layers_.push_back(l->id);
+        l->primitives.forEach(
+            [&](const Primitive& p) { place(entry(p.id), l->id, wire::quantize(p)); });
+    }
+}
+
+void RegionRouter::arrive(const Primitive& record, uint32_t layer) {
+    Entry& e = entry(record.id);
+    if (e.alive) { // brought back while the router still held it: it leaves first
+        sums_[e.home] -= e.hash;
+        total_ -= e.hash;
+    }
+    place(e, layer, wire::quantize(record));
+    RoutedPart& p = touch(e.home);
+    p.created.push_back(record);
+    p.createdLayer.push_back(layer);
+    p.createdExtent.push_back(e.extent);
+}
+
+void RegionRouter::update(const PrimitiveUpdate& u, uint32_t layer) {
+    Entry& e = entry(u.state.id);
+    if (!e.alive)
+        return arrive(u.state, layer); // not expected: nodes get it whole
+    const Entry before = e;
+    sums_[e.home] -= e.hash;
+    total_ -= e.hash;
+    place(e, layer, wire::quantize(u.state));
+    if (e.home == before.home) {
+        RoutedPart& p = touch(e.home);
+        p.updated.push_back(u);
+        p.updatedExtent.push_back(unite(before.extent, e.extent));
+        return;
+    }
+    RoutedPart& from = touch(before.home);
+    from.removed.push_back(u.state.id);
+    from.removedExtent.push_back(before.extent);
+    RoutedPart& to = touch(e.home);
+    to.created.push_back(u.state);
+    to.createdLayer.push_back(layer);
+    to.createdExtent.push_back(e.extent);
+}
+
+void RegionRouter::remove(uint32_t id) {
+    Entry& e = entry(id);
+    if (!e.alive)
+        return;
+    sums_[e.home] -= e.hash;
+    total_ -= e.hash;
+    e.alive = 0;
+    RoutedPart& p = touch(e.home);
+    p.removed.push_back(id);
+    p.removedExtent.push_back(e.extent);
+}
+
+bool RegionRouter::layerRemoved(const Canvas& canvas) {
+    const auto& layers = canvas.layers();
+    const bool gone = std::any_of(layers_.begin(), layers_.end(), [&](uint32_t id) {
+        return std::none_of(layers.begin(), layers.end(),
+                            [&](const auto& l) { return l->id == id; });
+    });
+    layers_.clear();
+    for (const auto& l : layers)
+        layers_.push_back(l->id);
+    return gone;
+}
+
+void RegionRouter::startChecks() {
+    // The regions changed since the last check: each gets a part this frame, with its sum.
+    std::vector<uint32_t> due;
+    due.swap(unchecked_);
+    for (uint32_t r : due) {
+        checking_[r] = 1;
+        touch(r);
+    }
+    // touch() counted them as changed again: this frame's parts check them.
+    for (uint32_t r : unchecked_)
+        isUnchecked_[r] = 0;
+    unchecked_.clear();
+    for (uint32_t r : due)
+        isUnchecked_[r] = 0;
+}
+
+void RegionRouter::route(const Canvas& canvas, const ChangeSet& c, bool check) {
+    for (uint32_t r : changed_)
+        parts_[r].clear(), isChanged_[r] = 0, checking_[r] = 0;
+    changed_.clear();
+    parts_[grid_.global()].clear();
+    isChanged_[grid_.global()] = 0;
+    checking_[grid_.global()] = 0;
+
+    for (size_t i = 0; i < c.created.size(); ++i)
+        arrive(c.created[i], i < c.createdLayer.size() ? c.createdLayer[i] : c.layer);
+    for (const PrimitiveUpdate& u : c.updated)
+        update(u, c.layer);
+    for (uint32_t id : c.removed)
+        remove(id);
+    // A layer that went took its primitives with it, unlisted: the sums start again from
+    // the canvas (the nodes drop the layer's records the same way, from the layer list).
+    if (c.layersChanged && layerRemoved(canvas))
+        rebuild(canvas);
+    if (check)
+        startChecks();
+    std::sort(changed_.begin(), changed_.end());
+}
+
+} // namespace npr

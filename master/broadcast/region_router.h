@@ -1,0 +1,106 @@
+// RegionRouter: sorts each step's change set into the global part and one part per region
+// that changed (shared/protocol/regions.h), keeping where every primitive lives and every
+// region's hash sum. A primitive that moves to another region leaves the old one's part (a
+// removal) and arrives whole in the new one's (a creation) in the same frame, so a node that
+// holds only one of the two sees it go or come, and one that holds both sees it move.
+#pragma once
+
+#include "canvas/canvas.h"
+#include "canvas/change_set.h"
+#include "protocol/regions.h"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace npr {
+
+/// A record's axis-aligned bounds on the canvas (the rotated quad the renderer draws).
+struct Extent {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool touches(float x, float y, float w, float h) const {
+        return x0 < x + w && x1 > x && y0 < y + h && y1 > y;
+    }
+};
+Extent extentOf(const Primitive& quantised);
+
+/// One part's share of a change set, with each entry's bounds (what filtering by bounds
+/// would need: the ideal the egress is measured against).
+struct RoutedPart {
+    std::vector<Primitive> created;
+    std::vector<uint32_t> createdLayer;
+    std::vector<Extent> createdExtent;
+    std::vector<PrimitiveUpdate> updated; ///< in the change set's layer
+    std::vector<Extent> updatedExtent;    ///< the union of the bounds before and after
+    std::vector<uint32_t> removed;        ///< removals and departures, in the same layer
+    std::vector<Extent> removedExtent;    ///< the bounds it had
+    bool empty() const { return created.empty() && updated.empty() && removed.empty(); }
+    void clear();
+};
+
+class RegionRouter {
+  public:
+    explicit RegionRouter(const RegionGrid& grid);
+
+    const RegionGrid& grid() const { return grid_; }
+    /// Where every primitive of the canvas lives and every sum, from scratch (a new session,
+    /// a document opened, a layer gone with its primitives).
+    void rebuild(const Canvas& canvas);
+    /// Sorts the step's changes into parts (replacing the last frame's). With `check`, every
+    /// region changed since the last check gets a part too (its sum goes out with it).
+    void route(const Canvas& canvas, const ChangeSet& changes, bool check = false);
+    /// The frame of a region's last part (0: none yet in this session), and what a part
+    /// published now in `frame` makes it.
+    uint64_t version(uint32_t region) const { return versions_[region]; }
+    void published(uint32_t region, uint64_t frame) { versions_[region] = frame; }
+    /// Whether this frame's part of `region` carries its sum (a check frame, changed since).
+    bool checked(uint32_t region) const { return checking_[region] != 0; }
+    /// The header (layers, background, overlay) changed since the last check.
+    void headerChanged() { unchecked(grid_.global()); }
+
+    /// The regions with a part this frame, in increasing order (the global part not among
+    /// them: it is always sent).
+    std::span<const uint32_t> changedRegions() const { return changed_; }
+    const RoutedPart& part(uint32_t region) const { return parts_[region]; }
+    /// Whether the global part has records or a check this frame.
+    bool globalTouched() const { return isChanged_[grid_.global()] != 0; }
+    /// The hash sum of a region's records (global(): those in the global part).
+    uint64_t sum(uint32_t region) const { return sums_[region]; }
+    /// The sum over every region: the records' share of the replicated state hash.
+    uint64_t total() const { return total_; }
+    /// The region a primitive lives in now (global() for one the router does not hold).
+    uint32_t homeOf(uint32_t id) const {
+        return id < entries_.size() && entries_[id].alive ? entries_[id].home : grid_.global();
+    }
+
+  private:
+    struct Entry {
+        uint64_t hash = 0;
+        Extent extent;
+        uint32_t home = 0;
+        uint32_t alive = 0;
+    };
+    Entry& entry(uint32_t id);
+    RoutedPart& touch(uint32_t region);
+    void place(Entry& e, uint32_t layer, const Primitive& record);
+    void arrive(const Primitive& record, uint32_t layer);
+    void update(const PrimitiveUpdate& u, uint32_t layer);
+    void remove(uint32_t id);
+    bool layerRemoved(const Canvas& canvas);
+    void unchecked(uint32_t region);
+    void startChecks();
+
+    RegionGrid grid_;
+    std::vector<Entry> entries_; ///< by primitive id
+    std::vector<uint64_t> sums_; ///< by region, global() last
+    uint64_t total_ = 0;
+    std::vector<RoutedPart> parts_;
+    std::vector<uint8_t> isChanged_;
+    std::vector<uint32_t> changed_;
+    std::vector<uint32_t> layers_; ///< the layer ids routed last, to notice one that went
+    std::vector<uint64_t> versions_;
+    std::vector<uint8_t> isUnchecked_, checking_;
+    std::vector<uint32_t> unchecked_; ///< regions changed since the last check
+};
+
+} // namespace npr
