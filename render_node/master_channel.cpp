@@ -26,6 +26,8 @@ MasterChannel::MasterChannel(const WallConfig& wall, const std::string& masterHo
                              int tileId, const NodeRect& rect)
     : keys_(keysOf(wall)),
       transport_(wall.publishEndpoint(masterHost), wall.controlEndpoint(masterHost), keys_.get()),
+      beats_(wall.controlEndpoint(masterHost), keys_.get(), nodeId,
+             std::chrono::milliseconds(wall.heartbeatMs)),
       id_(nodeId), tile_(tileId), rect_(rect) {
     transport_.subscribe(globalTopic());
     transport_.subscribe(nodeTopic(id_));

@@ -72,6 +72,7 @@ class MasterChannel {
 
     std::unique_ptr<NodeKeys> keys_;
     NodeTransport transport_;
+    HeartbeatSender beats_; ///< alive while a long frame is drawn
     uint32_t id_;
     int tile_;
     NodeRect rect_;

@@ -130,7 +130,7 @@ Replica::Result Replica::checkParts(std::span<const DeltaFrame* const> parts,
                          "'s part of frame " + std::to_string(p->previous) +
                          " did not arrive (it holds frame " + std::to_string(versions_[r]) + ")",
                    Result::Gap;
-        if (p->commit && p->session != session_)
+        if (p->commit && p->session != (session_ & 0xffff))
             return why = "a new master run", Result::Gap;
         committed = committed || p->commit;
     }

@@ -120,6 +120,8 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
     }
     auto it = nodes_.find(in.peer);
     const bool known = it != nodes_.end();
+    if (!known && m.type == MessageType::Heartbeat) // a node's heartbeat thread
+        return beatFromThread(in);
     Node& node = nodes_[in.peer];
     const bool returning = known && !node.live;
     node.lastSeen = Clock::now();
@@ -210,6 +212,23 @@ bool WallBroadcaster::handleReady(const Canvas& canvas, const MasterTransport::I
     return true;
 }
 
+void WallBroadcaster::beatFromThread(const MasterTransport::Incoming& in) {
+    HeartbeatMessage h;
+    std::string error;
+    if (!decode(in.bytes, h, error)) {
+        if (malformed_++ < 20)
+            spdlog::warn("dropped a heartbeat: {}", error);
+        return;
+    }
+    for (auto& [id, node] : nodes_)
+        if (node.tile == h.node && !node.holds.empty()) { // said hello: a node's second line
+            if (!node.live)
+                spdlog::info("tile {} is back", node.tile);
+            node.lastSeen = Clock::now();
+            node.live = true;
+        }
+}
+
 bool WallBroadcaster::handleHeartbeat(const MasterTransport::Incoming& in, Node& node,
                                       bool returning, std::string& error) {
     HeartbeatMessage h;
@@ -272,8 +291,7 @@ void WallBroadcaster::serve(const Canvas& canvas, Clock::time_point deadline) {
     updateLiveness();
 }
 
-void WallBroadcaster::publish(const Topic& topic, std::span<const uint8_t> bytes,
-                              uint32_t region) {
+void WallBroadcaster::publish(const Topic& topic, std::span<const uint8_t> bytes, uint32_t region) {
     transport_.publish(topic, bytes);
     const uint64_t n = bytes.size() + topic.size();
     wireBytes_ += n;
@@ -314,8 +332,8 @@ void WallBroadcaster::publishParts(std::span<const WirePart> parts) {
         countIdeal(part);
         for (auto& [id, node] : nodes_) {
             const bool committed =
-                part.commitAll || std::find(part.commits.begin(), part.commits.end(),
-                                            node.tile) != part.commits.end();
+                part.commitAll || std::find(part.commits.begin(), part.commits.end(), node.tile) !=
+                                      part.commits.end();
             if (committed && node.live && !node.holds.empty())
                 node.inFrame = true;
         }
@@ -465,7 +483,8 @@ nlohmann::json WallBroadcaster::stats() const {
           {"classes", encoder_.grid().classes().size()},
           {"margin", encoder_.grid().margin()}}},
         {"framesWithChanges", framesPublished_},
-        {"tilesPerFrame", framesPublished_ ? double(participants_) / double(framesPublished_) : 0.0},
+        {"tilesPerFrame",
+         framesPublished_ ? double(participants_) / double(framesPublished_) : 0.0},
         {"snapshots", snapshots_},
         {"malformedMessages", malformed_},
         {"inputToPresentMs", latencyJson()},

@@ -82,6 +82,8 @@ class WallBroadcaster {
     /// says why when its decoding failed).
     bool handleHello(const MasterTransport::Incoming& in, Node& node, bool known,
                      std::string& error);
+    /// A beat from a node's heartbeat thread (its own connection): the node it names is alive.
+    void beatFromThread(const MasterTransport::Incoming& in);
     /// The regions around a node's rectangle become what it holds.
     void setRegions(Node& node, const NodeRect& rect);
     /// Publishes one part or message and counts its bytes for the nodes that receive it.

@@ -26,7 +26,7 @@ enum : uint8_t {
     kHasOverlay = 128,
 };
 constexpr uint8_t kGlobalOnly = kHasLayers | kHasOverlay;
-constexpr size_t kHeader = 1 + 10 + 10 + 16 + 4 + 5;
+constexpr size_t kHeader = 1 + 10 + 10 + 16 + 2 + 5;
 
 void finish(const wire::Writer& w, std::vector<uint8_t>& out) {
     out.resize(size_t(w.p - out.data()));
@@ -51,7 +51,7 @@ void writeHead(wire::Writer& w, const DeltaView& d) {
             w.u64(d.headerDigest);
     }
     if (d.commitAll || !d.commits.empty()) {
-        w.u32(d.session);
+        w.u16(uint16_t(d.session)); // the run's tag; snapshots carry all of it
         w.varint(d.commitAll ? 0 : uint32_t(d.commits.size()));
         if (!d.commitAll)
             for (uint32_t node : d.commits)
@@ -223,7 +223,7 @@ struct DeltaDecoder {
             return fail("truncated in the sums");
         if (!out.commit)
             return true;
-        out.session = r.u32();
+        out.session = r.u16();
         size_t n = 0;
         if (!count(1, "commit", n))
             return false;

@@ -31,7 +31,8 @@ struct WireLayer {
 /// region's previous part, so a node sees a lost one; the last part a node receives of a
 /// frame says so (the commit), and the node applies the frame's parts together.
 struct DeltaView {
-    uint32_t session = 0; ///< the master's run (in commits): another one means resynchronise
+    /// The master's run (its low 16 bits in commits): another one means resynchronise.
+    uint32_t session = 0;
     uint64_t frame = 0;
     bool global = false;   ///< the global part; otherwise a region's (its topic says which)
     uint64_t previous = 0; ///< the frame of this region's previous part (0: none yet)
@@ -69,7 +70,7 @@ struct DeltaFrame {
     bool hasSum = false;
     uint64_t sum = 0, headerDigest = 0;
     bool commit = false, commitAll = false;
-    uint32_t session = 0; ///< with a commit
+    uint32_t session = 0; ///< with a commit: the low 16 bits of the master's run
     std::vector<uint32_t> commits;
     bool hasLayers = false, hasOverlay = false;
     std::vector<WireLayer> layers;

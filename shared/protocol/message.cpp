@@ -47,11 +47,10 @@ std::vector<uint8_t> frameMessage(MessageType type, std::span<const uint8_t> pay
 void sealMessage(MessageType type, std::span<uint8_t> message) {
     const auto payload = message.subspan(kWireHeaderSize);
     const uint32_t checksum = XXH32(payload.data(), payload.size(), 0);
-    message[0] = kWireMagic;
-    message[1] = kWireVersion;
-    message[2] = uint8_t(type);
+    message[0] = kWireMagic | kWireVersion;
+    message[1] = uint8_t(type);
     for (int i = 0; i < 4; ++i)
-        message[3 + size_t(i)] = uint8_t(checksum >> (8 * i));
+        message[2 + size_t(i)] = uint8_t(checksum >> (8 * i));
 }
 
 bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& error) {
@@ -60,7 +59,8 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
                        " bytes is shorter than its header",
                false;
     ByteReader r(bytes);
-    const uint8_t magic = r.u8(), version = r.u8(), type = r.u8();
+    const uint8_t first = r.u8(), type = r.u8();
+    const uint8_t magic = first & 0xf0, version = first & 0x0f;
     const uint32_t checksum = r.u32();
     if (magic != kWireMagic)
         return error = "not an npr wire message (bad magic)", false;

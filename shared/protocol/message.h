@@ -10,9 +10,9 @@
 
 namespace npr {
 
-inline constexpr uint8_t kWireMagic = 0x4e;  // 'N'
+inline constexpr uint8_t kWireMagic = 0xe0;  ///< the high nibble of the first byte
 inline constexpr uint8_t kWireVersion = 3;   ///< 3: frames in region parts; 2: the overlay
-inline constexpr size_t kWireHeaderSize = 7; ///< every part of every frame carries one
+inline constexpr size_t kWireHeaderSize = 6; ///< every part of every frame carries one
 inline constexpr size_t kWireMaxPayload = size_t(256) << 20;
 
 enum class MessageType : uint16_t {
@@ -30,8 +30,9 @@ enum class MessageType : uint16_t {
 };
 const char* toString(MessageType type);
 
-/// Header: magic u8, version u8, type u8, XXH32 of the payload u32 (little-endian); then the
-/// payload, to the end of the ZeroMQ message (whose framing carries the length).
+/// Header: magic and version u8 (0xe0 | version), type u8, XXH32 of the payload u32
+/// (little-endian); then the payload, to the end of the ZeroMQ message (whose framing carries
+/// the length). Six bytes: a wall sends one with every part to every tile.
 std::vector<uint8_t> frameMessage(MessageType type, std::span<const uint8_t> payload);
 /// Writes the header into the first kWireHeaderSize bytes of `message`, whose payload follows
 /// them (for encoders that write the payload in place).

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 namespace npr {
@@ -36,24 +37,39 @@ std::vector<float> cutsAt(std::span<const CanvasRect> tiles, float margin, bool 
     return cuts;
 }
 
+/// The column (row) of a coordinate: how many cuts are at or before it.
+uint32_t cellColumn(const std::vector<float>& cuts, float v) {
+    return uint32_t(std::upper_bound(cuts.begin(), cuts.end(), v) - cuts.begin());
+}
+
+/// The column (row) of the cell that ends at or after `v` (the last a span up to `v` meets).
+uint32_t lastColumn(const std::vector<float>& cuts, float v) {
+    return uint32_t(std::lower_bound(cuts.begin(), cuts.end(), v) - cuts.begin());
+}
+
 } // namespace
 
-RegionGrid::RegionGrid(std::span<const CanvasRect> tiles, float smallestMargin, float margin) {
+RegionGrid::RegionGrid(std::span<const CanvasRect> tiles, float smallestMargin, float margin,
+                       float step) {
     if (!(smallestMargin >= 1.0f) || !(margin >= smallestMargin) || margin > 1e6f)
         throw std::invalid_argument("region margins must satisfy 1 <= smallest <= margin");
-    for (float m = smallestMargin;; m = std::min(margin, m * 2.0f)) {
+    if (!(step >= 1.1f))
+        throw std::invalid_argument("region classes must grow by 1.1 or more");
+    for (float m = smallestMargin;; m = std::min(margin, std::round(m * step))) {
         if (classes_.size() == kMaxClasses)
-            throw std::invalid_argument("more than 16 size classes between the region margins");
+            throw std::invalid_argument("more than 24 size classes between the region margins");
         classes_.push_back({m, cutsAt(tiles, m, false), cutsAt(tiles, m, true), 0});
         if (m >= margin)
             break;
     }
     number();
+    group(tiles);
 }
 
-RegionGrid RegionGrid::fromClasses(std::vector<RegionClass> classes) {
+RegionGrid RegionGrid::fromClasses(std::vector<RegionClass> classes,
+                                   std::vector<uint32_t> cellRegions) {
     if (classes.size() > kMaxClasses)
-        throw std::invalid_argument("more than 16 size classes");
+        throw std::invalid_argument("more than 24 size classes");
     for (size_t i = 0; i < classes.size(); ++i) {
         if (!(classes[i].margin >= 1.0f) || classes[i].margin > 1e6f ||
             (i > 0 && classes[i].margin <= classes[i - 1].margin))
@@ -63,36 +79,71 @@ RegionGrid RegionGrid::fromClasses(std::vector<RegionClass> classes) {
     }
     RegionGrid g;
     g.classes_ = std::move(classes);
-    g.number();
+    if (g.number() != cellRegions.size())
+        throw std::invalid_argument("the grid's cells and their regions do not match");
+    uint32_t regions = 0;
+    for (uint32_t r : cellRegions) {
+        if (r >= kMaxRegions)
+            throw std::invalid_argument("a cell's region is out of range");
+        regions = std::max(regions, r + 1);
+    }
+    g.cellRegions_ = std::move(cellRegions);
+    g.count_ = regions;
     return g;
 }
 
-void RegionGrid::number() {
+uint32_t RegionGrid::number() {
     uint64_t n = 0;
     for (RegionClass& c : classes_) {
-        c.first = uint32_t(std::min<uint64_t>(n, kMaxRegions));
+        c.first = uint32_t(std::min<uint64_t>(n, kMaxCells));
         n += uint64_t(c.columns()) * c.rows();
     }
-    if (n > kMaxRegions)
+    if (n > kMaxCells)
         throw std::invalid_argument("the wall's tiles make " + std::to_string(n) +
+                                    " cells, more than " + std::to_string(kMaxCells));
+    return uint32_t(n);
+}
+
+void RegionGrid::group(std::span<const CanvasRect> tiles) {
+    // Which tiles need each cell: the cells around each tile's rectangle, per class.
+    const uint32_t cells = classes_.empty()
+                               ? 0
+                               : classes_.back().first + classes_.back().columns() *
+                                                             classes_.back().rows();
+    std::vector<std::vector<uint32_t>> needed(cells);
+    for (uint32_t t = 0; t < tiles.size(); ++t)
+        for (const RegionClass& c : classes_) {
+            const float m = c.margin + kSlack;
+            const uint32_t x0 = cellColumn(c.xCuts, tiles[t].x - m),
+                           x1 = lastColumn(c.xCuts, tiles[t].x + tiles[t].width + m);
+            const uint32_t y0 = cellColumn(c.yCuts, tiles[t].y - m),
+                           y1 = lastColumn(c.yCuts, tiles[t].y + tiles[t].height + m);
+            for (uint32_t y = y0; y <= y1; ++y)
+                for (uint32_t x = x0; x <= x1; ++x)
+                    needed[c.first + y * c.columns() + x].push_back(t);
+        }
+    // One region per set of tiles, numbered as they first appear.
+    std::map<std::vector<uint32_t>, uint32_t> regions;
+    cellRegions_.resize(cells);
+    for (uint32_t cell = 0; cell < cells; ++cell) {
+        const auto [it, added] = regions.try_emplace(needed[cell], uint32_t(regions.size()));
+        cellRegions_[cell] = it->second;
+    }
+    if (regions.size() > kMaxRegions)
+        throw std::invalid_argument("the wall's tiles make " + std::to_string(regions.size()) +
                                     " regions, more than " + std::to_string(kMaxRegions));
-    count_ = uint32_t(n);
+    count_ = uint32_t(regions.size());
 }
 
-namespace {
-
-/// The column (row) of a coordinate: how many cuts are at or before it.
-uint32_t cell(const std::vector<float>& cuts, float v) {
-    return uint32_t(std::upper_bound(cuts.begin(), cuts.end(), v) - cuts.begin());
+uint32_t RegionGrid::cellOf(const RegionClass& c, float x, float y) const {
+    return c.first + cellColumn(c.yCuts, y) * c.columns() + cellColumn(c.xCuts, x);
 }
-
-} // namespace
 
 uint32_t RegionGrid::home(const Primitive& p) const {
     const float r = boundingRadius(p);
     for (const RegionClass& c : classes_)
         if (r <= c.margin)
-            return c.first + cell(c.yCuts, p.y) * c.columns() + cell(c.xCuts, p.x);
+            return cellRegions_[cellOf(c, p.x, p.y)];
     return global();
 }
 
@@ -100,19 +151,16 @@ std::vector<uint32_t> RegionGrid::around(const CanvasRect& rect) const {
     std::vector<uint32_t> out;
     for (const RegionClass& c : classes_) {
         const float m = c.margin + kSlack;
-        // The cells whose span [cut before, cut after) meets [x - m, x + w + m).
-        const uint32_t x0 = cell(c.xCuts, rect.x - m),
-                       x1 = uint32_t(std::lower_bound(c.xCuts.begin(), c.xCuts.end(),
-                                                      rect.x + rect.width + m) -
-                                     c.xCuts.begin());
-        const uint32_t y0 = cell(c.yCuts, rect.y - m),
-                       y1 = uint32_t(std::lower_bound(c.yCuts.begin(), c.yCuts.end(),
-                                                      rect.y + rect.height + m) -
-                                     c.yCuts.begin());
+        const uint32_t x0 = cellColumn(c.xCuts, rect.x - m),
+                       x1 = lastColumn(c.xCuts, rect.x + rect.width + m);
+        const uint32_t y0 = cellColumn(c.yCuts, rect.y - m),
+                       y1 = lastColumn(c.yCuts, rect.y + rect.height + m);
         for (uint32_t y = y0; y <= y1; ++y)
             for (uint32_t x = x0; x <= x1; ++x)
-                out.push_back(c.first + y * c.columns() + x);
+                out.push_back(cellRegions_[c.first + y * c.columns() + x]);
     }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
 }
 

@@ -8,10 +8,13 @@
 // every primitive whose bounds touch the rectangle has its centre there, so the node holds
 // all it can see, and it receives each primitive once (not once per region it touches).
 //
-// Each class's regions are cut at every tile's edges grown by the class's margin, so a
-// tile's grown rectangle is exactly a union of regions: a uniform grid would add half a
-// region on every side, and one margin for all sizes would send a 16 px dot as far as a
-// 300 px stroke (docs/SCALING.md has the measurements that chose this).
+// Each class's cells are cut at every tile's edges grown by the class's margin, so a tile's
+// grown rectangle is exactly a union of cells: a uniform grid would add half a cell on every
+// side, and one margin for all sizes would send a 16 px dot as far as a 300 px stroke. A
+// region is then every cell (of any class) that the same set of tiles needs: one tile's
+// interior, the strip two tiles share, the corner where four meet. A frame's change at one
+// place goes out as one part to exactly the tiles that need it (docs/SCALING.md has the
+// measurements that chose this over a uniform grid of 128 px regions).
 //
 // The replicated state hash is a sum: the header's digest (layers, background, overlay) and,
 // per region, the sum of its records' hashes. Sums commute, so both sides keep them
@@ -33,11 +36,11 @@ struct CanvasRect {
     float x = 0, y = 0, width = 0, height = 0;
 };
 
-/// One size class: its margin and where its regions are cut.
+/// One size class: its margin and where its cells are cut.
 struct RegionClass {
     float margin = 0;
     std::vector<float> xCuts, yCuts; ///< increasing; n cuts make n + 1 columns (rows)
-    uint32_t first = 0;              ///< the index of its first region
+    uint32_t first = 0;              ///< the index of its first cell
     uint32_t columns() const { return uint32_t(xCuts.size()) + 1; }
     uint32_t rows() const { return uint32_t(yCuts.size()) + 1; }
     bool operator==(const RegionClass&) const = default;
@@ -47,20 +50,29 @@ class RegionGrid {
   public:
     static constexpr float kDefaultMargin = 256.0f;
     static constexpr float kDefaultSmallestMargin = 16.0f;
+    /// From one class's margin to the next: a primitive's margin is at most this much more
+    /// than it needs (the records a tile receives beyond what touches it).
+    static constexpr float kClassStep = 1.25f;
     static constexpr uint32_t kMaxRegions = 60000;
-    static constexpr size_t kMaxClasses = 16;
+    static constexpr uint32_t kMaxCells = 1u << 20;
+    static constexpr size_t kMaxClasses = 24;
 
     /// No regions: everything travels in the global part.
     RegionGrid() = default;
-    /// Classes of margin smallest, 2 smallest, ... up to `margin`, each cut at every tile's
-    /// edges grown by its margin. Throws std::invalid_argument for margins out of range or too
-    /// many regions.
-    RegionGrid(std::span<const CanvasRect> tiles, float smallestMargin, float margin);
+    /// Classes of margin smallest, step times that, ... up to `margin`, each cut at every tile's
+    /// edges grown by its margin; the cells grouped into regions by the tiles that need them.
+    /// Throws std::invalid_argument for margins out of range or too many regions.
+    RegionGrid(std::span<const CanvasRect> tiles, float smallestMargin, float margin,
+               float step = kClassStep);
     /// A grid as a snapshot carries it; throws std::invalid_argument when it is not one
-    /// (margins not increasing, cuts not increasing or not finite, too many regions).
-    static RegionGrid fromClasses(std::vector<RegionClass> classes);
+    /// (margins not increasing, cuts not increasing or not finite, a cell's region out of
+    /// range, too many cells or regions).
+    static RegionGrid fromClasses(std::vector<RegionClass> classes,
+                                  std::vector<uint32_t> cellRegions);
 
     const std::vector<RegionClass>& classes() const { return classes_; }
+    /// Every cell's region, cell by cell, class by class.
+    const std::vector<uint32_t>& cellRegions() const { return cellRegions_; }
     /// Regions of every class; index count() is the global part.
     uint32_t count() const { return count_; }
     uint32_t global() const { return count_; }
@@ -77,8 +89,13 @@ class RegionGrid {
     bool operator==(const RegionGrid&) const = default;
 
   private:
-    void number();
+    /// Numbers the classes' cells; returns how many there are.
+    uint32_t number();
+    void group(std::span<const CanvasRect> tiles);
+    uint32_t cellOf(const RegionClass& c, float x, float y) const;
+
     std::vector<RegionClass> classes_;
+    std::vector<uint32_t> cellRegions_;
     uint32_t count_ = 0;
 };
 

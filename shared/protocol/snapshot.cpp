@@ -91,6 +91,9 @@ void writeRegions(wire::Writer& w, const Snapshot& s) {
                 w.f32(v);
         }
     }
+    w.varint(uint32_t(s.grid.cellRegions().size()));
+    for (uint32_t r : s.grid.cellRegions())
+        w.varint(r);
     w.varint(uint32_t(s.regions.size()));
     uint32_t previous = 0;
     for (uint32_t r : s.regions)
@@ -118,10 +121,16 @@ bool readGrid(wire::Reader& r, Snapshot& s, std::string& error) {
                 v = r.f32();
         }
     }
+    const size_t cells = r.varint();
+    if (!r.ok || cells > r.left() || cells > RegionGrid::kMaxCells)
+        return fail("the grid's cell count is out of range");
+    std::vector<uint32_t> cellRegions(cells);
+    for (uint32_t& region : cellRegions)
+        region = r.varint();
     if (!r.ok)
         return fail("truncated in the region grid");
     try {
-        s.grid = RegionGrid::fromClasses(std::move(classes));
+        s.grid = RegionGrid::fromClasses(std::move(classes), std::move(cellRegions));
     } catch (const std::invalid_argument& e) {
         return fail(e.what());
     }
@@ -163,7 +172,7 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     size_t records = 0;
     for (const auto& layer : s.records)
         records += layer.size();
-    size_t grid = 5;
+    size_t grid = 10 + s.grid.cellRegions().size() * 5;
     for (const RegionClass& c : s.grid.classes())
         grid += 14 + (c.xCuts.size() + c.yCuts.size()) * 4;
     std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 +

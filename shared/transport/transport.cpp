@@ -11,10 +11,13 @@
 #include <zmq_addon.hpp>
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace npr {
 
@@ -383,6 +386,49 @@ NodeTransport::Source NodeTransport::receive(std::vector<uint8_t>& out, Topic& t
         if (std::chrono::steady_clock::now() >= deadline)
             return Source::None;
     }
+}
+
+// ---- heartbeat thread ----------------------------------------------------------------------
+
+struct HeartbeatSender::Impl {
+    zmq::context_t context{1};
+    zmq::socket_t dealer{context, zmq::socket_type::dealer};
+    std::mutex mutex;
+    std::condition_variable wake;
+    bool stop = false;
+    std::thread thread;
+};
+
+HeartbeatSender::HeartbeatSender(const std::string& controlEndpoint, const NodeKeys* keys,
+                                 uint32_t node, std::chrono::milliseconds period)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& h = *impl_;
+    h.dealer.set(zmq::sockopt::linger, 0);
+    h.dealer.set(zmq::sockopt::sndhwm, 4); // beats that cannot go are not worth keeping
+    if (keys) {
+        h.dealer.set(zmq::sockopt::curve_serverkey, keys->masterPublicKey);
+        h.dealer.set(zmq::sockopt::curve_publickey, keys->publicKey);
+        h.dealer.set(zmq::sockopt::curve_secretkey, keys->secretKey);
+    }
+    h.dealer.connect(controlEndpoint);
+    h.thread = std::thread([&h, node, period] {
+        std::unique_lock lock(h.mutex);
+        while (!h.wake.wait_for(lock, period, [&] { return h.stop; })) {
+            const auto now = std::chrono::duration_cast<std::chrono::microseconds>(
+                std::chrono::steady_clock::now().time_since_epoch());
+            const auto beat = encode(HeartbeatMessage{node, uint64_t(now.count())});
+            h.dealer.send(zmq::buffer(beat.data(), beat.size()), zmq::send_flags::dontwait);
+        }
+    });
+}
+
+HeartbeatSender::~HeartbeatSender() {
+    {
+        std::lock_guard lock(impl_->mutex);
+        impl_->stop = true;
+    }
+    impl_->wake.notify_all();
+    impl_->thread.join();
 }
 
 } // namespace npr

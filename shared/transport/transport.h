@@ -106,4 +106,20 @@ class NodeTransport {
     uint64_t bytesReceived_ = 0;
 };
 
+/// A node's heartbeat from a thread and a connection of its own: a node drawing a long frame
+/// (a whole-canvas reference on a loaded machine) is slow, not gone, and the master must not
+/// drop it while it draws. The master knows these beats by the node id they carry.
+class HeartbeatSender {
+  public:
+    HeartbeatSender(const std::string& controlEndpoint, const NodeKeys* keys, uint32_t node,
+                    std::chrono::milliseconds period);
+    ~HeartbeatSender(); ///< stops the thread
+    HeartbeatSender(const HeartbeatSender&) = delete;
+    HeartbeatSender& operator=(const HeartbeatSender&) = delete;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
 } // namespace npr

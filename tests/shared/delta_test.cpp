@@ -98,7 +98,7 @@ TEST_F(DeltaFixture, RoundTripCarriesEveryMaskedFieldQuantised) {
     DeltaFrame f;
     std::string error;
     ASSERT_TRUE(decodeDelta(bytes, f, error)) << error;
-    EXPECT_EQ(f.session, 0xabcdefu);
+    EXPECT_EQ(f.session, 0xcdefu); // the run's tag
     EXPECT_EQ(f.frame, 77u);
     EXPECT_EQ(f.previous, 70u);
     EXPECT_TRUE(f.global && f.hasSum && f.commit && !f.commitAll);
@@ -140,9 +140,9 @@ TEST_F(DeltaFixture, ARegionsPartIsSmallAndCarriesNoGlobalState) {
     encodeDelta(d, bytes);
     EXPECT_LE(bytes.size(), kWireHeaderSize + 1 + 3 + 1 + 3 + 6);
     // Layers are the global part's: a region's part that carries them is refused.
-    DeltaView bad = view();
-    bad.global = false;
-    encodeDelta(bad, bytes);
+    encodeDelta(view(), bytes);
+    bytes[kWireHeaderSize] &= uint8_t(~1); // the global flag off, the layers' on
+    sealMessage(MessageType::Delta, bytes);
     DeltaFrame f;
     std::string error;
     EXPECT_FALSE(decodeDelta(bytes, f, error));
@@ -223,7 +223,8 @@ TEST(Snapshot, RoundTripAndValidation) {
     s.layers = {{1, true, 1.0f}, {4, true, 0.35f}};
     const std::vector<CanvasRect> tiles{{0, 0, 1500, 1100}, {1300, 1000, 1500, 1100}};
     s.grid = RegionGrid(tiles, 16, 256);
-    s.regions = {3, 9, 40};
+    ASSERT_GE(s.grid.count(), 4u);
+    s.regions = {0, 2, 3};
     s.sums = {1, 2, 3, 4};
     s.versions = {1000, 1100, 1200, 1234};
     s.records.resize(2);

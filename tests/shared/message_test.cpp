@@ -10,9 +10,11 @@ namespace {
 
 TEST(Message, FixedMessagesRoundTrip) {
     std::string error;
-    HelloMessage hello{7, kWireVersion}, h2;
+    HelloMessage hello{7, kWireVersion, {680, 510, 760, 570}}, h2;
     ASSERT_TRUE(decode(encode(hello), h2, error)) << error;
     EXPECT_EQ(h2.node, 7u);
+    EXPECT_EQ(h2.rect.x, 680.0f);
+    EXPECT_EQ(h2.rect.height, 570.0f);
     ReadyMessage ready{123456789012ull, 3}, r2;
     ASSERT_TRUE(decode(encode(ready), r2, error)) << error;
     EXPECT_EQ(r2.frame, 123456789012ull);
@@ -28,9 +30,15 @@ TEST(Message, FixedMessagesRoundTrip) {
     ByeMessage bye{900}, by2;
     ASSERT_TRUE(decode(encode(bye), by2, error)) << error;
     EXPECT_EQ(by2.frame, 900u);
-    SnapshotRequestMessage request{4}, rq2;
+    SnapshotRequestMessage request{4, {0, 0, 2800, 2100}}, rq2;
     ASSERT_TRUE(decode(encode(request), rq2, error)) << error;
     EXPECT_EQ(rq2.node, 4u);
+    EXPECT_EQ(rq2.rect.width, 2800.0f);
+    // A rectangle that is no canvas rectangle is refused.
+    EXPECT_FALSE(decode(encode(SnapshotRequestMessage{4, {0, 0, -5, 10}}), rq2, error));
+    EXPECT_NE(error.find("rectangle"), std::string::npos) << error;
+    // A swap is two varints: a few bytes, whatever the frame.
+    EXPECT_LE(encode(SwapMessage{123456, 0}).size(), kWireHeaderSize + 4);
     HeartbeatMessage beat{2, 99}, b2;
     ASSERT_TRUE(decode(encode(beat), b2, error)) << error;
     EXPECT_EQ(b2.microseconds, 99u);
@@ -61,15 +69,15 @@ TEST(Message, BrokenMessagesAreRefusedWithAReason) {
         EXPECT_EQ(out.frame, 77u); // untouched
     };
     expectRefused({}, "shorter than its header");
-    expectRefused(std::vector<uint8_t>(good.begin(), good.end() - 1), "does not match");
+    expectRefused(std::vector<uint8_t>(good.begin(), good.end() - 1), "checksum");
     auto badMagic = good;
-    badMagic[0] ^= 1;
+    badMagic[0] ^= 0x10;
     expectRefused(badMagic, "bad magic");
     auto badVersion = good;
-    badVersion[4] = 9;
+    badVersion[0] = kWireMagic | 9;
     expectRefused(badVersion, "protocol version 9");
     auto badType = good;
-    badType[6] = 99;
+    badType[1] = 99;
     expectRefused(badType, "unknown message type 99");
     auto corrupt = good;
     ASSERT_GT(corrupt.size(), kWireHeaderSize);
