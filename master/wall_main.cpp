@@ -37,6 +37,11 @@ int main(int argc, char** argv) {
     app.add_flag("--trace", o.trace,
                  "With --out: the master's state hash per frame (master.hash) and every tile's "
                  "presented frames (present-ID.log)");
+    app.add_flag("--netns", o.netns,
+                 "Run the master and every node in a Linux network namespace of its own, joined by "
+                 "a bridge (each its own TCP/IP stack and address, as on a cluster); needs root");
+    app.add_option("--link-rate", o.linkRate,
+                   "With --netns: cap every link (tc tbf rate, e.g. 100mbit, 1gbit)");
     app.add_option("--start-delay", o.startDelay,
                    "Longest wait for the tiles to join before the first frame, seconds")
         ->default_val(10);

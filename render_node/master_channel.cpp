@@ -28,7 +28,7 @@ MasterChannel::MasterChannel(const WallConfig& wall, const std::string& masterHo
       transport_(wall.publishEndpoint(masterHost), wall.controlEndpoint(masterHost), keys_.get()),
       beats_(wall.controlEndpoint(masterHost), keys_.get(), nodeId,
              std::chrono::milliseconds(wall.heartbeatMs)),
-      id_(nodeId), tile_(tileId), rect_(rect) {
+      id_(nodeId), tile_(tileId), rect_(rect), grid_(wall.regionGrid()) {
     transport_.subscribe(globalTopic());
     transport_.subscribe(nodeTopic(id_));
 }
@@ -51,7 +51,7 @@ void MasterChannel::hello() {
     transport_.send(encode(HelloMessage{id_, kWireVersion, rect_}));
 }
 void MasterChannel::requestSnapshot() {
-    transport_.send(encode(SnapshotRequestMessage{id_, rect_}));
+    transport_.send(encode(SnapshotRequestMessage{id_, rect_, gridKnown_ ? grid_.digest() : 0}));
 }
 void MasterChannel::heartbeat() {
     transport_.send(encode(HeartbeatMessage{id_, micros()}));
@@ -113,7 +113,8 @@ void MasterChannel::dispatchBroadcast(ChannelListener& listener) {
     switch (m.type) {
     case MessageType::Delta: {
         TopicName topic;
-        if (!parseTopic(topic_, topic) || topic.kind == TopicName::Kind::Node)
+        if (!parseTopic(std::span(topic_.data(), topic_.size()), topic) ||
+            topic.kind == TopicName::Kind::Node)
             return malformed("a frame part under a topic that is no region's");
         return listener.onPart(topic.kind == TopicName::Kind::Global, topic.index, bytes_);
     }

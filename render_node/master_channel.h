@@ -44,6 +44,11 @@ class MasterChannel {
 
     uint32_t nodeId() const { return id_; }
     void setRect(const NodeRect& rect) { rect_ = rect; }
+    /// The grid the node has (from its config, then from the master's snapshots): the master
+    /// leaves it out of a snapshot when it is its own. `forget`: ask for it with the next one.
+    const RegionGrid& grid() const { return grid_; }
+    void setGrid(const RegionGrid& grid) { grid_ = grid, gridKnown_ = true; }
+    void forgetGrid() { gridKnown_ = false; }
     /// Subscribes to these regions' parts (increasing), and to no others; the global topic and
     /// the node's own always.
     void hold(const std::vector<uint32_t>& regions);
@@ -76,6 +81,8 @@ class MasterChannel {
     uint32_t id_;
     int tile_;
     NodeRect rect_;
+    RegionGrid grid_;
+    bool gridKnown_ = true;
     std::vector<uint32_t> held_;
     Topic topic_{};
     uint64_t malformed_ = 0;

@@ -81,6 +81,10 @@ bool Replica::load(Snapshot&& s, std::string& why) {
         layers_.push_back({s.layers[i], std::move(s.records[i]), 0});
     grid_ = std::move(s.grid);
     regions_ = std::move(s.regions);
+    for (uint32_t r : regions_)
+        if (r >= grid_.count())
+            return why = "snapshot: region " + std::to_string(r) + " is not one of the grid's",
+                   false;
     holds_.assign(size_t(grid_.global()) + 1, 0);
     versions_.assign(holds_.size(), 0);
     sums_.assign(holds_.size(), 0);
@@ -291,6 +295,26 @@ Replica::Result Replica::apply(std::span<const DeltaFrame* const> parts, std::st
         versions_[homeOf(*d)] = frame_;
     if (!checkSums(parts, why))
         return fail(frame_, why, Result::Inconsistent);
+    return Result::Applied;
+}
+
+Replica::Result Replica::check(const DeltaFrame& d, std::string& why) {
+    if (!valid_)
+        return why = "no snapshot yet", Result::Gap;
+    const uint32_t r = homeOf(d);
+    if (!holds(r))
+        return why = "a check of region " + std::to_string(r) + ", which it does not hold",
+               valid_ = false, Result::Inconsistent;
+    if (d.frame <= versions_[r])
+        return Result::Stale;
+    if (d.previous != versions_[r])
+        return why = "region " + std::to_string(r) + "'s part of frame " +
+                     std::to_string(d.previous) + " did not arrive",
+               valid_ = false, Result::Gap;
+    const DeltaFrame* one = &d;
+    if (!checkSums(std::span(&one, 1), why))
+        return fail(d.frame, why, Result::Inconsistent);
+    versions_[r] = d.frame;
     return Result::Applied;
 }
 

@@ -57,6 +57,9 @@ class Replica {
     /// two regions held leaves one and arrives in the other. Anything but Applied or Stale
     /// leaves the replica needing a snapshot, with `why` saying what was wrong.
     Result apply(std::span<const DeltaFrame* const> parts, std::string& why);
+    /// A part that holds only its region's sum (DeltaFrame::checkOnly): compared with what the
+    /// replica holds now. Applied when it matches.
+    Result check(const DeltaFrame& part, std::string& why);
     /// Marks the replica unusable until the next snapshot.
     void invalidate() { valid_ = false; }
 

@@ -25,6 +25,10 @@ class ReplicaMirror {
     bool load(Snapshot&& snapshot, std::string& why);
     /// Applies one frame's parts to the replica and, when they apply, to the GPU layers.
     Replica::Result apply(std::span<const DeltaFrame* const> parts, std::string& why);
+    /// A part that holds only a sum: nothing changes on the GPU.
+    Replica::Result check(const DeltaFrame& part, std::string& why) {
+        return replica_.check(part, why);
+    }
     /// The layers in drawing order, for Renderer::draw.
     const std::vector<GpuLayerRef>& drawList();
 

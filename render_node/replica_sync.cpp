@@ -49,6 +49,15 @@ int ReplicaSync::snapshot(Snapshot&& s, const std::function<void()>& loaded) {
         s.frame <= replica.frame())
         return -1;
     std::string why;
+    if (!s.gridIncluded) {
+        if (s.gridDigest != channel_.grid().digest()) { // not the grid it said it has
+            spdlog::warn("tile {}: a snapshot without the master's grid: asking for it", tile_);
+            channel_.forgetGrid();
+            requestSnapshot();
+            return -1;
+        }
+        s.grid = channel_.grid();
+    }
     if (!mirror_.load(std::move(s), why)) {
         spdlog::warn("tile {}: {}: asking again", tile_, why);
         requestSnapshot();
@@ -56,6 +65,7 @@ int ReplicaSync::snapshot(Snapshot&& s, const std::function<void()>& loaded) {
     }
     waiting_ = false;
     ++snapshots_;
+    channel_.setGrid(replica.grid());
     channel_.hold(replica.regions());
     loaded();
     spdlog::info("tile {}: snapshot of frame {} ({} primitives in {} layers, {} of {} regions)",
@@ -73,6 +83,15 @@ int ReplicaSync::commitHeld() {
                 continue;
             }
             ++i;
+            continue;
+        }
+        if (held_[i].checkOnly()) { // waited for the snapshot: compared now
+            std::string why;
+            const Replica::Result r = mirror_.check(held_[i], why);
+            spare_.push_back(std::move(held_[i]));
+            held_.erase(held_.begin() + long(i));
+            if (r == Replica::Result::Gap || r == Replica::Result::Inconsistent)
+                resynchronise(why);
             continue;
         }
         if (held_[i].commitsTo(channel_.nodeId())) {
@@ -102,6 +121,15 @@ bool ReplicaSync::part(bool global, uint32_t region, const std::vector<uint8_t>&
     if (replica.valid() && d.frame <= replica.frame()) { // stale: in the snapshot already
         spare_.push_back(std::move(held_.back()));
         held_.pop_back();
+        return false;
+    }
+    if (replica.valid() && d.checkOnly()) { // a sum to compare now: nothing to draw
+        std::string why;
+        const Replica::Result r = mirror_.check(d, why);
+        spare_.push_back(std::move(held_.back()));
+        held_.pop_back();
+        if (r == Replica::Result::Gap || r == Replica::Result::Inconsistent)
+            resynchronise(why);
         return false;
     }
     if (held_.size() > kMaxHeld)

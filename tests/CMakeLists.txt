@@ -45,6 +45,8 @@ npr_test_binary(npr_node_tests LABEL unit LIBS npr_node npr_canvas SOURCES rende
 
 # npr-wall's supervision links npr_supervisor alone (test_util.h needs the canvas's header only).
 npr_test_binary(npr_supervisor_tests LABEL unit LIBS npr_supervisor npr_canvas SOURCES master/supervisor/supervisor_test.cpp)
+# Network namespaces, veth pairs, a bridge and tc: real ones (the tests run as root).
+npr_test_binary(npr_netns_tests LABEL wall LIBS npr_supervisor SOURCES master/supervisor/netns_test.cpp)
 
 # Touch input: descriptors and recordings of real digitizers (tests/data/fixtures/hid), TUIO.
 add_executable(npr_input_tests input/hid_fixtures_test.cpp input/hid_parser_test.cpp input/tuio_test.cpp input/input_config_test.cpp

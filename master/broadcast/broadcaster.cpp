@@ -183,7 +183,9 @@ bool WallBroadcaster::handleSnapshotRequest(const Canvas& canvas,
     for (uint32_t region = 0; region < encoder_.grid().global(); ++region)
         if (node.holds[region])
             regions.push_back(region);
-    const Snapshot snapshot = makeSnapshot(canvas, encoder_, session_, options_.scene, regions);
+    Snapshot snapshot = makeSnapshot(canvas, encoder_, session_, options_.scene, regions);
+    if (r.gridDigest == encoder_.grid().digest()) // the node has the grid: only its digest
+        snapshot.gridIncluded = false, snapshot.gridDigest = r.gridDigest;
     const std::vector<uint8_t> bytes = encodeSnapshot(snapshot);
     transport_.send(in.peer, bytes);
     ++node.snapshots, ++snapshots_;
@@ -296,7 +298,7 @@ void WallBroadcaster::publish(const Topic& topic, std::span<const uint8_t> bytes
     const uint64_t n = bytes.size() + topic.size();
     wireBytes_ += n;
     TopicName name;
-    parseTopic(topic, name);
+    parseTopic(std::span(topic.data(), topic.size()), name);
     for (auto& [id, node] : nodes_) {
         if (!node.live || node.holds.empty())
             continue;
@@ -370,7 +372,7 @@ void WallBroadcaster::waitAtBarrier(const Canvas& canvas, uint64_t f) {
 
 void WallBroadcaster::swap(uint64_t f, uint64_t inputMicros, bool everyone) {
     const std::vector<uint8_t> swap = encode(SwapMessage{f, inputMicros});
-    streamBytes_ += swap.size() + 2;
+    streamBytes_ += swap.size() + globalTopic().size();
     if (everyone)
         return publish(globalTopic(), swap, 0);
     std::vector<uint32_t> tiles; // one copy per tile, even when a tile's node is there twice

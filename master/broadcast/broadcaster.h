@@ -29,7 +29,7 @@ struct BroadcastOptions {
     /// "frame hash tile:hash ..." per frame (the whole state, and what each tile of the config
     /// holds), for tests (empty: none)
     std::filesystem::path hashLog;
-    int hashEvery = 30; ///< frames between checks of the regions' sums (0: never)
+    int hashEvery = 60; ///< frames between checks of the regions' sums (0: never)
 };
 
 class WallBroadcaster {

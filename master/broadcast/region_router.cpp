@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace npr {
 
@@ -37,12 +38,8 @@ void RoutedPart::clear() {
 RegionRouter::RegionRouter(const RegionGrid& grid)
     : grid_(grid), sums_(grid.count() + 1, 0), parts_(grid.count() + 1),
       isChanged_(grid.count() + 1, 0), versions_(grid.count() + 1, 0),
-      isUnchecked_(grid.count() + 1, 0), checking_(grid.count() + 1, 0) {}
-
-void RegionRouter::unchecked(uint32_t region) {
-    if (!isUnchecked_[region])
-        isUnchecked_[region] = 1, unchecked_.push_back(region);
-}
+      check_(grid.count() + 1, kClean), checking_(grid.count() + 1, 0),
+      checkOnly_(grid.count() + 1, 0) {}
 
 RegionRouter::Entry& RegionRouter::entry(uint32_t id) {
     if (id >= entries_.size())
@@ -51,7 +48,6 @@ RegionRouter::Entry& RegionRouter::entry(uint32_t id) {
 }
 
 RoutedPart& RegionRouter::touch(uint32_t region) {
-    unchecked(region);
     if (!isChanged_[region]) {
         isChanged_[region] = 1;
         if (region != grid_.global())
@@ -70,9 +66,8 @@ void RegionRouter::place(Entry& e, uint32_t layer, const Primitive& q) {
 }
 
 void RegionRouter::rebuild(const Canvas& canvas) {
-    // Every region is checked at the next check: what the nodes hold was sent before.
-    for (uint32_t r = 0; r <= grid_.global(); ++r)
-        unchecked(r);
+    // Every region is checked again: the sums start from the canvas.
+    std::fill(check_.begin(), check_.end(), kUnchecked);
     std::fill(entries_.begin(), entries_.end(), Entry{});
     std::fill(sums_.begin(), sums_.end(), 0);
     total_ = 0;
@@ -144,29 +139,40 @@ bool RegionRouter::layerRemoved(const Canvas& canvas) {
     return gone;
 }
 
-void RegionRouter::startChecks() {
-    // The regions changed since the last check: each gets a part this frame, with its sum.
-    std::vector<uint32_t> due;
-    due.swap(unchecked_);
-    for (uint32_t r : due) {
-        checking_[r] = 1;
-        touch(r);
+void RegionRouter::settleChecks(bool check) {
+    const uint32_t global = grid_.global();
+    const auto settle = [&](uint32_t r) { // r has a part this frame
+        if (check_[r] == kDue)
+            checking_[r] = 1, check_[r] = kClean;
+        else
+            check_[r] = kUnchecked;
+    };
+    for (uint32_t r : changed_)
+        settle(r);
+    if (isChanged_[global])
+        settle(global);
+    if (!check)
+        return;
+    // Due since the last check frame and no part since: a part of its own, with the sum only.
+    for (uint32_t r = 0; r <= global; ++r) {
+        if (check_[r] == kDue) {
+            touch(r);
+            checking_[r] = 1, checkOnly_[r] = 1, check_[r] = kClean;
+        } else if (check_[r] == kUnchecked) {
+            check_[r] = kDue;
+        }
     }
-    // touch() counted them as changed again: this frame's parts check them.
-    for (uint32_t r : unchecked_)
-        isUnchecked_[r] = 0;
-    unchecked_.clear();
-    for (uint32_t r : due)
-        isUnchecked_[r] = 0;
 }
 
 void RegionRouter::route(const Canvas& canvas, const ChangeSet& c, bool check) {
     for (uint32_t r : changed_)
-        parts_[r].clear(), isChanged_[r] = 0, checking_[r] = 0;
+        parts_[r].clear(), isChanged_[r] = 0, checking_[r] = 0, checkOnly_[r] = 0;
     changed_.clear();
-    parts_[grid_.global()].clear();
-    isChanged_[grid_.global()] = 0;
-    checking_[grid_.global()] = 0;
+    const uint32_t global = grid_.global();
+    parts_[global].clear();
+    isChanged_[global] = checking_[global] = checkOnly_[global] = 0;
+    if (std::exchange(headerPending_, false))
+        touch(global);
 
     for (size_t i = 0; i < c.created.size(); ++i)
         arrive(c.created[i], i < c.createdLayer.size() ? c.createdLayer[i] : c.layer);
@@ -178,8 +184,7 @@ void RegionRouter::route(const Canvas& canvas, const ChangeSet& c, bool check) {
     // the canvas (the nodes drop the layer's records the same way, from the layer list).
     if (c.layersChanged && layerRemoved(canvas))
         rebuild(canvas);
-    if (check)
-        startChecks();
+    settleChecks(check);
     std::sort(changed_.begin(), changed_.end());
 }
 

@@ -46,17 +46,23 @@ class RegionRouter {
     /// Where every primitive of the canvas lives and every sum, from scratch (a new session,
     /// a document opened, a layer gone with its primitives).
     void rebuild(const Canvas& canvas);
-    /// Sorts the step's changes into parts (replacing the last frame's). With `check`, every
-    /// region changed since the last check gets a part too (its sum goes out with it).
+    /// Sorts the step's changes into parts (replacing the last frame's). Checks: a region
+    /// that changed goes on unchecked until the next check frame (`check`) makes it due; a due
+    /// region's next part carries its sum, and one that has had no part by the check frame
+    /// after gets a part of its own that holds only the sum.
     void route(const Canvas& canvas, const ChangeSet& changes, bool check = false);
     /// The frame of a region's last part (0: none yet in this session), and what a part
     /// published now in `frame` makes it.
     uint64_t version(uint32_t region) const { return versions_[region]; }
     void published(uint32_t region, uint64_t frame) { versions_[region] = frame; }
-    /// Whether this frame's part of `region` carries its sum (a check frame, changed since).
+    /// Whether this frame's part of `region` carries its sum.
     bool checked(uint32_t region) const { return checking_[region] != 0; }
-    /// The header (layers, background, overlay) changed since the last check.
-    void headerChanged() { unchecked(grid_.global()); }
+    /// Whether the part holds the sum only (nothing to draw: no tile takes part in the frame
+    /// for it).
+    bool checkOnly(uint32_t region) const { return checkOnly_[region] != 0; }
+    /// The header (layers, background, overlay) changes in the frame routed next: the global
+    /// part goes out.
+    void headerChanged() { headerPending_ = true; }
 
     /// The regions with a part this frame, in increasing order (the global part not among
     /// them: it is always sent).
@@ -87,8 +93,7 @@ class RegionRouter {
     void update(const PrimitiveUpdate& u, uint32_t layer);
     void remove(uint32_t id);
     bool layerRemoved(const Canvas& canvas);
-    void unchecked(uint32_t region);
-    void startChecks();
+    void settleChecks(bool check);
 
     RegionGrid grid_;
     std::vector<Entry> entries_; ///< by primitive id
@@ -99,8 +104,10 @@ class RegionRouter {
     std::vector<uint32_t> changed_;
     std::vector<uint32_t> layers_; ///< the layer ids routed last, to notice one that went
     std::vector<uint64_t> versions_;
-    std::vector<uint8_t> isUnchecked_, checking_;
-    std::vector<uint32_t> unchecked_; ///< regions changed since the last check
+    enum : uint8_t { kClean, kUnchecked, kDue };
+    std::vector<uint8_t> check_;             ///< by region
+    std::vector<uint8_t> checking_, checkOnly_; ///< this frame's
+    bool headerPending_ = false;
 };
 
 } // namespace npr

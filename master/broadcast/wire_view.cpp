@@ -107,10 +107,10 @@ std::span<const WirePart> FrameEncoder::encode(const Canvas& canvas, const Chang
     router_.route(canvas, c, check);
     for (uint32_t r : router_.changedRegions())
         nextPart(r);
-    const bool global = router_.globalTouched() || layers || overlay;
+    const bool global = router_.globalTouched();
     if (global)
         nextPart(grid().global());
-    assignCommits(nodes, global);
+    assignCommits(nodes, global && !router_.checkOnly(grid().global()));
     for (size_t i = 0; i < used_; ++i) {
         WirePart& part = parts_[i];
         DeltaView d = viewOf(router_.part(part.region), c);
@@ -146,7 +146,8 @@ void FrameEncoder::assignCommits(std::span<const NodeRegions> nodes, bool global
     for (const NodeRegions& n : nodes) {
         size_t last = used_;
         for (size_t i = 0; i < used_; ++i)
-            if (parts_[i].region < n.holds->size() && (*n.holds)[parts_[i].region])
+            if (parts_[i].region < n.holds->size() && (*n.holds)[parts_[i].region] &&
+                !router_.checkOnly(parts_[i].region)) // a sum alone draws nothing
                 last = i;
         if (last < used_)
             parts_[last].commits.push_back(n.id);

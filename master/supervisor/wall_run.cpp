@@ -2,6 +2,7 @@
 #include "supervisor/wall_run.h"
 
 #include "core/error.h"
+#include "supervisor/netns.h"
 #include "supervisor/supervisor.h"
 #include "supervisor/wall_picture.h"
 #include "wall/wall_config.h"
@@ -57,8 +58,10 @@ std::vector<std::string> masterArgs(const WallRunOptions& o,
     return a;
 }
 
-/// `tile` is a tile id or "canvas" (the reference node).
-std::vector<std::string> nodeArgs(const WallRunOptions& o, const std::string& tile) {
+/// `tile` is a tile id or "canvas" (the reference node); `master`: the master's address when
+/// it is not the config's (in its own network namespace).
+std::vector<std::string> nodeArgs(const WallRunOptions& o, const std::string& tile,
+                                  const std::string& master) {
     std::vector<std::string> a{program("npr-render-node", "render_node").string(),
                                "--config",
                                o.config.string(),
@@ -68,6 +71,8 @@ std::vector<std::string> nodeArgs(const WallRunOptions& o, const std::string& ti
                                o.logLevel};
     if (o.headless)
         a.push_back("--headless");
+    if (!master.empty())
+        a.insert(a.end(), {"--master", master});
     if (!o.out.empty())
         a.insert(
             a.end(),
@@ -103,21 +108,45 @@ void printStats(nlohmann::json stats, int restarts) {
         spdlog::info("input to present: no input reached the wall");
 }
 
+/// The namespaces of this run (after removing those of runs that are gone).
+std::unique_ptr<WallNetwork> openNetwork(const WallRunOptions& o,
+                                         const std::vector<std::string>& tiles) {
+    WallNetwork::requireNetAdmin();
+    WallNetwork::removeStaleNamespaces();
+    std::vector<std::string> roles;
+    for (const auto& t : tiles)
+        roles.push_back(t == "canvas" ? "ref" : t);
+    auto net = std::make_unique<WallNetwork>(int(getpid()), roles, o.linkRate);
+    spdlog::info("network namespaces npr-{}-*: the master at {}{}", net->run(),
+                 net->masterAddress(), o.linkRate.empty() ? "" : ", links capped at " + o.linkRate);
+    return net;
+}
+
 int superviseWall(const WallRunOptions& o, const WallConfig& wall) {
     const auto statsFile = o.out.empty() ? std::filesystem::temp_directory_path() /
                                                ("npr-wall-" + std::to_string(getpid()) + ".json")
                                          : o.out / "master-stats.json";
-    Supervisor supervisor;
-    const size_t master = supervisor.start("the master", masterArgs(o, statsFile), false);
     std::vector<std::string> tiles;
     for (const auto& t : wall.tiles)
         tiles.push_back(std::to_string(t.id));
     if (o.reference)
         tiles.push_back("canvas");
-    for (const auto& t : tiles)
-        supervisor.start("tile " + t, nodeArgs(o, t), true);
-    spdlog::info("started the master (pid {}) and {} render node(s)", supervisor.pid(master),
-                 tiles.size());
+    // Declared before the supervisor: its children are gone before their namespaces go.
+    const std::unique_ptr<WallNetwork> net = o.netns ? openNetwork(o, tiles) : nullptr;
+    const auto role = [](const std::string& tile) { return tile == "canvas" ? "ref" : tile; };
+    Supervisor supervisor;
+    const size_t master = supervisor.start(
+        "the master",
+        net ? net->inNamespace("m", masterArgs(o, statsFile)) : masterArgs(o, statsFile), false);
+    for (const auto& t : tiles) {
+        auto args = nodeArgs(o, t, net ? net->masterAddress() : "");
+        supervisor.start("tile " + t, net ? net->inNamespace(role(t), std::move(args)) : args,
+                         true);
+    }
+    spdlog::info(
+        "started the master (pid {}) and {} render node(s){}", supervisor.pid(master), tiles.size(),
+        net ? ", each in its own network namespace (npr-" + std::to_string(net->run()) + "-*)"
+            : "");
     const int status = supervisor.run(master, [] { return gStop != 0; });
     const nlohmann::json stats = readStats(statsFile, !o.out.empty());
     if (!o.out.empty())
@@ -137,6 +166,8 @@ int runWall(const WallRunOptions& o) {
         if (!wall.hasWall())
             throw InputError(o.config,
                              "has no wall section (configs/small-2x2.json is an example)");
+        if (!o.linkRate.empty() && !o.netns)
+            throw InputError(o.config, "--link-rate caps the links of --netns: add --netns");
         if (!o.out.empty())
             std::filesystem::create_directories(o.out);
         return superviseWall(o, wall);

@@ -14,6 +14,8 @@ struct WallRunOptions {
     bool stats = false;     ///< print the master's stats (JSON on stdout) and the latency in words
     bool reference = false; ///< also a node drawing the whole canvas (reference.png)
     bool trace = false;     ///< with out: master.hash and present-ID.log
+    bool netns = false;     ///< every process in a network namespace of its own (root only)
+    std::string linkRate;   ///< with netns: every link capped (tc rate syntax, "100mbit")
     uint64_t frames = 0;
     std::string logLevel = "info";
     double startDelay = 10;

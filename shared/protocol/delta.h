@@ -83,6 +83,12 @@ struct DeltaFrame {
     /// Only the masked fields of `state` are meaningful, and its id.
     std::vector<PrimitiveUpdate> updated;
     std::vector<uint32_t> removed;
+    /// A part that holds its region's sum and nothing else (the region had no change since it
+    /// became due for a check): checked on arrival, not drawn.
+    bool checkOnly() const {
+        return hasSum && !commit && created.empty() && updated.empty() && removed.empty() &&
+               !hasLayers && !hasOverlay;
+    }
     /// Whether the frame's commit names this node.
     bool commitsTo(uint32_t node) const {
         return commit && (commitAll || std::find(commits.begin(), commits.end(), node) !=

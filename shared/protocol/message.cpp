@@ -263,6 +263,7 @@ std::vector<uint8_t> encode(const SnapshotRequestMessage& m) {
     return build(MessageType::SnapshotRequest, [&](ByteWriter& w) {
         w.u32(m.node);
         writeRect(w, m.rect);
+        w.u64(m.gridDigest);
     });
 }
 bool decode(std::span<const uint8_t> b, StatsMessage& o, std::string& e) {
@@ -287,8 +288,11 @@ bool decode(std::span<const uint8_t> b, ByeMessage& o, std::string& e) {
 }
 bool decode(std::span<const uint8_t> b, SnapshotRequestMessage& o, std::string& e) {
     SnapshotRequestMessage m;
-    if (!parse(b, MessageType::SnapshotRequest, 20, e,
-               [&](ByteReader& r) { m.node = r.u32(), m.rect = readRect(r); }) ||
+    if (!parse(b, MessageType::SnapshotRequest, 28, e,
+               [&](ByteReader& r) {
+                   m.node = r.u32(), m.rect = readRect(r);
+                   m.gridDigest = r.u64();
+               }) ||
         !rectOk(m.rect, e))
         return false;
     o = m;

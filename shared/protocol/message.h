@@ -106,10 +106,12 @@ struct InputMessage {
 std::vector<uint8_t> encode(const InputMessage& m);
 bool decode(std::span<const uint8_t> bytes, InputMessage& out, std::string& error);
 
-/// The regions around `rect` (the master's grid), the node known by its connection.
+/// The regions around `rect` (the master's grid), the node known by its connection; the
+/// digest of the grid it has (the snapshot leaves the grid out when it is the master's).
 struct SnapshotRequestMessage {
     uint32_t node = 0;
     NodeRect rect;
+    uint64_t gridDigest = 0;
 };
 
 std::vector<uint8_t> encode(const StatsMessage& m);

@@ -171,6 +171,23 @@ std::vector<uint32_t> RegionGrid::all() const {
     return out;
 }
 
+uint64_t RegionGrid::digest() const {
+    XXH3_state_t* st = XXH3_createState();
+    XXH3_64bits_reset(st);
+    for (const RegionClass& c : classes_) {
+        XXH3_64bits_update(st, &c.margin, sizeof c.margin);
+        for (const auto* cuts : {&c.xCuts, &c.yCuts}) {
+            const uint64_t n = cuts->size();
+            XXH3_64bits_update(st, &n, sizeof n);
+            XXH3_64bits_update(st, cuts->data(), cuts->size() * sizeof(float));
+        }
+    }
+    XXH3_64bits_update(st, cellRegions_.data(), cellRegions_.size() * sizeof(uint32_t));
+    const uint64_t h = XXH3_64bits_digest(st);
+    XXH3_freeState(st);
+    return h;
+}
+
 HalfSize halfSize(const Primitive& p) {
     const float half = 0.5f * p.size;
     if (p.kind == PrimitiveKind::Stroke)
@@ -198,18 +215,32 @@ uint64_t combineStateHash(uint64_t headerDigest, uint64_t recordsSum) {
     return mix64(headerDigest ^ mix64(recordsSum + 0x9e3779b97f4a7c15ull));
 }
 
+Topic topicOf(uint32_t v) {
+    Topic t;
+    if (v < 0x80)
+        t.bytes = {uint8_t(v), 0, 0}, t.length = 1;
+    else if (v < 0x4000)
+        t.bytes = {uint8_t(0x80 | (v >> 8)), uint8_t(v), 0}, t.length = 2;
+    else
+        t.bytes = {uint8_t(0xc0 | ((v >> 16) & 0x3f)), uint8_t(v >> 8), uint8_t(v)}, t.length = 3;
+    return t;
+}
+
 bool parseTopic(std::span<const uint8_t> bytes, TopicName& out) {
-    if (bytes.size() != 2)
+    if (bytes.empty())
         return false;
-    const uint32_t v = uint32_t(bytes[0]) << 8 | bytes[1];
+    const size_t length = bytes[0] < 0x80 ? 1 : bytes[0] < 0xc0 ? 2 : 3;
+    if (bytes.size() != length)
+        return false;
+    uint32_t v = bytes[0] & (length == 1 ? 0x7f : 0x3f);
+    for (size_t i = 1; i < length; ++i)
+        v = v << 8 | bytes[i];
     if (v == 0)
         out = {TopicName::Kind::Global, 0};
-    else if (v < kNodeTopics + 1024)
-        out = {TopicName::Kind::Node, v - kNodeTopics};
-    else if (v >= kRegionTopics)
-        out = {TopicName::Kind::Region, v - kRegionTopics};
+    else if (v % 2 == 1)
+        out = {TopicName::Kind::Node, (v - 1) / 2};
     else
-        return false;
+        out = {TopicName::Kind::Region, (v - 2) / 2};
     return true;
 }
 

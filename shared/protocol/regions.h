@@ -87,6 +87,9 @@ class RegionGrid {
     /// Every region, increasing.
     std::vector<uint32_t> all() const;
     bool operator==(const RegionGrid&) const = default;
+    /// A hash of the whole grid: a node that has the master's grid says so with it, and its
+    /// snapshots come without the grid.
+    uint64_t digest() const;
 
   private:
     /// Numbers the classes' cells; returns how many there are.
@@ -114,23 +117,28 @@ uint64_t recordHash(uint32_t layer, const Primitive& quantised);
 /// The replicated state's hash from the header digest and the records' sum.
 uint64_t combineStateHash(uint64_t headerDigest, uint64_t recordsSum);
 
-/// ZeroMQ topics (a PUB over TCP filters by them at the sender), two bytes each so none is
-/// a prefix of another: the global part and the messages for every node; one per node (its
-/// tile's swap); one per region.
-using Topic = std::array<uint8_t, 2>;
-inline constexpr uint32_t kNodeTopics = 1, kRegionTopics = 2048;
-inline Topic topicOf(uint32_t value) {
-    return {uint8_t(value >> 8), uint8_t(value)};
-}
+/// ZeroMQ topics (a PUB over TCP filters by them at the sender): the global part and the
+/// messages for every node; one per node (its swaps); one per region. A topic is one to three
+/// bytes, coded so that none is a prefix of another (the first byte says the length), and the
+/// most frequent, the first regions and nodes, take one byte: a wall sends one per part and
+/// tile.
+struct Topic {
+    std::array<uint8_t, 3> bytes{};
+    uint8_t length = 0;
+    const uint8_t* data() const { return bytes.data(); }
+    size_t size() const { return length; }
+    bool operator==(const Topic&) const = default;
+};
+Topic topicOf(uint32_t value);
 inline Topic globalTopic() {
     return topicOf(0);
 }
 /// A node's own topic, by its node id (tile id; 1023 for a whole-canvas node).
 inline Topic nodeTopic(uint32_t node) {
-    return topicOf(kNodeTopics + (node & 1023));
+    return topicOf(1 + 2 * (node & 1023));
 }
 inline Topic regionTopic(uint32_t region) {
-    return topicOf(kRegionTopics + region);
+    return topicOf(2 + 2 * region);
 }
 /// What a topic names: false for bytes that are no topic.
 struct TopicName {

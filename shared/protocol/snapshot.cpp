@@ -81,7 +81,9 @@ bool readLayerRecords(wire::Reader& r, Snapshot& s, std::string& error) {
 }
 
 void writeRegions(wire::Writer& w, const Snapshot& s) {
-    const auto& classes = s.grid.classes();
+    w.u8(s.gridIncluded ? 1 : 0);
+    w.u64(s.gridIncluded ? s.grid.digest() : s.gridDigest);
+    const auto& classes = s.gridIncluded ? s.grid.classes() : std::vector<RegionClass>{};
     w.varint(uint32_t(classes.size()));
     for (const RegionClass& c : classes) {
         w.f32(c.margin);
@@ -91,9 +93,11 @@ void writeRegions(wire::Writer& w, const Snapshot& s) {
                 w.f32(v);
         }
     }
-    w.varint(uint32_t(s.grid.cellRegions().size()));
-    for (uint32_t r : s.grid.cellRegions())
-        w.varint(r);
+    if (s.gridIncluded) {
+        w.varint(uint32_t(s.grid.cellRegions().size()));
+        for (uint32_t r : s.grid.cellRegions())
+            w.varint(r);
+    }
     w.varint(uint32_t(s.regions.size()));
     uint32_t previous = 0;
     for (uint32_t r : s.regions)
@@ -106,6 +110,17 @@ void writeRegions(wire::Writer& w, const Snapshot& s) {
 
 bool readGrid(wire::Reader& r, Snapshot& s, std::string& error) {
     const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
+    const uint8_t included = r.u8();
+    s.gridDigest = r.u64();
+    if (!r.ok || included > 1)
+        return fail("the grid's flag is neither 0 nor 1");
+    s.gridIncluded = included == 1;
+    if (!s.gridIncluded) {
+        if (r.varint() != 0 || !r.ok)
+            return fail("a grid left out with classes");
+        s.grid = RegionGrid();
+        return true;
+    }
     size_t n = r.varint();
     if (!r.ok || n > RegionGrid::kMaxClasses)
         return fail("region class count out of range");
@@ -134,6 +149,8 @@ bool readGrid(wire::Reader& r, Snapshot& s, std::string& error) {
     } catch (const std::invalid_argument& e) {
         return fail(e.what());
     }
+    if (s.grid.digest() != s.gridDigest)
+        return fail("the grid does not match its digest");
     return true;
 }
 
@@ -143,13 +160,14 @@ bool readRegions(wire::Reader& r, Snapshot& s, std::string& error) {
     if (!readGrid(r, s, error))
         return false;
     const size_t n = r.varint();
-    if (!r.ok || n > s.grid.count() || n > r.left())
+    const size_t limit = s.gridIncluded ? s.grid.count() : RegionGrid::kMaxRegions;
+    if (!r.ok || n > limit || n > r.left())
         return fail("the count of regions held is out of range");
     s.regions.resize(n);
     uint32_t previous = 0;
     for (size_t i = 0; i < n; ++i) {
         s.regions[i] = r.idDelta(previous);
-        if (s.regions[i] >= s.grid.count() || (i > 0 && s.regions[i] <= s.regions[i - 1]))
+        if (s.regions[i] >= limit || (i > 0 && s.regions[i] <= s.regions[i - 1]))
             return fail("the regions held are not increasing regions of the grid");
     }
     if (!r.ok || (n + 1) > r.left() / 9)

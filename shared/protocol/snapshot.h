@@ -23,7 +23,11 @@ struct Snapshot {
     std::vector<WireLayer> layers;            ///< bottom to top
     std::array<float, 3> background{1, 1, 1}; ///< RGB behind every layer
     std::vector<uint8_t> overlay;             ///< encodeOverlay's bytes (empty: no interface)
-    RegionGrid grid;                          ///< the master's
+    /// The master's grid, or only its digest when the node said it has that grid (the node
+    /// puts its own in `grid` before loading).
+    bool gridIncluded = true;
+    uint64_t gridDigest = 0;
+    RegionGrid grid;
     /// The regions it holds (increasing), and the global part; per each of them and then the
     /// global part, the sum of its records and the frame of its last part.
     std::vector<uint32_t> regions;

@@ -349,12 +349,13 @@ bool NodeTransport::take(int socket, std::vector<uint8_t>& out, Topic& topic) {
         return false;
     // The control socket's messages are one part; the broadcast's two: topic, message.
     if (socket == 1) {
-        if (!m.more() || m.size() != topic.size()) {
+        if (!m.more() || m.size() == 0 || m.size() > topic.bytes.size()) {
             discardRest(s, m);
             spdlog::warn("dropped a broadcast message without a topic");
             return false;
         }
-        std::memcpy(topic.data(), m.data(), topic.size());
+        std::memcpy(topic.bytes.data(), m.data(), m.size());
+        topic.length = uint8_t(m.size());
         bytesReceived_ += m.size();
         if (!s.recv(m, zmq::recv_flags::dontwait))
             return false;

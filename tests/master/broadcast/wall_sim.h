@@ -18,7 +18,7 @@ struct SimNode {
     CanvasRect rect;
     std::vector<uint8_t> holds; ///< by region, the global part last
     Replica replica;
-    uint64_t frames = 0, bytes = 0;
+    uint64_t frames = 0, bytes = 0, checks = 0;
 };
 
 class WallSim {
@@ -77,6 +77,13 @@ class WallSim {
                 ASSERT_TRUE(decodeDelta(p.bytes, d, error)) << error;
                 d.region = p.region;
                 n.bytes += p.bytes.size();
+                if (d.checkOnly()) { // compared at once, as a node does
+                    ASSERT_EQ(n.replica.check(d, error), Replica::Result::Applied)
+                        << "node " << n.id << ", check of region " << p.region << ": " << error;
+                    ++n.checks;
+                    got.pop_back();
+                    continue;
+                }
                 committed = committed || d.commitsTo(n.id);
             }
             ASSERT_EQ(committed, !got.empty()) << "node " << n.id << ", frame " << canvas.frame();

@@ -192,11 +192,8 @@ int acceptWithin(int listener, int timeoutMs, std::string* peer) {
 class Netns : public ::testing::Test {
   protected:
     void SetUp() override {
-        try {
-            WallNetwork::requireNetAdmin();
-        } catch (const std::exception& e) {
-            GTEST_SKIP() << e.what();
-        }
+        // The wall's tests run as root (CI too): without it this is a failure, not a skip.
+        ASSERT_NO_THROW(WallNetwork::requireNetAdmin());
     }
 };
 
