@@ -77,21 +77,21 @@ int ReplicaSync::snapshot(Snapshot&& s, const std::function<void()>& loaded) {
 int ReplicaSync::commitHeld() {
     int applied = 0;
     for (size_t i = 0; i < held_.size() && mirror_.valid();) {
-        if (held_[i].frame <= mirror_.replica().frame()) { // in the snapshot already
-            if (i == 0) {
-                release(1);
-                continue;
-            }
-            ++i;
-            continue;
-        }
-        if (held_[i].checkOnly()) { // waited for the snapshot: compared now
+        if (held_[i].checkOnly()) { // waited for the snapshot: compared now (stale if in it)
             std::string why;
             const Replica::Result r = mirror_.check(held_[i], why);
             spare_.push_back(std::move(held_[i]));
             held_.erase(held_.begin() + long(i));
             if (r == Replica::Result::Gap || r == Replica::Result::Inconsistent)
                 resynchronise(why);
+            continue;
+        }
+        if (held_[i].frame <= mirror_.replica().frame()) { // in the snapshot already
+            if (i == 0) {
+                release(1);
+                continue;
+            }
+            ++i;
             continue;
         }
         if (held_[i].commitsTo(channel_.nodeId())) {
@@ -118,18 +118,20 @@ bool ReplicaSync::part(bool global, uint32_t region, const std::vector<uint8_t>&
                   tile_, d.frame, global ? "global" : "region", region, d.previous, d.commit, d.commitAll, d.commits.size(),
                   d.created.size(), d.updated.size(), d.removed.size());
     const Replica& replica = mirror_.replica();
-    if (replica.valid() && d.frame <= replica.frame()) { // stale: in the snapshot already
-        spare_.push_back(std::move(held_.back()));
-        held_.pop_back();
-        return false;
-    }
-    if (replica.valid() && d.checkOnly()) { // a sum to compare now: nothing to draw
+    // A sum to compare now, nothing to draw; by its region's last part, not the frame: the
+    // frame's commit may have come before it.
+    if (replica.valid() && d.checkOnly()) {
         std::string why;
         const Replica::Result r = mirror_.check(d, why);
         spare_.push_back(std::move(held_.back()));
         held_.pop_back();
         if (r == Replica::Result::Gap || r == Replica::Result::Inconsistent)
             resynchronise(why);
+        return false;
+    }
+    if (replica.valid() && d.frame <= replica.frame()) { // stale: in the snapshot already
+        spare_.push_back(std::move(held_.back()));
+        held_.pop_back();
         return false;
     }
     if (held_.size() > kMaxHeld)

@@ -186,6 +186,16 @@ std::unique_ptr<Journal> openJournal(const WallMasterOptions& o, const WallConfi
     return journal;
 }
 
+/// The palettes as they start (restored by a resume): in the first snapshots and the hash of
+/// the state the wall starts from.
+void startOverlay(const ui::Interface& interface, WallBroadcaster& broadcaster) {
+    Overlay overlay;
+    std::vector<uint8_t> bytes;
+    interface.buildOverlay(overlay);
+    encodeOverlay(overlay, bytes);
+    broadcaster.setOverlay(bytes);
+}
+
 /// Lets the tiles join first (each is in the barrier once it has drawn the snapshot).
 void waitForTiles(WallBroadcaster& broadcaster, const Canvas& canvas, const WallConfig& wall,
                   double seconds) {
@@ -303,6 +313,7 @@ int runWall(const MasterConfig& config, const WallMasterOptions& o) {
     const std::unique_ptr<MasterView> view = openView(o, desktop, start, inputConfig.windows);
     WallBroadcaster broadcaster(wall, {start.sceneJson, o.hashLog});
     broadcaster.reset(canvas);
+    startOverlay(interface, broadcaster);
     broadcaster.logState(canvas); // the hash log starts with the state the wall starts from
     if (view && start.resumed)
         view->contacts().restore(start.resumed->contacts[MasterView::kMouseSource]);

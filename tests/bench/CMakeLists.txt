@@ -15,3 +15,5 @@ target_compile_definitions(bench_input PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_
 target_link_libraries(bench_input PRIVATE npr_input benchmark::benchmark npr_warnings)
 add_executable(bench_interface bench_interface.cpp)
 target_link_libraries(bench_interface PRIVATE npr_master benchmark::benchmark npr_warnings)
+add_executable(bench_node bench_node.cpp)
+target_link_libraries(bench_node PRIVATE npr_node npr_render benchmark::benchmark npr_warnings)

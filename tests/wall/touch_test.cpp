@@ -83,9 +83,11 @@ TEST(WallTouch, DigitizerAndTuioPaintOnTheWall) {
     EXPECT_EQ(sources[0]["failures"].get<int>(), 0);
     EXPECT_EQ(sources[1]["failures"].get<int>(), 0);
     // Input to present: measured on the frames that showed an input (the goal, two frame
-    // periods, is measured by scripts/demo and the closing notes, not asserted here).
+    // periods, is measured by scripts/demo and the closing notes, not asserted here). A frame
+    // whose input changed nothing (the looped recording over dots already made) changes no
+    // tile, so it is not presented again and has no present to time.
     const auto& latency = stats["inputToPresentMs"];
-    ASSERT_GT(latency["frames"].get<int>(), 10) << stats.dump(2);
+    ASSERT_GE(latency["frames"].get<int>(), 2) << stats.dump(2);
     EXPECT_GT(latency["p50"].get<double>(), 0.0);
     EXPECT_GE(latency["p99"].get<double>(), latency["p50"].get<double>());
 
@@ -99,8 +101,8 @@ TEST(WallTouch, DigitizerAndTuioPaintOnTheWall) {
     EXPECT_GT(strokes, 3u);
 
     // Every presented frame is the master's frame (the tiles saw the painting as it was made).
-    const auto hashes = test::readHashLog(dir / "master.hash");
     for (int t = 0; t < 4; ++t) {
+        const auto hashes = test::readHashLog(dir / "master.hash", std::to_string(t));
         const auto presented =
             test::readPresentLog(dir / ("present-" + std::to_string(t) + ".log"));
         ASSERT_GT(presented.size(), 50u);

@@ -97,12 +97,32 @@ std::vector<Presented> readPresentLog(const std::filesystem::path& file) {
     return out;
 }
 
-std::map<uint64_t, uint64_t> readHashLog(const std::filesystem::path& file) {
+std::map<uint64_t, uint64_t> readHashLog(const std::filesystem::path& file,
+                                         const std::string& tile) {
     std::map<uint64_t, uint64_t> out;
     std::ifstream in(file);
-    uint64_t frame = 0, hash = 0;
-    while (in >> std::dec >> frame >> std::hex >> hash)
-        out[frame] = hash;
+    const std::string prefix = tile + ":";
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream words(line);
+        uint64_t frame = 0, hash = 0;
+        if (!(words >> std::dec >> frame >> std::hex >> hash))
+            break;
+        if (tile.empty() || tile == "canvas") {
+            out[frame] = hash;
+            continue;
+        }
+        for (std::string word; words >> word;)
+            if (word.rfind(prefix, 0) == 0)
+                out[frame] = std::stoull(word.substr(prefix.size()), nullptr, 16);
+    }
+    return out;
+}
+
+std::vector<Presented> presentedOnly(const std::vector<Presented>& log) {
+    std::vector<Presented> out;
+    for (const Presented& p : log)
+        if (p.micros != 0)
+            out.push_back(p);
     return out;
 }
 

@@ -41,14 +41,20 @@ class Process {
     std::filesystem::path log_;
 };
 
+/// A line of a node's present log: every frame from its snapshot on, with the hash of what it
+/// holds; `micros` is when it was presented, 0 for a frame that did not change the tile.
 struct Presented {
     uint64_t frame;
     uint64_t hash;
     uint64_t micros;
 };
 std::vector<Presented> readPresentLog(const std::filesystem::path& file);
-/// frame -> state hash from npr-master --hash-log.
-std::map<uint64_t, uint64_t> readHashLog(const std::filesystem::path& file);
+/// The frames a tile presented (a swap), without those that did not change it.
+std::vector<Presented> presentedOnly(const std::vector<Presented>& log);
+/// frame -> state hash from npr-master --hash-log: of the whole state (tile "" or "canvas"),
+/// or of what tile `tile` holds.
+std::map<uint64_t, uint64_t> readHashLog(const std::filesystem::path& file,
+                                         const std::string& tile = "");
 
 /// A fresh folder under the build tree for one test.
 std::filesystem::path testDir(const std::string& name);

@@ -56,8 +56,9 @@ struct Wall {
     std::filesystem::path presentLog(const std::string& tile) const {
         return dir / ("present-" + tile + ".log");
     }
-    std::map<uint64_t, uint64_t> masterHashes() const {
-        return test::readHashLog(dir / "master.hash");
+    /// The master's hash of each frame: of the whole state, or of what a tile holds.
+    std::map<uint64_t, uint64_t> masterHashes(const std::string& tile = "") const {
+        return test::readHashLog(dir / "master.hash", tile);
     }
     int waitMaster(std::chrono::milliseconds timeout = 120s) { return master->wait(timeout); }
 };
@@ -147,27 +148,31 @@ TEST(Wall, EveryTilePresentsTheSameFramesOver300Frames) {
     ASSERT_EQ(wall.waitMaster(), 0) << wall.master->log();
     for (auto& n : wall.nodes)
         n->wait(10s);
-    const auto master = wall.masterHashes();
-    ASSERT_EQ(master.size(), 321u); // the starting state, then every frame
+    ASSERT_EQ(wall.masterHashes().size(), 321u); // the starting state, then every frame
     std::vector<std::vector<test::Presented>> logs;
     for (const char* t : {"0", "1", "2", "3"})
         logs.push_back(test::readPresentLog(wall.presentLog(t)));
     for (size_t t = 0; t < logs.size(); ++t) {
-        ASSERT_EQ(logs[t].size(), 320u)
-            << "tile " << t << " presented " << logs[t].size() << " frames";
+        ASSERT_EQ(logs[t].size(), 320u) << "tile " << t << " logged " << logs[t].size() << " frames";
         for (size_t i = 0; i < 320; ++i)
-            EXPECT_EQ(logs[t][i].frame, logs[0][i].frame) << "tile " << t << " present " << i;
-        expectFramesMatchMaster(logs[t], master, "tile " + std::to_string(t));
+            EXPECT_EQ(logs[t][i].frame, logs[0][i].frame) << "tile " << t << " frame " << i;
+        expectFramesMatchMaster(logs[t], wall.masterHashes(std::to_string(t)),
+                                "tile " + std::to_string(t));
     }
-    // How far apart the tiles showed each frame (the same machine's clock): reported, and
-    // bounded loosely (a frame is 33 ms).
+    // How far apart the tiles that a frame changed showed it (the same machine's clock):
+    // reported, and bounded loosely (a frame is 33 ms).
     uint64_t worst = 0;
+    size_t together = 0;
     for (size_t i = 0; i < 320; ++i) {
         uint64_t lo = UINT64_MAX, hi = 0;
+        int showing = 0;
         for (const auto& log : logs)
-            lo = std::min(lo, log[i].micros), hi = std::max(hi, log[i].micros);
-        worst = std::max(worst, hi - lo);
+            if (log[i].micros)
+                lo = std::min(lo, log[i].micros), hi = std::max(hi, log[i].micros), ++showing;
+        if (showing >= 2)
+            worst = std::max(worst, hi - lo), ++together;
     }
+    EXPECT_GT(together, 40u) << "frames that changed two tiles or more";
     std::printf("worst present spread across tiles: %.1f ms\n", double(worst) / 1000.0);
     EXPECT_LT(worst, 1000000u);
     // wall.swapSync "auto" (the default) on headless nodes: the software barrier, reported
@@ -224,9 +229,8 @@ TEST(Wall, AKilledNodeIsRestartedAndTheOthersGoOn) {
     ASSERT_EQ(::kill(victim, SIGKILL), 0);
     ASSERT_EQ(wall.wait(180s), 0) << wall.log();
     EXPECT_NE(wall.log().find("tile 1 died"), std::string::npos);
-    const auto master = test::readHashLog(dir / "out/master.hash");
     const auto log1 = test::readPresentLog(present1);
-    expectFramesMatchMaster(log1, master, "tile 1");
+    expectFramesMatchMaster(log1, test::readHashLog(dir / "out/master.hash", "1"), "tile 1");
     // Back within a second of its restart: the first present after the kill.
     auto back = std::find_if(log1.begin(), log1.end(),
                              [&](const test::Presented& p) { return p.micros > killedAt; });
@@ -238,15 +242,25 @@ TEST(Wall, AKilledNodeIsRestartedAndTheOthersGoOn) {
     // 3 s under the sanitizers); the first frame it shows is already the wall's.
     EXPECT_LT(downMs, 6000.0);
     for (const char* t : {"0", "2", "3"}) {
-        const auto log = test::readPresentLog(dir / (std::string("out/present-") + t + ".log"));
-        expectFramesMatchMaster(log, master, std::string("tile ") + t);
-        uint64_t worstGap = 0;
-        for (size_t i = 1; i < log.size(); ++i)
-            worstGap = std::max(worstGap, log[i].micros - log[i - 1].micros);
-        std::printf("tile %s: longest wait between frames %.0f ms\n", t, double(worstGap) / 1000.0);
-        EXPECT_LT(double(worstGap) / 1000.0, barrierMs + 50.0 + 400.0)
-            << "tile " << t; // barrier + a frame + scheduling on 2 cores
+        const auto all = test::readPresentLog(dir / (std::string("out/present-") + t + ".log"));
+        expectFramesMatchMaster(all, test::readHashLog(dir / "out/master.hash", t),
+                                std::string("tile ") + t);
+        // It went on through the outage: frames presented while tile 1 was away.
+        const auto log = test::presentedOnly(all);
+        EXPECT_TRUE(std::any_of(log.begin(), log.end(),
+                                [&](const test::Presented& p) {
+                                    return p.micros > killedAt && p.micros < back->micros;
+                                }) ||
+                    back->micros - killedAt < 500000)
+            << "tile " << t << " stood still while tile 1 was away";
     }
+    // No frame waited at the barrier longer than its timeout (and a scheduling slice).
+    std::ifstream statsFile(dir / "out/master-stats.json");
+    const nlohmann::json stats = nlohmann::json::parse(statsFile, nullptr, false);
+    ASSERT_TRUE(stats.is_object()) << wall.log();
+    const double waited = stats["barrierWaitMs"]["max"].get<double>();
+    std::printf("longest barrier wait %.0f ms (timeout %d ms)\n", waited, barrierMs);
+    EXPECT_LT(waited, barrierMs + 150.0);
 }
 
 // 4. A node started five seconds late converges to the same frames.
@@ -263,11 +277,10 @@ TEST(Wall, ANodeStartedFiveSecondsLateConverges) {
     ASSERT_EQ(wall.waitMaster(), 0) << wall.master->log();
     for (auto& n : wall.nodes)
         n->wait(10s);
-    const auto master = wall.masterHashes();
     const auto late = test::readPresentLog(wall.presentLog("3"));
     ASSERT_GT(late.size(), 30u) << wall.nodes.back()->log();
     EXPECT_GT(late.front().frame, 20u); // it really was late
-    expectFramesMatchMaster(late, master, "the late tile");
+    expectFramesMatchMaster(late, wall.masterHashes("3"), "the late tile");
     // From its first frame on it kept up: the same frames as an early tile.
     const auto early = test::readPresentLog(wall.presentLog("0"));
     std::set<uint64_t> earlyFrames;
@@ -292,7 +305,7 @@ TEST(Wall, ADroppedDeltaIsRepairedByASnapshot) {
         << lossy.log();
     EXPECT_NE(lossy.log().find("1 resynchronisations"), std::string::npos) << lossy.log();
     const auto log = test::readPresentLog(wall.presentLog("3"));
-    expectFramesMatchMaster(log, wall.masterHashes(), "the lossy tile");
+    expectFramesMatchMaster(log, wall.masterHashes("3"), "the lossy tile");
     EXPECT_GT(log.back().frame, 100u);
 }
 
@@ -438,6 +451,9 @@ TEST(Wall, AKilledMasterResumesFromItsJournal) {
                     wall.dir / "resumed.log");
     ASSERT_EQ(resumed.wait(120s), 0) << resumed.log();
     const auto after = test::readHashLog(wall.dir / "resumed.hash");
+    const auto resumedHashes = [&](const char* tile) {
+        return test::readHashLog(wall.dir / "resumed.hash", tile);
+    };
     ASSERT_FALSE(after.empty());
     const auto [frame, hash] = *after.begin();
     std::printf("killed after frame %llu was shown; resumed at frame %llu\n",
@@ -457,7 +473,8 @@ TEST(Wall, AKilledMasterResumesFromItsJournal) {
             if (p.frame > frame)
                 later.push_back(p);
         ASSERT_GT(later.size(), 30u) << "tile " << t;
-        expectFramesMatchMaster(later, after, std::string("tile ") + t + " after the resume");
+        expectFramesMatchMaster(later, resumedHashes(t),
+                                std::string("tile ") + t + " after the resume");
     }
 }
 

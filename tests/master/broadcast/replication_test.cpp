@@ -48,6 +48,11 @@ TEST(Replication, EveryFrameEveryTileHashesLikeTheMaster) {
     }
     EXPECT_GT(held, live);
     EXPECT_LT(held, live * 3);
+    // Regions were checked, some by a part holding only the sum.
+    uint64_t checks = 0;
+    for (const auto& n : wall.nodes())
+        checks += n.checks;
+    EXPECT_GT(checks, 0u);
     // The session exercised every kind of change.
     EXPECT_GT(created, 500u);
     EXPECT_GE(layerChanges, 6u);

@@ -66,40 +66,48 @@ class WallSim {
         for (SimNode& n : nodes_)
             views.push_back({n.id, &n.holds});
         const auto parts = encoder_.encode(canvas, changes, kSession, check, views);
-        for (SimNode& n : nodes_) {
-            std::vector<DeltaFrame> got;
-            bool committed = false;
-            for (const WirePart& p : parts) {
-                if (!n.holds[p.region])
-                    continue;
-                DeltaFrame& d = got.emplace_back();
-                std::string error;
-                ASSERT_TRUE(decodeDelta(p.bytes, d, error)) << error;
-                d.region = p.region;
-                n.bytes += p.bytes.size();
-                if (d.checkOnly()) { // compared at once, as a node does
-                    ASSERT_EQ(n.replica.check(d, error), Replica::Result::Applied)
-                        << "node " << n.id << ", check of region " << p.region << ": " << error;
-                    ++n.checks;
-                    got.pop_back();
-                    continue;
-                }
-                committed = committed || d.commitsTo(n.id);
-            }
-            ASSERT_EQ(committed, !got.empty()) << "node " << n.id << ", frame " << canvas.frame();
-            if (got.empty())
-                continue;
-            std::vector<const DeltaFrame*> ptrs;
-            for (const DeltaFrame& d : got)
-                ptrs.push_back(&d);
-            std::string error;
-            ASSERT_EQ(n.replica.apply(ptrs, error), Replica::Result::Applied)
-                << "node " << n.id << ", frame " << canvas.frame() << ": " << error;
-            ++n.frames;
-        }
+        for (SimNode& n : nodes_)
+            ASSERT_NO_FATAL_FAILURE(deliver(n, parts, canvas.frame()));
         for (SimNode& n : nodes_)
             ASSERT_EQ(n.replica.stateHash(), encoder_.heldHash(n.holds))
                 << "node " << n.id << " at frame " << canvas.frame();
+    }
+
+    /// The parts a node holds, in the order published, handled as a node does: a sum alone
+    /// is compared on arrival; the others wait for the commit, then apply together.
+    static void deliver(SimNode& n, std::span<const WirePart> parts, uint64_t frame) {
+        std::vector<DeltaFrame> got;
+        got.reserve(parts.size());
+        bool committed = false;
+        std::string error;
+        for (const WirePart& p : parts) {
+            if (!n.holds[p.region])
+                continue;
+            DeltaFrame& d = got.emplace_back();
+            ASSERT_TRUE(decodeDelta(p.bytes, d, error)) << error;
+            d.region = p.region;
+            n.bytes += p.bytes.size();
+            if (d.checkOnly()) {
+                ASSERT_EQ(n.replica.check(d, error), Replica::Result::Applied)
+                    << "node " << n.id << ", check of region " << p.region << ": " << error;
+                ++n.checks;
+                got.pop_back();
+                continue;
+            }
+            if (!d.commitsTo(n.id))
+                continue;
+            std::vector<const DeltaFrame*> ptrs;
+            for (const DeltaFrame& f : got)
+                ptrs.push_back(&f);
+            ASSERT_EQ(n.replica.apply(ptrs, error), Replica::Result::Applied)
+                << "node " << n.id << ", frame " << frame << ": " << error;
+            ++n.frames;
+            committed = true;
+            got.clear();
+        }
+        ASSERT_TRUE(got.empty()) << "node " << n.id << ": parts of frame " << frame
+                                 << " without a commit";
+        (void)committed;
     }
 
     static constexpr uint32_t kSession = 42;
