@@ -8,6 +8,7 @@ add_library(npr_node STATIC
   pattern_mode.cpp
   pointer_forwarding.cpp
   replica.cpp
+  replica_records.cpp
   replica_mirror.cpp
   replica_sync.cpp
   swap_sync.cpp

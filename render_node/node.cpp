@@ -55,8 +55,7 @@ class Node final : public ChannelListener {
         : wall_(wall), tile_(tile), context_(context), hooks_(nodeTestHooksFromEnvironment()),
           channel_(wall, o.masterHost, uint32_t(tile.id < 0 ? 1023 : tile.id), tile.id,
                    rectOf(tile)),
-          output_(o),
-          pass_(wall, tile.id), patterns_(wall), window_(window),
+          output_(o), pass_(wall, tile.id), patterns_(wall), window_(window),
           sync_(mirror_, channel_, tile.id, [this] { render(); }) {
         if (hooks_.dropDelta)
             channel_.dropDeltaOnce(*hooks_.dropDelta);
@@ -257,7 +256,7 @@ class Node final : public ChannelListener {
     std::vector<std::array<uint64_t, 2>> presentLatency_;
     bool patternMode_ = false, quit_ = false, rendered_ = false, sceneLoaded_ = false;
     uint64_t renderedFrame_ = 0, presented_ = 0, lastPresented_ = 0;
-    uint64_t lastFrame_ = 0; ///< the master's last frame (its bye)
+    uint64_t lastFrame_ = 0;      ///< the master's last frame (its bye)
     uint64_t overlayVersion_ = 0; ///< the replica's overlay the renderer has
     double renderMs_ = 0;
     Clock::time_point lastStats_{};

@@ -114,9 +114,11 @@ bool ReplicaSync::part(bool global, uint32_t region, const std::vector<uint8_t>&
         return false;
     }
     d.region = region;
-    spdlog::debug("tile {}: part of frame {} ({} {}), previous {}, commit {} all {} ({} ids), {} created, {} updated, {} removed",
-                  tile_, d.frame, global ? "global" : "region", region, d.previous, d.commit, d.commitAll, d.commits.size(),
-                  d.created.size(), d.updated.size(), d.removed.size());
+    spdlog::debug("tile {}: part of frame {} ({} {}), previous {}, commit {} all {} ({} ids), {} "
+                  "created, {} updated, {} removed",
+                  tile_, d.frame, global ? "global" : "region", region, d.previous, d.commit,
+                  d.commitAll, d.commits.size(), d.created.size(), d.updated.size(),
+                  d.removed.size());
     const Replica& replica = mirror_.replica();
     // A sum to compare now, nothing to draw; by its region's last part, not the frame: the
     // frame's commit may have come before it.

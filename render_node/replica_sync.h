@@ -56,7 +56,7 @@ class ReplicaSync {
     MasterChannel& channel_;
     int tile_;
     std::function<void()> applied_;
-    std::deque<DeltaFrame> held_; ///< parts in arrival order, waiting for their commit
+    std::deque<DeltaFrame> held_;   ///< parts in arrival order, waiting for their commit
     std::vector<DeltaFrame> spare_; ///< decoded parts to reuse: no allocation once warm
     std::vector<const DeltaFrame*> frame_;
     bool waiting_ = false, lost_ = false;

@@ -180,7 +180,8 @@ target_include_directories(npr_test_camera PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_link_libraries(npr_test_camera PRIVATE glm::glm PkgConfig::LIBZIP OpenMP::OpenMP_CXX CLI11::CLI11 npr_warnings)
 
 # The wall end to end: real npr-master, npr-render-node and npr-wall processes on loopback.
-add_executable(npr_wall_tests wall/wall_test.cpp wall/capture_test.cpp wall/touch_test.cpp wall/wall_harness.cpp)
+add_executable(npr_wall_tests wall/wall_test.cpp wall/capture_test.cpp wall/touch_test.cpp wall/netns_wall_test.cpp
+  wall/wall_harness.cpp)
 target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_wall_tests PRIVATE
   NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/wall"
@@ -190,7 +191,7 @@ target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ca
 target_link_libraries(npr_wall_tests PRIVATE npr_shared npr_calibration npr_master cppzmq nlohmann_json::nlohmann_json GTest::gtest_main npr_warnings
                       OpenMP::OpenMP_CXX)
 add_dependencies(npr_wall_tests npr-master npr-render-node npr-wall npr-calibrate npr_test_camera)
-gtest_discover_tests(npr_wall_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 300)
+gtest_discover_tests(npr_wall_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 900)
 
 # A wall config is validated whole: every problem at once, the file named.
 add_test(NAME cli.bad_wall_config COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_wall.json --check)

@@ -16,6 +16,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// Frames in a row a tile may hold the others back by more than a frame period.
+constexpr int kLateFrames = 3;
+
 std::unique_ptr<MasterKeys> keysOf(const WallConfig& c) {
     if (c.masterKeys.empty())
         return nullptr;
@@ -206,6 +209,7 @@ bool WallBroadcaster::handleReady(const Canvas& canvas, const MasterTransport::I
     node.tile = r.node;
     node.hasReady = true;
     node.ready = std::max(node.ready, r.frame);
+    node.readyAt = Clock::now();
     (void)canvas;
     if (node.degraded && r.frame >= node.committed) {
         node.degraded = false;
@@ -368,6 +372,33 @@ void WallBroadcaster::waitAtBarrier(const Canvas& canvas, uint64_t f) {
     const double waited = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     barrierWaitMs_ += waited;
     barrierWaitMaxMs_ = std::max(barrierWaitMaxMs_, waited);
+    degradeLaggards(t0, f);
+}
+
+void WallBroadcaster::degradeLaggards(Clock::time_point published, uint64_t f) {
+    // A node whose READY keeps coming later than a frame period after the publish, while
+    // another of the frame's tiles was ready in time, slows the whole wall to its pace (a
+    // capped or congested link, a slow machine): after a few such frames it is degraded and
+    // the wall keeps its rate; it rejoins the barrier once it is ready in time. When every tile
+    // is late the machine or the master is slow, and nobody is singled out.
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(1.0 / config_.rate));
+    bool anyInTime = false;
+    for (const auto& [id, node] : nodes_)
+        anyInTime =
+            anyInTime || (node.inFrame && node.ready >= f && node.readyAt - published <= period);
+    for (auto& [id, node] : nodes_) {
+        if (!node.inFrame || node.degraded || !node.live || !node.hasReady)
+            continue;
+        const bool late = node.ready >= f && node.readyAt - published > period;
+        node.lateFrames = late && anyInTime ? node.lateFrames + 1 : 0;
+        if (node.lateFrames >= kLateFrames) {
+            node.degraded = true, node.lateFrames = 0;
+            spdlog::warn("tile {} missed the wall's rate for {} frames (frame {}): degraded, the "
+                         "others go on",
+                         node.tile, kLateFrames, f);
+        }
+    }
 }
 
 void WallBroadcaster::swap(uint64_t f, uint64_t inputMicros, bool everyone) {

@@ -25,7 +25,7 @@
 namespace npr {
 
 struct BroadcastOptions {
-    std::string scene;             ///< JSON the nodes load (textures, background)
+    std::string scene; ///< JSON the nodes load (textures, background)
     /// "frame hash tile:hash ..." per frame (the whole state, and what each tile of the config
     /// holds), for tests (empty: none)
     std::filesystem::path hashLog;
@@ -66,14 +66,16 @@ class WallBroadcaster {
     struct Node {
         uint32_t tile = 0;
         std::chrono::steady_clock::time_point lastSeen;
-        uint64_t ready = 0; ///< last frame it was ready with
+        uint64_t ready = 0;     ///< last frame it was ready with
         uint64_t committed = 0; ///< last frame committed to it (it took part in)
+        std::chrono::steady_clock::time_point readyAt{}; ///< when its last READY came
+        int lateFrames = 0; ///< frames in a row it held the others back
         bool hasReady = false;
         bool degraded = false;
         bool live = true;
         bool inFrame = false; ///< takes part in the frame being published
         uint64_t snapshots = 0;
-        uint64_t bytesSent = 0; ///< every part, swap and snapshot it was sent
+        uint64_t bytesSent = 0;     ///< every part, swap and snapshot it was sent
         std::vector<uint8_t> holds; ///< by region (the global part last): what it receives
         nlohmann::json stats;
     };
@@ -92,6 +94,7 @@ class WallBroadcaster {
     void countIdeal(const WirePart& part);
     void swap(uint64_t frame, uint64_t inputMicros, bool everyone);
     void waitAtBarrier(const Canvas& canvas, uint64_t frame);
+    void degradeLaggards(std::chrono::steady_clock::time_point published, uint64_t frame);
     bool handleSnapshotRequest(const Canvas& canvas, const MasterTransport::Incoming& in,
                                Node& node, std::string& error);
     bool handleReady(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
@@ -111,7 +114,7 @@ class WallBroadcaster {
     BroadcastOptions options_;
     MasterTransport transport_;
     FrameEncoder encoder_;
-    std::map<std::string, Node> nodes_; ///< by routing id
+    std::map<std::string, Node> nodes_;    ///< by routing id
     std::vector<NodeRegions> nodeRegions_; ///< reused: the nodes the encoder commits to
     /// The config's tiles: their rectangles and, by region, which of them hold it (the ideal).
     std::vector<std::vector<uint8_t>> tileHolds_;

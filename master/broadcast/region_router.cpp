@@ -19,8 +19,7 @@ Extent extentOf(const Primitive& q) {
 namespace {
 
 Extent unite(const Extent& a, const Extent& b) {
-    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1),
-            std::max(a.y1, b.y1)};
+    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
 } // namespace

@@ -105,7 +105,7 @@ class RegionRouter {
     std::vector<uint32_t> layers_; ///< the layer ids routed last, to notice one that went
     std::vector<uint64_t> versions_;
     enum : uint8_t { kClean, kUnchecked, kDue };
-    std::vector<uint8_t> check_;             ///< by region
+    std::vector<uint8_t> check_;                ///< by region
     std::vector<uint8_t> checking_, checkOnly_; ///< this frame's
     bool headerPending_ = false;
 };

@@ -143,8 +143,8 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out, DeltaEntrySizes*
     if (sizes)
         sizes->created.clear(), sizes->updated.clear(), sizes->removed.clear();
     const size_t layers = d.global && d.layers ? d.layers->size() : 0;
-    const size_t worst = kWireHeaderSize + kHeader + d.commits.size() * 5 + 5 + layers * 10 +
-                         12 + 5 + d.overlay.size() + 5 + d.created.size() * kMaxCreated + 10 +
+    const size_t worst = kWireHeaderSize + kHeader + d.commits.size() * 5 + 5 + layers * 10 + 12 +
+                         5 + d.overlay.size() + 5 + d.created.size() * kMaxCreated + 10 +
                          d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5;
     out.resize(worst);
     Writer w{out.data() + kWireHeaderSize};

@@ -91,8 +91,8 @@ struct DeltaFrame {
     }
     /// Whether the frame's commit names this node.
     bool commitsTo(uint32_t node) const {
-        return commit && (commitAll || std::find(commits.begin(), commits.end(), node) !=
-                                           commits.end());
+        return commit &&
+               (commitAll || std::find(commits.begin(), commits.end(), node) != commits.end());
     }
 };
 

@@ -154,10 +154,11 @@ std::vector<uint8_t> encode(const HeartbeatMessage& m) {
 
 bool decode(std::span<const uint8_t> b, HelloMessage& o, std::string& e) {
     HelloMessage m;
-    if (!parse(b, MessageType::Hello, 22, e, [&](ByteReader& r) {
-            m.node = r.u32(), m.protocol = r.u16();
-            m.rect = readRect(r);
-        }) ||
+    if (!parse(b, MessageType::Hello, 22, e,
+               [&](ByteReader& r) {
+                   m.node = r.u32(), m.protocol = r.u16();
+                   m.rect = readRect(r);
+               }) ||
         !rectOk(m.rect, e))
         return false;
     o = m;

@@ -106,10 +106,9 @@ uint32_t RegionGrid::number() {
 
 void RegionGrid::group(std::span<const CanvasRect> tiles) {
     // Which tiles need each cell: the cells around each tile's rectangle, per class.
-    const uint32_t cells = classes_.empty()
-                               ? 0
-                               : classes_.back().first + classes_.back().columns() *
-                                                             classes_.back().rows();
+    const uint32_t cells = classes_.empty() ? 0
+                                            : classes_.back().first + classes_.back().columns() *
+                                                                          classes_.back().rows();
     std::vector<std::vector<uint32_t>> needed(cells);
     for (uint32_t t = 0; t < tiles.size(); ++t)
         for (const RegionClass& c : classes_) {

@@ -195,7 +195,8 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
         grid += 14 + (c.xCuts.size() + c.yCuts.size()) * 4;
     std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 +
                               s.overlay.size() + grid + 5 + s.regions.size() * 5 +
-                              (s.regions.size() + 1) * 18 + s.layers.size() * 5 + records * kMaxCreated);
+                              (s.regions.size() + 1) * 18 + s.layers.size() * 5 +
+                              records * kMaxCreated);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
     w.u32(uint32_t(s.canvasHeight));

@@ -298,7 +298,8 @@ TEST(Snapshot, HashesDependOnEveryPart) {
     EXPECT_NE(base, hash(layers, overlay, moved));
     Primitive flagged = p;
     flagged.flags = kPrimitiveAlive | kPrimitiveNew; // flags are not replicated state
-    EXPECT_EQ(hash(layers, overlay, wire::quantize(p)), hash(layers, overlay, wire::quantize(flagged)));
+    EXPECT_EQ(hash(layers, overlay, wire::quantize(p)),
+              hash(layers, overlay, wire::quantize(flagged)));
 }
 
 } // namespace

@@ -153,7 +153,8 @@ TEST(Wall, EveryTilePresentsTheSameFramesOver300Frames) {
     for (const char* t : {"0", "1", "2", "3"})
         logs.push_back(test::readPresentLog(wall.presentLog(t)));
     for (size_t t = 0; t < logs.size(); ++t) {
-        ASSERT_EQ(logs[t].size(), 320u) << "tile " << t << " logged " << logs[t].size() << " frames";
+        ASSERT_EQ(logs[t].size(), 320u)
+            << "tile " << t << " logged " << logs[t].size() << " frames";
         for (size_t i = 0; i < 320; ++i)
             EXPECT_EQ(logs[t][i].frame, logs[0][i].frame) << "tile " << t << " frame " << i;
         expectFramesMatchMaster(logs[t], wall.masterHashes(std::to_string(t)),

@@ -101,7 +101,8 @@ TEST(Replication, TheInterfaceReachesEveryReplicaWhenItChangesAndInSnapshots) {
 }
 
 /// A frame's parts for one node, decoded, as a node would get them.
-std::vector<DeltaFrame> partsFor(std::span<const WirePart> parts, const std::vector<uint8_t>& holds) {
+std::vector<DeltaFrame> partsFor(std::span<const WirePart> parts,
+                                 const std::vector<uint8_t>& holds) {
     std::vector<DeltaFrame> out;
     for (const WirePart& p : parts)
         if (holds[p.region]) {
