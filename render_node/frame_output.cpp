@@ -96,13 +96,23 @@ void FrameOutput::pattern(uint64_t sequence, const Image& image) const {
     writeDump(options_.dump / name, image);
 }
 
-void FrameOutput::writeLast(const TileConfig& tile, uint64_t presentedCount) const {
+bool FrameOutput::writeLast(const TileConfig& tile, uint64_t presentedCount) const {
     const std::filesystem::path& file = options_.lastFrame;
-    if (file.empty() || last_.pixels.empty())
-        return;
-    if (file.has_parent_path())
-        std::filesystem::create_directories(file.parent_path());
-    writeImage(file, last_);
+    if (file.empty())
+        return true;
+    if (last_.pixels.empty()) {
+        spdlog::error("tile {}: --last-frame {}: no frame was presented, so there is none to write",
+                      tile.id, file.string());
+        return false;
+    }
+    try {
+        if (file.has_parent_path())
+            std::filesystem::create_directories(file.parent_path());
+        writeImage(file, last_);
+    } catch (const std::exception& e) {
+        spdlog::error("tile {}: --last-frame: {}", tile.id, e.what());
+        return false;
+    }
     std::ofstream meta(std::filesystem::path(file).replace_extension(".json"), std::ios::trunc);
     meta << nlohmann::json{{"tile", tile.id},
                            {"frame", lastFrame_},
@@ -111,6 +121,7 @@ void FrameOutput::writeLast(const TileConfig& tile, uint64_t presentedCount) con
                 .dump(2)
          << "\n";
     spdlog::info("tile {}: wrote frame {} to {}", tile.id, lastFrame_, file.string());
+    return true;
 }
 
 } // namespace npr

@@ -39,8 +39,9 @@ class FrameOutput {
     bool dumping() const { return !options_.dump.empty(); }
     /// A capture pattern as shown (with --dump only).
     void pattern(uint64_t sequence, const Image& image) const;
-    /// On exit: the last presented frame and its .json, when --last-frame asks for them.
-    void writeLast(const TileConfig& tile, uint64_t presentedCount) const;
+    /// On exit: the last presented frame and its .json, when --last-frame asks for them; false
+    /// (logged) when it was asked for and none was presented or it could not be written.
+    bool writeLast(const TileConfig& tile, uint64_t presentedCount) const;
 
   private:
     void line(uint64_t frame, uint64_t stateHash, uint64_t micros);

@@ -104,10 +104,10 @@ class Node final : public ChannelListener {
             }
         }
         sendStats();
-        output_.writeLast(tile_, presented_);
+        const bool written = output_.writeLast(tile_, presented_);
         spdlog::info("tile {}: presented {} frames, {} snapshots, {} resynchronisations", tile_.id,
                      presented_, sync_.snapshots(), sync_.resyncs());
-        return 0;
+        return written ? 0 : 1;
     }
 
     void onSnapshot(Snapshot&& s) override {
@@ -128,8 +128,13 @@ class Node final : public ChannelListener {
         });
         if (sync_.lostFrame())
             rendered_ = false;
-        if (applied == 0 && mirror_.valid())
+        if (applied == 0 && mirror_.valid()) {
             render();
+            // No swap comes for the snapshot's frame (the wall is past it): shown at once, so
+            // a tile whose regions do not change shows the canvas, not an empty output.
+            if (rendered_ && !patternMode_)
+                present(renderedFrame_, 0);
+        }
     }
 
     void onPart(bool global, uint32_t region, const std::vector<uint8_t>& bytes) override {

@@ -55,8 +55,8 @@ bool writeWallPicture(const WallConfig& wall, const std::filesystem::path& out) 
     for (const auto& t : wall.tiles) {
         const auto file = out / ("tile-" + std::to_string(t.id) + ".png");
         if (!std::filesystem::exists(file)) {
-            spdlog::error("tile {} wrote no last frame ({}): black in wall.png", t.id,
-                          file.string());
+            spdlog::warn("tile {} wrote no last frame ({}): black in wall.png", t.id,
+                         file.string());
             Image black; // what a projector that shows nothing adds
             black.width = t.outputWidth, black.height = t.outputHeight, black.channels = 4;
             black.pixels.assign(size_t(black.width) * size_t(black.height) * 4, 0.0f);

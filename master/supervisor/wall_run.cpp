@@ -108,6 +108,24 @@ void printStats(nlohmann::json stats, int restarts) {
         spdlog::info("input to present: no input reached the wall");
 }
 
+/// wall.png, after checking that every output asked for was written (each tile's last frame,
+/// the reference's): one missing is an error, not a silence.
+bool writeOutputs(const WallRunOptions& o, const WallConfig& wall) {
+    bool all = true;
+    std::vector<std::string> names;
+    for (const auto& t : wall.tiles)
+        names.push_back("tile-" + std::to_string(t.id) + ".png");
+    if (o.reference)
+        names.push_back("reference.png");
+    for (const auto& name : names)
+        if (!std::filesystem::exists(o.out / name)) {
+            spdlog::error("{} was asked for (--out) but not written: see that node's log above",
+                          (o.out / name).string());
+            all = false;
+        }
+    return writeWallPicture(wall, o.out) && all;
+}
+
 /// The namespaces of this run (after removing those of runs that are gone).
 std::unique_ptr<WallNetwork> openNetwork(const WallRunOptions& o,
                                          const std::vector<std::string>& tiles) {
@@ -149,11 +167,11 @@ int superviseWall(const WallRunOptions& o, const WallConfig& wall) {
             : "");
     const int status = supervisor.run(master, [] { return gStop != 0; });
     const nlohmann::json stats = readStats(statsFile, !o.out.empty());
-    if (!o.out.empty())
-        writeWallPicture(wall, o.out);
+    const bool written = o.out.empty() || writeOutputs(o, wall);
     if (o.stats)
         printStats(stats, supervisor.totalRestarts());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+    return code == 0 && !written ? 1 : code;
 }
 
 } // namespace

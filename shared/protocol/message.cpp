@@ -182,8 +182,8 @@ bool decode(std::span<const uint8_t> b, SwapMessage& o, std::string& e) {
     ByteReader r(message.payload);
     m.frame = r.varint();
     m.inputMicros = r.varint();
-    if (!r.ok() || r.position() != message.payload.size())
-        return e = "swap payload is not two varints", false;
+    if (!r.ok() || r.position() != message.payload.size() || encode(m).size() != b.size())
+        return e = "swap payload is not two minimal varints", false;
     o = m;
     return true;
 }

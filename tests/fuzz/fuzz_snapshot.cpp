@@ -1,5 +1,6 @@
-// Fuzz target: the snapshot decoder (zstd body included), reached past the checksum by
-// sealing the input as a snapshot payload. What decodes must survive a re-encode unchanged.
+// Fuzz target: the snapshot decoder (zstd body included; the region grid or its digest, the
+// regions held, their sums and versions), reached past the checksum by sealing the input as
+// a snapshot payload. What decodes must survive a re-encode unchanged.
 #include "protocol/message.h"
 #include "protocol/snapshot.h"
 
@@ -21,7 +22,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!npr::decodeSnapshot(npr::encodeSnapshot(snapshot, 1), again, error))
         std::abort();
     if (again.frame != snapshot.frame || again.scene != snapshot.scene ||
-        again.layers != snapshot.layers || again.records.size() != snapshot.records.size())
+        again.layers != snapshot.layers || again.records.size() != snapshot.records.size() ||
+        again.gridIncluded != snapshot.gridIncluded || again.gridDigest != snapshot.gridDigest ||
+        again.grid != snapshot.grid || again.regions != snapshot.regions ||
+        again.sums != snapshot.sums || again.versions != snapshot.versions)
         std::abort();
     for (size_t l = 0; l < snapshot.records.size(); ++l)
         if (again.records[l].size() != snapshot.records[l].size() ||

@@ -1,11 +1,14 @@
 // The render node's parts that need neither GL nor a master: test hooks from the environment.
 // (The channel, the mirror, the pass and the swap sync run in the wall tests, real processes.)
 #include "core/error.h"
+#include "frame_output.h"
 #include "test_hooks.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 namespace npr {
 namespace {
@@ -39,6 +42,43 @@ TEST(NodeTestHooks, ComeFromTheEnvironmentOnly) {
     ::setenv("NPR_NODE_TEST_HOOKS", "drop-delta=7", 1);
     EXPECT_EQ(nodeTestHooksFromEnvironment().dropDelta.value_or(0), 7u);
     ::unsetenv("NPR_NODE_TEST_HOOKS");
+}
+
+// The present log has every frame from the snapshot on: presented ones with their time, the
+// others (unchanged for the tile, or overtaken before their swap) with 0; and a last frame
+// asked for but never presented is an error, not a silence.
+TEST(FrameOutput, LogsEveryFrameAndRefusesToWriteALastFrameItNeverHad) {
+    const auto dir = std::filesystem::temp_directory_path() / "npr-frame-output-test";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    NodeOptions o;
+    o.presentLog = dir / "present.log";
+    o.lastFrame = dir / "last.png";
+    {
+        FrameOutput out(o);
+        TileConfig tile;
+        EXPECT_FALSE(out.writeLast(tile, 0)); // nothing presented yet
+        out.started(10, 0xaa);
+        out.drawn(12, 0xbb); // 11 did not change the tile
+        out.presented(12, {});
+        out.drawn(13, 0xcc);
+        out.drawn(14, 0xdd); // 13 overtaken before its swap
+        out.presented(14, {});
+        out.ended(16); // 15 and 16 unchanged
+    }
+    std::ifstream in(o.presentLog);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+        lines.push_back(line);
+    ASSERT_EQ(lines.size(), 6u);
+    EXPECT_EQ(lines[0], "11 aa 0");
+    EXPECT_EQ(lines[1].substr(0, 6), "12 bb ");
+    EXPECT_NE(lines[1], "12 bb 0");
+    EXPECT_EQ(lines[2], "13 cc 0");
+    EXPECT_EQ(lines[3].substr(0, 6), "14 dd ");
+    EXPECT_EQ(lines[4], "15 dd 0");
+    EXPECT_EQ(lines[5], "16 dd 0");
+    std::filesystem::remove_all(dir);
 }
 
 } // namespace
