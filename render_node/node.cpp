@@ -71,7 +71,7 @@ class Node final : public ChannelListener {
         if (window)
             pointer_ =
                 std::make_unique<PointerForwarding>(*window, channel_, pass_, tile_, patternMode_);
-        warmUp();
+        warmUp(renderer_, context_);
         spdlog::info("tile {}: canvas rectangle {},{} {}x{} on a {}x{} output, master {}", tile.id,
                      tile.x, tile.y, tile.width, tile.height, tile.outputWidth, tile.outputHeight,
                      wall.controlEndpoint(o.masterHost));
@@ -125,6 +125,9 @@ class Node final : public ChannelListener {
                 channel_.setRect(rectOf(tile_));
             }
             output_.started(replica.frame(), replica.stateHash()); // the present log goes on
+            if (joinMs_ < 0) // from the hello to the first snapshot drawn (just below)
+                joinMs_ =
+                    std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
         });
         if (sync_.lostFrame())
             rendered_ = false;
@@ -169,19 +172,6 @@ class Node final : public ChannelListener {
     }
 
   private:
-    /// While the snapshot is on its way: a first draw compiles the shader variants and uploads
-    /// the built-in textures, so the first real frame is not late.
-    void warmUp() {
-        std::vector<Primitive> one(kPrimitiveKindCount);
-        for (int k = 0; k < kPrimitiveKindCount; ++k)
-            one[size_t(k)].kind = PrimitiveKind(k), one[size_t(k)].id = uint32_t(k + 1),
-            one[size_t(k)].size = 4;
-        const RenderLayer warm{one, true, 1.0f};
-        renderer_.draw(std::span(&warm, 1), RenderView{0, 0, 64, 64}, context_.width(),
-                       context_.height(), {0, 0, 0});
-        Renderer::finish();
-    }
-
     void sendStats() {
         nlohmann::json j = {{"tile", tile_.id},
                             {"presented", presented_},
@@ -191,6 +181,7 @@ class Node final : public ChannelListener {
                             {"malformed", channel_.malformedCount()},
                             {"renderMs", presented_ ? renderMs_ / double(presented_) : 0.0},
                             {"bytesReceived", channel_.bytesReceived()},
+                            {"joinMs", joinMs_},
                             {"primitivesHeld", mirror_.replica().primitiveCount()},
                             {"regionsHeld", mirror_.replica().regions().size()},
                             {"swapSync", swapSync_ ? swapSync_->name() : "software"}};
@@ -265,6 +256,8 @@ class Node final : public ChannelListener {
     uint64_t overlayVersion_ = 0; ///< the replica's overlay the renderer has
     double renderMs_ = 0;
     Clock::time_point lastStats_{};
+    Clock::time_point started_ = Clock::now(); ///< the hello went out about now
+    double joinMs_ = -1;                       ///< hello to the first snapshot loaded (-1: not yet)
 };
 
 int startNode(const NodeOptions& o) {

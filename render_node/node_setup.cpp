@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "render/glfw_window.h"
 #include "render/headless_egl.h"
+#include "render/renderer.h"
 
 namespace npr {
 
@@ -40,6 +41,17 @@ std::unique_ptr<GlContext> openTileContext(const NodeOptions& o, const TileConfi
     auto made = std::make_unique<GlfwWindow>(w);
     window = made.get();
     return made;
+}
+
+void warmUp(Renderer& renderer, const GlContext& context) {
+    std::vector<Primitive> one(kPrimitiveKindCount);
+    for (int k = 0; k < kPrimitiveKindCount; ++k)
+        one[size_t(k)].kind = PrimitiveKind(k), one[size_t(k)].id = uint32_t(k + 1),
+        one[size_t(k)].size = 4;
+    const RenderLayer warm{one, true, 1.0f};
+    renderer.draw(std::span(&warm, 1), RenderView{0, 0, 64, 64}, context.width(), context.height(),
+                  {0, 0, 0});
+    Renderer::finish();
 }
 
 } // namespace npr

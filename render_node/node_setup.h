@@ -10,6 +10,7 @@
 namespace npr {
 
 class GlfwWindow;
+class Renderer;
 
 /// The tile the options name: one of the config's, or the whole canvas at canvas size. An
 /// unknown id is an InputError that lists the config's tiles.
@@ -18,5 +19,8 @@ TileConfig chooseTile(const NodeOptions& options, const WallConfig& wall);
 /// headless EGL at the tile's output size; `window` is the window or nullptr.
 std::unique_ptr<GlContext> openTileContext(const NodeOptions& options, const TileConfig& tile,
                                            GlfwWindow*& window);
+/// While the snapshot is on its way: a first draw compiles the shader variants and uploads
+/// the built-in textures, so the first real frame is not late.
+void warmUp(Renderer& renderer, const GlContext& context);
 
 } // namespace npr

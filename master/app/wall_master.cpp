@@ -23,6 +23,7 @@
 #include <csignal>
 #include <ctime>
 #include <fstream>
+#include <sys/resource.h>
 
 namespace npr {
 namespace {
@@ -277,6 +278,16 @@ struct WallFrames {
     }
 };
 
+/// The master's own CPU time so far, user and system (the scaling table's "master CPU").
+double processCpuSeconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const auto seconds = [](const timeval& t) {
+        return double(t.tv_sec) + double(t.tv_usec) / 1e6;
+    };
+    return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
+
 /// After the last frame: bye to the nodes, the document and the stats.
 void finishWall(const WallMasterOptions& o, WallBroadcaster& broadcaster, const Canvas& canvas,
                 const TouchInput& touch, uint64_t frames) {
@@ -285,6 +296,7 @@ void finishWall(const WallMasterOptions& o, WallBroadcaster& broadcaster, const 
         saveDocument(canvas, o.save);
     nlohmann::json stats = broadcaster.stats();
     stats["input"] = touch.statsJson();
+    stats["cpuMsPerFrame"] = frames ? processCpuSeconds() * 1000.0 / double(frames) : 0.0;
     if (!o.statsJson.empty()) {
         std::ofstream out(o.statsJson, std::ios::trunc);
         out << stats.dump(2) << "\n";
