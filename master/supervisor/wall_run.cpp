@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -106,6 +107,16 @@ void printStats(nlohmann::json stats, int restarts) {
                      l["max"].get<double>(), l["framePeriodMs"].get<double>());
     else
         spdlog::info("input to present: no input reached the wall");
+    if (!stats.is_object() || !stats.contains("egressBytes") || !stats.contains("nodes"))
+        return;
+    uint64_t busiest = 0;
+    for (const auto& n : stats["nodes"])
+        busiest = std::max(busiest, n.value("bytesSent", uint64_t(0)));
+    spdlog::info("bytes: {} published, {} left the master for {} node(s) (what filtering by "
+                 "bounds would send: {:.0f}); the busiest node was sent {}",
+                 stats["wireBytes"].get<uint64_t>(), stats["egressBytes"].get<uint64_t>(),
+                 stats["nodes"].size(),
+                 stats.value("idealEgressRatio", 0.0) * stats.value("streamBytes", 0.0), busiest);
 }
 
 /// wall.png, after checking that every output asked for was written (each tile's last frame,

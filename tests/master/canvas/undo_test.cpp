@@ -9,6 +9,8 @@
 
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 namespace npr {
 namespace {
 
@@ -118,6 +120,51 @@ TEST(Undo, BackToTheStartAndForwardToTheEndWhileTheWallFollows) {
     ASSERT_TRUE(p.canvas.undo());
     p.stroke({100, 800}, {300, 800});
     EXPECT_EQ(p.canvas.history()->redoable(), 0u);
+}
+
+/// How many of `ids` a replica holds (alive).
+size_t holding(const Replica& r, const std::vector<uint32_t>& ids) {
+    size_t n = 0;
+    for (uint32_t id : ids)
+        for (const ReplicaLayer& l : r.layers())
+            n += l.find(id) != nullptr;
+    return n;
+}
+
+// A cluster of strokes dragged by the motion tool through all four tiles and back, then the
+// drags undone: every frame each tile holds the master's state of its regions (WallSim checks
+// the hashes), the strokes leave the tiles they go away from and arrive in the ones they come
+// to, and the undo brings them back where they were.
+TEST(Undo, StrokesDraggedAcrossFourTilesAndUndoneStayRightOnEveryTile) {
+    Painted p(config(1200, 900));
+    ToolSettings& t = p.tool();
+    t.tool = ToolKind::Create, t.createKind = PrimitiveKind::Stroke, t.radius = 50, t.density = 30;
+    p.stroke({260, 200}, {320, 240}, 4);
+    std::vector<uint32_t> ids;
+    p.canvas.activeLayer().primitives.forEach([&](const Primitive& q) { ids.push_back(q.id); });
+    ASSERT_GT(ids.size(), 5u);
+    auto& nodes = p.wall->nodes(); // tiles 0 1 / 2 3, then the whole canvas
+    EXPECT_EQ(holding(nodes[0].replica, ids), ids.size());
+    EXPECT_EQ(holding(nodes[3].replica, ids), 0u);
+    // The whole disc moves with the hand, which moves a dab's spacing (radius / 4) a frame.
+    t.tool = ToolKind::Motion, t.motionMode = MotionMode::Follow, t.radius = 200, t.strength = 1,
+    t.falloff = 0;
+    const std::vector<glm::vec2> route{{290, 220}, {910, 220}, {910, 680}, {290, 680}};
+    for (size_t i = 0; i + 1 < route.size(); ++i)
+        p.stroke(route[i], route[i + 1], int(glm::length(route[i + 1] - route[i]) / 50.0f));
+    // Dragged into tile 2's corner of the canvas: gone from tile 1's regions, and the whole
+    // canvas still has every one.
+    const size_t moved = holding(nodes[2].replica, ids);
+    EXPECT_GT(moved, ids.size() / 2) << "the strokes did not come along";
+    EXPECT_LT(holding(nodes[1].replica, ids), moved) << "tile 1 kept strokes that left it";
+    EXPECT_EQ(holding(nodes.back().replica, ids), ids.size());
+    for (size_t i = 0; i + 1 < route.size(); ++i) {
+        ASSERT_TRUE(p.canvas.undo());
+        p.step();
+    }
+    EXPECT_EQ(holding(nodes[0].replica, ids), ids.size()) << "the undo did not bring them back";
+    EXPECT_EQ(holding(nodes[3].replica, ids), 0u);
+    EXPECT_EQ(p.wallHash(), replicatedHash(p.canvas));
 }
 
 TEST(Undo, AnUndoWhilePaintingTakesBackWhatWasPaintedSoFar) {
