@@ -16,7 +16,6 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <spawn.h>
 #include <stdexcept>
@@ -191,9 +190,15 @@ void checkRoles(const std::vector<std::string>& roles) {
 
 /// The npr-wall pid in a namespace's name `npr-<pid>-<role>`; "" for any other name.
 std::string ownerPid(const std::string& name) {
-    static const std::regex ours("npr-([0-9]+)-.+");
-    std::smatch m;
-    return std::regex_match(name, m, ours) ? m[1].str() : std::string();
+    const std::string prefix = "npr-";
+    if (name.rfind(prefix, 0) != 0)
+        return {};
+    const size_t end = name.find('-', prefix.size());
+    const std::string digits = name.substr(prefix.size(), end - prefix.size());
+    const bool ok = end != std::string::npos && end + 1 < name.size() && !digits.empty() &&
+                    std::all_of(digits.begin(), digits.end(),
+                                [](char c) { return c >= '0' && c <= '9'; });
+    return ok ? digits : std::string();
 }
 
 /// /proc/<pid>/stat holds "<pid> (<program>) <state> ...": a pid reused by another program is
