@@ -195,9 +195,9 @@ std::string ownerPid(const std::string& name) {
         return {};
     const size_t end = name.find('-', prefix.size());
     const std::string digits = name.substr(prefix.size(), end - prefix.size());
-    const bool ok = end != std::string::npos && end + 1 < name.size() && !digits.empty() &&
-                    std::all_of(digits.begin(), digits.end(),
-                                [](char c) { return c >= '0' && c <= '9'; });
+    const bool ok =
+        end != std::string::npos && end + 1 < name.size() && !digits.empty() &&
+        std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
     return ok ? digits : std::string();
 }
 

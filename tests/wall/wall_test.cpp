@@ -82,7 +82,10 @@ void expectFramesMatchMaster(const std::vector<test::Presented>& presented,
 // palette lying across all four seams included.
 TEST(Wall, TilesEqualTheWholeCanvasRenderBitExact) {
     const auto dir = test::testDir("tiles_exact");
-    const auto config = test::writeWallConfig(dir, test::freePorts());
+    // Small regions: each tile holds only the primitives near it, and must still draw its
+    // rectangle exactly as the whole canvas does.
+    const auto config =
+        test::writeWallConfig(dir, test::freePorts(), {{"regions", {{"margin", 48}}}});
     // The wall session with a palette at the canvas's centre, half size, turned 20 degrees.
     const auto session =
         std::filesystem::path(NPR_SOURCE_DIR) / "tests/data/wall_palette_session.json";
@@ -90,6 +93,16 @@ TEST(Wall, TilesEqualTheWholeCanvasRenderBitExact) {
                   "--headless", "--out", (dir / "out").string(), "--reference"},
                  dir / "wall.log");
     ASSERT_EQ(wall.wait(180s), 0) << wall.log();
+    std::ifstream statsFile(dir / "out/master-stats.json");
+    const nlohmann::json stats = nlohmann::json::parse(statsFile, nullptr, false);
+    ASSERT_TRUE(stats.is_object() && stats.contains("nodes")) << wall.log();
+    size_t whole = 0, most = 0;
+    for (const auto& n : stats["nodes"]) {
+        const size_t held = n["stats"].value("primitivesHeld", size_t(0));
+        (n["tile"] == 1023 ? whole : most) = std::max(n["tile"] == 1023 ? whole : most, held);
+    }
+    EXPECT_GT(whole, 0u);
+    EXPECT_LT(most, whole) << "a tile held the whole canvas";
     const Image reference = readImage(dir / "out/reference.png");
     ASSERT_EQ(reference.width, 640);
     uint64_t referenceFrame = 0;

@@ -27,8 +27,9 @@ TEST(Replication, EveryFrameEveryTileHashesLikeTheMaster) {
         created += changes.created.size();
         layerChanges += changes.layersChanged;
         ASSERT_NO_FATAL_FAILURE(wall.frame(canvas, changes, f % 10 == 0)) << "frame " << f;
-        if (f == 60) // a tile joins again mid-session from a snapshot of its regions
+        if (f == 60) { // a tile joins again mid-session from a snapshot of its regions
             ASSERT_NO_FATAL_FAILURE(wall.join(wall.nodes()[1], canvas));
+        }
     }
     // The whole-canvas replica holds the master's whole state; its running sums are right.
     EXPECT_EQ(wall.whole().replica.stateHash(), replicatedHash(canvas));

@@ -66,11 +66,13 @@ class WallSim {
         for (SimNode& n : nodes_)
             views.push_back({n.id, &n.holds});
         const auto parts = encoder_.encode(canvas, changes, kSession, check, views);
-        for (SimNode& n : nodes_)
+        for (SimNode& n : nodes_) {
             ASSERT_NO_FATAL_FAILURE(deliver(n, parts, canvas.frame()));
-        for (SimNode& n : nodes_)
+        }
+        for (SimNode& n : nodes_) {
             ASSERT_EQ(n.replica.stateHash(), encoder_.heldHash(n.holds))
                 << "node " << n.id << " at frame " << canvas.frame();
+        }
     }
 
     /// The parts a node holds, in the order published, handled as a node does: a sum alone

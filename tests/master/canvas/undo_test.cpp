@@ -41,8 +41,9 @@ struct Painted {
     ToolSettings& tool() { return canvas.parameters().users[0]; }
     void step() {
         const ChangeSet& changes = canvas.step();
-        if (wall)
+        if (wall) {
             ASSERT_NO_FATAL_FAILURE(wall->frame(canvas, changes));
+        }
     }
     /// One stroke along a line, a frame per segment; the record closes at the step after it lifts.
     void stroke(glm::vec2 a, glm::vec2 b, int frames = 10) {
