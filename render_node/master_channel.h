@@ -52,7 +52,6 @@ class MasterChannel {
     /// Subscribes to these regions' parts (increasing), and to no others; the global topic and
     /// the node's own always.
     void hold(const std::vector<uint32_t>& regions);
-    const std::vector<uint32_t>& held() const { return held_; }
     void hello();
     void requestSnapshot();
     void heartbeat();

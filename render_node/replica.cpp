@@ -45,13 +45,12 @@ void Replica::recomputeSums() {
                 sums_[grid_.home(p)] += recordHash(l.info.id, p);
 }
 
-uint64_t Replica::recomputedSum() const {
-    uint64_t sum = 0;
+uint64_t Replica::ownHeaderDigest() const {
+    std::vector<WireLayer> infos;
+    infos.reserve(layers_.size());
     for (const ReplicaLayer& l : layers_)
-        for (const Primitive& p : l.records)
-            if (p.flags)
-                sum += recordHash(l.info.id, p);
-    return sum;
+        infos.push_back(l.info);
+    return headerDigest(infos, background_, overlayBytes_);
 }
 
 bool Replica::load(Snapshot&& s, std::string& why) {
@@ -195,15 +194,11 @@ Replica::Result Replica::check(const DeltaFrame& d, std::string& why) {
 }
 
 uint64_t Replica::stateHash() const {
-    std::vector<WireLayer> infos;
-    infos.reserve(layers_.size());
-    for (const ReplicaLayer& l : layers_)
-        infos.push_back(l.info);
     uint64_t sum = 0;
     for (uint32_t r = 0; r < sums_.size(); ++r)
         if (holds_[r])
             sum += sums_[r];
-    return combineStateHash(headerDigest(infos, background_, overlayBytes_), sum);
+    return combineStateHash(ownHeaderDigest(), sum);
 }
 
 } // namespace npr

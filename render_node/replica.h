@@ -67,8 +67,6 @@ class Replica {
     /// The hash of what it holds (the header and every held region's sum): the master's hash
     /// of the same regions. Kept as parts arrive, not recomputed.
     uint64_t stateHash() const;
-    /// The held regions' sums computed again from the records (tests compare the two).
-    uint64_t recomputedSum() const;
 
   private:
     Result checkParts(std::span<const DeltaFrame* const> parts, std::string& why) const;
@@ -79,6 +77,8 @@ class Replica {
     bool updateAll(std::span<const DeltaFrame* const> parts, std::string& why);
     bool checkSums(std::span<const DeltaFrame* const> parts, std::string& why) const;
     void recomputeSums();
+    /// The digest of the layer list, background and overlay it holds.
+    uint64_t ownHeaderDigest() const;
     uint32_t homeOf(const DeltaFrame& part) const {
         return part.global ? grid_.global() : part.region;
     }

@@ -117,10 +117,7 @@ bool Replica::checkSums(std::span<const DeltaFrame* const> parts, std::string& w
             return why = "region " + std::to_string(r) + "'s records differ from the master's",
                    false;
         if (d->global) {
-            std::vector<WireLayer> infos;
-            for (const ReplicaLayer& l : layers_)
-                infos.push_back(l.info);
-            if (headerDigest(infos, background_, overlayBytes_) != d->headerDigest)
+            if (ownHeaderDigest() != d->headerDigest)
                 return why = "the layers, background or overlay differ from the master's", false;
         }
     }

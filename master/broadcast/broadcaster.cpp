@@ -138,7 +138,7 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
         handled = handleSnapshotRequest(canvas, in, node, error);
         break;
     case MessageType::Ready:
-        handled = handleReady(canvas, in, node, error);
+        handled = handleReady(in, node, error);
         break;
     case MessageType::Heartbeat:
         handled = handleHeartbeat(in, node, returning, error);
@@ -201,8 +201,8 @@ bool WallBroadcaster::handleSnapshotRequest(const Canvas& canvas,
     return true;
 }
 
-bool WallBroadcaster::handleReady(const Canvas& canvas, const MasterTransport::Incoming& in,
-                                  Node& node, std::string& error) {
+bool WallBroadcaster::handleReady(const MasterTransport::Incoming& in, Node& node,
+                                  std::string& error) {
     ReadyMessage r;
     if (!decode(in.bytes, r, error))
         return false;
@@ -210,7 +210,6 @@ bool WallBroadcaster::handleReady(const Canvas& canvas, const MasterTransport::I
     node.hasReady = true;
     node.ready = std::max(node.ready, r.frame);
     node.readyAt = Clock::now();
-    (void)canvas;
     if (node.degraded && r.frame >= node.committed) {
         node.degraded = false;
         spdlog::info("tile {} caught up at frame {}", node.tile, r.frame);

@@ -97,8 +97,7 @@ class WallBroadcaster {
     void degradeLaggards(std::chrono::steady_clock::time_point published, uint64_t frame);
     bool handleSnapshotRequest(const Canvas& canvas, const MasterTransport::Incoming& in,
                                Node& node, std::string& error);
-    bool handleReady(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
-                     std::string& error);
+    bool handleReady(const MasterTransport::Incoming& in, Node& node, std::string& error);
     bool handleHeartbeat(const MasterTransport::Incoming& in, Node& node, bool returning,
                          std::string& error);
     bool handleStats(const MasterTransport::Incoming& in, Node& node, bool known,

@@ -4,14 +4,32 @@
 #include "protocol/quantize.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 
 namespace npr {
 
+namespace {
+
+/// |cos| and |sin| of every angle the wire can carry (a quantised record's angle is one of
+/// 4096 steps): a look-up per changed primitive instead of two trigonometric calls.
+struct AngleTable {
+    std::array<std::array<float, 2>, size_t(wire::kAngleSteps)> cs;
+    AngleTable() {
+        for (size_t k = 0; k < cs.size(); ++k) {
+            const float a = wire::dequantizeAngle(uint16_t(k));
+            cs[k] = {std::abs(std::cos(a)), std::abs(std::sin(a))};
+        }
+    }
+};
+const AngleTable kAngles;
+
+} // namespace
+
 Extent extentOf(const Primitive& q) {
     const HalfSize h = halfSize(q);
-    const float c = std::abs(std::cos(q.angle)), s = std::abs(std::sin(q.angle));
+    const auto [c, s] = kAngles.cs[wire::quantizeAngle(q.angle)];
     const float ex = c * h.x + s * h.y, ey = s * h.x + c * h.y;
     return {q.x - ex, q.y - ey, q.x + ex, q.y + ey};
 }

@@ -34,7 +34,6 @@ struct RoutedPart {
     std::vector<Extent> updatedExtent;    ///< the union of the bounds before and after
     std::vector<uint32_t> removed;        ///< removals and departures, in the same layer
     std::vector<Extent> removedExtent;    ///< the bounds it had
-    bool empty() const { return created.empty() && updated.empty() && removed.empty(); }
     void clear();
 };
 

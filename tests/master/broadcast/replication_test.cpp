@@ -3,10 +3,13 @@
 // holds only what lies near it; a late replica joins from a snapshot of its regions; a lost
 // part or a wrong sum is caught.
 #include "interface/interface.h"
+#include "protocol/quantize.h"
 #include "session/session_runner.h"
 #include "wall_sim.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace npr {
 namespace {
@@ -196,6 +199,23 @@ TEST(Replication, ARegionWhoseRecordsDifferFromTheMastersIsCaught) {
         EXPECT_EQ(applyTo(node.replica, got, error), Replica::Result::Applied) << error;
     }
     FAIL() << "no checked part with an update";
+}
+
+// The bounds the ideal egress is counted with: the rotated quad's box, for every angle the
+// wire can carry (extentOf looks its cosines up by the quantised angle).
+TEST(RegionRouter, ExtentsAreTheRotatedQuadsBoxAtEveryWireAngle) {
+    for (uint32_t k = 0; k < uint32_t(wire::kAngleSteps); k += 7) {
+        Primitive p;
+        p.kind = PrimitiveKind::Stroke, p.size = 100, p.shape = 0.5f, p.x = 500, p.y = 400;
+        p.angle = float(k) * wire::kTurn / wire::kAngleSteps;
+        const Primitive q = wire::quantize(p);
+        const Extent e = extentOf(q);
+        const HalfSize h = halfSize(q);
+        const float c = std::abs(std::cos(q.angle)), sn = std::abs(std::sin(q.angle));
+        EXPECT_NEAR(e.x1 - q.x, c * h.x + sn * h.y, 1e-3f) << k;
+        EXPECT_NEAR(e.y1 - q.y, sn * h.x + c * h.y, 1e-3f) << k;
+        EXPECT_NEAR(q.x - e.x0, e.x1 - q.x, 1e-3f) << k;
+    }
 }
 
 } // namespace

@@ -80,7 +80,6 @@ class WallSim {
     static void deliver(SimNode& n, std::span<const WirePart> parts, uint64_t frame) {
         std::vector<DeltaFrame> got;
         got.reserve(parts.size());
-        bool committed = false;
         std::string error;
         for (const WirePart& p : parts) {
             if (!n.holds[p.region])
@@ -104,12 +103,10 @@ class WallSim {
             ASSERT_EQ(n.replica.apply(ptrs, error), Replica::Result::Applied)
                 << "node " << n.id << ", frame " << frame << ": " << error;
             ++n.frames;
-            committed = true;
             got.clear();
         }
         ASSERT_TRUE(got.empty()) << "node " << n.id << ": parts of frame " << frame
                                  << " without a commit";
-        (void)committed;
     }
 
     static constexpr uint32_t kSession = 42;
