@@ -33,6 +33,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy) # OpenGL and EGL entry points
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip) # MPCDI containers (its CMake config needs the zip tools)
 find_package(pugixml REQUIRED) # and their mpcdi.xml
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib) # the status page (master/operator)
 
 # No fused multiply-add contraction: vectorised and scalar clones of the step (and any two
 # machines) must compute the same bits, so a replayed session reproduces the canvas exactly.
@@ -60,3 +61,4 @@ endif()
 install(TARGETS npr-master npr-wall npr-render-node npr-calibrate npr-input RUNTIME DESTINATION bin)
 install(DIRECTORY configs assets DESTINATION share/npr-wall)
 install(DIRECTORY deploy/systemd DESTINATION share/npr-wall)
+include(cmake/Packaging.cmake)

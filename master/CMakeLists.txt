@@ -47,6 +47,21 @@ target_link_libraries(npr_canvas
   PUBLIC npr_shared nlohmann_json::nlohmann_json
   PRIVATE npr_warnings OpenMP::OpenMP_CXX)
 
+# npr_operator: the status page's HTTP server (cpp-httplib), its API and token, the board the
+# frame loop takes requests from, and the log ring. No canvas: its tests and fuzz target link it alone.
+add_library(npr_operator STATIC
+  operator/log_ring.cpp
+  operator/operator_api.cpp
+  operator/operator_board.cpp
+  operator/operator_server.cpp
+  operator/operator_token.cpp
+)
+target_include_directories(npr_operator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(npr_operator PRIVATE NPR_WEB_SOURCE_DIR="${PROJECT_SOURCE_DIR}/web/operator")
+target_link_libraries(npr_operator
+  PUBLIC npr_shared nlohmann_json::nlohmann_json spdlog::spdlog
+  PRIVATE npr_warnings PkgConfig::HTTPLIB)
+
 # npr_master: everything around the canvas that makes the master: the interface (palettes,
 # menus), scripted sessions, the broadcast to the wall, the journal, and the programs' logic (app/).
 add_library(npr_master STATIC
@@ -67,6 +82,8 @@ add_library(npr_master STATIC
   app/desktop_config.cpp
   app/master_config.cpp
   app/wall_master.cpp
+  app/wall_operator.cpp
+  app/wall_operator_status.cpp
   app/master_view.cpp
   app/master_program.cpp
   app/touch_input.cpp
@@ -76,8 +93,9 @@ add_library(npr_master STATIC
   journal/journal.cpp
 )
 target_include_directories(npr_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(npr_master PRIVATE NPR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(npr_master
-  PUBLIC npr_canvas npr_render npr_input nlohmann_json::nlohmann_json
+  PUBLIC npr_canvas npr_render npr_input npr_operator nlohmann_json::nlohmann_json
   PRIVATE npr_warnings glfw)
 
 add_executable(npr-master main.cpp)

@@ -15,6 +15,7 @@ add_library(npr_node STATIC
   test_hooks.cpp
   tile_calibration.cpp
   tile_pass.cpp
+  tile_operator.cpp
 )
 target_include_directories(npr_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(npr_node PUBLIC npr_shared npr_render npr_calibration PRIVATE npr_warnings nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -71,6 +71,7 @@ void FrameOutput::ended(uint64_t frame) {
 
 void FrameOutput::presented(uint64_t frame, Image&& image) {
     lastFrame_ = frame;
+    lastPattern_.clear();
     if (pending_ && pendingFrame_ == frame) {
         const auto now = std::chrono::duration_cast<std::chrono::microseconds>(
             std::chrono::steady_clock::now().time_since_epoch());
@@ -83,6 +84,12 @@ void FrameOutput::presented(uint64_t frame, Image&& image) {
                       options_.dumpFormat.c_str());
         writeDump(options_.dump / name, image);
     }
+    if (wantsPixels())
+        last_ = std::move(image);
+}
+
+void FrameOutput::shown(const std::string& pattern, Image&& image) {
+    lastPattern_ = pattern;
     if (wantsPixels())
         last_ = std::move(image);
 }
@@ -117,7 +124,9 @@ bool FrameOutput::writeLast(const TileConfig& tile, uint64_t presentedCount) con
     meta << nlohmann::json{{"tile", tile.id},
                            {"frame", lastFrame_},
                            {"rect", {tile.x, tile.y, tile.width, tile.height}},
-                           {"presented", presentedCount}}
+                           {"presented", presentedCount},
+                           {"pattern",
+                            lastPattern_.empty() ? nlohmann::json() : nlohmann::json(lastPattern_)}}
                 .dump(2)
          << "\n";
     spdlog::info("tile {}: wrote frame {} to {}", tile.id, lastFrame_, file.string());

@@ -37,6 +37,8 @@ class FrameOutput {
     /// The master's last frame was `frame`: the log runs to it.
     void ended(uint64_t frame);
     bool dumping() const { return !options_.dump.empty(); }
+    /// A set-up pattern as shown (the status page's): it becomes the last frame, named so.
+    void shown(const std::string& pattern, Image&& image);
     /// A capture pattern as shown (with --dump only).
     void pattern(uint64_t sequence, const Image& image) const;
     /// On exit: the last presented frame and its .json, when --last-frame asks for them; false
@@ -54,6 +56,7 @@ class FrameOutput {
     uint64_t loggedFrame_ = 0, loggedHash_ = 0, pendingFrame_ = 0, pendingHash_ = 0;
     Image last_;
     uint64_t lastFrame_ = 0;
+    std::string lastPattern_; ///< the last frame is this set-up pattern (empty: the canvas)
 };
 
 } // namespace npr

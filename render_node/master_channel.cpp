@@ -97,6 +97,12 @@ void MasterChannel::dispatchControl(ChannelListener& listener) {
     std::string error;
     if (!decodeMessage(bytes_, m, error))
         return malformed(error);
+    if (m.type == MessageType::Operator) {
+        OperatorMessage request;
+        if (!decode(bytes_, request, error))
+            return malformed(error);
+        return listener.onOperator(request);
+    }
     if (m.type != MessageType::Snapshot)
         return malformed(std::string("unexpected ") + toString(m.type) + " on the control socket");
     Snapshot s;

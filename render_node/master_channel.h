@@ -3,6 +3,7 @@
 #pragma once
 
 #include "protocol/message.h"
+#include "protocol/operator_messages.h"
 #include "protocol/snapshot.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
@@ -29,6 +30,8 @@ class ChannelListener {
     virtual void onSwap(const SwapMessage& swap) = 0;
     virtual void onPattern(const PatternMessage& pattern) = 0;
     virtual void onBye(const ByeMessage& bye) = 0;
+    /// The status page's request (the master sends it to this node alone).
+    virtual void onOperator(const OperatorMessage& request) = 0;
 
   protected:
     ~ChannelListener() = default;
@@ -58,6 +61,8 @@ class MasterChannel {
     void ready(uint64_t frame);
     void stats(const nlohmann::json& stats);
     void pointer(uint32_t contact, InputMessage::State state, float x, float y);
+    /// Any other message for the master (a thumbnail).
+    void send(std::span<const uint8_t> message) { transport_.send(message); }
 
     /// Waits until `deadline` for one message and hands it to `listener`; a malformed or
     /// misplaced one is counted and logged (the first few). False when nothing arrived.

@@ -2,13 +2,15 @@
 // heartbeats and stats, the snapshot retry and the calibration reload on their timers, then
 // one message from the master (MasterChannel) handled below. The parts: ReplicaMirror (the
 // replica and its GPU layers), TilePass (calibration and its reload), SwapSync (READY/SWAP
-// and how the swap is aligned), CapturePatterns, PointerForwarding, FrameOutput.
+// and how the swap is aligned), CapturePatterns, TileOperator (the status page's requests),
+// PointerForwarding, FrameOutput, NodeCounters.
 #include "node.h"
 
 #include "core/error.h"
 #include "frame_output.h"
 #include "master_channel.h"
 #include "node_setup.h"
+#include "node_stats.h"
 #include "pattern_mode.h"
 #include "pointer_forwarding.h"
 #include "render/canvas_window.h"
@@ -18,6 +20,7 @@
 #include "replica_sync.h"
 #include "swap_sync.h"
 #include "test_hooks.h"
+#include "tile_operator.h"
 #include "tile_pass.h"
 
 #include <nlohmann/json.hpp>
@@ -38,16 +41,6 @@ bool stopRequested() {
     return gStop != 0;
 }
 
-uint64_t micros() {
-    return uint64_t(
-        std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
-            .count());
-}
-
-NodeRect rectOf(const TileConfig& t) {
-    return {float(t.x), float(t.y), float(t.width), float(t.height)};
-}
-
 class Node final : public ChannelListener {
   public:
     Node(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile, GlContext& context,
@@ -55,14 +48,14 @@ class Node final : public ChannelListener {
         : wall_(wall), tile_(tile), context_(context), hooks_(nodeTestHooksFromEnvironment()),
           channel_(wall, o.masterHost, uint32_t(tile.id < 0 ? 1023 : tile.id), tile.id,
                    rectOf(tile)),
-          output_(o), pass_(wall, tile.id), patterns_(wall), window_(window),
-          sync_(mirror_, channel_, tile.id, [this] { render(); }) {
+          output_(o), pass_(wall, tile.id), patterns_(wall),
+          operator_({wall, context, pass_, tile_, output_, channel_, [this] { drawCanvas(); }}),
+          window_(window), sync_(mirror_, channel_, tile.id, [this] { render(); }) {
         if (hooks_.dropDelta)
             channel_.dropDeltaOnce(*hooks_.dropDelta);
-        // The regions the config says this tile holds; the snapshot says what the master's
-        // grid makes of it.
-        channel_.hold(wall.regionGrid().around(
-            {float(tile.x), float(tile.y), float(tile.width), float(tile.height)}));
+        // The regions the config says this tile holds (the snapshot says the master's grid's).
+        const NodeRect r = rectOf(tile);
+        channel_.hold(wall.regionGrid().around({r.x, r.y, r.width, r.height}));
         channel_.hello();
         sync_.requestSnapshot();
         context_.makeCurrent();
@@ -94,7 +87,7 @@ class Node final : public ChannelListener {
             }
             sync_.retryIfLost();
             if (pass_.reloadIfChanged(context_, tile_) && mirror_.valid() && !patternMode_)
-                render();
+                operator_.showing() ? operator_.redraw() : render();
             const auto deadline =
                 std::min(nextBeat, now + std::chrono::milliseconds(window_ ? 10 : 100));
             try {
@@ -104,9 +97,11 @@ class Node final : public ChannelListener {
             }
         }
         sendStats();
-        const bool written = output_.writeLast(tile_, presented_);
+        const bool written = output_.writeLast(tile_, counters_.presentedCount());
         spdlog::info("tile {}: presented {} frames, {} snapshots, {} resynchronisations", tile_.id,
-                     presented_, sync_.snapshots(), sync_.resyncs());
+                     counters_.presentedCount(), sync_.snapshots(), sync_.resyncs());
+        if (restart_)
+            return kExitToRestart;
         return written ? 0 : 1;
     }
 
@@ -125,9 +120,9 @@ class Node final : public ChannelListener {
                 channel_.setRect(rectOf(tile_));
             }
             output_.started(replica.frame(), replica.stateHash()); // the present log goes on
-            if (joinMs_ < 0) // from the hello to the first snapshot drawn (just below)
-                joinMs_ =
-                    std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
+            // From the hello to the first snapshot drawn (just below).
+            counters_.joined(
+                std::chrono::duration<double, std::milli>(Clock::now() - started_).count());
         });
         if (sync_.lostFrame())
             rendered_ = false;
@@ -135,7 +130,7 @@ class Node final : public ChannelListener {
             render();
             // No swap comes for the snapshot's frame (the wall is past it): shown at once, so
             // a tile whose regions do not change shows the canvas, not an empty output.
-            if (rendered_ && !patternMode_)
+            if (rendered_ && !patternMode_ && !operator_.showing())
                 present(renderedFrame_, 0);
         }
     }
@@ -159,6 +154,17 @@ class Node final : public ChannelListener {
             render();
     }
 
+    void onOperator(const OperatorMessage& m) override {
+        bool canvasBack = false;
+        restart_ = restart_ || operator_.handle(m, canvasBack);
+        quit_ = quit_ || restart_;
+        if (canvasBack && mirror_.valid() && !patternMode_) {
+            render();
+            if (rendered_)
+                present(renderedFrame_, 0); // shown at once: no swap may come for a while
+        }
+    }
+
     void onBye(const ByeMessage& bye) override {
         lastFrame_ = bye.frame;
         if (patternMode_) { // the capture is over
@@ -173,27 +179,20 @@ class Node final : public ChannelListener {
 
   private:
     void sendStats() {
-        nlohmann::json j = {{"tile", tile_.id},
-                            {"presented", presented_},
-                            {"lastPresented", lastPresented_},
-                            {"snapshots", sync_.snapshots()},
-                            {"resyncs", sync_.resyncs()},
-                            {"malformed", channel_.malformedCount()},
-                            {"renderMs", presented_ ? renderMs_ / double(presented_) : 0.0},
-                            {"bytesReceived", channel_.bytesReceived()},
-                            {"joinMs", joinMs_},
-                            {"primitivesHeld", mirror_.replica().primitiveCount()},
-                            {"regionsHeld", mirror_.replica().regions().size()},
-                            {"swapSync", swapSync_ ? swapSync_->name() : "software"}};
-        j["presentLatency"] = presentLatency_; // [frame, microseconds from input read to present]
-        presentLatency_.clear();
+        nlohmann::json j = counters_.take();
+        j["tile"] = tile_.id, j["snapshots"] = sync_.snapshots(), j["resyncs"] = sync_.resyncs();
+        j["malformed"] = channel_.malformedCount(), j["bytesReceived"] = channel_.bytesReceived();
+        j["primitivesHeld"] = mirror_.replica().primitiveCount();
+        j["regionsHeld"] = mirror_.replica().regions().size();
+        j["swapSync"] = swapSync_ ? swapSync_->name() : "software";
+        j["calibration"] = pass_.status();
+        if (operator_.showing())
+            j["pattern"] = operator_.pattern();
         channel_.stats(j);
     }
 
-    void render() {
-        if (patternMode_)
-            return;
-        const auto t0 = Clock::now();
+    /// The replica into the framebuffer, through the calibration pass (no present).
+    void drawCanvas() {
         context_.makeCurrent();
         const Replica& replica = mirror_.replica();
         if (replica.overlayVersion() != overlayVersion_) {
@@ -208,7 +207,20 @@ class Node final : public ChannelListener {
             renderer_.draw(layers, view, w, h, {b[0], b[1], b[2]});
         });
         Renderer::finish();
-        renderMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
+
+    void render() {
+        if (patternMode_)
+            return;
+        const Replica& replica = mirror_.replica();
+        if (operator_.showing()) { // the pattern stays: READY only, the barrier goes on
+            renderedFrame_ = replica.frame(), rendered_ = false;
+            swapSync_->ready(renderedFrame_);
+            return;
+        }
+        const auto t0 = Clock::now();
+        drawCanvas();
+        counters_.rendered(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         rendered_ = true;
         renderedFrame_ = replica.frame();
         output_.drawn(renderedFrame_, replica.stateHash());
@@ -222,16 +234,10 @@ class Node final : public ChannelListener {
         swapSync_->swap();
         // From when the master read the input this frame first shows to now (one machine's
         // monotonic clock: exact on a simulated wall, not across machines).
-        if (inputMicros && presentLatency_.size() < 600) {
-            const uint64_t now = micros();
-            if (now > inputMicros)
-                presentLatency_.push_back({frame, now - inputMicros});
-        }
-        ++presented_;
-        lastPresented_ = frame;
+        counters_.presented(frame, inputMicros, micros());
         rendered_ = false;
         output_.presented(frame, std::move(pixels));
-        if (hooks_.exitAfter && presented_ >= hooks_.exitAfter)
+        if (hooks_.exitAfter && counters_.presentedCount() >= hooks_.exitAfter)
             quit_ = true;
     }
 
@@ -244,20 +250,20 @@ class Node final : public ChannelListener {
     Renderer renderer_;
     TilePass pass_;
     CapturePatterns patterns_;
+    TileOperator operator_;
     GlfwWindow* window_; ///< nullptr when headless
     std::unique_ptr<SwapSync> swapSync_;
     std::unique_ptr<PointerForwarding> pointer_;
     ReplicaMirror mirror_;
     ReplicaSync sync_;
-    std::vector<std::array<uint64_t, 2>> presentLatency_;
+    NodeCounters counters_;
     bool patternMode_ = false, quit_ = false, rendered_ = false, sceneLoaded_ = false;
-    uint64_t renderedFrame_ = 0, presented_ = 0, lastPresented_ = 0;
+    bool restart_ = false; ///< the status page asked for a restart
+    uint64_t renderedFrame_ = 0;
     uint64_t lastFrame_ = 0;      ///< the master's last frame (its bye)
     uint64_t overlayVersion_ = 0; ///< the replica's overlay the renderer has
-    double renderMs_ = 0;
     Clock::time_point lastStats_{};
     Clock::time_point started_ = Clock::now(); ///< the hello went out about now
-    double joinMs_ = -1;                       ///< hello to the first snapshot loaded (-1: not yet)
 };
 
 int startNode(const NodeOptions& o) {

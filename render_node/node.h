@@ -20,6 +20,9 @@ struct NodeOptions {
     std::string pattern;              ///< show a set-up pattern instead of joining the master
 };
 inline constexpr int kWholeCanvas = -1;
+/// The exit code of a node the status page asked to restart: not 0, so npr-wall and systemd
+/// start it again.
+inline constexpr int kExitToRestart = 75;
 
 /// Runs until the master says bye (or the window closes); returns the exit code. Test hooks
 /// come from the environment, not from here (render_node/test_hooks.h).

@@ -5,6 +5,9 @@
 #include "render/gl_context.h"
 #include "wall/wall_config.h"
 
+#include "protocol/message.h"
+
+#include <chrono>
 #include <memory>
 
 namespace npr {
@@ -22,5 +25,15 @@ std::unique_ptr<GlContext> openTileContext(const NodeOptions& options, const Til
 /// While the snapshot is on its way: a first draw compiles the shader variants and uploads
 /// the built-in textures, so the first real frame is not late.
 void warmUp(Renderer& renderer, const GlContext& context);
+
+/// The monotonic clock in microseconds (the master's input stamps are on the same clock).
+inline uint64_t micros() {
+    return uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(
+                        std::chrono::steady_clock::now().time_since_epoch())
+                        .count());
+}
+inline NodeRect rectOf(const TileConfig& t) {
+    return {float(t.x), float(t.y), float(t.width), float(t.height)};
+}
 
 } // namespace npr

@@ -75,6 +75,7 @@ std::optional<PassCalibration> TileCalibrationSource::load(const WallConfig& wal
     if (!t)
         throw InputError(cal.source, "has no calibration for tile " + std::to_string(tile_));
     source_ = cal.source;
+    error_.clear();
     spdlog::info("tile {}: calibration from {} ({} warp, {}x{} alpha map{})", tile_, cal.source,
                  t->warp.kind == calib::TileWarp::Kind::Identity ? "identity"
                  : t->warp.kind == calib::TileWarp::Kind::Mesh   ? "mesh"
@@ -92,6 +93,7 @@ std::optional<PassCalibration> TileCalibrationSource::initial() {
     try {
         return load(wall_);
     } catch (const std::exception& e) {
+        error_ = e.what();
         spdlog::error("tile {}: {}", tile_, e.what());
     }
     if (wall_.calibration.mpcdi.empty())
@@ -136,6 +138,7 @@ std::optional<TileCalibrationSource::Update> TileCalibrationSource::poll() {
                      u.pass ? source_ : "no calibration pass");
         return u;
     } catch (const std::exception& e) {
+        error_ = e.what();
         spdlog::error("tile {}: {} (keeping the calibration shown)", tile_, e.what());
     }
     return std::nullopt;

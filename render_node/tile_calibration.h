@@ -38,13 +38,17 @@ class TileCalibrationSource {
     /// reads well; a bad file is logged and nothing is returned (the wall keeps what it shows).
     std::optional<Update> poll();
     const std::string& source() const { return source_; }
+    /// The last load's error (empty when it read well).
+    const std::string& error() const { return error_; }
+    /// The next poll reads the files again, changed or not.
+    void forgetStamps() { configStamp_ = {}, mpcdiStamp_ = {}; }
 
   private:
     std::optional<PassCalibration> load(const WallConfig& wall);
     WallConfig wall_;
     int tile_;
     std::filesystem::file_time_type configStamp_{}, mpcdiStamp_{};
-    std::string source_;
+    std::string source_, error_;
 };
 
 } // namespace npr

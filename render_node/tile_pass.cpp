@@ -3,6 +3,8 @@
 
 #include "render/gl_context.h"
 
+#include <nlohmann/json.hpp>
+
 namespace npr {
 
 void TilePass::set(std::optional<PassCalibration> calibration) {
@@ -23,6 +25,18 @@ void TilePass::draw(const TileConfig& tile, int framebufferWidth, int framebuffe
     pass_->begin(tile.outputWidth, tile.outputHeight);
     draw(tile.outputWidth, tile.outputHeight);
     pass_->apply(framebufferWidth, framebufferHeight);
+}
+
+bool TilePass::reloadNow(GlContext& context, TileConfig& tile) {
+    source_.forgetStamps();
+    lastLook_ = {};
+    return reloadIfChanged(context, tile);
+}
+
+nlohmann::json TilePass::status() const {
+    return {{"source", source_.source().empty() ? "none" : source_.source()},
+            {"loaded", source_.error().empty() && (pass_ != nullptr || source_.source().empty())},
+            {"error", source_.error()}};
 }
 
 bool TilePass::reloadIfChanged(GlContext& context, TileConfig& tile) {

@@ -7,6 +7,8 @@
 #include "tile_calibration.h"
 #include "wall/wall_config.h"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -37,6 +39,11 @@ class TilePass {
     /// Every 2 s: takes a changed calibration (context made current) and the tile's new
     /// rectangle (an import may move it; the output keeps its size). True when it changed.
     bool reloadIfChanged(GlContext& context, TileConfig& tile);
+    /// Reads the calibration again now, changed or not (the status page's reload).
+    bool reloadNow(GlContext& context, TileConfig& tile);
+    /// For the status page: where the calibration came from ("none" without one), whether it
+    /// loaded, and the last error reading it.
+    nlohmann::json status() const;
 
   private:
     void set(std::optional<PassCalibration> calibration);

@@ -8,6 +8,7 @@ add_library(npr_shared STATIC
   primitives/primitive_table.cpp
   protocol/delta.cpp
   protocol/message.cpp
+  protocol/operator_messages.cpp
   protocol/overlay.cpp
   protocol/regions.cpp
   protocol/snapshot.cpp

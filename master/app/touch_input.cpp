@@ -26,11 +26,20 @@ void TouchInput::fromWindow(const InputMessage& m) {
                      input::monotonicMicros());
 }
 
-uint64_t TouchInput::apply() {
+uint64_t TouchInput::apply(bool paused) {
     start();
     hub_->drain(events_);
     uint64_t first = 0;
     for (const input::CanvasTouch& e : events_) {
+        const bool up = e.state == input::ContactState::Up;
+        if (paused && !(up && down_.count(e.key))) { // frozen: only gestures going on end
+            ++ignored_;
+            continue;
+        }
+        if (up)
+            down_.erase(e.key);
+        else
+            down_[e.key] = e.position;
         first = oldest(first, e.readMicros);
         ++applied_;
         switch (e.state) {
@@ -65,8 +74,20 @@ nlohmann::json TouchInput::statsJson() const {
                                {"running", s.running}});
     return {{"events", applied_},
             {"windowEvents", windowEvents_},
+            {"ignoredWhilePaused", ignored_},
             {"activeContacts", contacts_.activeContacts()},
             {"sources", sources}};
+}
+
+} // namespace npr
+
+namespace npr {
+
+nlohmann::json TouchInput::contactsJson() const {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& [key, p] : down_)
+        out.push_back({{"id", key & 0xffffff}, {"source", key >> 24}, {"x", p.x}, {"y", p.y}});
+    return out;
 }
 
 } // namespace npr

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -29,14 +30,17 @@ class TouchInput {
     /// A tile window's pointer (the broadcaster hands it on as it arrives; stamped now).
     void fromWindow(const InputMessage& m);
     /// Applies everything read since the last frame; returns when the oldest of it was read
-    /// (monotonic microseconds), 0 when nothing came.
-    uint64_t apply();
+    /// (monotonic microseconds), 0 when nothing came. `paused`: new contacts and moves are
+    /// dropped (the canvas is frozen), lifts still end the gestures that were going on.
+    uint64_t apply(bool paused = false);
 
     ContactTools& contacts() { return contacts_; }
     void setRecorder(InputRecorder* recorder) { recorder_ = recorder; }
     /// Contacts go through the palettes first (gestures on them, owners for the rest).
     void setInterface(ui::Interface* ui) { ui_ = ui; }
     nlohmann::json statsJson() const;
+    /// The contacts down now: [{"id", "source" (the key's top byte), "x", "y"}] in canvas px.
+    nlohmann::json contactsJson() const;
 
   private:
     ContactTools contacts_;
@@ -45,7 +49,8 @@ class TouchInput {
     std::vector<input::CanvasTouch> events_;
     InputRecorder* recorder_ = nullptr;
     ui::Interface* ui_ = nullptr;
-    uint64_t applied_ = 0, windowEvents_ = 0;
+    uint64_t applied_ = 0, windowEvents_ = 0, ignored_ = 0;
+    std::map<uint32_t, glm::vec2> down_; ///< by key: where each contact down is now
 };
 
 /// The earlier of two stamps, 0 meaning none.

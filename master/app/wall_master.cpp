@@ -9,6 +9,7 @@
 #include "app/master_config.h"
 #include "app/master_view.h"
 #include "app/touch_input.h"
+#include "app/wall_operator.h"
 #include "broadcast/broadcaster.h"
 #include "canvas/document.h"
 #include "core/error.h"
@@ -199,22 +200,26 @@ void startOverlay(const ui::Interface& interface, WallBroadcaster& broadcaster) 
 
 /// Lets the tiles join first (each is in the barrier once it has drawn the snapshot).
 void waitForTiles(WallBroadcaster& broadcaster, const Canvas& canvas, const WallConfig& wall,
-                  double seconds) {
+                  double seconds, WallOperator& operatorPage) {
     if (seconds <= 0)
         return;
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(seconds));
-    while (Clock::now() < until && broadcaster.readyNodes() < wall.tiles.size())
+    while (Clock::now() < until && broadcaster.readyNodes() < wall.tiles.size()) {
         broadcaster.serve(canvas, std::min(until, Clock::now() + std::chrono::milliseconds(50)));
+        operatorPage.serve(); // the page shows the tiles joining
+    }
     spdlog::info("{} of {} tile(s) ready", broadcaster.readyNodes(), wall.tiles.size());
 }
 
-/// The frame loop's parts, each frame: inputs, the palettes' overlay, step, journal, publish.
+/// The frame loop's parts, each frame: inputs, the palettes' overlay, step, journal, publish;
+/// between frames the status page's requests.
 struct WallFrames {
     WallInputs in;
     ui::Interface& interface;
     WallBroadcaster& broadcaster;
     Journal* journal;
+    WallOperator& operatorPage;
     Overlay overlay;
     std::vector<uint8_t> overlayBytes, shownOverlay;
 
@@ -229,21 +234,29 @@ struct WallFrames {
         }
     }
 
-    /// One frame; false when the master's window was closed.
-    bool frame(uint64_t f) {
+    enum class Tick { Stepped, Paused, Closed };
+    /// One frame: Closed when the master's window was closed, Paused (nothing stepped, touches
+    /// ignored) while the status page has paused the canvas.
+    Tick frame(uint64_t f) {
         uint64_t inputMicros = 0;
         if (in.view) {
             in.view->pollEvents();
             if (in.view->closed())
-                return false;
+                return Tick::Closed;
             inputMicros = in.view->takeInputMicros();
         }
+        if (operatorPage.paused()) {
+            in.touch.apply(true);
+            return Tick::Paused;
+        }
+        const auto t0 = Clock::now();
         if (in.start.runner)
             in.start.runner->applyFrame(f);
         inputMicros = oldest(inputMicros, in.touch.apply());
         publishOverlay();
         Canvas& canvas = *in.start.canvas;
         const ChangeSet& changes = canvas.step();
+        operatorPage.stepped(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         broadcaster.logState(canvas);
         if (journal)
             journal->stepped(
@@ -251,7 +264,7 @@ struct WallFrames {
         broadcaster.frame(canvas, changes, inputMicros);
         if (in.view)
             in.view->show(changes, broadcaster.liveNodes());
-        return true;
+        return Tick::Stepped;
     }
 
     /// Runs `frames` frames (0: until stopped) at the wall's rate; returns how many ran.
@@ -262,15 +275,18 @@ struct WallFrames {
             frames ? std::max<uint64_t>(1, frames / 10) : uint64_t(wall.rate * 10);
         auto next = Clock::now();
         uint64_t f = 0;
-        for (; (frames == 0 || f < frames) && !gStop; ++f) {
-            if (!frame(f))
+        while ((frames == 0 || f < frames) && !gStop) {
+            const Tick tick = frame(f);
+            if (tick == Tick::Closed)
                 break;
+            f += tick == Tick::Stepped;
+            operatorPage.serve();
             next += period;
             if (next < Clock::now())
                 next = Clock::now(); // behind: no catch-up burst
             broadcaster.serve(*in.start.canvas, next);
-            if ((f + 1) % progressEvery == 0)
-                spdlog::info("frame {} of {}: {} node(s) live", f + 1,
+            if (tick == Tick::Stepped && f % progressEvery == 0)
+                spdlog::info("frame {} of {}: {} node(s) live", f,
                              frames ? std::to_string(frames) : std::string("an open run"),
                              broadcaster.liveNodes());
         }
@@ -309,7 +325,8 @@ void finishWall(const WallMasterOptions& o, WallBroadcaster& broadcaster, const 
         double(stats["wireBytes"].get<uint64_t>()) / 1e3);
 }
 
-int runWall(const MasterConfig& config, const WallMasterOptions& o) {
+int runWall(const MasterConfig& config, const WallMasterOptions& o,
+            const std::shared_ptr<op::LogRing>& log) {
     const WallConfig& wall = config.wall;
     if (!wall.hasWall())
         throw InputError(o.config, "has no wall section");
@@ -340,12 +357,13 @@ int runWall(const MasterConfig& config, const WallMasterOptions& o) {
         broadcaster.setInputHandler([&touch](const InputMessage& m) { touch.fromWindow(m); });
     const WallInputs inputs{start, view.get(), touch};
     const std::unique_ptr<Journal> journal = openJournal(o, wall, inputs, interface);
+    WallOperator operatorPage({wall, desktop, canvas, broadcaster, touch, journal.get()}, log);
     const uint64_t frames = o.frames ? o.frames : (start.session ? start.session->length : 0);
-    waitForTiles(broadcaster, canvas, wall, o.startDelaySeconds);
+    waitForTiles(broadcaster, canvas, wall, o.startDelaySeconds, operatorPage);
     spdlog::info("wall master: {} tile(s), {} Hz, {}", wall.tiles.size(), wall.rate,
                  frames ? std::to_string(frames) + " frames" : std::string("until stopped"));
     touch.start();
-    WallFrames loop{inputs, interface, broadcaster, journal.get(), {}, {}, {}};
+    WallFrames loop{inputs, interface, broadcaster, journal.get(), operatorPage, {}, {}, {}};
     const uint64_t ran = loop.run(frames, wall);
     finishWall(o, broadcaster, canvas, touch, ran);
     return 0;
@@ -357,7 +375,7 @@ int runWallMaster(const MasterConfig& config, const WallMasterOptions& o) {
     std::signal(SIGTERM, onSignal);
     std::signal(SIGINT, onSignal);
     try {
-        return runWall(config, o);
+        return runWall(config, o, op::attachLogRing(200));
     } catch (const InputError& e) {
         spdlog::error("{}", e.what());
         return 1;

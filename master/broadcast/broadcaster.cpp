@@ -149,6 +149,9 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
     case MessageType::Input:
         handled = handleInput(in, known, error);
         break;
+    case MessageType::Thumbnail:
+        handled = handleThumbnail(in, known, error);
+        break;
     default:
         error = std::string("a ") + toString(m.type) + " message is not for the master";
     }
@@ -289,6 +292,66 @@ bool WallBroadcaster::handleInput(const MasterTransport::Incoming& in, bool know
     return true;
 }
 
+bool WallBroadcaster::handleThumbnail(const MasterTransport::Incoming& in, bool known,
+                                      std::string& error) {
+    ThumbnailMessage t;
+    if (!decode(in.bytes, t, error))
+        return false;
+    if (!known)
+        return false; // only from a node that said hello
+    if (onThumbnail_)
+        onThumbnail_(t);
+    return true;
+}
+
+size_t WallBroadcaster::sendOperator(int tile, const OperatorMessage& request) {
+    const std::vector<uint8_t> bytes = encode(request);
+    size_t sent = 0;
+    for (auto& [id, node] : nodes_)
+        if (node.live && !node.holds.empty() && (tile == kAllTiles || int(node.tile) == tile)) {
+            transport_.send(id, bytes);
+            node.bytesSent += bytes.size(), wireBytes_ += bytes.size();
+            ++sent;
+        }
+    return sent;
+}
+
+nlohmann::json WallBroadcaster::tileStatus() const {
+    nlohmann::json tiles = nlohmann::json::array();
+    const auto now = Clock::now();
+    for (const TileConfig& t : config_.tiles) {
+        const Node* newest = nullptr; // a restarted node is a new connection
+        for (const auto& [id, node] : nodes_)
+            if (int(node.tile) == t.id && !node.holds.empty() &&
+                (!newest || node.lastSeen > newest->lastSeen))
+                newest = &node;
+        nlohmann::json j = {{"id", t.id}, {"rect", {t.x, t.y, t.width, t.height}}};
+        if (!newest) {
+            j["state"] = "not joined";
+            tiles.push_back(j);
+            continue;
+        }
+        const Node& n = *newest;
+        j["state"] = !n.live       ? "dropped"
+                     : !n.hasReady ? "not joined"
+                     : n.degraded  ? "degraded"
+                                   : "live";
+        j["lastSeenMs"] = std::chrono::duration<double, std::milli>(now - n.lastSeen).count();
+        j["bytesSent"] = n.bytesSent;
+        j["degradedCount"] = n.degradedCount;
+        j["barrierWaitMs"] = n.readyDelayMs < 0 ? nlohmann::json() : nlohmann::json(n.readyDelayMs);
+        j["snapshotsSent"] = n.snapshots;
+        j["stats"] = n.stats;
+        tiles.push_back(j);
+    }
+    return tiles;
+}
+
+void WallBroadcaster::degrade(Node& node) {
+    node.degraded = true;
+    ++node.degradedCount;
+}
+
 void WallBroadcaster::serve(const Canvas& canvas, Clock::time_point deadline) {
     MasterTransport::Incoming in;
     while (transport_.receive(in, deadline))
@@ -362,7 +425,7 @@ void WallBroadcaster::waitAtBarrier(const Canvas& canvas, uint64_t f) {
         ++timeouts_;
         for (auto& [id, node] : nodes_)
             if (node.inFrame && node.live && node.hasReady && !node.degraded && node.ready < f) {
-                node.degraded = true;
+                degrade(node);
                 spdlog::warn(
                     "tile {} missed the barrier of frame {} ({} ms): degraded, the others go on",
                     node.tile, f, config_.barrierTimeoutMs);
@@ -383,16 +446,22 @@ void WallBroadcaster::degradeLaggards(Clock::time_point published, uint64_t f) {
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(1.0 / config_.rate));
     bool anyInTime = false;
-    for (const auto& [id, node] : nodes_)
+    for (auto& [id, node] : nodes_) {
+        if (node.inFrame && node.ready >= f) { // its READY's delay, for the status page
+            const double ms =
+                std::chrono::duration<double, std::milli>(node.readyAt - published).count();
+            node.readyDelayMs = node.readyDelayMs < 0 ? ms : 0.9 * node.readyDelayMs + 0.1 * ms;
+        }
         anyInTime =
             anyInTime || (node.inFrame && node.ready >= f && node.readyAt - published <= period);
+    }
     for (auto& [id, node] : nodes_) {
         if (!node.inFrame || node.degraded || !node.live || !node.hasReady)
             continue;
         const bool late = node.ready >= f && node.readyAt - published > period;
         node.lateFrames = late && anyInTime ? node.lateFrames + 1 : 0;
         if (node.lateFrames >= kLateFrames) {
-            node.degraded = true, node.lateFrames = 0;
+            degrade(node), node.lateFrames = 0;
             spdlog::warn("tile {} missed the wall's rate for {} frames (frame {}): degraded, the "
                          "others go on",
                          node.tile, kLateFrames, f);

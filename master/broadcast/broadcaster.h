@@ -8,6 +8,7 @@
 #include "broadcast/wire_view.h"
 #include "canvas/canvas.h"
 #include "protocol/message.h"
+#include "protocol/operator_messages.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
 
@@ -57,6 +58,17 @@ class WallBroadcaster {
     using InputHandler = std::function<void(const InputMessage&)>;
     void setInputHandler(InputHandler handler) { onInput_ = std::move(handler); }
 
+    /// The status page's request to tile `tile`'s node (kAllTiles: every node); returns how
+    /// many live nodes it went to.
+    static constexpr int kAllTiles = -1;
+    size_t sendOperator(int tile, const OperatorMessage& request);
+    /// Thumbnails from the tiles, handed on as they arrive.
+    using ThumbnailHandler = std::function<void(const ThumbnailMessage&)>;
+    void setThumbnailHandler(ThumbnailHandler handler) { onThumbnail_ = std::move(handler); }
+    /// Each tile of the config as the status page shows it: its state ("live", "degraded",
+    /// "dropped", "not joined"), its node's last stats, what it was sent and its READY delay.
+    nlohmann::json tileStatus() const;
+
     size_t liveNodes() const;
     /// Live nodes that have drawn a frame (they are in the barrier).
     size_t readyNodes() const;
@@ -75,6 +87,8 @@ class WallBroadcaster {
         bool live = true;
         bool inFrame = false; ///< takes part in the frame being published
         uint64_t snapshots = 0;
+        uint64_t degradedCount = 0; ///< times it was degraded
+        double readyDelayMs = -1;   ///< publish to its READY, a running mean (-1: none yet)
         uint64_t bytesSent = 0;     ///< every part, swap and snapshot it was sent
         std::vector<uint8_t> holds; ///< by region (the global part last): what it receives
         nlohmann::json stats;
@@ -103,6 +117,8 @@ class WallBroadcaster {
     bool handleStats(const MasterTransport::Incoming& in, Node& node, bool known,
                      std::string& error);
     bool handleInput(const MasterTransport::Incoming& in, bool known, std::string& error);
+    bool handleThumbnail(const MasterTransport::Incoming& in, bool known, std::string& error);
+    void degrade(Node& node);
     /// A node's [frame, microseconds] pairs into presentLatency_ (the worst tile per frame).
     void addPresentLatency(const nlohmann::json& pairs);
     bool barrierMet(uint64_t frame) const;
@@ -121,6 +137,7 @@ class WallBroadcaster {
     uint32_t session_ = 0;
     std::ofstream hashLog_;
     InputHandler onInput_;
+    ThumbnailHandler onThumbnail_;
     /// Input to present per frame: the slowest tile's time from the input's read to its
     /// present (nodes report [frame, microseconds] pairs with their stats); the last 100000
     /// frames with input.

@@ -168,6 +168,10 @@ void Journal::stepped(const Canvas& canvas) {
         checkpoint(canvas);
 }
 
+double Journal::secondsSinceCheckpoint() const {
+    return std::chrono::duration<double>(Clock::now() - lastCheckpoint_).count();
+}
+
 void Journal::checkpoint(const Canvas& canvas) {
     const auto t0 = Clock::now();
     undoMoves_ = canvas.history() ? canvas.history()->moves() : 0;
@@ -210,20 +214,22 @@ void Journal::checkpoint(const Canvas& canvas) {
         if (!out)
             throw InputError(dir / "interface.json", "cannot write the journal checkpoint");
     }
+    // The inputs so far are on disk before a new file starts (it may be the same file: a
+    // second checkpoint at one frame, as the status page's clear makes).
+    if (events_) {
+        std::fflush(events_);
+        fdatasync(fileno(events_));
+        std::fclose(events_);
+        events_ = nullptr;
+    }
     // Inputs from here on go to a new file; the checkpoint counts once COMPLETE exists.
-    std::FILE* next = std::fopen(eventsFile(dir_, frame).c_str(), "w");
-    if (!next)
+    events_ = std::fopen(eventsFile(dir_, frame).c_str(), "w");
+    if (!events_)
         throw InputError(eventsFile(dir_, frame), "cannot write the journal");
     // On disk before it counts: a power cut must not leave a COMPLETE checkpoint half written.
     syncFolder(dir);
     std::ofstream(dir / "COMPLETE") << frame << "\n";
     syncFolder(dir);
-    if (events_) {
-        std::fflush(events_);
-        fdatasync(fileno(events_));
-        std::fclose(events_);
-    }
-    events_ = next;
     lastCheckpoint_ = lastSync_ = Clock::now();
     // Keep the two newest checkpoints and the inputs after the older of them; with the
     // history, also the first checkpoint and every input since.

@@ -61,10 +61,14 @@ class Journal final : public InputRecorder {
 
     /// After every step: the step marker, a flush, a sync once a second, a checkpoint when due.
     void stepped(const Canvas& canvas);
+    /// A checkpoint now (the status page's "checkpoint now", and after a clear).
+    void checkpoint(const Canvas& canvas);
+    /// For the status page: the folder and how long ago the last checkpoint was written.
+    const std::filesystem::path& dir() const { return dir_; }
+    double secondsSinceCheckpoint() const;
 
   private:
     void write(nlohmann::json& event);
-    void checkpoint(const Canvas& canvas);
 
     std::filesystem::path dir_;
     double checkpointSeconds_;

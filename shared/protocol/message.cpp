@@ -33,6 +33,10 @@ const char* toString(MessageType type) {
         return "pattern";
     case MessageType::Input:
         return "input";
+    case MessageType::Operator:
+        return "operator";
+    case MessageType::Thumbnail:
+        return "thumbnail";
     }
     return "unknown";
 }
@@ -68,7 +72,7 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
         return error = "protocol version " + std::to_string(version) + ", this build speaks " +
                        std::to_string(kWireVersion),
                false;
-    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::Input))
+    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::Thumbnail))
         return error = "unknown message type " + std::to_string(type), false;
     const auto payload = bytes.subspan(kWireHeaderSize);
     if (payload.size() > kWireMaxPayload)

@@ -27,6 +27,8 @@ enum class MessageType : uint16_t {
     Bye = 9,      ///< the master is stopping: nodes write what they were asked to and exit
     Pattern = 10, ///< npr-calibrate capture: show a structured-light pattern (READY answers)
     Input = 11,   ///< a node's window: the pointer, in canvas pixels, for the master's tools
+    Operator = 12,  ///< the status page's request to a tile (protocol/operator_messages.h)
+    Thumbnail = 13, ///< a tile's last presented frame, small, for the status page
 };
 const char* toString(MessageType type);
 

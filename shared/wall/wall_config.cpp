@@ -295,11 +295,49 @@ struct WallParser {
             errors.push_back("wall.regions.smallestMargin must not exceed wall.regions.margin");
     }
 
+    void listen(const json& o) {
+        if (!o.contains("listen"))
+            return;
+        const std::string text = o["listen"].is_string() ? o["listen"].get<std::string>() : "?";
+        OperatorConfig& op = c.operatorPage;
+        if (text.empty()) {
+            op.enabled = false;
+            return;
+        }
+        const size_t colon = text.rfind(':');
+        int port = -1;
+        if (colon != std::string::npos && colon > 0 && colon + 1 < text.size() &&
+            text.find_first_not_of("0123456789", colon + 1) == std::string::npos &&
+            text.size() - colon <= 6)
+            port = std::stoi(text.substr(colon + 1));
+        if (port < 0 || port > 65535)
+            return errors.push_back(
+                "wall.operator.listen must be \"host:port\" (\"127.0.0.1:8470\"; "
+                "\"\" turns the status page off), not \"" +
+                text + "\"");
+        op.host = text.substr(0, colon);
+        if (op.host.size() > 2 && op.host.front() == '[' && op.host.back() == ']')
+            op.host = op.host.substr(1, op.host.size() - 2);
+        op.port = port;
+    }
+
+    void operatorPage(const json& w) {
+        const json* o = section(w, "wall.", "operator");
+        if (!o)
+            return;
+        reportUnknownKeys(*o, "wall.operator.", {"listen", "tokenFile", "maxStreams", "webDir"},
+                          errors);
+        listen(*o);
+        path(*o, "wall.operator.", "tokenFile", c.operatorPage.tokenFile);
+        path(*o, "wall.operator.", "webDir", c.operatorPage.webDir);
+        integer(*o, "wall.operator.", "maxStreams", c.operatorPage.maxStreams, 1, 64);
+    }
+
     void wall(const json& w) {
         reportUnknownKeys(w, "wall.",
                           {"master", "rate", "barrierTimeoutMs", "heartbeatMs",
                            "heartbeatTimeoutMs", "swapSync", "security", "journal", "tiles",
-                           "calibration", "regions"},
+                           "calibration", "regions", "operator"},
                           errors);
         master(w);
         timing(w);
@@ -308,6 +346,7 @@ struct WallParser {
         journal(w);
         tiles(w);
         calibration(w);
+        operatorPage(w);
         if (!c.tiles.empty() && c.regionSmallestMargin <= c.regionMargin) {
             try {
                 (void)c.regionGrid();

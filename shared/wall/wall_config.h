@@ -43,6 +43,17 @@ struct CalibrationConfig {
     double touchRmsError = 0;  ///< of the fit that made it, canvas pixels
 };
 
+/// wall.operator: the status page and control from a browser (docs/OPERATOR.md).
+struct OperatorConfig {
+    bool enabled = true;            ///< "listen": "" turns it off
+    std::string host = "127.0.0.1"; ///< only this machine unless configured
+    int port = 8470;                ///< 0: any free port (logged)
+    std::filesystem::path
+        tokenFile;                ///< empty: $XDG_CONFIG_HOME (~/.config)/npr-wall/operator.token
+    int maxStreams = 16;          ///< simultaneous event streams (more get 503)
+    std::filesystem::path webDir; ///< empty: installed beside the programs, else the source's
+};
+
 /// How the tiles' swaps are aligned (render_node/swap_sync.h): the network barrier
 /// (READY/SWAP), a hardware swap group where the driver has one, or the group when available.
 enum class SwapSyncMode { Auto, Software, Hardware };
@@ -69,6 +80,7 @@ struct WallConfig {
     double regionSmallestMargin = RegionGrid::kDefaultSmallestMargin;
     std::vector<TileConfig> tiles;
     CalibrationConfig calibration;
+    OperatorConfig operatorPage;
 
     bool hasWall() const { return !tiles.empty(); }
     /// The regions of this wall's tiles.
