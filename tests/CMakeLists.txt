@@ -41,6 +41,12 @@ npr_test_binary(npr_master_tests LABEL unit LIBS npr_master npr_node
   SOURCES master/canvas/undo_test.cpp master/interface/interface_test.cpp master/session/session_test.cpp
           master/broadcast/replication_test.cpp master/journal/journal_test.cpp master/app/master_config_test.cpp)
 
+# The status page's server, token, bodies, board and metrics (tests named operator.*).
+add_executable(npr_operator_tests master/operator/operator_test.cpp)
+target_compile_definitions(npr_operator_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(npr_operator_tests PRIVATE npr_operator PkgConfig::HTTPLIB GTest::gtest_main npr_warnings)
+gtest_discover_tests(npr_operator_tests TEST_PREFIX operator. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 npr_test_binary(npr_node_tests LABEL unit LIBS npr_node npr_canvas SOURCES render_node/tile_calibration_test.cpp render_node/node_parts_test.cpp)
 
 # npr-wall's supervision links npr_supervisor alone (test_util.h needs the canvas's header only).
@@ -91,7 +97,7 @@ gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
 foreach(target primitive_table parameter_buffer session document message delta snapshot topic journal wall_config mpcdi_xml pfm mpcdi
-               hid_descriptor hid_recording tuio overlay)
+               hid_descriptor hid_recording tuio overlay operator_messages operator_body)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_master npr_calibration npr_input npr_warnings)
   if(NPR_FUZZ)
@@ -192,6 +198,17 @@ target_link_libraries(npr_wall_tests PRIVATE npr_shared npr_calibration npr_mast
                       OpenMP::OpenMP_CXX)
 add_dependencies(npr_wall_tests npr-master npr-render-node npr-wall npr-calibrate npr_test_camera)
 gtest_discover_tests(npr_wall_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 900)
+
+# The status page on a real wall master (tests named operator.*; the browser's side below).
+add_executable(npr_operator_wall_tests wall/operator_wall_test.cpp wall/wall_harness.cpp)
+target_include_directories(npr_operator_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(npr_operator_wall_tests PRIVATE
+  NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/wall"
+  NPR_MASTER_BIN="$<TARGET_FILE:npr-master>" NPR_NODE_BIN="$<TARGET_FILE:npr-render-node>" NPR_WALL_BIN="$<TARGET_FILE:npr-wall>")
+target_link_libraries(npr_operator_wall_tests PRIVATE npr_shared nlohmann_json::nlohmann_json PkgConfig::HTTPLIB GTest::gtest_main npr_warnings)
+add_dependencies(npr_operator_wall_tests npr-master npr-render-node npr-wall)
+gtest_discover_tests(npr_operator_wall_tests TEST_PREFIX operator. DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 600)
 
 # A wall config is validated whole: every problem at once, the file named.
 add_test(NAME cli.bad_wall_config COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_wall.json --check)
@@ -296,3 +313,8 @@ add_test(NAME house.gl_check_catches_planted_call
                  -P ${PROJECT_SOURCE_DIR}/tests/house/planted_gl_call.cmake)
 set_tests_properties(house.gl_only_in_shared_render house.format house.functions house.files house.selftest
                      house.gl_check_catches_planted_call PROPERTIES LABELS unit)
+
+# A wall master without wall.operator.tokenFile writes the status page's token into
+# $XDG_CONFIG_HOME/npr-wall: for the tests that run one on a config of configs/, the build tree.
+get_property(npr_plain_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${npr_plain_tests} APPEND PROPERTY ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config-home")

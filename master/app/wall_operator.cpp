@@ -180,6 +180,7 @@ Reply WallOperator::save(const char* why, bool history, json& saved) {
     saveDocument(p_.canvas, dir / "document");
     if (history) { // the journal so far: checkpoints and inputs, for a time-lapse of it all
         std::error_code ec;
+        fs::create_directories(dir / "history");
         for (const auto& entry : fs::directory_iterator(p_.journal->dir(), ec)) {
             const std::string name = entry.path().filename().string();
             if (name.rfind("checkpoint-", 0) == 0 || name.rfind("events-", 0) == 0 ||

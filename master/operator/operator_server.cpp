@@ -265,11 +265,16 @@ void OperatorServer::control(Action action, const httplib::Request& req, httplib
     r.action = action;
     r.client = req.remote_addr;
     std::string error;
+    const auto refuse = [&](int status) {
+        spdlog::warn("status page: refused {} {} from {}: {}", req.method, req.path,
+                     req.remote_addr, error);
+        jsonReply(res, status, {{"error", error}});
+    };
     if (req.matches.size() > 1 &&
         !parseTile(req.matches[1].str(), action == Action::Pattern, r.tile, error))
-        return jsonReply(res, 404, {{"error", error}});
+        return refuse(404);
     if (!parseBody(req.body, r, error))
-        return jsonReply(res, 400, {{"error", error}});
+        return refuse(400);
     const Reply reply = board_.call(std::move(r), kCallTimeout);
     jsonReply(res, reply.status, reply.body);
 }

@@ -31,6 +31,8 @@ std::filesystem::path copyConfig(const std::filesystem::path& from,
     const auto ports = test::freePorts();
     c["wall"]["master"]["publishPort"] = ports.first;
     c["wall"]["master"]["controlPort"] = ports.second;
+    c["wall"]["operator"] = {{"listen", "127.0.0.1:0"},
+                             {"tokenFile", (dir / "operator.token").string()}};
     c["wall"].merge_patch(wallPatch);
     c["sourceImage"] = (from.parent_path() / c["sourceImage"].get<std::string>()).string();
     c["documentDir"] = (dir / "document").string();

@@ -168,7 +168,10 @@ std::filesystem::path writeWallConfig(const std::filesystem::path& dir,
          {{{"id", 0}, {"rect", {0, 0, 336, 252}}},
           {{"id", 1}, {"rect", {304, 0, 336, 252}}},
           {{"id", 2}, {"rect", {0, 228, 336, 252}}},
-          {{"id", 3}, {"rect", {304, 228, 336, 252}}}}}};
+          {{"id", 3}, {"rect", {304, 228, 336, 252}}}}},
+        // The status page on any free port, its token beside the config (not in ~/.config).
+        {"operator",
+         {{"listen", "127.0.0.1:0"}, {"tokenFile", (dir / "operator.token").string()}}}};
     wall.merge_patch(extra);
     const nlohmann::json config = {
         {"format", "npr-config"},
