@@ -210,6 +210,11 @@ add_dependencies(npr_operator_wall_tests npr-master npr-render-node npr-wall)
 gtest_discover_tests(npr_operator_wall_tests TEST_PREFIX operator. DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS wall ENVIRONMENT "${NPR_GL_ENV}" RUN_SERIAL TRUE TIMEOUT 600)
 
+# The Debian package of this build: made by CPack, checked, installed with apt-get, run from
+# the installed files, purged (as root; only the package checks otherwise).
+add_test(NAME operator.package_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(operator.package_install PROPERTIES LABELS wall RUN_SERIAL TRUE TIMEOUT 900 ENVIRONMENT "${NPR_GL_ENV}")
+
 # A wall config is validated whole: every problem at once, the file named.
 add_test(NAME cli.bad_wall_config COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_wall.json --check)
 set_tests_properties(cli.bad_wall_config PROPERTIES LABELS cli

@@ -33,7 +33,11 @@ const STOP_TIMEOUT_MS = 60_000;
 // ---- Output -----------------------------------------------------------------------------------
 const started = performance.now();
 const stamp = () => `[${((performance.now() - started) / 1000).toFixed(1).padStart(6)} s]`;
-const step = (text) => console.log(`${stamp()} ${text}`);
+let aborting = false; // abort() runs: the steps stop, cleanup() undoes what was started
+const step = (text) => {
+  if (aborting) throw new Failure('aborted');
+  console.log(`${stamp()} ${text}`);
+};
 const ok = (text) => console.log(`${stamp()}   ok: ${text}`);
 
 class Failure extends Error {}
@@ -121,13 +125,19 @@ function cleanup() {
   return cleaning;
 }
 
-// Last resort (synchronous): nothing of this run's wall survives the test.
+// Last resort (synchronous): nothing of this run survives the test.
 process.on('exit', () => {
+  const proc = browser && browser.process();
+  if (proc && proc.exitCode === null && proc.signalCode === null) {
+    try { process.kill(-proc.pid, 'SIGKILL'); } catch (_) { try { proc.kill('SIGKILL'); } catch (_) { /* */ } }
+  }
   if (wall && !wall.gone && groupAlive(wall.pid)) killGroup(wall.pid, 'SIGKILL');
   if (helper && groupAlive(helper.pid)) killGroup(helper.pid, 'SIGKILL');
 });
 
 async function abort(why) {
+  if (aborting) return; // the first reason is the one reported
+  aborting = true;
   console.error(`\nFAIL: ${why}`);
   if (wall) console.error(`---- last lines of ${WALL_LOG} ----\n${tail(WALL_LOG)}\n----`);
   await cleanup();
@@ -156,6 +166,7 @@ async function waitFor(what, fn, timeoutMs, intervalMs = 250, describe = null) {
   const until = performance.now() + timeoutMs;
   let last;
   for (;;) {
+    if (aborting) throw new Failure('aborted');
     if (wall && wall.exit) fail(`npr-wall exited (${fmtExit(wall.exit)}) while waiting for ${what}`);
     try {
       last = await fn();
@@ -359,6 +370,12 @@ async function main() {
     handleSIGINT: false, handleSIGTERM: false, handleSIGHUP: false, // cleanup() closes it
     protocolTimeout: 60_000,
   });
+  if (aborting) { // cleanup() ran while the browser started: it did not see it
+    const b = browser;
+    browser = null;
+    if (b) await Promise.race([b.close().catch(() => {}), sleep(5000)]);
+    fail('aborted');
+  }
   ok(`${await browser.version()}`);
   const page = await browser.newPage();
   const pageErrors = [];
@@ -551,5 +568,6 @@ try {
   await cleanup();
   process.exit(0);
 } catch (e) {
-  await abort(e instanceof Failure ? e.message : (e && e.stack) || String(e));
+  if (aborting) await cleanup(); // abort() is under way and exits
+  else await abort(e instanceof Failure ? e.message : (e && e.stack) || String(e));
 }

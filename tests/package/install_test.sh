@@ -173,6 +173,11 @@ done
 check "it wrote out/wall.png and out/master-stats.json"
 [ -s "$tmp/out/wall.png" ] || { cat "$tmp/wall.log"; fail "no $tmp/out/wall.png"; }
 [ -s "$tmp/out/master-stats.json" ] || { cat "$tmp/wall.log"; fail "no $tmp/out/master-stats.json"; }
+check "the master served its status page from the installed files, its token in /var/lib/npr-wall"
+grep -q "status page: open http://127.0.0.1:8470/#token=" "$tmp/wall.log" || { cat "$tmp/wall.log"; fail "no status page in the log"; }
+grep -q "status page's files are not in" "$tmp/wall.log" && fail "the installed page was not found"
+[ -s /var/lib/npr-wall/operator.token ] || fail "no /var/lib/npr-wall/operator.token"
+[ "$(stat -c %a /var/lib/npr-wall/operator.token)" = 600 ] || fail "the token is readable by others"
 check "the master kept its journal in /var/lib/npr-wall/journal"
 [ -d /var/lib/npr-wall/journal ] || fail "no /var/lib/npr-wall/journal"
 

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "frame_output.h"
 #include "test_hooks.h"
+#include "tile_operator.h"
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,29 @@ TEST(FrameOutput, LogsEveryFrameAndRefusesToWriteALastFrameItNeverHad) {
     EXPECT_EQ(lines[4], "15 dd 0");
     EXPECT_EQ(lines[5], "16 dd 0");
     std::filesystem::remove_all(dir);
+}
+
+TEST(TileOperator, AThumbnailFitsItsSideAndKeepsThePicture) {
+    Image frame;
+    frame.width = 400, frame.height = 200, frame.channels = 4;
+    frame.pixels.assign(size_t(400) * 200 * 4, 0.0f);
+    for (int y = 0; y < 200; ++y)
+        for (int x = 200; x < 400; ++x)
+            frame.row(y)[x * 4 + 0] = 1.0f; // the right half red
+    const ThumbnailMessage t = makeThumbnail(frame, 100);
+    ASSERT_EQ(t.width, 100);
+    ASSERT_EQ(t.height, 50);
+    ASSERT_EQ(t.rgb.size(), 100u * 50u * 3u);
+    const auto at = [&](int x, int y, int c) {
+        return t.rgb[(size_t(y) * 100 + size_t(x)) * 3 + size_t(c)];
+    };
+    EXPECT_EQ(at(10, 25, 0), 0);
+    EXPECT_EQ(at(90, 25, 0), 255);
+    EXPECT_EQ(at(90, 25, 1), 0);
+    const ThumbnailMessage small = makeThumbnail(frame, 4000); // never past the message's bound
+    EXPECT_EQ(small.width, 400);
+    const ThumbnailMessage tiny = makeThumbnail(frame, 1);
+    EXPECT_EQ(tiny.width, 8);
 }
 
 } // namespace

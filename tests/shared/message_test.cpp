@@ -1,5 +1,6 @@
 // Wire framing: round trips, and every way a message can be broken is refused with a reason.
 #include "protocol/message.h"
+#include "protocol/operator_messages.h"
 
 #include <gtest/gtest.h>
 
@@ -84,6 +85,43 @@ TEST(Message, BrokenMessagesAreRefusedWithAReason) {
     corrupt[kWireHeaderSize] ^= 0x40;
     expectRefused(corrupt, "checksum");
     expectRefused(encode(SwapMessage{5}), "expected a ready message, got swap");
+}
+
+TEST(OperatorMessages, RoundTripAndBounds) {
+    OperatorMessage m;
+    m.action = OperatorMessage::Action::Pattern;
+    m.pattern = "gray:64";
+    m.request = 9;
+    OperatorMessage back;
+    std::string error;
+    ASSERT_TRUE(decode(encode(m), back, error)) << error;
+    EXPECT_EQ(back.action, m.action);
+    EXPECT_EQ(back.pattern, "gray:64");
+    EXPECT_EQ(back.request, 9u);
+    m.pattern = "plaid"; // not a set-up pattern
+    EXPECT_FALSE(decode(encode(m), back, error));
+    EXPECT_NE(error.find("plaid"), std::string::npos) << error;
+    m.action = OperatorMessage::Action::Thumbnail;
+    m.maxSide = 4000;
+    EXPECT_FALSE(decode(encode(m), back, error));
+    auto bad = encode(OperatorMessage{});
+    bad[kWireHeaderSize] = 42; // an action this build does not know
+    bad = frameMessage(MessageType::Operator, std::span(bad).subspan(kWireHeaderSize));
+    EXPECT_FALSE(decode(bad, back, error));
+    EXPECT_NE(error.find("42"), std::string::npos) << error;
+
+    ThumbnailMessage t;
+    t.node = 3, t.request = 9, t.frame = 120, t.width = 5, t.height = 2;
+    t.rgb.assign(30, 200);
+    ThumbnailMessage tb;
+    ASSERT_TRUE(decode(encode(t), tb, error)) << error;
+    EXPECT_EQ(tb.rgb, t.rgb);
+    EXPECT_EQ(tb.frame, 120u);
+    t.rgb.pop_back(); // fewer bytes than its size says
+    EXPECT_FALSE(decode(encode(t), tb, error));
+    EXPECT_NE(error.find("29 bytes"), std::string::npos) << error;
+    t.width = 600, t.rgb.assign(size_t(600) * 2 * 3, 0); // over the side limit
+    EXPECT_FALSE(decode(encode(t), tb, error));
 }
 
 } // namespace

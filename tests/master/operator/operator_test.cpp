@@ -6,6 +6,7 @@
 #include "operator/operator_board.h"
 #include "operator/operator_server.h"
 #include "operator/operator_token.h"
+#include "wall/wall_config.h"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -72,6 +73,28 @@ TEST(Token, BadFilesAreRefusedByName) {
     EXPECT_FALSE(tokenMatches("0123456789abcde", "0123456789abcdef"));
     EXPECT_FALSE(tokenMatches("", ""));
     fs::remove_all(dir);
+}
+
+TEST(Config, TheStatusPageListensOnThisMachineOnlyUnlessConfigured) {
+    nlohmann::json doc = {{"canvas", {{"width", 800}, {"height", 600}}},
+                          {"wall", {{"tiles", {{{"id", 0}, {"rect", {0, 0, 800, 600}}}}}}}};
+    std::vector<std::string> problems;
+    const WallConfig plain = parseWallConfig(doc, "wall.json", problems);
+    ASSERT_TRUE(problems.empty()) << problems.front();
+    EXPECT_TRUE(plain.operatorPage.enabled);
+    EXPECT_EQ(plain.operatorPage.host, "127.0.0.1");
+    EXPECT_EQ(plain.operatorPage.port, 8470);
+    doc["wall"]["operator"] = {{"listen", "0.0.0.0:9000"}, {"tokenFile", "/var/lib/t"}};
+    const WallConfig open = parseWallConfig(doc, "wall.json", problems);
+    EXPECT_EQ(open.operatorPage.host, "0.0.0.0");
+    EXPECT_EQ(open.operatorPage.port, 9000);
+    EXPECT_EQ(open.operatorPage.tokenFile, "/var/lib/t");
+    doc["wall"]["operator"] = {{"listen", ""}};
+    EXPECT_FALSE(parseWallConfig(doc, "wall.json", problems).operatorPage.enabled);
+    ASSERT_TRUE(problems.empty());
+    doc["wall"]["operator"] = {{"listen", "localhost"}, {"maxStreams", 0}, {"colour", "red"}};
+    parseWallConfig(doc, "wall.json", problems);
+    ASSERT_EQ(problems.size(), 3u) << "every problem at once";
 }
 
 TEST(Body, EachActionTakesWhatItNeeds) {
