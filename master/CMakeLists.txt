@@ -90,6 +90,7 @@ add_library(npr_master STATIC
   broadcast/region_router.cpp
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
+  broadcast/broadcaster_status.cpp
   journal/journal.cpp
 )
 target_include_directories(npr_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

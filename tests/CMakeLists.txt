@@ -215,6 +215,12 @@ gtest_discover_tests(npr_operator_wall_tests TEST_PREFIX operator. DISCOVERY_TIM
 add_test(NAME operator.package_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/install_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(operator.package_install PROPERTIES LABELS wall RUN_SERIAL TRUE TIMEOUT 900 ENVIRONMENT "${NPR_GL_ENV}")
 
+# The status page in headless chromium (puppeteer-core) against a real npr-wall of four nodes.
+add_test(NAME operator.browser
+         COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/operator/browser_test.mjs --build ${CMAKE_BINARY_DIR}
+                 --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/operator-browser)
+set_tests_properties(operator.browser PROPERTIES LABELS wall RUN_SERIAL TRUE TIMEOUT 600 ENVIRONMENT "${NPR_GL_ENV}")
+
 # A wall config is validated whole: every problem at once, the file named.
 add_test(NAME cli.bad_wall_config COMMAND npr-master --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_wall.json --check)
 set_tests_properties(cli.bad_wall_config PROPERTIES LABELS cli

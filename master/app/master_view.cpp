@@ -29,6 +29,13 @@ MasterView::MasterView(const DesktopConfig& config, Canvas& canvas, const SceneF
 }
 
 void MasterView::mouse(uint32_t contact, WindowPointer::State state, glm::vec2 p) {
+    const bool up = state == WindowPointer::State::Up;
+    if (frozen_ && !(up && down_.count(contact)))
+        return;
+    if (up)
+        down_.erase(contact);
+    else
+        down_.insert(contact);
     if (!inputMicros_)
         inputMicros_ = input::monotonicMicros();
     switch (state) {

@@ -10,6 +10,7 @@
 #include "tools/contact_tools.h"
 
 #include <memory>
+#include <set>
 
 namespace npr {
 
@@ -36,6 +37,9 @@ class MasterView {
     void setOverlay(const Overlay& overlay);
     bool closed() const { return window_.shouldClose(); }
     void pollEvents() { window_.pollEvents(); }
+    /// While the status page pauses the canvas: new presses and moves are ignored, lifts
+    /// still end the gestures that were going on.
+    void setFrozen(bool frozen) { frozen_ = frozen; }
     /// The frame's changes mirrored and drawn; the title says how many tiles are live.
     void show(const ChangeSet& changes, size_t nodes);
 
@@ -51,6 +55,8 @@ class MasterView {
     InputRecorder* recorder_ = nullptr;
     ui::Interface* ui_ = nullptr;
     uint64_t inputMicros_ = 0;
+    bool frozen_ = false;
+    std::set<uint32_t> down_; ///< the mouse's contacts down
 };
 
 } // namespace npr

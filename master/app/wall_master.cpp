@@ -240,6 +240,7 @@ struct WallFrames {
     Tick frame(uint64_t f) {
         uint64_t inputMicros = 0;
         if (in.view) {
+            in.view->setFrozen(operatorPage.paused());
             in.view->pollEvents();
             if (in.view->closed())
                 return Tick::Closed;

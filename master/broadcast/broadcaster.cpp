@@ -292,61 +292,6 @@ bool WallBroadcaster::handleInput(const MasterTransport::Incoming& in, bool know
     return true;
 }
 
-bool WallBroadcaster::handleThumbnail(const MasterTransport::Incoming& in, bool known,
-                                      std::string& error) {
-    ThumbnailMessage t;
-    if (!decode(in.bytes, t, error))
-        return false;
-    if (!known)
-        return false; // only from a node that said hello
-    if (onThumbnail_)
-        onThumbnail_(t);
-    return true;
-}
-
-size_t WallBroadcaster::sendOperator(int tile, const OperatorMessage& request) {
-    const std::vector<uint8_t> bytes = encode(request);
-    size_t sent = 0;
-    for (auto& [id, node] : nodes_)
-        if (node.live && !node.holds.empty() && (tile == kAllTiles || int(node.tile) == tile)) {
-            transport_.send(id, bytes);
-            node.bytesSent += bytes.size(), wireBytes_ += bytes.size();
-            ++sent;
-        }
-    return sent;
-}
-
-nlohmann::json WallBroadcaster::tileStatus() const {
-    nlohmann::json tiles = nlohmann::json::array();
-    const auto now = Clock::now();
-    for (const TileConfig& t : config_.tiles) {
-        const Node* newest = nullptr; // a restarted node is a new connection
-        for (const auto& [id, node] : nodes_)
-            if (int(node.tile) == t.id && !node.holds.empty() &&
-                (!newest || node.lastSeen > newest->lastSeen))
-                newest = &node;
-        nlohmann::json j = {{"id", t.id}, {"rect", {t.x, t.y, t.width, t.height}}};
-        if (!newest) {
-            j["state"] = "not joined";
-            tiles.push_back(j);
-            continue;
-        }
-        const Node& n = *newest;
-        j["state"] = !n.live       ? "dropped"
-                     : !n.hasReady ? "not joined"
-                     : n.degraded  ? "degraded"
-                                   : "live";
-        j["lastSeenMs"] = std::chrono::duration<double, std::milli>(now - n.lastSeen).count();
-        j["bytesSent"] = n.bytesSent;
-        j["degradedCount"] = n.degradedCount;
-        j["barrierWaitMs"] = n.readyDelayMs < 0 ? nlohmann::json() : nlohmann::json(n.readyDelayMs);
-        j["snapshotsSent"] = n.snapshots;
-        j["stats"] = n.stats;
-        tiles.push_back(j);
-    }
-    return tiles;
-}
-
 void WallBroadcaster::degrade(Node& node) {
     node.degraded = true;
     ++node.degradedCount;

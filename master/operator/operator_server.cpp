@@ -85,6 +85,12 @@ OperatorServer::OperatorServer(const OperatorConfig& config, std::string token,
     const size_t threads = size_t(config.maxStreams) + 8;
     server_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
     server_->set_payload_max_length(kMaxBody);
+    // SO_REUSEADDR only: httplib's default SO_REUSEPORT would let a second master bind the same
+    // port and the kernel share the connections between the two.
+    server_->set_socket_options([](socket_t sock) {
+        int yes = 1;
+        ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
     server_->set_read_timeout(std::chrono::seconds(5));
     server_->set_write_timeout(std::chrono::seconds(5));
     routes();
@@ -124,6 +130,8 @@ void OperatorServer::loadFiles(const fs::path& dir) {
     }
     if (files_.count("/index.html"))
         files_["/"] = files_["/index.html"];
+    if (files_.count("/favicon.svg"))
+        files_["/favicon.ico"] = files_["/favicon.svg"];
     else
         spdlog::error("the status page's files are not in {} (wall.operator.webDir): the API "
                       "works, the page does not",

@@ -396,6 +396,18 @@ TEST_F(Server, ListensOnLoopbackOnly) {
     EXPECT_EQ(listening, 1);
 }
 
+TEST_F(Server, ASecondServerCannotTakeTheSamePort) {
+    start();
+    OperatorConfig c;
+    c.port = server_->port();
+    OperatorBoard other;
+    EXPECT_THROW(OperatorServer(c, kToken, other, nullptr), InputError)
+        << "two masters must not share one port (SO_REUSEPORT)";
+    auto r = client().Get("/api/status", auth());
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+}
+
 TEST_F(Server, EventsStreamTheStatusAndViewersAreLimited) {
     start(1);
     std::atomic<int> statusEvents{0};
