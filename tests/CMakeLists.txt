@@ -45,7 +45,7 @@ npr_test_binary(npr_master_tests LABEL unit LIBS npr_master npr_node
 add_executable(npr_operator_tests master/operator/operator_test.cpp)
 target_compile_definitions(npr_operator_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(npr_operator_tests PRIVATE npr_operator PkgConfig::HTTPLIB GTest::gtest_main npr_warnings)
-gtest_discover_tests(npr_operator_tests TEST_PREFIX operator. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+gtest_discover_tests(npr_operator_tests TEST_PREFIX operator. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
 npr_test_binary(npr_node_tests LABEL unit LIBS npr_node npr_canvas SOURCES render_node/tile_calibration_test.cpp render_node/node_parts_test.cpp)
 

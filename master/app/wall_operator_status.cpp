@@ -86,7 +86,6 @@ json WallOperator::journalStatus() {
 }
 
 json WallOperator::status() {
-    const json stats = p_.broadcaster.stats();
     size_t primitives = 0;
     for (const auto& layer : p_.canvas.layers())
         primitives += layer->primitives.liveCount();
@@ -99,10 +98,10 @@ json WallOperator::status() {
         {"layers", p_.canvas.layers().size()},
         {"uptimeSeconds", std::chrono::duration<double>(Clock::now() - started_).count()},
         {"paused", paused_},
-        {"barrierTimeouts", stats["barrierTimeouts"]},
-        {"snapshots", stats["snapshots"]},
+        {"barrierTimeouts", p_.broadcaster.barrierTimeouts()},
+        {"snapshots", p_.broadcaster.snapshotsSent()},
         {"liveNodes", p_.broadcaster.liveNodes()}};
-    const json latency = stats["inputToPresentMs"];
+    const json latency = p_.broadcaster.latencyJson(600); // the last 600 frames with input
     json input = {
         {"sources", p_.touch.statsJson()["sources"]},
         {"contacts", p_.touch.contactsJson()},

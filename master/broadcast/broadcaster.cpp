@@ -483,11 +483,12 @@ void WallBroadcaster::bye(const Canvas& canvas) {
     serve(canvas, Clock::now() + std::chrono::milliseconds(300));
 }
 
-nlohmann::json WallBroadcaster::latencyJson() const {
+nlohmann::json WallBroadcaster::latencyJson(size_t frames) const {
     std::vector<double> ms;
-    ms.reserve(presentLatency_.size());
-    for (const auto& [frame, micros] : presentLatency_)
-        ms.push_back(double(micros) / 1000.0);
+    const size_t n = frames ? std::min(frames, presentLatency_.size()) : presentLatency_.size();
+    ms.reserve(n);
+    for (auto it = presentLatency_.rbegin(); ms.size() < n; ++it) // the newest frames
+        ms.push_back(double(it->second) / 1000.0);
     if (ms.empty())
         return {{"frames", 0},
                 {"p50", nullptr},

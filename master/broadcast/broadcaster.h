@@ -69,6 +69,12 @@ class WallBroadcaster {
     /// "dropped", "not joined"), its node's last stats, what it was sent and its READY delay.
     nlohmann::json tileStatus() const;
 
+    /// Input to present on the slowest tile over the last `frames` frames with input (0: all
+    /// kept): {"frames", "p50", "p99", "max", "framePeriodMs"}, null quantiles without any.
+    nlohmann::json latencyJson(size_t frames = 0) const;
+    uint64_t barrierTimeouts() const { return timeouts_; }
+    uint64_t snapshotsSent() const { return snapshots_; }
+
     size_t liveNodes() const;
     /// Live nodes that have drawn a frame (they are in the barrier).
     size_t readyNodes() const;
@@ -123,7 +129,6 @@ class WallBroadcaster {
     void addPresentLatency(const nlohmann::json& pairs);
     bool barrierMet(uint64_t frame) const;
     void updateLiveness();
-    nlohmann::json latencyJson() const;
 
     WallConfig config_;
     BroadcastOptions options_;

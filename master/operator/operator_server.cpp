@@ -102,6 +102,9 @@ OperatorServer::OperatorServer(const OperatorConfig& config, std::string token,
         throw InputError(where, "the status page cannot listen there (in use, or not an address "
                                 "of this machine): set wall.operator.listen");
     thread_ = std::thread([this] { server_->listen_after_bind(); });
+    // Until it listens, httplib's stop() would not stop it (and the destructor's join hang).
+    for (int i = 0; i < 5000 && !server_->is_running(); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 OperatorServer::~OperatorServer() {
