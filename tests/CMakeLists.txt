@@ -115,7 +115,7 @@ endforeach()
 set(out ${CMAKE_CURRENT_BINARY_DIR}/cli)
 add_test(NAME cli.headless_session
          COMMAND ${CMAKE_COMMAND} -DMASTER=$<TARGET_FILE:npr-master>
-                 -DSESSION=${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_session.json -DOUT=${out}
+                 -DSESSION=${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_session.json -DOUT=${out}/headless
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/headless_session.cmake)
 set_tests_properties(cli.headless_session PROPERTIES LABELS cli ENVIRONMENT "${NPR_GL_ENV}")
 add_test(NAME cli.missing_session COMMAND npr-master --session ${out}/does-not-exist.json --headless)
