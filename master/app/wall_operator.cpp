@@ -25,9 +25,7 @@ using nlohmann::json;
 using op::Action;
 using op::Reply;
 
-namespace {
-
-std::string utcNow(const char* format = "%Y-%m-%dT%H:%M:%SZ") {
+std::string utcNow(const char* format) {
     const std::time_t now = std::time(nullptr);
     std::tm t{};
     gmtime_r(&now, &t);
@@ -35,6 +33,8 @@ std::string utcNow(const char* format = "%Y-%m-%dT%H:%M:%SZ") {
     std::strftime(text, sizeof text, format, &t);
     return text;
 }
+
+namespace {
 
 std::string detailOf(const op::Request& r) {
     const std::string tile =

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <string>
 
 namespace npr {
 
@@ -31,6 +32,9 @@ class Interface;
 namespace op {
 class OperatorServer;
 }
+
+/// The wall clock in UTC, ISO 8601 by default (the status's and the operator log's times).
+std::string utcNow(const char* format = "%Y-%m-%dT%H:%M:%SZ");
 
 class WallOperator {
   public:

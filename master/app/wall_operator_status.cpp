@@ -5,8 +5,6 @@
 #include "canvas/canvas.h"
 #include "journal/journal.h"
 
-#include <ctime>
-
 namespace npr {
 
 namespace fs = std::filesystem;
@@ -17,15 +15,6 @@ namespace {
 
 json field(const json& stats, const char* key) {
     return stats.is_object() && stats.contains(key) ? stats[key] : json();
-}
-
-std::string utcTime() {
-    const std::time_t now = std::time(nullptr);
-    std::tm t{};
-    gmtime_r(&now, &t);
-    char text[32];
-    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &t);
-    return text;
 }
 
 } // namespace
@@ -111,7 +100,7 @@ json WallOperator::status() {
     for (const json& a : actions_)
         actions.push_back(a);
     return {{"version", NPR_VERSION},
-            {"time", utcTime()},
+            {"time", utcNow()},
             {"frame", p_.canvas.frame()},
             {"paused", paused_},
             {"canvas", {{"width", p_.wall.canvasWidth}, {"height", p_.wall.canvasHeight}}},
