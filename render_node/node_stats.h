@@ -27,7 +27,6 @@ class NodeCounters {
         if (joinMs_ < 0)
             joinMs_ = ms;
     }
-    bool hasJoined() const { return joinMs_ >= 0; }
     uint64_t presentedCount() const { return presented_; }
 
     /// The counters as JSON (with the latency pairs since the last call, then forgotten), the

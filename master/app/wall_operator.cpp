@@ -6,7 +6,6 @@
 #include "broadcast/broadcaster.h"
 #include "canvas/document.h"
 #include "core/error.h"
-#include "image/image_io.h"
 #include "journal/journal.h"
 #include "operator/operator_server.h"
 #include "operator/operator_token.h"
@@ -56,7 +55,9 @@ std::string detailOf(const op::Request& r) {
 
 WallOperator::WallOperator(Parts parts, std::shared_ptr<op::LogRing> log)
     : p_(parts), log_(std::move(log)), started_(Clock::now()), rateFrom_(started_) {
-    p_.broadcaster.setThumbnailHandler([this](const ThumbnailMessage& t) { thumbnail(t); });
+    // Kept as they come; the HTTP thread that asked encodes the JPEG, not the frame loop.
+    p_.broadcaster.setThumbnailHandler(
+        [this](const ThumbnailMessage& t) { board_.putThumbnail(int(t.node), t); });
     const OperatorConfig& c = p_.wall.operatorPage;
     if (!c.enabled) {
         spdlog::info("status page off (wall.operator.listen is \"\")");
@@ -79,10 +80,6 @@ WallOperator::WallOperator(Parts parts, std::shared_ptr<op::LogRing> log)
 }
 
 WallOperator::~WallOperator() = default;
-
-int WallOperator::port() const {
-    return server_ ? server_->port() : 0;
-}
 
 void WallOperator::stepped(double stepMs) {
     stepMs_ = stepped_ ? 0.9 * stepMs_ + 0.1 * stepMs : stepMs;
@@ -225,19 +222,6 @@ Reply WallOperator::clear(const op::Request& r) {
     spdlog::warn("status page: the canvas was cleared at frame {} (the old one is in {})",
                  canvas.frame(), saved.get<std::string>());
     return {200, {{"ok", true}, {"saved", saved}, {"frame", canvas.frame()}}};
-}
-
-void WallOperator::thumbnail(const ThumbnailMessage& t) {
-    Image image;
-    image.width = t.width, image.height = t.height, image.channels = 3;
-    image.pixels.resize(t.rgb.size());
-    for (size_t i = 0; i < t.rgb.size(); ++i)
-        image.pixels[i] = float(t.rgb[i]) / 255.0f;
-    try {
-        board_.putThumbnail(int(t.node), t.request, encodeImage(image, "thumbnail.jpg"));
-    } catch (const std::exception& e) {
-        spdlog::warn("tile {}'s thumbnail: {}", t.node, e.what());
-    }
 }
 
 void WallOperator::record(const op::Request& r, const Reply& reply) {

@@ -24,7 +24,6 @@ class Journal;
 class TouchInput;
 class WallBroadcaster;
 struct DesktopConfig;
-struct ThumbnailMessage;
 struct WallConfig;
 namespace ui {
 class Interface;
@@ -56,15 +55,12 @@ class WallOperator {
     /// The frame loop's measures, for the status: one step took `stepMs`.
     void stepped(double stepMs);
     bool paused() const { return paused_; }
-    /// The server's port (0 when it does not run).
-    int port() const;
 
   private:
     op::Reply carryOut(const op::Request& r);
     op::Reply toTiles(const op::Request& r);
     op::Reply save(const char* why, bool history, nlohmann::json& saved);
     op::Reply clear(const op::Request& r);
-    void thumbnail(const ThumbnailMessage& t);
     void record(const op::Request& r, const op::Reply& reply);
     nlohmann::json status();
     nlohmann::json tiles();

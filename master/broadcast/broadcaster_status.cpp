@@ -24,7 +24,8 @@ size_t WallBroadcaster::sendOperator(int tile, const OperatorMessage& request) {
     for (auto& [id, node] : nodes_)
         if (node.live && !node.holds.empty() && (tile == kAllTiles || int(node.tile) == tile)) {
             transport_.send(id, bytes);
-            node.bytesSent += bytes.size(), wireBytes_ += bytes.size();
+            node.bytesSent += bytes.size(), wireBytes_ += bytes.size(),
+                egressBytes_ += bytes.size();
             ++sent;
         }
     return sent;

@@ -214,22 +214,25 @@ void Journal::checkpoint(const Canvas& canvas) {
         if (!out)
             throw InputError(dir / "interface.json", "cannot write the journal checkpoint");
     }
-    // The inputs so far are on disk before a new file starts (it may be the same file: a
-    // second checkpoint at one frame, as the status page's clear makes).
+    // The inputs so far are on disk, nothing of them left in the buffer, before the new file
+    // is opened: it may be the same file (a second checkpoint at one frame, as the status
+    // page's clear makes), which opening truncates.
     if (events_) {
         std::fflush(events_);
         fdatasync(fileno(events_));
-        std::fclose(events_);
-        events_ = nullptr;
     }
-    // Inputs from here on go to a new file; the checkpoint counts once COMPLETE exists.
-    events_ = std::fopen(eventsFile(dir_, frame).c_str(), "w");
-    if (!events_)
+    // Inputs from here on go to a new file; the checkpoint counts once COMPLETE exists. When it
+    // cannot be opened the old one goes on taking them.
+    std::FILE* next = std::fopen(eventsFile(dir_, frame).c_str(), "w");
+    if (!next)
         throw InputError(eventsFile(dir_, frame), "cannot write the journal");
     // On disk before it counts: a power cut must not leave a COMPLETE checkpoint half written.
     syncFolder(dir);
     std::ofstream(dir / "COMPLETE") << frame << "\n";
     syncFolder(dir);
+    if (events_)
+        std::fclose(events_); // flushed above: closing writes nothing
+    events_ = next;
     lastCheckpoint_ = lastSync_ = Clock::now();
     // Keep the two newest checkpoints and the inputs after the older of them; with the
     // history, also the first checkpoint and every input since.

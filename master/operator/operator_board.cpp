@@ -95,16 +95,16 @@ bool OperatorBoard::waitStatus(uint64_t version, std::chrono::milliseconds timeo
            !stopped_;
 }
 
-void OperatorBoard::putThumbnail(int tile, uint64_t request, std::vector<uint8_t> jpeg) {
+void OperatorBoard::putThumbnail(int tile, ThumbnailMessage thumbnail) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        thumbnails_[tile] = {request, std::move(jpeg)};
+        thumbnails_[tile] = std::move(thumbnail);
     }
     changed_.notify_all();
 }
 
 bool OperatorBoard::waitThumbnail(int tile, uint64_t request, std::chrono::milliseconds timeout,
-                                  std::vector<uint8_t>& jpeg) const {
+                                  ThumbnailMessage& thumbnail) const {
     std::unique_lock<std::mutex> lock(mutex_);
     const auto fresh = [&] {
         auto it = thumbnails_.find(tile);
@@ -112,7 +112,7 @@ bool OperatorBoard::waitThumbnail(int tile, uint64_t request, std::chrono::milli
     };
     if (!changed_.wait_for(lock, timeout, [&] { return fresh() || stopped_; }) || !fresh())
         return false;
-    jpeg = thumbnails_.at(tile).jpeg;
+    thumbnail = thumbnails_.at(tile);
     return true;
 }
 

@@ -3,6 +3,8 @@
 // status the loop publishes a few times a second; the tiles' thumbnails as they arrive.
 #pragma once
 
+#include "protocol/operator_messages.h"
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -64,11 +66,11 @@ class OperatorBoard {
     /// Waits up to `timeout` for a status newer than `version`; false on timeout or stop.
     bool waitStatus(uint64_t version, std::chrono::milliseconds timeout) const;
 
-    /// The loop: a tile's thumbnail (JPEG) answering request `request`.
-    void putThumbnail(int tile, uint64_t request, std::vector<uint8_t> jpeg);
+    /// The loop: a tile's thumbnail as it came (answering its `request`).
+    void putThumbnail(int tile, ThumbnailMessage thumbnail);
     /// Waits up to `timeout` for tile's thumbnail of request `request` or a later one.
     bool waitThumbnail(int tile, uint64_t request, std::chrono::milliseconds timeout,
-                       std::vector<uint8_t>& jpeg) const;
+                       ThumbnailMessage& thumbnail) const;
 
     /// Wakes every waiter: the server is stopping.
     void stop();
@@ -80,16 +82,12 @@ class OperatorBoard {
         bool taken = false, answered = false;
         Reply reply;
     };
-    struct Thumbnail {
-        uint64_t request = 0;
-        std::vector<uint8_t> jpeg;
-    };
     mutable std::mutex mutex_;
     mutable std::condition_variable changed_;
     std::map<uint64_t, Pending> pending_;
     uint64_t nextId_ = 1, version_ = 0;
     std::shared_ptr<const nlohmann::json> status_;
-    std::map<int, Thumbnail> thumbnails_;
+    std::map<int, ThumbnailMessage> thumbnails_;
     bool stopped_ = false;
 };
 

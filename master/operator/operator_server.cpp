@@ -2,6 +2,7 @@
 #include "operator/operator_server.h"
 
 #include "core/error.h"
+#include "image/image_io.h"
 #include "operator/operator_api.h"
 #include "operator/operator_token.h"
 
@@ -263,11 +264,17 @@ void OperatorServer::serveThumbnail(const httplib::Request& req, httplib::Respon
     const Reply asked = board_.call(r, kCallTimeout);
     if (asked.status != 200)
         return jsonReply(res, asked.status, asked.body);
-    std::vector<uint8_t> jpeg;
+    ThumbnailMessage t;
     if (!board_.waitThumbnail(r.tile, asked.body.value("request", uint64_t(0)), kThumbnailTimeout,
-                              jpeg))
+                              t))
         return jsonReply(
             res, 504, {{"error", "tile " + std::to_string(r.tile) + " sent no thumbnail in time"}});
+    Image image;
+    image.width = t.width, image.height = t.height, image.channels = 3;
+    image.pixels.resize(t.rgb.size());
+    for (size_t i = 0; i < t.rgb.size(); ++i)
+        image.pixels[i] = float(t.rgb[i]) / 255.0f;
+    const std::vector<uint8_t> jpeg = encodeImage(image, "thumbnail.jpg");
     res.set_content(std::string(jpeg.begin(), jpeg.end()), "image/jpeg");
 }
 

@@ -49,6 +49,44 @@ TEST(Journal, ReplayFromTheFirstCheckpointGivesTheSameCanvas) {
     std::filesystem::remove_all(dir);
 }
 
+// The status page's "checkpoint now" may come twice in one frame (a paused canvas): the
+// second checkpoint's inputs file is the first one's, and what came between is kept.
+TEST(Journal, TwoCheckpointsInOneFrameKeepTheInputsBetweenAndAfter) {
+    const auto dir = freshDir("twice");
+    const Session session = loadSession(kData / "wall_session.json");
+    Canvas canvas(session.canvas);
+    SessionRunner runner(session, canvas);
+    uint64_t expected = 0;
+    {
+        Journal journal(dir, 1e6, canvas, {{0, &runner.contacts()}}, "{}");
+        runner.setRecorder(&journal, 0);
+        LayerDefaults defaults;
+        for (uint64_t f = 0; f < 90; ++f) {
+            runner.applyFrame(f);
+            canvas.step();
+            journal.stepped(canvas);
+            if (f == 60) {
+                journal.checkpoint(canvas);
+                defaults.size = 12;
+                canvas.addLayer("between", defaults);
+                journal.layerAdded("between", defaults);
+                journal.checkpoint(canvas); // the same frame: events-61 is opened again
+                defaults.size = 40;
+                canvas.addLayer("after", defaults);
+                journal.layerAdded("after", defaults);
+            }
+        }
+        expected = canvas.stateHash();
+    }
+    const Resumed r = resumeJournal(dir);
+    EXPECT_EQ(r.checkpointFrame, 61u);
+    EXPECT_EQ(r.canvas->frame(), 90u);
+    EXPECT_NE(r.canvas->findLayer("between"), nullptr);
+    EXPECT_NE(r.canvas->findLayer("after"), nullptr) << "the input after the second checkpoint";
+    EXPECT_EQ(r.canvas->stateHash(), expected);
+    std::filesystem::remove_all(dir);
+}
+
 TEST(Journal, GesturesOnAPaletteReplayToTheSameCanvasAndPalette) {
     for (const double every : {1e6, 0.0}) { // from the first checkpoint; from one after every step
         const auto dir = freshDir("palette");
