@@ -150,7 +150,7 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
         handled = handleInput(in, known, error);
         break;
     case MessageType::Thumbnail:
-        handled = handleThumbnail(in, known, error);
+        handled = handleThumbnail(in, node, known, error);
         break;
     default:
         error = std::string("a ") + toString(m.type) + " message is not for the master";

@@ -123,7 +123,8 @@ class WallBroadcaster {
     bool handleStats(const MasterTransport::Incoming& in, Node& node, bool known,
                      std::string& error);
     bool handleInput(const MasterTransport::Incoming& in, bool known, std::string& error);
-    bool handleThumbnail(const MasterTransport::Incoming& in, bool known, std::string& error);
+    bool handleThumbnail(const MasterTransport::Incoming& in, const Node& node, bool known,
+                         std::string& error);
     void degrade(Node& node);
     /// A node's [frame, microseconds] pairs into presentLatency_ (the worst tile per frame).
     void addPresentLatency(const nlohmann::json& pairs);

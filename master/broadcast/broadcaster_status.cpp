@@ -6,13 +6,14 @@ namespace npr {
 
 using Clock = std::chrono::steady_clock;
 
-bool WallBroadcaster::handleThumbnail(const MasterTransport::Incoming& in, bool known,
-                                      std::string& error) {
+bool WallBroadcaster::handleThumbnail(const MasterTransport::Incoming& in, const Node& node,
+                                      bool known, std::string& error) {
     ThumbnailMessage t;
     if (!decode(in.bytes, t, error))
         return false;
-    if (!known)
-        return false; // only from a node that said hello
+    if (!known || t.node != node.tile) // only from a node that said hello, of its own tile
+        return error = "a thumbnail of tile " + std::to_string(t.node) + " from another node",
+               false;
     if (onThumbnail_)
         onThumbnail_(t);
     return true;

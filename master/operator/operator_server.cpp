@@ -21,9 +21,14 @@ namespace {
 constexpr auto kCallTimeout = std::chrono::seconds(5);
 constexpr auto kThumbnailTimeout = std::chrono::seconds(3);
 
+/// Log lines may hold bytes that are not UTF-8 (a file name): replaced, never a throw.
+std::string text(const nlohmann::json& j) {
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void jsonReply(httplib::Response& res, int status, const nlohmann::json& body) {
     res.status = status;
-    res.set_content(body.dump(), "application/json");
+    res.set_content(text(body), "application/json");
 }
 
 std::string typeOf(const fs::path& file) {
@@ -51,9 +56,7 @@ nlohmann::json logJson(const std::vector<LogLine>& lines) {
 }
 
 std::string event(const char* name, const nlohmann::json& data) {
-    return std::string("event: ") + name +
-           "\ndata: " + data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-           "\n\n";
+    return std::string("event: ") + name + "\ndata: " + text(data) + "\n\n";
 }
 
 } // namespace

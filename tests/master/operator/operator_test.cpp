@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <spdlog/spdlog.h>
 
 #include <arpa/inet.h>
 #include <atomic>
@@ -197,7 +198,7 @@ class Server : public ::testing::Test {
         c.port = 0;
         c.maxStreams = maxStreams;
         c.webDir = fs::path(NPR_SOURCE_DIR) / "web" / "operator";
-        server_ = std::make_unique<OperatorServer>(c, kToken, board_, std::make_shared<LogRing>());
+        server_ = std::make_unique<OperatorServer>(c, kToken, board_, ring_);
         board_.publish({{"frame", 1}, {"tiles", nlohmann::json::array()}});
         loop_ = std::thread([this] {
             while (!stop_) {
@@ -255,6 +256,7 @@ class Server : public ::testing::Test {
     }
 
     OperatorBoard board_;
+    std::shared_ptr<LogRing> ring_ = std::make_shared<LogRing>(3);
     std::unique_ptr<OperatorServer> server_;
     std::thread loop_;
     std::atomic<bool> stop_{false};
@@ -375,6 +377,23 @@ TEST_F(Server, MalformedRequestsAndTraversalGetNothing) {
     auto script = client().Get("/app.js");
     ASSERT_TRUE(script);
     EXPECT_EQ(script->status, 200);
+}
+
+TEST_F(Server, TheLogIsTheLastLinesAndBytesThatAreNotUtf8DoNotBreakIt) {
+    start();
+    spdlog::logger logger("test", ring_);
+    logger.warn("first");
+    logger.info("a file name in Latin-1: caf\xe9.png");
+    logger.info("third");
+    logger.error("fourth");
+    auto r = client().Get("/api/log", auth());
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const auto lines = nlohmann::json::parse(r->body)["lines"];
+    ASSERT_EQ(lines.size(), 3u) << "the ring keeps its last lines";
+    EXPECT_EQ(lines[0]["seq"], 2);
+    EXPECT_NE(lines[0]["text"].get<std::string>().find("caf"), std::string::npos);
+    EXPECT_EQ(lines[2]["level"], "error");
 }
 
 TEST_F(Server, ListensOnLoopbackOnly) {
