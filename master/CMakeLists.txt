@@ -29,6 +29,8 @@ add_library(npr_canvas STATIC
   canvas/buffer_stack.cpp
   canvas/canvas.cpp
   canvas/canvas_undo.cpp
+  canvas/canvas_lines.cpp
+  canvas/line_store.cpp
   canvas/undo.cpp
   canvas/canvas_json.cpp
   canvas/document.cpp

@@ -4,6 +4,8 @@ add_library(npr_shared STATIC
   core/hash.cpp
   image/image_io.cpp
   image/text_atlas.cpp
+  primitives/line.cpp
+  primitives/line_table.cpp
   primitives/primitive.cpp
   primitives/primitive_table.cpp
   protocol/delta.cpp
@@ -25,6 +27,7 @@ add_library(npr_render STATIC
   render/glfw_window.cpp
   render/gl_program.cpp
   render/gpu_layer.cpp
+  render/gpu_lines.cpp
   render/headless_egl.cpp
   render/overlay_renderer.cpp
   render/pattern_renderer.cpp

@@ -34,7 +34,8 @@ npr_test_binary(npr_shared_tests LABEL unit LIBS npr_shared
 # The canvas and its tools link npr_canvas alone: no GL, no window, no devices, no sockets.
 npr_test_binary(npr_canvas_tests LABEL unit LIBS npr_canvas
   SOURCES master/canvas/step_test.cpp master/canvas/layer_test.cpp master/canvas/document_test.cpp
-          master/canvas/parameter_buffer_test.cpp master/tools/tools_test.cpp master/tools/source_image_test.cpp)
+          master/canvas/parameter_buffer_test.cpp master/canvas/line_test.cpp master/tools/tools_test.cpp
+          master/tools/source_image_test.cpp)
 
 # The rest of the master (undo and replication are checked against a render node's replica).
 npr_test_binary(npr_master_tests LABEL unit LIBS npr_master npr_node
@@ -80,7 +81,8 @@ target_compile_definitions(npr_calibration_gl_tests PRIVATE NPR_SOURCE_DIR="${PR
 target_link_libraries(npr_calibration_gl_tests PRIVATE npr_calibration npr_node npr_master npr_render GTest::gtest_main npr_warnings)
 gtest_discover_tests(npr_calibration_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
-add_executable(npr_gl_tests render/renderer_test.cpp render/golden_test.cpp render/tile_exact_test.cpp)
+add_executable(npr_gl_tests render/renderer_test.cpp render/golden_test.cpp render/tile_exact_test.cpp
+  render/line_render_test.cpp)
 target_include_directories(npr_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_gl_tests PRIVATE NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
                            NPR_GOLDEN_OUT="${CMAKE_CURRENT_BINARY_DIR}/golden-out")

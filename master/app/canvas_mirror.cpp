@@ -7,8 +7,10 @@ GpuLayer& CanvasMirror::layer(const Canvas& canvas, uint32_t id) {
     auto& slot = layers_[id];
     if (!slot) {
         slot = std::make_unique<GpuLayer>();
-        if (const Layer* l = canvas.findLayer(id))
+        if (const Layer* l = canvas.findLayer(id)) {
             slot->reset(l->primitives.liveRecords());
+            slot->lines().reset(l->lines.lines());
+        }
     }
     return *slot;
 }
@@ -37,8 +39,27 @@ void CanvasMirror::apply(const Canvas& canvas, const ChangeSet& c) {
         for (uint32_t id : c.removed)
             g.remove(id);
     }
+    applyLines(canvas, c);
     for (const auto& l : canvas.layers())
         layer(canvas, l->id).flush();
+}
+
+void CanvasMirror::applyLines(const Canvas& canvas, const ChangeSet& c) {
+    for (size_t i = 0; i < c.createdLines.size(); ++i) {
+        const uint32_t id = i < c.createdLineLayer.size() ? c.createdLineLayer[i] : c.layer;
+        const bool fresh = !layers_.count(id);
+        GpuLayer& g = layer(canvas, id);
+        if (!fresh)
+            g.lines().create(c.createdLines[i]);
+    }
+    for (const LineUpdate& u : c.updatedLines)
+        if (canvas.findLayer(u.layer))
+            layer(canvas, u.layer).lines().update(u.state);
+    if (!c.removedLines.empty()) {
+        GpuLines& g = layer(canvas, c.layer).lines();
+        for (uint32_t id : c.removedLines)
+            g.remove(id);
+    }
 }
 
 std::vector<GpuLayerRef> CanvasMirror::refs(const Canvas& canvas) const {

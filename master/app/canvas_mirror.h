@@ -23,6 +23,7 @@ class CanvasMirror {
 
   private:
     GpuLayer& layer(const Canvas& canvas, uint32_t id);
+    void applyLines(const Canvas& canvas, const ChangeSet& changes);
     std::map<uint32_t, std::unique_ptr<GpuLayer>> layers_;
 };
 

@@ -23,7 +23,7 @@
 namespace npr {
 
 const char* const kDesktopKeys =
-    "Desktop keys: 1 colour, 2 size, 3 orientation, 4 shape, 5 motion, 6 eraser, 7 create; "
+    "Desktop keys: 1 colour, 2 size, 3 orientation, 4 shape, 5 motion, 6 eraser, 7 create, 8 line; "
     "M next mode (orientation, motion, size); K next primitive kind; T next texture; C next paint "
     "colour; "
     "[ ] or the scroll wheel radius; - = strength; N new layer; L next layer; H hide/show layer; "
@@ -174,7 +174,7 @@ class Desktop {
 
     void onKey(int key) {
         ToolSettings& t = tool();
-        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_7)
+        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_8)
             t.tool = ToolKind(key - GLFW_KEY_1);
         switch (key) {
         case GLFW_KEY_M:

@@ -6,6 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <utility>
+
 namespace npr {
 
 CanvasRenderScene::CanvasRenderScene(const Canvas& canvas) {
@@ -15,6 +17,7 @@ CanvasRenderScene::CanvasRenderScene(const Canvas& canvas) {
         records_.push_back(layer->primitives.liveRecords());
         RenderLayer r;
         r.primitives = records_.back();
+        r.lines = std::as_const(layer->lines).lines();
         r.visible = layer->visible;
         const bool active = canvas.hasActiveLayer() && canvas.activeLayer().id == layer->id;
         r.opacity = params.dimInactiveLayers && !active ? params.inactiveLayerOpacity : 1.0f;

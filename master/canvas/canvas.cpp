@@ -31,6 +31,8 @@ std::string validateCanvasConfig(const CanvasConfig& c) {
                " is outside 1..32768";
     if (c.bufferScale != 1.0f && c.bufferScale != 0.5f && c.bufferScale != 0.25f)
         return "buffer scale must be 1, 0.5 or 0.25";
+    if (!(c.lineSpacing >= 2.0f && c.lineSpacing <= 256.0f))
+        return "lineSpacing must be in 2..256 canvas pixels";
     // One layer's buffer stack takes 40 bytes a cell; 2^26 cells (2.5 GiB) is the ceiling.
     const double cells = double(c.width) * c.height * c.bufferScale * c.bufferScale;
     if (cells > double(1 << 26))
@@ -141,11 +143,7 @@ void Canvas::removeLayer(uint32_t id) {
     if (!layer.spillFile.empty())
         std::filesystem::remove(layer.spillFile, ec);
     layers_.erase(layers_.begin() + index);
-    for (size_t i = changes_.created.size(); i-- > 0;)
-        if (changes_.createdLayer[i] == id) {
-            changes_.created.erase(changes_.created.begin() + long(i));
-            changes_.createdLayer.erase(changes_.createdLayer.begin() + long(i));
-        }
+    forgetPendingOf(id);
     changes_.layersChanged = true;
 }
 
@@ -188,6 +186,10 @@ void Canvas::activateLayer(uint32_t id) {
         active_->primitives.takeNew(changes_.created);
         changes_.createdLayer.resize(before, 0);
         changes_.createdLayer.resize(changes_.created.size(), active_->id);
+        const size_t linesBefore = changes_.createdLines.size();
+        active_->lines.takeChanges(active_->id, changes_.createdLines, changes_.updatedLines);
+        changes_.createdLineLayer.resize(linesBefore, 0);
+        changes_.createdLineLayer.resize(changes_.createdLines.size(), active_->id);
         spill(*active_);
     }
     active_ = &target;
@@ -283,6 +285,20 @@ uint32_t Canvas::createPrimitive(PrimitiveKind kind, uint16_t texture, float x, 
     samplePrimitive(*layer.stack, layer.defaults, p);
     layer.primitives.add(p);
     return p.id;
+}
+
+void Canvas::forgetPendingOf(uint32_t layer) {
+    for (size_t i = changes_.created.size(); i-- > 0;)
+        if (changes_.createdLayer[i] == layer) {
+            changes_.created.erase(changes_.created.begin() + long(i));
+            changes_.createdLayer.erase(changes_.createdLayer.begin() + long(i));
+        }
+    for (size_t i = changes_.createdLines.size(); i-- > 0;)
+        if (changes_.createdLineLayer[i] == layer) {
+            changes_.createdLines.erase(changes_.createdLines.begin() + long(i));
+            changes_.createdLineLayer.erase(changes_.createdLineLayer.begin() + long(i));
+        }
+    std::erase_if(changes_.updatedLines, [&](const LineUpdate& u) { return u.layer == layer; });
 }
 
 void Canvas::restoreCounters(uint64_t frame, uint32_t nextPrimitiveId, uint32_t nextLayerId) {
@@ -497,6 +513,7 @@ const ChangeSet& Canvas::step() {
     // New records, as they are now, sorted by id; one erased in its first step is never reported.
     store.takeNew(out.created);
     out.createdLayer.resize(out.created.size(), layer.id);
+    stepLines(layer, out);
 
     stack.finishStep();
     ++frame_;
@@ -521,6 +538,7 @@ uint64_t Canvas::hash(bool withCounters) const {
     h.value(config_.height);
     h.value(config_.bufferScale);
     h.value(config_.seed);
+    h.value(config_.lineSpacing);
     if (withCounters) {
         h.value(frame_);
         h.value(nextPrimitiveId_);
@@ -539,6 +557,12 @@ uint64_t Canvas::hash(bool withCounters) const {
         for (Primitive p : layer->primitives.liveRecords()) {
             p.flags = kPrimitiveAlive;
             h.value(p);
+        }
+        for (const Line& l : layer->lines.lines()) {
+            h.value(l.id);
+            h.value(l.texture);
+            h.value(l.count);
+            h.bytes(l.points.data(), sizeof(LinePoint) * l.count);
         }
         h.value(layer->stack ? layer->stack->contentHash() : layer->stackHash);
     }

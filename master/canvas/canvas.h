@@ -20,6 +20,7 @@ struct CanvasConfig {
     int width = 2800, height = 2100; ///< canvas pixels
     float bufferScale = 0.5f;        ///< buffer cells per canvas pixel: 1, 0.5 or 0.25
     uint64_t seed = 1;               ///< eraser dice and create placement
+    float lineSpacing = 12.0f;       ///< canvas pixels between a line's control points (2..256)
     /// Where inactive layers' buffer stacks are spilled; empty: a fresh folder under the
     /// system's temporary directory, removed with the canvas.
     std::filesystem::path spillDir;
@@ -73,6 +74,15 @@ class Canvas {
     /// properties from the buffers there at once. Returns its id.
     uint32_t createPrimitive(PrimitiveKind kind, uint16_t texture, float x, float y);
 
+    // Lines (primitives/line.h) in the active layer.
+    /// Starts a line of one point at `at` (clamped to the canvas), its fields read from the
+    /// buffers there at once. Returns its id (from the primitives' counter: z order).
+    uint32_t beginLine(uint16_t texture, glm::vec2 at);
+    /// Appends a point at `at` to line `id`; when that line is full (kLineMaxPoints) or gone,
+    /// a new line joined to it (starting at its last point) takes the point instead. Returns
+    /// the id of the line that now ends at `at`.
+    uint32_t extendLine(uint32_t id, uint16_t texture, glm::vec2 at);
+
     StencilCache& stencils() { return stencils_; }
 
     /// Revisits the primitives of every dirty tile of the active layer (in parallel): erase
@@ -121,10 +131,13 @@ class Canvas {
     /// Before a layer operation: an open paint record closes; after it, one reopens if hands
     /// are still on the canvas, and the operation's own record goes in.
     void closePaint();
+    /// Drops what the next step would report about a layer's records (the layer left).
+    void forgetPendingOf(uint32_t layer);
     void recordLayerOp(std::unique_ptr<UndoRecord> record);
     bool travel(bool back); ///< undo (back) or redo
     void apply(UndoRecord& record, bool undoing);
     void swapPaint(Layer& layer, UndoRecord& record, bool toBefore);
+    void swapLines(Layer& layer, const std::vector<Line>& target);
     bool recording() const { return undo_ && !replaying_; }
     void spill(Layer& layer);
     void restore(Layer& layer);
@@ -174,6 +187,24 @@ class Canvas {
                            uint32_t n, int t);
     inline void applyStoreOps(PrimitiveStore& store);
     inline void gatherStepResults(ChangeSet& out) const;
+
+    // The step of the active layer's lines (canvas_lines.cpp): a line is revisited when a
+    // tile under one of its points is dirty; it is erased whole, once per step, by the highest
+    // erase probability under its points.
+    struct LineScratch {
+        std::vector<Primitive> probe; ///< the points as records, for the batch sampler
+        std::vector<float> size, angle, shape, erase, motionX, motionY;
+        std::vector<uint32_t> rgba;
+        std::vector<uint32_t> removed;
+        uint32_t visited = 0;
+    };
+    std::vector<LineScratch> lineScratch_;
+    std::vector<uint32_t> lineVisits_;
+    void stepLines(Layer& layer, ChangeSet& out);
+    void revisitLine(const BufferStack& stack, const LayerDefaults& defaults, Layer& layer,
+                     size_t index, LineScratch& sc);
+    /// Samples the buffers into point `i` of `line` (a new point); returns the fields changed.
+    void samplePoint(const Layer& layer, const Line& line, LinePoint& point);
 };
 
 } // namespace npr

@@ -13,7 +13,8 @@ void readCanvasConfig(const nlohmann::json& j, CanvasConfig& c, std::vector<std:
         errors.push_back(where + " must be an object");
         return;
     }
-    reportUnknownKeys(j, where + ".", {"width", "height", "bufferScale", "seed"}, errors);
+    reportUnknownKeys(j, where + ".", {"width", "height", "bufferScale", "seed", "lineSpacing"},
+                      errors);
     auto dim = [&](const char* key, int& out) {
         if (!j.contains(key))
             return;
@@ -37,6 +38,12 @@ void readCanvasConfig(const nlohmann::json& j, CanvasConfig& c, std::vector<std:
             c.seed = j["seed"].get<uint64_t>();
         else
             errors.push_back(where + ".seed must be an unsigned integer");
+    }
+    if (j.contains("lineSpacing")) {
+        if (j["lineSpacing"].is_number())
+            c.lineSpacing = j["lineSpacing"].get<float>();
+        else
+            errors.push_back(where + ".lineSpacing must be a number of canvas pixels");
     }
     if (const std::string problem = validateCanvasConfig(c); !problem.empty())
         errors.push_back(where + ": " + problem);

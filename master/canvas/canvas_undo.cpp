@@ -63,11 +63,7 @@ std::unique_ptr<Layer> Canvas::detachLayer(uint32_t id) {
             return nullptr;
         activateLayer(layers_[size_t(index > 0 ? index - 1 : index + 1)]->id);
     }
-    for (size_t i = changes_.created.size(); i-- > 0;)
-        if (changes_.createdLayer[i] == id) {
-            changes_.created.erase(changes_.created.begin() + long(i));
-            changes_.createdLayer.erase(changes_.createdLayer.begin() + long(i));
-        }
+    forgetPendingOf(id);
     auto out = std::move(layers_[size_t(index)]);
     layers_.erase(layers_.begin() + index);
     changes_.layersChanged = true;
@@ -91,6 +87,11 @@ void Canvas::attachLayer(std::unique_ptr<Layer> layer, int index) {
     for (const Primitive& p : records) {
         changes_.created.push_back(p);
         changes_.createdLayer.push_back(raw->id);
+    }
+    for (Line& line : raw->lines.lines()) {
+        line.flags = kPrimitiveAlive;
+        changes_.createdLines.push_back(line);
+        changes_.createdLineLayer.push_back(raw->id);
     }
     changes_.layersChanged = true;
 }
@@ -171,6 +172,39 @@ void Canvas::apply(UndoRecord& r, bool undoing) {
     }
 }
 
+void Canvas::swapLines(Layer& layer, const std::vector<Line>& target) {
+    // Compared by id with what the lines are now: what the wall must be told.
+    // A line with changes not reported yet is sent whole whatever it becomes.
+    const auto now = layer.lines.lines();
+    size_t a = 0, b = 0;
+    while (a < now.size() || b < target.size()) {
+        if (b == target.size() || (a < now.size() && now[a].id < target[b].id)) {
+            if (!(now[a].flags & kPrimitiveNew))
+                changes_.removedLines.push_back(now[a].id);
+            ++a;
+            continue;
+        }
+        Line line = target[b];
+        line.flags = kPrimitiveAlive;
+        if (a == now.size() || target[b].id < now[a].id || (now[a].flags & kPrimitiveNew)) {
+            changes_.createdLines.push_back(line);
+            changes_.createdLineLayer.push_back(layer.id);
+        } else if (!(now[a] == line) || layer.lines.pending(a).points) {
+            LineUpdate u;
+            u.layer = layer.id;
+            u.countBefore = now[a].count;
+            u.points = line.count >= 64 ? ~uint64_t(0) : (uint64_t(1) << line.count) - 1;
+            u.masks.fill(kFieldAll);
+            u.state = line;
+            changes_.updatedLines.push_back(u);
+        }
+        if (a < now.size() && now[a].id == target[b].id)
+            ++a;
+        ++b;
+    }
+    layer.lines.replace(target);
+}
+
 void Canvas::swapPaint(Layer& layer, UndoRecord& r, bool toBefore) {
     BufferStack& s = *layer.stack;
     writeTiles(s.colour, r.colour, toBefore);
@@ -235,6 +269,8 @@ void Canvas::swapPaint(Layer& layer, UndoRecord& r, bool toBefore) {
     }
     changes_.created = std::move(merged);
     changes_.createdLayer = std::move(mergedLayer);
+    if (r.lines)
+        swapLines(layer, toBefore ? r.linesBefore : r.linesAfter);
     // Tiles the step had not revisited when the record closed: revisited now (after undo the
     // records already agree with the buffers, so nothing changes; after redo they catch up).
     for (int t : r.pendingTiles)

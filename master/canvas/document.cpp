@@ -4,6 +4,7 @@
 #include "canvas/layer_spill.h"
 #include "core/error.h"
 #include "core/json_keys.h"
+#include "primitives/line_table.h"
 #include "primitives/primitive_table.h"
 
 #include <nlohmann/json.hpp>
@@ -104,9 +105,10 @@ json readDocumentJson(const fs::path& docFile) {
         throw InputError(docFile, "not an npr document (missing \"format\": \"npr-document\")");
     if (!doc.contains("version") || !doc["version"].is_number_integer())
         throw InputError(docFile, "missing \"version\"");
-    if (doc["version"].get<int>() != kDocumentVersion)
+    const int version = doc["version"].get<int>();
+    if (version < 1 || version > kDocumentVersion)
         throw InputError(docFile, "document version " + doc["version"].dump() +
-                                      " is not supported (this build reads " +
+                                      " is not supported (this build reads 1 to " +
                                       std::to_string(kDocumentVersion) + ")");
     return doc;
 }
@@ -150,6 +152,8 @@ struct LayerEntry {
     LayerDefaults defaults;
     fs::path primitives, buffers;
     uint64_t count = 0;
+    fs::path lines; ///< version 2 on; empty: no lines
+    uint64_t lineCount = 0;
 };
 
 /// Everything document.json says, every problem of it collected before anything is built.
@@ -165,7 +169,8 @@ struct DocumentFields {
 void readDocumentCanvas(const json& doc, CanvasConfig& config, std::vector<std::string>& errors) {
     const RequiredFields need(errors);
     if (const json* c = need(doc, "canvas", isObject, "an object")) {
-        reportUnknownKeys(*c, "canvas.", {"width", "height", "bufferScale", "seed"}, errors);
+        reportUnknownKeys(*c, "canvas.", {"width", "height", "bufferScale", "seed", "lineSpacing"},
+                          errors);
         if (auto* w = need(*c, "width", isUnsigned, "a positive integer"))
             config.width = w->get<int>();
         if (auto* h = need(*c, "height", isUnsigned, "a positive integer"))
@@ -175,6 +180,12 @@ void readDocumentCanvas(const json& doc, CanvasConfig& config, std::vector<std::
             config.bufferScale = s->get<float>();
         if (auto* s = need(*c, "seed", isUnsigned, "an unsigned integer"))
             config.seed = s->get<uint64_t>();
+        if (c->contains("lineSpacing")) { // version 3 on
+            if ((*c)["lineSpacing"].is_number())
+                config.lineSpacing = (*c)["lineSpacing"].get<float>();
+            else
+                errors.push_back("canvas.lineSpacing must be a number");
+        }
     }
 }
 
@@ -191,9 +202,10 @@ LayerEntry readLayerEntry(const json& l, const std::string& where,
         const fs::path p(v.get<std::string>());
         return !p.empty() && p.is_relative() && p.filename() == p; // no escaping the folder
     };
-    reportUnknownKeys(
-        l, "", {"id", "name", "visible", "defaults", "primitives", "buffers", "primitiveCount"},
-        errors);
+    reportUnknownKeys(l, "",
+                      {"id", "name", "visible", "defaults", "primitives", "buffers",
+                       "primitiveCount", "lines", "lineCount"},
+                      errors);
     if (auto* v = need(l, "id", isUnsigned, "a layer id"))
         e.id = v->get<uint32_t>();
     if (auto* v = need(l, "name", isName, "a string"))
@@ -209,6 +221,12 @@ LayerEntry readLayerEntry(const json& l, const std::string& where,
         e.buffers = v->get<std::string>();
     if (auto* v = need(l, "primitiveCount", isUnsigned, "an unsigned integer"))
         e.count = v->get<uint64_t>();
+    if (l.contains("lines") || l.contains("lineCount")) {
+        if (auto* v = need(l, "lines", isFile, "a file name in the document folder"))
+            e.lines = v->get<std::string>();
+        if (auto* v = need(l, "lineCount", isUnsigned, "an unsigned integer"))
+            e.lineCount = v->get<uint64_t>();
+    }
     for (size_t k = before; k < errors.size(); ++k)
         errors[k] = where + ": " + errors[k];
     return e;
@@ -294,6 +312,30 @@ void loadLayerPrimitives(const fs::path& primFile, const LayerEntry& e, const Do
     }
 }
 
+/// A layer's line table, checked against document.json and the canvas.
+void loadLayerLines(const fs::path& file, const LayerEntry& e, const DocumentFields& f,
+                    Layer& layer) {
+    std::vector<Line> lines;
+    std::string why;
+    if (!decodeLineTable(readFile(file), lines, why))
+        throw InputError(file, why);
+    if (lines.size() != e.lineCount)
+        throw InputError(file, "holds " + std::to_string(lines.size()) +
+                                   " lines, document.json says " + std::to_string(e.lineCount));
+    for (const Line& l : lines) {
+        if (l.id >= f.nextPrimitiveId)
+            throw InputError(file,
+                             "line id " + std::to_string(l.id) + " is not below nextPrimitiveId");
+        for (int i = 0; i < l.count; ++i) {
+            const LinePoint& p = l.points[size_t(i)];
+            if (p.x < 0 || p.y < 0 || p.x > float(f.config.width) || p.y > float(f.config.height))
+                throw InputError(file, "line " + std::to_string(l.id) + " point " +
+                                           std::to_string(i) + " lies outside the canvas");
+        }
+    }
+    layer.lines.replace(lines);
+}
+
 /// A layer's buffers: in memory for the active layer; for any other the file, once read and
 /// checked, becomes its spill.
 void loadLayerBuffers(const fs::path& bufFile, const LayerEntry& e, bool active,
@@ -319,6 +361,8 @@ void loadDocumentLayer(const fs::path& dir, const LayerEntry& e, const DocumentF
     auto layer = std::make_unique<Layer>(e.id, e.name, canvas.geometry(), e.defaults);
     layer->visible = e.visible;
     loadLayerPrimitives(dir / e.primitives, e, f, *layer);
+    if (!e.lines.empty())
+        loadLayerLines(dir / e.lines, e, f, *layer);
     const bool active = e.id == f.activeLayer;
     loadLayerBuffers(dir / e.buffers, e, active, canvas, *layer);
     canvas.adoptLayer(std::move(layer), active);
@@ -342,6 +386,7 @@ void saveDocument(const Canvas& canvas, const fs::path& dir) {
         const std::string stem = layerStem(layer->id);
         const auto live = layer->primitives.liveRecords();
         writeFile(temp / (stem + ".prims"), encodePrimitiveTable(live));
+        writeFile(temp / (stem + ".lines"), encodeLineTable(layer->lines.lines()));
         if (layer->stack)
             writeBufferStack(temp / (stem + ".exr"), *layer->stack);
         else if (!fs::copy_file(layer->spillFile, temp / (stem + ".exr"), ec) || ec)
@@ -352,6 +397,8 @@ void saveDocument(const Canvas& canvas, const fs::path& dir) {
                           {"defaults", toJson(layer->defaults)},
                           {"primitives", stem + ".prims"},
                           {"primitiveCount", live.size()},
+                          {"lines", stem + ".lines"},
+                          {"lineCount", layer->lines.size()},
                           {"buffers", stem + ".exr"}});
     }
     const CanvasConfig& c = canvas.config();
@@ -361,7 +408,8 @@ void saveDocument(const Canvas& canvas, const fs::path& dir) {
                  {{"width", c.width},
                   {"height", c.height},
                   {"bufferScale", c.bufferScale},
-                  {"seed", c.seed}}},
+                  {"seed", c.seed},
+                  {"lineSpacing", c.lineSpacing}}},
                 {"frame", canvas.frame()},
                 {"nextPrimitiveId", canvas.nextPrimitiveId()},
                 {"nextLayerId", canvas.nextLayerId()},

@@ -1,5 +1,5 @@
-// Documents: a saved canvas is a folder of document.json, one EXR and one primitive table per
-// layer.
+// Documents: a saved canvas is a folder of document.json, and per layer one EXR, one primitive
+// table and (version 2 on) one line table.
 #pragma once
 
 #include "canvas/canvas.h"
@@ -9,7 +9,8 @@
 
 namespace npr {
 
-inline constexpr int kDocumentVersion = 1;
+/// 2: lines (a line table per layer, canvas.lineSpacing). Version 1 documents still open.
+inline constexpr int kDocumentVersion = 2;
 
 /// Writes the canvas into `dir` (created if needed). The folder is written beside the target
 /// and swapped in at the end, so a failed save leaves an existing document as it was.

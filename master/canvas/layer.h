@@ -2,6 +2,7 @@
 #pragma once
 
 #include "canvas/buffer_stack.h"
+#include "canvas/line_store.h"
 #include "canvas/primitive_store.h"
 
 #include <cstdint>
@@ -21,6 +22,7 @@ struct Layer {
     bool visible = true;
     LayerDefaults defaults;
     PrimitiveStore primitives;
+    LineStore lines;
     /// In memory only while the layer is active; otherwise spilled to `spillFile`.
     std::unique_ptr<BufferStack> stack;
     std::filesystem::path spillFile;

@@ -55,6 +55,7 @@ void UndoHistory::begin(Layer& layer) {
     s.orientation.setTileLog(&orientationLog_);
     s.shape.setTileLog(&shapeLog_);
     layer.primitives.setTileLog(&primitiveLog_);
+    layer.lines.setLog(&lineLog_);
 }
 
 void UndoHistory::end() {
@@ -85,14 +86,22 @@ void UndoHistory::end() {
     }
     primitiveLog_ = PrimitiveTileLog{};
     layer.primitives.setTileLog(nullptr);
+    if (lineLog_.saved) {
+        r->lines = true;
+        r->linesBefore = std::move(lineLog_.before);
+        r->linesAfter.assign(layer.lines.lines().begin(), layer.lines.lines().end());
+    }
+    lineLog_ = LineLog{};
+    layer.lines.setLog(nullptr);
     if (r->colour.tiles.empty() && r->size.tiles.empty() && r->orientation.tiles.empty() &&
-        r->shape.tiles.empty() && r->primitiveTiles.empty())
+        r->shape.tiles.empty() && r->primitiveTiles.empty() && !r->lines)
         return; // a touch that changed nothing
     size_t bytes = r->colour.bytes() + r->size.bytes() + r->orientation.bytes() + r->shape.bytes();
     for (size_t i = 0; i < r->primitiveTiles.size(); ++i)
         bytes +=
             (r->primitivesBefore[i].size() + r->primitivesAfter[i].size()) * sizeof(Primitive) +
             2 * sizeof(std::vector<Primitive>);
+    bytes += (r->linesBefore.size() + r->linesAfter.size()) * sizeof(Line);
     r->bytes = bytes + sizeof(UndoRecord);
     push(std::move(r));
 }

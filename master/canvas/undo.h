@@ -53,6 +53,8 @@ struct UndoRecord {
     std::vector<int> primitiveTiles;
     std::vector<std::vector<Primitive>> primitivesBefore, primitivesAfter;
     std::vector<int> pendingTiles; ///< dirty when the record closed (the step had not seen them)
+    bool lines = false;            ///< the layer's lines changed: all of them before and after
+    std::vector<Line> linesBefore, linesAfter;
     // Layer operations.
     std::unique_ptr<Layer>
         kept; ///< the layer while it is out of the canvas (removed, or its addition undone)
@@ -108,6 +110,7 @@ class UndoHistory {
     TileLog<float> sizeLog_, shapeLog_;
     TileLog<glm::vec2> orientationLog_;
     PrimitiveTileLog primitiveLog_;
+    LineLog lineLog_;
 };
 
 } // namespace npr

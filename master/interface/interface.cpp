@@ -390,6 +390,10 @@ void Interface::choose(size_t palette, const MenuItem& item) {
         t.createKind = PrimitiveKind(item.arg);
         t.createTexture = uint16_t(item.arg2);
         break;
+    case MenuAction::Line:
+        t.tool = ToolKind::Line;
+        t.createTexture = uint16_t(item.arg2);
+        break;
     case MenuAction::LayerPanel:
         state_.palettes[palette].panelOpen = !state_.palettes[palette].panelOpen;
         return;

@@ -73,6 +73,8 @@ std::string toolLabel(const ToolSettings& t) {
         const char* kinds[] = {"strokes", "dots", "tiles", "images"};
         return std::string("create: ") + kinds[std::min(size_t(t.createKind), size_t(3))];
     }
+    case ToolKind::Line:
+        return "line #" + std::to_string(t.createTexture);
     default:
         return toString(t.tool);
     }

@@ -30,6 +30,9 @@ MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
     for (size_t i = 0; i < imageTextures.size() && i < 8; ++i)
         images.push_back(
             leaf(imageTextures[i], MenuAction::Create, int(PrimitiveKind::Image), int(i)));
+    std::vector<MenuItem> lines;
+    for (size_t i = 0; i < strokeTextures.size() && i < 8; ++i)
+        lines.push_back(leaf(strokeTextures[i], MenuAction::Line, 0, int(i)));
     std::vector<MenuItem> create;
     create.push_back(strokes.empty()
                          ? leaf("strokes", MenuAction::Create, int(PrimitiveKind::Stroke))
@@ -38,6 +41,7 @@ MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
     create.push_back(leaf("tiles", MenuAction::Create, int(PrimitiveKind::Mosaic)));
     create.push_back(images.empty() ? leaf("images", MenuAction::Create, int(PrimitiveKind::Image))
                                     : sub("images", images));
+    create.push_back(lines.empty() ? leaf("lines", MenuAction::Line) : sub("lines", lines));
 
     // Wedge 0 is at the top, then clockwise: right, bottom, left are 2, 4, 6.
     return sub(

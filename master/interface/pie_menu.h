@@ -20,6 +20,7 @@ enum class MenuAction : uint8_t {
     Orientation, ///< the orientation tool with arg: OrientationMode
     Motion,      ///< the motion tool with arg: MotionMode
     Create,      ///< the create tool with arg: PrimitiveKind, arg2: texture index
+    Line,        ///< the line tool with arg2: stroke texture index
     AddLayer,
     RemoveLayer,
     LayerUp,

@@ -198,8 +198,11 @@ void Journal::checkpoint(const Canvas& canvas) {
     for (const auto& [source, tools] : sources_) {
         json list = json::array();
         for (const auto& [id, c] : tools->contacts())
-            list.push_back(
-                {{"c", id}, {"u", c.user}, {"last", {c.last.x, c.last.y}}, {"carry", c.carry}});
+            list.push_back({{"c", id},
+                            {"u", c.user},
+                            {"last", {c.last.x, c.last.y}},
+                            {"carry", c.carry},
+                            {"line", c.line}});
         contacts[std::to_string(source)] = list;
     }
     {
@@ -306,6 +309,7 @@ void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
                 contact.user = c.at("u").get<int>();
                 contact.last = {c.at("last").at(0).get<float>(), c.at("last").at(1).get<float>()};
                 contact.carry = c.at("carry").get<float>();
+                contact.line = c.value("line", uint32_t(0));
                 map[c.at("c").get<uint32_t>()] = contact;
             }
         }

@@ -43,8 +43,32 @@ void ContactTools::down(uint32_t contact, glm::vec2 position, int user) {
     Contact c;
     c.user = std::clamp(user, 0, kMaxUsers - 1);
     c.last = position;
+    const ToolSettings& t = canvas_.parameters().users[size_t(c.user)];
+    if (t.tool == ToolKind::Line) {
+        if (canvas_.hasActiveLayer())
+            c.line = canvas_.beginLine(t.createTexture, position);
+        contacts_[contact] = c;
+        return;
+    }
     contacts_[contact] = c;
     dab(c, position, {0, 0}, {0, 0});
+}
+
+void ContactTools::drawLine(Contact& c, glm::vec2 position, const ToolSettings& t) {
+    const glm::vec2 delta = position - c.last;
+    const float length = std::sqrt(glm::dot(delta, delta));
+    if (length <= 0.0f || !canvas_.hasActiveLayer())
+        return;
+    const float spacing = canvas_.config().lineSpacing;
+    const glm::vec2 direction = delta / length;
+    float s = spacing - c.carry;
+    for (; s <= length; s += spacing) {
+        c.line = c.line ? canvas_.extendLine(c.line, t.createTexture, c.last + direction * s)
+                        : canvas_.beginLine(t.createTexture, c.last + direction * s);
+        ++dabs_;
+    }
+    c.carry = length - (s - spacing);
+    c.last = position;
 }
 
 void ContactTools::move(uint32_t contact, glm::vec2 position) {
@@ -57,6 +81,8 @@ void ContactTools::move(uint32_t contact, glm::vec2 position) {
     if (length <= 0.0f)
         return;
     const ToolSettings& t = canvas_.parameters().users[size_t(c.user)];
+    if (t.tool == ToolKind::Line)
+        return drawLine(c, position, t);
     const float cell = 1.0f / canvas_.geometry().scale;
     const float spacing = std::max(t.radius * 0.25f, cell);
     const glm::vec2 direction = delta / length;

@@ -9,11 +9,14 @@
 namespace npr {
 
 class Canvas;
+struct ToolSettings;
 
 /// Each contact is owned by a user slot of the parameter buffer and paints with that user's
 /// tool. A move dabs along the segment from the last position at a spacing of a quarter of the
 /// radius (at least one buffer cell), so a fast stroke leaves no gaps; each dab knows the
-/// contact's direction (follow orientation) and its travel this frame (follow motion).
+/// contact's direction (follow orientation) and its travel this frame (follow motion). The line
+/// tool instead puts a control point every canvas.lineSpacing along the path into the line
+/// the contact began (a full line continues as a new one joined to it).
 class ContactTools {
   public:
     explicit ContactTools(Canvas& canvas) : canvas_(canvas) {}
@@ -32,7 +35,8 @@ class ContactTools {
     struct Contact {
         int user = 0;
         glm::vec2 last{0};
-        float carry = 0; ///< distance travelled since the last dab
+        float carry = 0;   ///< distance travelled since the last dab (or line point)
+        uint32_t line = 0; ///< the line tool: the line this contact draws (0: none)
     };
     /// The contacts down now, by id (journal checkpoints), and their restoration.
     const std::unordered_map<uint32_t, Contact>& contacts() const { return contacts_; }
@@ -40,6 +44,7 @@ class ContactTools {
 
   private:
     void dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm::vec2 delta);
+    void drawLine(Contact& c, glm::vec2 position, const ToolSettings& t);
 
     Canvas& canvas_;
     std::unordered_map<uint32_t, Contact> contacts_;

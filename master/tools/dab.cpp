@@ -171,6 +171,7 @@ applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilC
         break;
     }
     case ToolKind::Create:
+    case ToolKind::Line:
         break;
     }
 }

@@ -9,8 +9,10 @@
 
 namespace npr {
 
-enum class ToolKind : uint8_t { Colour, Size, Orientation, Shape, Motion, Eraser, Create };
-inline constexpr int kToolKindCount = 7;
+/// Line draws one line primitive along the contact's path (primitives/line.h), with the create
+/// settings' stroke texture.
+enum class ToolKind : uint8_t { Colour, Size, Orientation, Shape, Motion, Eraser, Create, Line };
+inline constexpr int kToolKindCount = 8;
 
 enum class OrientationMode : uint8_t {
     Follow,   ///< along the tool's path

@@ -185,6 +185,8 @@ void GpuLayer::flush() {
         k.changed.clear();
         k.full = false;
     }
+    lines_.flush();
+    uploaded_ += lines_.uploadedBytes();
 }
 
 size_t GpuLayer::size() const {

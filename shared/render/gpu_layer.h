@@ -1,8 +1,9 @@
 // GpuLayer: one layer's primitives kept on the GPU in z order, one instance buffer per kind,
-// updated from change sets with only the changed ranges uploaded.
+// updated from change sets with only the changed ranges uploaded; and its lines (GpuLines).
 #pragma once
 
 #include "primitives/primitive.h"
+#include "render/gpu_lines.h"
 
 #include <array>
 #include <cstdint>
@@ -32,6 +33,9 @@ class GpuLayer {
     void flush();
 
     size_t size() const;
+    /// The layer's lines; flush() uploads them too.
+    GpuLines& lines() { return lines_; }
+    const GpuLines& lines() const { return lines_; }
     /// Bytes uploaded by the last flush (for benchmarks and stats).
     size_t uploadedBytes() const { return uploaded_; }
 
@@ -58,6 +62,7 @@ class GpuLayer {
     void scatter(Kind& k);
 
     std::array<Kind, kPrimitiveKindCount> kinds_;
+    GpuLines lines_;
     unsigned scatterProgram_ = 0, scatterIndices_ = 0, scatterRecords_ = 0;
     int uScatterCount_ = -1;
     size_t scatterCapacity_ = 0;

@@ -98,6 +98,14 @@ Renderer::Renderer() {
     }
 
     const std::string version = "#version 450 core\n";
+    lineProgram_.id = buildProgram(
+        "line program",
+        {{GL_VERTEX_SHADER,
+          version + "#define NPR_VERTEX\n" + shaders::kViewCommon + shaders::kLineVertex},
+         {GL_FRAGMENT_SHADER, version + shaders::kViewCommon + shaders::kLineFragment}});
+    lineProgram_.view = viewUniforms(lineProgram_.id);
+    lineProgram_.uOpacity = glGetUniformLocation(lineProgram_.id, "uOpacity");
+    lineProgram_.uStrokeCount = glGetUniformLocation(lineProgram_.id, "uStrokeCount");
     backgroundProgram_ = buildProgram(
         "background",
         {{GL_VERTEX_SHADER,
@@ -109,6 +117,7 @@ Renderer::Renderer() {
 
     // One vertex array; each kind's instance buffer is bound to binding 0 before its draw.
     vao_ = createPrimitiveVertexArray();
+    glCreateVertexArrays(1, &lineVao_);
 
     for (int i = 0; i < kBuiltinStrokeCount; ++i)
         addStrokeTexture("bristle-" + std::to_string(i + 1), makeBristleStroke(kStrokeSize, i));
@@ -120,8 +129,10 @@ Renderer::~Renderer() {
     scratchLayers_.clear();
     overlay_.reset();
     glDeleteVertexArrays(1, &vao_);
+    glDeleteVertexArrays(1, &lineVao_);
     for (const Program& p : programs_)
         glDeleteProgram(p.id);
+    glDeleteProgram(lineProgram_.id);
     glDeleteProgram(backgroundProgram_);
     if (backgroundTexture_)
         glDeleteTextures(1, &backgroundTexture_);
@@ -221,6 +232,7 @@ void Renderer::draw(std::span<const RenderLayer> layers, const RenderView& view,
     for (size_t i = 0; i < layers.size(); ++i) {
         if (layers[i].visible) {
             scratchLayers_[i]->reset(layers[i].primitives);
+            scratchLayers_[i]->lines().reset(layers[i].lines);
             scratchLayers_[i]->flush();
         }
         refs.push_back({scratchLayers_[i].get(), layers[i].visible, layers[i].opacity});
@@ -263,6 +275,8 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
     }
     glBindTextureUnit(0, strokeArray_);
     glBindTextureUnit(1, imageArray_);
+    setView(lineProgram_.id, lineProgram_.view);
+    glProgramUniform1i(lineProgram_.id, lineProgram_.uStrokeCount, int(strokeImages_.size()));
     for (const Program& p : programs_) {
         setView(p.id, p.view);
         if (p.uStrokeCount >= 0)
@@ -276,6 +290,8 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
         if (!layer.visible || !layer.layer)
             continue;
         for (PrimitiveKind kind : kOrder) {
+            if (kind == PrimitiveKind::Dot)
+                drawLines(layer); // lines go over the strokes, under the dots
             const GpuLayer::KindView k = layer.layer->kind(kind);
             if (k.count == 0)
                 continue;
@@ -289,6 +305,18 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
     glBindVertexArray(0);
     if (overlay_ && overlayShown_)
         overlay_->draw(view.x, view.y, view.width, view.height, w, h, span, margin);
+}
+
+void Renderer::drawLines(const GpuLayerRef& layer) {
+    const GpuLines& lines = layer.layer->lines();
+    if (lines.slots() == 0)
+        return;
+    glUseProgram(lineProgram_.id);
+    glUniform1f(lineProgram_.uOpacity, layer.opacity);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, lines.buffer());
+    glBindVertexArray(lineVao_);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(lines.slots() * kLineMaxPoints));
+    glBindVertexArray(vao_);
 }
 
 void Renderer::setOverlay(const Overlay& overlay) {

@@ -1,4 +1,5 @@
-// Renderer: draws layers of primitives with one instanced draw per primitive kind and layer.
+// Renderer: draws layers of primitives with one instanced draw per primitive kind and layer, and
+// each layer's lines (after its strokes, before its dots) with one more.
 #pragma once
 
 #include "image/image_io.h"
@@ -23,6 +24,7 @@ struct RenderLayer {
     std::span<const Primitive> primitives; ///< z order (sorted by id)
     bool visible = true;
     float opacity = 1.0f; ///< multiplies every primitive's alpha (inactive layers are dimmed)
+    std::span<const Line> lines = {}; ///< z order (sorted by id)
 };
 
 /// A layer already on the GPU (kept up to date from change sets by its owner).
@@ -94,7 +96,9 @@ class Renderer {
         int uOpacity = -1, uStrokeCount = -1, uImageCount = -1;
     };
     std::array<Program, kPrimitiveKindCount> programs_{};
-    unsigned vao_ = 0;
+    Program lineProgram_;
+    void drawLines(const GpuLayerRef& layer);
+    unsigned vao_ = 0, lineVao_ = 0; ///< the lines read no attributes: an empty vertex array
     unsigned backgroundProgram_ = 0, backgroundTexture_ = 0;
     ViewUniforms backgroundView_;
     int uBackgroundRect_ = -1;

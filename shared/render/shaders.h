@@ -160,6 +160,97 @@ void main() {
 }
 )";
 
+/// Lines (primitives/line.h): one instance per control point of every slot of 64 (GpuLines),
+/// drawing the segment to the next point as a quad that covers the segment's share of the
+/// ribbon. The share is cut by the bisectors at both ends (a mitred join with no overlap, so a
+/// translucent line is even across its joins), and every fragment finds its place along and
+/// across the segment from its own canvas position and the instance's flat values: tiles stay
+/// bit-exact crops, as for the other kinds. Along the line the stroke texture is stretched
+/// from the first point (u 0) to the last (u 1); across it, v runs over the width.
+inline constexpr const char* kLineVertex = R"(
+struct LineVertex { vec2 pos; float halfWidth; float u; uint rgba; uint texture; uint index; uint count; };
+layout(std430, binding = 3) readonly buffer Lines { LineVertex points[]; };
+uniform int uStrokeCount;
+flat out vec2 vP0;
+flat out vec2 vDir;
+flat out vec4 vCut;   // the bisectors' directions at the start (xy) and the end (zw)
+flat out vec4 vSeg;   // length, half widths at both ends, the mip level
+flat out vec2 vU;     // u at both ends
+flat out vec4 vC0;
+flat out vec4 vC1;
+flat out float vLayer;
+vec2 unit(vec2 d, vec2 fallback) { float l = length(d); return l > 1e-6 ? d / l : fallback; }
+void main() {
+    int k = gl_InstanceID;
+    LineVertex a = points[k];
+    vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1));
+    if (a.index + 1u >= a.count) {  // the last point of a line, or an unused one: no segment
+        gl_Position = vec4(2.0, 2.0, 0.0, 1.0);
+        return;
+    }
+    LineVertex b = points[k + 1];
+    LineVertex before = a.index > 0u ? points[k - 1] : a;
+    LineVertex after = a.index + 2u < a.count ? points[k + 2] : b;
+    vec2 d = b.pos - a.pos;
+    float len = length(d);
+    vec2 dir = unit(d, vec2(1.0, 0.0));
+    vec2 dirBefore = a.index > 0u ? unit(a.pos - before.pos, dir) : dir;
+    vec2 dirAfter = a.index + 2u < a.count ? unit(after.pos - b.pos, dir) : dir;
+    vec2 cut0 = unit(dirBefore + dir, dir), cut1 = unit(dir + dirAfter, dir);
+    float ext = 2.0 * max(a.halfWidth, b.halfWidth) + 1.0;
+    vec2 across = vec2(-dir.y, dir.x);
+    vec2 p = a.pos + dir * mix(-ext, len + ext, corner.x) + across * mix(-ext, ext, corner.y);
+    gl_Position = toClip(p);
+    vP0 = a.pos;
+    vDir = dir;
+    vCut = vec4(cut0, cut1);
+    vec2 step = 1.0 / viewScale();
+    float px = max(step.x, step.y);
+    float du = abs(b.u - a.u) / max(len, 1e-6) * px;
+    float dv = px / max(2.0 * max(a.halfWidth, b.halfWidth), 1e-6);
+    vSeg = vec4(len, a.halfWidth, b.halfWidth, log2(max(max(du, dv) * 256.0, 1e-8)));
+    vU = vec2(a.u, b.u);
+    vC0 = unpackUnorm4x8(a.rgba);
+    vC1 = unpackUnorm4x8(b.rgba);
+    vLayer = float(a.texture % uint(uStrokeCount));
+}
+)";
+
+/// Premultiplied, blended ONE, ONE_MINUS_SRC_ALPHA like the primitives.
+inline constexpr const char* kLineFragment = R"(
+flat in vec2 vP0;
+flat in vec2 vDir;
+flat in vec4 vCut;
+flat in vec4 vSeg;
+flat in vec2 vU;
+flat in vec4 vC0;
+flat in vec4 vC1;
+flat in float vLayer;
+uniform float uOpacity;
+layout(binding = 0) uniform sampler2DArray uStrokes;
+out vec4 fragColour;
+void main() {
+    vec2 q = fragmentCanvas() - vP0;
+    float len = vSeg.x;
+    // The segment's share: from the bisector at its start to the one at its end.
+    if (dot(q, vCut.xy) < 0.0 || dot(q - vDir * len, vCut.zw) >= 0.0)
+        discard;
+    float along = dot(q, vDir), across = dot(q, vec2(-vDir.y, vDir.x));
+    float t = clamp(along / max(len, 1e-6), 0.0, 1.0);
+    float halfWidth = mix(vSeg.y, vSeg.z, t);
+    vec2 step = 1.0 / viewScale();
+    float px = max(step.x, step.y);
+    float edge = clamp((halfWidth - abs(across)) / px + 0.5, 0.0, 1.0);
+    if (edge <= 0.0 || halfWidth <= 0.0)
+        discard;
+    vec2 uv = vec2(mix(vU.x, vU.y, t), across / (2.0 * halfWidth) + 0.5);
+    float a = textureLod(uStrokes, vec3(uv, vLayer), vSeg.w).r;
+    vec4 colour = mix(vC0, vC1, t);
+    colour.a *= a * edge * uOpacity;
+    fragColour = vec4(colour.rgb * colour.a, colour.a);
+}
+)";
+
 /// The background picture: one quad over the canvas rectangle, through the same view.
 inline constexpr const char* kBackgroundVertex = R"(
 uniform vec2 uRect;
