@@ -17,6 +17,9 @@ void RunStats::addFrame(double stepMs, const ChangeSet& c) {
     created_ += c.created.size();
     updated_ += c.updated.size();
     removed_ += c.removed.size();
+    linesCreated_ += c.createdLines.size();
+    linesUpdated_ += c.updatedLines.size();
+    linesRemoved_ += c.removedLines.size();
 }
 
 nlohmann::json RunStats::toJson(const Canvas& canvas) const {
@@ -39,12 +42,16 @@ nlohmann::json RunStats::toJson(const Canvas& canvas) const {
         for (int k = 0; k < kPrimitiveKindCount; ++k)
             if (kinds[k])
                 byKind[toString(PrimitiveKind(k))] = kinds[k];
+        // A line is one primitive of kind "line", however many control points it has.
+        const size_t lines = layer->lines.size();
+        if (lines)
+            byKind["line"] = lines;
         layers.push_back({{"id", layer->id},
                           {"name", layer->name},
                           {"visible", layer->visible},
-                          {"primitives", layer->primitives.liveCount()},
+                          {"primitives", layer->primitives.liveCount() + lines},
                           {"byKind", byKind}});
-        primitives += layer->primitives.liveCount();
+        primitives += layer->primitives.liveCount() + lines;
     }
     const size_t n = stepMs_.size();
     return {
@@ -66,7 +73,12 @@ nlohmann::json RunStats::toJson(const Canvas& canvas) const {
            dirtyTiles_.empty() ? 0u : *std::max_element(dirtyTiles_.begin(), dirtyTiles_.end())},
           {"total", tiles}}},
         {"visited", visited_},
-        {"changes", {{"created", created_}, {"updated", updated_}, {"removed", removed_}}},
+        {"changes",
+         {{"created", created_},
+          {"updated", updated_},
+          {"removed", removed_},
+          {"lines",
+           {{"created", linesCreated_}, {"updated", linesUpdated_}, {"removed", linesRemoved_}}}}},
         {"primitives", {{"total", primitives}, {"perLayer", layers}}},
         {"stateHash", hexDigest(canvas.stateHash())},
     };

@@ -22,6 +22,7 @@ class RunStats {
     std::vector<double> stepMs_;
     std::vector<uint32_t> dirtyTiles_;
     uint64_t visited_ = 0, created_ = 0, updated_ = 0, removed_ = 0;
+    uint64_t linesCreated_ = 0, linesUpdated_ = 0, linesRemoved_ = 0;
 };
 
 } // namespace npr

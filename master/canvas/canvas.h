@@ -190,19 +190,33 @@ class Canvas {
 
     // The step of the active layer's lines (canvas_lines.cpp): a line is revisited when a
     // tile under one of its points is dirty; it is erased whole, once per step, by the highest
-    // erase probability under its points.
+    // erase probability under its points. The points of every revisited line are sampled in
+    // tile order, as the primitives are: a line wanders across the buffers, and a tile's
+    // cells stay in cache while every point on it is sampled and written back. Then each line
+    // gathers what its points did (their change masks, the erase dice).
+    struct LinePass {
+        std::vector<uint32_t> tileStart; ///< counting sort: where each tile's points begin
+        std::vector<int> tiles;          ///< tiles with points, increasing
+        std::vector<uint32_t> code;      ///< per point in tile order: visit * 64 + point
+        std::vector<uint32_t> order;     ///< scratch of the sort
+        std::vector<uint32_t> counts;    ///< per thread and tile, during the sort
+        std::vector<Primitive> probe;    ///< the points as records, in tile order
+        std::vector<uint8_t> mask;       ///< per visit * 64 + point: the fields it changed
+        std::vector<float> erase;        ///< per visit * 64 + point: the erase probability
+    };
     struct LineScratch {
-        std::vector<Primitive> probe; ///< the points as records, for the batch sampler
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
         std::vector<uint32_t> removed;
         uint32_t visited = 0;
     };
+    LinePass linePass_;
     std::vector<LineScratch> lineScratch_;
     std::vector<uint32_t> lineVisits_;
     void stepLines(Layer& layer, ChangeSet& out);
-    void revisitLine(const BufferStack& stack, const LayerDefaults& defaults, Layer& layer,
-                     size_t index, LineScratch& sc);
+    void sortLinePoints(const Layer& layer);
+    void sampleLineTile(Layer& layer, int tile, LineScratch& sc);
+    void settleLine(Layer& layer, size_t visit, LineScratch& sc);
     /// Samples the buffers into point `i` of `line` (a new point); returns the fields changed.
     void samplePoint(const Layer& layer, const Line& line, LinePoint& point);
 };

@@ -84,63 +84,138 @@ uint32_t Canvas::extendLine(uint32_t id, uint16_t texture, glm::vec2 at) {
     return id;
 }
 
-void Canvas::revisitLine(const BufferStack& stack, const LayerDefaults& defaults, Layer& layer,
-                         size_t index, LineScratch& sc) {
-    Line& line = layer.lines.lines()[index];
-    const uint32_t n = line.count;
-    sc.visited += n;
-    sc.probe.resize(n);
+void Canvas::sortLinePoints(const Layer& layer) {
+    LinePass& lp = linePass_;
+    const auto lines = layer.lines.lines();
+    const size_t tileCount = size_t(geometry_.tileCount());
+    const size_t visits = lineVisits_.size(), slots = visits * kLineMaxPoints;
+    const int threads = int(scratch_.size());
+    lp.mask.assign(slots, 0);
+    lp.erase.assign(slots, 0.0f);
+    lp.code.resize(slots); // each slot's tile first, its place in tile order after
+    lp.counts.assign(size_t(threads) * tileCount, 0);
+    size_t total = 0;
+    // A counting sort by tile, in parallel: each thread counts its run of lines, the runs'
+    // places follow one another within each tile (so the order is the same for any number of
+    // threads), and each thread places its own points.
+#pragma omp parallel num_threads(threads) if (visits > 64)
+    {
+        const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+        const size_t k0 = visits * size_t(tid) / size_t(nt),
+                     k1 = visits * size_t(tid + 1) / size_t(nt);
+        uint32_t* count = &lp.counts[size_t(tid) * tileCount];
+        for (size_t k = k0; k < k1; ++k) {
+            const Line& line = lines[lineVisits_[k]];
+            for (int j = 0; j < line.count; ++j) {
+                const int t = geometry_.tileAt(line.points[size_t(j)].x, line.points[size_t(j)].y);
+                lp.code[k * kLineMaxPoints + size_t(j)] = uint32_t(t);
+                ++count[t];
+            }
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            lp.tiles.clear();
+            lp.tileStart.resize(tileCount + 1);
+            uint32_t running = 0;
+            for (size_t t = 0; t < tileCount; ++t) {
+                lp.tileStart[t] = running;
+                for (int h = 0; h < nt; ++h) {
+                    uint32_t& c = lp.counts[size_t(h) * tileCount + t];
+                    const uint32_t n = c;
+                    c = running; // now where thread h's points of tile t go
+                    running += n;
+                }
+                if (running != lp.tileStart[t])
+                    lp.tiles.push_back(int(t));
+            }
+            lp.tileStart[tileCount] = running;
+            total = running;
+            lp.order.resize(total);
+            lp.probe.resize(total);
+        }
+        for (size_t k = k0; k < k1; ++k) {
+            const Line& line = lines[lineVisits_[k]];
+            for (int j = 0; j < line.count; ++j) {
+                const size_t slot = k * kLineMaxPoints + size_t(j);
+                const uint32_t pos = count[lp.code[slot]]++;
+                lp.probe[pos] = probeOf(line, line.points[size_t(j)]);
+                lp.order[pos] = uint32_t(slot);
+            }
+        }
+    }
+    (void)total;
+    std::swap(lp.code, lp.order);
+}
+
+void Canvas::sampleLineTile(Layer& layer, int t, LineScratch& sc) {
+    LinePass& lp = linePass_;
+    const BufferStack& stack = *layer.stack;
+    const LayerDefaults& defaults = layer.defaults;
+    const uint32_t a = lp.tileStart[size_t(t)], n = lp.tileStart[size_t(t) + 1] - a;
     sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
-    bool instant = false;
-    for (uint32_t j = 0; j < n; ++j) {
-        const LinePoint& p = line.points[j];
-        sc.probe[j] = probeOf(line, p);
-        const int t = geometry_.tileAt(p.x, p.y);
-        instant = instant || stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
-    }
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
-    uint64_t moved = 0;
-    if (!instant) {
-        sampleBatch(stack, defaults, sc.probe.data(), n, fields);
-    } else {
+    const bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
+    if (instant) {
         sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
-        sampleBatch(stack, defaults, sc.probe.data(), n, fields,
+        sampleBatch(stack, defaults, &lp.probe[a], n, fields,
                     {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
-        const float erase = *std::max_element(sc.erase.begin(), sc.erase.end());
-        if (erase > 0.0f && hashUnit(config_.seed, frame_, line.id) < erase) {
-            line.flags &= uint8_t(~kPrimitiveAlive);
-            if (!(line.flags & kPrimitiveNew))
-                sc.removed.push_back(line.id);
-            return;
-        }
-        // Each point moves by the motion under it: a line dragged through an attractor bends.
-        const float maxX = float(geometry_.canvasWidth), maxY = float(geometry_.canvasHeight);
-        for (uint32_t j = 0; j < n; ++j) {
-            Primitive& q = sc.probe[j];
-            const float nx = std::clamp(q.x + sc.motionX[j], 0.0f, maxX);
-            const float ny = std::clamp(q.y + sc.motionY[j], 0.0f, maxY);
-            if (nx != q.x || ny != q.y)
-                q.x = nx, q.y = ny, moved |= uint64_t(1) << j;
-        }
-        if (moved)
-            sampleBatch(stack, defaults, sc.probe.data(), n, fields);
+    } else {
+        sampleBatch(stack, defaults, &lp.probe[a], n, fields);
     }
-    LinePending& pending = layer.lines.pending(index);
-    const bool fresh = line.flags & kPrimitiveNew;
-    for (uint32_t j = 0; j < n; ++j) {
-        LinePoint& p = line.points[j];
-        uint8_t mask = changedPointFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]);
-        if (moved >> j & 1)
-            mask |= kFieldPosition, p.x = sc.probe[j].x, p.y = sc.probe[j].y;
+    const auto lines = layer.lines.lines();
+    const float maxX = float(geometry_.canvasWidth), maxY = float(geometry_.canvasHeight);
+    for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t slot = lp.code[a + i];
+        Line& line = lines[lineVisits_[slot / kLineMaxPoints]];
+        LinePoint& p = line.points[slot % kLineMaxPoints];
+        float size = sc.size[i], angle = sc.angle[i], shape = sc.shape[i];
+        uint32_t rgba = sc.rgba[i];
+        uint8_t mask = 0;
+        if (instant && (sc.erase[i] != 0.0f || sc.motionX[i] != 0.0f || sc.motionY[i] != 0.0f)) {
+            lp.erase[slot] = sc.erase[i];
+            // Each point moves by the motion under it: a line dragged through an attractor
+            // bends.
+            const float nx = std::clamp(p.x + sc.motionX[i], 0.0f, maxX);
+            const float ny = std::clamp(p.y + sc.motionY[i], 0.0f, maxY);
+            if (nx != p.x || ny != p.y) {
+                p.x = nx, p.y = ny, mask = kFieldPosition;
+                const Primitive probe = probeOf(line, p);
+                sampleBatch(stack, defaults, &probe, 1, {&size, &angle, &shape, &rgba});
+            }
+        }
+        mask |= changedPointFields(p, size, angle, shape, rgba);
         if (!mask)
             continue;
-        p.size = sc.size[j], p.angle = sc.angle[j], p.shape = sc.shape[j], p.rgba = sc.rgba[j];
-        if (fresh)
-            continue; // reported whole
+        p.size = size, p.angle = angle, p.shape = shape, p.rgba = rgba;
+        lp.mask[slot] = mask;
+    }
+}
+
+void Canvas::settleLine(Layer& layer, size_t visit, LineScratch& sc) {
+    const LinePass& lp = linePass_;
+    const size_t index = lineVisits_[visit];
+    Line& line = layer.lines.lines()[index];
+    const float* erase = &lp.erase[visit * kLineMaxPoints];
+    const uint8_t* masks = &lp.mask[visit * kLineMaxPoints];
+    sc.visited += line.count;
+    const float highest = *std::max_element(erase, erase + line.count);
+    if (highest > 0.0f && hashUnit(config_.seed, frame_, line.id) < highest) {
+        line.flags &= uint8_t(~kPrimitiveAlive);
+        if (!(line.flags & kPrimitiveNew))
+            sc.removed.push_back(line.id);
+        return;
+    }
+    if (line.flags & kPrimitiveNew)
+        return; // reported whole
+    LinePending& pending = layer.lines.pending(index);
+    for (int j = 0; j < line.count; ++j) {
+        if (!masks[j])
+            continue;
         if (!pending.points)
             pending.countBefore = line.count;
         pending.points |= uint64_t(1) << j;
-        pending.masks[j] |= mask;
+        pending.masks[size_t(j)] |= masks[j];
     }
 }
 
@@ -165,16 +240,31 @@ void Canvas::stepLines(Layer& layer, ChangeSet& out) {
             lineScratch_.resize(scratch_.size());
         for (LineScratch& sc : lineScratch_)
             sc.removed.clear(), sc.visited = 0;
-        const LayerDefaults defaults = layer.defaults;
-        const int visits = int(lineVisits_.size()), threads = int(lineScratch_.size());
-#pragma omp parallel num_threads(threads) if (visits > 32)
+        sortLinePoints(layer);
+        const int tiles = int(linePass_.tiles.size()), visits = int(lineVisits_.size());
+        const int threads = int(lineScratch_.size());
+        const bool parallel = linePass_.code.size() > 2048;
+#pragma omp parallel num_threads(threads) if (parallel)
         {
             const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
             LineScratch& sc = lineScratch_[size_t(tid)];
-            const int begin = int(int64_t(visits) * tid / nt),
-                      end = int(int64_t(visits) * (tid + 1) / nt);
-            for (int k = begin; k < end; ++k)
-                revisitLine(stack, defaults, layer, lineVisits_[size_t(k)], sc);
+            // Each thread takes a run of tiles holding its share of the points.
+            const auto share = [&](int part) {
+                const uint64_t target =
+                    uint64_t(linePass_.code.size()) * uint64_t(part) / uint64_t(nt);
+                int k = 0;
+                while (k < tiles &&
+                       linePass_.tileStart[size_t(linePass_.tiles[size_t(k)])] < target)
+                    ++k;
+                return k;
+            };
+            for (int k = share(tid), end = share(tid + 1); k < end; ++k)
+                sampleLineTile(layer, linePass_.tiles[size_t(k)], sc);
+#pragma omp barrier
+            // In thread order, which is id order: the removals come out sorted.
+            for (int k = int(int64_t(visits) * tid / nt); k < int(int64_t(visits) * (tid + 1) / nt);
+                 ++k)
+                settleLine(layer, size_t(k), sc);
         }
         for (uint32_t i : lineVisits_)
             if (store.pending(i).points)

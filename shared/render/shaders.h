@@ -197,9 +197,18 @@ void main() {
     vec2 dirBefore = a.index > 0u ? unit(a.pos - before.pos, dir) : dir;
     vec2 dirAfter = a.index + 2u < a.count ? unit(after.pos - b.pos, dir) : dir;
     vec2 cut0 = unit(dirBefore + dir, dir), cut1 = unit(dir + dirAfter, dir);
-    float ext = 2.0 * max(a.halfWidth, b.halfWidth) + 1.0;
+    // The quad: between the two cuts (each a pixel further out, so that a pixel on a shared cut
+    // is drawn by both quads and kept by one), across the widest half width and a pixel.
+    // A cut at a turn sharper than about 156 degrees is held at that slant.
     vec2 across = vec2(-dir.y, dir.x);
-    vec2 p = a.pos + dir * mix(-ext, len + ext, corner.x) + across * mix(-ext, ext, corner.y);
+    float h = max(a.halfWidth, b.halfWidth) + 1.0;
+    float side = mix(-h, h, corner.y);
+    float slant0 = dot(cut0, across) / max(dot(cut0, dir), 0.2);
+    float slant1 = dot(cut1, across) / max(dot(cut1, dir), 0.2);
+    float start = -side * slant0 - 1.0, end = len - side * slant1 + 1.0;
+    if (end < start)
+        start = end = 0.5 * (start + end);  // the cuts cross inside the ribbon: no bow tie
+    vec2 p = a.pos + dir * (corner.x < 0.5 ? start : end) + across * side;
     gl_Position = toClip(p);
     vP0 = a.pos;
     vDir = dir;

@@ -5,6 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <glm/glm.hpp>
+
+#include <cmath>
 #include <memory>
 #include <random>
 
@@ -40,6 +43,43 @@ BENCHMARK(BM_StepAllDirtyScale)
     ->Args({1000000, 1})
     ->Args({1000000, 2})
     ->Args({1000000, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+/// BM_LineStep/<lines>: n lines of 64 control points wandering over the canvas, every buffer
+/// dirty, so every point is sampled each step (compare ns_per_point with the ns per primitive of
+/// BM_StepAllDirty/100000).
+void BM_LineStep(benchmark::State& state) {
+    const int64_t n = state.range(0);
+    auto canvas = populated(0);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int64_t k = 0; k < n; ++k) {
+        glm::vec2 p{u(rng) * 2800.0f, u(rng) * 2100.0f};
+        float a = u(rng) * 6.2831853f;
+        uint32_t id = canvas->beginLine(0, p);
+        for (int i = 1; i < kLineMaxPoints; ++i) {
+            a += (u(rng) - 0.5f) * 0.4f;
+            p = glm::clamp(p + 12.0f * glm::vec2(std::cos(a), std::sin(a)), glm::vec2(0),
+                           glm::vec2(2800, 2100));
+            id = canvas->extendLine(id, 0, p);
+        }
+    }
+    canvas->step();
+    for (auto _ : state) {
+        canvas->activeStack().markAllDirty();
+        benchmark::DoNotOptimize(canvas->step().visited);
+    }
+    const double points = double(n) * kLineMaxPoints;
+    state.SetItemsProcessed(int64_t(double(state.iterations()) * points));
+    state.counters["points"] = points;
+    state.counters["ns_per_point"] = benchmark::Counter(
+        points * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_LineStep)
+    ->Arg(256)
+    ->Arg(1563) // 100032 points: as many samples as BM_StepAllDirty/100000
+    ->Arg(4096)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

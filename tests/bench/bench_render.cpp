@@ -6,7 +6,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <random>
@@ -86,6 +88,91 @@ void BM_Table1(benchmark::State& state) {
 }
 BENCHMARK(BM_Table1)
     ->ArgsProduct({{1000, 2000, 4000, 8000, 16000}, {1400, 2800}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5);
+
+/// n lines of 64 control points, 12 px apart on a wandering path, 16 to 40 px wide, over a
+/// 1400x1050 canvas rendered 1:1.
+std::vector<Line> fillLines(int n, float w, float h) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<Line> lines(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) {
+        Line& l = lines[size_t(k)];
+        l.id = uint32_t(k + 1);
+        l.count = kLineMaxPoints;
+        l.texture = uint16_t(k % 4);
+        l.flags = kPrimitiveAlive;
+        float x = u(rng) * w, y = u(rng) * h, a = u(rng) * 6.2831853f;
+        for (int i = 0; i < kLineMaxPoints; ++i) {
+            a += (u(rng) - 0.5f) * 0.4f;
+            x = std::clamp(x + 12.0f * std::cos(a), 0.0f, w);
+            y = std::clamp(y + 12.0f * std::sin(a), 0.0f, h);
+            l.points[size_t(i)] = {x, y,    16 + 24 * u(rng),
+                                   a, 0.3f, packRgba(0.3f, 0.4f, 0.5f, 0.9f)};
+        }
+    }
+    return lines;
+}
+
+/// The fill-rate probe's quads for the same lines: one square per segment covering the
+/// segment's area (its length times its mean width).
+std::vector<Primitive> probeQuadsFor(const std::vector<Line>& lines) {
+    std::vector<Primitive> quads;
+    for (const Line& l : lines)
+        for (int i = 0; i + 1 < l.count; ++i) {
+            const LinePoint &a = l.points[size_t(i)], &b = l.points[size_t(i + 1)];
+            Primitive q;
+            q.id = uint32_t(quads.size() + 1);
+            q.x = (a.x + b.x) / 2, q.y = (a.y + b.y) / 2;
+            q.size = std::sqrt(std::hypot(b.x - a.x, b.y - a.y) * (a.size + b.size) / 2);
+            q.texture = l.texture;
+            q.rgba = a.rgba;
+            q.flags = kPrimitiveAlive;
+            quads.push_back(q);
+        }
+    return quads;
+}
+
+/// BM_LineFill/<lines>: a frame of lines only, against the fill-rate probe drawing the same
+/// area as quads (ratio_to_limit as BM_Table1 reports it).
+void BM_LineFill(benchmark::State& state) {
+    const int n = int(state.range(0)), w = 1400, h = 1050;
+    contextFor(w, h);
+    Renderer renderer;
+    FillRateProbe probe;
+    const auto lines = fillLines(n, float(w), float(h));
+    const auto quads = probeQuadsFor(lines);
+    probe.setQuads(quads);
+    const RenderLayer layer{{}, true, 1.0f, lines};
+    const RenderView view{0, 0, float(w), float(h)};
+    renderer.draw(std::span(&layer, 1), view, w, h, {1, 1, 1}); // warm up
+    Renderer::finish();
+    double ours = 0;
+    int frames = 0;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        renderer.draw(std::span(&layer, 1), view, w, h, {1, 1, 1});
+        Renderer::finish();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(s);
+        ours += s;
+        ++frames;
+    }
+    const double limit =
+        secondsPerFrame([&] { probe.draw(float(w), float(h), w, h); }, std::max(2, frames));
+    const double perFrame = ours / frames;
+    state.counters["fps"] = 1.0 / perFrame;
+    state.counters["limit_fps"] = 1.0 / limit;
+    state.counters["ratio_to_limit"] = perFrame / limit;
+    state.counters["segments"] = double(quads.size());
+}
+BENCHMARK(BM_LineFill)
+    ->Arg(256)
+    ->Arg(1024)
+    ->Arg(4096)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.5);
