@@ -9,6 +9,7 @@ add_library(npr_node STATIC
   pointer_forwarding.cpp
   replica.cpp
   replica_records.cpp
+  replica_lines.cpp
   replica_mirror.cpp
   replica_sync.cpp
   swap_sync.cpp

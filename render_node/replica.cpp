@@ -39,10 +39,13 @@ Replica::Result Replica::fail(uint64_t frame, std::string& why, Result r) {
 
 void Replica::recomputeSums() {
     std::fill(sums_.begin(), sums_.end(), 0);
-    for (const ReplicaLayer& l : layers_)
+    for (const ReplicaLayer& l : layers_) {
         for (const Primitive& p : l.records)
             if (p.flags)
                 sums_[grid_.home(p)] += recordHash(l.info.id, p);
+        for (const Line& line : l.lines)
+            sums_[grid_.lineHome(line)] += lineHash(l.info.id, line);
+    }
 }
 
 uint64_t Replica::ownHeaderDigest() const {
@@ -64,7 +67,8 @@ bool Replica::load(Snapshot&& s, std::string& why) {
     background_ = s.background;
     layers_.clear();
     for (size_t i = 0; i < s.layers.size(); ++i)
-        layers_.push_back({s.layers[i], std::move(s.records[i]), 0});
+        layers_.push_back({s.layers[i], std::move(s.records[i]), 0,
+                           i < s.lines.size() ? std::move(s.lines[i]) : std::vector<Line>()});
     grid_ = std::move(s.grid);
     regions_ = std::move(s.regions);
     for (uint32_t r : regions_)
@@ -84,6 +88,15 @@ bool Replica::load(Snapshot&& s, std::string& why) {
                 return why = "snapshot: primitive " + std::to_string(p.id) +
                              " belongs to a region not asked for",
                        false;
+    std::vector<uint32_t> touched;
+    for (const ReplicaLayer& l : layers_)
+        for (const Line& line : l.lines) {
+            grid_.lineRegions(line, touched);
+            if (std::none_of(touched.begin(), touched.end(), [&](uint32_t r) { return holds_[r]; }))
+                return why = "snapshot: line " + std::to_string(line.id) +
+                             " lies in no region asked for",
+                       false;
+        }
     recomputeSums();
     for (size_t i = 0; i <= regions_.size(); ++i) {
         const uint32_t r = i < regions_.size() ? regions_[i] : grid_.global();
@@ -161,7 +174,8 @@ Replica::Result Replica::apply(std::span<const DeltaFrame* const> parts, std::st
     for (const DeltaFrame* d : parts)
         if (d->global)
             layerGone = applyHeader(*d) || layerGone;
-    if (!removeAll(parts, why) || !createAll(parts, why) || !updateAll(parts, why))
+    if (!removeAll(parts, why) || !createAll(parts, why) || !updateAll(parts, why) ||
+        !applyLines(parts, why))
         return fail(parts.front()->frame, why, Result::Inconsistent);
     if (layerGone) // its records went with it, unlisted: the sums start again
         recomputeSums();

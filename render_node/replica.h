@@ -20,8 +20,12 @@ struct ReplicaLayer {
     /// Sorted by id; removed records stay (flags 0) until a quarter of the array is removed.
     std::vector<Primitive> records;
     size_t removed = 0;
+    /// The lines of the regions held, sorted by id, quantised.
+    std::vector<Line> lines;
     const Primitive* find(uint32_t id) const;
     Primitive* find(uint32_t id);
+    Line* findLine(uint32_t id);
+    const Line* findLine(uint32_t id) const;
 };
 
 class Replica {
@@ -76,6 +80,11 @@ class Replica {
     bool createAll(std::span<const DeltaFrame* const> parts, std::string& why);
     bool updateAll(std::span<const DeltaFrame* const> parts, std::string& why);
     bool checkSums(std::span<const DeltaFrame* const> parts, std::string& why) const;
+    /// The frame's lines (replica_lines.cpp). A line comes in the part of every held region it
+    /// touches: the same creation or update may come more than once, and a region's removal
+    /// only means the line left that region; it goes when no part of the frame still has it.
+    bool applyLines(std::span<const DeltaFrame* const> parts, std::string& why);
+    void placeLine(uint32_t layer, const Line& line, int sign);
     void recomputeSums();
     /// The digest of the layer list, background and overlay it holds.
     uint64_t ownHeaderDigest() const;

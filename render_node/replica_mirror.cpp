@@ -13,6 +13,7 @@ bool ReplicaMirror::load(Snapshot&& snapshot, std::string& why) {
         auto& g = gpu_[l.info.id];
         g = std::make_unique<GpuLayer>();
         g->reset(l.records);
+        g->lines().reset(l.lines);
         g->flush();
     }
     return true;
@@ -54,8 +55,30 @@ void ReplicaMirror::mirror(std::span<const DeltaFrame* const> parts) {
                 if (const Primitive* p = l->find(u.state.id))
                     g.update(*p);
         }
+    mirrorLines(parts);
     for (auto& [id, g] : gpu_)
         g->flush();
+}
+
+void ReplicaMirror::mirrorLines(std::span<const DeltaFrame* const> parts) {
+    const auto sync = [&](uint32_t layer, uint32_t id) {
+        const ReplicaLayer* l = replica_.findLayer(layer);
+        const Line* line = l ? l->findLine(id) : nullptr;
+        if (line && gpu_[layer])
+            gpu_[layer]->lines().update(*line);
+    };
+    for (const DeltaFrame* d : parts) {
+        for (uint32_t id : d->removedLines)
+            for (auto& [layer, g] : gpu_) {
+                const ReplicaLayer* l = replica_.findLayer(layer);
+                if (!l || !l->findLine(id))
+                    g->lines().remove(id);
+            }
+        for (size_t i = 0; i < d->createdLines.size(); ++i)
+            sync(d->createdLineLayer[i], d->createdLines[i].id);
+        for (const LineUpdate& u : d->updatedLines)
+            sync(u.layer, u.state.id);
+    }
 }
 
 const std::vector<GpuLayerRef>& ReplicaMirror::drawList() {

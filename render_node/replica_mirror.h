@@ -34,6 +34,7 @@ class ReplicaMirror {
 
   private:
     void mirror(std::span<const DeltaFrame* const> parts);
+    void mirrorLines(std::span<const DeltaFrame* const> parts);
 
     Replica replica_;
     std::map<uint32_t, std::unique_ptr<GpuLayer>> gpu_;

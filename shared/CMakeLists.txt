@@ -9,6 +9,7 @@ add_library(npr_shared STATIC
   primitives/primitive.cpp
   primitives/primitive_table.cpp
   protocol/delta.cpp
+  protocol/line_wire.cpp
   protocol/message.cpp
   protocol/operator_messages.cpp
   protocol/overlay.cpp

@@ -40,7 +40,7 @@ npr_test_binary(npr_canvas_tests LABEL unit LIBS npr_canvas
 # The rest of the master (undo and replication are checked against a render node's replica).
 npr_test_binary(npr_master_tests LABEL unit LIBS npr_master npr_node
   SOURCES master/canvas/undo_test.cpp master/interface/interface_test.cpp master/session/session_test.cpp
-          master/broadcast/replication_test.cpp master/journal/journal_test.cpp master/app/master_config_test.cpp)
+          master/broadcast/replication_test.cpp master/broadcast/line_replication_test.cpp master/journal/journal_test.cpp master/app/master_config_test.cpp)
 
 # The status page's server, token, bodies, board and metrics (tests named operator.*).
 add_executable(npr_operator_tests master/operator/operator_test.cpp)

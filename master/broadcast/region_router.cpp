@@ -1,6 +1,7 @@
 // The region router.
 #include "broadcast/region_router.h"
 
+#include "protocol/line_wire.h"
 #include "protocol/quantize.h"
 
 #include <algorithm>
@@ -50,6 +51,10 @@ void RoutedPart::clear() {
     updatedExtent.clear();
     removed.clear();
     removedExtent.clear();
+    createdLines.clear();
+    createdLineLayer.clear();
+    updatedLines.clear();
+    removedLines.clear();
 }
 
 RegionRouter::RegionRouter(const RegionGrid& grid)
@@ -89,11 +94,85 @@ void RegionRouter::rebuild(const Canvas& canvas) {
     std::fill(sums_.begin(), sums_.end(), 0);
     total_ = 0;
     layers_.clear();
+    lines_.clear();
     for (const auto& l : canvas.layers()) {
         layers_.push_back(l->id);
         l->primitives.forEach(
             [&](const Primitive& p) { place(entry(p.id), l->id, wire::quantize(p)); });
+        for (const Line& line : l->lines.lines())
+            placeLine(lines_[line.id], l->id, line);
     }
+}
+
+void RegionRouter::unplaceLine(const LineEntry& e) {
+    sums_[e.home] -= e.hash;
+    total_ -= e.hash;
+}
+
+void RegionRouter::placeLine(LineEntry& e, uint32_t layer, const Line& line) {
+    const Line q = quantizeLine(line);
+    grid_.lineRegions(q, e.regions);
+    e.home = e.regions.front();
+    e.hash = lineHash(layer, q);
+    sums_[e.home] += e.hash;
+    total_ += e.hash;
+}
+
+void RegionRouter::arriveLine(const Line& line, uint32_t layer) {
+    auto [it, fresh] = lines_.try_emplace(line.id);
+    if (!fresh) // brought back while the router still held it: it leaves first
+        unplaceLine(it->second);
+    placeLine(it->second, layer, line);
+    for (uint32_t r : it->second.regions) {
+        RoutedPart& p = touch(r);
+        p.createdLines.push_back(line);
+        p.createdLineLayer.push_back(layer);
+    }
+}
+
+void RegionRouter::updateLine(const LineUpdate& u) {
+    const auto it = lines_.find(u.state.id);
+    if (it == lines_.end())
+        return arriveLine(u.state, u.layer); // not expected: nodes get it whole
+    LineEntry& e = it->second;
+    unplaceLine(e);
+    before_ = e.regions;
+    placeLine(e, u.layer, u.state);
+    // Regions it stays in get the update, those it enters the whole line, those it leaves
+    // its removal (both lists increase: one merge).
+    size_t a = 0, b = 0;
+    while (a < before_.size() || b < e.regions.size()) {
+        if (b == e.regions.size() || (a < before_.size() && before_[a] < e.regions[b])) {
+            touch(before_[a++]).removedLines.push_back(u.state.id);
+        } else if (a == before_.size() || e.regions[b] < before_[a]) {
+            RoutedPart& p = touch(e.regions[b++]);
+            p.createdLines.push_back(u.state);
+            p.createdLineLayer.push_back(u.layer);
+        } else {
+            touch(e.regions[b]).updatedLines.push_back(u);
+            ++a, ++b;
+        }
+    }
+}
+
+void RegionRouter::removeLine(uint32_t id) {
+    const auto it = lines_.find(id);
+    if (it == lines_.end())
+        return;
+    unplaceLine(it->second);
+    for (uint32_t r : it->second.regions)
+        touch(r).removedLines.push_back(id);
+    lines_.erase(it);
+}
+
+void RegionRouter::routeLines(const ChangeSet& c) {
+    for (size_t i = 0; i < c.createdLines.size(); ++i)
+        arriveLine(c.createdLines[i],
+                   i < c.createdLineLayer.size() ? c.createdLineLayer[i] : c.layer);
+    for (const LineUpdate& u : c.updatedLines)
+        updateLine(u);
+    for (uint32_t id : c.removedLines)
+        removeLine(id);
 }
 
 void RegionRouter::arrive(const Primitive& record, uint32_t layer) {
@@ -197,6 +276,7 @@ void RegionRouter::route(const Canvas& canvas, const ChangeSet& c, bool check) {
         update(u, c.layer);
     for (uint32_t id : c.removed)
         remove(id);
+    routeLines(c);
     // A layer that went took its primitives with it, unlisted: the sums start again from
     // the canvas (the nodes drop the layer's records the same way, from the layer list).
     if (c.layersChanged && layerRemoved(canvas))

@@ -2,7 +2,9 @@
 // that changed (shared/protocol/regions.h), keeping where every primitive lives and every
 // region's hash sum. A primitive that moves to another region leaves the old one's part (a
 // removal) and arrives whole in the new one's (a creation) in the same frame, so a node that
-// holds only one of the two sees it go or come, and one that holds both sees it move.
+// holds only one of the two sees it go or come, and one that holds both sees it move. A line
+// lives in every region its bounds touch (RegionGrid::lineRegions): each of them gets it, and
+// a region it leaves gets its removal.
 #pragma once
 
 #include "canvas/canvas.h"
@@ -11,6 +13,7 @@
 
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 namespace npr {
@@ -34,6 +37,11 @@ struct RoutedPart {
     std::vector<Extent> updatedExtent;    ///< the union of the bounds before and after
     std::vector<uint32_t> removed;        ///< removals and departures, in the same layer
     std::vector<Extent> removedExtent;    ///< the bounds it had
+    // Lines: whole when they arrive in the region, updates while they stay, ids when they go.
+    std::vector<Line> createdLines;
+    std::vector<uint32_t> createdLineLayer;
+    std::vector<LineUpdate> updatedLines;
+    std::vector<uint32_t> removedLines;
     void clear();
 };
 
@@ -77,6 +85,11 @@ class RegionRouter {
     uint32_t homeOf(uint32_t id) const {
         return id < entries_.size() && entries_[id].alive ? entries_[id].home : grid_.global();
     }
+    /// The regions a line lives in now (empty for one the router does not hold).
+    std::span<const uint32_t> lineRegionsOf(uint32_t id) const {
+        const auto it = lines_.find(id);
+        return it == lines_.end() ? std::span<const uint32_t>() : it->second.regions;
+    }
 
   private:
     struct Entry {
@@ -91,12 +104,26 @@ class RegionRouter {
     void arrive(const Primitive& record, uint32_t layer);
     void update(const PrimitiveUpdate& u, uint32_t layer);
     void remove(uint32_t id);
+    struct LineEntry {
+        uint64_t hash = 0;
+        uint32_t home = 0;
+        std::vector<uint32_t> regions; ///< increasing
+    };
+    /// Takes the line's hash out of its home's sum (before it changes or goes).
+    void unplaceLine(const LineEntry& e);
+    void placeLine(LineEntry& e, uint32_t layer, const Line& line);
+    void arriveLine(const Line& line, uint32_t layer);
+    void updateLine(const LineUpdate& u);
+    void removeLine(uint32_t id);
+    void routeLines(const ChangeSet& changes);
     bool layerRemoved(const Canvas& canvas);
     void settleChecks(bool check);
 
     RegionGrid grid_;
-    std::vector<Entry> entries_; ///< by primitive id
-    std::vector<uint64_t> sums_; ///< by region, global() last
+    std::vector<Entry> entries_;                    ///< by primitive id
+    std::unordered_map<uint32_t, LineEntry> lines_; ///< by line id (lines are few)
+    std::vector<uint32_t> before_;                  ///< a line's regions before its update
+    std::vector<uint64_t> sums_;                    ///< by region, global() last
     uint64_t total_ = 0;
     std::vector<RoutedPart> parts_;
     std::vector<uint8_t> isChanged_;

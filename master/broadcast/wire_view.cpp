@@ -1,6 +1,7 @@
 // The canvas's wire view.
 #include "broadcast/wire_view.h"
 
+#include "protocol/line_wire.h"
 #include "protocol/quantize.h"
 
 #include <glm/common.hpp>
@@ -77,6 +78,10 @@ DeltaView viewOf(const RoutedPart& p, const ChangeSet& c) {
     d.layer = c.layer;
     d.updated = p.updated;
     d.removed = p.removed;
+    d.createdLines = p.createdLines;
+    d.createdLineLayer = p.createdLineLayer;
+    d.updatedLines = p.updatedLines;
+    d.removedLines = p.removedLines;
     return d;
 }
 
@@ -183,15 +188,24 @@ Snapshot makeSnapshot(const Canvas& canvas, const FrameEncoder& encoder, uint32_
         for (Primitive& p : records)
             p = wire::quantize(p);
         s.records.push_back(std::move(records));
+        std::vector<Line>& lines = s.lines.emplace_back();
+        for (const Line& line : l->lines.lines()) {
+            const auto in = router.lineRegionsOf(line.id);
+            if (std::any_of(in.begin(), in.end(), [&](uint32_t r) { return holds[r] != 0; }))
+                lines.push_back(quantizeLine(line));
+        }
     }
     return s;
 }
 
 uint64_t replicatedHash(const Canvas& canvas, std::span<const uint8_t> overlay) {
     uint64_t sum = 0;
-    for (const auto& l : canvas.layers())
+    for (const auto& l : canvas.layers()) {
         l->primitives.forEach(
             [&](const Primitive& p) { sum += recordHash(l->id, wire::quantize(p)); });
+        for (const Line& line : l->lines.lines())
+            sum += lineHash(l->id, quantizeLine(line));
+    }
     return combineStateHash(headerDigest(wireLayers(canvas), background(canvas), overlay), sum);
 }
 

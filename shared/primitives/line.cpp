@@ -17,7 +17,7 @@ LineBounds lineBounds(const Line& line) {
         b.x1 = std::max(b.x1, p.x), b.y1 = std::max(b.y1, p.y);
         widest = std::max(widest, p.size);
     }
-    const float h = widest * 0.5f;
+    const float h = widest * 1.25f + 1.0f;
     return {b.x0 - h, b.y0 - h, b.x1 + h, b.y1 + h};
 }
 

@@ -46,7 +46,9 @@ struct LineUpdate {
     Line state;
 };
 
-/// A line's axis-aligned bounds with half its widest point around it (canvas pixels).
+/// A line's axis-aligned bounds: its points' box grown by what the ribbon can reach beyond
+/// them (a mitred corner is held within 2.5 half widths of its point: 1.25 times the widest
+/// point, and a pixel), canvas pixels.
 struct LineBounds {
     float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };

@@ -1,6 +1,7 @@
 // The delta frame codec.
 #include "protocol/delta.h"
 
+#include "protocol/line_wire.h"
 #include "protocol/message.h"
 #include "protocol/overlay.h"
 #include "protocol/wire_codec.h"
@@ -14,8 +15,9 @@ static_assert(std::endian::native == std::endian::little,
 
 namespace {
 
-/// Header flags: which optional parts follow (absent lists cost nothing).
-enum : uint8_t {
+/// Header flags (a varint: one byte unless the overlay or lines follow): which optional parts
+/// follow (absent lists cost nothing).
+enum : uint16_t {
     kGlobal = 1,
     kHasCreated = 2,
     kHasChanges = 4,
@@ -24,23 +26,51 @@ enum : uint8_t {
     kHasCommit = 32,
     kHasLayers = 64,
     kHasOverlay = 128,
+    kHasLines = 256,
+    kKnownFlags = 511,
 };
-constexpr uint8_t kGlobalOnly = kHasLayers | kHasOverlay;
-constexpr size_t kHeader = 1 + 10 + 10 + 16 + 2 + 5;
+constexpr uint16_t kGlobalOnly = kHasLayers | kHasOverlay;
+constexpr size_t kHeader = 2 + 10 + 10 + 16 + 2 + 5;
 
 void finish(const wire::Writer& w, std::vector<uint8_t>& out) {
     out.resize(size_t(w.p - out.data()));
     sealMessage(MessageType::Delta, out);
 }
 
-uint8_t flagsOf(const DeltaView& d) {
-    uint8_t f = uint8_t((d.created.empty() ? 0 : kHasCreated) |
-                        (d.updated.empty() && d.removed.empty() ? 0 : kHasChanges) |
-                        (d.removed.empty() ? 0 : kHasRemoved) | (d.hasSum ? kHasSum : 0) |
-                        (d.commitAll || !d.commits.empty() ? kHasCommit : 0));
+bool hasLines(const DeltaView& d) {
+    return !d.createdLines.empty() || !d.updatedLines.empty() || !d.removedLines.empty();
+}
+
+uint16_t flagsOf(const DeltaView& d) {
+    uint16_t f = uint16_t((d.created.empty() ? 0 : kHasCreated) |
+                          (d.updated.empty() && d.removed.empty() ? 0 : kHasChanges) |
+                          (d.removed.empty() ? 0 : kHasRemoved) | (d.hasSum ? kHasSum : 0) |
+                          (d.commitAll || !d.commits.empty() ? kHasCommit : 0) |
+                          (hasLines(d) ? kHasLines : 0));
     if (d.global)
-        f |= uint8_t(kGlobal | (d.layers ? kHasLayers : 0) | (d.hasOverlay ? kHasOverlay : 0));
+        f |= uint16_t(kGlobal | (d.layers ? kHasLayers : 0) | (d.hasOverlay ? kHasOverlay : 0));
     return f;
+}
+
+/// The lines: created ones whole, updates, then removals (in the part's layer).
+void writeLines(wire::Writer& w, const DeltaView& d) {
+    if (!hasLines(d))
+        return;
+    w.varint(uint32_t(d.createdLines.size()));
+    uint32_t previous = 0;
+    for (size_t i = 0; i < d.createdLines.size(); ++i)
+        wire::writeLine(w, d.createdLines[i],
+                        i < d.createdLineLayer.size() ? d.createdLineLayer[i] : d.layer, previous);
+    w.varint(uint32_t(d.updatedLines.size()));
+    previous = 0;
+    for (const LineUpdate& u : d.updatedLines)
+        wire::writeLineUpdate(w, u, previous);
+    w.varint(uint32_t(d.removedLines.size()));
+    if (!d.removedLines.empty())
+        w.varint(d.layer);
+    previous = 0;
+    for (uint32_t id : d.removedLines)
+        w.idDelta(id, previous);
 }
 
 /// The check, the commit, and the global part's layers and overlay.
@@ -145,14 +175,17 @@ void encodeDelta(const DeltaView& d, std::vector<uint8_t>& out, DeltaEntrySizes*
     const size_t layers = d.global && d.layers ? d.layers->size() : 0;
     const size_t worst = kWireHeaderSize + kHeader + d.commits.size() * 5 + 5 + layers * 10 + 12 +
                          5 + d.overlay.size() + 5 + d.created.size() * kMaxCreated + 10 +
-                         d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5;
+                         d.updated.size() * kMaxUpdate + 5 + d.removed.size() * 5 + 20 +
+                         d.createdLines.size() * kMaxLineRecord +
+                         d.updatedLines.size() * kMaxLineUpdate + d.removedLines.size() * 5;
     out.resize(worst);
     Writer w{out.data() + kWireHeaderSize};
-    w.u8(flagsOf(d));
+    w.varint(flagsOf(d));
     w.varint64(d.frame);
     w.varint64(d.previous <= d.frame ? d.frame - d.previous : d.frame);
     writeHead(w, d);
     writeRecords(w, d, sizes);
+    writeLines(w, d);
     finish(w, out);
 }
 
@@ -174,7 +207,7 @@ struct DeltaDecoder {
     wire::Reader r;
     DeltaFrame& out;
     std::string& error;
-    uint8_t flags = 0;
+    uint16_t flags = 0;
 
     bool fail(const std::string& what) {
         error = "delta frame: " + what;
@@ -192,13 +225,16 @@ struct DeltaDecoder {
     bool end() { return r.left() ? fail(std::to_string(r.left()) + " bytes after the end") : true; }
 
     bool header() {
-        flags = r.u8();
+        const uint32_t f = r.varint();
+        flags = uint16_t(f);
         out.frame = r.varint64();
         const uint64_t back = r.varint64();
         if (!r.ok)
             return fail("shorter than its header");
         if (back > out.frame)
             return fail("a previous part before frame 0");
+        if (f & ~uint32_t(kKnownFlags))
+            return fail("unknown header flags");
         out.previous = out.frame - back;
         out.global = flags & kGlobal;
         if ((flags & kHasRemoved) && !(flags & kHasChanges))
@@ -360,6 +396,49 @@ struct DeltaDecoder {
             return fail("truncated in the removals");
         return true;
     }
+
+    bool lines() {
+        out.createdLines.clear();
+        out.createdLineLayer.clear();
+        out.updatedLines.clear();
+        out.removedLines.clear();
+        if (!(flags & kHasLines))
+            return true;
+        std::string why;
+        size_t n = 0;
+        if (!count(14, "created line", n))
+            return false;
+        out.createdLines.resize(n);
+        out.createdLineLayer.resize(n);
+        uint32_t previous = 0;
+        for (size_t i = 0; i < n; ++i)
+            if (!wire::readLine(r, out.createdLines[i], out.createdLineLayer[i], previous, why))
+                return fail(why);
+        if (!r.ok || !count(4, "line update", n))
+            return r.ok ? false : fail("truncated in the created lines");
+        out.updatedLines.resize(n);
+        previous = 0;
+        for (size_t i = 0; i < n; ++i)
+            if (!wire::readLineUpdate(r, out.updatedLines[i], previous, why))
+                return fail(why);
+        if (!r.ok || !count(1, "line removal", n))
+            return r.ok ? false : fail("truncated in the line updates");
+        if (n) {
+            const uint32_t layer = r.varint();
+            if ((flags & kHasChanges) && layer != out.layer)
+                return fail("line removals in another layer than the changes'");
+            out.layer = layer;
+        }
+        out.removedLines.resize(n);
+        previous = 0;
+        for (uint32_t& id : out.removedLines)
+            id = r.idDelta(previous);
+        if (!r.ok)
+            return fail("truncated in the line removals");
+        if (n == 0 && out.createdLines.empty() && out.updatedLines.empty())
+            return fail("a lines part with no lines");
+        return true;
+    }
 };
 
 } // namespace
@@ -367,7 +446,7 @@ struct DeltaDecoder {
 bool decodeDeltaPayload(std::span<const uint8_t> payload, DeltaFrame& out, std::string& error) {
     DeltaDecoder d{wire::Reader{payload.data(), payload.data() + payload.size()}, out, error};
     return d.header() && d.checkAndCommit() && d.layers() && d.overlay() && d.created() &&
-           d.changes() && d.end();
+           d.changes() && d.lines() && d.end();
 }
 
 void applyUpdate(Primitive& record, const PrimitiveUpdate& u) {

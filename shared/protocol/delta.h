@@ -4,6 +4,7 @@
 // typical update (a colour or an angle) costs 6 to 8 bytes.
 #pragma once
 
+#include "primitives/line.h"
 #include "primitives/primitive.h"
 
 #include <algorithm>
@@ -53,6 +54,12 @@ struct DeltaView {
     uint32_t layer = 0;                     ///< the layer of the updates and removals
     std::span<const PrimitiveUpdate> updated;
     std::span<const uint32_t> removed;
+    /// Lines (primitives/line.h): whole ones with their layers, updates (each names its layer)
+    /// with the points that changed, removals in `layer`.
+    std::span<const Line> createdLines;
+    std::span<const uint32_t> createdLineLayer; ///< per created line; empty: all in `layer`
+    std::span<const LineUpdate> updatedLines;
+    std::span<const uint32_t> removedLines;
 };
 
 /// The encoded size of each entry of a part, in the order of its lists (what filtering
@@ -83,11 +90,19 @@ struct DeltaFrame {
     /// Only the masked fields of `state` are meaningful, and its id.
     std::vector<PrimitiveUpdate> updated;
     std::vector<uint32_t> removed;
+    std::vector<Line> createdLines; ///< quantised, alive
+    std::vector<uint32_t> createdLineLayer;
+    /// Only the sent points' masked fields are meaningful (and the id and count).
+    std::vector<LineUpdate> updatedLines;
+    std::vector<uint32_t> removedLines;
+    bool hasLines() const {
+        return !createdLines.empty() || !updatedLines.empty() || !removedLines.empty();
+    }
     /// A part that holds its region's sum and nothing else (the region had no change since it
     /// became due for a check): checked on arrival, not drawn.
     bool checkOnly() const {
         return hasSum && !commit && created.empty() && updated.empty() && removed.empty() &&
-               !hasLayers && !hasOverlay;
+               !hasLines() && !hasLayers && !hasOverlay;
     }
     /// Whether the frame's commit names this node.
     bool commitsTo(uint32_t node) const {

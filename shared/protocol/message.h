@@ -11,7 +11,7 @@
 namespace npr {
 
 inline constexpr uint8_t kWireMagic = 0xe0;  ///< the high nibble of the first byte
-inline constexpr uint8_t kWireVersion = 3;   ///< 3: frames in region parts; 2: the overlay
+inline constexpr uint8_t kWireVersion = 4;   ///< 4: lines; 3: frames in region parts; 2: overlay
 inline constexpr size_t kWireHeaderSize = 6; ///< every part of every frame carries one
 inline constexpr size_t kWireMaxPayload = size_t(256) << 20;
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 
@@ -163,6 +164,29 @@ std::vector<uint32_t> RegionGrid::around(const CanvasRect& rect) const {
     return out;
 }
 
+void RegionGrid::lineRegions(const Line& q, std::vector<uint32_t>& out) const {
+    out.clear();
+    if (classes_.empty()) {
+        out.push_back(global());
+        return;
+    }
+    const LineBounds b = lineBounds(q);
+    const RegionClass& c = classes_.front();
+    const uint32_t x0 = cellColumn(c.xCuts, b.x0 - kSlack), x1 = lastColumn(c.xCuts, b.x1 + kSlack);
+    const uint32_t y0 = cellColumn(c.yCuts, b.y0 - kSlack), y1 = lastColumn(c.yCuts, b.y1 + kSlack);
+    for (uint32_t y = y0; y <= y1; ++y)
+        for (uint32_t x = x0; x <= x1; ++x)
+            out.push_back(cellRegions_[c.first + y * c.columns() + x]);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+uint32_t RegionGrid::lineHome(const Line& q) const {
+    thread_local std::vector<uint32_t> regions;
+    lineRegions(q, regions);
+    return regions.front();
+}
+
 std::vector<uint32_t> RegionGrid::all() const {
     std::vector<uint32_t> out(count_);
     for (uint32_t i = 0; i < count_; ++i)
@@ -208,6 +232,18 @@ uint64_t recordHash(uint32_t layer, const Primitive& q) {
     } key{q, layer};
     key.record.flags = kPrimitiveAlive;
     return XXH3_64bits(&key, sizeof key);
+}
+
+uint64_t lineHash(uint32_t layer, const Line& q) {
+    uint8_t key[12 + sizeof(LinePoint) * kLineMaxPoints] = {};
+    const size_t points = sizeof(LinePoint) * std::min<size_t>(q.count, kLineMaxPoints);
+    std::memcpy(key, &layer, 4);
+    std::memcpy(key + 4, &q.id, 4);
+    std::memcpy(key + 8, &q.texture, 2);
+    key[10] = q.count;
+    key[11] = 'L'; // a line's key is never a record's
+    std::memcpy(key + 12, q.points.data(), points);
+    return XXH3_64bits(key, 12 + points);
 }
 
 uint64_t combineStateHash(uint64_t headerDigest, uint64_t recordsSum) {

@@ -1,7 +1,9 @@
 // Regions: the canvas cut into cells, so a wall of many tiles sends each node only what lies
 // near its rectangle (docs/ARCHITECTURE.md, "Walls of many tiles").
 //
-// A primitive belongs to the region of its centre, its *home*. Primitives come in size
+// A primitive belongs to the region of its centre, its *home*. A line belongs to every region
+// its bounds touch (it is sent to each) and counts in the sum of the first of them.
+// Primitives come in size
 // classes by their bounding radius (margins 16, 32, 64, ... px up to the grid's margin); a
 // primitive larger than the margin travels in the global part every node receives. A node
 // holds, for every class, the regions its rectangle grown by that class's margin overlaps:
@@ -21,6 +23,7 @@
 // incrementally and a node checks exactly the regions it holds.
 #pragma once
 
+#include "primitives/line.h"
 #include "primitives/primitive.h"
 
 #include <array>
@@ -86,6 +89,13 @@ class RegionGrid {
     std::vector<uint32_t> around(const CanvasRect& rect) const;
     /// Every region, increasing.
     std::vector<uint32_t> all() const;
+    /// A line's regions: those of the smallest class's cells its bounds (lineBounds) touch,
+    /// increasing; {global()} without regions. A tile that the line's ribbon touches holds at
+    /// least one of them, so the line goes to each of its regions' parts.
+    void lineRegions(const Line& quantised, std::vector<uint32_t>& out) const;
+    /// Where a line counts in the sums: the first of its regions (a node holding that region
+    /// receives the line, so it can check the sum).
+    uint32_t lineHome(const Line& quantised) const;
     bool operator==(const RegionGrid&) const = default;
     /// A hash of the whole grid: a node that has the master's grid says so with it, and its
     /// snapshots come without the grid.
@@ -114,6 +124,8 @@ float boundingRadius(const Primitive& record);
 
 /// One record's share of its region's sum (the record as the wire holds it, flags reduced).
 uint64_t recordHash(uint32_t layer, const Primitive& quantised);
+/// One line's share of its home region's sum (the line as the wire holds it).
+uint64_t lineHash(uint32_t layer, const Line& quantised);
 /// The replicated state's hash from the header digest and the records' sum.
 uint64_t combineStateHash(uint64_t headerDigest, uint64_t recordsSum);
 

@@ -3,6 +3,7 @@
 
 #include "protocol/overlay.h"
 
+#include "protocol/line_wire.h"
 #include "protocol/message.h"
 #include "protocol/wire_codec.h"
 
@@ -76,6 +77,35 @@ bool readLayerRecords(wire::Reader& r, Snapshot& s, std::string& error) {
         }
         if (!r.ok)
             return fail("truncated in layer " + std::to_string(s.layers[i].id));
+    }
+    return true;
+}
+
+// Every layer's lines, after the records, in the order of s.layers.
+bool readLayerLines(wire::Reader& r, Snapshot& s, std::string& error) {
+    using namespace wire;
+    const auto fail = [&](const std::string& what) { return failSnapshot(error, what); };
+    s.lines.resize(s.layers.size());
+    for (size_t i = 0; i < s.layers.size(); ++i) {
+        const std::string where = "layer " + std::to_string(s.layers[i].id);
+        size_t n = r.varint();
+        if (!r.ok || n > r.left() / 14)
+            return fail(where + ": line count exceeds what the body holds");
+        auto& lines = s.lines[i];
+        lines.resize(n);
+        uint32_t previous = 0;
+        for (size_t k = 0; k < n; ++k) {
+            uint32_t layer = 0;
+            std::string why;
+            if (!readLine(r, lines[k], layer, previous, why))
+                return fail(where + ": " + why);
+            if (layer != 0)
+                return fail(where + ": a line names a layer");
+            if (k > 0 && lines[k].id <= lines[k - 1].id)
+                return fail(where + ": line ids not increasing");
+        }
+        if (!r.ok)
+            return fail("truncated in the lines of " + where);
     }
     return true;
 }
@@ -187,16 +217,18 @@ bool readRegions(wire::Reader& r, Snapshot& s, std::string& error) {
 
 std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
     using namespace wire;
-    size_t records = 0;
+    size_t records = 0, lines = 0;
     for (const auto& layer : s.records)
         records += layer.size();
+    for (const auto& layer : s.lines)
+        lines += layer.size();
     size_t grid = 10 + s.grid.cellRegions().size() * 5;
     for (const RegionClass& c : s.grid.classes())
         grid += 14 + (c.xCuts.size() + c.yCuts.size()) * 4;
     std::vector<uint8_t> body(8 + 5 + s.scene.size() + 5 + s.layers.size() * 10 + 12 + 5 +
                               s.overlay.size() + grid + 5 + s.regions.size() * 5 +
                               (s.regions.size() + 1) * 18 + s.layers.size() * 5 +
-                              records * kMaxCreated);
+                              records * kMaxCreated + s.layers.size() * 5 + lines * kMaxLineRecord);
     Writer w{body.data()};
     w.u32(uint32_t(s.canvasWidth));
     w.u32(uint32_t(s.canvasHeight));
@@ -221,6 +253,14 @@ std::vector<uint8_t> encodeSnapshot(const Snapshot& s, int zstdLevel) {
         RecordPredictor predictor;
         for (const Primitive& p : layer)
             writePredicted(w, p, 0, predictor);
+    }
+    for (size_t i = 0; i < s.layers.size(); ++i) {
+        const std::span<const Line> layer =
+            i < s.lines.size() ? std::span<const Line>(s.lines[i]) : std::span<const Line>();
+        w.varint(uint32_t(layer.size()));
+        uint32_t previous = 0;
+        for (const Line& l : layer)
+            writeLine(w, l, 0, previous);
     }
     body.resize(size_t(w.p - body.data()));
 
@@ -291,7 +331,7 @@ bool decodeSnapshot(std::span<const uint8_t> bytes, Snapshot& out, std::string& 
         if (!decodeOverlay(s.overlay, check, why))
             return fail(why);
     }
-    if (!readRegions(r, s, error) || !readLayerRecords(r, s, error))
+    if (!readRegions(r, s, error) || !readLayerRecords(r, s, error) || !readLayerLines(r, s, error))
         return false;
     if (r.left())
         return fail(std::to_string(r.left()) + " bytes after the end");

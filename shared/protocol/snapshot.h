@@ -33,6 +33,9 @@ struct Snapshot {
     std::vector<uint32_t> regions;
     std::vector<uint64_t> sums, versions;
     std::vector<std::vector<Primitive>> records; ///< per layer, sorted by id, quantised
+    /// Per layer, sorted by id, quantised: the lines of the regions held (a line is in every
+    /// region its bounds touch).
+    std::vector<std::vector<Line>> lines;
 };
 
 /// The framed snapshot message.

@@ -199,12 +199,13 @@ void main() {
     vec2 cut0 = unit(dirBefore + dir, dir), cut1 = unit(dir + dirAfter, dir);
     // The quad: between the two cuts (each a pixel further out, so that a pixel on a shared cut
     // is drawn by both quads and kept by one), across the widest half width and a pixel.
-    // A cut at a turn sharper than about 156 degrees is held at that slant.
+    // A cut at a turn sharper than about 130 degrees is held at that slant, so no corner reaches
+    // farther than 2.5 half widths from its point (lineBounds counts on it).
     vec2 across = vec2(-dir.y, dir.x);
     float h = max(a.halfWidth, b.halfWidth) + 1.0;
     float side = mix(-h, h, corner.y);
-    float slant0 = dot(cut0, across) / max(dot(cut0, dir), 0.2);
-    float slant1 = dot(cut1, across) / max(dot(cut1, dir), 0.2);
+    float slant0 = clamp(dot(cut0, across) / max(dot(cut0, dir), 0.4), -2.29, 2.29);
+    float slant1 = clamp(dot(cut1, across) / max(dot(cut1, dir), 0.4), -2.29, 2.29);
     float start = -side * slant0 - 1.0, end = len - side * slant1 + 1.0;
     if (end < start)
         start = end = 0.5 * (start + end);  // the cuts cross inside the ribbon: no bow tie
