@@ -98,7 +98,7 @@ target_link_libraries(npr_master_gl_tests PRIVATE npr_master GTest::gtest_main n
 gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
-foreach(target primitive_table parameter_buffer session document message delta snapshot topic journal wall_config mpcdi_xml pfm mpcdi
+foreach(target primitive_table line_table parameter_buffer session document message delta snapshot topic journal wall_config mpcdi_xml pfm mpcdi
                hid_descriptor hid_recording tuio overlay operator_messages operator_body)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_master npr_calibration npr_input npr_warnings)

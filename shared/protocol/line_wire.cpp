@@ -147,8 +147,7 @@ void writeLineUpdate(Writer& w, const LineUpdate& u, uint32_t& previousId) {
         if (!(sent >> i & 1))
             continue;
         const LinePoint& p = l.points[size_t(i)];
-        const uint8_t mask =
-            i >= u.countBefore ? kLinePointFields : u.masks[size_t(i)] & kLinePointFields;
+        const uint8_t mask = u.masks[size_t(i)] & kLinePointFields; // a new point's: all
         w.u8(uint8_t(i));
         w.u8(mask);
         if (mask & kFieldPosition)

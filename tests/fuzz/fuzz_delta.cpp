@@ -38,6 +38,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     view.layer = frame.layer;
     view.updated = frame.updated;
     view.removed = frame.removed;
+    view.createdLines = frame.createdLines;
+    view.createdLineLayer = frame.createdLineLayer;
+    view.updatedLines = frame.updatedLines;
+    view.removedLines = frame.removedLines;
     std::vector<uint8_t> bytes;
     npr::encodeDelta(view, bytes);
     if (!npr::decodeDelta(bytes, again, error))
@@ -49,8 +53,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         again.session != frame.session || again.created.size() != frame.created.size() ||
         again.updated.size() != frame.updated.size() || again.removed != frame.removed ||
         again.layers != frame.layers || again.hasOverlay != frame.hasOverlay ||
-        again.overlay != frame.overlay)
+        again.overlay != frame.overlay || again.createdLines != frame.createdLines ||
+        again.createdLineLayer != frame.createdLineLayer ||
+        again.removedLines != frame.removedLines ||
+        again.updatedLines.size() != frame.updatedLines.size())
         std::abort();
+    for (size_t i = 0; i < frame.updatedLines.size(); ++i) {
+        const npr::LineUpdate &a = again.updatedLines[i], &b = frame.updatedLines[i];
+        if (a.layer != b.layer || a.points != b.points || a.masks != b.masks ||
+            a.state.id != b.state.id || a.state.count != b.state.count)
+            std::abort();
+    }
     for (size_t i = 0; i < frame.created.size(); ++i)
         if (std::memcmp(&again.created[i], &frame.created[i], sizeof(npr::Primitive)) != 0)
             std::abort();

@@ -33,5 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
              std::memcmp(again.records[l].data(), snapshot.records[l].data(),
                          snapshot.records[l].size() * sizeof(npr::Primitive)) != 0))
             std::abort();
+    if (again.lines != snapshot.lines)
+        std::abort();
     return 0;
 }
