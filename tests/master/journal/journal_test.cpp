@@ -175,6 +175,49 @@ TEST(Journal, ACheckpointMidStrokeKeepsTheContactsDown) {
     std::filesystem::remove_all(dir);
 }
 
+// A checkpoint in the middle of a line being drawn: the resume gives the same canvas, with the
+// contact still drawing that line.
+TEST(Journal, LineDrawnAcrossACheckpointResumesTheSameLine) {
+    const auto dir = freshDir("line");
+    const Session session = loadSession(kData / "wall_palette_session.json");
+    uint64_t expected = 0, lines = 0;
+    {
+        Canvas canvas(session.canvas);
+        SessionRunner runner(session, canvas);
+        for (uint64_t f = 0; f < 111; ++f) {
+            runner.applyFrame(f);
+            canvas.step();
+        }
+        expected = canvas.stateHash();
+        for (const auto& l : canvas.layers())
+            lines += l->lines.size();
+    }
+    ASSERT_GT(lines, 0u) << "the session draws lines";
+    {
+        Canvas canvas(session.canvas);
+        SessionRunner runner(session, canvas);
+        Journal journal(dir, 1e6, canvas, {{0, &runner.contacts()}}, "{}");
+        runner.setRecorder(&journal, 0);
+        for (uint64_t f = 0; f < 111; ++f) { // the line's contact is down from 106 to 116
+            runner.applyFrame(f);
+            canvas.step();
+            journal.stepped(canvas);
+            if (f == 108)
+                journal.checkpoint(canvas);
+        }
+    }
+    Resumed r = resumeJournal(dir);
+    ASSERT_EQ(r.canvas->frame(), 111u);
+    EXPECT_EQ(r.checkpointFrame, 109u) << "the checkpoint after frame 108";
+    EXPECT_EQ(r.canvas->stateHash(), expected);
+    size_t down = 0;
+    for (const auto& [source, contacts] : r.contacts)
+        for (const auto& [id, c] : contacts)
+            down += c.line != 0;
+    EXPECT_GT(down, 0u) << "the checkpoint keeps the line a contact is drawing";
+    std::filesystem::remove_all(dir);
+}
+
 TEST(Journal, ATornLastLineIsDroppedAndDamageIsNamed) {
     const auto dir = freshDir("torn");
     const uint64_t expected = playJournaled(dir, 1e6, 50);
