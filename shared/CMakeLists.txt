@@ -3,6 +3,7 @@ add_library(npr_shared STATIC
   color/ryb.cpp
   core/hash.cpp
   image/image_io.cpp
+  image/texture.cpp
   image/text_atlas.cpp
   primitives/line.cpp
   primitives/line_table.cpp

@@ -29,7 +29,8 @@ function(npr_test_binary name)
 endfunction()
 
 npr_test_binary(npr_shared_tests LABEL unit LIBS npr_shared
-  SOURCES shared/ryb_test.cpp shared/primitive_table_test.cpp shared/message_test.cpp shared/delta_test.cpp)
+  SOURCES shared/ryb_test.cpp shared/primitive_table_test.cpp shared/message_test.cpp shared/delta_test.cpp
+          shared/texture_test.cpp)
 
 # The canvas and its tools link npr_canvas alone: no GL, no window, no devices, no sockets.
 npr_test_binary(npr_canvas_tests LABEL unit LIBS npr_canvas
@@ -98,7 +99,7 @@ target_link_libraries(npr_master_gl_tests PRIVATE npr_master GTest::gtest_main n
 gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
-foreach(target primitive_table line_table parameter_buffer session document message delta snapshot topic journal wall_config mpcdi_xml pfm mpcdi
+foreach(target primitive_table line_table texture parameter_buffer session document message delta snapshot topic journal wall_config mpcdi_xml pfm mpcdi
                hid_descriptor hid_recording tuio overlay operator_messages operator_body)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_master npr_calibration npr_input npr_warnings)

@@ -35,20 +35,15 @@ void GLAPIENTRY onGlMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsize
         spdlog::debug("OpenGL: {}", message);
 }
 
-/// Resized to side x side and reduced to 8-bit channels.
+/// The background picture resized to side x side and reduced to 8-bit channels.
 std::vector<uint8_t> toBytes(const Image& image, int side, int channels) {
     const Image sized = resizeImage(image, side, side);
     std::vector<uint8_t> out(size_t(side) * size_t(side) * size_t(channels));
     for (size_t i = 0; i < size_t(side) * size_t(side); ++i) {
         const float* px = &sized.pixels[i * size_t(sized.channels)];
         for (int c = 0; c < channels; ++c) {
-            float v;
-            if (channels == 1)
-                v = sized.channels == 4 || sized.channels == 2 ? px[sized.channels - 1] : px[0];
-            else if (c < 3)
-                v = sized.channels >= 3 ? px[c] : px[0];
-            else
-                v = sized.channels == 4 ? px[3] : (sized.channels == 2 ? px[1] : 1.0f);
+            const float v = c < 3 ? (sized.channels >= 3 ? px[c] : px[0])
+                                  : (sized.channels == 4 ? px[3] : 1.0f);
             out[i * size_t(channels) + size_t(c)] =
                 uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
         }
@@ -143,42 +138,63 @@ Renderer::~Renderer() {
 }
 
 int Renderer::addStrokeTexture(const std::string& name, const Image& image) {
-    strokeImages_.push_back(image);
-    strokeNames_.push_back(name);
-    texturesDirty_ = true;
-    return int(strokeImages_.size()) - 1;
+    return addTexture(makeTexture(image, TextureKind::Stroke, name));
 }
 
 int Renderer::addImageTexture(const std::string& name, const Image& image) {
-    imageImages_.push_back(image);
-    imageNames_.push_back(name);
-    texturesDirty_ = true;
-    return int(imageImages_.size()) - 1;
+    return addTexture(makeTexture(image, TextureKind::Image, name));
 }
 
+int Renderer::addTexture(const Texture& texture) {
+    auto& list = texture.kind == TextureKind::Stroke ? strokes_ : images_;
+    list.push_back(texture);
+    texturesDirty_ = true;
+    return int(list.size()) - 1;
+}
+
+bool Renderer::replaceTexture(int index, const Texture& texture) {
+    auto& list = texture.kind == TextureKind::Stroke ? strokes_ : images_;
+    if (index < 0 || size_t(index) >= list.size())
+        return false;
+    list[size_t(index)] = texture;
+    texturesDirty_ = true;
+    return true;
+}
+
+const Texture* Renderer::texture(TextureKind kind, int index) const {
+    const auto& list = kind == TextureKind::Stroke ? strokes_ : images_;
+    return index >= 0 && size_t(index) < list.size() ? &list[size_t(index)] : nullptr;
+}
+
+namespace {
+int byName(const std::vector<Texture>& list, const std::string& name) {
+    auto it =
+        std::find_if(list.begin(), list.end(), [&](const Texture& t) { return t.name == name; });
+    return it == list.end() ? -1 : int(it - list.begin());
+}
+} // namespace
+
 int Renderer::strokeTexture(const std::string& name) const {
-    auto it = std::find(strokeNames_.begin(), strokeNames_.end(), name);
-    return it == strokeNames_.end() ? -1 : int(it - strokeNames_.begin());
+    return byName(strokes_, name);
 }
 
 int Renderer::imageTexture(const std::string& name) const {
-    auto it = std::find(imageNames_.begin(), imageNames_.end(), name);
-    return it == imageNames_.end() ? -1 : int(it - imageNames_.begin());
+    return byName(images_, name);
 }
 
 namespace {
 
-/// A mipmapped texture array of side x side layers in `format`, one layer per image.
-unsigned makeTextureArray(const std::vector<Image>& images, int side, int channels) {
+/// A mipmapped texture array of side x side layers, one layer per texture.
+unsigned makeTextureArray(const std::vector<Texture>& images, int side, int channels) {
     unsigned texture = 0;
     glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &texture);
     glTextureStorage3D(texture, int(std::log2(side)) + 1, channels == 1 ? GL_R8 : GL_RGBA8, side,
                        side, GLsizei(images.size()));
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (size_t i = 0; i < images.size(); ++i) {
-        const auto bytes = toBytes(images[i], side, channels);
         glTextureSubImage3D(texture, 0, 0, 0, GLint(i), side, side, 1,
-                            channels == 1 ? GL_RED : GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+                            channels == 1 ? GL_RED : GL_RGBA, GL_UNSIGNED_BYTE,
+                            images[i].pixels.data());
     }
     glGenerateTextureMipmap(texture);
     glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
@@ -218,8 +234,8 @@ void Renderer::uploadTextures() {
         glDeleteTextures(1, &strokeArray_);
     if (imageArray_)
         glDeleteTextures(1, &imageArray_);
-    strokeArray_ = makeTextureArray(strokeImages_, kStrokeSize, 1);
-    imageArray_ = makeTextureArray(imageImages_, kImageSize, 4);
+    strokeArray_ = makeTextureArray(strokes_, kStrokeSize, 1);
+    imageArray_ = makeTextureArray(images_, kImageSize, 4);
     texturesDirty_ = false;
 }
 
@@ -276,13 +292,13 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
     glBindTextureUnit(0, strokeArray_);
     glBindTextureUnit(1, imageArray_);
     setView(lineProgram_.id, lineProgram_.view);
-    glProgramUniform1i(lineProgram_.id, lineProgram_.uStrokeCount, int(strokeImages_.size()));
+    glProgramUniform1i(lineProgram_.id, lineProgram_.uStrokeCount, int(strokes_.size()));
     for (const Program& p : programs_) {
         setView(p.id, p.view);
         if (p.uStrokeCount >= 0)
-            glProgramUniform1i(p.id, p.uStrokeCount, int(strokeImages_.size()));
+            glProgramUniform1i(p.id, p.uStrokeCount, int(strokes_.size()));
         if (p.uImageCount >= 0)
-            glProgramUniform1i(p.id, p.uImageCount, int(imageImages_.size()));
+            glProgramUniform1i(p.id, p.uImageCount, int(images_.size()));
     }
     constexpr PrimitiveKind kOrder[] = {PrimitiveKind::Mosaic, PrimitiveKind::Stroke,
                                         PrimitiveKind::Dot, PrimitiveKind::Image};

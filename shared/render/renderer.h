@@ -3,6 +3,7 @@
 #pragma once
 
 #include "image/image_io.h"
+#include "image/texture.h"
 #include "primitives/primitive.h"
 #include "protocol/overlay.h"
 #include "render/gpu_layer.h"
@@ -53,6 +54,13 @@ class Renderer {
     /// used) and returns its texture index; resized to 256x256.
     int addStrokeTexture(const std::string& name, const Image& image);
     int addImageTexture(const std::string& name, const Image& image);
+    /// Adds a texture as it is (a node's textures come normalised from the master, so every
+    /// tile draws the same bytes); returns its index among its kind's.
+    int addTexture(const Texture& texture);
+    /// Puts a texture in place of the one at `index` of its kind (one that arrived after a
+    /// placeholder stood in for it); false for an index out of range.
+    bool replaceTexture(int index, const Texture& texture);
+    const Texture* texture(TextureKind kind, int index) const;
     /// Reads `file` and adds it as a stroke or image texture; an unreadable file is named in
     /// the log and drawn as a plain square, so the indices of the textures after it stay the
     /// ones the master uses. Returns the index.
@@ -60,7 +68,8 @@ class Renderer {
     /// Index of a texture by name, or -1.
     int strokeTexture(const std::string& name) const;
     int imageTexture(const std::string& name) const;
-    int strokeTextureCount() const { return int(strokeImages_.size()); }
+    int strokeTextureCount() const { return int(strokes_.size()); }
+    int imageTextureCount() const { return int(images_.size()); }
 
     /// A picture behind every layer, stretched over the canvas rectangle (0, 0, width, height);
     /// an empty image removes it.
@@ -107,8 +116,7 @@ class Renderer {
     std::vector<std::unique_ptr<GpuLayer>> scratchLayers_; ///< for draws of plain records
     unsigned strokeArray_ = 0, imageArray_ = 0;
     bool texturesDirty_ = true;
-    std::vector<Image> strokeImages_, imageImages_;
-    std::vector<std::string> strokeNames_, imageNames_;
+    std::vector<Texture> strokes_, images_;
     std::unique_ptr<OverlayRenderer> overlay_;
     bool overlayShown_ = true;
 };
