@@ -38,6 +38,7 @@ add_library(npr_canvas STATIC
   canvas/parameter_buffer.cpp
   canvas/primitive_store.cpp
   canvas/stencil.cpp
+  canvas/texture_library.cpp
   tools/contact_tools.cpp
   tools/create_tool.cpp
   tools/dab.cpp

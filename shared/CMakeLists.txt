@@ -2,6 +2,7 @@
 add_library(npr_shared STATIC
   color/ryb.cpp
   core/hash.cpp
+  image/builtin_textures.cpp
   image/image_io.cpp
   image/texture.cpp
   image/text_atlas.cpp
@@ -23,7 +24,6 @@ target_include_directories(npr_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # shared/render: the only room that calls gl*. Backends: headless EGL and a GLFW window.
 add_library(npr_render STATIC
-  render/builtin_textures.cpp
   render/canvas_window.cpp
   render/fill_rate_probe.cpp
   render/glfw_window.cpp

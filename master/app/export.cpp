@@ -25,6 +25,7 @@ void renderTiled(const Canvas& canvas, const ExportOptions& o,
         renderer.addTextureFile(name, file, true);
     for (const auto& [name, file] : o.images)
         renderer.addTextureFile(name, file, false);
+    syncTextures(renderer, canvas.textures());
     const float cw = float(canvas.config().width), ch = float(canvas.config().height);
     if (!o.background.empty())
         renderer.setBackgroundImage(readImage(o.background), cw, ch);

@@ -92,13 +92,13 @@ int runHeadless(const HeadlessOptions& o) {
         if (!o.save.empty())
             saveDocument(canvas, o.save);
         if (!o.render.empty() && std::max(o.renderWidth, o.renderHeight) > kOneTile) {
-            exportCanvas(canvas, o.render,
-                         {o.renderWidth, o.renderHeight, kOneTile, session.strokeTextures,
-                          session.imageTextures, session.backgroundImage});
+            // The session's textures are the canvas's (SessionRunner added them).
+            exportCanvas(
+                canvas, o.render,
+                {o.renderWidth, o.renderHeight, kOneTile, {}, {}, session.backgroundImage});
         } else if (!o.render.empty()) {
-            const Image image =
-                renderCanvasHeadless(canvas, o.renderWidth, o.renderHeight, session.strokeTextures,
-                                     session.imageTextures, session.backgroundImage);
+            const Image image = renderCanvasHeadless(canvas, o.renderWidth, o.renderHeight, {}, {},
+                                                     session.backgroundImage);
             if (o.render.has_parent_path())
                 std::filesystem::create_directories(o.render.parent_path());
             writeImage(o.render, image);

@@ -25,6 +25,16 @@ CanvasRenderScene::CanvasRenderScene(const Canvas& canvas) {
     }
 }
 
+void syncTextures(Renderer& renderer, const TextureLibrary& library) {
+    for (const TextureKind kind : {TextureKind::Stroke, TextureKind::Image}) {
+        const auto& all = library.list(kind);
+        const int have = kind == TextureKind::Stroke ? renderer.strokeTextureCount()
+                                                     : renderer.imageTextureCount();
+        for (size_t i = size_t(have); i < all.size(); ++i)
+            renderer.addTexture(all[i]);
+    }
+}
+
 Image renderCanvasHeadless(const Canvas& canvas, int width, int height,
                            const NamedTextures& strokes, const NamedTextures& images,
                            const std::filesystem::path& backgroundImage) {
@@ -34,6 +44,7 @@ Image renderCanvasHeadless(const Canvas& canvas, int width, int height,
         renderer.addTextureFile(name, file, true);
     for (const auto& [name, file] : images)
         renderer.addTextureFile(name, file, false);
+    syncTextures(renderer, canvas.textures());
     if (!backgroundImage.empty())
         renderer.setBackgroundImage(readImage(backgroundImage), float(canvas.config().width),
                                     float(canvas.config().height));

@@ -26,6 +26,10 @@ class CanvasRenderScene {
 
 using NamedTextures = std::vector<std::pair<std::string, std::filesystem::path>>;
 
+/// Gives the renderer the canvas's textures it does not have yet (the renderer makes the
+/// built-in ones itself; the artists' ones follow in the library's order).
+void syncTextures(Renderer& renderer, const TextureLibrary& library);
+
 /// Renders the whole canvas into a width x height image on a headless EGL context, with the
 /// given user textures registered after the built-in ones (an unreadable one is logged by
 /// name and replaced by a plain square so the indices after it stay right).

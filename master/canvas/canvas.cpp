@@ -549,6 +549,7 @@ uint64_t Canvas::hash(bool withCounters) const {
         parameters.users = {};
     const auto params = parameters.serialize();
     h.bytes(params.data(), params.size());
+    h.value(textures_.contentHash());
     for (const auto& layer : layers_) {
         h.value(layer->id);
         h.string(layer->name);

@@ -5,6 +5,7 @@
 #include "canvas/layer.h"
 #include "canvas/parameter_buffer.h"
 #include "canvas/stencil.h"
+#include "canvas/texture_library.h"
 #include "canvas/undo.h"
 
 #include <cstdint>
@@ -85,6 +86,10 @@ class Canvas {
 
     StencilCache& stencils() { return stencils_; }
 
+    /// The stroke and image textures primitives name by index (built-in ones first).
+    TextureLibrary& textures() { return textures_; }
+    const TextureLibrary& textures() const { return textures_; }
+
     /// Revisits the primitives of every dirty tile of the active layer (in parallel): erase
     /// dice, motion, then buffer sampling. Clears the instantaneous buffers and dirty flags,
     /// advances the frame and returns what changed.
@@ -150,6 +155,7 @@ class Canvas {
     Layer* active_ = nullptr;
     ParameterBuffer parameters_;
     StencilCache stencils_;
+    TextureLibrary textures_;
     ChangeSet changes_, lastChanges_;
     uint64_t frame_ = 0;
     uint32_t nextPrimitiveId_ = 1;

@@ -3,6 +3,7 @@
 
 #include "canvas/layer_spill.h"
 #include "core/error.h"
+#include "core/hash.h"
 #include "core/json_keys.h"
 #include "primitives/line_table.h"
 #include "primitives/primitive_table.h"
@@ -261,7 +262,7 @@ DocumentFields readDocumentFields(const json& doc, const fs::path& spillDir,
     f.config.spillDir = spillDir;
     reportUnknownKeys(doc, "",
                       {"format", "version", "canvas", "frame", "nextPrimitiveId", "nextLayerId",
-                       "activeLayer", "parameters", "layers"},
+                       "activeLayer", "parameters", "layers", "textures"},
                       errors);
     readDocumentCanvas(doc, f.config, errors);
     if (auto* v = need(doc, "frame", isUnsigned, "an unsigned integer"))
@@ -368,6 +369,56 @@ void loadDocumentLayer(const fs::path& dir, const LayerEntry& e, const DocumentF
     canvas.adoptLayer(std::move(layer), active);
 }
 
+fs::path textureFile(uint64_t hash) {
+    return fs::path("textures") / (hexDigest(hash) + ".tex");
+}
+
+/// The artists' textures (not the built-in ones: every build has those) into `dir/textures`,
+/// named by their hash; their list, in index order, for document.json.
+json saveTextures(const TextureLibrary& library, const fs::path& dir) {
+    json list = json::array();
+    for (const TextureKind kind : {TextureKind::Stroke, TextureKind::Image}) {
+        const auto& all = library.list(kind);
+        for (size_t i = size_t(TextureLibrary::builtinCount(kind)); i < all.size(); ++i) {
+            const Texture& t = all[i];
+            fs::create_directories(dir / "textures");
+            writeFile(dir / textureFile(t.hash), encodeTexture(t));
+            list.push_back(
+                {{"kind", toString(kind)}, {"name", t.name}, {"hash", hexDigest(t.hash)}});
+        }
+    }
+    return list;
+}
+
+/// The document's textures, each checked against its hash, added after the built-in ones in
+/// their order (so the primitives' indices mean what they meant when it was saved).
+void loadTextures(const json& list, const fs::path& dir, TextureLibrary& library) {
+    const fs::path docFile = dir / "document.json";
+    if (!list.is_array())
+        throw InputError(docFile, "\"textures\" must be a list");
+    for (size_t i = 0; i < list.size(); ++i) {
+        const json& e = list[i];
+        const std::string where = "textures[" + std::to_string(i) + "]";
+        if (!e.is_object() || !e.contains("kind") || !e.contains("hash") ||
+            !e["hash"].is_string() || !e["kind"].is_string())
+            throw InputError(docFile, where + " needs \"kind\" and \"hash\"");
+        const std::string hash = e["hash"].get<std::string>();
+        const fs::path file = dir / "textures" / (hash + ".tex");
+        if (hash.size() != 16 || hash.find_first_not_of("0123456789abcdef") != std::string::npos)
+            throw InputError(docFile, where + ": \"" + hash + "\" is not a texture hash");
+        Texture t;
+        std::string why;
+        if (!decodeTexture(readFile(file), t, why))
+            throw InputError(file, why);
+        if (hexDigest(t.hash) != hash || toString(t.kind) != e["kind"].get<std::string>())
+            throw InputError(file,
+                             "is not the " + e["kind"].get<std::string>() + " texture " + hash);
+        const int before = int(library.list(t.kind).size());
+        if (library.add(std::move(t)) != before)
+            throw InputError(file, "is a texture the document lists twice");
+    }
+}
+
 } // namespace
 
 static std::unique_ptr<Canvas> loadDocumentChecked(const fs::path& dir, const fs::path& spillDir);
@@ -415,7 +466,8 @@ void saveDocument(const Canvas& canvas, const fs::path& dir) {
                 {"nextLayerId", canvas.nextLayerId()},
                 {"activeLayer", canvas.hasActiveLayer() ? canvas.activeLayer().id : 0},
                 {"parameters", toJson(canvas.parameters())},
-                {"layers", layers}};
+                {"layers", layers},
+                {"textures", saveTextures(canvas.textures(), temp)}};
     {
         std::ofstream out(temp / "document.json", std::ios::trunc);
         out << doc.dump(2) << "\n";
@@ -461,6 +513,8 @@ static std::unique_ptr<Canvas> loadDocumentChecked(const fs::path& dir, const fs
     }
     f.parameters.activeLayer = f.activeLayer;
     canvas->parameters() = f.parameters;
+    if (doc.contains("textures"))
+        loadTextures(doc["textures"], dir, canvas->textures());
     for (const LayerEntry& e : f.entries)
         loadDocumentLayer(dir, e, f, *canvas);
     canvas->restoreCounters(f.frame, f.nextPrimitiveId, f.nextLayerId);

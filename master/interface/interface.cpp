@@ -21,6 +21,7 @@ Interface::Interface(Canvas& canvas, InterfaceState state)
     menus_.resize(state_.palettes.size());
     for (size_t i = 0; i < state_.palettes.size(); ++i)
         order_.push_back(i);
+    textureVersion_ = canvas.textures().version();
 }
 
 void Interface::setCanvas(Canvas& canvas) {
@@ -164,6 +165,7 @@ bool Interface::downOnInterface(uint64_t k, int source, glm::vec2 p) {
             break;
         case PaletteHit::ToolButton:
             g.kind = Grab::Menu;
+            refreshMenu();
             menus_[i].open(menuRoot_, p, palette.angle, palette.scale, k);
             break;
         case PaletteHit::LayersButton:
@@ -186,6 +188,22 @@ bool Interface::downOnInterface(uint64_t k, int source, glm::vec2 p) {
         return true;
     }
     return false;
+}
+
+void Interface::refreshMenu() {
+    const TextureLibrary& library = canvas_->textures();
+    if (library.version() == textureVersion_ ||
+        std::any_of(menus_.begin(), menus_.end(), [](const PieMenu& m) { return m.isOpen(); }))
+        return; // nothing new, or a menu holds the tree
+    textureVersion_ = library.version();
+    // Textures added since (captures, dropped files, a session's addTexture) join the menus.
+    for (const TextureKind kind : {TextureKind::Stroke, TextureKind::Image}) {
+        auto& names = kind == TextureKind::Stroke ? state_.strokeTextures : state_.imageTextures;
+        const auto& all = library.list(kind);
+        for (size_t k = names.size(); k < all.size(); ++k)
+            names.push_back(all[k].name);
+    }
+    menuRoot_ = toolMenu(state_.strokeTextures, state_.imageTextures);
 }
 
 void Interface::down(ContactTools& tools, int source, uint32_t id, glm::vec2 p, int user) {

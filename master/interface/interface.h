@@ -112,6 +112,9 @@ class Interface {
     Canvas* canvas_;
     InterfaceState state_;
     MenuItem menuRoot_;
+    uint64_t textureVersion_ = 0; ///< the canvas's textures the menus were built from
+    /// Rebuilds the tool menu when the canvas has textures the menus do not list yet.
+    void refreshMenu();
     std::vector<PieMenu> menus_; ///< one per palette
     std::vector<size_t> order_;  ///< palettes bottom to top (the last touched on top)
     std::unordered_map<uint64_t, Grab> grabs_;

@@ -75,6 +75,8 @@ std::string toolLabel(const ToolSettings& t) {
     }
     case ToolKind::Line:
         return "line #" + std::to_string(t.createTexture);
+    case ToolKind::Capture:
+        return "capture a texture";
     default:
         return toString(t.tool);
     }

@@ -41,7 +41,9 @@ MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
     create.push_back(leaf("tiles", MenuAction::Create, int(PrimitiveKind::Mosaic)));
     create.push_back(images.empty() ? leaf("images", MenuAction::Create, int(PrimitiveKind::Image))
                                     : sub("images", images));
-    create.push_back(lines.empty() ? leaf("lines", MenuAction::Line) : sub("lines", lines));
+    // The capture tool makes stroke textures for lines and strokes: the last of the lines.
+    lines.push_back(leaf("capture", MenuAction::Tool, int(ToolKind::Capture)));
+    create.push_back(sub("lines", lines));
 
     // Wedge 0 is at the top, then clockwise: right, bottom, left are 2, 4, 6.
     return sub(

@@ -202,7 +202,8 @@ void Journal::checkpoint(const Canvas& canvas) {
                             {"u", c.user},
                             {"last", {c.last.x, c.last.y}},
                             {"carry", c.carry},
-                            {"line", c.line}});
+                            {"line", c.line},
+                            {"start", {c.start.x, c.start.y}}});
         contacts[std::to_string(source)] = list;
     }
     {
@@ -310,6 +311,9 @@ void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
                 contact.last = {c.at("last").at(0).get<float>(), c.at("last").at(1).get<float>()};
                 contact.carry = c.at("carry").get<float>();
                 contact.line = c.value("line", uint32_t(0));
+                if (c.contains("start"))
+                    contact.start = {c.at("start").at(0).get<float>(),
+                                     c.at("start").at(1).get<float>()};
                 map[c.at("c").get<uint32_t>()] = contact;
             }
         }

@@ -12,7 +12,14 @@
 namespace npr {
 
 SessionRunner::SessionRunner(const Session& session, Canvas& canvas)
-    : session_(session), canvas_(canvas), contacts_(canvas) {}
+    : session_(session), canvas_(canvas), contacts_(canvas) {
+    // The session's textures join the canvas's, after the built-in ones, in the session's
+    // order: its "texture" names resolved to these indices.
+    for (const auto& [name, file] : session.strokeTextures)
+        addTextureFile(canvas.textures(), name, file, TextureKind::Stroke);
+    for (const auto& [name, file] : session.imageTextures)
+        addTextureFile(canvas.textures(), name, file, TextureKind::Image);
+}
 
 uint32_t SessionRunner::layerId(const SessionEvent& e, size_t index) {
     Layer* layer = canvas_.findLayer(e.layer);

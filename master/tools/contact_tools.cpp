@@ -43,6 +43,7 @@ void ContactTools::down(uint32_t contact, glm::vec2 position, int user) {
     Contact c;
     c.user = std::clamp(user, 0, kMaxUsers - 1);
     c.last = position;
+    c.start = position;
     const ToolSettings& t = canvas_.parameters().users[size_t(c.user)];
     if (t.tool == ToolKind::Line) {
         if (canvas_.hasActiveLayer())
@@ -83,6 +84,10 @@ void ContactTools::move(uint32_t contact, glm::vec2 position) {
     const ToolSettings& t = canvas_.parameters().users[size_t(c.user)];
     if (t.tool == ToolKind::Line)
         return drawLine(c, position, t);
+    if (t.tool == ToolKind::Capture) {
+        c.last = position;
+        return;
+    }
     const float cell = 1.0f / canvas_.geometry().scale;
     const float spacing = std::max(t.radius * 0.25f, cell);
     const glm::vec2 direction = delta / length;
@@ -94,9 +99,31 @@ void ContactTools::move(uint32_t contact, glm::vec2 position) {
     c.last = position;
 }
 
+void ContactTools::capture(const Contact& c) {
+    const float minimum = 4.0f; // canvas pixels a side: a tap is no capture
+    if (!canvas_.hasActiveLayer() || std::abs(c.last.x - c.start.x) < minimum ||
+        std::abs(c.last.y - c.start.y) < minimum)
+        return;
+    TextureLibrary& library = canvas_.textures();
+    const int n = int(library.list(TextureKind::Stroke).size()) -
+                  TextureLibrary::builtinCount(TextureKind::Stroke) + 1;
+    Texture t = captureTexture(canvas_.activeStack(), c.start.x, c.start.y, c.last.x, c.last.y,
+                               "capture-" + std::to_string(n));
+    if (t.pixels.empty())
+        return;
+    ToolSettings& settings = canvas_.parameters().users[size_t(c.user)];
+    settings.createTexture = uint16_t(library.add(std::move(t)));
+    canvas_.markParametersChanged();
+}
+
 void ContactTools::up(uint32_t contact) {
-    if (contacts_.erase(contact))
-        canvas_.gestureEnded();
+    const auto it = contacts_.find(contact);
+    if (it == contacts_.end())
+        return;
+    if (canvas_.parameters().users[size_t(it->second.user)].tool == ToolKind::Capture)
+        capture(it->second);
+    contacts_.erase(it);
+    canvas_.gestureEnded();
 }
 
 } // namespace npr

@@ -16,7 +16,8 @@ struct ToolSettings;
 /// radius (at least one buffer cell), so a fast stroke leaves no gaps; each dab knows the
 /// contact's direction (follow orientation) and its travel this frame (follow motion). The line
 /// tool instead puts a control point every canvas.lineSpacing along the path into the line
-/// the contact began (a full line continues as a new one joined to it).
+/// the contact began (a full line continues as a new one joined to it). The capture tool
+/// dabs nothing: its lift makes a stroke texture of the rectangle the contact spanned.
 class ContactTools {
   public:
     explicit ContactTools(Canvas& canvas) : canvas_(canvas) {}
@@ -35,8 +36,9 @@ class ContactTools {
     struct Contact {
         int user = 0;
         glm::vec2 last{0};
-        float carry = 0;   ///< distance travelled since the last dab (or line point)
-        uint32_t line = 0; ///< the line tool: the line this contact draws (0: none)
+        float carry = 0;    ///< distance travelled since the last dab (or line point)
+        uint32_t line = 0;  ///< the line tool: the line this contact draws (0: none)
+        glm::vec2 start{0}; ///< where it went down (the capture tool's first corner)
     };
     /// The contacts down now, by id (journal checkpoints), and their restoration.
     const std::unordered_map<uint32_t, Contact>& contacts() const { return contacts_; }
@@ -45,6 +47,8 @@ class ContactTools {
   private:
     void dab(const Contact& c, glm::vec2 at, glm::vec2 direction, glm::vec2 delta);
     void drawLine(Contact& c, glm::vec2 position, const ToolSettings& t);
+    /// The capture tool's lift: the rectangle from where it went down to where it left.
+    void capture(const Contact& c);
 
     Canvas& canvas_;
     std::unordered_map<uint32_t, Contact> contacts_;

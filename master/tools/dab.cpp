@@ -172,6 +172,7 @@ applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilC
     }
     case ToolKind::Create:
     case ToolKind::Line:
+    case ToolKind::Capture:
         break;
     }
 }

@@ -5,8 +5,8 @@
 
 namespace npr {
 namespace {
-constexpr const char* kToolNames[] = {"colour", "size",   "orientation", "shape",
-                                      "motion", "eraser", "create",      "line"};
+constexpr const char* kToolNames[] = {"colour", "size",   "orientation", "shape",  "motion",
+                                      "eraser", "create", "line",        "capture"};
 constexpr const char* kOrientationNames[] = {"follow", "fixed", "radial", "circular"};
 constexpr const char* kMotionNames[] = {"follow", "attract", "repel"};
 constexpr const char* kSizeNames[] = {"grow", "shrink", "set"};

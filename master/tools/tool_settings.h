@@ -10,9 +10,20 @@
 namespace npr {
 
 /// Line draws one line primitive along the contact's path (primitives/line.h), with the create
-/// settings' stroke texture.
-enum class ToolKind : uint8_t { Colour, Size, Orientation, Shape, Motion, Eraser, Create, Line };
-inline constexpr int kToolKindCount = 8;
+/// settings' stroke texture. Capture makes a stroke texture of the rectangle a contact drags
+/// over the active layer's paint (canvas/texture_library.h) and makes it the user's texture.
+enum class ToolKind : uint8_t {
+    Colour,
+    Size,
+    Orientation,
+    Shape,
+    Motion,
+    Eraser,
+    Create,
+    Line,
+    Capture
+};
+inline constexpr int kToolKindCount = 9;
 
 enum class OrientationMode : uint8_t {
     Follow,   ///< along the tool's path

@@ -3,7 +3,7 @@
 
 #include "core/error.h"
 
-#include "render/builtin_textures.h"
+#include "image/builtin_textures.h"
 #include "render/gl_program.h"
 #include "render/headless_egl.h"
 #include "render/overlay_renderer.h"

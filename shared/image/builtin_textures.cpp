@@ -1,5 +1,5 @@
 // The bristle stroke and image primitive generators (CPU only; no GL here).
-#include "render/builtin_textures.h"
+#include "image/builtin_textures.h"
 
 #include "core/hash.h"
 
