@@ -91,7 +91,8 @@ target_link_libraries(npr_gl_tests PRIVATE npr_render GTest::gtest_main npr_warn
 gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVIRONMENT "${NPR_GL_ENV}")
 
 # The master's GL side: exports at any size, the interface's golden images.
-add_executable(npr_master_gl_tests master/app/export_test.cpp master/interface/interface_golden_test.cpp master/app/timelapse_test.cpp)
+add_executable(npr_master_gl_tests master/app/export_test.cpp master/interface/interface_golden_test.cpp master/app/timelapse_test.cpp
+  master/app/lines_golden_test.cpp)
 target_include_directories(npr_master_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_master_gl_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}"
                            NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" NPR_GOLDEN_OUT="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
