@@ -4,6 +4,7 @@
 #include "app/canvas_mirror.h"
 #include "app/desktop_config.h"
 #include "app/master_config.h"
+#include "app/render_canvas.h"
 #include "app/touch_input.h"
 #include "canvas/document.h"
 #include "core/error.h"
@@ -46,8 +47,12 @@ class Desktop {
           touch_(std::make_unique<TouchInput>(*canvas_, input)),
           ui_(std::make_unique<ui::Interface>(*canvas_, config.interface)) {
         touch_->setInterface(ui_.get());
-        loadScene(renderer_, {config.strokeTextures, {}, config.backgroundImage},
-                  config.canvas.width, config.canvas.height);
+        // The config's textures are the canvas's (documents carry them); the renderer follows
+        // the canvas's library every frame, so a capture shows at once.
+        for (const auto& [name, file] : config.strokeTextures)
+            addTextureFile(canvas_->textures(), name, file, TextureKind::Stroke);
+        loadScene(renderer_, {{}, {}, config.backgroundImage}, config.canvas.width,
+                  config.canvas.height);
         LayerDefaults defaults;
         defaults.size = 28;
         defaults.angleJitter = 0.15f;
@@ -72,6 +77,7 @@ class Desktop {
         ui_->buildOverlay(overlay_);
         mirror_.apply(*canvas_, canvas_->step());
         context_.makeCurrent();
+        syncTextures(renderer_, canvas_->textures());
         if (overlay_ != shownOverlay_) {
             renderer_.setOverlay(overlay_);
             shownOverlay_ = overlay_;

@@ -1,6 +1,8 @@
 // MasterView: the master's window.
 #include "app/master_view.h"
 
+#include "app/render_canvas.h"
+
 #include "input/touch_frame.h"
 #include "interface/interface.h"
 #include "journal/input_recorder.h"
@@ -65,6 +67,7 @@ void MasterView::setOverlay(const Overlay& overlay) {
 void MasterView::show(const ChangeSet& changes, size_t nodes) {
     mirror_.apply(canvas_, changes);
     window_.makeCurrent();
+    syncTextures(renderer_, canvas_.textures()); // a capture shows at once
     const auto layers = mirror_.refs(canvas_);
     renderer_.draw(layers, {0, 0, float(canvas_.config().width), float(canvas_.config().height)},
                    window_.width(), window_.height(), canvas_.parameters().background);

@@ -30,6 +30,12 @@ void syncTextures(Renderer& renderer, const TextureLibrary& library) {
         const auto& all = library.list(kind);
         const int have = kind == TextureKind::Stroke ? renderer.strokeTextureCount()
                                                      : renderer.imageTextureCount();
+        // One the renderer holds under an index that is another's now (another document
+        // opened) is replaced.
+        for (size_t i = size_t(TextureLibrary::builtinCount(kind)); i < all.size() && int(i) < have;
+             ++i)
+            if (const Texture* t = renderer.texture(kind, int(i)); !t || t->hash != all[i].hash)
+                renderer.replaceTexture(int(i), all[i]);
         for (size_t i = size_t(have); i < all.size(); ++i)
             renderer.addTexture(all[i]);
     }

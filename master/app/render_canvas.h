@@ -26,8 +26,10 @@ class CanvasRenderScene {
 
 using NamedTextures = std::vector<std::pair<std::string, std::filesystem::path>>;
 
-/// Gives the renderer the canvas's textures it does not have yet (the renderer makes the
-/// built-in ones itself; the artists' ones follow in the library's order).
+/// Gives the renderer the canvas's textures it does not have yet, and replaces any it holds
+/// under an index that is another texture's now (the renderer makes the built-in ones itself;
+/// the artists' ones follow in the library's order). Cheap when nothing changed: a hash
+/// compared per texture.
 void syncTextures(Renderer& renderer, const TextureLibrary& library);
 
 /// Renders the whole canvas into a width x height image on a headless EGL context, with the

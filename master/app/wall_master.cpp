@@ -88,6 +88,8 @@ void freshCanvas(WallStart& s, const DesktopConfig& desktop) {
     if (!desktop.sourceImage.empty())
         loadSourceImage(desktop.sourceImage, s.canvas->activeStack(),
                         SourceImageOptions{desktop.sourceBlur});
+    for (const auto& [name, file] : desktop.strokeTextures) // as a session's: the canvas's too
+        addTextureFile(s.canvas->textures(), name, file, TextureKind::Stroke);
     s.scene = {desktop.strokeTextures, {}, desktop.backgroundImage};
 }
 
