@@ -5,6 +5,7 @@
 #include "canvas/document.h"
 #include "core/error.h"
 #include "core/json_keys.h"
+#include "image/texture.h"
 
 #include <nlohmann/json.hpp>
 
@@ -26,11 +27,17 @@ struct OpName {
     SessionOp op;
 };
 constexpr OpName kOps[] = {
-    {"addLayer", SessionOp::AddLayer},   {"removeLayer", SessionOp::RemoveLayer},
-    {"moveLayer", SessionOp::MoveLayer}, {"activateLayer", SessionOp::ActivateLayer},
-    {"showLayer", SessionOp::ShowLayer}, {"hideLayer", SessionOp::HideLayer},
-    {"tool", SessionOp::Tool},           {"parameters", SessionOp::Parameters},
-    {"loadImage", SessionOp::LoadImage}, {"path", SessionOp::Path},
+    {"addLayer", SessionOp::AddLayer},
+    {"removeLayer", SessionOp::RemoveLayer},
+    {"moveLayer", SessionOp::MoveLayer},
+    {"activateLayer", SessionOp::ActivateLayer},
+    {"showLayer", SessionOp::ShowLayer},
+    {"hideLayer", SessionOp::HideLayer},
+    {"tool", SessionOp::Tool},
+    {"parameters", SessionOp::Parameters},
+    {"loadImage", SessionOp::LoadImage},
+    {"path", SessionOp::Path},
+    {"addTexture", SessionOp::AddTexture},
 };
 
 bool readPoint(const json& j, glm::vec2& out) {
@@ -184,6 +191,9 @@ void resolveTextureName(const Session& s, const std::string& where, SessionEvent
         names = {"bristle-1", "bristle-2", "bristle-3", "bristle-4"};
     for (const auto& t : image ? s.imageTextures : s.strokeTextures)
         names.push_back(t.first);
+    for (const SessionEvent& added : s.events) // in the order they come in the file
+        if (added.op == SessionOp::AddTexture && added.image == image)
+            names.push_back(added.name);
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end())
         errors.push_back(where + ": no texture named \"" + name + "\"");
@@ -306,6 +316,38 @@ void parsePathDuration(const json& j, const std::string& where, SessionEvent& e,
     }
 }
 
+/// {"op": "addTexture", "name": ..., "path": ..., "kind": "stroke" | "image"}: the picture's
+/// header is read now, so a missing, unreadable or oversized file is reported with the rest.
+void parseAddTextureEvent(const json& j, const std::string& where,
+                          const std::filesystem::path& base, SessionEvent& e,
+                          std::vector<std::string>& errors) {
+    if (j.contains("name") && j["name"].is_string() && !j["name"].get<std::string>().empty())
+        e.name = j["name"].get<std::string>();
+    else
+        errors.push_back(where + ": addTexture needs a \"name\"");
+    const std::string kind = j.value("kind", std::string("stroke"));
+    if (kind != "stroke" && kind != "image")
+        errors.push_back(where + ": \"kind\" must be \"stroke\" or \"image\"");
+    e.image = kind == "image";
+    if (!j.contains("path") || !j["path"].is_string()) {
+        errors.push_back(where + ": addTexture needs a \"path\"");
+        return;
+    }
+    e.file = j["path"].get<std::string>();
+    if (e.file.is_relative())
+        e.file = base / e.file;
+    try {
+        int w = 0, h = 0, c = 0;
+        readImageSize(e.file, w, h, c);
+        if (w > kMaxTextureSourceSide || h > kMaxTextureSourceSide)
+            errors.push_back(where + ": " + e.file.string() + " is " + std::to_string(w) + "x" +
+                             std::to_string(h) + ", larger than a texture may be made from (" +
+                             std::to_string(kMaxTextureSourceSide) + " a side)");
+    } catch (const InputError& err) {
+        errors.push_back(where + ": " + err.what());
+    }
+}
+
 void parsePathEvent(const json& j, const std::string& where, SessionEvent& e,
                     std::vector<std::string>& errors) {
     readEventUser(j, where, e, errors);
@@ -342,6 +384,8 @@ void reportUnknownEventKeys(const json& j, const std::string& where, SessionOp o
         return reportUnknownKeys(
             j, at, {"op", "at", "user", "contact", "points", "raster", "spiral", "frames", "speed"},
             errors);
+    case SessionOp::AddTexture:
+        return reportUnknownKeys(j, at, {"op", "at", "name", "path", "kind"}, errors);
     }
 }
 
@@ -373,6 +417,9 @@ void parseEventFields(const json& j, const std::string& where, const std::filesy
         break;
     case SessionOp::Path:
         parsePathEvent(j, where, e, errors);
+        break;
+    case SessionOp::AddTexture:
+        parseAddTextureEvent(j, where, base, e, errors);
         break;
     }
 }

@@ -28,6 +28,7 @@ enum class SessionOp : uint8_t {
     Parameters,
     LoadImage,
     Path,
+    AddTexture, ///< a picture joins the canvas's textures (docs/TEXTURES.md)
 };
 
 struct SessionEvent {
@@ -38,7 +39,9 @@ struct SessionEvent {
     int to = 0;                    ///< MoveLayer: new index, 0 is the bottom
     int user = 0;                  ///< Tool, Path
     nlohmann::json settings;       ///< Tool: fields over the user's current settings; Parameters
-    std::filesystem::path file;    ///< LoadImage, resolved against the session's folder
+    std::filesystem::path file;    ///< LoadImage, AddTexture: resolved against the session's folder
+    std::string name;              ///< AddTexture
+    bool image = false;            ///< AddTexture: "kind": "image" (else a stroke texture)
     float blur = 0;                ///< LoadImage: Gaussian sigma in canvas pixels
     bool stretch = false;          ///< LoadImage: "fit": "stretch" instead of "cover"
     uint32_t contact = 0;          ///< Path

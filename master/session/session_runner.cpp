@@ -91,6 +91,12 @@ void SessionRunner::apply(const SessionEvent& e, size_t index) {
                 recorder_->imageLoaded(e.file, options);
             break;
         }
+        case SessionOp::AddTexture:
+            // Read now; a file that went since the session was checked is logged, and a plain
+            // square keeps the index the session's texture names resolved to.
+            addTextureFile(canvas_.textures(), e.name, e.file,
+                           e.image ? TextureKind::Image : TextureKind::Stroke);
+            break;
         case SessionOp::Path: {
             ActivePath path{&e, {0.0f}};
             for (size_t i = 1; i < e.points.size(); ++i) {

@@ -118,6 +118,37 @@ TEST(Session, TexturesByName) {
                  InputError);
 }
 
+TEST(Session, AddTextureJoinsTheCanvasAndItsNameResolves) {
+    const auto dir = test::sourceDir() / "assets/images";
+    const Session s = parseSession(R"({"format": "npr-session", "version": 1,
+      "canvas": {"width": 320, "height": 240},
+      "events": [
+        {"at": 0, "op": "addLayer", "name": "paint"},
+        {"at": 2, "op": "addTexture", "name": "cat", "path": "chelsea.png"},
+        {"at": 3, "op": "tool", "settings": {"tool": "line", "texture": "cat"}}]})",
+                                   dir / "session.json");
+    EXPECT_EQ(s.events[2].settings["texture"], 4); // after the four built-in bristles
+    Canvas canvas(s.canvas);
+    SessionRunner runner(s, canvas);
+    for (uint64_t f = 0; f < s.length; ++f)
+        runner.applyFrame(f), canvas.step();
+    ASSERT_EQ(canvas.textures().list(TextureKind::Stroke).size(), 5u);
+    EXPECT_EQ(canvas.textures().list(TextureKind::Stroke)[4].name, "cat");
+    EXPECT_EQ(canvas.parameters().users[0].createTexture, 4);
+    // A missing picture and a wrong kind are reported with every other problem, by name.
+    try {
+        parseSession(R"({"format": "npr-session", "version": 1, "events": [
+          {"op": "addTexture", "name": "gone", "path": "no-such.png"},
+          {"op": "addTexture", "name": "odd", "path": "chelsea.png", "kind": "brush"}]})",
+                     dir / "bad.json");
+        FAIL() << "a missing texture file passed";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("no-such.png"), std::string::npos) << what;
+        EXPECT_NE(what.find("\"kind\""), std::string::npos) << what;
+    }
+}
+
 TEST(Session, UnknownLayerAtRunTimeNamesTheEvent) {
     const Session s = parseSession(R"({"format": "npr-session", "version": 1,
       "canvas": {"width": 64, "height": 64, "bufferScale": 1},
