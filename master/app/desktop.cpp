@@ -161,6 +161,11 @@ class Desktop {
                 else
                     ui_->up(*contacts_, kMouseSource, contact);
             });
+        window_->onDrop = [this](const std::vector<std::string>& paths) {
+            const std::vector<std::filesystem::path> files(paths.begin(), paths.end());
+            if (addDroppedTextures(canvas_->textures(), files, tool().createTexture))
+                canvas_->markParametersChanged();
+        };
         window_->onScroll = [this](double dy) {
             tool().radius = std::clamp(tool().radius * (dy > 0 ? 1.15f : 1 / 1.15f), 2.0f, 1000.0f);
         };

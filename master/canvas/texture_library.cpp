@@ -95,6 +95,25 @@ int addTextureFile(TextureLibrary& library, const std::string& name,
     }
 }
 
+int addDroppedTextures(TextureLibrary& library, const std::vector<std::filesystem::path>& files,
+                       uint16_t& userTexture) {
+    int added = 0;
+    for (const auto& file : files) {
+        try {
+            const int index =
+                library.add(readTexture(file, TextureKind::Stroke, file.stem().string()));
+            userTexture = uint16_t(index);
+            ++added;
+            spdlog::info("texture \"{}\" from {} (stroke texture {})",
+                         library.list(TextureKind::Stroke)[size_t(index)].name, file.string(),
+                         index);
+        } catch (const InputError& e) {
+            spdlog::error("dropped file not used as a texture: {}", e.what());
+        }
+    }
+    return added;
+}
+
 std::vector<std::string> TextureLibrary::names(TextureKind kind) const {
     std::vector<std::string> out;
     for (const Texture& t : list(kind))

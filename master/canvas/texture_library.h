@@ -53,6 +53,13 @@ class TextureLibrary {
 int addTextureFile(TextureLibrary& library, const std::string& name,
                    const std::filesystem::path& file, TextureKind kind);
 
+/// Pictures dropped on a desktop window: each readable one joins the library as a stroke
+/// texture and the last becomes `user`'s texture (the create and line tools use it at once);
+/// one that cannot be read, or is too big, is named in the log and left out (nothing else
+/// changes). Returns how many joined.
+int addDroppedTextures(TextureLibrary& library, const std::vector<std::filesystem::path>& files,
+                       uint16_t& userTexture);
+
 /// A rectangle of the active layer's paint as a stroke texture: the colour buffer's cells
 /// under the rectangle (canvas pixels, corners in any order) as RGB, their luminance
 /// (0.2126 R + 0.7152 G + 0.0722 B) as the coverage, as in a mask (white covers, black is

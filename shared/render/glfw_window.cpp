@@ -80,6 +80,10 @@ GlfwWindow::GlfwWindow(const WindowOptions& o) {
         if (self(w)->onScroll)
             self(w)->onScroll(dy);
     });
+    glfwSetDropCallback(window_, [](GLFWwindow* w, int count, const char** paths) {
+        if (self(w)->onDrop)
+            self(w)->onDrop(std::vector<std::string>(paths, paths + count));
+    });
     glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int) {
         if (self(w)->onKey && action != GLFW_REPEAT)
             self(w)->onKey(key, action == GLFW_PRESS);

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 struct GLFWwindow;
 
@@ -45,6 +46,8 @@ class GlfwWindow final : public GlContext {
     std::function<void(int button, bool pressed)> onMouseButton;
     std::function<void(double x, double y)> onCursor; ///< framebuffer pixels
     std::function<void(double dy)> onScroll;
+    /// Files dropped on the window (GLFW's drop callback), as the paths it gives.
+    std::function<void(const std::vector<std::string>& paths)> onDrop;
     std::function<void(int key, bool pressed)> onKey; ///< GLFW key codes
 
   private:

@@ -105,6 +105,22 @@ TEST(TextureLibrary, CapturedTextureServesTheLineToolAndTravelsInDocuments) {
     EXPECT_EQ(back->stateHash(), canvas->stateHash());
 }
 
+TEST(TextureLibrary, DroppedPicturesJoinAndBadOnesAreLeftOut) {
+    // The desktop window's drop callback hands its paths to this.
+    test::TempDir dir;
+    writeImage(dir / "brush.png", checker(48));
+    { std::ofstream(dir / "notes.txt") << "not a picture"; }
+    TextureLibrary lib;
+    uint16_t texture = 0;
+    EXPECT_EQ(addDroppedTextures(lib, {dir / "notes.txt", dir / "brush.png"}, texture), 1);
+    EXPECT_EQ(texture, 4) << "the dropped picture is the user's texture";
+    ASSERT_EQ(lib.list(TextureKind::Stroke).size(), 5u);
+    EXPECT_EQ(lib.list(TextureKind::Stroke)[4].name, "brush");
+    EXPECT_EQ(addDroppedTextures(lib, {dir / "missing.png"}, texture), 0);
+    EXPECT_EQ(texture, 4);
+    EXPECT_EQ(lib.list(TextureKind::Stroke).size(), 5u);
+}
+
 TEST(TextureLibrary, DocumentWithADamagedTextureNamesIt) {
     test::TempDir dir;
     auto canvas = test::smallCanvas(400, 300, 0.5f);
