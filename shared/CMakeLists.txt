@@ -14,6 +14,7 @@ add_library(npr_shared STATIC
   protocol/line_wire.cpp
   protocol/message.cpp
   protocol/operator_messages.cpp
+  protocol/texture_messages.cpp
   protocol/overlay.cpp
   protocol/regions.cpp
   protocol/snapshot.cpp

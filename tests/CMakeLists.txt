@@ -101,7 +101,7 @@ gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
 foreach(target primitive_table line_table texture parameter_buffer session document message delta snapshot topic journal wall_config mpcdi_xml pfm mpcdi
-               hid_descriptor hid_recording tuio overlay operator_messages operator_body)
+               hid_descriptor hid_recording tuio overlay operator_messages operator_body texture_messages)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_master npr_calibration npr_input npr_warnings)
   if(NPR_FUZZ)

@@ -37,6 +37,10 @@ const char* toString(MessageType type) {
         return "operator";
     case MessageType::Thumbnail:
         return "thumbnail";
+    case MessageType::TextureRequest:
+        return "texture request";
+    case MessageType::Texture:
+        return "texture";
     }
     return "unknown";
 }
@@ -72,7 +76,7 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
         return error = "protocol version " + std::to_string(version) + ", this build speaks " +
                        std::to_string(kWireVersion),
                false;
-    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::Thumbnail))
+    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::Texture))
         return error = "unknown message type " + std::to_string(type), false;
     const auto payload = bytes.subspan(kWireHeaderSize);
     if (payload.size() > kWireMaxPayload)

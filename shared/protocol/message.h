@@ -24,11 +24,13 @@ enum class MessageType : uint16_t {
     Swap = 6,
     Heartbeat = 7,
     Stats = 8,
-    Bye = 9,        ///< the master is stopping: nodes write what they were asked to and exit
-    Pattern = 10,   ///< npr-calibrate capture: show a structured-light pattern (READY answers)
-    Input = 11,     ///< a node's window: the pointer, in canvas pixels, for the master's tools
-    Operator = 12,  ///< the status page's request to a tile (protocol/operator_messages.h)
-    Thumbnail = 13, ///< a tile's last presented frame, small, for the status page
+    Bye = 9,             ///< the master is stopping: nodes write what they were asked to and exit
+    Pattern = 10,        ///< npr-calibrate capture: show a structured-light pattern (READY answers)
+    Input = 11,          ///< a node's window: the pointer, in canvas pixels, for the master's tools
+    Operator = 12,       ///< the status page's request to a tile (protocol/operator_messages.h)
+    Thumbnail = 13,      ///< a tile's last presented frame, small, for the status page
+    TextureRequest = 14, ///< a node asks for textures it lacks, by hash (texture_messages.h)
+    Texture = 15,        ///< a texture's bytes, checked against their hash on arrival
 };
 const char* toString(MessageType type);
 

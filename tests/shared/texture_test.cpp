@@ -2,6 +2,7 @@
 // what does not match its hash, and pictures too big or unreadable named and refused.
 #include "core/error.h"
 #include "image/texture.h"
+#include "protocol/texture_messages.h"
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,33 @@ TEST(Texture, TooLargeOrUnreadablePicturesAreNamed) {
     writeImage(fine, gradient(300, 200, 3));
     EXPECT_EQ(readTexture(fine, TextureKind::Stroke, "fine").pixels.size(), size_t(256 * 256));
     std::filesystem::remove_all(fine.parent_path());
+}
+
+TEST(TextureMessages, RequestAndTextureRoundTripAndABadTextureIsRefused) {
+    TextureRequestMessage request;
+    request.node = 3;
+    request.hashes = {1, 0xfedcba9876543210ull};
+    TextureRequestMessage back;
+    std::string why;
+    ASSERT_TRUE(decode(encode(request), back, why)) << why;
+    EXPECT_EQ(back.node, 3u);
+    EXPECT_EQ(back.hashes, request.hashes);
+
+    TextureMessage m;
+    m.index = 5;
+    m.texture = makeTexture(gradient(32, 32, 1), TextureKind::Stroke, "ramp");
+    std::vector<uint8_t> bytes = encode(m);
+    TextureMessage got;
+    ASSERT_TRUE(decode(bytes, got, why)) << why;
+    EXPECT_EQ(got.index, 5u);
+    EXPECT_EQ(got.texture.hash, m.texture.hash);
+    // A texture whose bytes were changed on the way (and the frame sealed again, as a faulty
+    // sender would): its hash no longer matches and it is dropped.
+    m.texture.pixels[100] ^= 0xff;
+    bytes = encode(m);
+    EXPECT_FALSE(decode(bytes, got, why));
+    EXPECT_NE(why.find("hash"), std::string::npos) << why;
+    EXPECT_EQ(got.index, 5u) << "a refused message leaves the output as it was";
 }
 
 } // namespace
