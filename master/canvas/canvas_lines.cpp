@@ -224,7 +224,8 @@ void Canvas::stepLines(Layer& layer, ChangeSet& out) {
     const BufferStack& stack = *layer.stack;
     lineVisits_.clear();
     const auto lines = store.lines();
-    for (size_t i = 0; i < lines.size(); ++i) {
+    // Nothing dirty: no point to look at (an idle canvas costs no scan of its lines).
+    for (size_t i = 0; i < lines.size() && out.dirtyTiles > 0; ++i) {
         const Line& line = lines[i];
         for (int j = 0; j < line.count; ++j)
             if (stack.tileDirty(
