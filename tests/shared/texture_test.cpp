@@ -25,12 +25,17 @@ Image gradient(int w, int h, int channels) {
     return im;
 }
 
-std::filesystem::path scratch(const std::string& name) {
-    const auto dir =
+/// A scratch folder for the test, removed when it ends (also after a failure).
+struct Scratch {
+    std::filesystem::path dir =
         std::filesystem::temp_directory_path() / ("npr-texture-test-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    return dir / name;
-}
+    Scratch() { std::filesystem::create_directories(dir); }
+    ~Scratch() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+    std::filesystem::path operator/(const std::string& name) const { return dir / name; }
+};
 
 TEST(Texture, StrokeTakesTheAlphaAndTheHashNamesTheBytes) {
     const Texture t = makeTexture(gradient(64, 32, 4), TextureKind::Stroke, "ramp");
@@ -64,7 +69,8 @@ TEST(Texture, WireFormRoundTripsAndRefusesAWrongHash) {
 }
 
 TEST(Texture, TooLargeOrUnreadablePicturesAreNamed) {
-    const auto big = scratch("big.png");
+    const Scratch scratch;
+    const auto big = scratch / "big.png";
     writeImage(big, gradient(kMaxTextureSourceSide + 1, 2, 1));
     try {
         readTexture(big, TextureKind::Stroke, "big");
@@ -73,13 +79,12 @@ TEST(Texture, TooLargeOrUnreadablePicturesAreNamed) {
         EXPECT_NE(std::string(e.what()).find("big.png"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("8192"), std::string::npos) << e.what();
     }
-    const auto junk = scratch("junk.png");
+    const auto junk = scratch / "junk.png";
     { std::ofstream(junk) << "not a picture"; }
     EXPECT_THROW(readTexture(junk, TextureKind::Image, "junk"), InputError);
-    const auto fine = scratch("fine.png");
+    const auto fine = scratch / "fine.png";
     writeImage(fine, gradient(300, 200, 3));
     EXPECT_EQ(readTexture(fine, TextureKind::Stroke, "fine").pixels.size(), size_t(256 * 256));
-    std::filesystem::remove_all(fine.parent_path());
 }
 
 TEST(TextureMessages, RequestAndTextureRoundTripAndABadTextureIsRefused) {
