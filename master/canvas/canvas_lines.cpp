@@ -23,20 +23,6 @@ Primitive probeOf(const Line& line, const LinePoint& p) {
     return r;
 }
 
-uint8_t changedPointFields(const LinePoint& p, float size, float angle, float shape,
-                           uint32_t rgba) {
-    uint8_t mask = 0;
-    if (rgba != p.rgba)
-        mask |= kFieldColour;
-    if (size != p.size)
-        mask |= kFieldSize;
-    if (angle != p.angle)
-        mask |= kFieldAngle;
-    if (shape != p.shape)
-        mask |= kFieldShape;
-    return mask;
-}
-
 } // namespace
 
 void Canvas::samplePoint(const Layer& layer, const Line& line, LinePoint& point) {
@@ -184,7 +170,7 @@ void Canvas::sampleLineTile(Layer& layer, int t, LineScratch& sc) {
                 sampleBatch(stack, defaults, &probe, 1, {&size, &angle, &shape, &rgba});
             }
         }
-        mask |= changedPointFields(p, size, angle, shape, rgba);
+        mask |= changedFields(p, size, angle, shape, rgba);
         if (!mask)
             continue;
         p.size = size, p.angle = angle, p.shape = shape, p.rgba = rgba;
@@ -212,8 +198,6 @@ void Canvas::settleLine(Layer& layer, size_t visit, LineScratch& sc) {
     for (int j = 0; j < line.count; ++j) {
         if (!masks[j])
             continue;
-        if (!pending.points)
-            pending.countBefore = line.count;
         pending.points |= uint64_t(1) << j;
         pending.masks[size_t(j)] |= masks[j];
     }

@@ -192,7 +192,6 @@ void Canvas::swapLines(Layer& layer, const std::vector<Line>& target) {
         } else if (!(now[a] == line) || layer.lines.pending(a).points) {
             LineUpdate u;
             u.layer = layer.id;
-            u.countBefore = now[a].count;
             u.points = line.count >= 64 ? ~uint64_t(0) : (uint64_t(1) << line.count) - 1;
             u.masks.fill(kFieldAll);
             u.state = line;

@@ -77,7 +77,6 @@ void LineStore::takeChanges(uint32_t layer, std::vector<Line>& created,
         LineUpdate u;
         u.layer = layer;
         u.points = p.points;
-        u.countBefore = p.countBefore;
         u.masks = p.masks;
         u.state = lines_[i];
         updated.push_back(u);

@@ -19,7 +19,6 @@ struct LineLog {
 /// What changed in one line since it was last reported (the step turns it into a LineUpdate).
 struct LinePending {
     uint64_t points = 0;
-    uint8_t countBefore = 0;
     std::array<uint8_t, kLineMaxPoints> masks{};
 };
 
@@ -44,7 +43,7 @@ class LineStore {
     void touch(size_t index, int point, uint8_t fields) {
         LinePending& p = pending_[index];
         if (!p.points)
-            p.countBefore = lines_[index].count, dirty_.push_back(uint32_t(index));
+            dirty_.push_back(uint32_t(index));
         p.points |= uint64_t(1) << point;
         p.masks[size_t(point)] |= fields;
     }

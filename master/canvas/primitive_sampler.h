@@ -39,9 +39,10 @@ inline float idJitter(uint32_t id, uint32_t salt) {
     return float(h >> 8) * (2.0f / 16777216.0f) - 1.0f;
 }
 
-/// The PrimitiveField mask of what differs between p's fields and the sampled ones.
-inline uint8_t changedFields(const Primitive& p, float size, float angle, float shape,
-                             uint32_t rgba) {
+/// The PrimitiveField mask of what differs between p's fields and the sampled ones (p a
+/// primitive or a line's control point: both have size, angle, shape and rgba).
+template <class Record>
+inline uint8_t changedFields(const Record& p, float size, float angle, float shape, uint32_t rgba) {
     uint8_t mask = 0;
     if (rgba != p.rgba)
         mask |= kFieldColour;

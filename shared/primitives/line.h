@@ -37,11 +37,10 @@ struct Line {
 };
 
 /// A changed line: which of its points changed and how, and the whole record after the change.
-/// A point at or past `countBefore` is new (all its fields changed).
+/// A point added since the last report is sent with every field (kFieldAll).
 struct LineUpdate {
-    uint32_t layer = 0;  ///< the layer's id
-    uint64_t points = 0; ///< bit i: point i changed
-    uint8_t countBefore = 0;
+    uint32_t layer = 0;                          ///< the layer's id
+    uint64_t points = 0;                         ///< bit i: point i changed
     std::array<uint8_t, kLineMaxPoints> masks{}; ///< per changed point: PrimitiveField bits
     Line state;
 };

@@ -89,6 +89,17 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
     return true;
 }
 
+bool decodeMessageOf(std::span<const uint8_t> bytes, MessageType type, Message& m,
+                     std::string& error) {
+    if (!decodeMessage(bytes, m, error))
+        return false;
+    if (m.type != type)
+        return error = std::string("expected a ") + toString(type) + " message, got " +
+                       toString(m.type),
+               false;
+    return true;
+}
+
 namespace {
 
 template <class F> std::vector<uint8_t> build(MessageType type, F&& fill) {
@@ -103,12 +114,8 @@ template <class F>
 bool parse(std::span<const uint8_t> bytes, MessageType type, size_t size, std::string& error,
            F&& read) {
     Message m;
-    if (!decodeMessage(bytes, m, error))
+    if (!decodeMessageOf(bytes, type, m, error))
         return false;
-    if (m.type != type)
-        return error = std::string("expected a ") + toString(type) + " message, got " +
-                       toString(m.type),
-               false;
     if (m.payload.size() != size)
         return error = std::string(toString(type)) + " payload has " +
                        std::to_string(m.payload.size()) + " bytes, expected " +

@@ -49,6 +49,9 @@ struct Message {
 /// Checks everything (size, magic, version, known type, payload size, checksum); on failure
 /// returns false and says why, so the receiver can log the reason and drop the message.
 bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& error);
+/// decodeMessage, and the message must be of `type` ("expected a ... message, got ...").
+bool decodeMessageOf(std::span<const uint8_t> bytes, MessageType type, Message& out,
+                     std::string& error);
 
 /// A node's canvas rectangle: the master works out the regions it holds from it.
 struct NodeRect {

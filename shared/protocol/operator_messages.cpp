@@ -5,20 +5,6 @@
 
 namespace npr {
 
-namespace {
-
-bool payloadOf(std::span<const uint8_t> bytes, MessageType type, Message& m, std::string& e) {
-    if (!decodeMessage(bytes, m, e))
-        return false;
-    if (m.type != type)
-        return e = std::string("expected a ") + toString(type) + " message, got " +
-                   toString(m.type),
-               false;
-    return true;
-}
-
-} // namespace
-
 const char* toString(OperatorMessage::Action action) {
     switch (action) {
     case OperatorMessage::Action::Pattern:
@@ -63,7 +49,7 @@ std::vector<uint8_t> encode(const OperatorMessage& m) {
 
 bool decode(std::span<const uint8_t> bytes, OperatorMessage& out, std::string& e) {
     Message msg;
-    if (!payloadOf(bytes, MessageType::Operator, msg, e))
+    if (!decodeMessageOf(bytes, MessageType::Operator, msg, e))
         return false;
     ByteReader r(msg.payload);
     OperatorMessage m;
@@ -107,7 +93,7 @@ std::vector<uint8_t> encode(const ThumbnailMessage& m) {
 
 bool decode(std::span<const uint8_t> bytes, ThumbnailMessage& out, std::string& e) {
     Message msg;
-    if (!payloadOf(bytes, MessageType::Thumbnail, msg, e))
+    if (!decodeMessageOf(bytes, MessageType::Thumbnail, msg, e))
         return false;
     ByteReader r(msg.payload);
     ThumbnailMessage m;

@@ -5,20 +5,6 @@
 
 namespace npr {
 
-namespace {
-
-bool payloadOf(std::span<const uint8_t> bytes, MessageType type, Message& m, std::string& e) {
-    if (!decodeMessage(bytes, m, e))
-        return false;
-    if (m.type != type)
-        return e = std::string("expected a ") + toString(type) + " message, got " +
-                   toString(m.type),
-               false;
-    return true;
-}
-
-} // namespace
-
 std::vector<uint8_t> encode(const TextureRequestMessage& m) {
     std::vector<uint8_t> payload;
     ByteWriter w(payload);
@@ -32,7 +18,7 @@ std::vector<uint8_t> encode(const TextureRequestMessage& m) {
 
 bool decode(std::span<const uint8_t> bytes, TextureRequestMessage& out, std::string& error) {
     Message m;
-    if (!payloadOf(bytes, MessageType::TextureRequest, m, error))
+    if (!decodeMessageOf(bytes, MessageType::TextureRequest, m, error))
         return false;
     ByteReader r(m.payload);
     TextureRequestMessage t;
@@ -62,7 +48,7 @@ std::vector<uint8_t> encode(const TextureMessage& m) {
 
 bool decode(std::span<const uint8_t> bytes, TextureMessage& out, std::string& error) {
     Message m;
-    if (!payloadOf(bytes, MessageType::Texture, m, error))
+    if (!decodeMessageOf(bytes, MessageType::Texture, m, error))
         return false;
     ByteReader r(m.payload);
     const uint64_t index = r.varint();

@@ -57,16 +57,14 @@ template <class F> double secondsPerFrame(F&& frame, int frames) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / frames;
 }
 
-/// BM_Table1/<strokes>/<canvas width>: the canvas is rendered 1:1 into a target of its size.
-void BM_Table1(benchmark::State& state) {
-    const int n = int(state.range(0)), w = int(state.range(1)), h = w * 3 / 4;
-    contextFor(w, h);
-    Renderer renderer;
-    FillRateProbe probe;
-    const auto strokes = table1Strokes(n, float(w), float(h), 1.0f);
-    probe.setQuads(strokes);
-    const RenderLayer layer{strokes, true, 1.0f};
+/// Times whole frames of `layer` drawn 1:1 into a w x h target (after one frame to warm up:
+/// shaders, textures), then the fill-rate probe's frames of its quads: fps, limit_fps and
+/// ratio_to_limit.
+void timeAgainstProbe(benchmark::State& state, Renderer& renderer, FillRateProbe& probe,
+                      const RenderLayer& layer, int w, int h) {
     const RenderView view{0, 0, float(w), float(h)};
+    renderer.draw(std::span(&layer, 1), view, w, h, {1, 1, 1});
+    Renderer::finish();
     double ours = 0;
     int frames = 0;
     for (auto _ : state) {
@@ -85,6 +83,18 @@ void BM_Table1(benchmark::State& state) {
     state.counters["fps"] = 1.0 / perFrame;
     state.counters["limit_fps"] = 1.0 / limit;
     state.counters["ratio_to_limit"] = perFrame / limit;
+}
+
+/// BM_Table1/<strokes>/<canvas width>: the canvas is rendered 1:1 into a target of its size.
+void BM_Table1(benchmark::State& state) {
+    const int n = int(state.range(0)), w = int(state.range(1)), h = w * 3 / 4;
+    contextFor(w, h);
+    Renderer renderer;
+    FillRateProbe probe;
+    const auto strokes = table1Strokes(n, float(w), float(h), 1.0f);
+    probe.setQuads(strokes);
+    const RenderLayer layer{strokes, true, 1.0f};
+    timeAgainstProbe(state, renderer, probe, layer, w, h);
 }
 BENCHMARK(BM_Table1)
     ->ArgsProduct({{1000, 2000, 4000, 8000, 16000}, {1400, 2800}})
@@ -146,27 +156,7 @@ void BM_LineFill(benchmark::State& state) {
     const auto quads = probeQuadsFor(lines);
     probe.setQuads(quads);
     const RenderLayer layer{{}, true, 1.0f, lines};
-    const RenderView view{0, 0, float(w), float(h)};
-    renderer.draw(std::span(&layer, 1), view, w, h, {1, 1, 1}); // warm up
-    Renderer::finish();
-    double ours = 0;
-    int frames = 0;
-    for (auto _ : state) {
-        const auto t0 = std::chrono::steady_clock::now();
-        renderer.draw(std::span(&layer, 1), view, w, h, {1, 1, 1});
-        Renderer::finish();
-        const double s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        state.SetIterationTime(s);
-        ours += s;
-        ++frames;
-    }
-    const double limit =
-        secondsPerFrame([&] { probe.draw(float(w), float(h), w, h); }, std::max(2, frames));
-    const double perFrame = ours / frames;
-    state.counters["fps"] = 1.0 / perFrame;
-    state.counters["limit_fps"] = 1.0 / limit;
-    state.counters["ratio_to_limit"] = perFrame / limit;
+    timeAgainstProbe(state, renderer, probe, layer, w, h);
     state.counters["segments"] = double(quads.size());
 }
 BENCHMARK(BM_LineFill)

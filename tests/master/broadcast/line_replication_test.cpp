@@ -150,7 +150,6 @@ TEST(LineWire, DeltaRoundTripKeepsTheLinesAndOnlyTheChangedPoints) {
     u.state.count = 6;
     u.state.points[5] = {170, 10, 22, 0.1f, 0.2f, 0xff00ff00u};
     u.state.points[1].rgba = 0xff0000ffu;
-    u.countBefore = 5;
     u.points = (1ull << 1) | (1ull << 5);
     u.masks[1] = kFieldColour;
     u.masks[5] = kFieldAll;
