@@ -94,6 +94,7 @@ add_library(npr_master STATIC
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
   broadcast/broadcaster_status.cpp
+  broadcast/broadcaster_textures.cpp
   journal/journal.cpp
 )
 target_include_directories(npr_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

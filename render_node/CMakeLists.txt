@@ -14,6 +14,7 @@ add_library(npr_node STATIC
   replica_sync.cpp
   swap_sync.cpp
   test_hooks.cpp
+  texture_cache.cpp
   tile_calibration.cpp
   tile_pass.cpp
   tile_operator.cpp

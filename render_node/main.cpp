@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
                    "white, gray:N (N 0..255). Headless: drawn once into --last-frame");
     app.add_option("--present-log", o.presentLog,
                    "Append \"frame state-hash microseconds\" for every presented frame");
+    app.add_option("--texture-cache", o.textureCache,
+                   "Folder of the textures the master sent (one file each, named by its hash; "
+                   "made when needed), so a restart does not ask again")
+        ->capture_default_str();
     app.add_option("--log-level", level, "trace, debug, info, warn, error")
         ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
     CLI11_PARSE(app, argc, argv);

@@ -103,6 +103,8 @@ void MasterChannel::dispatchControl(ChannelListener& listener) {
             return malformed(error);
         return listener.onOperator(request);
     }
+    if (m.type == MessageType::Texture)
+        return texture(listener);
     if (m.type != MessageType::Snapshot)
         return malformed(std::string("unexpected ") + toString(m.type) + " on the control socket");
     Snapshot s;
@@ -142,10 +144,25 @@ void MasterChannel::dispatchBroadcast(ChannelListener& listener) {
             return malformed(error);
         return listener.onBye(b);
     }
+    case MessageType::Texture:
+        return texture(listener);
     default:
         return malformed(std::string("unexpected ") + toString(m.type) +
                          " on the broadcast socket");
     }
+}
+
+void MasterChannel::texture(ChannelListener& listener) {
+    TextureMessage t;
+    std::string error;
+    if (corruptTextures_ && bytes_.size() > 16) { // test hook: the zstd frame's last byte
+        --corruptTextures_;
+        bytes_.back() ^= 0x5a;
+        spdlog::warn("test hook: a texture message damaged on arrival");
+    }
+    if (!decode(bytes_, t, error))
+        return malformed(error); // still missing: the node's cache asks again
+    listener.onTexture(std::move(t));
 }
 
 void MasterChannel::dropDeltaOnce(uint64_t frame) {

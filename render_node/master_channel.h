@@ -5,6 +5,7 @@
 #include "protocol/message.h"
 #include "protocol/operator_messages.h"
 #include "protocol/snapshot.h"
+#include "protocol/texture_messages.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
 
@@ -32,6 +33,9 @@ class ChannelListener {
     virtual void onBye(const ByeMessage& bye) = 0;
     /// The status page's request (the master sends it to this node alone).
     virtual void onOperator(const OperatorMessage& request) = 0;
+    /// A texture the node asked for (control socket) or one added while the wall runs
+    /// (broadcast), its bytes checked against its hash.
+    virtual void onTexture(TextureMessage&& texture) = 0;
 
   protected:
     ~ChannelListener() = default;
@@ -74,10 +78,13 @@ class MasterChannel {
 
     /// Test hook (render_node/test_hooks.h): the delta of this frame is lost once on arrival.
     void dropDeltaOnce(uint64_t frame);
+    /// Test hook: the first `count` texture messages arrive with a pixel byte flipped.
+    void corruptTextures(uint64_t count) { corruptTextures_ = count; }
 
   private:
     void dispatchControl(ChannelListener& listener);
     void dispatchBroadcast(ChannelListener& listener);
+    void texture(ChannelListener& listener);
 
     std::unique_ptr<NodeKeys> keys_;
     NodeTransport transport_;
@@ -91,6 +98,7 @@ class MasterChannel {
     Topic topic_{};
     uint64_t malformed_ = 0;
     bool dropped_ = false;
+    uint64_t corruptTextures_ = 0;
     std::vector<uint8_t> bytes_; ///< reused: deltas arrive every frame
 };
 

@@ -20,26 +20,19 @@
 #include "replica_sync.h"
 #include "swap_sync.h"
 #include "test_hooks.h"
+#include "texture_cache.h"
 #include "tile_operator.h"
 #include "tile_pass.h"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include <csignal>
-
 namespace npr {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-volatile std::sig_atomic_t gStop = 0;
-void onSignal(int) {
-    gStop = 1;
-}
-bool stopRequested() {
-    return gStop != 0;
-}
+bool (*stopRequested)() = nullptr; ///< runNode's signal handler has been called
 
 class Node final : public ChannelListener {
   public:
@@ -50,9 +43,11 @@ class Node final : public ChannelListener {
                    rectOf(tile)),
           output_(o), pass_(wall, tile.id), patterns_(wall),
           operator_({wall, context, pass_, tile_, output_, channel_, [this] { drawCanvas(); }}),
-          window_(window), sync_(mirror_, channel_, tile.id, [this] { render(); }) {
+          window_(window), sync_(mirror_, channel_, tile.id, [this] { render(); }),
+          textures_(o.textureCache, tile.id) {
         if (hooks_.dropDelta)
             channel_.dropDeltaOnce(*hooks_.dropDelta);
+        channel_.corruptTextures(hooks_.corruptTextures);
         // The regions the config says this tile holds (the snapshot says the master's grid's).
         const NodeRect r = rectOf(tile);
         channel_.hold(wall.regionGrid().around({r.x, r.y, r.width, r.height}));
@@ -72,7 +67,7 @@ class Node final : public ChannelListener {
 
     int run() {
         auto nextBeat = Clock::now();
-        while (!quit_ && !gStop) {
+        while (!quit_ && !stopRequested()) {
             if (window_) {
                 window_->pollEvents();
                 if (window_->shouldClose())
@@ -86,6 +81,7 @@ class Node final : public ChannelListener {
                     sendStats(), lastStats_ = now;
             }
             sync_.retryIfLost();
+            textures_.ask(channel_);
             if (pass_.reloadIfChanged(context_, tile_) && mirror_.valid() && !patternMode_)
                 operator_.showing() ? operator_.redraw() : render();
             const auto deadline =
@@ -110,10 +106,11 @@ class Node final : public ChannelListener {
         context_.makeCurrent();
         const int applied = sync_.snapshot(std::move(s), [&] {
             const Replica& replica = mirror_.replica();
-            if (sceneChanged) {
-                loadScene(renderer_, sceneFromJson(replica.scene()), replica.canvasWidth(),
+            if (sceneChanged) { // textures by hash (the cache), the background by path
+                const SceneFiles files = sceneFromJson(replica.scene());
+                loadScene(renderer_, {{}, {}, files.background}, replica.canvasWidth(),
                           replica.canvasHeight());
-                sceneLoaded_ = true;
+                textures_.need(replica.scene(), renderer_), sceneLoaded_ = true;
             }
             if (tile_.id == kWholeCanvas) {
                 tile_.width = replica.canvasWidth(), tile_.height = replica.canvasHeight();
@@ -158,11 +155,18 @@ class Node final : public ChannelListener {
         bool canvasBack = false;
         restart_ = restart_ || operator_.handle(m, canvasBack);
         quit_ = quit_ || restart_;
-        if (canvasBack && mirror_.valid() && !patternMode_) {
-            render();
-            if (rendered_)
-                present(renderedFrame_, 0); // shown at once: no swap may come for a while
-        }
+        if (canvasBack)
+            showAgain();
+    }
+
+    void onTexture(TextureMessage&& m) override {
+        context_.makeCurrent();
+        if (!textures_.arrived(m, renderer_) || operator_.showing())
+            return;
+        if (rendered_) // the frame waits for its swap: drawn again, the swap shows it
+            drawCanvas();
+        else
+            showAgain();
     }
 
     void onBye(const ByeMessage& bye) override {
@@ -186,6 +190,7 @@ class Node final : public ChannelListener {
         j["regionsHeld"] = mirror_.replica().regions().size();
         j["swapSync"] = swapSync_ ? swapSync_->name() : "software";
         j["calibration"] = pass_.status();
+        textures_.stats(j);
         if (operator_.showing())
             j["pattern"] = operator_.pattern();
         channel_.stats(j);
@@ -227,6 +232,15 @@ class Node final : public ChannelListener {
         swapSync_->ready(renderedFrame_);
     }
 
+    /// Drawn again and shown at once: no swap may come for a while.
+    void showAgain() {
+        if (!mirror_.valid() || patternMode_)
+            return;
+        render();
+        if (rendered_)
+            present(renderedFrame_, 0);
+    }
+
     void present(uint64_t frame, uint64_t inputMicros) {
         Image pixels;
         if (output_.wantsPixels())
@@ -257,6 +271,7 @@ class Node final : public ChannelListener {
     ReplicaMirror mirror_;
     ReplicaSync sync_;
     NodeCounters counters_;
+    TextureCache textures_;
     bool patternMode_ = false, quit_ = false, rendered_ = false, sceneLoaded_ = false;
     bool restart_ = false; ///< the status page asked for a restart
     uint64_t renderedFrame_ = 0;
@@ -266,33 +281,13 @@ class Node final : public ChannelListener {
     Clock::time_point started_ = Clock::now(); ///< the hello went out about now
 };
 
-int startNode(const NodeOptions& o) {
-    const WallConfig wall = loadWallConfig(o.config);
-    if (!wall.hasWall())
-        throw InputError(o.config, "has no wall section: a render node needs the wall's tiles");
-    const TileConfig tile = chooseTile(o, wall);
-    GlfwWindow* window = nullptr;
-    const std::unique_ptr<GlContext> context = openTileContext(o, tile, window);
-    if (!o.pattern.empty())
-        return runPatternMode(o, wall, tile, *context, window, stopRequested);
-    Node node(o, wall, tile, *context, window);
-    return node.run();
-}
-
 } // namespace
 
-int runNode(const NodeOptions& o) {
-    std::signal(SIGTERM, onSignal);
-    std::signal(SIGINT, onSignal);
-    try {
-        return startNode(o);
-    } catch (const InputError& e) {
-        spdlog::error("{}", e.what());
-        return 1;
-    } catch (const std::exception& e) {
-        spdlog::error("tile {}: {}", o.tile, e.what());
-        return 1;
-    }
+int runJoinedNode(const NodeOptions& o, const WallConfig& wall, const TileConfig& tile,
+                  GlContext& context, GlfwWindow* window, bool (*stop)()) {
+    stopRequested = stop;
+    Node node(o, wall, tile, context, window);
+    return node.run();
 }
 
 } // namespace npr

@@ -18,6 +18,9 @@ struct NodeOptions {
     std::filesystem::path lastFrame;  ///< the last presented frame, written on exit (+ .json)
     std::filesystem::path presentLog; ///< "frame hash microseconds" per presented frame
     std::string pattern;              ///< show a set-up pattern instead of joining the master
+    /// Textures received from the master, one file each named by its hash (relative: under
+    /// the working folder)
+    std::filesystem::path textureCache = "texture-cache";
 };
 inline constexpr int kWholeCanvas = -1;
 /// The exit code of a node the status page asked to restart: not 0, so npr-wall and systemd

@@ -1,10 +1,16 @@
-// chooseTile and openTileContext.
+// chooseTile and openTileContext, and runNode: the config, the tile, the context, then the
+// set-up pattern or the node's loop.
 #include "node_setup.h"
 
 #include "core/error.h"
+#include "pattern_mode.h"
 #include "render/glfw_window.h"
 #include "render/headless_egl.h"
 #include "render/renderer.h"
+
+#include <spdlog/spdlog.h>
+
+#include <csignal>
 
 namespace npr {
 
@@ -52,6 +58,44 @@ void warmUp(Renderer& renderer, const GlContext& context) {
     renderer.draw(std::span(&warm, 1), RenderView{0, 0, 64, 64}, context.width(), context.height(),
                   {0, 0, 0});
     Renderer::finish();
+}
+
+namespace {
+
+volatile std::sig_atomic_t gStop = 0;
+void onSignal(int) {
+    gStop = 1;
+}
+bool stopRequested() {
+    return gStop != 0;
+}
+
+int startNode(const NodeOptions& o) {
+    const WallConfig wall = loadWallConfig(o.config);
+    if (!wall.hasWall())
+        throw InputError(o.config, "has no wall section: a render node needs the wall's tiles");
+    const TileConfig tile = chooseTile(o, wall);
+    GlfwWindow* window = nullptr;
+    const std::unique_ptr<GlContext> context = openTileContext(o, tile, window);
+    if (!o.pattern.empty())
+        return runPatternMode(o, wall, tile, *context, window, stopRequested);
+    return runJoinedNode(o, wall, tile, *context, window, stopRequested);
+}
+
+} // namespace
+
+int runNode(const NodeOptions& o) {
+    std::signal(SIGTERM, onSignal);
+    std::signal(SIGINT, onSignal);
+    try {
+        return startNode(o);
+    } catch (const InputError& e) {
+        spdlog::error("{}", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        spdlog::error("tile {}: {}", o.tile, e.what());
+        return 1;
+    }
 }
 
 } // namespace npr

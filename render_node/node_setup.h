@@ -26,6 +26,11 @@ std::unique_ptr<GlContext> openTileContext(const NodeOptions& options, const Til
 /// the built-in textures, so the first real frame is not late.
 void warmUp(Renderer& renderer, const GlContext& context);
 
+/// The node's loop (node.cpp) on a chosen tile and context, until the master's bye, the window
+/// closing or `stop` saying so (a signal); returns the exit code.
+int runJoinedNode(const NodeOptions& options, const WallConfig& wall, const TileConfig& tile,
+                  GlContext& context, GlfwWindow* window, bool (*stop)());
+
 /// The monotonic clock in microseconds (the master's input stamps are on the same clock).
 inline uint64_t micros() {
     return uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(

@@ -33,9 +33,11 @@ NodeTestHooks parseNodeTestHooks(const std::string& text) {
             hooks.dropDelta = n;
         else if (key == "exit-after")
             hooks.exitAfter = n;
+        else if (key == "corrupt-textures")
+            hooks.corruptTextures = n;
         else
             throw InputError(std::string("NPR_NODE_TEST_HOOKS"),
-                             key + " is not a hook (drop-delta, exit-after)");
+                             key + " is not a hook (drop-delta, exit-after, corrupt-textures)");
     }
     return hooks;
 }

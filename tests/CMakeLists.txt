@@ -50,6 +50,8 @@ target_link_libraries(npr_operator_tests PRIVATE npr_operator PkgConfig::HTTPLIB
 gtest_discover_tests(npr_operator_tests TEST_PREFIX operator. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
 npr_test_binary(npr_node_tests LABEL unit LIBS npr_node npr_canvas SOURCES render_node/tile_calibration_test.cpp render_node/node_parts_test.cpp)
+# The node's parts on a real renderer (headless EGL).
+npr_test_binary(npr_node_gl_tests LABEL gl LIBS npr_node npr_canvas SOURCES render_node/texture_cache_test.cpp)
 
 # npr-wall's supervision links npr_supervisor alone (test_util.h needs the canvas's header only).
 npr_test_binary(npr_supervisor_tests LABEL unit LIBS npr_supervisor npr_canvas SOURCES master/supervisor/supervisor_test.cpp)
@@ -190,7 +192,7 @@ target_include_directories(npr_test_camera PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_link_libraries(npr_test_camera PRIVATE glm::glm PkgConfig::LIBZIP OpenMP::OpenMP_CXX CLI11::CLI11 npr_warnings)
 
 # The wall end to end: real npr-master, npr-render-node and npr-wall processes on loopback.
-add_executable(npr_wall_tests wall/wall_test.cpp wall/capture_test.cpp wall/touch_test.cpp wall/netns_wall_test.cpp
+add_executable(npr_wall_tests wall/wall_test.cpp wall/texture_wall_test.cpp wall/capture_test.cpp wall/touch_test.cpp wall/netns_wall_test.cpp
   wall/wall_harness.cpp)
 target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_wall_tests PRIVATE

@@ -72,6 +72,9 @@ WallBroadcaster::~WallBroadcaster() = default;
 void WallBroadcaster::reset(const Canvas& canvas) {
     session_ = newSession();
     encoder_.reset(canvas);
+    // The snapshots list what the canvas has now; only later additions are published.
+    for (const TextureKind kind : {TextureKind::Stroke, TextureKind::Image})
+        texturesPublished_[size_t(kind)] = canvas.textures().list(kind).size();
     spdlog::info("wall session {:08x} from frame {}: nodes will resynchronise", session_,
                  canvas.frame());
 }
@@ -152,6 +155,9 @@ void WallBroadcaster::handle(const Canvas& canvas, const MasterTransport::Incomi
     case MessageType::Thumbnail:
         handled = handleThumbnail(in, node, known, error);
         break;
+    case MessageType::TextureRequest:
+        handled = handleTextureRequest(canvas, in, node, error);
+        break;
     default:
         error = std::string("a ") + toString(m.type) + " message is not for the master";
     }
@@ -189,7 +195,7 @@ bool WallBroadcaster::handleSnapshotRequest(const Canvas& canvas,
     for (uint32_t region = 0; region < encoder_.grid().global(); ++region)
         if (node.holds[region])
             regions.push_back(region);
-    Snapshot snapshot = makeSnapshot(canvas, encoder_, session_, options_.scene, regions);
+    Snapshot snapshot = makeSnapshot(canvas, encoder_, session_, scene(canvas), regions);
     if (r.gridDigest == encoder_.grid().digest()) // the node has the grid: only its digest
         snapshot.gridIncluded = false, snapshot.gridDigest = r.gridDigest;
     const std::vector<uint8_t> bytes = encodeSnapshot(snapshot);
@@ -436,6 +442,7 @@ void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint
         if (node.live && !node.holds.empty())
             nodeRegions_.push_back({node.tile, &node.holds});
     }
+    publishNewTextures(canvas);
     const std::span<const WirePart> parts =
         encoder_.encode(canvas, changes, session_, check, nodeRegions_);
     publishParts(parts);
@@ -533,6 +540,7 @@ nlohmann::json WallBroadcaster::stats() const {
         {"tilesPerFrame",
          framesPublished_ ? double(participants_) / double(framesPublished_) : 0.0},
         {"snapshots", snapshots_},
+        {"texturesSent", texturesSent_},
         {"malformedMessages", malformed_},
         {"inputToPresentMs", latencyJson()},
         {"refusedConnections", transport_.refusedConnections()},

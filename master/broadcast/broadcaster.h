@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -125,6 +126,16 @@ class WallBroadcaster {
     bool handleInput(const MasterTransport::Incoming& in, bool known, std::string& error);
     bool handleThumbnail(const MasterTransport::Incoming& in, const Node& node, bool known,
                          std::string& error);
+    // broadcaster_textures.cpp: textures by content.
+    /// The scene the snapshots carry: the options' with the canvas's user textures listed.
+    const std::string& scene(const Canvas& canvas);
+    /// A node's request: each texture it names (by hash) sent to it alone.
+    bool handleTextureRequest(const Canvas& canvas, const MasterTransport::Incoming& in, Node& node,
+                              std::string& error);
+    /// Textures added since the last frame, to every node on the global topic (before the
+    /// frame's parts that use them).
+    void publishNewTextures(const Canvas& canvas);
+    void sendTo(const std::string& peer, Node& node, std::span<const uint8_t> bytes);
     void degrade(Node& node);
     /// A node's [frame, microseconds] pairs into presentLatency_ (the worst tile per frame).
     void addPresentLatency(const nlohmann::json& pairs);
@@ -141,6 +152,11 @@ class WallBroadcaster {
     std::vector<std::vector<uint8_t>> tileHolds_;
     std::vector<std::vector<uint16_t>> tilesOfRegion_;
     uint32_t session_ = 0;
+    std::string scene_;             ///< options_.scene with the textures of sceneVersion_
+    uint64_t sceneVersion_ = ~0ull; ///< the library version scene_ lists
+    /// How many textures of each kind (stroke, image) went out on the global topic.
+    std::array<size_t, 2> texturesPublished_{};
+    uint64_t texturesSent_ = 0; ///< Texture messages, asked for and published
     std::ofstream hashLog_;
     InputHandler onInput_;
     ThumbnailHandler onThumbnail_;

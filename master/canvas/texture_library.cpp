@@ -79,6 +79,16 @@ int TextureLibrary::append(Texture texture) {
     return int(l.size()) - 1;
 }
 
+std::vector<TextureRef> userTextures(const TextureLibrary& library) {
+    std::vector<TextureRef> refs;
+    for (const TextureKind kind : {TextureKind::Stroke, TextureKind::Image}) {
+        const auto& list = library.list(kind);
+        for (size_t i = size_t(TextureLibrary::builtinCount(kind)); i < list.size(); ++i)
+            refs.push_back({kind, uint32_t(i), list[i].name, list[i].hash});
+    }
+    return refs;
+}
+
 int addTextureFile(TextureLibrary& library, const std::string& name,
                    const std::filesystem::path& file, TextureKind kind) {
     try {
@@ -87,11 +97,7 @@ int addTextureFile(TextureLibrary& library, const std::string& name,
         spdlog::error("{} texture \"{}\": {} (drawn as a plain square; the other textures are "
                       "loaded)",
                       toString(kind), name, e.what());
-        Image square;
-        square.width = square.height = 4;
-        square.channels = 4;
-        square.pixels.assign(64, 1.0f);
-        return library.append(makeTexture(square, kind, name));
+        return library.append(placeholderTexture(kind, name));
     }
 }
 

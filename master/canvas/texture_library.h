@@ -2,6 +2,7 @@
 #pragma once
 
 #include "image/texture.h"
+#include "protocol/texture_messages.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -46,6 +47,9 @@ class TextureLibrary {
     std::vector<Texture> strokes_, images_;
     uint64_t version_ = 0;
 };
+
+/// The artists' textures (after the built-in ones), as a scene lists them for the nodes.
+std::vector<TextureRef> userTextures(const TextureLibrary& library);
 
 /// Reads a picture file into the library as `kind`; one that cannot be read (or is too big) is
 /// named in the log and a plain square stands in for it, so the indices after it stay what the

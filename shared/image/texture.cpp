@@ -48,6 +48,14 @@ Texture makeTexture(const Image& image, TextureKind kind, std::string name) {
     return t;
 }
 
+Texture placeholderTexture(TextureKind kind, std::string name) {
+    Image square;
+    square.width = square.height = 4;
+    square.channels = 4;
+    square.pixels.assign(64, 1.0f);
+    return makeTexture(square, kind, std::move(name));
+}
+
 Texture readTexture(const std::filesystem::path& file, TextureKind kind, std::string name) {
     int w = 0, h = 0, c = 0;
     readImageSize(file, w, h, c);

@@ -40,6 +40,10 @@ uint64_t textureHash(TextureKind kind, std::span<const uint8_t> pixels);
 /// alpha). The hash is set.
 Texture makeTexture(const Image& image, TextureKind kind, std::string name);
 
+/// A plain opaque square of the kind: what stands in for a picture that cannot be read, or for
+/// a texture a render node is still waiting for.
+Texture placeholderTexture(TextureKind kind, std::string name);
+
 /// Reads a picture (whatever OpenImageIO reads) into a texture. Throws InputError naming the
 /// file: unreadable, empty, or larger than kMaxTextureSourceSide a side.
 Texture readTexture(const std::filesystem::path& file, TextureKind kind, std::string name);

@@ -3,6 +3,10 @@
 
 #include "core/bytes.h"
 
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+
 namespace npr {
 
 std::vector<uint8_t> encode(const TextureRequestMessage& m) {
@@ -60,6 +64,67 @@ bool decode(std::span<const uint8_t> bytes, TextureMessage& out, std::string& er
         return false;
     out = std::move(t);
     return true;
+}
+
+namespace {
+
+std::string hexOf(uint64_t hash) {
+    char text[17];
+    snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+    return text;
+}
+
+bool refOf(const nlohmann::json& e, TextureRef& ref) {
+    if (!e.is_object() || !e.contains("kind") || !e.contains("index") || !e.contains("hash"))
+        return false;
+    const auto& kind = e["kind"];
+    const auto& index = e["index"];
+    const auto& hash = e["hash"];
+    if (!kind.is_string() || !index.is_number_unsigned() || !hash.is_string())
+        return false;
+    const std::string k = kind.get<std::string>(), h = hash.get<std::string>();
+    if ((k != "stroke" && k != "image") || index.get<uint64_t>() > TextureMessage::kMaxIndex ||
+        h.size() != 16)
+        return false;
+    const auto [end, ec] = std::from_chars(h.data(), h.data() + h.size(), ref.hash, 16);
+    if (ec != std::errc() || end != h.data() + h.size())
+        return false;
+    ref.kind = k == "stroke" ? TextureKind::Stroke : TextureKind::Image;
+    ref.index = uint32_t(index.get<uint64_t>());
+    ref.name = e.contains("name") && e["name"].is_string() ? e["name"].get<std::string>() : "";
+    return true;
+}
+
+} // namespace
+
+std::string sceneWithTextures(const std::string& scene, const std::vector<TextureRef>& refs) {
+    nlohmann::json j = nlohmann::json::parse(scene, nullptr, false);
+    if (!j.is_object())
+        j = nlohmann::json::object();
+    nlohmann::json list = nlohmann::json::array();
+    for (const TextureRef& r : refs)
+        list.push_back({{"kind", toString(r.kind)},
+                        {"index", r.index},
+                        {"name", r.name},
+                        {"hash", hexOf(r.hash)}});
+    j["textures"] = std::move(list);
+    return j.dump();
+}
+
+std::vector<TextureRef> sceneTextures(const std::string& scene, size_t& skipped) {
+    std::vector<TextureRef> refs;
+    skipped = 0;
+    const nlohmann::json j = nlohmann::json::parse(scene, nullptr, false);
+    if (!j.is_object() || !j.contains("textures") || !j["textures"].is_array())
+        return refs;
+    for (const auto& e : j["textures"]) {
+        TextureRef ref;
+        if (refOf(e, ref))
+            refs.push_back(std::move(ref));
+        else
+            ++skipped;
+    }
+    return refs;
 }
 
 } // namespace npr

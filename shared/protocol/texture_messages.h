@@ -34,4 +34,20 @@ std::vector<uint8_t> encode(const TextureMessage& m);
 bool decode(std::span<const uint8_t> bytes, TextureRequestMessage& out, std::string& error);
 bool decode(std::span<const uint8_t> bytes, TextureMessage& out, std::string& error);
 
+/// A user texture of the canvas as the scene lists it for the nodes (the built-in ones every
+/// build has are not listed): where it goes among its kind's, its name and its hash.
+struct TextureRef {
+    TextureKind kind = TextureKind::Stroke;
+    uint32_t index = 0;
+    std::string name;
+    uint64_t hash = 0;
+    bool operator==(const TextureRef&) const = default;
+};
+/// The scene's JSON with its "textures" list set to `refs` (any list there before is
+/// replaced): [{"kind": "stroke", "index": 4, "name": "...", "hash": "16 hex digits"}, ...].
+std::string sceneWithTextures(const std::string& scene, const std::vector<TextureRef>& refs);
+/// The scene's list, in its order; an entry of the wrong shape is left out and counted in
+/// `skipped`. A scene that is not a JSON object lists nothing.
+std::vector<TextureRef> sceneTextures(const std::string& scene, size_t& skipped);
+
 } // namespace npr

@@ -1,5 +1,6 @@
 // Fuzz target: the texture request and texture message decoders (a node's control socket and
-// the master's texture broadcasts), reached past the checksum by sealing the input as either.
+// the master's texture broadcasts), reached past the checksum by sealing the input as either;
+// and the input as a snapshot's scene, whose texture list a node reads.
 #include "protocol/texture_messages.h"
 
 #include <cstdlib>
@@ -39,5 +40,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     } else if (error.empty()) {
         std::abort();
     }
+    size_t skipped = 0;
+    const std::vector<npr::TextureRef> refs =
+        npr::sceneTextures(std::string(reinterpret_cast<const char*>(data), size), skipped);
+    if (!refs.empty() && npr::sceneTextures(npr::sceneWithTextures("{}", refs), skipped) != refs)
+        std::abort(); // what was read writes back the same
     return 0;
 }

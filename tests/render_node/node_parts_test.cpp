@@ -15,10 +15,11 @@ namespace npr {
 namespace {
 
 TEST(NodeTestHooks, ParseDropDeltaAndExitAfter) {
-    const NodeTestHooks h = parseNodeTestHooks("drop-delta=30,exit-after=100");
+    const NodeTestHooks h = parseNodeTestHooks("drop-delta=30,exit-after=100,corrupt-textures=2");
     ASSERT_TRUE(h.dropDelta.has_value());
     EXPECT_EQ(*h.dropDelta, 30u);
     EXPECT_EQ(h.exitAfter, 100u);
+    EXPECT_EQ(h.corruptTextures, 2u);
     const NodeTestHooks none = parseNodeTestHooks("");
     EXPECT_FALSE(none.dropDelta.has_value());
     EXPECT_EQ(none.exitAfter, 0u);

@@ -18,7 +18,7 @@ extern char** environ;
 namespace npr::test {
 
 Process::Process(std::vector<std::string> args, const std::filesystem::path& log,
-                 const std::vector<std::string>& extra)
+                 const std::vector<std::string>& extra, const std::filesystem::path& cwd)
     : log_(log) {
     std::vector<char*> argv;
     for (auto& a : args)
@@ -28,6 +28,8 @@ Process::Process(std::vector<std::string> args, const std::filesystem::path& log
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    if (!cwd.empty())
+        posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
     // llvmpipe would start a thread per core in each of the wall's processes.
     std::vector<std::string> env;
     for (char** e = environ; *e; ++e)

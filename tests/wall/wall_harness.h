@@ -20,9 +20,10 @@ namespace npr::test {
 /// A child process with its output in a log file.
 class Process {
   public:
-    /// `env`: NAME=value entries added to this process's environment.
+    /// `env`: NAME=value entries added to this process's environment; `cwd`: its working
+    /// folder (empty: this one's).
     Process(std::vector<std::string> args, const std::filesystem::path& log,
-            const std::vector<std::string>& env = {});
+            const std::vector<std::string>& env = {}, const std::filesystem::path& cwd = {});
     ~Process(); ///< kills it if still running
     Process(const Process&) = delete;
     Process& operator=(const Process&) = delete;
