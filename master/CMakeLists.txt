@@ -39,6 +39,7 @@ add_library(npr_canvas STATIC
   canvas/primitive_store.cpp
   canvas/stencil.cpp
   canvas/texture_library.cpp
+  canvas/texture_folder.cpp
   tools/contact_tools.cpp
   tools/create_tool.cpp
   tools/dab.cpp

@@ -1,6 +1,7 @@
 // The node's texture cache.
 #include "texture_cache.h"
 
+#include "core/hash.h"
 #include "image/builtin_textures.h"
 #include "master_channel.h"
 #include "render/renderer.h"
@@ -21,9 +22,7 @@ constexpr int kMaxGap = 256;
 TextureCache::TextureCache(fs::path dir, int tile) : dir_(std::move(dir)), tile_(tile) {}
 
 fs::path TextureCache::fileOf(uint64_t hash) const {
-    char name[24];
-    snprintf(name, sizeof name, "%016llx.tex", static_cast<unsigned long long>(hash));
-    return dir_ / name;
+    return dir_ / (hexDigest(hash) + ".tex");
 }
 
 bool TextureCache::load(uint64_t hash, Texture& out) {

@@ -7,6 +7,7 @@
 #include "app/render_canvas.h"
 #include "app/touch_input.h"
 #include "canvas/document.h"
+#include "canvas/texture_folder.h"
 #include "core/error.h"
 #include "render/canvas_window.h"
 #include "render/glfw_window.h"
@@ -51,6 +52,7 @@ class Desktop {
         // the canvas's library every frame, so a capture shows at once.
         for (const auto& [name, file] : config.strokeTextures)
             addTextureFile(canvas_->textures(), name, file, TextureKind::Stroke);
+        textureDir_ = watchTextureDir(config.textureDir, canvas_->textures());
         loadScene(renderer_, {{}, {}, config.backgroundImage}, config.canvas.width,
                   config.canvas.height);
         LayerDefaults defaults;
@@ -74,6 +76,8 @@ class Desktop {
 
     void frame(const std::filesystem::path& dump) {
         touch_->apply(); // touch screens and TUIO, each contact its own tool
+        if (textureDir_)
+            textureDir_->poll(canvas_->textures()); // a picture dropped there joins the menus
         ui_->buildOverlay(overlay_);
         mirror_.apply(*canvas_, canvas_->step());
         context_.makeCurrent();
@@ -298,6 +302,7 @@ class Desktop {
     std::unique_ptr<ContactTools> contacts_;
     std::unique_ptr<WindowPointer> pointer_; ///< the mouse: a contact per press
     std::unique_ptr<TouchInput> touch_;
+    std::unique_ptr<TextureFolder> textureDir_; ///< the config's textureDir, watched
     std::unique_ptr<ui::Interface>
         ui_; ///< the palette: the mouse and every touch go through it first
     Overlay overlay_, shownOverlay_;

@@ -81,6 +81,12 @@ void readPictures(const json& doc, const std::filesystem::path& base, DesktopCon
     readPath(doc, "sourceImage", c.sourceImage, true, base, errors);
     readPath(doc, "documentDir", c.documentDir, false, base, errors);
     readPath(doc, "backgroundImage", c.backgroundImage, true, base, errors);
+    readPath(doc, "textureDir", c.textureDir, false, base, errors);
+    std::error_code ec;
+    if (!c.textureDir.empty() && std::filesystem::exists(c.textureDir, ec) &&
+        !std::filesystem::is_directory(c.textureDir, ec))
+        errors.push_back("textureDir: " + c.textureDir.string() +
+                         " is not a folder (pictures are dropped into a folder)");
     if (doc.contains("sourceBlur")) {
         if (doc["sourceBlur"].is_number() && doc["sourceBlur"].get<double>() >= 0)
             c.sourceBlur = doc["sourceBlur"].get<float>();

@@ -22,6 +22,8 @@ struct DesktopConfig {
     float sourceBlur = 2.0f;
     std::filesystem::path documentDir;     ///< S saves here, O opens from here
     std::filesystem::path backgroundImage; ///< a picture behind every layer
+    /// Watched for the artists' pictures: stroke textures, and image primitives in images/
+    std::filesystem::path textureDir;
     std::vector<std::pair<std::string, std::filesystem::path>> strokeTextures; ///< user textures
     /// The palettes ("interface"); one at the bottom left when the config places none.
     ui::InterfaceState interface;

@@ -16,8 +16,8 @@ MasterConfig loadMasterConfig(const std::filesystem::path& file) {
     std::vector<std::string> problems;
     reportUnknownKeys(doc, "",
                       {"format", "version", "canvas", "window", "sourceImage", "sourceBlur",
-                       "documentDir", "backgroundImage", "strokeTextures", "undo", "interface",
-                       "wall", "input"},
+                       "documentDir", "backgroundImage", "strokeTextures", "textureDir", "undo",
+                       "interface", "wall", "input"},
                       problems);
     MasterConfig c;
     c.file = file;

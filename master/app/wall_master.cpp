@@ -12,6 +12,7 @@
 #include "app/wall_operator.h"
 #include "broadcast/broadcaster.h"
 #include "canvas/document.h"
+#include "canvas/texture_folder.h"
 #include "core/error.h"
 #include "journal/journal.h"
 #include "render/headless_egl.h"
@@ -42,8 +43,9 @@ struct WallStart {
     std::unique_ptr<Session> session;
     std::unique_ptr<Canvas> canvas;
     std::unique_ptr<SessionRunner> runner;
-    SceneFiles scene;      ///< the textures and background the nodes load
-    std::string sceneJson; ///< as the nodes receive it
+    std::unique_ptr<TextureFolder> textureDir; ///< the config's, watched: into the library
+    SceneFiles scene;                          ///< the textures and background the nodes load
+    std::string sceneJson;                     ///< as the nodes receive it
 };
 
 std::string sizeText(int w, int h) {
@@ -102,6 +104,7 @@ WallStart startCanvas(const WallMasterOptions& o, const WallConfig& wall,
         sessionCanvas(s, o, wall);
     else
         freshCanvas(s, desktop);
+    s.textureDir = watchTextureDir(desktop.textureDir, s.canvas->textures());
     if (!s.resumed) {
         s.sceneJson = sceneToJson(s.scene);
         s.canvas->step();
@@ -255,6 +258,8 @@ struct WallFrames {
         const auto t0 = Clock::now();
         if (in.start.runner)
             in.start.runner->applyFrame(f);
+        if (in.start.textureDir) // a picture dropped there: the menus, the journal, the nodes
+            in.start.textureDir->poll(in.start.canvas->textures());
         inputMicros = oldest(inputMicros, in.touch.apply());
         publishOverlay();
         Canvas& canvas = *in.start.canvas;

@@ -4,12 +4,14 @@
 #include "canvas/canvas_json.h"
 #include "canvas/document.h"
 #include "core/error.h"
+#include "core/hash.h"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <fcntl.h>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace npr {
@@ -70,6 +72,23 @@ std::vector<uint64_t> checkpoints(const fs::path& dir) {
     return out;
 }
 
+/// Writes `bytes` to `file` whole (a temporary file renamed) and on disk before it returns: the
+/// event naming it may be synced before the file would otherwise be.
+void writeFileDurably(const fs::path& file, const std::vector<uint8_t>& bytes) {
+    fs::path part = file;
+    part += ".part";
+    const int fd = ::open(part.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    bool ok = fd >= 0 && ::write(fd, bytes.data(), bytes.size()) == ssize_t(bytes.size()) &&
+              ::fdatasync(fd) == 0;
+    if (fd >= 0)
+        ::close(fd);
+    std::error_code ec;
+    if (ok)
+        fs::rename(part, file, ec);
+    if (!ok || ec)
+        throw InputError(file, "cannot write the journal's texture");
+}
+
 /// Flushes the file system holding `dir` (the document's files, contacts.json, the folder).
 void syncFolder(const fs::path& dir) {
     const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
@@ -97,6 +116,9 @@ Journal::Journal(fs::path dir, double checkpointSeconds, const Canvas& canvas,
             throw InputError(dir_ / "scene.json", "cannot write the journal");
     }
     frame_ = canvas.frame();
+    library_ = &canvas.textures();
+    for (const TextureKind kind : {TextureKind::Stroke, TextureKind::Image})
+        texturesJournaled_[size_t(kind)] = library_->list(kind).size(); // in the checkpoint
     checkpoint(canvas);
 }
 
@@ -109,6 +131,34 @@ Journal::~Journal() {
 }
 
 void Journal::write(json& event) {
+    journalTextures();
+    put(event);
+}
+
+void Journal::journalTextures() {
+    for (const TextureKind kind : {TextureKind::Stroke, TextureKind::Image}) {
+        const auto& list = library_->list(kind);
+        size_t& journaled = texturesJournaled_[size_t(kind)];
+        journaled = std::min(journaled, list.size()); // another document: its checkpoint has them
+        for (; journaled < list.size(); ++journaled) {
+            const Texture& t = list[journaled];
+            const fs::path file = dir_ / "textures" / (hexDigest(t.hash) + ".tex");
+            std::error_code ec;
+            if (!fs::exists(file, ec)) {
+                fs::create_directories(file.parent_path(), ec);
+                writeFileDurably(file, encodeTexture(t));
+            }
+            json e = {{"e", "texture"},
+                      {"kind", toString(kind)},
+                      {"index", journaled},
+                      {"hash", hexDigest(t.hash)},
+                      {"name", t.name}};
+            put(e);
+        }
+    }
+}
+
+void Journal::put(json& event) {
     if (!events_)
         return;
     event["f"] = frame_;
@@ -376,8 +426,8 @@ JournalEvents readJournalEvents(const fs::path& dir, uint64_t checkpointFrame) {
 /// palettes and each source's contact tools, everything else straight to the canvas.
 class JournalReplay {
   public:
-    JournalReplay(Resumed& r, ui::Interface& ui, const StepCallback& onStep)
-        : r_(r), canvas_(*r.canvas), ui_(ui), onStep_(onStep) {}
+    JournalReplay(Resumed& r, ui::Interface& ui, const StepCallback& onStep, fs::path dir)
+        : r_(r), canvas_(*r.canvas), ui_(ui), onStep_(onStep), dir_(std::move(dir)) {}
 
     /// A source's tools, made when it first appears with its contacts from the checkpoint.
     ContactTools& toolsOf(int source) {
@@ -433,6 +483,8 @@ class JournalReplay {
             canvas_.setLayerVisible(e.at("layer").get<uint32_t>(), op == "showLayer");
         } else if (op == "moveLayer") {
             canvas_.moveLayer(e.at("layer").get<uint32_t>(), e.at("to").get<int>());
+        } else if (op == "texture") {
+            texture(e);
         } else if (op == "loadImage") {
             SourceImageOptions o{e.at("blur").get<float>(), e.at("fit") == "stretch"
                                                                 ? SourceImageFit::Stretch
@@ -441,6 +493,30 @@ class JournalReplay {
         } else {
             throw std::runtime_error("unknown event \"" + op + "\"");
         }
+    }
+
+    /// A texture that joined the library: where the run put it (a capture replayed before it
+    /// may have put it there already), its bytes from the journal's textures folder.
+    void texture(const json& e) {
+        const TextureKind kind = e.at("kind") == "image" ? TextureKind::Image : TextureKind::Stroke;
+        const size_t index = e.at("index").get<size_t>();
+        const std::string hash = e.at("hash").get<std::string>();
+        TextureLibrary& library = canvas_.textures();
+        const auto& list = library.list(kind);
+        if (index < list.size() && hexDigest(list[index].hash) == hash)
+            return;
+        if (index != list.size())
+            throw std::runtime_error("texture " + hash + " was number " + std::to_string(index) +
+                                     " but the canvas has " + std::to_string(list.size()));
+        const fs::path file = dir_ / "textures" / (hash + ".tex");
+        std::ifstream in(file, std::ios::binary);
+        const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                         std::istreambuf_iterator<char>());
+        Texture t;
+        std::string error;
+        if (!in.is_open() || !decodeTexture(bytes, t, error) || hexDigest(t.hash) != hash)
+            throw InputError(file, in.is_open() ? "a damaged texture: " + error : "is missing");
+        library.append(std::move(t));
     }
 
     /// The contacts still down when the replay ends.
@@ -454,6 +530,7 @@ class JournalReplay {
     Canvas& canvas_;
     ui::Interface& ui_;
     const StepCallback& onStep_;
+    fs::path dir_;
     std::map<int, std::unique_ptr<ContactTools>> tools_;
 };
 
@@ -488,7 +565,7 @@ Resumed resumeFrom(const fs::path& dir, const std::vector<uint64_t>& all, size_t
     readCheckpointInterface(cp, r.interface);
     ui::Interface ui(*r.canvas, r.interface);
     r.canvas->enableUndo(undo);
-    JournalReplay replay(r, ui, onStep);
+    JournalReplay replay(r, ui, onStep, dir);
     for (const auto& [source, contacts] : r.contacts)
         replay.toolsOf(source);
 

@@ -14,6 +14,10 @@
 //   {"f": frame, "e": "removeLayer"|"activateLayer"|"showLayer"|"hideLayer", "layer": id}
 //   {"f": frame, "e": "moveLayer", "layer": id, "to": index}
 //   {"f": frame, "e": "loadImage", "file": ..., "blur": sigma, "fit": "cover"|"stretch"}
+//   {"f": frame, "e": "texture", "kind": "stroke"|"image", "index": i, "hash": hex, "name": ...}
+//                               a texture joined the library (a session's addTexture, a
+//                               picture dropped on a window or into textureDir, a capture):
+//                               its bytes in DIR/textures/<hash>.tex
 //   {"f": frame, "e": "step"}   the canvas stepped: frame f became f + 1
 // Lines are flushed every frame (a killed master loses nothing that was stepped) and synced
 // to disk at least every second (a power cut loses at most the last second). Undo and redo
@@ -29,6 +33,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -68,7 +73,10 @@ class Journal final : public InputRecorder {
     double secondsSinceCheckpoint() const;
 
   private:
+    /// Textures that joined the library since the last event first, then `event`.
     void write(nlohmann::json& event);
+    void put(nlohmann::json& event);
+    void journalTextures();
 
     std::filesystem::path dir_;
     double checkpointSeconds_;
@@ -77,6 +85,8 @@ class Journal final : public InputRecorder {
     bool keepHistory_ = true;
     uint64_t undoMoves_ = 0;
     std::FILE* events_ = nullptr;
+    const TextureLibrary* library_ = nullptr;
+    std::array<size_t, 2> texturesJournaled_{}; ///< of each kind, in a checkpoint or the events
     uint64_t frame_ = 0;
     std::chrono::steady_clock::time_point lastSync_, lastCheckpoint_;
 };

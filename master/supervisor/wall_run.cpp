@@ -79,6 +79,8 @@ std::vector<std::string> nodeArgs(const WallRunOptions& o, const std::string& ti
             a.end(),
             {"--last-frame",
              (o.out / (tile == "canvas" ? "reference.png" : "tile-" + tile + ".png")).string()});
+    if (!o.out.empty()) // each node its own cache, as on machines of their own
+        a.insert(a.end(), {"--texture-cache", (o.out / ("texture-cache-" + tile)).string()});
     if (o.trace && !o.out.empty())
         a.insert(a.end(), {"--present-log", (o.out / ("present-" + tile + ".log")).string()});
     return a;

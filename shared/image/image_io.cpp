@@ -60,6 +60,27 @@ Image readOpened(OIIO::ImageInput& in, const std::string& name, size_t maxPixels
 
 } // namespace
 
+bool isPictureFile(const std::filesystem::path& file) {
+    std::string ext = file.extension().string();
+    if (ext.size() < 2)
+        return false;
+    ext = ext.substr(1);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    // "format:ext,ext;format:ext,..." for every format the library was built with.
+    static const std::string list = OIIO::get_string_attribute("extension_list");
+    size_t at = 0;
+    while ((at = list.find(ext, at)) != std::string::npos) {
+        const bool startOk = at > 0 && (list[at - 1] == ':' || list[at - 1] == ',');
+        const size_t end = at + ext.size();
+        const bool endOk = end == list.size() || list[end] == ',' || list[end] == ';';
+        if (startOk && endOk)
+            return true;
+        at = end;
+    }
+    return false;
+}
+
 Image readImage(const std::filesystem::path& file) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec))

@@ -24,6 +24,10 @@ struct Image {
 /// Reads any file OpenImageIO reads, converted to float. Throws InputError naming the file.
 Image readImage(const std::filesystem::path& file);
 
+/// Whether the file's extension is one OpenImageIO reads (.png, .jpg, .exr, .tif, ...): what a
+/// watched folder takes for a picture.
+bool isPictureFile(const std::filesystem::path& file);
+
 /// Width, height and channels from the file's header, without reading its pixels.
 /// Throws InputError naming the file when it cannot be opened.
 void readImageSize(const std::filesystem::path& file, int& width, int& height, int& channels);

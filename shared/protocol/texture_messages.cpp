@@ -2,6 +2,7 @@
 #include "protocol/texture_messages.h"
 
 #include "core/bytes.h"
+#include "core/hash.h"
 
 #include <nlohmann/json.hpp>
 
@@ -68,12 +69,6 @@ bool decode(std::span<const uint8_t> bytes, TextureMessage& out, std::string& er
 
 namespace {
 
-std::string hexOf(uint64_t hash) {
-    char text[17];
-    snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-    return text;
-}
-
 bool refOf(const nlohmann::json& e, TextureRef& ref) {
     if (!e.is_object() || !e.contains("kind") || !e.contains("index") || !e.contains("hash"))
         return false;
@@ -106,7 +101,7 @@ std::string sceneWithTextures(const std::string& scene, const std::vector<Textur
         list.push_back({{"kind", toString(r.kind)},
                         {"index", r.index},
                         {"name", r.name},
-                        {"hash", hexOf(r.hash)}});
+                        {"hash", hexDigest(r.hash)}});
     j["textures"] = std::move(list);
     return j.dump();
 }

@@ -56,6 +56,26 @@ TEST(MasterConfig, AWallWithoutAnInterfaceSectionHasNoPalettesButTheDesktopHasOn
     EXPECT_EQ(c.wall.swapSync, SwapSyncMode::Auto);
 }
 
+TEST(MasterConfig, TextureDirIsResolvedBesideTheConfigAndMustBeAFolder) {
+    test::TempDir dir;
+    const MasterConfig c = loadMasterConfig(write(dir, "dir.json", R"({"format": "npr-config",
+      "version": 1, "canvas": {"width": 400, "height": 300}, "textureDir": "pictures"})"));
+    EXPECT_EQ(c.desktop.textureDir, dir.path() / "pictures") << "made when the master starts";
+    write(dir, "afile", "x");
+    const auto bad = write(dir, "bad-dir.json", R"({"format": "npr-config", "version": 1,
+      "canvas": {"width": 400, "height": 300}, "textureDir": "afile", "window": {"vsync": 3}})");
+    try {
+        loadMasterConfig(bad);
+        FAIL() << "a file as textureDir loaded";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("textureDir: " + (dir.path() / "afile").string() + " is not a folder"),
+                  std::string::npos)
+            << what;
+        EXPECT_NE(what.find("2 problem(s)"), std::string::npos) << "listed with the others";
+    }
+}
+
 TEST(MasterConfig, ProblemsOfEverySectionInOneList) {
     test::TempDir dir;
     const auto file =

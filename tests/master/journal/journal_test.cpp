@@ -1,5 +1,6 @@
 // The journal: replaying a checkpoint and the inputs after it rebuilds the canvas exactly.
 #include "core/error.h"
+#include "core/hash.h"
 #include "journal/journal.h"
 #include "session/session_runner.h"
 
@@ -215,6 +216,65 @@ TEST(Journal, LineDrawnAcrossACheckpointResumesTheSameLine) {
         for (const auto& [id, c] : contacts)
             down += c.line != 0;
     EXPECT_GT(down, 0u) << "the checkpoint keeps the line a contact is drawing";
+    std::filesystem::remove_all(dir);
+}
+
+/// A picture added while the run goes on (as a drop on a window or a file in textureDir does).
+Texture dropped() {
+    Image im;
+    im.width = im.height = 32;
+    im.channels = 1;
+    for (int i = 0; i < 32 * 32; ++i)
+        im.pixels.push_back(float((i * 7) % 32) / 31.0f);
+    return makeTexture(im, TextureKind::Stroke, "dropped");
+}
+
+// The session adds a picture at its first frame and captures a texture at frame 40; a third
+// joins by hand at frame 60, and strokes are made in it: the checkpoint at the start has none.
+TEST(Journal, TexturesAddedBetweenCheckpointsReplayFromTheJournalsOwnCopy) {
+    const auto dir = freshDir("textures");
+    const Session session = loadSession(kData / "wall_texture_session.json");
+    uint64_t expected = 0;
+    std::vector<uint64_t> hashes;
+    {
+        Canvas canvas(session.canvas);
+        SessionRunner runner(session, canvas);
+        Journal journal(dir, 1e6, canvas, {{0, &runner.contacts()}}, "{}");
+        runner.setRecorder(&journal, 0);
+        for (uint64_t f = 0; f < 130; ++f) {
+            runner.applyFrame(f);
+            if (f == 60)
+                canvas.textures().add(dropped());
+            canvas.step();
+            journal.stepped(canvas);
+        }
+        expected = canvas.stateHash();
+        for (const Texture& t : canvas.textures().list(TextureKind::Stroke))
+            hashes.push_back(t.hash);
+    }
+    ASSERT_EQ(hashes.size(), size_t(TextureLibrary::builtinCount(TextureKind::Stroke)) + 3);
+    size_t files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "textures"))
+        files += e.path().extension() == ".tex";
+    EXPECT_EQ(files, 3u) << "the journal keeps its own copy of each";
+    Resumed r = resumeJournal(dir);
+    EXPECT_EQ(r.checkpointFrame, 0u);
+    EXPECT_EQ(r.canvas->frame(), 130u);
+    std::vector<uint64_t> resumed;
+    for (const Texture& t : r.canvas->textures().list(TextureKind::Stroke))
+        resumed.push_back(t.hash);
+    EXPECT_EQ(resumed, hashes) << "the same textures at the same indices";
+    EXPECT_EQ(r.canvas->stateHash(), expected);
+
+    // Without the journal's copy of the dropped one the resume names the missing file.
+    std::filesystem::remove(dir / "textures" / (hexDigest(hashes.back()) + ".tex"));
+    try {
+        resumeJournal(dir);
+        ADD_FAILURE() << "resumed without the texture";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(hexDigest(hashes.back())), std::string::npos)
+            << e.what();
+    }
     std::filesystem::remove_all(dir);
 }
 
