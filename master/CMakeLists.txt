@@ -44,6 +44,7 @@ add_library(npr_canvas STATIC
   tools/create_tool.cpp
   tools/dab.cpp
   tools/source_image.cpp
+  tools/image_guides.cpp
   tools/tool_settings.cpp
 )
 target_include_directories(npr_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -29,7 +29,8 @@ const char* const kDesktopKeys =
     "M next mode (orientation, motion, size); K next primitive kind; T next texture; C next paint "
     "colour; "
     "[ ] or the scroll wheel radius; - = strength; N new layer; L next layer; H hide/show layer; "
-    "D dim inactive layers; I load the source image into the layer; Z undo; Y redo; S save; O "
+    "D dim inactive layers; I load the source image into the layer's colour buffer (U: into "
+    "orientation, size, shape, colour in turn); Z undo; Y redo; S save; O "
     "open; Esc quit. "
     "The palette on the canvas does all of this with the mouse alone.";
 
@@ -147,7 +148,9 @@ class Desktop {
 
     void loadSource() {
         try {
-            loadSourceImage(config_.sourceImage, canvas_->activeStack(), {config_.sourceBlur});
+            SourceImageOptions o{config_.sourceBlur};
+            o.into = imageTarget_;
+            loadSourceImage(config_.sourceImage, canvas_->activeStack(), o);
         } catch (const InputError& e) {
             spdlog::error("{}", e.what());
         }
@@ -247,6 +250,10 @@ class Desktop {
         case GLFW_KEY_I:
             loadSource();
             break;
+        case GLFW_KEY_U:
+            imageTarget_ = ImageTarget((int(imageTarget_) + 1) % kImageTargetCount);
+            spdlog::info("I now loads the source image into the {} buffer", toString(imageTarget_));
+            break;
         case GLFW_KEY_S:
             save(config_.documentDir);
             break;
@@ -302,7 +309,8 @@ class Desktop {
     std::unique_ptr<ContactTools> contacts_;
     std::unique_ptr<WindowPointer> pointer_; ///< the mouse: a contact per press
     std::unique_ptr<TouchInput> touch_;
-    std::unique_ptr<TextureFolder> textureDir_; ///< the config's textureDir, watched
+    ImageTarget imageTarget_ = ImageTarget::Colour; ///< where I loads the source image
+    std::unique_ptr<TextureFolder> textureDir_;     ///< the config's textureDir, watched
     std::unique_ptr<ui::Interface>
         ui_; ///< the palette: the mouse and every touch go through it first
     Overlay overlay_, shownOverlay_;

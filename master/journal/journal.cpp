@@ -198,7 +198,11 @@ void Journal::imageLoaded(const fs::path& file, const SourceImageOptions& o) {
     json e = {{"e", "loadImage"},
               {"file", (ec ? file : absolute).string()},
               {"blur", o.blurSigma},
-              {"fit", o.fit == SourceImageFit::Stretch ? "stretch" : "cover"}};
+              {"fit", o.fit == SourceImageFit::Stretch ? "stretch" : "cover"},
+              {"into", toString(o.into)},
+              {"strength", o.strength},
+              {"tensorScale", o.tensorScale},
+              {"sizeRange", {o.sizeRange[0], o.sizeRange[1]}}};
     write(e);
 }
 
@@ -422,6 +426,20 @@ JournalEvents readJournalEvents(const fs::path& dir, uint64_t checkpointFrame) {
     return out;
 }
 
+/// A loadImage event's options (a journal written before "into" loads into colour).
+SourceImageOptions imageOptionsOf(const json& e) {
+    SourceImageOptions o;
+    o.blurSigma = e.at("blur").get<float>();
+    o.fit = e.at("fit") == "stretch" ? SourceImageFit::Stretch : SourceImageFit::Cover;
+    if (e.contains("into") && !imageTargetFrom(e["into"].get<std::string>(), o.into))
+        throw std::runtime_error("loads into an unknown buffer " + e["into"].dump());
+    o.strength = e.value("strength", 1.0f);
+    o.tensorScale = e.value("tensorScale", o.tensorScale);
+    if (e.contains("sizeRange"))
+        o.sizeRange = {e["sizeRange"].at(0).get<float>(), e["sizeRange"].at(1).get<float>()};
+    return o;
+}
+
 /// Plays journaled events into the resumed canvas as the run did: contacts through the
 /// palettes and each source's contact tools, everything else straight to the canvas.
 class JournalReplay {
@@ -486,10 +504,8 @@ class JournalReplay {
         } else if (op == "texture") {
             texture(e);
         } else if (op == "loadImage") {
-            SourceImageOptions o{e.at("blur").get<float>(), e.at("fit") == "stretch"
-                                                                ? SourceImageFit::Stretch
-                                                                : SourceImageFit::Cover};
-            loadSourceImage(e.at("file").get<std::string>(), canvas_.activeStack(), o);
+            loadSourceImage(e.at("file").get<std::string>(), canvas_.activeStack(),
+                            imageOptionsOf(e));
         } else {
             throw std::runtime_error("unknown event \"" + op + "\"");
         }

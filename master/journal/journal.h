@@ -13,7 +13,9 @@
 //   {"f": frame, "e": "addLayer", "name": ..., "defaults": {...}}
 //   {"f": frame, "e": "removeLayer"|"activateLayer"|"showLayer"|"hideLayer", "layer": id}
 //   {"f": frame, "e": "moveLayer", "layer": id, "to": index}
-//   {"f": frame, "e": "loadImage", "file": ..., "blur": sigma, "fit": "cover"|"stretch"}
+//   {"f": frame, "e": "loadImage", "file": ..., "blur": sigma, "fit": "cover"|"stretch",
+//    "into": "colour"|"orientation"|"size"|"shape", "strength": s, "tensorScale": sigma,
+//    "sizeRange": [min, max]}
 //   {"f": frame, "e": "texture", "kind": "stroke"|"image", "index": i, "hash": hex, "name": ...}
 //                               a texture joined the library (a session's addTexture, a
 //                               picture dropped on a window or into textureDir, a capture):

@@ -218,6 +218,18 @@ void parseParametersEvent(const json& j, const std::string& where, SessionEvent&
     fromJson(e.settings, probe, errors, where + ".set");
 }
 
+/// An optional number key of an event within [lo, hi].
+void readNumber(const json& j, const std::string& where, const char* key, double lo, double hi,
+                const char* what, float& out, std::vector<std::string>& errors) {
+    if (!j.contains(key))
+        return;
+    if (j[key].is_number() && j[key].get<double>() >= lo && j[key].get<double>() <= hi)
+        out = j[key].get<float>();
+    else
+        errors.push_back(where + ": \"" + key + "\" must be " + what + " in " + json(lo).dump() +
+                         ".." + json(hi).dump());
+}
+
 void parseLoadImageEvent(const json& j, const std::string& where, const std::filesystem::path& base,
                          SessionEvent& e, std::vector<std::string>& errors) {
     if (j.contains("path") && j["path"].is_string()) {
@@ -229,18 +241,31 @@ void parseLoadImageEvent(const json& j, const std::string& where, const std::fil
             errors.push_back(where + ": image " + e.file.string() + " does not exist");
     } else
         errors.push_back(where + ": loadImage needs a \"path\"");
+    SourceImageOptions& o = e.picture;
     if (j.contains("fit")) {
         const std::string fit = j["fit"].is_string() ? j["fit"].get<std::string>() : "";
         if (fit == "cover" || fit == "stretch")
-            e.stretch = fit == "stretch";
+            o.fit = fit == "stretch" ? SourceImageFit::Stretch : SourceImageFit::Cover;
         else
             errors.push_back(where + ": \"fit\" must be \"cover\" or \"stretch\"");
     }
-    if (j.contains("blur")) {
-        if (j["blur"].is_number() && j["blur"].get<double>() >= 0 && j["blur"].get<double>() <= 256)
-            e.blur = j["blur"].get<float>();
+    if (j.contains("into") &&
+        !(j["into"].is_string() && imageTargetFrom(j["into"].get<std::string>(), o.into)))
+        errors.push_back(where +
+                         ": \"into\" must be \"colour\", \"orientation\", \"size\" or \"shape\"");
+    readNumber(j, where, "blur", 0, 256, "a sigma in canvas pixels", o.blurSigma, errors);
+    readNumber(j, where, "strength", 0, 1, "a fraction", o.strength, errors);
+    readNumber(j, where, "tensorScale", 0.5, 256, "a sigma in canvas pixels", o.tensorScale,
+               errors);
+    if (j.contains("sizeRange")) {
+        const json& r = j["sizeRange"];
+        if (r.is_array() && r.size() == 2 && r[0].is_number() && r[1].is_number() &&
+            r[0].get<double>() >= 1 && r[0].get<double>() <= r[1].get<double>() &&
+            r[1].get<double>() <= 1024)
+            o.sizeRange = {r[0].get<float>(), r[1].get<float>()};
         else
-            errors.push_back(where + ": \"blur\" must be a sigma in 0..256 canvas pixels");
+            errors.push_back(where + ": \"sizeRange\" must be [min, max] canvas pixels, "
+                                     "1 <= min <= max <= 1024");
     }
 }
 
@@ -379,7 +404,10 @@ void reportUnknownEventKeys(const json& j, const std::string& where, SessionOp o
     case SessionOp::Parameters:
         return reportUnknownKeys(j, at, {"op", "at", "set"}, errors);
     case SessionOp::LoadImage:
-        return reportUnknownKeys(j, at, {"op", "at", "path", "fit", "blur"}, errors);
+        return reportUnknownKeys(
+            j, at,
+            {"op", "at", "path", "fit", "blur", "into", "strength", "tensorScale", "sizeRange"},
+            errors);
     case SessionOp::Path:
         return reportUnknownKeys(
             j, at, {"op", "at", "user", "contact", "points", "raster", "spiral", "frames", "speed"},

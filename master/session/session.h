@@ -5,6 +5,7 @@
 #include "canvas/buffer_stack.h"
 #include "canvas/canvas.h"
 #include "interface/interface.h"
+#include "tools/source_image.h"
 #include "tools/tool_settings.h"
 
 #include <glm/vec2.hpp>
@@ -42,8 +43,7 @@ struct SessionEvent {
     std::filesystem::path file;    ///< LoadImage, AddTexture: resolved against the session's folder
     std::string name;              ///< AddTexture
     bool image = false;            ///< AddTexture: "kind": "image" (else a stroke texture)
-    float blur = 0;                ///< LoadImage: Gaussian sigma in canvas pixels
-    bool stretch = false;          ///< LoadImage: "fit": "stretch" instead of "cover"
+    SourceImageOptions picture;    ///< LoadImage: into, blur, fit, strength, tensorScale, sizeRange
     uint32_t contact = 0;          ///< Path
     std::vector<glm::vec2> points; ///< Path polyline, canvas pixels
     uint64_t frames = 1;           ///< Path: frames from down to up

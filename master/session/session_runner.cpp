@@ -84,11 +84,9 @@ void SessionRunner::apply(const SessionEvent& e, size_t index) {
             break;
         }
         case SessionOp::LoadImage: {
-            const SourceImageOptions options{e.blur, e.stretch ? SourceImageFit::Stretch
-                                                               : SourceImageFit::Cover};
-            loadSourceImage(e.file, canvas_.activeStack(), options);
+            loadSourceImage(e.file, canvas_.activeStack(), e.picture);
             if (recorder_)
-                recorder_->imageLoaded(e.file, options);
+                recorder_->imageLoaded(e.file, e.picture);
             break;
         }
         case SessionOp::AddTexture:

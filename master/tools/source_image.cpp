@@ -1,8 +1,10 @@
-// Source image -> colour buffer: OpenImageIO resize and blur, then RGB -> RYB per cell.
+// Source image -> a buffer: OpenImageIO resize and blur, then RGB -> RYB per cell, or the
+// structure tensor's orientation, detail or coherence.
 #include "tools/source_image.h"
 
 #include "color/ryb.h"
 #include "image/image_io.h"
+#include "tools/image_guides.h"
 
 #include <spdlog/spdlog.h>
 
@@ -35,17 +37,8 @@ Image cropToAspect(const Image& image, float aspect) {
     return out;
 }
 
-} // namespace
-
-void loadSourceImage(const std::filesystem::path& file, BufferStack& stack,
-                     const SourceImageOptions& options) {
+void writeColour(const Image& image, float strength, BufferStack& stack) {
     const BufferGeometry& g = stack.geometry();
-    Image image = readImage(file);
-    if (options.fit == SourceImageFit::Cover)
-        image = cropToAspect(image, float(g.canvasWidth) / float(g.canvasHeight));
-    // Blur at the source's own resolution: the same sigma in canvas pixels costs far less there.
-    image = blurImage(image, options.blurSigma * float(image.width) / float(g.canvasWidth));
-    image = resizeImage(image, g.width, g.height);
     static const RgbToRybTable table;
     const int channels = image.channels;
     stack.colour.beforeWrite(0, 0, g.width - 1, g.height - 1); // the whole buffer, for undo
@@ -57,13 +50,75 @@ void loadSourceImage(const std::filesystem::path& file, BufferStack& stack,
             const float* px = row + size_t(x) * size_t(channels);
             // Grey images repeat their one channel; alpha is ignored.
             const glm::vec3 rgb = channels >= 3 ? glm::vec3(px[0], px[1], px[2]) : glm::vec3(px[0]);
-            cells[size_t(y) * size_t(g.width) + size_t(x)] =
-                table.convert(glm::clamp(rgb, 0.0f, 1.0f));
+            glm::vec3& cell = cells[size_t(y) * size_t(g.width) + size_t(x)];
+            mixInto(cell, table.convert(glm::clamp(rgb, 0.0f, 1.0f)), strength);
         }
     }
     stack.colour.markAllDirty();
-    spdlog::info("loaded source image {} into the colour buffer ({}x{} cells)", file.string(),
-                 g.width, g.height);
+}
+
+/// Rec. 709 luminance, one channel (a grey picture as it is).
+Image luminance(const Image& image) {
+    if (image.channels < 3)
+        return image;
+    Image grey;
+    grey.width = image.width, grey.height = image.height, grey.channels = 1;
+    grey.pixels.resize(size_t(image.width) * size_t(image.height));
+    for (size_t i = 0; i < grey.pixels.size(); ++i) {
+        const float* p = &image.pixels[i * size_t(image.channels)];
+        grey.pixels[i] = 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2];
+    }
+    return grey;
+}
+
+} // namespace
+
+const char* toString(ImageTarget target) {
+    switch (target) {
+    case ImageTarget::Colour:
+        return "colour";
+    case ImageTarget::Orientation:
+        return "orientation";
+    case ImageTarget::Size:
+        return "size";
+    case ImageTarget::Shape:
+        return "shape";
+    }
+    return "colour";
+}
+
+bool imageTargetFrom(const std::string& name, ImageTarget& out) {
+    for (int i = 0; i < kImageTargetCount; ++i)
+        if (name == toString(ImageTarget(i)))
+            return out = ImageTarget(i), true;
+    if (name == "color")
+        return out = ImageTarget::Colour, true;
+    return false;
+}
+
+void loadSourceImage(const std::filesystem::path& file, BufferStack& stack,
+                     const SourceImageOptions& options) {
+    const BufferGeometry& g = stack.geometry();
+    Image image = readImage(file);
+    if (options.fit == SourceImageFit::Cover)
+        image = cropToAspect(image, float(g.canvasWidth) / float(g.canvasHeight));
+    // Blur at the source's own resolution: the same sigma in canvas pixels costs far less there.
+    image = blurImage(image, options.blurSigma * float(image.width) / float(g.canvasWidth));
+    image = resizeImage(image, g.width, g.height);
+    const float strength = std::clamp(options.strength, 0.0f, 1.0f);
+    if (options.into == ImageTarget::Colour) {
+        writeColour(image, strength, stack);
+    } else {
+        const ImageStructure s = imageStructure(luminance(image), options.tensorScale * g.scale);
+        if (options.into == ImageTarget::Orientation)
+            writeOrientation(s, strength, stack.orientation);
+        else if (options.into == ImageTarget::Size)
+            writeSize(s, strength, options.sizeRange, stack.size);
+        else
+            writeShape(s, strength, stack.shape);
+    }
+    spdlog::info("loaded source image {} into the {} buffer ({}x{} cells, strength {})",
+                 file.string(), toString(options.into), g.width, g.height, strength);
 }
 
 } // namespace npr

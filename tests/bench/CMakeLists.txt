@@ -2,6 +2,7 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_canvas bench_canvas.cpp)
 target_link_libraries(bench_canvas PRIVATE npr_canvas benchmark::benchmark npr_warnings)
+target_compile_definitions(bench_canvas PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE npr_render benchmark::benchmark npr_warnings)
 add_executable(bench_wire bench_wire.cpp)

@@ -2,6 +2,7 @@
 #include "bench_util.h"
 #include "canvas/canvas.h"
 #include "tools/dab.h"
+#include "tools/source_image.h"
 
 #include <benchmark/benchmark.h>
 
@@ -151,6 +152,40 @@ void BM_DabRadial(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_DabRadial)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+
+/// BM_LoadImageInto<Buffer>: the photograph into one buffer of Figure 1's canvas (2800x2100 at
+/// buffer scale 0.5: 1400x1050 cells), all of loadImage: the file read, fitted, resized and,
+/// for orientation, size and shape, its structure tensor (goal: under 300 ms for orientation).
+void loadImageInto(benchmark::State& state, ImageTarget into) {
+    CanvasConfig config;
+    config.width = 2800, config.height = 2100, config.bufferScale = 0.5f;
+    Canvas canvas(config);
+    canvas.addLayer("bench");
+    SourceImageOptions o;
+    o.into = into;
+    o.tensorScale = 12;
+    const std::filesystem::path picture =
+        std::filesystem::path(NPR_SOURCE_DIR) / "assets/images/chelsea.png";
+    for (auto _ : state)
+        loadSourceImage(picture, canvas.activeStack(), o);
+    state.counters["cells"] = double(canvas.activeStack().geometry().cellCount());
+}
+void BM_LoadImageIntoColour(benchmark::State& state) {
+    loadImageInto(state, ImageTarget::Colour);
+}
+void BM_LoadImageIntoOrientation(benchmark::State& state) {
+    loadImageInto(state, ImageTarget::Orientation);
+}
+void BM_LoadImageIntoSize(benchmark::State& state) {
+    loadImageInto(state, ImageTarget::Size);
+}
+void BM_LoadImageIntoShape(benchmark::State& state) {
+    loadImageInto(state, ImageTarget::Shape);
+}
+BENCHMARK(BM_LoadImageIntoColour)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadImageIntoOrientation)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadImageIntoSize)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadImageIntoShape)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 } // namespace
 } // namespace npr

@@ -278,6 +278,36 @@ TEST(Journal, TexturesAddedBetweenCheckpointsReplayFromTheJournalsOwnCopy) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(Journal, APictureLoadedIntoOrientationAndSizeReplays) {
+    const auto dir = freshDir("guides");
+    const auto picture = std::filesystem::path(NPR_SOURCE_DIR) / "assets/images/chelsea.png";
+    uint64_t expected = 0, colourOnly = 0;
+    {
+        CanvasConfig c;
+        c.width = 400, c.height = 300, c.bufferScale = 0.5f;
+        Canvas canvas(c);
+        canvas.addLayer("a");
+        Journal journal(dir, 1e6, canvas, {}, "{}");
+        SourceImageOptions o;
+        o.into = ImageTarget::Orientation, o.strength = 0.7f, o.tensorScale = 5;
+        loadSourceImage(picture, canvas.activeStack(), o);
+        journal.imageLoaded(picture, o);
+        o.into = ImageTarget::Size, o.sizeRange = {6, 30};
+        loadSourceImage(picture, canvas.activeStack(), o);
+        journal.imageLoaded(picture, o);
+        canvas.step();
+        journal.stepped(canvas);
+        expected = canvas.stateHash();
+        Canvas plain(c);
+        plain.addLayer("a");
+        plain.step();
+        colourOnly = plain.stateHash();
+    }
+    ASSERT_NE(expected, colourOnly) << "the buffers changed";
+    EXPECT_EQ(resumeJournal(dir).canvas->stateHash(), expected);
+    std::filesystem::remove_all(dir);
+}
+
 TEST(Journal, ATornLastLineIsDroppedAndDamageIsNamed) {
     const auto dir = freshDir("torn");
     const uint64_t expected = playJournaled(dir, 1e6, 50);

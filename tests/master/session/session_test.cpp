@@ -41,7 +41,7 @@ TEST(Session, UnknownKeysAreProblemsWithTheOthers) {
       "format": "npr-session", "version": 1, "descripton": "typo",
       "canvas": {"width": 64, "height": 64, "sead": 3},
       "events": [
-        {"op": "loadImage", "path": "no-such-image.png", "into": "orientation"},
+        {"op": "loadImage", "path": "no-such-image.png", "onto": "orientation"},
         {"op": "path", "contact": 1, "points": [[1, 1], [9, 9]], "frames": 2, "presure": 0.5},
         {"op": "tool", "settings": {"tool": "colour", "radious": 12}}
       ]})";
@@ -53,9 +53,41 @@ TEST(Session, UnknownKeysAreProblemsWithTheOthers) {
         EXPECT_EQ(what.rfind("typos.json: 6 problem(s)", 0), 0u) << what;
         for (const char* needle :
              {"descripton is not a setting", "canvas.sead is not a setting",
-              "events[0].into is not a setting (known: op, at, path, fit, blur)",
+              "events[0].onto is not a setting (known: op, at, path, fit, blur, into, strength, "
+              "tensorScale, sizeRange)",
               "no-such-image.png", "events[1].presure is not a setting",
               "events[2].settings.radious is not a setting"})
+            EXPECT_NE(what.find(needle), std::string::npos) << needle << " in " << what;
+    }
+}
+
+TEST(Session, LoadImageIntoABufferAndItsSettingsAreChecked) {
+    const std::string dir = std::string(NPR_SOURCE_DIR) + "/assets/images/";
+    const Session s = parseSession(R"({"format": "npr-session", "version": 1,
+      "canvas": {"width": 64, "height": 64}, "events": [
+        {"op": "loadImage", "path": ")" +
+                                       dir + R"(chelsea.png", "into": "size", "strength": 0.5,
+         "tensorScale": 6, "sizeRange": [4, 20]}]})",
+                                   "ok.json");
+    ASSERT_EQ(s.events.size(), 1u);
+    const SourceImageOptions& o = s.events[0].picture;
+    EXPECT_EQ(o.into, ImageTarget::Size);
+    EXPECT_EQ(o.strength, 0.5f);
+    EXPECT_EQ(o.tensorScale, 6.0f);
+    EXPECT_EQ(o.sizeRange, glm::vec2(4, 20));
+    try {
+        parseSession(R"({"format": "npr-session", "version": 1,
+          "canvas": {"width": 64, "height": 64}, "events": [
+            {"op": "loadImage", "path": ")" +
+                         dir + R"(chelsea.png", "into": "motion",
+             "strength": 2, "tensorScale": 0, "sizeRange": [30, 10]}]})",
+                     "bad.json");
+        FAIL() << "parsed bad loadImage settings";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("bad.json: 4 problem(s)", 0), 0u) << what;
+        for (const char* needle : {"\"into\" must be", "\"strength\" must be a fraction in 0..1",
+                                   "\"tensorScale\" must be", "\"sizeRange\" must be"})
             EXPECT_NE(what.find(needle), std::string::npos) << needle << " in " << what;
     }
 }
