@@ -29,8 +29,8 @@ const char* const kDesktopKeys =
     "M next mode (orientation, motion, size); K next primitive kind; T next texture; C next paint "
     "colour; "
     "[ ] or the scroll wheel radius; - = strength; N new layer; L next layer; H hide/show layer; "
-    "D dim inactive layers; I load the source image into the layer's colour buffer (U: into "
-    "orientation, size, shape, colour in turn); Z undo; Y redo; S save; O "
+    "D dim inactive layers; I load the source image into the layer's colour buffer, or the one U "
+    "picks (orientation, size, shape, colour in turn); Z undo; Y redo; S save; O "
     "open; Esc quit. "
     "The palette on the canvas does all of this with the mouse alone.";
 

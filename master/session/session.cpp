@@ -7,6 +7,7 @@
 #include "core/json_keys.h"
 #include "image/texture.h"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -226,8 +227,8 @@ void readNumber(const json& j, const std::string& where, const char* key, double
     if (j[key].is_number() && j[key].get<double>() >= lo && j[key].get<double>() <= hi)
         out = j[key].get<float>();
     else
-        errors.push_back(where + ": \"" + key + "\" must be " + what + " in " + json(lo).dump() +
-                         ".." + json(hi).dump());
+        errors.push_back(
+            fmt::format("{}: \"{}\" must be {} in {:g}..{:g}", where, key, what, lo, hi));
 }
 
 void parseLoadImageEvent(const json& j, const std::string& where, const std::filesystem::path& base,

@@ -71,6 +71,29 @@ Image luminance(const Image& image) {
     return grey;
 }
 
+/// Each k x k block of pixels averaged into one (the remainder at the right and bottom left
+/// out); the image itself for k = 1.
+Image boxReduce(const Image& grey, int k) {
+    if (k <= 1)
+        return grey;
+    Image out;
+    out.width = grey.width / k, out.height = grey.height / k, out.channels = 1;
+    out.pixels.resize(size_t(out.width) * size_t(out.height));
+    const float scale = 1.0f / float(k * k);
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            float sum = 0;
+            for (int dy = 0; dy < k; ++dy) {
+                const float* row = grey.row(y * k + dy) + size_t(x * k);
+                for (int dx = 0; dx < k; ++dx)
+                    sum += row[dx];
+            }
+            out.pixels[size_t(y) * size_t(out.width) + size_t(x)] = sum * scale;
+        }
+    return out;
+}
+
 } // namespace
 
 const char* toString(ImageTarget target) {
@@ -104,12 +127,18 @@ void loadSourceImage(const std::filesystem::path& file, BufferStack& stack,
         image = cropToAspect(image, float(g.canvasWidth) / float(g.canvasHeight));
     // Blur at the source's own resolution: the same sigma in canvas pixels costs far less there.
     image = blurImage(image, options.blurSigma * float(image.width) / float(g.canvasWidth));
-    image = resizeImage(image, g.width, g.height);
     const float strength = std::clamp(options.strength, 0.0f, 1.0f);
     if (options.into == ImageTarget::Colour) {
-        writeColour(image, strength, stack);
+        writeColour(resizeImage(image, g.width, g.height), strength, stack);
     } else {
-        const ImageStructure s = imageStructure(luminance(image), options.tensorScale * g.scale);
+        // The tensor on the picture's own grid: a small photograph is not enlarged first (the
+        // smoothed tensor is sampled for each cell), a large one is reduced by whole pixels to
+        // about the buffer's resolution (a box: the tensor is smoothed after anyway).
+        Image grey =
+            boxReduce(luminance(image),
+                      std::max(1, std::min(image.width / g.width, image.height / g.height)));
+        const float sigma = options.tensorScale * float(grey.width) / float(g.canvasWidth);
+        const ImageStructure s = imageStructure(grey, sigma);
         if (options.into == ImageTarget::Orientation)
             writeOrientation(s, strength, stack.orientation);
         else if (options.into == ImageTarget::Size)

@@ -1,6 +1,7 @@
 // Canvas benchmarks: the step with everything dirty, the step after one dab, and single dabs.
 #include "bench_util.h"
 #include "canvas/canvas.h"
+#include "image/image_io.h"
 #include "tools/dab.h"
 #include "tools/source_image.h"
 
@@ -11,6 +12,8 @@
 #include <cmath>
 #include <memory>
 #include <random>
+
+#include <unistd.h>
 
 namespace npr {
 namespace {
@@ -182,6 +185,26 @@ void BM_LoadImageIntoSize(benchmark::State& state) {
 void BM_LoadImageIntoShape(benchmark::State& state) {
     loadImageInto(state, ImageTarget::Shape);
 }
+/// The same with a photograph as large as the canvas (chelsea.png enlarged to 2800x2100): the
+/// tensor then runs on every cell, after the luminance is reduced to the buffer's size.
+void BM_LoadImageIntoOrientationLarge(benchmark::State& state) {
+    CanvasConfig config;
+    config.width = 2800, config.height = 2100, config.bufferScale = 0.5f;
+    Canvas canvas(config);
+    canvas.addLayer("bench");
+    const std::filesystem::path large = std::filesystem::temp_directory_path() /
+                                        ("npr-bench-large-" + std::to_string(::getpid()) + ".png");
+    writeImage(large, resizeImage(readImage(std::filesystem::path(NPR_SOURCE_DIR) /
+                                            "assets/images/chelsea.png"),
+                                  2800, 2100));
+    SourceImageOptions o;
+    o.into = ImageTarget::Orientation;
+    o.tensorScale = 12;
+    for (auto _ : state)
+        loadSourceImage(large, canvas.activeStack(), o);
+    std::filesystem::remove(large);
+}
+BENCHMARK(BM_LoadImageIntoOrientationLarge)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadImageIntoColour)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadImageIntoOrientation)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadImageIntoSize)->Unit(benchmark::kMillisecond)->UseRealTime();

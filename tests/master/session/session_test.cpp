@@ -256,6 +256,26 @@ TEST(Session, TwoPeoplePaintThroughTheirPalettes) {
         << "nothing painted by a gesture meant for a palette";
 }
 
+// configs/sessions/photo-guided.json's first frames: the photograph into the coarse layer's
+// colour and orientation; the orientation then varies over the canvas as the fur does.
+TEST(Session, PhotoGuidedTakesOrientationFromThePhotograph) {
+    const Session s = loadSession(test::sourceDir() / "configs/sessions/photo-guided.json");
+    Canvas canvas(s.canvas);
+    SessionRunner runner(s, canvas);
+    for (uint64_t f = 0; f < 3; ++f) {
+        runner.applyFrame(f);
+        canvas.step();
+    }
+    double c = 0, sn = 0;
+    size_t cells = 0;
+    for (const glm::vec2 o : canvas.activeStack().orientation.cells()) {
+        const double a = 2.0 * std::atan2(o.y, o.x); // axes: doubled angles
+        c += std::cos(a), sn += std::sin(a), ++cells;
+    }
+    // A uniform field has a mean doubled-angle vector of length 1; the photograph's is far from it.
+    EXPECT_LT(std::hypot(c, sn) / double(cells), 0.8);
+}
+
 TEST(Session, Figure1Plays) {
     const Session s = loadSession(test::sourceDir() / "configs/sessions/figure1.json");
     Canvas canvas(s.canvas);

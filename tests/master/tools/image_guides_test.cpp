@@ -83,13 +83,15 @@ std::unique_ptr<Canvas> canvasWithPicture(const test::TempDir& dir, const Image&
     return canvas;
 }
 
-TEST(ImageGuides, StrokesOverStripesLoadedIntoOrientationLieAlongThem) {
+/// Strokes created over stripes loaded into orientation: their dominant axis and how many lie
+/// within 10 degrees of the stripes.
+void expectStrokesAlongStripes(int pictureWidth, int pictureHeight, float period) {
     test::TempDir dir;
     const float angle = 0.52f; // about 30 degrees, y down
     SourceImageOptions o;
     o.into = ImageTarget::Orientation;
     o.tensorScale = 6;
-    auto canvas = canvasWithPicture(dir, stripes(800, 600, angle, 24), o);
+    auto canvas = canvasWithPicture(dir, stripes(pictureWidth, pictureHeight, angle, period), o);
     paintStrokes(*canvas);
     const std::vector<Primitive> strokes = savedStrokes(*canvas, dir);
     ASSERT_GT(strokes.size(), 150u);
@@ -106,6 +108,14 @@ TEST(ImageGuides, StrokesOverStripesLoadedIntoOrientationLieAlongThem) {
         << within10 << " of " << strokes.size() << " within 10 degrees";
 }
 
+TEST(ImageGuides, StrokesOverStripesLoadedIntoOrientationLieAlongThem) {
+    expectStrokesAlongStripes(800, 600, 24); // reduced to the 400x300 cells
+}
+
+TEST(ImageGuides, StripesSmallerThanTheBufferAreSampledNotEnlarged) {
+    expectStrokesAlongStripes(200, 150, 6); // a quarter of the canvas's resolution
+}
+
 TEST(ImageGuides, StrengthMixesAndFlatCellsKeepTheirDirection) {
     test::TempDir dir;
     Image flat;
@@ -113,15 +123,17 @@ TEST(ImageGuides, StrengthMixesAndFlatCellsKeepTheirDirection) {
     flat.pixels.assign(80 * 60, 0.5f);
     SourceImageOptions o;
     o.into = ImageTarget::Orientation;
-    auto canvas = canvasWithPicture(dir, flat, o);
+    auto canvas = test::smallCanvas(800, 600, 0.5f, 7);
     const uint64_t before = canvas->activeStack().contentHash();
-    EXPECT_EQ(canvas->activeStack().contentHash(), before);
+    writeImage(dir / "flat.png", flat);
+    loadSourceImage(dir / "flat.png", canvas->activeStack(), o);
+    EXPECT_EQ(canvas->activeStack().contentHash(), before) << "a flat picture has no edges";
     // Vertical stripes at half strength into a buffer pointing right: halfway to vertical, and
     // never shorter for an opposite sign (the axis is taken the way the cell points).
     o.strength = 0.5f;
     writeImage(dir / "v.png", stripes(800, 600, kPi / 2, 20));
     loadSourceImage(dir / "v.png", canvas->activeStack(), o);
-    const glm::vec2 v = canvas->activeStack().orientation.cells()[300 * 400 + 200];
+    const glm::vec2 v = canvas->activeStack().orientation.cells()[150 * 400 + 200]; // 400x300 cells
     EXPECT_NEAR(v.x, 0.5f, 0.05f);
     EXPECT_NEAR(std::fabs(v.y), 0.5f, 0.05f);
 }
