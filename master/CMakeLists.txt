@@ -40,6 +40,7 @@ add_library(npr_canvas STATIC
   canvas/stencil.cpp
   canvas/texture_library.cpp
   canvas/texture_folder.cpp
+  canvas/buffer_view.cpp
   tools/contact_tools.cpp
   tools/create_tool.cpp
   tools/dab.cpp

@@ -94,7 +94,7 @@ gtest_discover_tests(npr_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl ENVI
 
 # The master's GL side: exports at any size, the interface's golden images.
 add_executable(npr_master_gl_tests master/app/export_test.cpp master/interface/interface_golden_test.cpp master/app/timelapse_test.cpp
-  master/app/lines_golden_test.cpp)
+  master/app/lines_golden_test.cpp master/app/buffer_view_golden_test.cpp)
 target_include_directories(npr_master_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_master_gl_tests PRIVATE NPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NPR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}"
                            NPR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" NPR_GOLDEN_OUT="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
@@ -124,6 +124,11 @@ add_test(NAME cli.headless_session
                  -DSESSION=${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_session.json -DOUT=${out}/headless
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/headless_session.cmake)
 set_tests_properties(cli.headless_session PROPERTIES LABELS cli ENVIRONMENT "${NPR_GL_ENV}")
+add_test(NAME cli.show_buffer
+         COMMAND ${CMAKE_COMMAND} -DMASTER=$<TARGET_FILE:npr-master>
+                 -DSESSION=${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_session.json -DOUT=${out}/show-buffer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/show_buffer.cmake)
+set_tests_properties(cli.show_buffer PROPERTIES LABELS cli ENVIRONMENT "${NPR_GL_ENV}")
 add_test(NAME cli.missing_session COMMAND npr-master --session ${out}/does-not-exist.json --headless)
 set_tests_properties(cli.missing_session PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.missing_session_message COMMAND npr-master --session ${out}/does-not-exist.json --headless)

@@ -4,6 +4,7 @@
 #include "app/export.h"
 #include "app/render_canvas.h"
 #include "app/run_stats.h"
+#include "canvas/buffer_view.h"
 #include "canvas/document.h"
 #include "core/error.h"
 #include "render/headless_egl.h"
@@ -19,6 +20,18 @@ namespace npr {
 
 namespace {
 constexpr int kOneTile = 4096; // larger renders go through the tiled export
+
+/// The active layer's buffer `name` as a picture (--show-buffer).
+Image bufferViewOf(Canvas& canvas, const std::string& name, int width, int height) {
+    BufferView view = BufferView::Colour;
+    if (!bufferViewFrom(name, view))
+        throw InputError(std::filesystem::path(name),
+                         "is not a buffer (colour, size, orientation, shape, motion)");
+    spdlog::info("showing the {} buffer of layer \"{}\"", toString(view),
+                 canvas.activeLayer().name);
+    return renderBufferView(canvas.activeStack(), view, width, height,
+                            std::max(8, std::max(width, height) / 60));
+}
 
 /// Runs `body`; a bad input (named file and problem), a GL failure or a canvas refusal is
 /// logged and becomes exit code 1.
@@ -91,14 +104,18 @@ int runHeadless(const HeadlessOptions& o) {
         }
         if (!o.save.empty())
             saveDocument(canvas, o.save);
-        if (!o.render.empty() && std::max(o.renderWidth, o.renderHeight) > kOneTile) {
+        if (!o.render.empty() && o.showBuffer.empty() &&
+            std::max(o.renderWidth, o.renderHeight) > kOneTile) {
             // The session's textures are the canvas's (SessionRunner added them).
             exportCanvas(
                 canvas, o.render,
                 {o.renderWidth, o.renderHeight, kOneTile, {}, {}, session.backgroundImage});
         } else if (!o.render.empty()) {
-            const Image image = renderCanvasHeadless(canvas, o.renderWidth, o.renderHeight, {}, {},
-                                                     session.backgroundImage);
+            const Image image =
+                o.showBuffer.empty()
+                    ? renderCanvasHeadless(canvas, o.renderWidth, o.renderHeight, {}, {},
+                                           session.backgroundImage)
+                    : bufferViewOf(canvas, o.showBuffer, o.renderWidth, o.renderHeight);
             if (o.render.has_parent_path())
                 std::filesystem::create_directories(o.render.parent_path());
             writeImage(o.render, image);

@@ -14,6 +14,9 @@ struct HeadlessOptions {
     std::filesystem::path render;                ///< image of the end state to write, or empty
     int renderWidth = 1400, renderHeight = 1050; ///< any size: above 4096 it is drawn in tiles
     std::filesystem::path document; ///< instead of a session: render this saved document
+    /// With render: the active layer's buffer of this name (canvas/buffer_view.h) instead of
+    /// the canvas; empty: the canvas
+    std::string showBuffer;
 };
 
 /// Runs and returns the process exit code: 0 on success, 1 when an input (session, image,
