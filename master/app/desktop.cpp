@@ -6,6 +6,7 @@
 #include "app/master_config.h"
 #include "app/render_canvas.h"
 #include "app/touch_input.h"
+#include "canvas/buffer_view.h"
 #include "canvas/document.h"
 #include "canvas/texture_folder.h"
 #include "core/error.h"
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 namespace npr {
 
@@ -30,7 +32,8 @@ const char* const kDesktopKeys =
     "colour; "
     "[ ] or the scroll wheel radius; - = strength; N new layer; L next layer; H hide/show layer; "
     "D dim inactive layers; I load the source image into the layer's colour buffer, or the one U "
-    "picks (orientation, size, shape, colour in turn); Z undo; Y redo; S save; O "
+    "picks (orientation, size, shape, colour in turn); B show the layer's buffers in turn; Z undo; "
+    "Y redo; S save; O "
     "open; Esc quit. "
     "The palette on the canvas does all of this with the mouse alone.";
 
@@ -87,7 +90,9 @@ class Desktop {
             renderer_.setOverlay(overlay_);
             shownOverlay_ = overlay_;
         }
-        const auto layers = mirror_.refs(*canvas_);
+        auto layers = mirror_.refs(*canvas_);
+        if (showBuffer())
+            layers.clear(); // the buffer's picture alone, the palette over it
         renderer_.draw(layers,
                        {0, 0, float(canvas_->config().width), float(canvas_->config().height)},
                        context_.width(), context_.height(), canvas_->parameters().background);
@@ -144,6 +149,37 @@ class Desktop {
     glm::vec2 toCanvas(double fx, double fy) const {
         return {float(fx) * float(canvas_->config().width),
                 float(fy) * float(canvas_->config().height)};
+    }
+
+    /// B: the active layer's buffers in turn (colour, size, orientation, shape, motion), then
+    /// the canvas again.
+    void nextBufferView() {
+        const int next = shownBuffer_ ? int(*shownBuffer_) + 1 : 0;
+        shownBuffer_.reset();
+        if (next < kBufferViewCount)
+            shownBuffer_ = BufferView(next);
+        shownAt_ = 0;
+        renderer_.setBackgroundImage({}, 0, 0);
+        if (!shownBuffer_)
+            loadScene(renderer_, {{}, {}, config_.backgroundImage}, canvas_->config().width,
+                      canvas_->config().height);
+        spdlog::info("showing {}", shownBuffer_ ? std::string("the ") + toString(*shownBuffer_) +
+                                                      " buffer of the active layer (B: next)"
+                                                : std::string("the canvas"));
+    }
+
+    /// While a buffer is shown, its picture (drawn again every 6 frames: the tools change it)
+    /// is the renderer's background. False when the canvas is shown.
+    bool showBuffer() {
+        if (!shownBuffer_)
+            return false;
+        if (shownAt_ == 0 || frames_ >= shownAt_ + 6) {
+            renderer_.setBackgroundImage(
+                renderBufferView(canvas_->activeStack(), *shownBuffer_, 1024, 768, 16),
+                float(canvas_->config().width), float(canvas_->config().height));
+            shownAt_ = std::max<uint64_t>(1, frames_);
+        }
+        return true;
     }
 
     void loadSource() {
@@ -250,6 +286,9 @@ class Desktop {
         case GLFW_KEY_I:
             loadSource();
             break;
+        case GLFW_KEY_B:
+            nextBufferView();
+            break;
         case GLFW_KEY_U:
             imageTarget_ = ImageTarget((int(imageTarget_) + 1) % kImageTargetCount);
             spdlog::info("I now loads the source image into the {} buffer", toString(imageTarget_));
@@ -309,6 +348,8 @@ class Desktop {
     std::unique_ptr<ContactTools> contacts_;
     std::unique_ptr<WindowPointer> pointer_; ///< the mouse: a contact per press
     std::unique_ptr<TouchInput> touch_;
+    std::optional<BufferView> shownBuffer_; ///< B: a buffer instead of the canvas
+    uint64_t shownAt_ = 0;                  ///< the frame its picture was drawn (0: not yet)
     ImageTarget imageTarget_ = ImageTarget::Colour; ///< where I loads the source image
     std::unique_ptr<TextureFolder> textureDir_;     ///< the config's textureDir, watched
     std::unique_ptr<ui::Interface>

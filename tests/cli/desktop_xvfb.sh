@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A real window under Xvfb: npr-master in desktop mode, a mouse drag across it with xdotool
-# (real X events), Escape, and the saved document must hold the primitives the drag created.
+# (real X events), B three times (the buffers shown in turn, up to orientation), Escape, and the
+# saved document must hold the primitives the drag created.
 set -euo pipefail
 master=$1 config=$2 out=$3
 rm -rf "$out"
@@ -26,6 +27,7 @@ xdotool mousemove --window "$wid" 100 300 mousedown 1
 for x in $(seq 100 25 1200); do xdotool mousemove --window "$wid" "$x" 300; sleep 0.02; done
 xdotool mouseup 1
 sleep 0.3
+for _ in 1 2 3; do xdotool key --window "$wid" b; sleep 0.3; done
 xdotool key --window "$wid" Escape
 for _ in $(seq 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
 wait "$pid" || { echo "npr-master failed"; cat "$out/master.log"; exit 1; }
@@ -34,3 +36,5 @@ count=$(grep -o '"primitiveCount": [0-9]*' "$out/doc/document.json" | head -1 | 
 echo "primitives after the drag: $count"
 grep -q "window 1400x1050" "$out/master.log" || { echo "no real window was opened"; cat "$out/master.log"; exit 1; }
 [ "$count" -gt 100 ] || { echo "the drag painted nothing"; cat "$out/master.log"; exit 1; }
+grep -q "showing the orientation buffer of the active layer" "$out/master.log" ||
+  { echo "B did not show the buffers"; cat "$out/master.log"; exit 1; }
