@@ -26,7 +26,7 @@ void write(ByteWriter& w, const ToolSettings& s) {
           s.sizeAmount, s.shapeTarget, s.motionStep, s.eraseProbability, s.density, s.spacing})
         w.f32(f);
     w.u8(uint8_t(s.createKind));
-    w.u8(0);
+    w.u8(uint8_t(s.buffer)); // a padding byte, 0 (colour) in buffers written before it
     w.u16(s.createTexture);
 }
 
@@ -41,12 +41,12 @@ bool read(ByteReader& r, ToolSettings& s, std::string& error) {
         if (!std::isfinite(*f))
             return error = "non-finite tool setting", false;
     }
-    const uint8_t kind = r.u8();
-    r.u8();
+    const uint8_t kind = r.u8(), buffer = r.u8();
     s.createTexture = r.u16();
     if (tool >= kToolKindCount || om >= kOrientationModeCount || mm >= kMotionModeCount ||
-        sm >= kSizeModeCount || kind >= kPrimitiveKindCount)
+        sm >= kSizeModeCount || kind >= kPrimitiveKindCount || buffer >= kProcessBufferCount)
         return error = "tool or mode out of range", false;
+    s.buffer = ProcessBuffer(buffer);
     s.tool = ToolKind(tool);
     s.orientationMode = OrientationMode(om);
     s.motionMode = MotionMode(mm);
@@ -126,6 +126,7 @@ nlohmann::json toJson(const ToolSettings& s) {
         {"texture", s.createTexture},
         {"density", s.density},
         {"spacing", s.spacing},
+        {"buffer", toString(s.buffer)},
     };
 }
 
@@ -170,12 +171,13 @@ void fromJson(const nlohmann::json& j, ToolSettings& s, std::vector<std::string>
     reportUnknownKeys(j, where + ".",
                       {"tool", "orientationMode", "motionMode", "sizeMode", "radius", "strength",
                        "falloff", "ryb", "rgb", "angle", "sizeAmount", "shapeTarget", "motionStep",
-                       "eraseProbability", "kind", "texture", "density", "spacing"},
+                       "eraseProbability", "kind", "texture", "density", "spacing", "buffer"},
                       errors);
     readEnum(j, "tool", s.tool, parseToolKind, errors, where);
     readEnum(j, "orientationMode", s.orientationMode, parseOrientationMode, errors, where);
     readEnum(j, "motionMode", s.motionMode, parseMotionMode, errors, where);
     readEnum(j, "sizeMode", s.sizeMode, parseSizeMode, errors, where);
+    readEnum(j, "buffer", s.buffer, parseProcessBuffer, errors, where);
     readEnum(
         j, "kind", s.createKind,
         +[](const char* t, PrimitiveKind& k) { return parsePrimitiveKind(t, k); }, errors, where);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace npr {
@@ -67,9 +68,177 @@ void colourDisc(RybBuffer& buffer, const Stencil& s, int cx, int cy, glm::vec3 t
     });
 }
 
+/// The cells of a buffer as flat floats: C floats a cell (1 size and shape, 2 orientation,
+/// 3 colour), so one loop serves every buffer.
+template <class T> constexpr int kChannels = int(sizeof(T) / sizeof(float));
+template <class T> float* floatsOf(Buffer<T>& b, int y) {
+    return reinterpret_cast<float*>(b.row(y));
+}
+
+/// Blur (toward the 3x3 mean) or sharpen (away from it) under the disc, in place: the rows
+/// y - 1, y and y + 1 as they were are kept in a ring of three, so each cell is read and
+/// written once. Values stay within [lo, hi].
+template <class T>
+void boxProcess(Buffer<T>& buffer, const Stencil& s, int cx, int cy, bool sharpen, float k,
+                float lo, float hi) {
+    constexpr int C = kChannels<T>;
+    const int W = buffer.width(), H = buffer.height(), e = s.extent, side = 2 * e + 1;
+    const int y0 = std::max(cy - e, 0), y1 = std::min(cy + e, H - 1);
+    const int bx0 = std::max(cx - e - 1, 0), bx1 = std::min(cx + e + 1, W - 1);
+    if (y0 > y1 || bx0 > bx1)
+        return;
+    const size_t n = size_t(bx1 - bx0 + 1) * C;
+    thread_local std::vector<float> ring, column;
+    ring.resize(3 * n), column.resize(n + 2 * C);
+    const auto slot = [&](int y) { return &ring[size_t((y % 3 + 3) % 3) * n]; };
+    const auto keep = [&](int y) {
+        const float* src = floatsOf(buffer, std::clamp(y, 0, H - 1)) + size_t(bx0) * C;
+        std::copy_n(src, n, slot(y));
+    };
+    buffer.beforeWrite(cx - e, y0, cx + e, y1);
+    keep(y0 - 1), keep(y0);
+    int minX = W, maxX = -1;
+    for (int y = y0; y <= y1; ++y) {
+        keep(y + 1); // not written yet: this loop writes row y only
+        const float *a = slot(y - 1), *b = slot(y), *c = slot(y + 1);
+        float* col = column.data() + C; // one cell of padding each side, the edge repeated
+        for (size_t i = 0; i < n; ++i)
+            col[i] = a[i] + b[i] + c[i];
+        for (int ch = 0; ch < C; ++ch)
+            col[ch - C] = col[ch], col[n + size_t(ch)] = col[n - C + size_t(ch)];
+        const int dy = y - cy;
+        const auto span = s.rowSpan[size_t(dy + e)];
+        const int x0 = std::max(cx + span.first, 0), x1 = std::min(cx + span.second, W - 1);
+        if (x0 > x1)
+            continue;
+        const size_t at = size_t((dy + e) * side + (x0 - cx + e));
+        // The stencil's weights, tripled for colour (weights3), as they lie along the row.
+        const float* __restrict w = C == 3 ? &s.weights3[3 * at] : &s.weights[at];
+        float* __restrict o = floatsOf(buffer, y) + size_t(x0) * C;
+        const float* __restrict was = b + size_t(x0 - bx0) * C;
+        const float* __restrict sum = col + size_t(x0 - bx0) * C;
+        const int m = (x1 - x0 + 1) * C;
+        if (C == 2) { // orientation: per cell (no doubled weights are kept)
+            for (int j = 0; j < m; ++j) {
+                const float mean = (sum[j - C] + sum[j] + sum[j + C]) * (1.0f / 9.0f);
+                const float target = sharpen ? was[j] + (was[j] - mean) : mean;
+                o[j] = std::clamp(o[j] + k * w[j / C] * (target - o[j]), lo, hi);
+            }
+        } else {
+            // Sharpen: 2 was - mean, blur: mean, as one blend (no branch in the loop).
+            const float self = sharpen ? 2.0f : 0.0f, sign = sharpen ? -1.0f : 1.0f;
+            for (int j = 0; j < m; ++j) {
+                const float mean = (sum[j - C] + sum[j] + sum[j + C]) * (1.0f / 9.0f);
+                const float target = self * was[j] + sign * mean;
+                o[j] = std::clamp(o[j] + k * w[j] * (target - o[j]), lo, hi);
+            }
+        }
+        minX = std::min(minX, x0), maxX = std::max(maxX, x1);
+    }
+    if (maxX >= 0)
+        buffer.markDirtyCells(minX, y0, maxX, y1);
+}
+
+/// Smear: each cell under the disc toward the value `drag` cells upstream (bilinear), in
+/// place. Rows and columns are visited against the drag, so every cell read is still as it
+/// was (upstream of, or the same as, the cell written).
+template <class T>
+void smearProcess(Buffer<T>& buffer, const Stencil& s, int cx, int cy, glm::vec2 drag, float k,
+                  float lo, float hi) {
+    constexpr int C = kChannels<T>;
+    const int W = buffer.width(), H = buffer.height(), e = s.extent, side = 2 * e + 1;
+    const int y0 = std::max(cy - e, 0), y1 = std::min(cy + e, H - 1);
+    if (y0 > y1)
+        return;
+    buffer.beforeWrite(cx - e, y0, cx + e, y1);
+    const int ix = int(std::floor(-drag.x)), iy = int(std::floor(-drag.y));
+    const float ax = -drag.x - float(ix), ay = -drag.y - float(iy);
+    const int stepY = drag.y >= 0 ? -1 : 1, stepX = drag.x >= 0 ? -1 : 1;
+    int minX = W, maxX = -1;
+    for (int y = stepY < 0 ? y1 : y0; y >= y0 && y <= y1; y += stepY) {
+        const int dy = y - cy;
+        const auto span = s.rowSpan[size_t(dy + e)];
+        const int x0 = std::max(cx + span.first, 0), x1 = std::min(cx + span.second, W - 1);
+        if (x0 > x1)
+            continue;
+        const float* r0 = floatsOf(buffer, std::clamp(y + iy, 0, H - 1));
+        const float* r1 = floatsOf(buffer, std::clamp(y + iy + 1, 0, H - 1));
+        float* out = floatsOf(buffer, y);
+        const float* weights = &s.weights[size_t((dy + e) * side + e - cx)];
+        for (int x = stepX < 0 ? x1 : x0; x >= x0 && x <= x1; x += stepX) {
+            const size_t a = size_t(std::clamp(x + ix, 0, W - 1)) * C;
+            const size_t b = size_t(std::clamp(x + ix + 1, 0, W - 1)) * C;
+            const float kw = k * weights[x];
+            for (int ch = 0; ch < C; ++ch) {
+                const float target = (1 - ay) * ((1 - ax) * r0[a + ch] + ax * r0[b + ch]) +
+                                     ay * ((1 - ax) * r1[a + ch] + ax * r1[b + ch]);
+                float& v = out[size_t(x) * C + size_t(ch)];
+                v = std::clamp(v + kw * (target - v), lo, hi);
+            }
+        }
+        minX = std::min(minX, x0), maxX = std::max(maxX, x1);
+    }
+    if (maxX >= 0)
+        buffer.markDirtyCells(minX, y0, maxX, y1);
+}
+
+template <class T>
+void processDisc(Buffer<T>& buffer, const Stencil& s, int cx, int cy, ToolKind tool, float k,
+                 glm::vec2 drag, float lo, float hi) {
+    if (tool == ToolKind::Smear)
+        smearProcess(buffer, s, cx, cy, drag, k, lo, hi);
+    else
+        boxProcess(buffer, s, cx, cy, tool == ToolKind::Sharpen, k, lo, hi);
+}
+
+/// The processing tools over the buffer(s) `t.buffer` names.
+void processDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int cx, int cy,
+                float k, glm::vec2 drag) {
+    if (t.tool == ToolKind::Smear && glm::dot(drag, drag) < 1e-12f)
+        return; // a finger that does not move drags nothing
+    const ProcessBuffer b = t.buffer;
+    const bool all = b == ProcessBuffer::All;
+    const float big = std::numeric_limits<float>::max();
+    if (all || b == ProcessBuffer::Colour)
+        processDisc(stack.colour, s, cx, cy, t.tool, k, drag, 0.0f, 1.0f);
+    if (all || b == ProcessBuffer::Size)
+        processDisc(stack.size, s, cx, cy, t.tool, k, drag, 0.5f, 2048.0f);
+    if (all || b == ProcessBuffer::Orientation)
+        processDisc(stack.orientation, s, cx, cy, t.tool, k, drag, -big, big);
+    if (all || b == ProcessBuffer::Shape)
+        processDisc(stack.shape, s, cx, cy, t.tool, k, drag, 0.0f, 1.0f);
+}
+
 glm::vec2 unitOr(glm::vec2 v, glm::vec2 fallback) {
     const float len2 = glm::dot(v, v);
     return len2 > 1e-12f ? v / std::sqrt(len2) : fallback;
+}
+
+/// Motion: follow the contact's travel, or toward (attract) / away from (repel) the centre.
+void motionDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int cx, int cy, float k,
+               const DabInput& in) {
+    const BufferGeometry& g = stack.geometry();
+    auto blend = [&](glm::vec2& m, float w, glm::vec2 target) { m += (k * w) * (target - m); };
+    if (t.motionMode == MotionMode::Follow) {
+        const glm::vec2 target = in.delta;
+        if (glm::dot(target, target) < 1e-12f)
+            return;
+        forDisc(stack.motion, s, cx, cy,
+                [&](glm::vec2& m, float w, int, int) { blend(m, w, target); });
+    } else {
+        // Toward (attract) or away from (repel) the centre by motionStep pixels per step,
+        // never past the centre.
+        const float sign = t.motionMode == MotionMode::Attract ? -1.0f : 1.0f;
+        const float cellPx = 1.0f / g.scale;
+        forDisc(stack.motion, s, cx, cy, [&](glm::vec2& m, float w, int dx, int dy) {
+            if (!dx && !dy)
+                return;
+            const glm::vec2 off{float(dx), float(dy)};
+            const float len = std::sqrt(glm::dot(off, off)); // cells
+            const float step = sign < 0 ? std::min(t.motionStep, len * cellPx) : t.motionStep;
+            blend(m, w, off * (sign * step / len));
+        });
+    }
 }
 
 } // namespace
@@ -140,36 +309,20 @@ applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilC
                 [&](float& v, float w, int, int) { v += k * w * (target - v); });
         break;
     }
-    case ToolKind::Motion: {
-        auto blend = [&](glm::vec2& m, float w, glm::vec2 target) { m += (k * w) * (target - m); };
-        if (t.motionMode == MotionMode::Follow) {
-            const glm::vec2 target = in.delta;
-            if (glm::dot(target, target) < 1e-12f)
-                return;
-            forDisc(stack.motion, s, cx, cy,
-                    [&](glm::vec2& m, float w, int, int) { blend(m, w, target); });
-        } else {
-            // Toward (attract) or away from (repel) the centre by motionStep pixels per step,
-            // never past the centre.
-            const float sign = t.motionMode == MotionMode::Attract ? -1.0f : 1.0f;
-            const float cellPx = 1.0f / g.scale;
-            forDisc(stack.motion, s, cx, cy, [&](glm::vec2& m, float w, int dx, int dy) {
-                if (!dx && !dy)
-                    return;
-                const glm::vec2 off{float(dx), float(dy)};
-                const float len = std::sqrt(glm::dot(off, off)); // cells
-                const float step = sign < 0 ? std::min(t.motionStep, len * cellPx) : t.motionStep;
-                blend(m, w, off * (sign * step / len));
-            });
-        }
+    case ToolKind::Motion:
+        motionDab(stack, t, s, cx, cy, k, in);
         break;
-    }
     case ToolKind::Eraser: {
         const float p = t.eraseProbability * k;
         forDisc(stack.erase, s, cx, cy,
                 [&](float& e, float w, int, int) { e = std::max(e, p * w); });
         break;
     }
+    case ToolKind::Blur:
+    case ToolKind::Sharpen:
+    case ToolKind::Smear:
+        processDab(stack, t, s, cx, cy, k, in.delta * g.scale);
+        break;
     case ToolKind::Create:
     case ToolKind::Line:
     case ToolKind::Capture:

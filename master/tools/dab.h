@@ -17,7 +17,9 @@ struct DabInput {
 
 /// Blends the tool's target into its buffer under the stencil: new = old + w (target - old),
 /// with w = strength * f(d/R); size grow/shrink add w * amount instead, the eraser keeps the
-/// larger of old and w * probability. Marks the touched tiles dirty. The create tool is not a
+/// larger of old and w * probability; blur and sharpen blend toward (away from) the 3x3 mean
+/// of the cells as they were, smear toward the value the contact's travel drags in from behind.
+/// Marks the touched tiles dirty. The create tool is not a
 /// buffer tool (see create_tool.h); this ignores it.
 void applyDab(BufferStack& stack, const ToolSettings& settings, const DabInput& input,
               StencilCache& stencils);

@@ -5,8 +5,9 @@
 
 namespace npr {
 namespace {
-constexpr const char* kToolNames[] = {"colour", "size",   "orientation", "shape",  "motion",
-                                      "eraser", "create", "line",        "capture"};
+constexpr const char* kToolNames[] = {"colour", "size", "orientation", "shape", "motion",  "eraser",
+                                      "create", "line", "capture",     "blur",  "sharpen", "smear"};
+constexpr const char* kBufferNames[] = {"colour", "size", "orientation", "shape", "all"};
 constexpr const char* kOrientationNames[] = {"follow", "fixed", "radial", "circular"};
 constexpr const char* kMotionNames[] = {"follow", "attract", "repel"};
 constexpr const char* kSizeNames[] = {"grow", "shrink", "set"};
@@ -33,6 +34,14 @@ const char* toString(MotionMode m) {
 }
 const char* toString(SizeMode m) {
     return kSizeNames[int(m) % kSizeModeCount];
+}
+const char* toString(ProcessBuffer b) {
+    return kBufferNames[int(b) % kProcessBufferCount];
+}
+bool parseProcessBuffer(const char* t, ProcessBuffer& o) {
+    if (std::strcmp(t, "color") == 0)
+        return o = ProcessBuffer::Colour, true;
+    return parseName(t, kBufferNames, o);
 }
 bool parseToolKind(const char* t, ToolKind& o) {
     // "color" is accepted for American artists.

@@ -12,6 +12,9 @@ namespace npr {
 /// Line draws one line primitive along the contact's path (primitives/line.h), with the create
 /// settings' stroke texture. Capture makes a stroke texture of the rectangle a contact drags
 /// over the active layer's paint (canvas/texture_library.h) and makes it the user's texture.
+/// Blur, Sharpen and Smear process the values a buffer already holds (`buffer`): blur pulls
+/// each cell toward its neighbours' mean, sharpen pushes it away, smear drags the values along
+/// the contact's path like a finger through wet paint.
 enum class ToolKind : uint8_t {
     Colour,
     Size,
@@ -21,9 +24,16 @@ enum class ToolKind : uint8_t {
     Eraser,
     Create,
     Line,
-    Capture
+    Capture,
+    Blur,
+    Sharpen,
+    Smear
 };
-inline constexpr int kToolKindCount = 9;
+inline constexpr int kToolKindCount = 12;
+
+/// The persistent buffer(s) the processing tools work on.
+enum class ProcessBuffer : uint8_t { Colour, Size, Orientation, Shape, All };
+inline constexpr int kProcessBufferCount = 5;
 
 enum class OrientationMode : uint8_t {
     Follow,   ///< along the tool's path
@@ -68,15 +78,18 @@ struct ToolSettings {
     uint16_t createTexture = 0;
     float density = 20.0f; ///< primitives per 100x100 canvas pixels
     float spacing = 0.0f;  ///< minimum distance between primitives placed by create, pixels
+    ProcessBuffer buffer = ProcessBuffer::Colour; ///< blur, sharpen, smear
 };
 
 const char* toString(ToolKind kind);
 const char* toString(OrientationMode mode);
 const char* toString(MotionMode mode);
 const char* toString(SizeMode mode);
+const char* toString(ProcessBuffer buffer);
 bool parseToolKind(const char* text, ToolKind& out);
 bool parseOrientationMode(const char* text, OrientationMode& out);
 bool parseMotionMode(const char* text, MotionMode& out);
 bool parseSizeMode(const char* text, SizeMode& out);
+bool parseProcessBuffer(const char* text, ProcessBuffer& out);
 
 } // namespace npr

@@ -138,6 +138,44 @@ void BM_Dab(benchmark::State& state) {
 }
 BENCHMARK(BM_Dab)->RangeMultiplier(2)->Range(16, 256)->Unit(benchmark::kMicrosecond);
 
+/// The tools that process a buffer, on the colour buffer (the widest) at full resolution, as
+/// BM_Dab (goal: within 2 times BM_Dab at the same radius); "All" blurs all four persistent
+/// buffers.
+void processDabBench(benchmark::State& state, ToolKind kind, ProcessBuffer buffer) {
+    CanvasConfig config;
+    config.bufferScale = 1.0f;
+    Canvas canvas(config);
+    canvas.addLayer("bench");
+    ToolSettings tool;
+    tool.tool = kind;
+    tool.buffer = buffer;
+    tool.radius = float(state.range(0));
+    tool.falloff = 2;
+    tool.strength = 0.5f;
+    float x = 400;
+    for (auto _ : state) {
+        applyDab(canvas.activeStack(), tool, {{x, 1000.0f}, {1, 0}, {3, 0}}, canvas.stencils());
+        x = x > 2400 ? 400 : x + 3;
+    }
+    state.counters["cells"] = double(3.14159 * tool.radius * tool.radius);
+}
+void BM_DabBlur(benchmark::State& state) {
+    processDabBench(state, ToolKind::Blur, ProcessBuffer::Colour);
+}
+void BM_DabSharpen(benchmark::State& state) {
+    processDabBench(state, ToolKind::Sharpen, ProcessBuffer::Colour);
+}
+void BM_DabSmear(benchmark::State& state) {
+    processDabBench(state, ToolKind::Smear, ProcessBuffer::Colour);
+}
+void BM_DabBlurAll(benchmark::State& state) {
+    processDabBench(state, ToolKind::Blur, ProcessBuffer::All);
+}
+BENCHMARK(BM_DabBlur)->Arg(128)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DabSharpen)->Arg(128)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DabSmear)->Arg(128)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DabBlurAll)->Arg(128)->Unit(benchmark::kMicrosecond);
+
 /// The same for radial orientation, the costliest per cell (a normalisation per cell).
 void BM_DabRadial(benchmark::State& state) {
     CanvasConfig config;
