@@ -33,9 +33,17 @@ Process::Process(std::vector<std::string> args, const std::filesystem::path& log
     // llvmpipe would start a thread per core in each of the wall's processes.
     std::vector<std::string> env;
     for (char** e = environ; *e; ++e)
-        if (std::string(*e).rfind("LP_NUM_THREADS=", 0) != 0)
+        if (std::string(*e).rfind("LP_NUM_THREADS=", 0) != 0 &&
+            std::string(*e).rfind("TMPDIR=", 0) != 0)
             env.emplace_back(*e);
     env.emplace_back("LP_NUM_THREADS=1");
+    // The child's temporary files (a canvas's spilled layers) in the test's own folder under
+    // the build tree: a process the test kills cannot remove them itself.
+    std::error_code ec;
+    const std::filesystem::path tmp = log.parent_path() / "tmp";
+    std::filesystem::create_directories(tmp, ec);
+    if (!ec)
+        env.emplace_back("TMPDIR=" + tmp.string());
     env.insert(env.end(), extra.begin(), extra.end());
     std::vector<char*> envp;
     for (auto& e : env)
