@@ -45,7 +45,6 @@ class TextureCache {
     size_t missing() const { return missing_.size(); }
     uint64_t fromDisk() const { return fromDisk_; }
     uint64_t received() const { return received_; }
-    const std::filesystem::path& dir() const { return dir_; }
 
   private:
     std::filesystem::path fileOf(uint64_t hash) const;

@@ -117,38 +117,13 @@ BENCHMARK(BM_StepOneDab)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
-/// One colour dab (three floats a cell, the widest buffer) with buffers at full canvas
-/// resolution, so R is in cells too.
-void BM_Dab(benchmark::State& state) {
+/// Dabs of `tool` at radius range(0) along a row of a full-resolution canvas (so R is in cells
+/// too), the contact moving 3 px a dab (smear drags by it; the other tools ignore it).
+void dabBench(benchmark::State& state, ToolSettings tool) {
     CanvasConfig config;
     config.bufferScale = 1.0f;
     Canvas canvas(config);
     canvas.addLayer("bench");
-    ToolSettings tool;
-    tool.tool = ToolKind::Colour;
-    tool.radius = float(state.range(0));
-    tool.falloff = 2;
-    tool.strength = 0.5f;
-    float x = 400;
-    for (auto _ : state) {
-        applyDab(canvas.activeStack(), tool, {{x, 1000.0f}, {0, 0}, {0, 0}}, canvas.stencils());
-        x = x > 2400 ? 400 : x + 3;
-    }
-    state.counters["cells"] = double(3.14159 * tool.radius * tool.radius);
-}
-BENCHMARK(BM_Dab)->RangeMultiplier(2)->Range(16, 256)->Unit(benchmark::kMicrosecond);
-
-/// The tools that process a buffer, on the colour buffer (the widest) at full resolution, as
-/// BM_Dab (goal: within 2 times BM_Dab at the same radius); "All" blurs all four persistent
-/// buffers.
-void processDabBench(benchmark::State& state, ToolKind kind, ProcessBuffer buffer) {
-    CanvasConfig config;
-    config.bufferScale = 1.0f;
-    Canvas canvas(config);
-    canvas.addLayer("bench");
-    ToolSettings tool;
-    tool.tool = kind;
-    tool.buffer = buffer;
     tool.radius = float(state.range(0));
     tool.falloff = 2;
     tool.strength = 0.5f;
@@ -158,6 +133,24 @@ void processDabBench(benchmark::State& state, ToolKind kind, ProcessBuffer buffe
         x = x > 2400 ? 400 : x + 3;
     }
     state.counters["cells"] = double(3.14159 * tool.radius * tool.radius);
+}
+
+/// One colour dab (three floats a cell, the widest buffer).
+void BM_Dab(benchmark::State& state) {
+    ToolSettings tool;
+    tool.tool = ToolKind::Colour;
+    dabBench(state, tool);
+}
+BENCHMARK(BM_Dab)->RangeMultiplier(2)->Range(16, 256)->Unit(benchmark::kMicrosecond);
+
+/// The tools that process a buffer, on the colour buffer (the widest) at full resolution, as
+/// BM_Dab (goal: within 2 times BM_Dab at the same radius); "All" blurs all four persistent
+/// buffers.
+void processDabBench(benchmark::State& state, ToolKind kind, ProcessBuffer buffer) {
+    ToolSettings tool;
+    tool.tool = kind;
+    tool.buffer = buffer;
+    dabBench(state, tool);
 }
 void BM_DabBlur(benchmark::State& state) {
     processDabBench(state, ToolKind::Blur, ProcessBuffer::Colour);
