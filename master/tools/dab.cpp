@@ -75,64 +75,119 @@ template <class T> float* floatsOf(Buffer<T>& b, int y) {
     return reinterpret_cast<float*>(b.row(y));
 }
 
-/// Blur (toward the 3x3 mean) or sharpen (away from it) under the disc, in place: the rows
-/// y - 1, y and y + 1 as they were are kept in a ring of three, so each cell is read and
-/// written once. Values stay within [lo, hi].
+// The processing tools' inner loops, over flat runs of floats. They are functions of their own
+// (restrict on parameters, which GCC honours) cloned for AVX2 as applyDab is: applyDab's clones
+// do not reach them, they are not inlined into it.
+
+/// out[j] = v[j - C] + v[j] + v[j + C]: each cell with its left and right neighbours.
+__attribute__((target_clones("avx2", "default"))) void
+sumOfNeighbours(const float* __restrict v, float* __restrict out, int m, int C) {
+    for (int j = 0; j < m; ++j)
+        out[j] = v[j - C] + v[j] + v[j + C];
+}
+
+/// o = clamp(o + w[j] k (target - o)) with target = self o + sign mean, the mean of the 3x3
+/// box whose row sums are a[j], b[j] and c[j]: blur (self 0, sign 1) or sharpen (self 2,
+/// sign -1) as one blend, no branch in the loop.
+__attribute__((target_clones("avx2", "default"))) void
+blendTowardBox(float* __restrict o, const float* __restrict a, const float* __restrict b,
+               const float* __restrict c, const float* __restrict w, int m, float k, float self,
+               float sign, float lo, float hi) {
+    for (int j = 0; j < m; ++j) {
+        const float mean = (a[j] + b[j] + c[j]) * (1.0f / 9.0f);
+        const float target = self * o[j] + sign * mean;
+        const float v = o[j] + k * w[j] * (target - o[j]);
+        o[j] = std::min(std::max(v, lo), hi);
+    }
+}
+
+/// o = clamp(o + w[j] k (target - o)) with target bilinear between two source rows (their
+/// cell j and the next, C floats on).
+__attribute__((target_clones("avx2", "default"))) void
+blendTowardBilinear(float* __restrict o, const float* __restrict r0, const float* __restrict r1,
+                    const float* __restrict w, int m, int C, float k, float ax, float ay, float lo,
+                    float hi) {
+    for (int j = 0; j < m; ++j) {
+        const float target = (1 - ay) * ((1 - ax) * r0[j] + ax * r0[j + C]) +
+                             ay * ((1 - ax) * r1[j] + ax * r1[j + C]);
+        const float v = o[j] + k * w[j] * (target - o[j]);
+        o[j] = std::min(std::max(v, lo), hi);
+    }
+}
+
+/// The stencil's weights for row dy from cell x0 on, one a float: tripled for colour
+/// (weights3), as they are for one float a cell, doubled here for orientation.
+template <int C> const float* floatWeights(const Stencil& s, int dy, int x0, int cx, int cells) {
+    const size_t at = size_t((dy + s.extent) * (2 * s.extent + 1) + (x0 - cx + s.extent));
+    if constexpr (C == 3)
+        return &s.weights3[3 * at];
+    else if constexpr (C == 1)
+        return &s.weights[at];
+    thread_local std::vector<float> doubled;
+    doubled.resize(size_t(cells) * C);
+    for (int i = 0; i < cells; ++i)
+        for (int ch = 0; ch < C; ++ch)
+            doubled[size_t(i * C + ch)] = s.weights[at + size_t(i)];
+    return doubled.data();
+}
+
+/// Blur (toward the 3x3 mean) or sharpen (away from it) under the disc, in place. Each row's
+/// sums of three neighbours, taken before the row is written, are kept in a ring of three, so
+/// each cell is read and written once and every mean is of values as they were. Values stay
+/// within [lo, hi].
 template <class T>
 void boxProcess(Buffer<T>& buffer, const Stencil& s, int cx, int cy, bool sharpen, float k,
                 float lo, float hi) {
     constexpr int C = kChannels<T>;
-    const int W = buffer.width(), H = buffer.height(), e = s.extent, side = 2 * e + 1;
+    const int W = buffer.width(), H = buffer.height(), e = s.extent;
     const int y0 = std::max(cy - e, 0), y1 = std::min(cy + e, H - 1);
-    const int bx0 = std::max(cx - e - 1, 0), bx1 = std::min(cx + e + 1, W - 1);
-    if (y0 > y1 || bx0 > bx1)
+    const int sx0 = std::max(cx - e, 0), sx1 = std::min(cx + e, W - 1);
+    if (y0 > y1 || sx0 > sx1)
         return;
-    const size_t n = size_t(bx1 - bx0 + 1) * C;
-    thread_local std::vector<float> ring, column;
-    ring.resize(3 * n), column.resize(n + 2 * C);
+    const size_t n = size_t(sx1 - sx0 + 1) * C;
+    thread_local std::vector<float> ring;
+    ring.resize(3 * n);
     const auto slot = [&](int y) { return &ring[size_t((y % 3 + 3) % 3) * n]; };
-    const auto keep = [&](int y) {
-        const float* src = floatsOf(buffer, std::clamp(y, 0, H - 1)) + size_t(bx0) * C;
-        std::copy_n(src, n, slot(y));
+    const auto spanOf = [&](int y) { // the disc's cells on row y, or x0 > x1
+        const int dy = std::clamp(y - cy, -e, e);
+        const auto span = s.rowSpan[size_t(dy + e)];
+        return std::pair{std::max(cx + span.first, 0), std::min(cx + span.second, W - 1)};
     };
+    // Row sums of buffer row y (its edge repeated) over the cells rows y - 1 .. y + 1 need.
+    const auto keep = [&](int y) {
+        const auto [a0, a1] = spanOf(y - 1);
+        const auto [b0, b1] = spanOf(y);
+        const auto [c0, c1] = spanOf(y + 1);
+        const int x0 = std::min({a0, b0, c0}), x1 = std::max({a1, b1, c1});
+        if (x0 > x1)
+            return;
+        const float* v = floatsOf(buffer, std::clamp(y, 0, H - 1));
+        float* out = slot(y) + size_t(x0 - sx0) * C;
+        const int i0 = std::max(x0, 1), i1 = std::min(x1, W - 2); // cells with two neighbours
+        if (i0 <= i1)
+            sumOfNeighbours(v + size_t(i0) * C, out + size_t(i0 - x0) * C, (i1 - i0 + 1) * C, C);
+        for (int x : {x0, x1}) // the buffer's edge cells count themselves twice
+            if (x == 0 || x == W - 1)
+                for (int ch = 0; ch < C; ++ch)
+                    out[size_t(x - x0) * C + size_t(ch)] =
+                        v[size_t(std::max(x - 1, 0)) * C + size_t(ch)] +
+                        v[size_t(x) * C + size_t(ch)] +
+                        v[size_t(std::min(x + 1, W - 1)) * C + size_t(ch)];
+    };
+    // Sharpen: 2 was - mean, blur: mean.
+    const float self = sharpen ? 2.0f : 0.0f, sign = sharpen ? -1.0f : 1.0f;
     buffer.beforeWrite(cx - e, y0, cx + e, y1);
     keep(y0 - 1), keep(y0);
     int minX = W, maxX = -1;
     for (int y = y0; y <= y1; ++y) {
         keep(y + 1); // not written yet: this loop writes row y only
-        const float *a = slot(y - 1), *b = slot(y), *c = slot(y + 1);
-        float* col = column.data() + C; // one cell of padding each side, the edge repeated
-        for (size_t i = 0; i < n; ++i)
-            col[i] = a[i] + b[i] + c[i];
-        for (int ch = 0; ch < C; ++ch)
-            col[ch - C] = col[ch], col[n + size_t(ch)] = col[n - C + size_t(ch)];
-        const int dy = y - cy;
-        const auto span = s.rowSpan[size_t(dy + e)];
-        const int x0 = std::max(cx + span.first, 0), x1 = std::min(cx + span.second, W - 1);
+        const auto [x0, x1] = spanOf(y);
         if (x0 > x1)
             continue;
-        const size_t at = size_t((dy + e) * side + (x0 - cx + e));
-        // The stencil's weights, tripled for colour (weights3), as they lie along the row.
-        const float* __restrict w = C == 3 ? &s.weights3[3 * at] : &s.weights[at];
-        float* __restrict o = floatsOf(buffer, y) + size_t(x0) * C;
-        const float* __restrict was = b + size_t(x0 - bx0) * C;
-        const float* __restrict sum = col + size_t(x0 - bx0) * C;
-        const int m = (x1 - x0 + 1) * C;
-        if (C == 2) { // orientation: per cell (no doubled weights are kept)
-            for (int j = 0; j < m; ++j) {
-                const float mean = (sum[j - C] + sum[j] + sum[j + C]) * (1.0f / 9.0f);
-                const float target = sharpen ? was[j] + (was[j] - mean) : mean;
-                o[j] = std::clamp(o[j] + k * w[j / C] * (target - o[j]), lo, hi);
-            }
-        } else {
-            // Sharpen: 2 was - mean, blur: mean, as one blend (no branch in the loop).
-            const float self = sharpen ? 2.0f : 0.0f, sign = sharpen ? -1.0f : 1.0f;
-            for (int j = 0; j < m; ++j) {
-                const float mean = (sum[j - C] + sum[j] + sum[j + C]) * (1.0f / 9.0f);
-                const float target = self * was[j] + sign * mean;
-                o[j] = std::clamp(o[j] + k * w[j] * (target - o[j]), lo, hi);
-            }
-        }
+        const size_t at = size_t(x0 - sx0) * C;
+        blendTowardBox(floatsOf(buffer, y) + size_t(x0) * C, slot(y - 1) + at, slot(y) + at,
+                       slot(y + 1) + at, floatWeights<C>(s, y - cy, x0, cx, x1 - x0 + 1),
+                       (x1 - x0 + 1) * C, k, self, sign, lo, hi);
         minX = std::min(minX, x0), maxX = std::max(maxX, x1);
     }
     if (maxX >= 0)
@@ -140,20 +195,44 @@ void boxProcess(Buffer<T>& buffer, const Stencil& s, int cx, int cy, bool sharpe
 }
 
 /// Smear: each cell under the disc toward the value `drag` cells upstream (bilinear), in
-/// place. Rows and columns are visited against the drag, so every cell read is still as it
-/// was (upstream of, or the same as, the cell written).
+/// place. Rows are visited against the drag, and each row's sources are copied (edges
+/// repeated) before the row is written, so every cell read is as it was: upstream of the
+/// cell written, or the cell itself (then with weight 0 when the drag is whole cells).
 template <class T>
 void smearProcess(Buffer<T>& buffer, const Stencil& s, int cx, int cy, glm::vec2 drag, float k,
                   float lo, float hi) {
     constexpr int C = kChannels<T>;
-    const int W = buffer.width(), H = buffer.height(), e = s.extent, side = 2 * e + 1;
+    const int W = buffer.width(), H = buffer.height(), e = s.extent;
     const int y0 = std::max(cy - e, 0), y1 = std::min(cy + e, H - 1);
     if (y0 > y1)
         return;
     buffer.beforeWrite(cx - e, y0, cx + e, y1);
     const int ix = int(std::floor(-drag.x)), iy = int(std::floor(-drag.y));
     const float ax = -drag.x - float(ix), ay = -drag.y - float(iy);
-    const int stepY = drag.y >= 0 ? -1 : 1, stepX = drag.x >= 0 ? -1 : 1;
+    const int stepY = drag.y >= 0 ? -1 : 1;
+    thread_local std::vector<float> src0, src1;
+    // Cells x + ix .. x + ix + 1 of row r for x in [x0, x1], clamped to the buffer.
+    // The sources of row y's cells x0..x1 on row r: in the buffer itself when they are inside it
+    // and on another row (not written while row y is), else a copy.
+    const auto source = [&](std::vector<float>& out, int r, int y, int x0, int x1) {
+        const float* row = floatsOf(buffer, std::clamp(r, 0, H - 1));
+        const int from = x0 + ix, to = x1 + 1 + ix; // cells wanted, maybe past the edges
+        if (r != y && r >= 0 && r < H && from >= 0 && to < W)
+            return static_cast<const float*>(row + size_t(from) * C);
+        out.resize(size_t(to - from + 1) * C);
+        float* o = out.data();
+        int x = from;
+        for (; x <= to && x < 0; ++x) // left of the buffer: its first cell
+            o = std::copy_n(row, C, o);
+        if (x <= to && x < W) { // the run inside the buffer in one copy
+            const int last = std::min(to, W - 1);
+            o = std::copy_n(row + size_t(x) * C, size_t(last - x + 1) * C, o);
+            x = last + 1;
+        }
+        for (; x <= to; ++x) // right of it: its last cell
+            o = std::copy_n(row + size_t(W - 1) * C, C, o);
+        return static_cast<const float*>(out.data());
+    };
     int minX = W, maxX = -1;
     for (int y = stepY < 0 ? y1 : y0; y >= y0 && y <= y1; y += stepY) {
         const int dy = y - cy;
@@ -161,21 +240,11 @@ void smearProcess(Buffer<T>& buffer, const Stencil& s, int cx, int cy, glm::vec2
         const int x0 = std::max(cx + span.first, 0), x1 = std::min(cx + span.second, W - 1);
         if (x0 > x1)
             continue;
-        const float* r0 = floatsOf(buffer, std::clamp(y + iy, 0, H - 1));
-        const float* r1 = floatsOf(buffer, std::clamp(y + iy + 1, 0, H - 1));
-        float* out = floatsOf(buffer, y);
-        const float* weights = &s.weights[size_t((dy + e) * side + e - cx)];
-        for (int x = stepX < 0 ? x1 : x0; x >= x0 && x <= x1; x += stepX) {
-            const size_t a = size_t(std::clamp(x + ix, 0, W - 1)) * C;
-            const size_t b = size_t(std::clamp(x + ix + 1, 0, W - 1)) * C;
-            const float kw = k * weights[x];
-            for (int ch = 0; ch < C; ++ch) {
-                const float target = (1 - ay) * ((1 - ax) * r0[a + ch] + ax * r0[b + ch]) +
-                                     ay * ((1 - ax) * r1[a + ch] + ax * r1[b + ch]);
-                float& v = out[size_t(x) * C + size_t(ch)];
-                v = std::clamp(v + kw * (target - v), lo, hi);
-            }
-        }
+        const float* r0 = source(src0, y + iy, y, x0, x1);
+        const float* r1 = source(src1, y + iy + 1, y, x0, x1);
+        blendTowardBilinear(floatsOf(buffer, y) + size_t(x0) * C, r0, r1,
+                            floatWeights<C>(s, dy, x0, cx, x1 - x0 + 1), (x1 - x0 + 1) * C, C, k,
+                            ax, ay, lo, hi);
         minX = std::min(minX, x0), maxX = std::max(maxX, x1);
     }
     if (maxX >= 0)

@@ -9,7 +9,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <glm/common.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <span>
 
 namespace npr {
 namespace {
@@ -83,6 +88,92 @@ TEST(ProcessTools, SmearDragsAValueAlongThePath) {
     const uint64_t before = canvas->activeStack().contentHash();
     applyDab(canvas->activeStack(), still, {{100, 96}, {0, 0}, {0, 0}}, canvas->stencils());
     EXPECT_EQ(canvas->activeStack().contentHash(), before) << "a finger at rest smears nothing";
+}
+
+/// What one dab of `kind` should leave in `buffer`, computed out of place from a copy of the
+/// cells as they were (edges repeated): the in-place loops must agree with it.
+template <class T>
+std::vector<T> outOfPlace(const Buffer<T>& buffer, const Stencil& s, int cx, int cy, ToolKind kind,
+                          float k, glm::vec2 drag, float lo, float hi) {
+    const int W = buffer.width(), H = buffer.height();
+    std::vector<T> out(buffer.cells().begin(), buffer.cells().end());
+    const auto was = [&](int x, int y) {
+        return buffer.at(std::clamp(x, 0, W - 1), std::clamp(y, 0, H - 1));
+    };
+    const int ix = int(std::floor(-drag.x)), iy = int(std::floor(-drag.y));
+    const float ax = -drag.x - float(ix), ay = -drag.y - float(iy);
+    for (int dy = -s.extent; dy <= s.extent; ++dy)
+        for (int dx = -s.extent; dx <= s.extent; ++dx) {
+            const int x = cx + dx, y = cy + dy;
+            if (x < 0 || y < 0 || x >= W || y >= H || s.at(dx, dy) <= 0)
+                continue;
+            T target{};
+            if (kind == ToolKind::Smear) {
+                const int sx = x + ix, sy = y + iy;
+                target = (1 - ay) * ((1 - ax) * was(sx, sy) + ax * was(sx + 1, sy)) +
+                         ay * ((1 - ax) * was(sx, sy + 1) + ax * was(sx + 1, sy + 1));
+            } else {
+                T mean{};
+                for (int j = -1; j <= 1; ++j)
+                    for (int i = -1; i <= 1; ++i)
+                        mean += was(x + i, y + j);
+                mean /= 9.0f;
+                target = kind == ToolKind::Sharpen ? was(x, y) + (was(x, y) - mean) : mean;
+            }
+            const T v = was(x, y) + (k * s.at(dx, dy)) * (target - was(x, y));
+            out[size_t(y) * size_t(W) + size_t(x)] = glm::clamp(v, T(lo), T(hi));
+        }
+    return out;
+}
+
+template <class T> float largestDifference(const std::vector<T>& a, std::span<T> b) {
+    float d = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        const T diff = glm::abs(a[i] - b[i]);
+        if constexpr (std::is_same_v<T, float>)
+            d = std::max(d, diff);
+        else
+            for (int c = 0; c < T::length(); ++c)
+                d = std::max(d, diff[c]);
+    }
+    return d;
+}
+
+TEST(ProcessTools, InPlaceEqualsOutOfPlaceOnEveryBufferInTheMiddleAndAtTheCorners) {
+    auto canvas = checkered();
+    auto& s = canvas->activeStack();
+    uint32_t seed = 7;
+    const auto noise = [&] {
+        return float((seed = seed * 1664525u + 1013904223u) >> 8) / 16777216.0f;
+    };
+    for (auto& c : s.colour.cells())
+        c = {noise(), noise(), noise()};
+    for (auto& o : s.orientation.cells())
+        o = {noise() - 0.5f, noise() - 0.5f};
+    for (auto& v : s.shape.cells())
+        v = noise();
+    const float big = std::numeric_limits<float>::max();
+    for (const ToolKind kind : {ToolKind::Blur, ToolKind::Sharpen, ToolKind::Smear})
+        for (const glm::vec2 at : {glm::vec2{128, 96}, glm::vec2{3, 2}, glm::vec2{254, 190}})
+            for (const glm::vec2 drag : {glm::vec2{2.5f, -1.25f}, glm::vec2{-3, 0.5f}}) {
+                ToolSettings t = processing(kind, ProcessBuffer::All);
+                t.falloff = 2;
+                const Stencil& st = canvas->stencils().get(t.radius, t.falloff);
+                const int cx = int(at.x), cy = int(at.y);
+                const auto colour = outOfPlace(s.colour, st, cx, cy, kind, t.strength, drag, 0, 1);
+                const auto size =
+                    outOfPlace(s.size, st, cx, cy, kind, t.strength, drag, 0.5f, 2048.0f);
+                const auto orientation =
+                    outOfPlace(s.orientation, st, cx, cy, kind, t.strength, drag, -big, big);
+                const auto shape = outOfPlace(s.shape, st, cx, cy, kind, t.strength, drag, 0, 1);
+                applyDab(s, t, {at, {1, 0}, drag}, canvas->stencils());
+                const std::string where = std::string(toString(kind)) + " at " +
+                                          std::to_string(cx) + "," + std::to_string(cy);
+                EXPECT_LT(largestDifference(colour, s.colour.cells()), 1e-5f) << where;
+                EXPECT_LT(largestDifference(size, s.size.cells()), 1e-3f) << where;
+                EXPECT_LT(largestDifference(orientation, s.orientation.cells()), 1e-5f) << where;
+                EXPECT_LT(largestDifference(shape, s.shape.cells()), 1e-5f) << where;
+            }
 }
 
 TEST(ProcessTools, AllReachesEveryBufferAndOneLeavesTheOthers) {
