@@ -41,6 +41,12 @@ struct BufferGeometry {
     int tileCount() const { return tilesX * tilesY; }
     /// Canvas pixels across one tile.
     float tileSpan() const { return float(kTileCells) / scale; }
+    /// The index of the cell under a canvas position (clamped to the buffer).
+    size_t cellAt(float x, float y) const {
+        const int cx = std::clamp(int(x * scale), 0, width - 1);
+        const int cy = std::clamp(int(y * scale), 0, height - 1);
+        return size_t(cy) * size_t(width) + size_t(cx);
+    }
     /// The tile a canvas position is bucketed in (clamped to the canvas).
     int tileAt(float x, float y) const {
         const int tx = std::clamp(int(x * scale) / kTileCells, 0, tilesX - 1);

@@ -13,6 +13,12 @@ BufferStack::BufferStack(const BufferGeometry& geometry, const LayerDefaults& de
       orientation(geometry, defaults.orientation), shape(geometry, defaults.shape),
       motion(geometry), erase(geometry), geometry_(geometry) {}
 
+DirectBuffers& BufferStack::makeDirect() {
+    if (!direct_)
+        direct_ = std::make_unique<DirectBuffers>(geometry_);
+    return *direct_;
+}
+
 void BufferStack::markAllDirty() {
     colour.markAllDirty();
     size.markAllDirty();
@@ -32,6 +38,12 @@ void BufferStack::finishStep() {
     for (int t = 0; t < tiles; ++t) {
         motion.zeroTile(t);
         erase.zeroTile(t);
+        if (direct_) {
+            direct_->colour.zeroTile(t);
+            direct_->size.zeroTile(t);
+            direct_->orientation.zeroTile(t);
+            direct_->shape.zeroTile(t);
+        }
     }
 }
 

@@ -3,7 +3,10 @@
 
 #include "canvas/buffer.h"
 
+#include <glm/vec4.hpp>
+
 #include <cstdint>
+#include <memory>
 
 namespace npr {
 
@@ -16,6 +19,25 @@ struct LayerDefaults {
     float opacity = 1.0f;     ///< alpha of the layer's primitives
     float angleJitter = 0.0f; ///< radians, each primitive turned by +-this (hash of its id)
     float sizeJitter = 0.0f;  ///< fraction, each primitive scaled by 1 +- this
+};
+
+/// Direct mode's instantaneous buffers (docs/PAPER-NOTES.md), made on a layer's first direct
+/// dab. Per property, what the step does to the value v of a primitive over a cell:
+/// v' = (1 - w) v + add, the dabs of one step composed in order. w = kDirectRelease marks a
+/// cell an indirect tool of the property painted this step: its primitives follow the
+/// persistent buffer again.
+struct DirectBuffers {
+    static constexpr float kDirectRelease = 2.0f;
+    explicit DirectBuffers(const BufferGeometry& g)
+        : colour(g), size(g), orientation(g), shape(g) {}
+    Buffer<glm::vec4> colour;      ///< w, then the RYB to add
+    Buffer<glm::vec2> size;        ///< w, add (canvas pixels)
+    Buffer<glm::vec3> orientation; ///< w, then the vector to add (an angle's cos and sin)
+    Buffer<glm::vec2> shape;       ///< w, add
+    bool tileDirty(int t) const {
+        return colour.tileDirty(t) || size.tileDirty(t) || orientation.tileDirty(t) ||
+               shape.tileDirty(t);
+    }
 };
 
 class BufferStack {
@@ -32,10 +54,15 @@ class BufferStack {
     Vec2Buffer motion;      ///< instantaneous: displacement in canvas pixels for this step
     ScalarBuffer erase;     ///< instantaneous: probability of deletion in this step
 
+    /// Direct mode's buffers, or null before the layer's first direct dab.
+    const DirectBuffers* direct() const { return direct_.get(); }
+    DirectBuffers& makeDirect();
+
     /// Whether any buffer marks tile t dirty.
     bool tileDirty(int t) const {
         return colour.tileDirty(t) || size.tileDirty(t) || orientation.tileDirty(t) ||
-               shape.tileDirty(t) || motion.tileDirty(t) || erase.tileDirty(t);
+               shape.tileDirty(t) || motion.tileDirty(t) || erase.tileDirty(t) ||
+               (direct_ && direct_->tileDirty(t));
     }
     void markAllDirty();
     void prefetchTile(int t) const {
@@ -59,6 +86,7 @@ class BufferStack {
 
   private:
     BufferGeometry geometry_;
+    std::unique_ptr<DirectBuffers> direct_;
 };
 
 } // namespace npr

@@ -1,6 +1,8 @@
 // Buffer views on the CPU: maps, segment fields and arrows, with a legend for the maps.
 #include "canvas/buffer_view.h"
 
+#include "canvas/parameter_buffer.h"
+
 #include "color/ryb.h"
 #include "image/text_atlas.h"
 
@@ -12,6 +14,8 @@
 #include <cstdio>
 
 namespace npr {
+
+static_assert(kBufferViewCount == kShownBufferMax, "ParameterBuffer::shownBuffer names every view");
 
 namespace {
 

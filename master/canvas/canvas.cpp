@@ -1,5 +1,6 @@
 // Canvas: layer management, primitive creation and the step.
 #include "canvas/canvas.h"
+#include "canvas/direct_mode.h"
 
 #include "canvas/layer_spill.h"
 #include "canvas/primitive_sampler.h"
@@ -272,6 +273,7 @@ void Canvas::restore(Layer& layer) {
     // Restored values are identical to what was spilled, so no primitive needs revisiting.
     stack->finishStep();
     layer.stack = std::move(stack);
+    layer.readyDirectBuffers();
 }
 
 uint32_t Canvas::createPrimitive(PrimitiveKind kind, uint16_t texture, float x, float y) {
@@ -315,6 +317,7 @@ struct Canvas::StepContext {
     const LayerDefaults& defaults;
     uint64_t seed, frame;
     float maxX, maxY;
+    const DirectBuffers* direct; ///< direct mode's buffers, or null
 };
 
 /// The dirty tiles that hold records go into dirtyList_, in tile order; returns how many tiles
@@ -388,6 +391,7 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
     const auto n = uint32_t(list.size());
     sc.visited += n;
     const bool instant = sampleTile(step, sc, list.data(), n, t);
+    const DirectBuffers* direct = step.direct && step.direct->tileDirty(t) ? step.direct : nullptr;
     for (uint32_t j = 0; j < n; ++j) {
         Primitive& p = list[j];
         uint8_t moved = 0;
@@ -410,6 +414,9 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
                             {&sc.size[j], &sc.angle[j], &sc.shape[j], &sc.rgba[j]});
             }
         }
+        if (direct || (p.flags & kPrimitiveDirect))
+            applyDirect(direct, geometry_.cellAt(p.x, p.y), p, sc.size[j], sc.angle[j], sc.shape[j],
+                        sc.rgba[j]);
         const uint8_t mask =
             uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
         if (!mask)
@@ -506,7 +513,8 @@ const ChangeSet& Canvas::step() {
                               config_.seed,
                               frame_,
                               float(geometry_.canvasWidth),
-                              float(geometry_.canvasHeight)};
+                              float(geometry_.canvasHeight),
+                              stack.direct()};
     revisitDirtyTiles(context);
     applyStoreOps(store);
     gatherStepResults(out);

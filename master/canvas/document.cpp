@@ -308,7 +308,7 @@ void loadLayerPrimitives(const fs::path& primFile, const LayerEntry& e, const Do
             throw InputError(primFile,
                              "primitive " + std::to_string(p.id) + " lies outside the canvas");
         Primitive q = p;
-        q.flags = kPrimitiveAlive;
+        q.flags = uint8_t(kPrimitiveAlive | (p.flags & kPrimitiveDirect)); // what direct mode set
         layer.primitives.add(q);
     }
 }
@@ -345,6 +345,7 @@ void loadLayerBuffers(const fs::path& bufFile, const LayerEntry& e, bool active,
     stack->finishStep();
     if (active) {
         layer.stack = std::move(stack);
+        layer.readyDirectBuffers();
     } else {
         // Read and checked above; the file itself becomes the spill.
         layer.spillFile = canvas.spillDir() / (layerStem(e.id) + ".exr");

@@ -27,6 +27,15 @@ struct Layer {
     std::unique_ptr<BufferStack> stack;
     std::filesystem::path spillFile;
     uint64_t stackHash = 0; ///< content hash of the spilled stack, so hashing needs no disk read
+
+    /// A stack read back (opened, or no longer spilled) gets direct mode's buffers when a
+    /// primitive was set directly, so an indirect dab over it can hand it back to the buffer.
+    void readyDirectBuffers() {
+        bool any = false;
+        primitives.forEach([&](const Primitive& p) { any = any || (p.flags & kPrimitiveDirect); });
+        if (any && stack)
+            stack->makeDirect();
+    }
 };
 
 } // namespace npr

@@ -28,9 +28,10 @@ void write(ByteWriter& w, const ToolSettings& s) {
     w.u8(uint8_t(s.createKind));
     w.u8(uint8_t(s.buffer)); // a padding byte, 0 (colour) in buffers written before it
     w.u16(s.createTexture);
+    w.u8(s.direct ? 1 : 0); // from version 2 on
 }
 
-bool read(ByteReader& r, ToolSettings& s, std::string& error) {
+bool read(ByteReader& r, uint32_t version, ToolSettings& s, std::string& error) {
     const uint8_t tool = r.u8(), om = r.u8(), mm = r.u8(), sm = r.u8();
     float* fields[] = {
         &s.radius,           &s.strength, &s.falloff,    &s.colour.x,    &s.colour.y,
@@ -43,6 +44,10 @@ bool read(ByteReader& r, ToolSettings& s, std::string& error) {
     }
     const uint8_t kind = r.u8(), buffer = r.u8();
     s.createTexture = r.u16();
+    const uint8_t direct = version >= 2 ? r.u8() : 0;
+    if (direct > 1)
+        return error = "direct must be 0 or 1", false;
+    s.direct = direct != 0;
     if (tool >= kToolKindCount || om >= kOrientationModeCount || mm >= kMotionModeCount ||
         sm >= kSizeModeCount || kind >= kPrimitiveKindCount || buffer >= kProcessBufferCount)
         return error = "tool or mode out of range", false;
@@ -69,6 +74,7 @@ std::vector<uint8_t> ParameterBuffer::serialize() const {
     w.f32(background.x);
     w.f32(background.y);
     w.f32(background.z);
+    w.u8(uint8_t(shownBuffer)); // from version 2 on
     return out;
 }
 
@@ -77,27 +83,34 @@ size_t ParameterBuffer::serializedSize() {
     return size;
 }
 
+size_t ParameterBuffer::serializedSize(uint32_t version) {
+    // Version 1 had no `direct` byte a user and no `shownBuffer`.
+    return version >= 2 ? serializedSize() : serializedSize() - kMaxUsers - 1;
+}
+
 bool ParameterBuffer::deserialize(std::span<const uint8_t> bytes, ParameterBuffer& out,
                                   std::string& error) {
-    if (bytes.size() != serializedSize()) {
-        error = "parameter buffer has " + std::to_string(bytes.size()) + " bytes, expected " +
-                std::to_string(serializedSize());
-        return false;
-    }
     ByteReader r(bytes);
     ParameterBuffer p;
     const uint32_t version = r.u32();
-    if (version != kVersion)
+    if (!r.ok() || version < 1 || version > kVersion)
         return error = "unsupported parameter buffer version " + std::to_string(version), false;
+    if (bytes.size() != serializedSize(version)) {
+        error = "parameter buffer has " + std::to_string(bytes.size()) + " bytes, expected " +
+                std::to_string(serializedSize(version)) + " for version " + std::to_string(version);
+        return false;
+    }
     for (ToolSettings& s : p.users)
-        if (!read(r, s, error))
+        if (!read(r, version, s, error))
             return false;
     p.activeLayer = r.u32();
     p.inactiveLayerOpacity = r.f32();
     const uint8_t dim = r.u8();
     p.background = {r.f32(), r.f32(), r.f32()};
-    if (!r.ok() || dim > 1 || !std::isfinite(p.inactiveLayerOpacity))
+    const uint8_t shown = version >= 2 ? r.u8() : 0;
+    if (!r.ok() || dim > 1 || !std::isfinite(p.inactiveLayerOpacity) || shown > kShownBufferMax)
         return error = "malformed parameter buffer", false;
+    p.shownBuffer = shown;
     p.dimInactiveLayers = dim != 0;
     out = p;
     return true;
@@ -127,6 +140,7 @@ nlohmann::json toJson(const ToolSettings& s) {
         {"density", s.density},
         {"spacing", s.spacing},
         {"buffer", toString(s.buffer)},
+        {"direct", s.direct},
     };
 }
 
@@ -168,10 +182,16 @@ void fromJson(const nlohmann::json& j, ToolSettings& s, std::vector<std::string>
         errors.push_back(where + ": tool settings must be an object");
         return;
     }
-    reportUnknownKeys(j, where + ".",
-                      {"tool", "orientationMode", "motionMode", "sizeMode", "radius", "strength",
-                       "falloff", "ryb", "rgb", "angle", "sizeAmount", "shapeTarget", "motionStep",
-                       "eraseProbability", "kind", "texture", "density", "spacing", "buffer"},
+    reportUnknownKeys(j, where + ".", {"tool",       "orientationMode",
+                                       "motionMode", "sizeMode",
+                                       "radius",     "strength",
+                                       "falloff",    "ryb",
+                                       "rgb",        "angle",
+                                       "sizeAmount", "shapeTarget",
+                                       "motionStep", "eraseProbability",
+                                       "kind",       "texture",
+                                       "density",    "spacing",
+                                       "buffer",     "direct"},
                       errors);
     readEnum(j, "tool", s.tool, parseToolKind, errors, where);
     readEnum(j, "orientationMode", s.orientationMode, parseOrientationMode, errors, where);
@@ -191,6 +211,12 @@ void fromJson(const nlohmann::json& j, ToolSettings& s, std::vector<std::string>
     readFloat(j, "eraseProbability", s.eraseProbability, 0.0f, 1.0f, errors, where);
     readFloat(j, "density", s.density, 0.0f, 10000.0f, errors, where);
     readFloat(j, "spacing", s.spacing, 0.0f, 4096.0f, errors, where);
+    if (j.contains("direct")) {
+        if (j["direct"].is_boolean())
+            s.direct = j["direct"].get<bool>();
+        else
+            errors.push_back(where + ": \"direct\" must be true or false");
+    }
     if (j.contains("texture")) {
         const auto& t = j["texture"];
         if (t.is_number_unsigned() && t.get<uint64_t>() <= 0xffff)
@@ -228,7 +254,8 @@ nlohmann::json toJson(const ParameterBuffer& p) {
             {"activeLayer", p.activeLayer},
             {"inactiveLayerOpacity", p.inactiveLayerOpacity},
             {"dimInactiveLayers", p.dimInactiveLayers},
-            {"background", {p.background.x, p.background.y, p.background.z}}};
+            {"background", {p.background.x, p.background.y, p.background.z}},
+            {"shownBuffer", p.shownBuffer}};
 }
 
 void fromJson(const nlohmann::json& j, ParameterBuffer& p, std::vector<std::string>& errors,
@@ -239,7 +266,7 @@ void fromJson(const nlohmann::json& j, ParameterBuffer& p, std::vector<std::stri
     }
     reportUnknownKeys(j, where + ".",
                       {"version", "users", "activeLayer", "inactiveLayerOpacity",
-                       "dimInactiveLayers", "background"},
+                       "dimInactiveLayers", "background", "shownBuffer"},
                       errors);
     if (j.contains("users")) {
         const auto& u = j["users"];
@@ -262,6 +289,14 @@ void fromJson(const nlohmann::json& j, ParameterBuffer& p, std::vector<std::stri
             p.dimInactiveLayers = j["dimInactiveLayers"].get<bool>();
         else
             errors.push_back(where + ": \"dimInactiveLayers\" must be true or false");
+    }
+    if (j.contains("shownBuffer")) {
+        const auto& v = j["shownBuffer"];
+        if (v.is_number_unsigned() && v.get<uint64_t>() <= kShownBufferMax)
+            p.shownBuffer = uint8_t(v.get<uint64_t>());
+        else
+            errors.push_back(where + ": \"shownBuffer\" must be 0 (none) to " +
+                             std::to_string(kShownBufferMax));
     }
     if (j.contains("background")) {
         const auto& c = j["background"];

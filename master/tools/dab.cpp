@@ -310,6 +310,135 @@ void motionDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int 
     }
 }
 
+// Direct mode: cells of the direct buffers (canvas/buffer_stack.h) as a weight and what to add.
+inline float& weightOf(glm::vec4& c) {
+    return c.x;
+}
+inline float& weightOf(glm::vec3& c) {
+    return c.x;
+}
+inline float& weightOf(glm::vec2& c) {
+    return c.x;
+}
+inline glm::vec3 addOf(const glm::vec4& c) {
+    return {c.y, c.z, c.w};
+}
+inline glm::vec2 addOf(const glm::vec3& c) {
+    return {c.y, c.z};
+}
+inline float addOf(const glm::vec2& c) {
+    return c.y;
+}
+inline void setAdd(glm::vec4& c, glm::vec3 v) {
+    c.y = v.x, c.z = v.y, c.w = v.z;
+}
+inline void setAdd(glm::vec3& c, glm::vec2 v) {
+    c.y = v.x, c.z = v.y;
+}
+inline void setAdd(glm::vec2& c, float v) {
+    c.y = v;
+}
+
+/// A direct dab into one property's direct buffer: each cell's change composed with what the
+/// step already holds there, v' = (1 - w) v + add: toward target(dx, dy, out) (false: none
+/// there) or, `additive`, by target's amount.
+template <class Cell, class Target>
+void directDisc(Buffer<Cell>& buffer, const Stencil& s, int cx, int cy, float k, bool additive,
+                Target&& target) {
+    forDisc(buffer, s, cx, cy, [&](Cell& c, float w, int dx, int dy) {
+        decltype(addOf(c)) value{};
+        if (!target(dx, dy, value))
+            return;
+        if (weightOf(c) >= DirectBuffers::kDirectRelease) // an indirect dab was here first
+            c = Cell(0.0f);
+        const float kw = k * w;
+        if (additive) {
+            setAdd(c, addOf(c) + kw * value);
+        } else {
+            setAdd(c, (1 - kw) * addOf(c) + kw * value);
+            weightOf(c) += kw * (1 - weightOf(c));
+        }
+    });
+}
+
+/// The orientation tool's target at (dx, dy) cells from the dab's centre; false where it has
+/// none (not moving, or the centre of a radial or circular dab).
+bool orientationTarget(const ToolSettings& t, const DabInput& in, int dx, int dy, glm::vec2& out) {
+    switch (t.orientationMode) {
+    case OrientationMode::Follow:
+        out = unitOr(in.direction, {1, 0});
+        return glm::dot(in.direction, in.direction) >= 1e-12f;
+    case OrientationMode::Fixed:
+        out = {std::cos(t.angle), std::sin(t.angle)};
+        return true;
+    case OrientationMode::Radial:
+        out = unitOr({float(dx), float(dy)}, {1, 0});
+        return dx || dy;
+    case OrientationMode::Circular:
+        out = unitOr({float(-dy), float(dx)}, {1, 0});
+        return dx || dy;
+    }
+    return false;
+}
+
+/// Direct mode: the colour, size, orientation and shape tools into the direct buffers only.
+void directDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int cx, int cy, float k,
+               const DabInput& in) {
+    DirectBuffers& d = stack.makeDirect();
+    switch (t.tool) {
+    case ToolKind::Colour:
+        directDisc(d.colour, s, cx, cy, k, false,
+                   [&](int, int, glm::vec3& v) { return v = t.colour, true; });
+        break;
+    case ToolKind::Size: {
+        const bool set = t.sizeMode == SizeMode::Set;
+        const float amount =
+            set ? t.sizeAmount : (t.sizeMode == SizeMode::Grow ? t.sizeAmount : -t.sizeAmount);
+        directDisc(d.size, s, cx, cy, k, !set,
+                   [&](int, int, float& v) { return v = amount, true; });
+        break;
+    }
+    case ToolKind::Orientation:
+        directDisc(d.orientation, s, cx, cy, k, false, [&](int dx, int dy, glm::vec2& v) {
+            return orientationTarget(t, in, dx, dy, v);
+        });
+        break;
+    case ToolKind::Shape:
+        directDisc(d.shape, s, cx, cy, k, false,
+                   [&](int, int, float& v) { return v = t.shapeTarget, true; });
+        break;
+    default:
+        break;
+    }
+}
+
+/// An indirect tool painted property buffer(s) under the disc: where the layer has direct
+/// buffers, their cells there say "follow the persistent buffer again" for this step.
+template <class Cell> void releaseDisc(Buffer<Cell>& buffer, const Stencil& s, int cx, int cy) {
+    forDisc(buffer, s, cx, cy, [](Cell& c, float, int, int) {
+        c = Cell(0.0f);
+        weightOf(c) = DirectBuffers::kDirectRelease;
+    });
+}
+
+void releaseDirect(BufferStack& stack, const ToolSettings& t, const Stencil& s, int cx, int cy) {
+    if (!stack.direct())
+        return;
+    DirectBuffers& d = stack.makeDirect();
+    const bool all = t.tool >= ToolKind::Blur && t.buffer == ProcessBuffer::All;
+    const auto is = [&](ToolKind tool, ProcessBuffer buffer) {
+        return t.tool == tool || (t.tool >= ToolKind::Blur && (all || t.buffer == buffer));
+    };
+    if (is(ToolKind::Colour, ProcessBuffer::Colour))
+        releaseDisc(d.colour, s, cx, cy);
+    if (is(ToolKind::Size, ProcessBuffer::Size))
+        releaseDisc(d.size, s, cx, cy);
+    if (is(ToolKind::Orientation, ProcessBuffer::Orientation))
+        releaseDisc(d.orientation, s, cx, cy);
+    if (is(ToolKind::Shape, ProcessBuffer::Shape))
+        releaseDisc(d.shape, s, cx, cy);
+}
+
 } // namespace
 
 // Cloned for AVX2 (chosen at run time): the per-cell blends vectorise twice as wide. Contraction
@@ -321,6 +450,11 @@ applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilC
     const int cx = int(std::floor(in.centre.x * g.scale));
     const int cy = int(std::floor(in.centre.y * g.scale));
     const float k = t.strength;
+    const bool propertyTool = t.tool <= ToolKind::Shape;
+    if (t.direct && propertyTool)
+        return directDab(stack, t, s, cx, cy, k, in);
+    if (propertyTool || t.tool >= ToolKind::Blur)
+        releaseDirect(stack, t, s, cx, cy);
 
     switch (t.tool) {
     case ToolKind::Colour: {

@@ -79,6 +79,10 @@ struct ToolSettings {
     float density = 20.0f; ///< primitives per 100x100 canvas pixels
     float spacing = 0.0f;  ///< minimum distance between primitives placed by create, pixels
     ProcessBuffer buffer = ProcessBuffer::Colour; ///< blur, sharpen, smear
+    /// Direct mode (docs/PAPER-NOTES.md): the colour, size, orientation and shape tools change
+    /// the primitives under the dab through instantaneous buffers only, and leave the
+    /// persistent buffers as they were.
+    bool direct = false;
 };
 
 const char* toString(ToolKind kind);

@@ -53,6 +53,14 @@ struct PrimitiveUpdate {
 inline constexpr uint8_t kPrimitiveAlive = 1;
 /// Set between creation and the end of the step that first reports it.
 inline constexpr uint8_t kPrimitiveNew = 2;
+/// Direct mode: the property was set on the primitive itself and no longer follows the
+/// persistent buffer (until an indirect tool of the property paints over it again).
+inline constexpr uint8_t kPrimitiveDirectColour = 4;
+inline constexpr uint8_t kPrimitiveDirectSize = 8;
+inline constexpr uint8_t kPrimitiveDirectAngle = 16;
+inline constexpr uint8_t kPrimitiveDirectShape = 32;
+inline constexpr uint8_t kPrimitiveDirect =
+    kPrimitiveDirectColour | kPrimitiveDirectSize | kPrimitiveDirectAngle | kPrimitiveDirectShape;
 
 inline uint32_t packRgba(float r, float g, float b, float a) {
     auto q = [](float v) {

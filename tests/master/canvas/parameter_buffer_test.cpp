@@ -31,6 +31,34 @@ TEST(ParameterBuffer, FixedSizeRoundTrip) {
     EXPECT_EQ(q, p);
 }
 
+TEST(ParameterBuffer, AVersion1BufferReadsWithDirectOffAndNoView) {
+    ParameterBuffer p = sample();
+    p.users[3].direct = true;
+    p.shownBuffer = 3;
+    const auto v2 = p.serialize();
+    // The same buffer as version 1 wrote it: no direct byte after each user, no view byte.
+    const size_t user = (v2.size() - 4 - 4 - 4 - 1 - 12 - 1) / kMaxUsers;
+    std::vector<uint8_t> v1 = {1, 0, 0, 0};
+    for (int u = 0; u < kMaxUsers; ++u)
+        v1.insert(v1.end(), v2.begin() + 4 + long(u * user),
+                  v2.begin() + 4 + long((u + 1) * user - 1));
+    v1.insert(v1.end(), v2.end() - 22, v2.end() - 1);
+    ASSERT_EQ(v1.size(), ParameterBuffer::serializedSize(1));
+    ParameterBuffer q;
+    std::string error;
+    ASSERT_TRUE(ParameterBuffer::deserialize(v1, q, error)) << error;
+    ParameterBuffer expected = p;
+    expected.users[3].direct = false;
+    expected.shownBuffer = 0;
+    EXPECT_EQ(q, expected);
+    ASSERT_TRUE(ParameterBuffer::deserialize(v2, q, error)) << error;
+    EXPECT_TRUE(q.users[3].direct);
+    EXPECT_EQ(q.shownBuffer, 3);
+    auto badView = v2;
+    badView.back() = kShownBufferMax + 1;
+    EXPECT_FALSE(ParameterBuffer::deserialize(badView, q, error));
+}
+
 TEST(ParameterBuffer, RejectsBadBytes) {
     auto bytes = sample().serialize();
     ParameterBuffer q = sample();
