@@ -32,7 +32,10 @@ const char* const kDesktopKeys =
     "colour; "
     "[ ] or the scroll wheel radius; - = strength; N new layer; L next layer; H hide/show layer; "
     "D dim inactive layers; I load the source image into the layer's colour buffer, or the one U "
-    "picks (orientation, size, shape, colour in turn); B show the layer's buffers in turn; Z undo; "
+    "picks (orientation, size, shape, colour in turn); B show the layer's buffers in turn; 9 blur, "
+    "sharpen, smear in "
+    "turn; P the buffer they process (colour, size, orientation, shape, all); G direct mode on or "
+    "off; Z undo; "
     "Y redo; S save; O "
     "open; Esc quit. "
     "The palette on the canvas does all of this with the mouse alone.";
@@ -152,30 +155,32 @@ class Desktop {
     }
 
     /// B: the active layer's buffers in turn (colour, size, orientation, shape, motion), then
-    /// the canvas again.
+    /// the canvas again; the palette's "process > view" sets the same (the parameter buffer's
+    /// shownBuffer).
     void nextBufferView() {
-        const int next = shownBuffer_ ? int(*shownBuffer_) + 1 : 0;
-        shownBuffer_.reset();
-        if (next < kBufferViewCount)
-            shownBuffer_ = BufferView(next);
-        shownAt_ = 0;
-        renderer_.setBackgroundImage({}, 0, 0);
-        if (!shownBuffer_)
-            loadScene(renderer_, {{}, {}, config_.backgroundImage}, canvas_->config().width,
-                      canvas_->config().height);
-        spdlog::info("showing {}", shownBuffer_ ? std::string("the ") + toString(*shownBuffer_) +
-                                                      " buffer of the active layer (B: next)"
-                                                : std::string("the canvas"));
+        uint8_t& shown = canvas_->parameters().shownBuffer;
+        shown = uint8_t((shown + 1) % (kBufferViewCount + 1));
+        spdlog::info("showing {}", shown ? std::string("the ") + toString(BufferView(shown - 1)) +
+                                               " buffer of the active layer (B: next)"
+                                         : std::string("the canvas"));
     }
 
     /// While a buffer is shown, its picture (drawn again every 6 frames: the tools change it)
     /// is the renderer's background. False when the canvas is shown.
     bool showBuffer() {
-        if (!shownBuffer_)
+        const uint8_t shown = canvas_->parameters().shownBuffer;
+        if (shown != shownView_) { // chosen by B or from the palette
+            shownView_ = shown, shownAt_ = 0;
+            renderer_.setBackgroundImage({}, 0, 0);
+            if (!shown)
+                loadScene(renderer_, {{}, {}, config_.backgroundImage}, canvas_->config().width,
+                          canvas_->config().height);
+        }
+        if (!shown)
             return false;
         if (shownAt_ == 0 || frames_ >= shownAt_ + 6) {
             renderer_.setBackgroundImage(
-                renderBufferView(canvas_->activeStack(), *shownBuffer_, 1024, 768, 16),
+                renderBufferView(canvas_->activeStack(), BufferView(shown - 1), 1024, 768, 16),
                 float(canvas_->config().width), float(canvas_->config().height));
             shownAt_ = std::max<uint64_t>(1, frames_);
         }
@@ -289,6 +294,22 @@ class Desktop {
         case GLFW_KEY_B:
             nextBufferView();
             break;
+        case GLFW_KEY_9: // the tools that process a buffer in turn
+            t.tool = t.tool == ToolKind::Blur      ? ToolKind::Sharpen
+                     : t.tool == ToolKind::Sharpen ? ToolKind::Smear
+                                                   : ToolKind::Blur;
+            spdlog::info("tool: {} of the {} buffer (P: the buffer)", toString(t.tool),
+                         toString(t.buffer));
+            break;
+        case GLFW_KEY_P:
+            t.buffer = ProcessBuffer((int(t.buffer) + 1) % kProcessBufferCount);
+            spdlog::info("blur, sharpen and smear now work on {}", toString(t.buffer));
+            break;
+        case GLFW_KEY_G:
+            t.direct = !t.direct;
+            spdlog::info("direct mode {}", t.direct ? "on: tools change the primitives themselves"
+                                                    : "off: tools paint the buffers");
+            break;
         case GLFW_KEY_U:
             imageTarget_ = ImageTarget((int(imageTarget_) + 1) % kImageTargetCount);
             spdlog::info("I now loads the source image into the {} buffer", toString(imageTarget_));
@@ -348,8 +369,8 @@ class Desktop {
     std::unique_ptr<ContactTools> contacts_;
     std::unique_ptr<WindowPointer> pointer_; ///< the mouse: a contact per press
     std::unique_ptr<TouchInput> touch_;
-    std::optional<BufferView> shownBuffer_; ///< B: a buffer instead of the canvas
-    uint64_t shownAt_ = 0;                  ///< the frame its picture was drawn (0: not yet)
+    uint8_t shownView_ = 0; ///< the shownBuffer drawn (0: the canvas)
+    uint64_t shownAt_ = 0;  ///< the frame its picture was drawn (0: not yet)
     ImageTarget imageTarget_ = ImageTarget::Colour; ///< where I loads the source image
     std::unique_ptr<TextureFolder> textureDir_;     ///< the config's textureDir, watched
     std::unique_ptr<ui::Interface>

@@ -30,6 +30,8 @@ MasterConfig loadMasterConfig(const std::filesystem::path& file) {
         // desktop's default palette: a wall without palettes in its config has none.
         std::vector<std::string> again;
         ui::readInterfaceSection(doc, c.wall.canvasWidth, c.wall.canvasHeight, c.interface, again);
+        c.interface.picture = c.desktop.interface.picture;
+        c.interface.pictureBlur = c.desktop.interface.pictureBlur;
     }
     throwIfProblems(file, problems);
     return c;

@@ -412,6 +412,18 @@ void Interface::choose(size_t palette, const MenuItem& item) {
         t.tool = ToolKind::Line;
         t.createTexture = uint16_t(item.arg2);
         break;
+    case MenuAction::Process:
+        t.tool = ToolKind(item.arg), t.buffer = ProcessBuffer(item.arg2);
+        break;
+    case MenuAction::ToggleDirect:
+        t.direct = !t.direct;
+        break;
+    case MenuAction::ShowBuffer:
+        canvas_->parameters().shownBuffer = uint8_t(item.arg);
+        break;
+    case MenuAction::LoadPicture:
+        loadPicture(ImageTarget(item.arg));
+        return;
     case MenuAction::LayerPanel:
         state_.palettes[palette].panelOpen = !state_.palettes[palette].panelOpen;
         return;
@@ -420,6 +432,20 @@ void Interface::choose(size_t palette, const MenuItem& item) {
         return;
     }
     canvas_->markParametersChanged();
+}
+
+void Interface::loadPicture(ImageTarget into) {
+    if (state_.picture.empty() || !canvas_->hasActiveLayer()) {
+        spdlog::warn("menu: no picture to load (the config's \"sourceImage\")");
+        return;
+    }
+    SourceImageOptions o{state_.pictureBlur};
+    o.into = into;
+    try {
+        loadSourceImage(state_.picture, canvas_->activeStack(), o);
+    } catch (const InputError& e) { // a gesture never throws: the canvas stays as it was
+        spdlog::error("{}", e.what());
+    }
 }
 
 void Interface::layerAction(MenuAction action) {

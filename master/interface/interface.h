@@ -9,6 +9,7 @@
 #include "interface/palette.h"
 #include "interface/pie_menu.h"
 #include "protocol/overlay.h"
+#include "tools/source_image.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -37,6 +38,10 @@ struct InterfaceState {
     std::vector<Palette> palettes;
     std::vector<std::string> strokeTextures{"bristle-1", "bristle-2", "bristle-3", "bristle-4"};
     std::vector<std::string> imageTextures{"leaf", "teapot"};
+    /// The picture the menu's "process > picture" loads into a buffer (the config's
+    /// sourceImage, with its blur); none: the menu says so in the log.
+    std::string picture;
+    float pictureBlur = 0.0f;
     bool operator==(const InterfaceState&) const = default;
 };
 
@@ -105,6 +110,7 @@ class Interface {
     void release(uint64_t key, const Grab& g, glm::vec2 p);
     void choose(size_t palette, const MenuItem& item);
     void layerAction(MenuAction action);
+    void loadPicture(ImageTarget into);
     int layerRows() const;
     uint32_t layerAtRow(int row) const;
     int blobIndex(const Palette& p, uint32_t id) const;

@@ -191,10 +191,13 @@ nlohmann::json toJson(const InterfaceState& s) {
                             {"blobs", blobs},
                             {"panel", p.panelOpen}});
     }
-    return {{"ownership", s.ownership == Ownership::Nearest ? "nearest" : "last"},
-            {"palettes", palettes},
-            {"strokeTextures", s.strokeTextures},
-            {"imageTextures", s.imageTextures}};
+    nlohmann::json out = {{"ownership", s.ownership == Ownership::Nearest ? "nearest" : "last"},
+                          {"palettes", palettes},
+                          {"strokeTextures", s.strokeTextures},
+                          {"imageTextures", s.imageTextures}};
+    if (!s.picture.empty()) // so a journal's replay of the menu loads the same picture
+        out["picture"] = {{"path", s.picture}, {"blur", s.pictureBlur}};
+    return out;
 }
 
 void fromJson(const nlohmann::json& j, InterfaceState& s, std::vector<std::string>& errors,
@@ -204,9 +207,20 @@ void fromJson(const nlohmann::json& j, InterfaceState& s, std::vector<std::strin
         return;
     }
     for (const auto& [k, v] : j.items())
-        if (k != "ownership" && k != "palettes" && k != "strokeTextures" && k != "imageTextures")
+        if (k != "ownership" && k != "palettes" && k != "strokeTextures" && k != "imageTextures" &&
+            k != "picture")
             errors.push_back(where + ": unknown key \"" + k +
-                             "\" (ownership, palettes, strokeTextures, imageTextures)");
+                             "\" (ownership, palettes, strokeTextures, imageTextures, picture)");
+    if (j.contains("picture")) {
+        const auto& p = j["picture"];
+        if (p.is_object() && p.value("path", nlohmann::json()).is_string() &&
+            p.value("blur", nlohmann::json(0)).is_number()) {
+            s.picture = p["path"].get<std::string>();
+            s.pictureBlur = p.value("blur", 0.0f);
+        } else {
+            errors.push_back(where + ": \"picture\" must be {\"path\": text, \"blur\": number}");
+        }
+    }
     if (j.contains("ownership")) {
         const auto& o = j["ownership"];
         if (o == "nearest")

@@ -19,6 +19,37 @@ MenuItem leaf(std::string label, MenuAction action, int arg = 0, int arg2 = 0) {
 MenuItem sub(std::string label, std::vector<MenuItem> children) {
     return MenuItem{std::move(label), MenuAction::None, 0, 0, std::move(children)};
 }
+/// Wedge 5: the eraser first (marking "down-left, then up" reaches it), the tools that process
+/// a buffer with the buffer they process, the picture into a buffer, the view laid over the
+/// canvas, and direct mode.
+std::vector<MenuItem> processMenu() {
+    const auto buffers = [](ToolKind tool) {
+        std::vector<MenuItem> items;
+        for (const auto& [label, b] : {std::pair{"colour", ProcessBuffer::Colour},
+                                       {"size", ProcessBuffer::Size},
+                                       {"orient", ProcessBuffer::Orientation},
+                                       {"shape", ProcessBuffer::Shape},
+                                       {"all", ProcessBuffer::All}})
+            items.push_back(leaf(label, MenuAction::Process, int(tool), int(b)));
+        return items;
+    };
+    // ImageTarget order (tools/source_image.h): colour, orientation, size, shape.
+    std::vector<MenuItem> picture;
+    for (const char* label : {"colour", "orient", "size", "shape"})
+        picture.push_back(leaf(label, MenuAction::LoadPicture, int(picture.size())));
+    // 0: the canvas alone, then BufferView's order (canvas/buffer_view.h).
+    std::vector<MenuItem> view;
+    for (const char* label : {"canvas", "colour", "size", "orient", "shape", "motion"})
+        view.push_back(leaf(label, MenuAction::ShowBuffer, int(view.size())));
+    return {leaf("eraser", MenuAction::Tool, int(ToolKind::Eraser)),
+            sub("blur", buffers(ToolKind::Blur)),
+            sub("sharpen", buffers(ToolKind::Sharpen)),
+            sub("smear", buffers(ToolKind::Smear)),
+            sub("picture", picture),
+            sub("view", view),
+            leaf("direct", MenuAction::ToggleDirect)};
+}
+
 } // namespace
 
 MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
@@ -62,7 +93,7 @@ MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
             sub("motion", {leaf("follow", MenuAction::Motion, int(MotionMode::Follow)),
                            leaf("attract", MenuAction::Motion, int(MotionMode::Attract)),
                            leaf("repel", MenuAction::Motion, int(MotionMode::Repel))}),
-            leaf("eraser", MenuAction::Tool, int(ToolKind::Eraser)),
+            sub("process", processMenu()),
             sub("create", create),
             sub("layers",
                 {leaf("add", MenuAction::AddLayer), leaf("remove", MenuAction::RemoveLayer),

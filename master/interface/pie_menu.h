@@ -29,6 +29,10 @@ enum class MenuAction : uint8_t {
     ToggleLayerVisible,
     ToggleDim,
     LayerPanel,
+    Process,      ///< arg: ToolKind (blur, sharpen, smear), arg2: ProcessBuffer
+    LoadPicture,  ///< the interface's picture into arg: ImageTarget of the active layer
+    ShowBuffer,   ///< arg: 0 the canvas alone, else 1 + BufferView laid over it
+    ToggleDirect, ///< the palette's tools change primitives directly, or through the buffers
 };
 
 struct MenuItem {
@@ -38,7 +42,9 @@ struct MenuItem {
     std::vector<MenuItem> children; ///< a submenu when not empty (at most 8)
 };
 
-/// The tool menu: tools with their modes, create with kinds and textures, layer operations.
+/// The tool menu: tools with their modes, create with kinds and textures, the tools that
+/// process buffers (with the eraser, the picture into a buffer, the buffer view and direct
+/// mode), layer operations.
 /// Texture names fill the create submenus (at most eight each).
 MenuItem toolMenu(const std::vector<std::string>& strokeTextures,
                   const std::vector<std::string>& imageTextures);

@@ -2,9 +2,12 @@
 // dropped on other paint, picked from a gradient; pie menus marked in one stroke and chosen
 // in two touches; sliders; the rim; the layer panel; two palettes and who owns a contact.
 // Each asserts the parameter buffer, the layers or the canvas afterwards.
+#include "canvas/buffer_view.h"
 #include "canvas/canvas.h"
 #include "core/error.h"
+#include "image/image_io.h"
 #include "interface/interface.h"
+#include "test_util.h"
 #include "tools/contact_tools.h"
 
 #include <glm/geometric.hpp>
@@ -194,8 +197,12 @@ TEST(Interface, PieMenuOpensWithATapAndChoosesWithATouch) {
     const glm::vec2 button = t.at(0, kToolButton);
     t.tap(button); // lifted in the dead zone: the menu stays open
     ASSERT_TRUE(t.ui.menu(0).isOpen());
-    // The whole wedge is selectable: far out near its edge, off its centre line.
+    // The whole wedge is selectable: far out near its edge, off its centre line; lifted on
+    // "process >" it opens around the lift point, and the eraser is its top wedge of 7.
     t.tap(wedgePoint(button, 0.0f, 5, 8, ui::PieMenu::kOuter - 5) + glm::vec2(0, 12));
+    ASSERT_TRUE(t.ui.menu(0).isOpen());
+    const glm::vec2 pc = t.ui.menu(0).centre();
+    t.drag(pc, wedgePoint(pc, 0.0f, 0, 7, 70));
     EXPECT_EQ(t.user(0).tool, ToolKind::Eraser);
     EXPECT_FALSE(t.ui.menu(0).isOpen());
     // Lifting on a submenu wedge opens it around the lift point; a touch there chooses.
@@ -211,6 +218,64 @@ TEST(Interface, PieMenuOpensWithATapAndChoosesWithATouch) {
     t.tap(button + glm::vec2(600, 0));
     EXPECT_FALSE(t.ui.menu(0).isOpen());
     EXPECT_EQ(t.tools.dabCount(), 0u);
+}
+
+TEST(Interface, TheProcessWedgeChoosesABuffersToolDirectModeTheViewAndThePicture) {
+    test::TempDir dir;
+    // Stripes at 45 degrees: a picture with one clear orientation.
+    Image stripes{64, 48, 3, std::vector<float>(64 * 48 * 3)};
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c)
+                stripes.pixels[size_t((y * 64 + x) * 3 + c)] = ((x + y) / 4) % 2 ? 1.0f : 0.0f;
+    writeImage(dir / "stripes.png", stripes);
+    Table t;
+    ui::InterfaceState state;
+    state.picture = (dir / "stripes.png").string();
+    ui::Interface ui(t.canvas, state);
+    ui.addPalette(0, {800, 500}, 0.0f);
+    const glm::vec2 button = ui.palettes()[0].toCanvas(kToolButton);
+    // One stroke each: process (wedge 5 of 8) > item (of 7) > choice (of n).
+    const auto choose = [&](int item, int choice, int n) {
+        const glm::vec2 e1 = wedgePoint(button, 0.0f, 5, 8, ui::PieMenu::kOuter + 5);
+        const glm::vec2 e2 = wedgePoint(e1, 0.0f, item, 7, ui::PieMenu::kOuter + 5);
+        const uint32_t id = t.next++;
+        ui.down(t.tools, 0, id, button);
+        for (const glm::vec2 p :
+             {wedgePoint(button, 0.0f, 5, 8, 80), e1, wedgePoint(e1, 0.0f, item, 7, 80), e2,
+              wedgePoint(e2, 0.0f, choice, n, 70)})
+            ui.move(t.tools, 0, id, p);
+        ui.up(t.tools, 0, id);
+    };
+    choose(3, 2, 5); // smear > orient
+    EXPECT_EQ(t.user(0).tool, ToolKind::Smear);
+    EXPECT_EQ(t.user(0).buffer, ProcessBuffer::Orientation);
+    choose(1, 4, 5); // blur > all
+    EXPECT_EQ(t.user(0).tool, ToolKind::Blur);
+    EXPECT_EQ(t.user(0).buffer, ProcessBuffer::All);
+    choose(5, 3, 6); // view > orient
+    EXPECT_EQ(t.canvas.parameters().shownBuffer, 1 + int(BufferView::Orientation));
+    const uint64_t before = t.canvas.activeStack().contentHash();
+    const glm::vec2 o0 = t.canvas.activeStack().orientation.at(40, 30);
+    choose(4, 1, 4); // picture > orient
+    EXPECT_NE(t.canvas.activeStack().contentHash(), before);
+    const glm::vec2 o1 = t.canvas.activeStack().orientation.at(40, 30);
+    EXPECT_NE(o1, o0) << "the picture's orientation is in the buffer";
+    EXPECT_NEAR(std::abs(o1.x), std::abs(o1.y), 0.2f * glm::length(o1)) << "along the stripes";
+    // Direct mode: a leaf of the process menu itself (wedge 6 of 7), on and off.
+    const glm::vec2 e1 = wedgePoint(button, 0.0f, 5, 8, ui::PieMenu::kOuter + 5);
+    const auto direct = [&] {
+        const uint32_t id = t.next++;
+        ui.down(t.tools, 0, id, button);
+        for (const glm::vec2 p :
+             {wedgePoint(button, 0.0f, 5, 8, 80), e1, wedgePoint(e1, 0.0f, 6, 7, 70)})
+            ui.move(t.tools, 0, id, p);
+        ui.up(t.tools, 0, id);
+    };
+    direct();
+    EXPECT_TRUE(t.user(0).direct);
+    direct();
+    EXPECT_FALSE(t.user(0).direct);
 }
 
 TEST(Interface, AScaledPaletteWorksTheSame) {
@@ -235,7 +300,9 @@ TEST(Interface, AScaledPaletteWorksTheSame) {
     EXPECT_FLOAT_EQ(t.user(0).strength, 1.0f);
     // The menu is half as big: 40 canvas pixels out is past its dead zone and inside its edge.
     const glm::vec2 button = p.toCanvas(kToolButton);
-    drag(button, wedgePoint(button, p.angle, 5, 8, 40));
+    drag(button, wedgePoint(button, p.angle, 5, 8, 40)); // process >
+    const glm::vec2 pc = small.menu(0).centre();
+    drag(pc, wedgePoint(pc, p.angle, 0, 7, 40));
     EXPECT_EQ(t.user(0).tool, ToolKind::Eraser);
     Overlay a, b;
     t.ui.buildOverlay(a);
