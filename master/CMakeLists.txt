@@ -97,6 +97,7 @@ add_library(npr_master STATIC
   broadcast/wire_view.cpp
   broadcast/broadcaster.cpp
   broadcast/broadcaster_status.cpp
+  broadcast/broadcaster_buffers.cpp
   broadcast/broadcaster_textures.cpp
   journal/journal.cpp
 )

@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
            "Size of --render, WIDTHxHEIGHT, up to 65536x65536 (above 4096 drawn in tiles: a print)")
         ->default_val("1400x1050");
     app.add_option("--show-buffer", options.showBuffer,
-                   "With --session --headless --render: draw the active layer's buffer instead "
+                   "With --render (of a --session --headless or a --document): draw the active "
+                   "layer's buffer instead "
                    "of the canvas (colour, size, orientation, shape, motion)")
         ->check(CLI::IsMember({"colour", "color", "size", "orientation", "shape", "motion"}));
     app.add_option("--document", options.document,

@@ -1,6 +1,7 @@
 # render_node: the node's parts (channel, replica mirror, calibration pass, swap sync, patterns,
 # pointer, frame output), the loop that wires them, and npr-render-node. Depends on shared and calibration.
 add_library(npr_node STATIC
+  buffer_pictures.cpp
   frame_output.cpp
   master_channel.cpp
   node.cpp

@@ -146,6 +146,12 @@ void MasterChannel::dispatchBroadcast(ChannelListener& listener) {
     }
     case MessageType::Texture:
         return texture(listener);
+    case MessageType::BufferImage: {
+        BufferImageMessage b;
+        if (!decode(bytes_, b, error))
+            return malformed(error);
+        return listener.onBufferImage(std::move(b));
+    }
     default:
         return malformed(std::string("unexpected ") + toString(m.type) +
                          " on the broadcast socket");

@@ -2,10 +2,12 @@
 // and the one place that knows which message types arrive on which socket and decodes them.
 #pragma once
 
+#include "protocol/buffer_image.h"
 #include "protocol/message.h"
 #include "protocol/operator_messages.h"
 #include "protocol/snapshot.h"
 #include "protocol/texture_messages.h"
+#include "test_hooks.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
 
@@ -36,6 +38,8 @@ class ChannelListener {
     /// A texture the node asked for (control socket) or one added while the wall runs
     /// (broadcast), its bytes checked against its hash.
     virtual void onTexture(TextureMessage&& texture) = 0;
+    /// A buffer of the active layer as a picture (protocol/buffer_image.h).
+    virtual void onBufferImage(BufferImageMessage&& image) = 0;
 
   protected:
     ~ChannelListener() = default;
@@ -80,6 +84,12 @@ class MasterChannel {
     void dropDeltaOnce(uint64_t frame);
     /// Test hook: the first `count` texture messages arrive with a pixel byte flipped.
     void corruptTextures(uint64_t count) { corruptTextures_ = count; }
+    /// The hooks that act on what arrives (render_node/test_hooks.h).
+    void applyTestHooks(const NodeTestHooks& hooks) {
+        if (hooks.dropDelta)
+            dropDeltaOnce(*hooks.dropDelta);
+        corruptTextures(hooks.corruptTextures);
+    }
 
   private:
     void dispatchControl(ChannelListener& listener);

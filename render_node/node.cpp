@@ -6,6 +6,7 @@
 // PointerForwarding, FrameOutput, NodeCounters.
 #include "node.h"
 
+#include "buffer_pictures.h"
 #include "core/error.h"
 #include "frame_output.h"
 #include "master_channel.h"
@@ -40,17 +41,14 @@ class Node final : public ChannelListener {
          GlfwWindow* window)
         : wall_(wall), tile_(tile), context_(context), hooks_(nodeTestHooksFromEnvironment()),
           channel_(wall, o.masterHost, uint32_t(tile.id < 0 ? 1023 : tile.id), tile.id,
-                   rectOf(tile)),
+                   tile.showBuffer >= 0 ? NodeRect{} : rectOf(tile)),
           output_(o), pass_(wall, tile.id), patterns_(wall),
           operator_({wall, context, pass_, tile_, output_, channel_, [this] { drawCanvas(); }}),
           window_(window), sync_(mirror_, channel_, tile.id, [this] { render(); }),
           textures_(o.textureCache, tile.id) {
-        if (hooks_.dropDelta)
-            channel_.dropDeltaOnce(*hooks_.dropDelta);
-        channel_.corruptTextures(hooks_.corruptTextures);
+        channel_.applyTestHooks(hooks_);
         // The regions the config says this tile holds (the snapshot says the master's grid's).
-        const NodeRect r = rectOf(tile);
-        channel_.hold(wall.regionGrid().around({r.x, r.y, r.width, r.height}));
+        channel_.hold(heldRegions(wall, tile));
         channel_.hello();
         sync_.requestSnapshot();
         context_.makeCurrent();
@@ -60,9 +58,7 @@ class Node final : public ChannelListener {
             pointer_ =
                 std::make_unique<PointerForwarding>(*window, channel_, pass_, tile_, patternMode_);
         warmUp(renderer_, context_);
-        spdlog::info("tile {}: canvas rectangle {},{} {}x{} on a {}x{} output, master {}", tile.id,
-                     tile.x, tile.y, tile.width, tile.height, tile.outputWidth, tile.outputHeight,
-                     wall.controlEndpoint(o.masterHost));
+        logStart(tile, wall.controlEndpoint(o.masterHost));
     }
 
     int run() {
@@ -106,12 +102,9 @@ class Node final : public ChannelListener {
         context_.makeCurrent();
         const int applied = sync_.snapshot(std::move(s), [&] {
             const Replica& replica = mirror_.replica();
-            if (sceneChanged) { // textures by hash (the cache), the background by path
-                const SceneFiles files = sceneFromJson(replica.scene());
-                loadScene(renderer_, {{}, {}, files.background}, replica.canvasWidth(),
-                          replica.canvasHeight());
-                textures_.need(replica.scene(), renderer_), sceneLoaded_ = true;
-            }
+            if (sceneChanged) // textures by hash (the cache), the background by path
+                pictures_.loadBackground(renderer_, replica),
+                    sceneLoaded_ = true, textures_.need(replica.scene(), renderer_);
             if (tile_.id == kWholeCanvas) {
                 tile_.width = replica.canvasWidth(), tile_.height = replica.canvasHeight();
                 channel_.setRect(rectOf(tile_));
@@ -161,19 +154,21 @@ class Node final : public ChannelListener {
 
     void onTexture(TextureMessage&& m) override {
         context_.makeCurrent();
-        if (!textures_.arrived(m, renderer_) || operator_.showing())
-            return;
-        if (rendered_) // the frame waits for its swap: drawn again, the swap shows it
-            drawCanvas();
-        else
-            showAgain();
+        if (textures_.arrived(m, renderer_) && !operator_.showing())
+            redraw();
+    }
+
+    void onBufferImage(BufferImageMessage&& m) override {
+        context_.makeCurrent();
+        if (pictures_.arrived(std::move(m), renderer_, mirror_.replica()) && !operator_.showing() &&
+            mirror_.valid())
+            redraw();
     }
 
     void onBye(const ByeMessage& bye) override {
         lastFrame_ = bye.frame;
         if (patternMode_) { // the capture is over
-            patterns_.stop();
-            patternMode_ = false;
+            patterns_.stop(), patternMode_ = false;
             return;
         }
         spdlog::info("tile {}: the master is stopping", tile_.id);
@@ -186,11 +181,10 @@ class Node final : public ChannelListener {
         nlohmann::json j = counters_.take();
         j["tile"] = tile_.id, j["snapshots"] = sync_.snapshots(), j["resyncs"] = sync_.resyncs();
         j["malformed"] = channel_.malformedCount(), j["bytesReceived"] = channel_.bytesReceived();
-        j["primitivesHeld"] = mirror_.replica().primitiveCount();
+        j["primitivesHeld"] = mirror_.replica().primitiveCount(), j["calibration"] = pass_.status();
         j["regionsHeld"] = mirror_.replica().regions().size();
         j["swapSync"] = swapSync_ ? swapSync_->name() : "software";
-        j["calibration"] = pass_.status();
-        textures_.stats(j);
+        textures_.stats(j), pictures_.stats(j);
         if (operator_.showing())
             j["pattern"] = operator_.pattern();
         channel_.stats(j);
@@ -204,7 +198,8 @@ class Node final : public ChannelListener {
             renderer_.setOverlay(replica.overlay());
             overlayVersion_ = replica.overlayVersion();
         }
-        const auto& layers = mirror_.drawList();
+        std::span<const GpuLayerRef> layers = mirror_.drawList(); // none under a picture
+        layers = pictures_.showing() ? layers.first(0) : layers;
         const auto& b = replica.background();
         const RenderView view{float(tile_.x), float(tile_.y), float(tile_.width),
                               float(tile_.height)};
@@ -231,6 +226,10 @@ class Node final : public ChannelListener {
         output_.drawn(renderedFrame_, replica.stateHash());
         swapSync_->ready(renderedFrame_);
     }
+
+    /// Something new to show (a texture, a picture): a frame waiting for its swap is drawn
+    /// again (the swap shows it), an idle tile draws and presents at once.
+    void redraw() { rendered_ ? drawCanvas() : showAgain(); }
 
     /// Drawn again and shown at once: no swap may come for a while.
     void showAgain() {
@@ -272,6 +271,7 @@ class Node final : public ChannelListener {
     ReplicaSync sync_;
     NodeCounters counters_;
     TextureCache textures_;
+    BufferPictures pictures_{tile_};
     bool patternMode_ = false, quit_ = false, rendered_ = false, sceneLoaded_ = false;
     bool restart_ = false; ///< the status page asked for a restart
     uint64_t renderedFrame_ = 0;

@@ -2,6 +2,8 @@
 // set-up pattern or the node's loop.
 #include "node_setup.h"
 
+#include "protocol/buffer_image.h"
+
 #include "core/error.h"
 #include "pattern_mode.h"
 #include "render/glfw_window.h"
@@ -47,6 +49,14 @@ std::unique_ptr<GlContext> openTileContext(const NodeOptions& o, const TileConfi
     auto made = std::make_unique<GlfwWindow>(w);
     window = made.get();
     return made;
+}
+
+void logStart(const TileConfig& tile, const std::string& master) {
+    spdlog::info(
+        "tile {}: {} of canvas rectangle {},{} {}x{} on a {}x{} output, master {}", tile.id,
+        tile.showBuffer >= 0 ? std::string("the ") + kBufferViewNames[tile.showBuffer] + " buffer"
+                             : std::string("the canvas"),
+        tile.x, tile.y, tile.width, tile.height, tile.outputWidth, tile.outputHeight, master);
 }
 
 void warmUp(Renderer& renderer, const GlContext& context) {

@@ -25,6 +25,8 @@ std::unique_ptr<GlContext> openTileContext(const NodeOptions& options, const Til
 /// While the snapshot is on its way: a first draw compiles the shader variants and uploads
 /// the built-in textures, so the first real frame is not late.
 void warmUp(Renderer& renderer, const GlContext& context);
+/// The log's first line about the tile: what it shows, its rectangle and output, the master.
+void logStart(const TileConfig& tile, const std::string& master);
 
 /// The node's loop (node.cpp) on a chosen tile and context, until the master's bye, the window
 /// closing or `stop` saying so (a signal); returns the exit code.

@@ -15,6 +15,7 @@ add_library(npr_shared STATIC
   protocol/message.cpp
   protocol/operator_messages.cpp
   protocol/texture_messages.cpp
+  protocol/buffer_image.cpp
   protocol/overlay.cpp
   protocol/regions.cpp
   protocol/snapshot.cpp

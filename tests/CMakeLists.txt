@@ -30,7 +30,7 @@ endfunction()
 
 npr_test_binary(npr_shared_tests LABEL unit LIBS npr_shared
   SOURCES shared/ryb_test.cpp shared/primitive_table_test.cpp shared/message_test.cpp shared/delta_test.cpp
-          shared/texture_test.cpp)
+          shared/texture_test.cpp shared/buffer_image_test.cpp)
 
 # The canvas and its tools link npr_canvas alone: no GL, no window, no devices, no sockets.
 npr_test_binary(npr_canvas_tests LABEL unit LIBS npr_canvas
@@ -104,7 +104,8 @@ gtest_discover_tests(npr_master_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # Fuzz targets: linked with libFuzzer in the fuzz preset, replaying their corpus otherwise.
 foreach(target primitive_table line_table texture parameter_buffer session document message delta snapshot topic journal wall_config mpcdi_xml pfm mpcdi
-               hid_descriptor hid_recording tuio overlay operator_messages operator_body texture_messages)
+               hid_descriptor hid_recording tuio overlay operator_messages operator_body texture_messages
+               buffer_image)
   add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE npr_master npr_calibration npr_input npr_warnings)
   if(NPR_FUZZ)
@@ -198,7 +199,7 @@ target_include_directories(npr_test_camera PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_link_libraries(npr_test_camera PRIVATE glm::glm PkgConfig::LIBZIP OpenMP::OpenMP_CXX CLI11::CLI11 npr_warnings)
 
 # The wall end to end: real npr-master, npr-render-node and npr-wall processes on loopback.
-add_executable(npr_wall_tests wall/wall_test.cpp wall/texture_wall_test.cpp wall/capture_test.cpp wall/touch_test.cpp wall/netns_wall_test.cpp
+add_executable(npr_wall_tests wall/wall_test.cpp wall/texture_wall_test.cpp wall/buffer_wall_test.cpp wall/capture_test.cpp wall/touch_test.cpp wall/netns_wall_test.cpp
   wall/wall_harness.cpp)
 target_include_directories(npr_wall_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(npr_wall_tests PRIVATE

@@ -181,7 +181,7 @@ class Desktop {
         if (shownAt_ == 0 || frames_ >= shownAt_ + 6) {
             renderer_.setBackgroundImage(
                 renderBufferView(canvas_->activeStack(), BufferView(shown - 1), 1024, 768, 16),
-                float(canvas_->config().width), float(canvas_->config().height));
+                float(canvas_->config().width), float(canvas_->config().height), true);
             shownAt_ = std::max<uint64_t>(1, frames_);
         }
         return true;

@@ -30,7 +30,7 @@ Image bufferViewOf(Canvas& canvas, const std::string& name, int width, int heigh
     spdlog::info("showing the {} buffer of layer \"{}\"", toString(view),
                  canvas.activeLayer().name);
     return renderBufferView(canvas.activeStack(), view, width, height,
-                            std::max(8, std::max(width, height) / 60));
+                            bufferViewSpacing(width, height));
 }
 
 /// Runs `body`; a bad input (named file and problem), a GL failure or a canvas refusal is
@@ -56,6 +56,11 @@ int runDocumentExport(const HeadlessOptions& o) {
         if (o.render.empty())
             throw InputError(o.document,
                              "nothing to do with the document: give --render FILE --size WxH");
+        if (!o.showBuffer.empty()) { // the active layer's buffer instead of the canvas
+            writeImage(o.render,
+                       bufferViewOf(*canvas, o.showBuffer, o.renderWidth, o.renderHeight));
+            return 0;
+        }
         exportCanvas(*canvas, o.render, {o.renderWidth, o.renderHeight, kOneTile, {}, {}, {}});
         return 0;
     });

@@ -36,8 +36,9 @@ uint32_t newSession() {
 /// By region (the global part last): whether a node with this rectangle holds it.
 std::vector<uint8_t> holdsAround(const RegionGrid& grid, const NodeRect& r) {
     std::vector<uint8_t> holds(size_t(grid.global()) + 1, 0);
-    for (uint32_t region : grid.around({r.x, r.y, r.width, r.height}))
-        holds[region] = 1;
+    if (r.width > 0 && r.height > 0) // a tile given over to a buffer holds only the global part
+        for (uint32_t region : grid.around({r.x, r.y, r.width, r.height}))
+            holds[region] = 1;
     holds[grid.global()] = 1;
     return holds;
 }
@@ -57,8 +58,13 @@ WallBroadcaster::WallBroadcaster(const WallConfig& config, BroadcastOptions opti
     tilesOfRegion_.resize(size_t(grid.global()) + 1);
     for (size_t t = 0; t < config.tiles.size(); ++t) {
         const TileConfig& tile = config.tiles[t];
-        tileHolds_.push_back(holdsAround(
-            grid, {float(tile.x), float(tile.y), float(tile.width), float(tile.height)}));
+        const bool buffer = tile.showBuffer >= 0; // holds no primitives, shows a picture
+        if (buffer)
+            tileViews_[size_t(tile.showBuffer)] = true;
+        tileHolds_.push_back(
+            holdsAround(grid, buffer ? NodeRect{}
+                                     : NodeRect{float(tile.x), float(tile.y), float(tile.width),
+                                                float(tile.height)}));
         for (uint32_t r = 0; r <= grid.global(); ++r)
             if (tileHolds_.back()[r])
                 tilesOfRegion_[r].push_back(uint16_t(t));
@@ -190,6 +196,7 @@ bool WallBroadcaster::handleSnapshotRequest(const Canvas& canvas,
         return false;
     node.tile = r.node;
     setRegions(node, r.rect);
+    resendBufferImages(); // a node that joins gets the pictures it shows
     const auto t0 = Clock::now();
     std::vector<uint32_t> regions;
     for (uint32_t region = 0; region < encoder_.grid().global(); ++region)
@@ -443,6 +450,8 @@ void WallBroadcaster::frame(const Canvas& canvas, const ChangeSet& changes, uint
             nodeRegions_.push_back({node.tile, &node.holds});
     }
     publishNewTextures(canvas);
+    noteBufferChanges(canvas, changes);
+    publishBufferImages(canvas);
     const std::span<const WirePart> parts =
         encoder_.encode(canvas, changes, session_, check, nodeRegions_);
     publishParts(parts);
@@ -541,6 +550,7 @@ nlohmann::json WallBroadcaster::stats() const {
          framesPublished_ ? double(participants_) / double(framesPublished_) : 0.0},
         {"snapshots", snapshots_},
         {"texturesSent", texturesSent_},
+        {"bufferImagesSent", bufferImagesSent_},
         {"malformedMessages", malformed_},
         {"inputToPresentMs", latencyJson()},
         {"refusedConnections", transport_.refusedConnections()},

@@ -135,6 +135,10 @@ class WallBroadcaster {
     /// Textures added since the last frame, to every node on the global topic (before the
     /// frame's parts that use them).
     void publishNewTextures(const Canvas& canvas);
+    // Buffer pictures (broadcaster_buffers.cpp).
+    void noteBufferChanges(const Canvas& canvas, const ChangeSet& changes);
+    void publishBufferImages(const Canvas& canvas);
+    void resendBufferImages();
     void sendTo(const std::string& peer, Node& node, std::span<const uint8_t> bytes);
     void degrade(Node& node);
     /// A node's [frame, microseconds] pairs into presentLatency_ (the worst tile per frame).
@@ -156,7 +160,15 @@ class WallBroadcaster {
     uint64_t sceneVersion_ = ~0ull; ///< the library version scene_ lists
     /// How many textures of each kind (stroke, image) went out on the global topic.
     std::array<size_t, 2> texturesPublished_{};
-    uint64_t texturesSent_ = 0; ///< Texture messages, asked for and published
+    uint64_t texturesSent_ = 0;       ///< Texture messages, asked for and published
+    std::array<bool, 5> tileViews_{}; ///< the buffer views some tile of the config shows
+    /// Per view, the hash of the picture sent last to the tiles showing it and as the overlay.
+    std::array<uint64_t, 10> bufferImageSent_{};
+    bool buffersChanged_ = true, overlaySent_ = false;
+    uint8_t shownSent_ = 0xff; ///< the parameter buffer's shownBuffer the pictures were for
+    uint32_t bufferLayer_ = 0; ///< the active layer they were drawn from
+    std::chrono::steady_clock::time_point nextBufferImage_{};
+    uint64_t bufferImagesSent_ = 0;
     std::ofstream hashLog_;
     InputHandler onInput_;
     ThumbnailHandler onThumbnail_;

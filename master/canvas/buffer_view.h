@@ -7,6 +7,7 @@
 #include "canvas/buffer_stack.h"
 #include "image/image_io.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -28,5 +29,10 @@ bool bufferViewFrom(const std::string& name, BufferView& out);
 /// - motion as arrows, as long as the step's displacement (times 4), on light grey.
 Image renderBufferView(const BufferStack& stack, BufferView view, int width, int height,
                        int spacing = 16);
+/// The segments' and arrows' spacing for a picture of that size (about 60 across), as
+/// npr-master --show-buffer and the wall's buffer tiles draw them.
+inline int bufferViewSpacing(int width, int height) {
+    return std::max(8, std::max(width, height) / 60);
+}
 
 } // namespace npr

@@ -41,6 +41,8 @@ const char* toString(MessageType type) {
         return "texture request";
     case MessageType::Texture:
         return "texture";
+    case MessageType::BufferImage:
+        return "buffer image";
     }
     return "unknown";
 }
@@ -76,7 +78,7 @@ bool decodeMessage(std::span<const uint8_t> bytes, Message& out, std::string& er
         return error = "protocol version " + std::to_string(version) + ", this build speaks " +
                        std::to_string(kWireVersion),
                false;
-    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::Texture))
+    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::BufferImage))
         return error = "unknown message type " + std::to_string(type), false;
     const auto payload = bytes.subspan(kWireHeaderSize);
     if (payload.size() > kWireMaxPayload)

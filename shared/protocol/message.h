@@ -31,6 +31,7 @@ enum class MessageType : uint16_t {
     Thumbnail = 13,      ///< a tile's last presented frame, small, for the status page
     TextureRequest = 14, ///< a node asks for textures it lacks, by hash (texture_messages.h)
     Texture = 15,        ///< a texture's bytes, checked against their hash on arrival
+    BufferImage = 16,    ///< a buffer of the active layer as a picture (buffer_image.h)
 };
 const char* toString(MessageType type);
 

@@ -35,11 +35,13 @@ void GLAPIENTRY onGlMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsize
         spdlog::debug("OpenGL: {}", message);
 }
 
-/// The background picture resized to side x side and reduced to 8-bit channels.
-std::vector<uint8_t> toBytes(const Image& image, int side, int channels) {
-    const Image sized = resizeImage(image, side, side);
-    std::vector<uint8_t> out(size_t(side) * size_t(side) * size_t(channels));
-    for (size_t i = 0; i < size_t(side) * size_t(side); ++i) {
+/// The background picture resized to width x height (unless it is that size) and reduced to
+/// 8-bit channels.
+std::vector<uint8_t> toBytes(const Image& image, int width, int height, int channels) {
+    const Image sized =
+        image.width == width && image.height == height ? image : resizeImage(image, width, height);
+    std::vector<uint8_t> out(size_t(width) * size_t(height) * size_t(channels));
+    for (size_t i = 0; i < size_t(width) * size_t(height); ++i) {
         const float* px = &sized.pixels[i * size_t(sized.channels)];
         for (int c = 0; c < channels; ++c) {
             const float v = c < 3 ? (sized.channels >= 3 ? px[c] : px[0])
@@ -206,19 +208,21 @@ unsigned makeTextureArray(const std::vector<Texture>& images, int side, int chan
 
 } // namespace
 
-void Renderer::setBackgroundImage(const Image& image, float canvasWidth, float canvasHeight) {
+void Renderer::setBackgroundImage(const Image& image, float canvasWidth, float canvasHeight,
+                                  bool asIs) {
     if (backgroundTexture_)
         glDeleteTextures(1, &backgroundTexture_);
     backgroundTexture_ = 0;
     if (image.width <= 0 || image.height <= 0)
         return;
-    const int side = 1024; // enough behind strokes; resampled by OpenImageIO, mipmapped by GL
-    const auto bytes = toBytes(image, side, 4);
+    // 1024 square is enough behind strokes (resampled by OpenImageIO, mipmapped by GL); a
+    // picture meant to be read (a buffer's) keeps its own pixels.
+    const int w = asIs ? image.width : 1024, h = asIs ? image.height : 1024;
+    const auto bytes = toBytes(image, w, h, 4);
     glCreateTextures(GL_TEXTURE_2D, 1, &backgroundTexture_);
-    glTextureStorage2D(backgroundTexture_, int(std::log2(side)) + 1, GL_RGBA8, side, side);
+    glTextureStorage2D(backgroundTexture_, int(std::log2(std::max(w, h))) + 1, GL_RGBA8, w, h);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTextureSubImage2D(backgroundTexture_, 0, 0, 0, side, side, GL_RGBA, GL_UNSIGNED_BYTE,
-                        bytes.data());
+    glTextureSubImage2D(backgroundTexture_, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
     glGenerateTextureMipmap(backgroundTexture_);
     glTextureParameteri(backgroundTexture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTextureParameteri(backgroundTexture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);

@@ -72,8 +72,10 @@ class Renderer {
     int imageTextureCount() const { return int(images_.size()); }
 
     /// A picture behind every layer, stretched over the canvas rectangle (0, 0, width, height);
-    /// an empty image removes it.
-    void setBackgroundImage(const Image& image, float canvasWidth, float canvasHeight);
+    /// an empty image removes it. `asIs` keeps the picture's own pixels (a buffer view, read
+    /// pixel for pixel), else it is resampled to 1024 square.
+    void setBackgroundImage(const Image& image, float canvasWidth, float canvasHeight,
+                            bool asIs = false);
 
     /// Clears to the background and draws the visible layers bottom to top: one instanced
     /// draw per kind and layer, from buffers that only receive what changed.

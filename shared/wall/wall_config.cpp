@@ -1,6 +1,8 @@
 // Wall config parsing and validation.
 #include "wall/wall_config.h"
 
+#include "protocol/buffer_image.h"
+
 #include "core/error.h"
 #include "core/json_file.h"
 #include "core/json_keys.h"
@@ -201,7 +203,7 @@ struct WallParser {
         const std::string where = "wall.tiles[" + std::to_string(i) + "].";
         if (!t.is_object())
             return errors.push_back(where.substr(0, where.size() - 1) + " must be an object");
-        reportUnknownKeys(t, where, {"id", "rect", "output", "host", "region"}, errors);
+        reportUnknownKeys(t, where, {"id", "rect", "output", "host", "region", "show"}, errors);
         TileConfig tile;
         tile.id = int(i);
         integer(t, where, "id", tile.id, 0, 1023);
@@ -223,7 +225,24 @@ struct WallParser {
                 errors.push_back(
                     where + "region must be the id of a region of the calibration's MPCDI file");
         }
+        show(t, where, tile);
         c.tiles.push_back(tile);
+    }
+
+    void show(const json& t, const std::string& where, TileConfig& tile) {
+        if (!t.contains("show"))
+            return;
+        const std::string text = t["show"].is_string() ? t["show"].get<std::string>() : "";
+        const std::string prefix = "buffer:";
+        if (text == "canvas")
+            return;
+        if (text.rfind(prefix, 0) == 0)
+            if (const auto view = bufferViewIndex(text.substr(prefix.size())))
+                return void(tile.showBuffer = *view);
+        errors.push_back(where +
+                         "show must be \"canvas\" or \"buffer:\" and one of colour, "
+                         "size, orientation, shape, motion, got " +
+                         t["show"].dump());
     }
 
     void tiles(const json& w) {
@@ -383,7 +402,10 @@ WallConfig parseWallConfig(const json& doc, const std::filesystem::path& file,
 RegionGrid WallConfig::regionGrid() const {
     std::vector<CanvasRect> rects;
     for (const TileConfig& t : tiles)
-        rects.push_back({float(t.x), float(t.y), float(t.width), float(t.height)});
+        if (t.showBuffer < 0) // a tile given over to a buffer holds no primitives
+            rects.push_back({float(t.x), float(t.y), float(t.width), float(t.height)});
+    if (rects.empty())
+        rects.push_back({0, 0, float(canvasWidth), float(canvasHeight)});
     return RegionGrid(rects, float(regionSmallestMargin), float(regionMargin));
 }
 

@@ -23,6 +23,10 @@ struct TileConfig {
     bool fullscreen = false;
     std::string host;   ///< the machine that drives it (documentation and npr-wall's check)
     std::string region; ///< its region in the calibration's MPCDI file (default "tile<ID>")
+    /// "show": "canvas" (the default) or "buffer:NAME" (colour, size, orientation, shape,
+    /// motion): the tile shows its rectangle of that buffer of the active layer, as a picture
+    /// the master sends (protocol/buffer_image.h), and holds no primitives. -1: the canvas.
+    int showBuffer = -1;
 };
 
 /// The wall's calibration: blend parameters for maps computed from the layout, or an MPCDI

@@ -223,7 +223,9 @@ TEST(Interface, PieMenuOpensWithATapAndChoosesWithATouch) {
 TEST(Interface, TheProcessWedgeChoosesABuffersToolDirectModeTheViewAndThePicture) {
     test::TempDir dir;
     // Stripes at 45 degrees: a picture with one clear orientation.
-    Image stripes{64, 48, 3, std::vector<float>(64 * 48 * 3)};
+    Image stripes;
+    stripes.width = 64, stripes.height = 48, stripes.channels = 3;
+    stripes.pixels.resize(64 * 48 * 3);
     for (int y = 0; y < 48; ++y)
         for (int x = 0; x < 64; ++x)
             for (int c = 0; c < 3; ++c)
