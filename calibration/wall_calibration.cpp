@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <optional>
 
 namespace npr::calib {
 
@@ -31,10 +32,17 @@ int mapSize(int output, double scale) {
 WallCalibration layoutCalibration(const WallConfig& wall,
                                   const std::vector<std::pair<int, TileWarp>>& warps) {
     const CalibrationConfig& c = wall.calibration;
-    std::vector<CanvasRect> rects;
-    for (const TileConfig& t : wall.tiles)
+    // The canvas tiles blend among themselves; a tile given over to a buffer shows a picture
+    // of its own and blends with none (alone, its map is 1 everywhere).
+    std::vector<CanvasRect> rects, canvasRects;
+    std::vector<size_t> slot(wall.tiles.size(), 0); // a tile's index in its layout
+    for (const TileConfig& t : wall.tiles) {
         rects.push_back({double(t.x), double(t.y), double(t.width), double(t.height)});
-    const BlendLayout layout(rects, {c.blendA, c.blendP, c.blackLevel});
+        if (t.showBuffer < 0)
+            slot[rects.size() - 1] = canvasRects.size(), canvasRects.push_back(rects.back());
+    }
+    const BlendParams params{c.blendA, c.blendP, c.blackLevel};
+    const BlendLayout layout(canvasRects.empty() ? rects : canvasRects, params);
     const Response response = responseOf(c);
     WallCalibration out;
     out.source = "layout";
@@ -49,9 +57,14 @@ WallCalibration layoutCalibration(const WallConfig& wall,
             if (id == t.id)
                 tc.warp = w;
         const int mw = mapSize(t.outputWidth, c.mapScale), mh = mapSize(t.outputHeight, c.mapScale);
-        tc.alpha = layout.alphaMap(i, tc.warp, mw, mh);
+        const std::optional<BlendLayout> alone =
+            t.showBuffer >= 0 ? std::optional<BlendLayout>(BlendLayout({rects[i]}, params))
+                              : std::nullopt;
+        const BlendLayout& blend = alone ? *alone : layout;
+        const size_t k = alone ? 0 : slot[i];
+        tc.alpha = blend.alphaMap(k, tc.warp, mw, mh);
         if (c.blackLevel > 0)
-            tc.beta = layout.betaMap(i, tc.warp, mw, mh);
+            tc.beta = blend.betaMap(k, tc.warp, mw, mh);
         tc.response = response;
         tc.contentGamma = c.contentGamma;
         out.tiles.push_back(std::move(tc));

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -167,6 +168,24 @@ TEST(Seams, WhiteIsUniformOnTheSimulatedTable) {
     EXPECT_GT(worstWhite(simulateProjection(unblended, gpuWhite(unblended, wall), 1400, 1050), 1.0,
                          2, mean),
               0.9);
+}
+
+TEST(Seams, ATileGivenOverToABufferBlendsWithNoCanvasTile) {
+    const WallConfig plain = wall2x2(1400, 1050, 800, 600, 0.002);
+    WallConfig withBuffer = plain;
+    TileConfig view; // the whole canvas's orientation buffer, over every canvas tile
+    view.id = 4, view.region = "tile4", view.showBuffer = 2;
+    view.width = view.outputWidth = 1400, view.height = view.outputHeight = 1050;
+    withBuffer.tiles.push_back(view);
+    const WallCalibration a = layoutCalibration(plain), b = layoutCalibration(withBuffer);
+    ASSERT_EQ(b.tiles.size(), 5u);
+    for (size_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(b.tiles[i].alpha.values, a.tiles[i].alpha.values) << "tile " << i;
+        EXPECT_EQ(b.tiles[i].beta.values, a.tiles[i].beta.values) << "tile " << i;
+    }
+    const auto& alpha = b.tiles[4].alpha.values;
+    ASSERT_FALSE(alpha.empty());
+    EXPECT_EQ(*std::min_element(alpha.begin(), alpha.end()), 1.0f) << "alone: full light";
 }
 
 TEST(Seams, Figure1SurvivesFourBlendedProjectors) {
