@@ -308,6 +308,51 @@ TEST(Journal, APictureLoadedIntoOrientationAndSizeReplays) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(Journal, PrimitivesSetDirectlyKeepTheirPropertiesThroughACheckpoint) {
+    const auto dir = freshDir("direct");
+    const Session session = loadSession(kData / "direct_session.json");
+    uint64_t expected = 0, indirect = 0;
+    size_t flagged = 0;
+    {
+        Canvas canvas(session.canvas);
+        SessionRunner runner(session, canvas);
+        Journal journal(dir, 1e6, canvas, {{0, &runner.contacts()}}, "{}");
+        runner.setRecorder(&journal, 0);
+        for (uint64_t f = 0; f < 40; ++f) {
+            runner.applyFrame(f);
+            canvas.step();
+            journal.stepped(canvas);
+            if (f == 18) // after the direct dabs, before the motion and the shape dab
+                journal.checkpoint(canvas);
+        }
+        expected = canvas.stateHash();
+        canvas.activeLayer().primitives.forEach(
+            [&](const Primitive& p) { flagged += (p.flags & kPrimitiveDirectSize) != 0; });
+    }
+    {
+        // The same session painted through the buffers: not the same canvas.
+        Session plain = session;
+        for (auto& e : plain.events)
+            if (e.op == SessionOp::Tool && e.settings.contains("direct"))
+                e.settings["direct"] = false;
+        Canvas canvas(plain.canvas);
+        SessionRunner runner(plain, canvas);
+        for (uint64_t f = 0; f < 40; ++f)
+            runner.applyFrame(f), canvas.step();
+        indirect = canvas.stateHash();
+    }
+    ASSERT_GT(flagged, 3u) << "strokes under the direct dabs";
+    ASSERT_NE(expected, indirect);
+    Resumed r = resumeJournal(dir);
+    EXPECT_GT(r.checkpointFrame, 14u) << "from the checkpoint after the direct dabs";
+    EXPECT_EQ(r.canvas->stateHash(), expected);
+    size_t resumedFlagged = 0;
+    r.canvas->activeLayer().primitives.forEach(
+        [&](const Primitive& p) { resumedFlagged += (p.flags & kPrimitiveDirectSize) != 0; });
+    EXPECT_EQ(resumedFlagged, flagged);
+    std::filesystem::remove_all(dir);
+}
+
 TEST(Journal, ATornLastLineIsDroppedAndDamageIsNamed) {
     const auto dir = freshDir("torn");
     const uint64_t expected = playJournaled(dir, 1e6, 50);
