@@ -179,8 +179,10 @@ class Desktop {
         if (!shown)
             return false;
         if (shownAt_ == 0 || frames_ >= shownAt_ + 6) {
+            const auto [w, h] = bufferViewSize(canvas_->config().width, canvas_->config().height);
             renderer_.setBackgroundImage(
-                renderBufferView(canvas_->activeStack(), BufferView(shown - 1), 1024, 768, 16),
+                renderBufferView(canvas_->activeStack(), BufferView(shown - 1), w, h,
+                                 bufferViewSpacing(w, h)),
                 float(canvas_->config().width), float(canvas_->config().height), true);
             shownAt_ = std::max<uint64_t>(1, frames_);
         }

@@ -151,7 +151,8 @@ DesktopConfig parseDesktopConfig(const json& doc, const std::filesystem::path& f
     c.interface = ui::singlePalette(c.canvas.width, c.canvas.height);
     c.hasInterface = doc.contains("interface");
     ui::readInterfaceSection(doc, c.canvas.width, c.canvas.height, c.interface, errors);
-    c.interface.picture = c.sourceImage.string(), c.interface.pictureBlur = c.sourceBlur;
+    if (!c.sourceImage.empty()) // the palette's "process > picture" loads the source image
+        c.interface.picture = c.sourceImage.string(), c.interface.pictureBlur = c.sourceBlur;
     return c;
 }
 

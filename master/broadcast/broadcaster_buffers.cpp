@@ -16,18 +16,6 @@
 
 namespace npr {
 
-namespace {
-
-/// The picture's size: the canvas's aspect, at most 1024 across.
-std::pair<int, int> pictureSize(const Canvas& canvas) {
-    const int w = std::min(1024, canvas.config().width);
-    const int h =
-        std::max(1, int(std::lround(double(w) * canvas.config().height / canvas.config().width)));
-    return {w, h};
-}
-
-} // namespace
-
 void WallBroadcaster::noteBufferChanges(const Canvas& canvas, const ChangeSet& changes) {
     const uint32_t layer = canvas.hasActiveLayer() ? canvas.activeLayer().id : 0;
     buffersChanged_ = buffersChanged_ || changes.dirtyTiles > 0 || layer != bufferLayer_;
@@ -51,7 +39,7 @@ void WallBroadcaster::publishBufferImages(const Canvas& canvas) {
         return;
     nextBufferImage_ = now + std::chrono::milliseconds(250);
     buffersChanged_ = false, shownSent_ = shown;
-    const auto [w, h] = pictureSize(canvas);
+    const auto [w, h] = bufferViewSize(canvas.config().width, canvas.config().height);
     for (int view = 0; view < kBufferViewCount; ++view) {
         const bool overlay = shown == view + 1;
         if (!tileViews_[size_t(view)] && !overlay)

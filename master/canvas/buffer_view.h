@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace npr {
 
@@ -29,8 +30,14 @@ bool bufferViewFrom(const std::string& name, BufferView& out);
 /// - motion as arrows, as long as the step's displacement (times 4), on light grey.
 Image renderBufferView(const BufferStack& stack, BufferView view, int width, int height,
                        int spacing = 16);
+/// The size a window or a wall tile shows a buffer at: the canvas's aspect, at most 1024
+/// across (width, height).
+inline std::pair<int, int> bufferViewSize(int canvasWidth, int canvasHeight) {
+    const int w = std::min(1024, canvasWidth);
+    return {w, std::max(1, int((int64_t(w) * canvasHeight + canvasWidth / 2) / canvasWidth))};
+}
 /// The segments' and arrows' spacing for a picture of that size (about 60 across), as
-/// npr-master --show-buffer and the wall's buffer tiles draw them.
+/// npr-master --show-buffer, the desktop window and the wall's buffer tiles draw them.
 inline int bufferViewSpacing(int width, int height) {
     return std::max(8, std::max(width, height) / 60);
 }

@@ -214,11 +214,12 @@ void fromJson(const nlohmann::json& j, InterfaceState& s, std::vector<std::strin
     if (j.contains("picture")) {
         const auto& p = j["picture"];
         if (p.is_object() && p.value("path", nlohmann::json()).is_string() &&
-            p.value("blur", nlohmann::json(0)).is_number()) {
+            p.value("blur", nlohmann::json(0)).is_number() && p.value("blur", 0.0) >= 0 &&
+            p.value("blur", 0.0) <= 1000) {
             s.picture = p["path"].get<std::string>();
             s.pictureBlur = p.value("blur", 0.0f);
         } else {
-            errors.push_back(where + ": \"picture\" must be {\"path\": text, \"blur\": number}");
+            errors.push_back(where + ": \"picture\" must be {\"path\": text, \"blur\": 0 to 1000}");
         }
     }
     if (j.contains("ownership")) {

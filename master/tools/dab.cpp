@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace npr {
@@ -260,11 +261,11 @@ void processDisc(Buffer<T>& buffer, const Stencil& s, int cx, int cy, ToolKind t
         boxProcess(buffer, s, cx, cy, tool == ToolKind::Sharpen, k, lo, hi);
 }
 
-/// The processing tools over the buffer(s) `t.buffer` names.
-void processDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int cx, int cy,
+/// The processing tools over the buffer(s) `t.buffer` names; false when they painted nothing.
+bool processDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int cx, int cy,
                 float k, glm::vec2 drag) {
     if (t.tool == ToolKind::Smear && glm::dot(drag, drag) < 1e-12f)
-        return; // a finger that does not move drags nothing
+        return false; // a finger that does not move drags nothing
     const ProcessBuffer b = t.buffer;
     const bool all = b == ProcessBuffer::All;
     const float big = std::numeric_limits<float>::max();
@@ -276,6 +277,7 @@ void processDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int
         processDisc(stack.orientation, s, cx, cy, t.tool, k, drag, -big, big);
     if (all || b == ProcessBuffer::Shape)
         processDisc(stack.shape, s, cx, cy, t.tool, k, drag, 0.0f, 1.0f);
+    return true;
 }
 
 glm::vec2 unitOr(glm::vec2 v, glm::vec2 fallback) {
@@ -361,24 +363,42 @@ void directDisc(Buffer<Cell>& buffer, const Stencil& s, int cx, int cy, float k,
     });
 }
 
-/// The orientation tool's target at (dx, dy) cells from the dab's centre; false where it has
-/// none (not moving, or the centre of a radial or circular dab).
-bool orientationTarget(const ToolSettings& t, const DabInput& in, int dx, int dy, glm::vec2& out) {
-    switch (t.orientationMode) {
-    case OrientationMode::Follow:
-        out = unitOr(in.direction, {1, 0});
-        return glm::dot(in.direction, in.direction) >= 1e-12f;
-    case OrientationMode::Fixed:
-        out = {std::cos(t.angle), std::sin(t.angle)};
-        return true;
-    case OrientationMode::Radial:
+/// The orientation tool's direction for follow (the travel's) and fixed (its angle); false
+/// when following a contact that does not move (no direction).
+bool orientationAlong(const ToolSettings& t, const DabInput& in, glm::vec2& along) {
+    if (t.orientationMode == OrientationMode::Fixed)
+        return along = {std::cos(t.angle), std::sin(t.angle)}, true;
+    along = unitOr(in.direction, {1, 0});
+    return glm::dot(in.direction, in.direction) >= 1e-12f;
+}
+
+/// The orientation tool's target at (dx, dy) cells from the dab's centre, mode M known at
+/// compile time (forOrientationMode): `along` for follow and fixed, away from (radial) or
+/// around (circular) the centre; false at the centre of those two.
+template <OrientationMode M>
+bool orientationTarget(glm::vec2 along, int dx, int dy, glm::vec2& out) {
+    if constexpr (M == OrientationMode::Follow || M == OrientationMode::Fixed)
+        return out = along, true;
+    else if constexpr (M == OrientationMode::Radial)
         out = unitOr({float(dx), float(dy)}, {1, 0});
-        return dx || dy;
-    case OrientationMode::Circular:
+    else
         out = unitOr({float(-dy), float(dx)}, {1, 0});
-        return dx || dy;
+    return dx || dy;
+}
+
+/// f(std::integral_constant<OrientationMode, mode>): one loop per mode, no switch per cell.
+template <class F> void forOrientationMode(OrientationMode mode, F&& f) {
+    using M = OrientationMode;
+    switch (mode) {
+    case M::Follow:
+        return f(std::integral_constant<M, M::Follow>{});
+    case M::Fixed:
+        return f(std::integral_constant<M, M::Fixed>{});
+    case M::Radial:
+        return f(std::integral_constant<M, M::Radial>{});
+    case M::Circular:
+        return f(std::integral_constant<M, M::Circular>{});
     }
-    return false;
 }
 
 /// Direct mode: the colour, size, orientation and shape tools into the direct buffers only.
@@ -398,11 +418,17 @@ void directDab(BufferStack& stack, const ToolSettings& t, const Stencil& s, int 
                    [&](int, int, float& v) { return v = amount, true; });
         break;
     }
-    case ToolKind::Orientation:
-        directDisc(d.orientation, s, cx, cy, k, false, [&](int dx, int dy, glm::vec2& v) {
-            return orientationTarget(t, in, dx, dy, v);
+    case ToolKind::Orientation: {
+        glm::vec2 along;
+        if (!orientationAlong(t, in, along) && t.orientationMode == OrientationMode::Follow)
+            return; // not moving: no direction
+        forOrientationMode(t.orientationMode, [&](auto mode) {
+            directDisc(d.orientation, s, cx, cy, k, false, [&](int dx, int dy, glm::vec2& v) {
+                return orientationTarget<mode()>(along, dx, dy, v);
+            });
         });
         break;
+    }
     case ToolKind::Shape:
         directDisc(d.shape, s, cx, cy, k, false,
                    [&](int, int, float& v) { return v = t.shapeTarget, true; });
@@ -453,8 +479,6 @@ applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilC
     const bool propertyTool = t.tool <= ToolKind::Shape;
     if (t.direct && propertyTool)
         return directDab(stack, t, s, cx, cy, k, in);
-    if (propertyTool || t.tool >= ToolKind::Blur)
-        releaseDirect(stack, t, s, cx, cy);
 
     switch (t.tool) {
     case ToolKind::Colour: {
@@ -475,35 +499,16 @@ applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilC
         break;
     }
     case ToolKind::Orientation: {
-        auto blend = [&](glm::vec2& o, float w, glm::vec2 target) { o += (k * w) * (target - o); };
-        switch (t.orientationMode) {
-        case OrientationMode::Follow: {
-            if (glm::dot(in.direction, in.direction) < 1e-12f)
-                return; // not moving: no direction
-            const glm::vec2 d = unitOr(in.direction, {1, 0});
-            forDisc(stack.orientation, s, cx, cy,
-                    [&](glm::vec2& o, float w, int, int) { blend(o, w, d); });
-            break;
-        }
-        case OrientationMode::Fixed: {
-            const glm::vec2 d(std::cos(t.angle), std::sin(t.angle));
-            forDisc(stack.orientation, s, cx, cy,
-                    [&](glm::vec2& o, float w, int, int) { blend(o, w, d); });
-            break;
-        }
-        case OrientationMode::Radial:
+        glm::vec2 along;
+        if (!orientationAlong(t, in, along) && t.orientationMode == OrientationMode::Follow)
+            return; // not moving: no direction (and nothing painted over)
+        forOrientationMode(t.orientationMode, [&](auto mode) {
             forDisc(stack.orientation, s, cx, cy, [&](glm::vec2& o, float w, int dx, int dy) {
-                if (dx || dy)
-                    blend(o, w, unitOr({float(dx), float(dy)}, {1, 0}));
+                glm::vec2 target;
+                if (orientationTarget<mode()>(along, dx, dy, target))
+                    o += (k * w) * (target - o);
             });
-            break;
-        case OrientationMode::Circular:
-            forDisc(stack.orientation, s, cx, cy, [&](glm::vec2& o, float w, int dx, int dy) {
-                if (dx || dy)
-                    blend(o, w, unitOr({float(-dy), float(dx)}, {1, 0}));
-            });
-            break;
-        }
+        });
         break;
     }
     case ToolKind::Shape: {
@@ -524,13 +529,18 @@ applyDab(BufferStack& stack, const ToolSettings& t, const DabInput& in, StencilC
     case ToolKind::Blur:
     case ToolKind::Sharpen:
     case ToolKind::Smear:
-        processDab(stack, t, s, cx, cy, k, in.delta * g.scale);
+        if (!processDab(stack, t, s, cx, cy, k, in.delta * g.scale))
+            return; // a finger at rest smears nothing (and paints over nothing)
         break;
     case ToolKind::Create:
     case ToolKind::Line:
     case ToolKind::Capture:
         break;
     }
+    // An indirect dab of a property painted over any primitives set directly: they follow the
+    // buffer again (the cases above that paint nothing return first).
+    if (propertyTool || t.tool >= ToolKind::Blur)
+        releaseDirect(stack, t, s, cx, cy);
 }
 
 } // namespace npr

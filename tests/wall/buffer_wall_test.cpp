@@ -15,28 +15,9 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
+using test::nodeStats;
 using test::Process;
-
-nlohmann::json nodeStats(const nlohmann::json& stats, int tile) {
-    for (const auto& n : stats["nodes"])
-        if (n["tile"] == tile)
-            return n["stats"];
-    return nullptr;
-}
-
-/// Peak signal to noise of `a` against the rectangle of `b` at (bx, by), RGB (0..1 values).
-double psnr(const Image& a, const Image& b, int bx, int by) {
-    double sum = 0;
-    size_t n = 0;
-    for (int y = 0; y < a.height; ++y)
-        for (int x = 0; x < a.width; ++x)
-            for (int c = 0; c < 3; ++c) {
-                const double d = a.row(y)[size_t(x) * size_t(a.channels) + size_t(c)] -
-                                 b.row(by + y)[size_t(bx + x) * size_t(b.channels) + size_t(c)];
-                sum += d * d, ++n;
-            }
-    return sum == 0 ? 99.0 : 10.0 * std::log10(double(n) / sum);
-}
+using test::psnr;
 
 TEST(Wall, ATileShowsTheOrientationBufferBesideATileShowingTheCanvas) {
     const fs::path dir = test::testDir("buffer_wall");
@@ -92,9 +73,9 @@ TEST(Wall, ATileShowsTheOrientationBufferBesideATileShowingTheCanvas) {
     const Image tile0 = readImage(dir / "tile0.png"), whole = readImage(dir / "canvas.png");
     ASSERT_EQ(tile4.width, 640);
     ASSERT_EQ(tile0.width, 336);
-    EXPECT_GT(psnr(tile4, orientation, 0, 0), 35.0) << bufferTile.log();
-    EXPECT_GT(psnr(tile0, whole, 0, 0), 35.0) << canvasTile.log();
-    EXPECT_LT(psnr(tile0, orientation, 0, 0), 20.0) << "the canvas tile does not show the buffer";
+    EXPECT_GT(psnr(tile4, orientation), 35.0) << bufferTile.log();
+    EXPECT_GT(psnr(tile0, whole), 35.0) << canvasTile.log();
+    EXPECT_LT(psnr(tile0, orientation), 20.0) << "the canvas tile does not show the buffer";
 }
 
 } // namespace

@@ -18,7 +18,9 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
+using test::nodeStats;
 using test::Process;
+using test::psnr;
 
 std::set<std::string> texFiles(const fs::path& dir) {
     std::set<std::string> names;
@@ -37,28 +39,6 @@ Texture readTex(const fs::path& file) {
     std::string error;
     EXPECT_TRUE(decodeTexture(bytes, t, error)) << file << ": " << error;
     return t;
-}
-
-/// The node's stats of tile `tile` in the master's stats file.
-nlohmann::json nodeStats(const nlohmann::json& stats, int tile) {
-    for (const auto& n : stats["nodes"])
-        if (n["tile"] == tile)
-            return n["stats"];
-    return nullptr;
-}
-
-/// Peak signal to noise of `a` against `b` over rows [y0, y1), every channel (0..1 values).
-double psnr(const Image& a, const Image& b, int y0, int y1) {
-    double sum = 0;
-    size_t n = 0;
-    for (int y = y0; y < y1; ++y)
-        for (int x = 0; x < a.width; ++x)
-            for (int c = 0; c < 3; ++c) {
-                const double d = a.row(y)[size_t(x) * size_t(a.channels) + size_t(c)] -
-                                 b.row(y)[size_t(x) * size_t(b.channels) + size_t(c)];
-                sum += d * d, ++n;
-            }
-    return sum == 0 ? 99.0 : 10.0 * std::log10(double(n) / sum);
 }
 
 TEST(Wall, ALateNodeInItsOwnFolderDrawsACapturedTextureItNeverHad) {

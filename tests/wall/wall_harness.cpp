@@ -1,6 +1,8 @@
 // Wall test helpers.
 #include "wall/wall_harness.h"
 
+#include <cmath>
+
 #include <climits>
 #include <csignal>
 #include <fcntl.h>
@@ -191,6 +193,26 @@ std::filesystem::path writeWallConfig(const std::filesystem::path& dir,
     const auto file = dir / "wall.json";
     std::ofstream(file) << config.dump(2) << "\n";
     return file;
+}
+
+nlohmann::json nodeStats(const nlohmann::json& masterStats, int tile) {
+    for (const auto& n : masterStats["nodes"])
+        if (n["tile"] == tile)
+            return n["stats"];
+    return nullptr;
+}
+
+double psnr(const Image& a, const Image& b, int y0, int y1, int bx, int by) {
+    double sum = 0;
+    size_t n = 0;
+    for (int y = y0; y < (y1 < 0 ? a.height : y1); ++y)
+        for (int x = 0; x < a.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double d = a.row(y)[size_t(x) * size_t(a.channels) + size_t(c)] -
+                                 b.row(by + y)[size_t(bx + x) * size_t(b.channels) + size_t(c)];
+                sum += d * d, ++n;
+            }
+    return sum == 0 ? 99.0 : 10.0 * std::log10(double(n) / sum);
 }
 
 std::string masterBinary() {

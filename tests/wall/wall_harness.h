@@ -57,6 +57,12 @@ std::vector<Presented> presentedOnly(const std::vector<Presented>& log);
 std::map<uint64_t, uint64_t> readHashLog(const std::filesystem::path& file,
                                          const std::string& tile = "");
 
+/// The stats tile `tile` last reported, from the master's --stats-json (null when absent).
+nlohmann::json nodeStats(const nlohmann::json& masterStats, int tile);
+/// Peak signal to noise, in dB, of rows [y0, y1) of `a` (y1 < 0: to its bottom) against the
+/// same-sized rectangle of `b` at (bx, by); RGB, 0..1 values; 99 when they are equal.
+double psnr(const Image& a, const Image& b, int y0 = 0, int y1 = -1, int bx = 0, int by = 0);
+
 /// A fresh folder under the build tree for one test.
 std::filesystem::path testDir(const std::string& name);
 /// Two ports nobody is listening on (checked by binding), different for every call.

@@ -478,23 +478,36 @@ TEST(Interface, TwoHandsOnOnePaletteAtOnce) {
 
 TEST(Interface, StateRoundTripsThroughJsonAndBadConfigsListEveryProblem) {
     Table t;
-    t.ui.addPalette(2, {500, 400}, 1.234567f);
-    t.drag(t.at(0, ui::Palette::wellCentre(0)), t.at(0, {-150, -50}));
-    t.drag(t.at(0, ui::Palette::wellCentre(4)), t.at(0, {-150, -50}));
+    ui::InterfaceState state;
+    state.picture = "/srv/pictures/cat.png", state.pictureBlur = 12;
+    ui::Interface ui(t.canvas, state);
+    ui.addPalette(2, {500, 400}, 1.234567f);
+    const auto drag = [&](glm::vec2 from, glm::vec2 to) {
+        const uint32_t id = t.next++;
+        ui.down(t.tools, 0, id, from);
+        for (int i = 1; i <= 8; ++i)
+            ui.move(t.tools, 0, id, from + (to - from) * (float(i) / 8.0f));
+        ui.up(t.tools, 0, id);
+    };
+    const ui::Palette& p = ui.palettes()[0];
+    drag(p.toCanvas(ui::Palette::wellCentre(0)), p.toCanvas({-150, -50}));
+    drag(p.toCanvas(ui::Palette::wellCentre(4)), p.toCanvas({-150, -50}));
     ui::InterfaceState back;
     std::vector<std::string> errors;
-    fromJson(nlohmann::json::parse(toJson(t.ui.state()).dump()), back, errors, "interface");
+    fromJson(nlohmann::json::parse(toJson(ui.state()).dump()), back, errors, "interface");
     EXPECT_TRUE(errors.empty()) << errors.front();
-    EXPECT_EQ(back, t.ui.state());
+    EXPECT_EQ(back, ui.state());
+    EXPECT_EQ(back.picture, "/srv/pictures/cat.png") << "a replay of the menu loads the same";
 
     const auto bad = nlohmann::json::parse(R"({"ownership": "loudest", "palettes": [
         {"user": 9, "at": [100, 200]}, {"angle": "north"}, {"at": [1, 2], "blobs": [{"at": [900, 0], "colour": [2, 0, 0]}]}],
-        "colour": 1})");
+        "colour": 1, "picture": {"path": "cat.png", "blur": -3}})");
     errors.clear();
     fromJson(bad, back, errors, "cfg.json: interface");
-    EXPECT_EQ(errors.size(), 7u);
-    for (const char* needle : {"ownership", "\"user\"", "\"at\" (the palette", "\"angle\"",
-                               "outside the mixing area", "\"colour\"", "unknown key"}) {
+    EXPECT_EQ(errors.size(), 8u);
+    for (const char* needle :
+         {"ownership", "\"user\"", "\"at\" (the palette", "\"angle\"", "outside the mixing area",
+          "\"colour\"", "unknown key", "\"picture\""}) {
         bool found = false;
         for (const auto& e : errors)
             found = found || e.find(needle) != std::string::npos;

@@ -90,6 +90,19 @@ TEST_F(DirectFixture, APrimitiveSetDirectlyKeepsItUntilAnIndirectToolPaintsOverI
     dab(shape, {get(a).x, get(a).y});
     EXPECT_FLOAT_EQ(get(a).size, 60.0f);
     EXPECT_EQ(get(a).flags & kPrimitiveDirectSize, kPrimitiveDirectSize);
+    // A finger at rest paints nothing, so it hands nothing back: a smear of the size buffer
+    // that does not move, an orientation following a contact that does not move.
+    ToolSettings still = tool(ToolKind::Smear, false);
+    still.buffer = ProcessBuffer::Size;
+    dab(still, {get(a).x, get(a).y});
+    EXPECT_EQ(get(a).flags & kPrimitiveDirectSize, kPrimitiveDirectSize);
+    ToolSettings directAngle = tool(ToolKind::Orientation, true);
+    directAngle.orientationMode = OrientationMode::Fixed, directAngle.angle = 0.7f;
+    dab(directAngle, {get(a).x, get(a).y});
+    ASSERT_EQ(get(a).flags & kPrimitiveDirectAngle, kPrimitiveDirectAngle);
+    dab(tool(ToolKind::Orientation, false), {get(a).x, get(a).y}); // follow, at rest
+    EXPECT_EQ(get(a).flags & kPrimitiveDirectAngle, kPrimitiveDirectAngle);
+    EXPECT_NEAR(get(a).angle, 0.7f, 1e-4f);
     // Saved and opened, it still keeps it.
     test::TempDir dir;
     saveDocument(*canvas, dir.path() / "doc");
