@@ -111,8 +111,9 @@ add_executable(npr-master main.cpp)
 target_link_libraries(npr-master PRIVATE npr_master CLI11::CLI11 npr_warnings)
 
 # The batch sampler's selects (?:) may only become vector blends if the compiler need not keep
-# floating-point traps exact; the computed values are the same either way.
-set_source_files_properties(canvas/batch_sampler.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+# floating-point traps exact; the computed values are the same either way. Its helpers pass
+# vectors only inside always-inlined code, so the psABI note on them never applies.
+set_source_files_properties(canvas/batch_sampler.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-Wno-psabi")
 
 # npr_supervisor: npr-wall's work, the wall's processes on one machine (start, restart, stop
 # deadlines) and wall.png from the tiles' last frames. No canvas and no GL of its own.

@@ -5,6 +5,8 @@
 #include "color/ryb.h"
 
 #include <algorithm>
+#include <cstring>
+#include <immintrin.h>
 
 namespace npr {
 namespace {
@@ -15,6 +17,39 @@ inline float clamp01(float v) {
 
 inline uint32_t quantise(float v) {
     return uint32_t(int(clamp01(v) * 255.0f + 0.5f));
+}
+
+/// What every lane needs besides its taps: the layer's opacity and jitters.
+struct LaneConstants {
+    uint32_t alpha;
+    float sizeJitter, angleJitter;
+    explicit LaneConstants(const LayerDefaults& d)
+        : alpha(quantise(d.opacity) << 24), sizeJitter(d.sizeJitter), angleJitter(d.angleJitter) {}
+};
+
+/// From the bilinear sums of the persistent channels at a record to its fields: the arithmetic
+/// every sampler shares, so they give the same bits.
+__attribute__((always_inline)) inline void
+finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sumSize, float ox,
+           float oy, float sumShape, uint32_t id, float oldAngle, float& outSize, float& outAngle,
+           float& outShape, uint32_t& outRgba) {
+    using ryb_detail::kCorners;
+    const float r = clamp01(sumR), yl = clamp01(sumY), b = clamp01(sumB);
+    auto channel = [&](int c) {
+        const float c00 = kCorners[0][c] + r * (kCorners[1][c] - kCorners[0][c]);
+        const float c10 = kCorners[2][c] + r * (kCorners[3][c] - kCorners[2][c]);
+        const float c01 = kCorners[4][c] + r * (kCorners[5][c] - kCorners[4][c]);
+        const float c11 = kCorners[6][c] + r * (kCorners[7][c] - kCorners[6][c]);
+        const float c0 = c00 + yl * (c10 - c00);
+        const float c1 = c01 + yl * (c11 - c01);
+        return c0 + b * (c1 - c0);
+    };
+    const float rgb[3] = {channel(0), channel(1), channel(2)};
+    outRgba = quantise(rgb[0]) | quantise(rgb[1]) << 8 | quantise(rgb[2]) << 16 | k.alpha;
+    outSize = sumSize * (1.0f + k.sizeJitter * idJitter(id, 1));
+    const float angle = fastAtan2(oy, ox) + k.angleJitter * idJitter(id, 2);
+    outAngle = ox * ox + oy * oy > 1e-12f ? angle : oldAngle;
+    outShape = clamp01(sumShape);
 }
 
 /// The lanes of both entry points; inlined into each target clone so it compiles for each ISA.
@@ -33,9 +68,7 @@ sampleLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* _
     uint32_t* __restrict outRgba = out.rgba;
     const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
     const int w = g.width, lastX = g.width - 1, lastY = g.height - 1;
-    const uint32_t alpha = quantise(d.opacity) << 24;
-    const float sizeJitter = d.sizeJitter, angleJitter = d.angleJitter;
-    using ryb_detail::kCorners;
+    const LaneConstants k(d);
     const float* __restrict er = stack.erase.cells().data();
     const float* __restrict mo = &stack.motion.cells()[0].x;
     float* __restrict outErase = Instant ? instant->erase : nullptr;
@@ -52,44 +85,241 @@ sampleLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* _
         const int i00 = y0 * w + x0, i10 = y0 * w + x1, i01 = y1 * w + x0, i11 = y1 * w + x1;
         const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy,
                     w11 = fx * fy;
-
-        const float r = clamp01(col[3 * i00] * w00 + col[3 * i10] * w10 + col[3 * i01] * w01 +
-                                col[3 * i11] * w11);
-        const float yl = clamp01(col[3 * i00 + 1] * w00 + col[3 * i10 + 1] * w10 +
-                                 col[3 * i01 + 1] * w01 + col[3 * i11 + 1] * w11);
-        const float b = clamp01(col[3 * i00 + 2] * w00 + col[3 * i10 + 2] * w10 +
-                                col[3 * i01 + 2] * w01 + col[3 * i11 + 2] * w11);
-        auto channel = [&](int c) {
-            const float c00 = kCorners[0][c] + r * (kCorners[1][c] - kCorners[0][c]);
-            const float c10 = kCorners[2][c] + r * (kCorners[3][c] - kCorners[2][c]);
-            const float c01 = kCorners[4][c] + r * (kCorners[5][c] - kCorners[4][c]);
-            const float c11 = kCorners[6][c] + r * (kCorners[7][c] - kCorners[6][c]);
-            const float c0 = c00 + yl * (c10 - c00);
-            const float c1 = c01 + yl * (c11 - c01);
-            return c0 + b * (c1 - c0);
+        auto tap = [&](const float* c, int stride, int channel) {
+            return c[stride * i00 + channel] * w00 + c[stride * i10 + channel] * w10 +
+                   c[stride * i01 + channel] * w01 + c[stride * i11 + channel] * w11;
         };
-        const float rgb[3] = {channel(0), channel(1), channel(2)};
-        outRgba[i] = quantise(rgb[0]) | quantise(rgb[1]) << 8 | quantise(rgb[2]) << 16 | alpha;
-
-        const float size = siz[i00] * w00 + siz[i10] * w10 + siz[i01] * w01 + siz[i11] * w11;
-        outSize[i] = size * (1.0f + sizeJitter * idJitter(prims[i].id, 1));
-
-        const float ox =
-            ori[2 * i00] * w00 + ori[2 * i10] * w10 + ori[2 * i01] * w01 + ori[2 * i11] * w11;
-        const float oy = ori[2 * i00 + 1] * w00 + ori[2 * i10 + 1] * w10 + ori[2 * i01 + 1] * w01 +
-                         ori[2 * i11 + 1] * w11;
-        const float angle = fastAtan2(oy, ox) + angleJitter * idJitter(prims[i].id, 2);
-        outAngle[i] = ox * ox + oy * oy > 1e-12f ? angle : prims[i].angle;
-
-        outShape[i] = clamp01(shp[i00] * w00 + shp[i10] * w10 + shp[i01] * w01 + shp[i11] * w11);
+        finishLane(k, tap(col, 3, 0), tap(col, 3, 1), tap(col, 3, 2), tap(siz, 1, 0),
+                   tap(ori, 2, 0), tap(ori, 2, 1), tap(shp, 1, 0), prims[i].id, prims[i].angle,
+                   outSize[i], outAngle[i], outShape[i], outRgba[i]);
         if constexpr (Instant) {
-            outErase[i] = er[i00] * w00 + er[i10] * w10 + er[i01] * w01 + er[i11] * w11;
-            outMx[i] =
-                mo[2 * i00] * w00 + mo[2 * i10] * w10 + mo[2 * i01] * w01 + mo[2 * i11] * w11;
-            outMy[i] = mo[2 * i00 + 1] * w00 + mo[2 * i10 + 1] * w10 + mo[2 * i01 + 1] * w01 +
-                       mo[2 * i11 + 1] * w11;
+            outErase[i] = tap(er, 1, 0);
+            outMx[i] = tap(mo, 2, 0);
+            outMy[i] = tap(mo, 2, 1);
         }
     }
+}
+
+using Scratch = TileSamplerScratch;
+using v8f = float __attribute__((vector_size(32)));
+using v2f = float __attribute__((vector_size(8)));
+
+/// Below this many records a tile is sampled tap by tap: copying its block would cost more.
+constexpr uint32_t kBlockMinimum = 24;
+
+/// The block's geometry for tile t: block cell (m, k) is buffer cell (xs + m, ys + k) clamped to
+/// the buffer, so the right and bottom taps of a record at the last cell read that cell again,
+/// as a clamped tap does; buffer columns xs + [m0, m1) lie inside the buffer.
+struct BlockSpan {
+    int xs, ys, m0, m1;
+    BlockSpan(const BufferGeometry& g, int t)
+        : xs((t % g.tilesX) * kTileCells - 1), ys((t / g.tilesX) * kTileCells - 1),
+          m0(std::max(0, -xs)), m1(std::min(Scratch::kSide, g.width - xs)) {}
+};
+
+/// Fills the block's columns left of m0 and from m1 on with the nearest inside column.
+template <int Floats> void replicateEdges(float* row, const BlockSpan& b) {
+    for (int m = 0; m < b.m0; ++m)
+        std::memcpy(row + m * Floats, row + b.m0 * Floats, Floats * sizeof(float));
+    for (int m = b.m1; m < Scratch::kSide; ++m)
+        std::memcpy(row + m * Floats, row + (b.m1 - 1) * Floats, Floats * sizeof(float));
+}
+
+/// Copies one block row of erase into lane 7 and of motion into the motion block; returns the
+/// bits of every value copied or'ed together, shifted past the sign (zero: all zero).
+uint32_t packInstantRow(const BufferStack& s, size_t row, const BlockSpan& b, float* cells,
+                        float* motion) {
+    const float* e = &s.erase.cells()[row];
+    const float* mo = &s.motion.cells()[row].x;
+    const int n = b.m1 - b.m0;
+    std::memcpy(motion + 2 * b.m0, mo + 2 * (b.xs + b.m0), size_t(n) * 2 * sizeof(float));
+    uint32_t any = 0;
+    for (int m = b.m0; m < b.m1; ++m) {
+        cells[m * 8 + 7] = e[b.xs + m];
+        uint32_t bits[3];
+        std::memcpy(&bits[0], &e[b.xs + m], 4);
+        std::memcpy(&bits[1], &mo[2 * (b.xs + m)], 8);
+        any |= bits[0] | bits[1] | bits[2];
+    }
+    return any << 1;
+}
+
+/// Copies the cells tile t's records can reach into the scratch block (BlockSpan), with erase
+/// and motion when `instant`; returns whether any of those is not zero. The AVX2 version
+/// builds each cell from two 16-byte halves; the default one copies float by float.
+__attribute__((target("default"))) bool packBlock(const BufferStack& s, int t, bool instant,
+                                                  Scratch& sc) {
+    const BufferGeometry& g = s.geometry();
+    const BlockSpan b(g, t);
+    uint32_t any = 0;
+    for (int k = 0; k < Scratch::kSide; ++k) {
+        const size_t row = size_t(std::clamp(b.ys + k, 0, g.height - 1)) * size_t(g.width);
+        const float* c = &s.colour.cells()[row].x;
+        const float* z = &s.size.cells()[row];
+        const float* o = &s.orientation.cells()[row].x;
+        const float* h = &s.shape.cells()[row];
+        float* out = &sc.cells[size_t(k * Scratch::kSide) * 8];
+        for (int m = b.m0; m < b.m1; ++m) {
+            const int x = b.xs + m;
+            float* cell = out + m * 8;
+            cell[0] = c[3 * x], cell[1] = c[3 * x + 1], cell[2] = c[3 * x + 2], cell[3] = z[x];
+            cell[4] = o[2 * x], cell[5] = o[2 * x + 1], cell[6] = h[x], cell[7] = 0.0f;
+        }
+        float* motion = &sc.motion[size_t(k * Scratch::kSide) * 2];
+        if (instant)
+            any |= packInstantRow(s, row, b, out, motion);
+        replicateEdges<8>(out, b);
+        if (instant)
+            replicateEdges<2>(motion, b);
+    }
+    return any != 0;
+}
+
+__attribute__((target("avx2"))) bool packBlock(const BufferStack& s, int t, bool instant,
+                                               Scratch& sc) {
+    const BufferGeometry& g = s.geometry();
+    const BlockSpan b(g, t);
+    const size_t cellCount = g.cellCount();
+    uint32_t any = 0;
+    for (int k = 0; k < Scratch::kSide; ++k) {
+        const size_t row = size_t(std::clamp(b.ys + k, 0, g.height - 1)) * size_t(g.width);
+        const float* c = &s.colour.cells()[row].x;
+        const float* z = &s.size.cells()[row];
+        const float* o = &s.orientation.cells()[row].x;
+        const float* h = &s.shape.cells()[row];
+        float* out = &sc.cells[size_t(k * Scratch::kSide) * 8];
+        // A 16-byte load of a cell's RYB reads the next cell's R too: not past the last cell.
+        const int last = row + size_t(b.xs + b.m1) < cellCount ? b.m1 : b.m1 - 1;
+        for (int m = b.m0; m < b.m1; ++m) {
+            const int x = b.xs + m;
+            const __m128 ryb = m < last ? _mm_loadu_ps(c + 3 * x)
+                                        : _mm_setr_ps(c[3 * x], c[3 * x + 1], c[3 * x + 2], 0);
+            const __m128 lo = _mm_blend_ps(ryb, _mm_broadcast_ss(z + x), 8);
+            __m128 hi = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(o + 2 * x)));
+            hi = _mm_insert_ps(hi, _mm_load_ss(h + x), 0x20);
+            _mm256_store_ps(out + m * 8, _mm256_set_m128(hi, lo));
+        }
+        float* motion = &sc.motion[size_t(k * Scratch::kSide) * 2];
+        if (instant)
+            any |= packInstantRow(s, row, b, out, motion);
+        replicateEdges<8>(out, b);
+        if (instant)
+            replicateEdges<2>(motion, b);
+    }
+    return any != 0;
+}
+
+/// The taps of `n` records in the block whose top-left cell is buffer cell (xs, ys): each
+/// record's top-left block cell and its four weights, computed as sampleLanes does. False if a
+/// record lies outside the tile (its taps would leave the block).
+__attribute__((always_inline)) inline bool blockTaps(const BufferGeometry& g, int xs, int ys,
+                                                     const Primitive* __restrict p, uint32_t n,
+                                                     Scratch& sc) {
+    const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
+    int outside = 0;
+#pragma omp simd reduction(| : outside)
+    for (uint32_t j = 0; j < n; ++j) {
+        const float u = std::min(std::max(p[j].x * scale - 0.5f, 0.0f), maxU);
+        const float v = std::min(std::max(p[j].y * scale - 0.5f, 0.0f), maxV);
+        const int x0 = int(u), y0 = int(v);
+        const float fx = u - float(x0), fy = v - float(y0);
+        const int lx = x0 - xs, ly = y0 - ys;
+        outside |=
+            int(unsigned(lx) > unsigned(kTileCells)) | int(unsigned(ly) > unsigned(kTileCells));
+        sc.index[j] = ly * Scratch::kSide + lx;
+        sc.w00[j] = (1 - fx) * (1 - fy);
+        sc.w10[j] = fx * (1 - fy);
+        sc.w01[j] = (1 - fx) * fy;
+        sc.w11[j] = fx * fy;
+    }
+    return outside == 0;
+}
+
+__attribute__((always_inline)) inline v8f load8(const float* p) {
+    v8f v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+__attribute__((always_inline)) inline v2f load2(const float* p) {
+    v2f v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
+/// Every channel of `n` records at once: four contiguous loads a record, summed in the order
+/// sampleLanes sums each channel.
+__attribute__((always_inline)) inline void blockSums(Scratch& sc, uint32_t n, bool motion) {
+    constexpr int kSide = Scratch::kSide;
+    for (uint32_t j = 0; j < n; ++j) {
+        const float* c = &sc.cells[size_t(sc.index[j]) * 8];
+        const v8f s = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
+                      load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
+        std::memcpy(&sc.sums[j * 8], &s, sizeof s);
+    }
+    if (!motion)
+        return;
+    for (uint32_t j = 0; j < n; ++j) {
+        const float* c = &sc.motion[size_t(sc.index[j]) * 2];
+        const v2f s = load2(c) * sc.w00[j] + load2(c + 2) * sc.w10[j] +
+                      load2(c + 2 * kSide) * sc.w01[j] + load2(c + 2 * kSide + 2) * sc.w11[j];
+        std::memcpy(&sc.motionSums[j * 2], &s, sizeof s);
+    }
+}
+
+/// The block's sums into the records' fields (and erase and motion when `motion`).
+__attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, const Scratch& sc,
+                                                       const Primitive* __restrict p, uint32_t n,
+                                                       const SampledFields& out,
+                                                       const InstantFields* instant) {
+    const LaneConstants k(d);
+    const float* __restrict sums = sc.sums;
+    float* __restrict outSize = out.size;
+    float* __restrict outAngle = out.angle;
+    float* __restrict outShape = out.shape;
+    uint32_t* __restrict outRgba = out.rgba;
+#pragma omp simd
+    for (uint32_t j = 0; j < n; ++j) {
+        const float* s = sums + j * 8;
+        finishLane(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle, outSize[j],
+                   outAngle[j], outShape[j], outRgba[j]);
+    }
+    if (!instant)
+        return;
+    float* __restrict outErase = instant->erase;
+    float* __restrict outMx = instant->motionX;
+    float* __restrict outMy = instant->motionY;
+#pragma omp simd
+    for (uint32_t j = 0; j < n; ++j) {
+        outErase[j] = sums[j * 8 + 7];
+        outMx[j] = sc.motionSums[j * 2];
+        outMy[j] = sc.motionSums[j * 2 + 1];
+    }
+}
+
+/// sampleTile's block path; false if a record lies outside the tile.
+__attribute__((always_inline)) inline bool
+sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primitive* prims,
+            uint32_t n, const SampledFields& out, const InstantFields* instant, Scratch& sc,
+            bool& moving) {
+    const BufferGeometry& g = stack.geometry();
+    const BlockSpan span(g, t);
+    const int xs = span.xs, ys = span.ys;
+    moving = packBlock(stack, t, instant != nullptr, sc);
+    for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
+        const uint32_t m = std::min<uint32_t>(Scratch::kChunk, n - a);
+        if (!blockTaps(g, xs, ys, prims + a, m, sc))
+            return false;
+        blockSums(sc, m, moving);
+        const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
+        if (moving) {
+            const InstantFields ipart{instant->erase + a, instant->motionX + a,
+                                      instant->motionY + a};
+            blockFinish(d, sc, prims + a, m, part, &ipart);
+        } else {
+            blockFinish(d, sc, prims + a, m, part, nullptr);
+        }
+    }
+    return true;
 }
 
 } // namespace
@@ -104,6 +334,24 @@ __attribute__((target_clones("avx2", "default"))) void
 sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
             const SampledFields& out, const InstantFields& instant) {
     sampleLanes<true>(stack, d, prims, n, out, &instant);
+}
+
+} // namespace npr
+
+namespace npr {
+
+__attribute__((target_clones("avx2", "default"))) bool
+sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Primitive* prims,
+           uint32_t n, const SampledFields& out, const InstantFields* instant,
+           TileSamplerScratch& scratch) {
+    bool moving = false;
+    if (n >= kBlockMinimum && sampleBlock(stack, d, tile, prims, n, out, instant, scratch, moving))
+        return moving;
+    if (instant)
+        sampleLanes<true>(stack, d, prims, n, out, instant);
+    else
+        sampleLanes<false>(stack, d, prims, n, out, nullptr);
+    return instant != nullptr;
 }
 
 } // namespace npr

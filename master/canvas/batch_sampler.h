@@ -35,4 +35,32 @@ void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
                  const Primitive* primitives, uint32_t count, const SampledFields& out,
                  const InstantFields& instant);
 
+/// The scratch of sampleTile, one per thread (about 30 KB, so it stays in the first-level
+/// cache): one tile's cells and the one-cell margin its records reach, every channel of a
+/// cell side by side, and the per-record work of one chunk.
+struct TileSamplerScratch {
+    static constexpr int kSide = kTileCells + 2; ///< the tile and a cell of margin each side
+    static constexpr int kCells = kSide * kSide;
+    static constexpr int kChunk = 256; ///< records sampled per pass over the block
+    /// Per cell: RYB, size, orientation x and y, shape, and erase (0 where not sampled).
+    alignas(64) float cells[kCells * 8];
+    alignas(64) float motion[kCells * 2];
+    alignas(64) int32_t index[kChunk]; ///< the record's top-left tap in `cells`
+    alignas(64) float w00[kChunk], w10[kChunk], w01[kChunk], w11[kChunk];
+    alignas(64) float sums[kChunk * 8];
+    alignas(64) float motionSums[kChunk * 2];
+};
+
+/// sampleBatch for `count` records that all lie in buffer tile `tile` (a PrimitiveStore's
+/// tile, or a line pass's run of points), with the same bits. The bilinear taps of scattered
+/// records cost a load per channel and tap; a tile's records all read the same 18 by 18 cells,
+/// so when the tile holds many, those cells are first copied side by side into `scratch` and
+/// each tap becomes one contiguous load of every channel. With `instant`, erase and motion
+/// are sampled too; a false return says they are zero everywhere the tile's records can reach
+/// (then `instant`'s arrays are left as they were: nothing erases or moves). A tile of few
+/// records is sampled tap by tap and answers true.
+bool sampleTile(const BufferStack& stack, const LayerDefaults& defaults, int tile,
+                const Primitive* primitives, uint32_t count, const SampledFields& out,
+                const InstantFields* instant, TileSamplerScratch& scratch);
+
 } // namespace npr

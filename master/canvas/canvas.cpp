@@ -55,6 +55,8 @@ Canvas::Canvas(const CanvasConfig& config)
         std::filesystem::create_directories(spillDir_);
     }
     scratch_.resize(size_t(std::max(1, omp_get_max_threads())));
+    for (ThreadScratch& sc : scratch_)
+        sc.block = std::make_unique<TileSamplerScratch>();
 }
 
 Canvas::~Canvas() {
@@ -352,7 +354,7 @@ __attribute__((always_inline)) inline void Canvas::prefetchDirtyTile(const StepC
 }
 
 /// Samples the buffers for a tile's records into the thread's scratch; returns whether the
-/// instantaneous buffers (erase, motion) were written there and so sampled too.
+/// instantaneous buffers (erase, motion) hold values there and so were sampled too.
 __attribute__((always_inline)) inline bool Canvas::sampleTile(const StepContext& step,
                                                               ThreadScratch& sc,
                                                               const Primitive* records, uint32_t n,
@@ -363,19 +365,15 @@ __attribute__((always_inline)) inline bool Canvas::sampleTile(const StepContext&
     sc.shape.resize(n);
     sc.rgba.resize(n);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
-    const bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
-    if (!instant) {
-        sampleBatch(stack, step.defaults, records, n, fields);
-    } else {
-        // One pass samples everything at the current places; then the erase dice, and the
-        // few primitives that move are sampled again where they land.
-        sc.erase.resize(n);
-        sc.motionX.resize(n);
-        sc.motionY.resize(n);
-        sampleBatch(stack, step.defaults, records, n, fields,
-                    {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
-    }
-    return instant;
+    if (!stack.erase.tileDirty(t) && !stack.motion.tileDirty(t))
+        return npr::sampleTile(stack, step.defaults, t, records, n, fields, nullptr, *sc.block);
+    // One pass samples everything at the current places; then the erase dice, and the few
+    // primitives that move are sampled again where they land.
+    sc.erase.resize(n);
+    sc.motionX.resize(n);
+    sc.motionY.resize(n);
+    const InstantFields instant{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
+    return npr::sampleTile(stack, step.defaults, t, records, n, fields, &instant, *sc.block);
 }
 
 /// Revisits one dirty tile's records: the erase dice and motion where the instantaneous

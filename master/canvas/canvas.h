@@ -1,6 +1,7 @@
 // Canvas: layers of primitives over interaction buffers, and the deterministic step.
 #pragma once
 
+#include "canvas/batch_sampler.h"
 #include "canvas/change_set.h"
 #include "canvas/layer.h"
 #include "canvas/parameter_buffer.h"
@@ -179,6 +180,7 @@ class Canvas {
         // Per-tile scratch of the batch sampler.
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
+        std::unique_ptr<TileSamplerScratch> block;
     };
     std::vector<ThreadScratch> scratch_;
 

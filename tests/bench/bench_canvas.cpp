@@ -10,9 +10,11 @@
 #include <glm/glm.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <random>
 
+#include <omp.h>
 #include <unistd.h>
 
 namespace npr {
@@ -38,6 +40,45 @@ BENCHMARK(BM_StepAllDirty)
     ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// BM_StepMemoryFloor/<N>: the least a step over N primitives with every buffer dirty could
+/// take on this machine: one read of a block as large as N records plus every buffer of the
+/// layout the issue that set the goal measured against (fp32 cells: 28 bytes persistent, 12
+/// instantaneous, at buffer scale 0.5 of Figure 1's canvas; about 91 MB for a million), then
+/// one write of the instantaneous part, with the step's threads. BM_StepAllDirty/N is compared
+/// with it (goal: at most 2 times).
+void BM_StepMemoryFloor(benchmark::State& state) {
+    const BufferGeometry g = BufferGeometry::make(2800, 2100, 0.5f);
+    const size_t persistent = g.cellCount() * 28, instant = g.cellCount() * 12;
+    const size_t records = size_t(state.range(0)) * sizeof(Primitive);
+    const size_t words = (records + persistent + instant) / sizeof(uint64_t);
+    const size_t instantWords = instant / sizeof(uint64_t);
+    std::vector<uint64_t> block(words, 1);
+    const int threads = omp_get_max_threads();
+    uint64_t total = 0;
+    for (auto _ : state) {
+#pragma omp parallel num_threads(threads) reduction(+ : total)
+        {
+            const size_t tid = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
+            const size_t begin = words * tid / nt, end = words * (tid + 1) / nt;
+            uint64_t sum = 0;
+            for (size_t i = begin; i < end; ++i)
+                sum += block[i];
+            total += sum;
+            const size_t ib = words - instantWords + instantWords * tid / nt,
+                         ie = words - instantWords + instantWords * (tid + 1) / nt;
+            std::memset(block.data() + ib, 0, (ie - ib) * sizeof(uint64_t));
+        }
+        benchmark::DoNotOptimize(total);
+        benchmark::ClobberMemory();
+    }
+    const double bytes = double(words) * sizeof(uint64_t);
+    state.SetBytesProcessed(int64_t(double(state.iterations()) * (bytes + double(instant))));
+    state.counters["megabytes_read"] = bytes / 1e6;
+    state.counters["megabytes_written"] = double(instant) / 1e6;
+    state.counters["threads"] = threads;
+}
+BENCHMARK(BM_StepMemoryFloor)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The same at 1M primitives for each buffer resolution: /1 full, /2 (the default), /4.
 void BM_StepAllDirtyScale(benchmark::State& state) {

@@ -1,0 +1,165 @@
+// The tile sampler: the same bits as the tap-by-tap sampler for every record of every tile.
+#include "canvas/batch_sampler.h"
+#include "canvas/canvas.h"
+#include "test_util.h"
+#include "tools/dab.h"
+
+#include <cstring>
+#include <memory>
+#include <random>
+
+namespace npr {
+namespace {
+
+/// A canvas whose buffers hold a different value in every cell and channel (to the last cell)
+/// and paint of every tool, the erase and motion buffers written where `instant` says; its
+/// width and height are not multiples of a tile.
+std::unique_ptr<Canvas> paintedCanvas(float scale, bool instant) {
+    auto c = test::smallCanvas(650, 490, scale);
+    BufferStack& s = c->activeStack();
+    for (int y = 0; y < s.geometry().height; ++y)
+        for (int x = 0; x < s.geometry().width; ++x) {
+            const float fx = float(x) / float(s.geometry().width);
+            const float fy = float(y) / float(s.geometry().height);
+            s.colour.at(x, y) = {fx, fy, 1.0f - fx * fy};
+            s.size.at(x, y) = 4.0f + float((x * 7 + y * 3) % 29);
+            s.orientation.at(x, y) = {float(x % 7) - 3.0f, float(y % 5) - 2.0f};
+            s.shape.at(x, y) = float((x + 2 * y) % 11) / 10.0f;
+        }
+    ToolSettings t;
+    t.radius = 150;
+    t.falloff = 1;
+    for (int i = 0; i < 4; ++i) {
+        t.tool = ToolKind(i);
+        t.orientationMode = OrientationMode::Circular;
+        t.colour = {0.3f, 0.8f, 0.1f};
+        applyDab(c->activeStack(), t, {{120.0f + 140.0f * float(i), 240}, {1, 0}, {0, 0}},
+                 c->stencils());
+    }
+    if (instant) {
+        t.tool = ToolKind::Motion;
+        t.motionMode = MotionMode::Attract;
+        t.motionStep = 3;
+        applyDab(c->activeStack(), t, {{400, 300}, {1, 0}, {2, 1}}, c->stencils());
+        t.tool = ToolKind::Eraser;
+        t.strength = 0.4f;
+        applyDab(c->activeStack(), t, {{600, 450}, {1, 0}, {0, 0}}, c->stencils());
+    }
+    return c;
+}
+
+/// n records in tile t at random places, the tile's corners and edges among them.
+std::vector<Primitive> recordsIn(const BufferGeometry& g, int t, uint32_t n, std::mt19937& rng) {
+    const float span = g.tileSpan();
+    const float x0 = float(t % g.tilesX) * span, y0 = float(t / g.tilesX) * span;
+    const float x1 = std::min(x0 + span, float(g.canvasWidth));
+    const float y1 = std::min(y0 + span, float(g.canvasHeight));
+    std::uniform_real_distribution<float> ux(x0, x1), uy(y0, y1);
+    std::vector<Primitive> ps(n);
+    for (uint32_t i = 0; i < n; ++i) {
+        ps[i].id = i * 13 + 5;
+        ps[i].angle = 0.25f;
+        ps[i].x = ux(rng), ps[i].y = uy(rng);
+    }
+    // Corners: the tile's first cell and, at the canvas's right and bottom, its last pixel.
+    ps[0].x = x0, ps[0].y = y0;
+    ps[1].x = std::nextafter(x1, x0), ps[1].y = std::nextafter(y1, y0);
+    ps[2].x = x1, ps[2].y = y1;
+    ps[3].x = x0, ps[3].y = std::nextafter(y1, y0);
+    for (Primitive& p : ps) // what a store holds: records bucketed in the tile under them
+        if (g.tileAt(p.x, p.y) != t)
+            p.x = x0, p.y = y0;
+    return ps;
+}
+
+void expectSameBits(const char* what, const float* a, const float* b, uint32_t n, int tile) {
+    for (uint32_t i = 0; i < n; ++i)
+        ASSERT_EQ(std::memcmp(&a[i], &b[i], 4), 0)
+            << what << " of record " << i << " in tile " << tile << ": " << a[i] << " vs " << b[i];
+}
+
+struct Sampled {
+    std::vector<float> size, angle, shape, erase, mx, my;
+    std::vector<uint32_t> rgba;
+    explicit Sampled(uint32_t n)
+        : size(n), angle(n), shape(n), erase(n, -1), mx(n, -1), my(n, -1), rgba(n) {}
+    SampledFields fields() { return {size.data(), angle.data(), shape.data(), rgba.data()}; }
+    InstantFields instant() { return {erase.data(), mx.data(), my.data()}; }
+};
+
+void checkEveryTile(float scale, bool instant, uint32_t perTile) {
+    auto c = paintedCanvas(scale, instant);
+    const BufferStack& s = c->activeStack();
+    const BufferGeometry& g = s.geometry();
+    LayerDefaults d;
+    d.angleJitter = 0.2f;
+    d.sizeJitter = 0.3f;
+    d.opacity = 0.7f;
+    auto scratch = std::make_unique<TileSamplerScratch>();
+    std::mt19937 rng(11);
+    int moving = 0;
+    for (int t = 0; t < g.tileCount(); ++t) {
+        const auto ps = recordsIn(g, t, perTile, rng);
+        const uint32_t n = uint32_t(ps.size());
+        Sampled want(n), got(n);
+        sampleBatch(s, d, ps.data(), n, want.fields(), want.instant());
+        const InstantFields gotInstant = got.instant();
+        const bool any = sampleTile(s, d, t, ps.data(), n, got.fields(), &gotInstant, *scratch);
+        expectSameBits("size", want.size.data(), got.size.data(), n, t);
+        expectSameBits("angle", want.angle.data(), got.angle.data(), n, t);
+        expectSameBits("shape", want.shape.data(), got.shape.data(), n, t);
+        ASSERT_EQ(std::memcmp(want.rgba.data(), got.rgba.data(), n * 4), 0) << "tile " << t;
+        bool nonzero = false;
+        for (uint32_t i = 0; i < n; ++i)
+            nonzero |= want.erase[i] != 0 || want.mx[i] != 0 || want.my[i] != 0;
+        if (any) {
+            ++moving;
+            expectSameBits("erase", want.erase.data(), got.erase.data(), n, t);
+            expectSameBits("motion x", want.mx.data(), got.mx.data(), n, t);
+            expectSameBits("motion y", want.my.data(), got.my.data(), n, t);
+        } else {
+            ASSERT_FALSE(nonzero) << "tile " << t << " has erase or motion but said none";
+        }
+        // Without the instantaneous buffers the persistent fields are the same.
+        Sampled plain(n);
+        sampleTile(s, d, t, ps.data(), n, plain.fields(), nullptr, *scratch);
+        expectSameBits("size", want.size.data(), plain.size.data(), n, t);
+        ASSERT_EQ(std::memcmp(want.rgba.data(), plain.rgba.data(), n * 4), 0) << "tile " << t;
+    }
+    if (instant) {
+        EXPECT_GT(moving, 0);
+    } else if (perTile > 100) { // the block path looks at the cells; tap by tap answers true
+        EXPECT_EQ(moving, 0);
+    }
+}
+
+TEST(TileSampler, SameBitsAsTheTapByTapSamplerInEveryTileAtEveryScale) {
+    // 300 records a tile take the block path in two chunks; 5 take the tap-by-tap one.
+    for (float scale : {1.0f, 0.5f, 0.25f})
+        for (uint32_t perTile : {300u, 5u}) {
+            SCOPED_TRACE(testing::Message() << "scale " << scale << ", " << perTile << " a tile");
+            checkEveryTile(scale, false, perTile);
+            checkEveryTile(scale, true, perTile);
+        }
+}
+
+TEST(TileSampler, ARecordOutsideItsTileIsStillSampledWhereItIs) {
+    auto c = paintedCanvas(0.5f, true);
+    const BufferStack& s = c->activeStack();
+    std::mt19937 rng(3);
+    auto ps = recordsIn(s.geometry(), 40, 100, rng);
+    ps[50].x = 400, ps[50].y = 300; // far from tile 40, in the attractor's motion
+    const uint32_t n = uint32_t(ps.size());
+    Sampled want(n), got(n);
+    const LayerDefaults d;
+    sampleBatch(s, d, ps.data(), n, want.fields(), want.instant());
+    auto scratch = std::make_unique<TileSamplerScratch>();
+    const InstantFields gotInstant = got.instant();
+    ASSERT_TRUE(sampleTile(s, d, 40, ps.data(), n, got.fields(), &gotInstant, *scratch));
+    expectSameBits("size", want.size.data(), got.size.data(), n, 40);
+    expectSameBits("motion x", want.mx.data(), got.mx.data(), n, 40);
+    EXPECT_NE(got.mx[50], 0.0f);
+}
+
+} // namespace
+} // namespace npr
