@@ -28,7 +28,9 @@ struct LaneConstants {
 };
 
 /// From the bilinear sums of the persistent channels at a record to its fields: the arithmetic
-/// every sampler shares, so they give the same bits.
+/// every sampler shares, so they give the same bits. Without `Jitter` the jitters must be zero,
+/// and the hashes are skipped: x (1 + 0 j) is x, and a + 0 j is a (fastAtan2 never gives -0).
+template <bool Jitter = true>
 __attribute__((always_inline)) inline void
 finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sumSize, float ox,
            float oy, float sumShape, uint32_t id, float oldAngle, float& outSize, float& outAngle,
@@ -46,8 +48,9 @@ finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sum
     };
     const float rgb[3] = {channel(0), channel(1), channel(2)};
     outRgba = quantise(rgb[0]) | quantise(rgb[1]) << 8 | quantise(rgb[2]) << 16 | k.alpha;
-    outSize = sumSize * (1.0f + k.sizeJitter * idJitter(id, 1));
-    const float angle = fastAtan2(oy, ox) + k.angleJitter * idJitter(id, 2);
+    outSize = Jitter ? sumSize * (1.0f + k.sizeJitter * idJitter(id, 1)) : sumSize;
+    const float angle =
+        Jitter ? fastAtan2(oy, ox) + k.angleJitter * idJitter(id, 2) : fastAtan2(oy, ox);
     outAngle = ox * ox + oy * oy > 1e-12f ? angle : oldAngle;
     outShape = clamp01(sumShape);
 }
@@ -277,11 +280,20 @@ __attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, c
     float* __restrict outAngle = out.angle;
     float* __restrict outShape = out.shape;
     uint32_t* __restrict outRgba = out.rgba;
+    if (k.sizeJitter != 0.0f || k.angleJitter != 0.0f) {
 #pragma omp simd
-    for (uint32_t j = 0; j < n; ++j) {
-        const float* s = sums + j * 8;
-        finishLane(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle, outSize[j],
-                   outAngle[j], outShape[j], outRgba[j]);
+        for (uint32_t j = 0; j < n; ++j) {
+            const float* s = sums + j * 8;
+            finishLane(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle, outSize[j],
+                       outAngle[j], outShape[j], outRgba[j]);
+        }
+    } else {
+#pragma omp simd
+        for (uint32_t j = 0; j < n; ++j) {
+            const float* s = sums + j * 8;
+            finishLane<false>(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle,
+                              outSize[j], outAngle[j], outShape[j], outRgba[j]);
+        }
     }
     if (!instant)
         return;
@@ -352,6 +364,25 @@ sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Pri
     else
         sampleLanes<false>(stack, d, prims, n, out, nullptr);
     return instant != nullptr;
+}
+
+} // namespace npr
+
+namespace npr {
+
+__attribute__((target_clones("avx2", "default"))) void findChanged(const Primitive* __restrict p,
+                                                                   uint32_t n,
+                                                                   const SampledFields& sampled,
+                                                                   uint8_t* __restrict need) {
+    const float* __restrict size = sampled.size;
+    const float* __restrict angle = sampled.angle;
+    const float* __restrict shape = sampled.shape;
+    const uint32_t* __restrict rgba = sampled.rgba;
+#pragma omp simd
+    for (uint32_t j = 0; j < n; ++j)
+        need[j] =
+            uint8_t((p[j].size != size[j]) | (p[j].angle != angle[j]) | (p[j].shape != shape[j]) |
+                    (p[j].rgba != rgba[j]) | ((p[j].flags & kPrimitiveDirect) != 0));
 }
 
 } // namespace npr

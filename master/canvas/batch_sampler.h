@@ -35,6 +35,12 @@ void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
                  const Primitive* primitives, uint32_t count, const SampledFields& out,
                  const InstantFields& instant);
 
+/// need[j] = 1 for each of n records whose fields differ from the sampled ones, or that keep
+/// a directly set property (kPrimitiveDirect), else 0: the records a step must settle where
+/// nothing erases, moves or is set directly.
+void findChanged(const Primitive* records, uint32_t count, const SampledFields& sampled,
+                 uint8_t* need);
+
 /// The scratch of sampleTile, one per thread (about 30 KB, so it stays in the first-level
 /// cache): one tile's cells and the one-cell margin its records reach, every channel of a
 /// cell side by side, and the per-record work of one chunk.

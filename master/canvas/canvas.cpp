@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <unistd.h>
 
 namespace npr {
@@ -376,55 +377,76 @@ __attribute__((always_inline)) inline bool Canvas::sampleTile(const StepContext&
     return npr::sampleTile(stack, step.defaults, t, records, n, fields, &instant, *sc.block);
 }
 
+/// Record j of a revisited tile after its erase dice and motion: direct mode, then what
+/// changed into the record and the thread's updates.
+template <class Scratch>
+__attribute__((always_inline)) inline void settleRecord(Primitive& p, Scratch& sc, uint32_t j,
+                                                        uint8_t moved, const DirectBuffers* direct,
+                                                        const BufferGeometry& g) {
+    if (direct || (p.flags & kPrimitiveDirect))
+        applyDirect(direct, g.cellAt(p.x, p.y), p, sc.size[j], sc.angle[j], sc.shape[j],
+                    sc.rgba[j]);
+    const uint8_t mask =
+        uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
+    if (!mask)
+        return;
+    p.size = sc.size[j];
+    p.angle = sc.angle[j];
+    p.shape = sc.shape[j];
+    p.rgba = sc.rgba[j];
+    if (!(p.flags & kPrimitiveNew))
+        sc.updates.push_back({mask, p});
+}
+
 /// Revisits one dirty tile's records: the erase dice and motion where the instantaneous
 /// buffers were written, then the sampled fields; what changed goes to the thread's scratch.
 __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext& step,
                                                                ThreadScratch& sc, int t) {
-    // The names the loop below had in step().
-    const BufferStack& stack = step.stack;
-    const LayerDefaults& defaults = step.defaults;
-    const uint64_t seed = step.seed, frame = step.frame;
-    const float maxX = step.maxX, maxY = step.maxY;
     const std::span<Primitive> list = step.store.tile(t);
     const auto n = uint32_t(list.size());
     sc.visited += n;
     const bool instant = sampleTile(step, sc, list.data(), n, t);
     const DirectBuffers* direct = step.direct && step.direct->tileDirty(t) ? step.direct : nullptr;
+    if (!instant && !direct) {
+        sc.need.resize((n + 7) & ~7u, 0);
+        // Most records of a revisited tile keep every field: vector lanes find the others.
+        findChanged(list.data(), n,
+                    {sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()},
+                    sc.need.data());
+        for (uint32_t j = 0; j < n; j += 8) {
+            uint64_t eight;
+            std::memcpy(&eight, &sc.need[j], 8); // eight records at once: most need nothing
+            for (; eight; eight &= eight - 1) {
+                const uint32_t k = j + uint32_t(__builtin_ctzll(eight) / 8);
+                if (k < n)
+                    settleRecord(list[k], sc, k, 0, nullptr, geometry_);
+            }
+        }
+        return;
+    }
     for (uint32_t j = 0; j < n; ++j) {
         Primitive& p = list[j];
         uint8_t moved = 0;
         if (instant && (sc.erase[j] != 0.0f || sc.motionX[j] != 0.0f || sc.motionY[j] != 0.0f)) {
-            if (sc.erase[j] > 0.0f && hashUnit(seed, frame, p.id) < sc.erase[j]) {
+            if (sc.erase[j] > 0.0f && hashUnit(step.seed, step.frame, p.id) < sc.erase[j]) {
                 sc.ops.push_back({t, j, false});
                 if (!(p.flags & kPrimitiveNew))
                     sc.removed.push_back(p.id);
                 continue;
             }
-            const float nx = std::clamp(p.x + sc.motionX[j], 0.0f, maxX);
-            const float ny = std::clamp(p.y + sc.motionY[j], 0.0f, maxY);
+            const float nx = std::clamp(p.x + sc.motionX[j], 0.0f, step.maxX);
+            const float ny = std::clamp(p.y + sc.motionY[j], 0.0f, step.maxY);
             if (nx != p.x || ny != p.y) {
                 p.x = nx;
                 p.y = ny;
                 moved = kFieldPosition;
                 if (geometry_.tileAt(nx, ny) != t)
                     sc.ops.push_back({t, j, true});
-                sampleBatch(stack, defaults, &p, 1,
+                sampleBatch(step.stack, step.defaults, &p, 1,
                             {&sc.size[j], &sc.angle[j], &sc.shape[j], &sc.rgba[j]});
             }
         }
-        if (direct || (p.flags & kPrimitiveDirect))
-            applyDirect(direct, geometry_.cellAt(p.x, p.y), p, sc.size[j], sc.angle[j], sc.shape[j],
-                        sc.rgba[j]);
-        const uint8_t mask =
-            uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
-        if (!mask)
-            continue;
-        p.size = sc.size[j];
-        p.angle = sc.angle[j];
-        p.shape = sc.shape[j];
-        p.rgba = sc.rgba[j];
-        if (!(p.flags & kPrimitiveNew))
-            sc.updates.push_back({mask, p});
+        settleRecord(p, sc, j, moved, direct, geometry_);
     }
 }
 

@@ -181,6 +181,7 @@ class Canvas {
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
         std::unique_ptr<TileSamplerScratch> block;
+        std::vector<uint8_t> need; ///< per record: 1 if it needs settling (padded to 8)
     };
     std::vector<ThreadScratch> scratch_;
 

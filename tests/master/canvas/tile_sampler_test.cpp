@@ -87,13 +87,13 @@ struct Sampled {
     InstantFields instant() { return {erase.data(), mx.data(), my.data()}; }
 };
 
-void checkEveryTile(float scale, bool instant, uint32_t perTile) {
+void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter) {
     auto c = paintedCanvas(scale, instant);
     const BufferStack& s = c->activeStack();
     const BufferGeometry& g = s.geometry();
     LayerDefaults d;
-    d.angleJitter = 0.2f;
-    d.sizeJitter = 0.3f;
+    d.angleJitter = jitter ? 0.2f : 0.0f;
+    d.sizeJitter = jitter ? 0.3f : 0.0f;
     d.opacity = 0.7f;
     auto scratch = std::make_unique<TileSamplerScratch>();
     std::mt19937 rng(11);
@@ -138,8 +138,9 @@ TEST(TileSampler, SameBitsAsTheTapByTapSamplerInEveryTileAtEveryScale) {
     for (float scale : {1.0f, 0.5f, 0.25f})
         for (uint32_t perTile : {300u, 5u}) {
             SCOPED_TRACE(testing::Message() << "scale " << scale << ", " << perTile << " a tile");
-            checkEveryTile(scale, false, perTile);
-            checkEveryTile(scale, true, perTile);
+            checkEveryTile(scale, false, perTile, true);
+            checkEveryTile(scale, true, perTile, true);
+            checkEveryTile(scale, true, perTile, false); // no jitter: no hashes
         }
 }
 
