@@ -85,6 +85,26 @@ struct BilinearTaps {
     }
 };
 
+/// The tiles any buffer of a stack marked dirty since the last step, in the order first
+/// marked: the step and its clearing visit these, so their cost follows what was painted, not
+/// the size of the canvas.
+struct DirtyTileList {
+    std::vector<uint8_t> listed; ///< per tile: 1 once in `tiles`
+    std::vector<int> tiles;
+    explicit DirtyTileList(int tileCount) : listed(size_t(tileCount), 0) {}
+    void add(int t) {
+        if (listed[size_t(t)])
+            return;
+        listed[size_t(t)] = 1;
+        tiles.push_back(t);
+    }
+    void clear() {
+        for (int t : tiles)
+            listed[size_t(t)] = 0;
+        tiles.clear();
+    }
+};
+
 /// Copy-on-write of a buffer's tiles for undo: each tile's cells as they were before its first
 /// write since the log was attached (kTileCells squared cells a tile, edge tiles padded).
 template <class T> struct TileLog {
@@ -100,6 +120,10 @@ template <class T> class Buffer {
     explicit Buffer(const BufferGeometry& geometry, T fillValue = T(0))
         : geometry_(geometry), cells_(geometry.cellCount(), fillValue),
           dirty_(size_t(geometry.tileCount()), 0) {}
+    // A buffer notes its dirty tiles in its stack's list and its writes in an undo log: a copy
+    // would write into both behind their owner's back.
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
 
     const BufferGeometry& geometry() const { return geometry_; }
     int width() const { return geometry_.width; }
@@ -128,10 +152,15 @@ template <class T> class Buffer {
         const int tx1 = std::min(geometry_.tilesX - 1, (x1 + 1) / kTileCells);
         const int ty1 = std::min(geometry_.tilesY - 1, (y1 + 1) / kTileCells);
         for (int ty = ty0; ty <= ty1; ++ty)
-            std::memset(&dirty_[size_t(ty) * size_t(geometry_.tilesX) + size_t(tx0)], 1,
-                        size_t(tx1 - tx0 + 1));
+            for (int tx = tx0; tx <= tx1; ++tx)
+                markTileDirty(ty * geometry_.tilesX + tx);
     }
-    void markAllDirty() { std::fill(dirty_.begin(), dirty_.end(), uint8_t(1)); }
+    void markAllDirty() {
+        for (int t = 0; t < geometry_.tileCount(); ++t)
+            markTileDirty(t);
+    }
+    /// From now on every tile marked dirty is also noted in `list` (the stack's; null: none).
+    void setDirtyList(DirtyTileList* list) { list_ = list; }
 
     /// Asks the CPU to start loading a tile's cells (plus the one-cell margin a bilinear sample
     /// reaches). Rows of a tile lie a whole buffer row apart, too far for the hardware prefetcher,
@@ -162,16 +191,16 @@ template <class T> class Buffer {
             std::fill(row(y) + x0, row(y) + x1, T(0));
     }
     bool tileDirty(int tile) const { return dirty_[size_t(tile)] != 0; }
-    void markTileDirty(int tile) { dirty_[size_t(tile)] = 1; }
-    std::span<const uint8_t> dirtyTiles() const { return dirty_; }
-    void clearDirty() { std::fill(dirty_.begin(), dirty_.end(), uint8_t(0)); }
-
-    /// For instantaneous buffers: zero the cells of every dirty tile, then clear the flags.
-    /// Cost follows what was written, not the buffer's size.
-    void zeroDirtyTiles() {
-        for (int t = 0; t < geometry_.tileCount(); ++t)
-            zeroTile(t);
+    void markTileDirty(int tile) {
+        uint8_t& d = dirty_[size_t(tile)];
+        if (d)
+            return;
+        d = 1;
+        if (list_)
+            list_->add(tile);
     }
+    /// Clears one tile's flag (persistent buffers, after a step).
+    void clearTile(int tile) { dirty_[size_t(tile)] = 0; }
     void fill(T value) {
         beforeWrite(0, 0, geometry_.width - 1, geometry_.height - 1);
         std::fill(cells_.begin(), cells_.end(), value);
@@ -227,6 +256,7 @@ template <class T> class Buffer {
     BufferGeometry geometry_;
     std::vector<T> cells_;
     std::vector<uint8_t> dirty_;
+    DirtyTileList* list_ = nullptr;
     TileLog<T>* log_ = nullptr;
 };
 

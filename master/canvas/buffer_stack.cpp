@@ -11,11 +11,23 @@ const char* const BufferStack::kChannelNames[kChannelCount] = {
 BufferStack::BufferStack(const BufferGeometry& geometry, const LayerDefaults& defaults)
     : colour(geometry, defaults.colour), size(geometry, defaults.size),
       orientation(geometry, defaults.orientation), shape(geometry, defaults.shape),
-      motion(geometry), erase(geometry), geometry_(geometry) {}
+      motion(geometry), erase(geometry), geometry_(geometry), dirty_(geometry.tileCount()) {
+    colour.setDirtyList(&dirty_);
+    size.setDirtyList(&dirty_);
+    orientation.setDirtyList(&dirty_);
+    shape.setDirtyList(&dirty_);
+    motion.setDirtyList(&dirty_);
+    erase.setDirtyList(&dirty_);
+}
 
 DirectBuffers& BufferStack::makeDirect() {
-    if (!direct_)
+    if (!direct_) {
         direct_ = std::make_unique<DirectBuffers>(geometry_);
+        direct_->colour.setDirtyList(&dirty_);
+        direct_->size.setDirtyList(&dirty_);
+        direct_->orientation.setDirtyList(&dirty_);
+        direct_->shape.setDirtyList(&dirty_);
+    }
     return *direct_;
 }
 
@@ -28,23 +40,33 @@ void BufferStack::markAllDirty() {
     erase.markAllDirty();
 }
 
-void BufferStack::finishStep() {
-    colour.clearDirty();
-    size.clearDirty();
-    orientation.clearDirty();
-    shape.clearDirty();
-    const int tiles = geometry_.tileCount();
-#pragma omp parallel for schedule(static) if (tiles > 256)
-    for (int t = 0; t < tiles; ++t) {
-        motion.zeroTile(t);
-        erase.zeroTile(t);
-        if (direct_) {
-            direct_->colour.zeroTile(t);
-            direct_->size.zeroTile(t);
-            direct_->orientation.zeroTile(t);
-            direct_->shape.zeroTile(t);
-        }
+void BufferStack::finishTile(int t) {
+    colour.clearTile(t);
+    size.clearTile(t);
+    orientation.clearTile(t);
+    shape.clearTile(t);
+    motion.zeroTile(t);
+    erase.zeroTile(t);
+    if (direct_) {
+        direct_->colour.zeroTile(t);
+        direct_->size.zeroTile(t);
+        direct_->orientation.zeroTile(t);
+        direct_->shape.zeroTile(t);
     }
+}
+
+void BufferStack::finishStep() {
+    const int* list = dirty_.tiles.data();
+    const int tiles = int(dirty_.tiles.size());
+    if (tiles <= 256) { // a few dabs: no parallel region to start
+        for (int k = 0; k < tiles; ++k)
+            finishTile(list[k]);
+    } else {
+#pragma omp parallel for schedule(static)
+        for (int k = 0; k < tiles; ++k)
+            finishTile(list[k]);
+    }
+    dirty_.clear();
 }
 
 void BufferStack::toInterleaved(std::vector<float>& out) const {

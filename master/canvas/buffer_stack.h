@@ -44,6 +44,8 @@ class BufferStack {
   public:
     /// Persistent buffers keep their values; instantaneous ones are zeroed after every step.
     explicit BufferStack(const BufferGeometry& geometry, const LayerDefaults& defaults = {});
+    BufferStack(const BufferStack&) = delete; // its buffers note dirty tiles in its list
+    BufferStack& operator=(const BufferStack&) = delete;
 
     const BufferGeometry& geometry() const { return geometry_; }
 
@@ -59,11 +61,9 @@ class BufferStack {
     DirectBuffers& makeDirect();
 
     /// Whether any buffer marks tile t dirty.
-    bool tileDirty(int t) const {
-        return colour.tileDirty(t) || size.tileDirty(t) || orientation.tileDirty(t) ||
-               shape.tileDirty(t) || motion.tileDirty(t) || erase.tileDirty(t) ||
-               (direct_ && direct_->tileDirty(t));
-    }
+    bool tileDirty(int t) const { return dirty_.listed[size_t(t)] != 0; }
+    /// Every tile some buffer marked dirty since the last step, in the order first marked.
+    std::span<const int> dirtyTiles() const { return dirty_.tiles; }
     void markAllDirty();
     void prefetchTile(int t) const {
         colour.prefetchTile(t);
@@ -71,8 +71,8 @@ class BufferStack {
         orientation.prefetchTile(t);
         shape.prefetchTile(t);
     }
-    /// End of step: clear persistent flags, zero the instantaneous buffers where written
-    /// (in parallel: every tile is independent once no primitive is being sampled).
+    /// End of step: clear the persistent flags and zero the instantaneous buffers of the dirty
+    /// tiles (in parallel when many: every tile is independent once no primitive is sampled).
     void finishStep();
 
     /// Persistent channels in a fixed order, the layout of a spilled or saved stack.
@@ -85,7 +85,10 @@ class BufferStack {
     uint64_t contentHash() const;
 
   private:
+    void finishTile(int t);
+
     BufferGeometry geometry_;
+    DirtyTileList dirty_;
     std::unique_ptr<DirectBuffers> direct_;
 };
 

@@ -328,14 +328,15 @@ struct Canvas::StepContext {
 __attribute__((always_inline)) inline uint32_t
 Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store) {
     dirtyList_.clear();
-    uint32_t dirty = 0;
-    for (int t = 0, n = geometry_.tileCount(); t < n; ++t)
-        if (stack.tileDirty(t)) {
-            ++dirty;
-            if (!store.tile(t).empty())
-                dirtyList_.push_back(t);
-        }
-    return dirty;
+    const std::span<const int> dirty = stack.dirtyTiles();
+    for (int t : dirty)
+        if (!store.tile(t).empty())
+            dirtyList_.push_back(t);
+    // In tile order, so each thread's run of tiles, and so the change set, is the same on
+    // every run (the list is in the order tools marked them).
+    if (!std::is_sorted(dirtyList_.begin(), dirtyList_.end()))
+        std::sort(dirtyList_.begin(), dirtyList_.end());
+    return uint32_t(dirty.size());
 }
 
 /// Prefetches a tile the thread will revisit soon: its buffer cells (the instantaneous ones
@@ -352,6 +353,25 @@ __attribute__((always_inline)) inline void Canvas::prefetchDirtyTile(const StepC
     const char* bytes = reinterpret_cast<const char*>(records.data());
     for (size_t off = 0; off < records.size_bytes(); off += 64)
         __builtin_prefetch(bytes + off, 0, 3);
+}
+
+/// For sparse tiles: the cells under the records of tile `next` (its records were requested two
+/// tiles ago), and the records of tile `later` (or none if negative).
+__attribute__((always_inline)) inline void Canvas::prefetchSparseTiles(const StepContext& step,
+                                                                       int next, int later) const {
+    const BufferStack& stack = step.stack;
+    const size_t w = size_t(geometry_.width);
+    for (const Primitive& p : step.store.tile(next)) {
+        const size_t cell = geometry_.cellAt(p.x, p.y);
+        for (const size_t c : {cell, std::min(cell + w, geometry_.cellCount() - 1)}) {
+            __builtin_prefetch(&stack.colour.cells()[c], 0, 3);
+            __builtin_prefetch(&stack.size.cells()[c], 0, 3);
+            __builtin_prefetch(&stack.orientation.cells()[c], 0, 3);
+            __builtin_prefetch(&stack.shape.cells()[c], 0, 3);
+        }
+    }
+    if (later >= 0)
+        __builtin_prefetch(step.store.tile(later).data(), 0, 3);
 }
 
 /// Samples the buffers for a tile's records into the thread's scratch; returns whether the
@@ -460,28 +480,41 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
     const int threads = int(scratch_.size());
     for (auto& sc : scratch_)
         sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.visited = 0;
-
-        // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
-        // thread order gives tile order whatever the thread count, so change sets are
-        // deterministic. A few hundred primitives are done before a second thread would have
-        // started.
-#pragma omp parallel num_threads(threads) if (work > 2048)
+    // A few hundred primitives are done before a second thread would have started; without a
+    // parallel region at all, a step after one small dab costs a few microseconds.
+    if (work <= 2048) {
+        revisitRun(step, scratch_[0], 0, tiles);
+        return;
+    }
+    // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
+    // thread order gives tile order whatever the thread count, so change sets are
+    // deterministic.
+#pragma omp parallel num_threads(threads)
     {
         // A copy private to the thread: the compiler keeps its constants in registers across
         // the sampler's calls, as it kept the step's locals (shared, it reloads them per tile).
         const StepContext own = step;
         const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
-        ThreadScratch& sc = scratch_[size_t(tid)];
-        const int begin = int(int64_t(tiles) * tid / nt),
-                  end = int(int64_t(tiles) * (tid + 1) / nt);
-        for (int k = begin; k < end; ++k) {
-            const int t = dirtyList_[size_t(k)];
-            // Prefetch two tiles ahead, when that tile holds enough primitives to read most of
-            // its cells (a sparse tile only touches the cells under its few primitives).
-            if (k + 2 < end && own.store.tile(dirtyList_[size_t(k + 2)]).size() >= 16)
-                prefetchDirtyTile(own, dirtyList_[size_t(k + 2)]);
-            revisitTile(own, sc, t);
-        }
+        revisitRun(own, scratch_[size_t(tid)], int(int64_t(tiles) * tid / nt),
+                   int(int64_t(tiles) * (tid + 1) / nt));
+    }
+}
+
+/// Revisits the tiles dirtyList_[begin, end) into one thread's scratch, loading ahead: a dense
+/// tile's cells and records two tiles ahead; for sparse ones (their records touch only the
+/// cells under them, and a tile takes a few hundred nanoseconds), the records eight tiles ahead
+/// and the cells under the records four ahead.
+__attribute__((always_inline)) inline void
+Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end) {
+    const auto tileAt = [&](int k) { return dirtyList_[size_t(k)]; };
+    for (int k = begin; k < std::min(end, begin + 8); ++k)
+        __builtin_prefetch(step.store.tile(tileAt(k)).data(), 0, 3);
+    for (int k = begin; k < end; ++k) {
+        if (k + 2 < end && step.store.tile(tileAt(k + 2)).size() >= 16)
+            prefetchDirtyTile(step, tileAt(k + 2));
+        if (k + 4 < end && step.store.tile(tileAt(k + 4)).size() < 16)
+            prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
+        revisitTile(step, sc, tileAt(k));
     }
 }
 

@@ -190,7 +190,9 @@ class Canvas {
     struct StepContext;
     inline uint32_t collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store);
     inline void revisitDirtyTiles(const StepContext& step);
+    inline void revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end);
     inline void prefetchDirtyTile(const StepContext& step, int ahead) const;
+    inline void prefetchSparseTiles(const StepContext& step, int next, int later) const;
     inline void revisitTile(const StepContext& step, ThreadScratch& sc, int t);
     inline bool sampleTile(const StepContext& step, ThreadScratch& sc, const Primitive* records,
                            uint32_t n, int t);

@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -128,6 +130,10 @@ BENCHMARK(BM_LineStep)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+/// BM_StepOneDab/<N>: the step after one colour dab somewhere new (and a colour that keeps
+/// changing), at N primitives on Figure 1's canvas. The step alone is timed: its cost should
+/// follow what the dab changed, so ns_per_changed_primitive stays flat as N grows (the dab
+/// itself is BM_Dab's).
 void BM_StepOneDab(benchmark::State& state) {
     auto canvas = populated(state.range(0));
     ToolSettings tool;
@@ -136,27 +142,38 @@ void BM_StepOneDab(benchmark::State& state) {
     tool.strength = 0.5f;
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> ux(100.0f, 2700.0f), uy(100.0f, 2000.0f);
-    uint64_t visited = 0, updated = 0;
+    uint64_t visited = 0, updated = 0, tiles = 0, steps = 0;
+    double seconds = 0;
     for (auto _ : state) {
-        // One dab somewhere new each step (and a colour that keeps changing), then the step.
-        tool.colour = {float(state.iterations() % 7) / 7.0f, 0.5f, 0.2f};
+        tool.colour = {float(steps % 7) / 7.0f, 0.5f, 0.2f};
         applyDab(canvas->activeStack(), tool, {{ux(rng), uy(rng)}, {0, 0}, {0, 0}},
                  canvas->stencils());
+        const auto begin = std::chrono::steady_clock::now();
         const ChangeSet& c = canvas->step();
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+        state.SetIterationTime(elapsed);
+        seconds += elapsed;
         visited += c.visited;
         updated += c.updated.size();
+        tiles += c.dirtyTiles;
+        ++steps;
     }
-    state.counters["visited_per_step"] =
-        benchmark::Counter(double(visited), benchmark::Counter::kAvgIterations);
-    state.counters["updated_per_step"] =
-        benchmark::Counter(double(updated), benchmark::Counter::kAvgIterations);
+    const double n = double(std::max<uint64_t>(steps, 1));
+    state.counters["visited_per_step"] = double(visited) / n;
+    state.counters["updated_per_step"] = double(updated) / n;
+    state.counters["dirty_tiles_per_step"] = double(tiles) / n;
+    state.counters["ns_per_changed_primitive"] =
+        seconds * 1e9 / double(std::max<uint64_t>(updated, 1));
+    state.counters["ns_per_visited_primitive"] =
+        seconds * 1e9 / double(std::max<uint64_t>(visited, 1));
 }
 BENCHMARK(BM_StepOneDab)
     ->Arg(16000)
     ->Arg(100000)
     ->Arg(1000000)
     ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+    ->UseManualTime();
 
 /// Dabs of `tool` at radius range(0) along a row of a full-resolution canvas (so R is in cells
 /// too), the contact moving 3 px a dab (smear drags by it; the other tools ignore it).

@@ -7,17 +7,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 namespace npr {
 namespace {
 
 /// A 640x480 canvas at buffer scale 0.5 whose orientation circles its centre and whose size
 /// grows from 8 px at the left to 40 px at the right.
-BufferStack knownStack() {
-    BufferStack stack(BufferGeometry::make(640, 480, 0.5f));
-    const BufferGeometry& g = stack.geometry();
-    auto o = stack.orientation.cells();
-    auto s = stack.size.cells();
+std::unique_ptr<BufferStack> knownStack() {
+    auto stack = std::make_unique<BufferStack>(BufferGeometry::make(640, 480, 0.5f));
+    const BufferGeometry& g = stack->geometry();
+    auto o = stack->orientation.cells();
+    auto s = stack->size.cells();
     for (int y = 0; y < g.height; ++y)
         for (int x = 0; x < g.width; ++x) {
             const size_t i = size_t(y) * size_t(g.width) + size_t(x);
@@ -31,11 +32,11 @@ BufferStack knownStack() {
 
 TEST(BufferView, GoldenOrientationFieldCirclingTheCentre) {
     test::checkGolden("buffer_orientation",
-                      renderBufferView(knownStack(), BufferView::Orientation, 320, 240, 16));
+                      renderBufferView(*knownStack(), BufferView::Orientation, 320, 240, 16));
 }
 
 TEST(BufferView, GoldenSizeMapWithItsLegend) {
-    test::checkGolden("buffer_size", renderBufferView(knownStack(), BufferView::Size, 320, 240));
+    test::checkGolden("buffer_size", renderBufferView(*knownStack(), BufferView::Size, 320, 240));
 }
 
 TEST(BufferView, SegmentsRunAlongTheFieldAndTheMapsFollowTheirValues) {
@@ -50,7 +51,7 @@ TEST(BufferView, SegmentsRunAlongTheFieldAndTheMapsFollowTheirValues) {
     EXPECT_GT(onRow, 200);
     EXPECT_EQ(between, 0);
     // Size: the smallest cells dark, the largest light (the legend's ends).
-    const Image size = renderBufferView(knownStack(), BufferView::Size, 320, 240);
+    const Image size = renderBufferView(*knownStack(), BufferView::Size, 320, 240);
     const auto lightness = [&](int x, int y) {
         const float* p = size.row(y) + size_t(x) * 3;
         return p[0] + p[1] + p[2];
