@@ -50,9 +50,9 @@ layout(location = 4) in vec4 aColour;
 layout(location = 5) in uint aTexture;
 uniform int uStrokeCount;
 uniform int uImageCount;
+uniform float uOpacity;
 flat out vec2 vPos;
-flat out vec2 vHalf;
-flat out vec2 vCosSin;
+flat out vec4 vAxes;  // uv per canvas pixel along the quad's axes: cos and sin over its span
 flat out vec4 vDuv;   // how uv changes per target pixel: d/dx in xy, d/dy in zw
 flat out float vLod;  // the mip level those changes ask for (constant over a primitive)
 flat out vec4 vColour;
@@ -73,8 +73,7 @@ void main() {
     float c = cos(aAngle), s = sin(aAngle);
     gl_Position = toClip(aPos + vec2(c * local.x - s * local.y, s * local.x + c * local.y));
     vPos = aPos;
-    vHalf = halfSize;
-    vCosSin = vec2(c, s);
+    vAxes = vec4(c, s, c, s) * vec4(0.5 / halfSize.xx, 0.5 / halfSize.yy);
     vec2 step = 1.0 / viewScale();
     vDuv = vec4(vec2(c, -s) * step.x / (2.0 * halfSize), vec2(s, c) * step.y / (2.0 * halfSize));
 #if KIND == 0
@@ -83,7 +82,14 @@ void main() {
     const float texels = 128.0;
 #endif
     vLod = log2(max(max(length(vDuv.xy), length(vDuv.zw)) * texels, 1e-8));
-    vColour = aColour;
+    // The layer's opacity folded in here, once a primitive instead of once a fragment; a
+    // stroke's colour premultiplied too, so its fragment is one multiply by the texture.
+    float alpha = aColour.a * uOpacity;
+#if KIND == 0
+    vColour = vec4(aColour.rgb * alpha, alpha);
+#else
+    vColour = vec4(aColour.rgb, alpha);
+#endif
     vShape = aShape;
 #if KIND == 0
     vLayer = float(aTexture % uint(uStrokeCount));
@@ -98,14 +104,12 @@ void main() {
 /// Premultiplied output, blended ONE, ONE_MINUS_SRC_ALPHA.
 inline constexpr const char* kPrimitiveFragment = R"(
 flat in vec2 vPos;
-flat in vec2 vHalf;
-flat in vec2 vCosSin;
+flat in vec4 vAxes;
 flat in vec4 vDuv;
 flat in float vLod;
 flat in vec4 vColour;
 flat in float vShape;
 flat in float vLayer;
-uniform float uOpacity;
 layout(binding = 0) uniform sampler2DArray uStrokes;
 layout(binding = 1) uniform sampler2DArray uImages;
 out vec4 fragColour;
@@ -113,17 +117,14 @@ void main() {
     // The fragment in the primitive's frame: uv 0..1 over the quad, and how uv changes from
     // one target pixel to the next (for filtering and anti-aliasing).
     vec2 d = fragmentCanvas() - vPos;
-    float c = vCosSin.x, s = vCosSin.y;
-    vec2 local = vec2(c * d.x + s * d.y, c * d.y - s * d.x);
-    vec2 vUv = local / vHalf * 0.5 + 0.5;
+    vec2 vUv = vec2(vAxes.x * d.x + vAxes.y * d.y, vAxes.z * d.y - vAxes.w * d.x) + 0.5;
     vec2 dUvdx = vDuv.xy, dUvdy = vDuv.zw;
-    vec4 colour;
 #if KIND == 0
-    {
-        float a = textureLod(uStrokes, vec3(vUv, vLayer), vLod).r;
-        colour = vec4(vColour.rgb, vColour.a * a);
-    }
-#elif KIND == 1
+    // Premultiplied in the vertex shader: a stroke's fragment is one multiply by its texture.
+    fragColour = vColour * textureLod(uStrokes, vec3(vUv, vLayer), vLod).r;
+#else
+    vec4 colour;
+#if KIND == 1
     {
         vec2 q = vUv * 2.0 - 1.0;
         float r = length(q);
@@ -155,8 +156,8 @@ void main() {
         colour = vec4(t.rgb * mix(vec3(1.0), vColour.rgb, 0.6), t.a * vColour.a);
     }
 #endif
-    colour.a *= uOpacity;
     fragColour = vec4(colour.rgb * colour.a, colour.a);
+#endif
 }
 )";
 
