@@ -306,6 +306,7 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
     }
     constexpr PrimitiveKind kOrder[] = {PrimitiveKind::Mosaic, PrimitiveKind::Stroke,
                                         PrimitiveKind::Dot, PrimitiveKind::Image};
+    submitted_ = 0;
     for (const GpuLayerRef& layer : layers) {
         if (!layer.visible || !layer.layer)
             continue;
@@ -320,6 +321,7 @@ void Renderer::draw(std::span<const GpuLayerRef> layers, const RenderView& view,
             glUseProgram(program.id);
             glUniform1f(program.uOpacity, layer.opacity);
             glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(k.count));
+            submitted_ += size_t(k.count);
         }
     }
     glBindVertexArray(0);

@@ -94,6 +94,10 @@ class Renderer {
     /// Reads the current framebuffer back, rows top to bottom, RGBA in 0..1.
     static Image readPixels(int width, int height);
 
+    /// How many primitive instances the last draw submitted (every kind of every visible
+    /// layer; lines not counted): what a node's culling leaves the GPU to do.
+    size_t submittedPrimitives() const { return submitted_; }
+
   private:
     void uploadTextures();
 
@@ -121,6 +125,7 @@ class Renderer {
     std::vector<Texture> strokes_, images_;
     std::unique_ptr<OverlayRenderer> overlay_;
     bool overlayShown_ = true;
+    size_t submitted_ = 0;
 };
 
 } // namespace npr

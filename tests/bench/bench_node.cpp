@@ -2,7 +2,8 @@
 // replica, upload what changed and draw its tile, on a 2800x2100 canvas of evenly spread
 // 16-pixel primitives that all change colour every frame. A node holds and draws only the
 // regions around its tile, so its frame should shrink with the tile: the goal is
-// BM_NodeFrame/1000000/4 at most 0.15 of BM_NodeFrame/1000000/1.
+// BM_NodeFrame/1000000/4 at most 0.15 of BM_NodeFrame/1000000/1, and what it submits to the GPU
+// (primitives_submitted) close to its tile's share of the million.
 #include "protocol/delta.h"
 #include "protocol/quantize.h"
 #include "protocol/regions.h"
@@ -162,6 +163,11 @@ void BM_NodeFrame(benchmark::State& state) {
     }
     state.counters["primitives_held"] = double(mirror.replica().primitiveCount());
     state.counters["regions_held"] = double(mirror.replica().regions().size());
+    // What the node gave the GPU, and that as a share of the canvas (a tile of a side x side
+    // wall is 1 / side^2 of it, plus the margin regions around the tile).
+    state.counters["primitives_submitted"] = double(renderer.submittedPrimitives());
+    state.counters["share_submitted"] = double(renderer.submittedPrimitives()) / double(n);
+    state.counters["tile_share"] = 1.0 / double(side * side);
 }
 BENCHMARK(BM_NodeFrame)
     ->Args({1000000, 1})
