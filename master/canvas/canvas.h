@@ -218,6 +218,7 @@ class Canvas {
     struct LineScratch {
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
+        std::unique_ptr<TileSamplerScratch> block; ///< made on first use
         std::vector<uint32_t> removed;
         uint32_t visited = 0;
     };

@@ -141,13 +141,16 @@ void Canvas::sampleLineTile(Layer& layer, int t, LineScratch& sc) {
     const uint32_t a = lp.tileStart[size_t(t)], n = lp.tileStart[size_t(t) + 1] - a;
     sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
-    const bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
+    if (!sc.block)
+        sc.block = std::make_unique<TileSamplerScratch>();
+    bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
     if (instant) {
         sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
-        sampleBatch(stack, defaults, &lp.probe[a], n, fields,
-                    {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
+        const InstantFields fieldsNow{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
+        instant =
+            npr::sampleTile(stack, defaults, t, &lp.probe[a], n, fields, &fieldsNow, *sc.block);
     } else {
-        sampleBatch(stack, defaults, &lp.probe[a], n, fields);
+        npr::sampleTile(stack, defaults, t, &lp.probe[a], n, fields, nullptr, *sc.block);
     }
     const auto lines = layer.lines.lines();
     const float maxX = float(geometry_.canvasWidth), maxY = float(geometry_.canvasHeight);
