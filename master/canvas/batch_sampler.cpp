@@ -148,10 +148,9 @@ uint32_t packInstantRow(const BufferStack& s, size_t row, const BlockSpan& b, fl
 }
 
 /// Copies the cells tile t's records can reach into the scratch block (BlockSpan), with erase
-/// and motion when `instant`; returns whether any of those is not zero. The AVX2 version
-/// builds each cell from two 16-byte halves; the default one copies float by float.
-__attribute__((target("default"))) bool packBlock(const BufferStack& s, int t, bool instant,
-                                                  Scratch& sc) {
+/// and motion when `instant`; returns whether any of those is not zero. packBlockAvx2 builds
+/// each cell from two 16-byte halves; this one copies float by float.
+bool packBlockPlain(const BufferStack& s, int t, bool instant, Scratch& sc) {
     const BufferGeometry& g = s.geometry();
     const BlockSpan b(g, t);
     uint32_t any = 0;
@@ -178,8 +177,8 @@ __attribute__((target("default"))) bool packBlock(const BufferStack& s, int t, b
     return any != 0;
 }
 
-__attribute__((target("avx2"))) bool packBlock(const BufferStack& s, int t, bool instant,
-                                               Scratch& sc) {
+__attribute__((target("avx2"))) bool packBlockAvx2(const BufferStack& s, int t, bool instant,
+                                                   Scratch& sc) {
     const BufferGeometry& g = s.geometry();
     const BlockSpan b(g, t);
     const size_t cellCount = g.cellCount();
@@ -316,7 +315,11 @@ sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primi
     const BufferGeometry& g = stack.geometry();
     const BlockSpan span(g, t);
     const int xs = span.xs, ys = span.ys;
-    moving = packBlock(stack, t, instant != nullptr, sc);
+    // Chosen once by hand rather than by function multiversioning, which clang 14 (the fuzz
+    // builds) does not link here.
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    moving = avx2 ? packBlockAvx2(stack, t, instant != nullptr, sc)
+                  : packBlockPlain(stack, t, instant != nullptr, sc);
     for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
         const uint32_t m = std::min<uint32_t>(Scratch::kChunk, n - a);
         if (!blockTaps(g, xs, ys, prims + a, m, sc))
