@@ -107,9 +107,6 @@ using Scratch = TileSamplerScratch;
 using v8f = float __attribute__((vector_size(32)));
 using v2f = float __attribute__((vector_size(8)));
 
-/// Below this many records a tile is sampled tap by tap: copying its block would cost more.
-constexpr uint32_t kBlockMinimum = 24;
-
 /// The block's geometry for tile t: block cell (m, k) is buffer cell (xs + m, ys + k) clamped to
 /// the buffer, so the right and bottom taps of a record at the last cell read that cell again,
 /// as a clamped tap does; buffer columns xs + [m0, m1) lie inside the buffer.
@@ -360,7 +357,8 @@ sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Pri
            uint32_t n, const SampledFields& out, const InstantFields* instant,
            TileSamplerScratch& scratch) {
     bool moving = false;
-    if (n >= kBlockMinimum && sampleBlock(stack, d, tile, prims, n, out, instant, scratch, moving))
+    if (n >= kTileBlockMinimum &&
+        sampleBlock(stack, d, tile, prims, n, out, instant, scratch, moving))
         return moving;
     if (instant)
         sampleLanes<true>(stack, d, prims, n, out, instant);

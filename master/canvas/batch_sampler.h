@@ -57,6 +57,9 @@ struct TileSamplerScratch {
     alignas(64) float motionSums[kChunk * 2];
 };
 
+/// A tile of fewer records than this is sampled tap by tap: copying its block would cost more.
+inline constexpr uint32_t kTileBlockMinimum = 24;
+
 /// sampleBatch for `count` records that all lie in buffer tile `tile` (a PrimitiveStore's
 /// tile, or a line pass's run of points), with the same bits. The bilinear taps of scattered
 /// records cost a load per channel and tap; a tile's records all read the same 18 by 18 cells,

@@ -397,49 +397,61 @@ __attribute__((always_inline)) inline bool Canvas::sampleTile(const StepContext&
     return npr::sampleTile(stack, step.defaults, t, records, n, fields, &instant, *sc.block);
 }
 
+/// The sampled fields of one tile's records in a thread's scratch: from `base` on.
+struct SampledAt {
+    float *size, *angle, *shape;
+    uint32_t* rgba;
+    const float *erase, *motionX, *motionY;
+    template <class Scratch>
+    SampledAt(Scratch& sc, uint32_t base, bool instant)
+        : size(sc.size.data() + base), angle(sc.angle.data() + base), shape(sc.shape.data() + base),
+          rgba(sc.rgba.data() + base), erase(instant ? sc.erase.data() + base : nullptr),
+          motionX(instant ? sc.motionX.data() + base : nullptr),
+          motionY(instant ? sc.motionY.data() + base : nullptr) {}
+};
+
 /// Record j of a revisited tile after its erase dice and motion: direct mode, then what
 /// changed into the record and the thread's updates.
-template <class Scratch>
-__attribute__((always_inline)) inline void settleRecord(Primitive& p, Scratch& sc, uint32_t j,
-                                                        uint8_t moved, const DirectBuffers* direct,
-                                                        const BufferGeometry& g) {
+__attribute__((always_inline)) inline void settleRecord(Primitive& p, const SampledAt& f,
+                                                        uint32_t j, uint8_t moved,
+                                                        const DirectBuffers* direct,
+                                                        const BufferGeometry& g,
+                                                        std::vector<PrimitiveUpdate>& updates) {
     if (direct || (p.flags & kPrimitiveDirect))
-        applyDirect(direct, g.cellAt(p.x, p.y), p, sc.size[j], sc.angle[j], sc.shape[j],
-                    sc.rgba[j]);
+        applyDirect(direct, g.cellAt(p.x, p.y), p, f.size[j], f.angle[j], f.shape[j], f.rgba[j]);
     const uint8_t mask =
-        uint8_t(changedFields(p, sc.size[j], sc.angle[j], sc.shape[j], sc.rgba[j]) | moved);
+        uint8_t(changedFields(p, f.size[j], f.angle[j], f.shape[j], f.rgba[j]) | moved);
     if (!mask)
         return;
-    p.size = sc.size[j];
-    p.angle = sc.angle[j];
-    p.shape = sc.shape[j];
-    p.rgba = sc.rgba[j];
+    p.size = f.size[j];
+    p.angle = f.angle[j];
+    p.shape = f.shape[j];
+    p.rgba = f.rgba[j];
     if (!(p.flags & kPrimitiveNew))
-        sc.updates.push_back({mask, p});
+        updates.push_back({mask, p});
 }
 
-/// Revisits one dirty tile's records: the erase dice and motion where the instantaneous
-/// buffers were written, then the sampled fields; what changed goes to the thread's scratch.
-__attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext& step,
-                                                               ThreadScratch& sc, int t) {
+/// Revisits one dirty tile's records: the sampled fields are in the thread's scratch from
+/// `base` on (with erase and motion if `instant`). The erase dice and motion, then the
+/// sampled fields; what changed goes to the thread's scratch.
+__attribute__((always_inline)) inline void
+Canvas::settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base, bool instant) {
     const std::span<Primitive> list = step.store.tile(t);
     const auto n = uint32_t(list.size());
     sc.visited += n;
-    const bool instant = sampleTile(step, sc, list.data(), n, t);
+    const SampledAt f(sc, base, instant);
     const DirectBuffers* direct = step.direct && step.direct->tileDirty(t) ? step.direct : nullptr;
     if (!instant && !direct) {
         sc.need.resize((n + 7) & ~7u, 0);
         // Most records of a revisited tile keep every field: vector lanes find the others.
-        findChanged(list.data(), n,
-                    {sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()},
-                    sc.need.data());
+        findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
         for (uint32_t j = 0; j < n; j += 8) {
             uint64_t eight;
             std::memcpy(&eight, &sc.need[j], 8); // eight records at once: most need nothing
             for (; eight; eight &= eight - 1) {
                 const uint32_t k = j + uint32_t(__builtin_ctzll(eight) / 8);
                 if (k < n)
-                    settleRecord(list[k], sc, k, 0, nullptr, geometry_);
+                    settleRecord(list[k], f, k, 0, nullptr, geometry_, sc.updates);
             }
         }
         return;
@@ -447,15 +459,15 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
     for (uint32_t j = 0; j < n; ++j) {
         Primitive& p = list[j];
         uint8_t moved = 0;
-        if (instant && (sc.erase[j] != 0.0f || sc.motionX[j] != 0.0f || sc.motionY[j] != 0.0f)) {
-            if (sc.erase[j] > 0.0f && hashUnit(step.seed, step.frame, p.id) < sc.erase[j]) {
+        if (instant && (f.erase[j] != 0.0f || f.motionX[j] != 0.0f || f.motionY[j] != 0.0f)) {
+            if (f.erase[j] > 0.0f && hashUnit(step.seed, step.frame, p.id) < f.erase[j]) {
                 sc.ops.push_back({t, j, false});
                 if (!(p.flags & kPrimitiveNew))
                     sc.removed.push_back(p.id);
                 continue;
             }
-            const float nx = std::clamp(p.x + sc.motionX[j], 0.0f, step.maxX);
-            const float ny = std::clamp(p.y + sc.motionY[j], 0.0f, step.maxY);
+            const float nx = std::clamp(p.x + f.motionX[j], 0.0f, step.maxX);
+            const float ny = std::clamp(p.y + f.motionY[j], 0.0f, step.maxY);
             if (nx != p.x || ny != p.y) {
                 p.x = nx;
                 p.y = ny;
@@ -463,11 +475,50 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
                 if (geometry_.tileAt(nx, ny) != t)
                     sc.ops.push_back({t, j, true});
                 sampleBatch(step.stack, step.defaults, &p, 1,
-                            {&sc.size[j], &sc.angle[j], &sc.shape[j], &sc.rgba[j]});
+                            {&f.size[j], &f.angle[j], &f.shape[j], &f.rgba[j]});
             }
         }
-        settleRecord(p, sc, j, moved, direct, geometry_);
+        settleRecord(p, f, j, moved, direct, geometry_, sc.updates);
     }
+}
+
+/// Revisits one dense tile: sampled from its block (sampleTile), then settled.
+__attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext& step,
+                                                               ThreadScratch& sc, int t) {
+    const std::span<Primitive> list = step.store.tile(t);
+    const bool instant = sampleTile(step, sc, list.data(), uint32_t(list.size()), t);
+    settleTile(step, sc, t, 0, instant);
+}
+
+/// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
+/// few records each are sampled in one call, so the vector lanes are full and a tile costs no
+/// call of its own, then each tile is settled in order.
+__attribute__((always_inline)) inline void Canvas::revisitSparse(const StepContext& step,
+                                                                 ThreadScratch& sc) {
+    const BufferStack& stack = step.stack;
+    const auto n = uint32_t(sc.batch.size());
+    bool instant = false;
+    for (int t : sc.batchTiles)
+        instant |= stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
+    sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
+    const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
+    // Erase and motion are zero under the records of a tile neither marks (a write marks the
+    // tiles a cell of margin around it), so sampling them for the whole batch changes nothing.
+    if (instant) {
+        sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
+        sampleBatch(stack, step.defaults, sc.batch.data(), n, fields,
+                    {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
+    } else {
+        sampleBatch(stack, step.defaults, sc.batch.data(), n, fields);
+    }
+    uint32_t base = 0;
+    for (int t : sc.batchTiles) {
+        settleTile(step, sc, t, base,
+                   instant && (stack.erase.tileDirty(t) || stack.motion.tileDirty(t)));
+        base += uint32_t(step.store.tile(t).size());
+    }
+    sc.batch.clear();
+    sc.batchTiles.clear();
 }
 
 /// Revisits every tile of dirtyList_, in parallel when there is enough work; each thread's
@@ -514,8 +565,21 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
             prefetchDirtyTile(step, tileAt(k + 2));
         if (k + 4 < end && step.store.tile(tileAt(k + 4)).size() < 16)
             prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
-        revisitTile(step, sc, tileAt(k));
+        const int t = tileAt(k);
+        const std::span<const Primitive> list = step.store.tile(t);
+        if (list.size() < kTileBlockMinimum) {
+            sc.batch.insert(sc.batch.end(), list.begin(), list.end());
+            sc.batchTiles.push_back(t);
+            if (sc.batch.size() >= 512)
+                revisitSparse(step, sc);
+            continue;
+        }
+        if (!sc.batchTiles.empty()) // in tile order: the sparse tiles before this one first
+            revisitSparse(step, sc);
+        revisitTile(step, sc, t);
     }
+    if (!sc.batchTiles.empty())
+        revisitSparse(step, sc);
 }
 
 /// The threads' removals and moves, last first: within a tile that is descending slot order,

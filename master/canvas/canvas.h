@@ -181,7 +181,9 @@ class Canvas {
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
         std::unique_ptr<TileSamplerScratch> block;
-        std::vector<uint8_t> need; ///< per record: 1 if it needs settling (padded to 8)
+        std::vector<uint8_t> need;    ///< per record: 1 if it needs settling (padded to 8)
+        std::vector<Primitive> batch; ///< copies of the records of the sparse tiles gathered
+        std::vector<int> batchTiles;  ///< those tiles, in order
     };
     std::vector<ThreadScratch> scratch_;
 
@@ -194,6 +196,9 @@ class Canvas {
     inline void prefetchDirtyTile(const StepContext& step, int ahead) const;
     inline void prefetchSparseTiles(const StepContext& step, int next, int later) const;
     inline void revisitTile(const StepContext& step, ThreadScratch& sc, int t);
+    inline void revisitSparse(const StepContext& step, ThreadScratch& sc);
+    inline void settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base,
+                           bool instant);
     inline bool sampleTile(const StepContext& step, ThreadScratch& sc, const Primitive* records,
                            uint32_t n, int t);
     inline void applyStoreOps(PrimitiveStore& store);
