@@ -336,13 +336,13 @@ sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primi
 
 } // namespace
 
-__attribute__((target_clones("avx2", "default"))) void
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
 sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
             const SampledFields& out) {
     sampleLanes<false>(stack, d, prims, n, out, nullptr);
 }
 
-__attribute__((target_clones("avx2", "default"))) void
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
 sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
             const SampledFields& out, const InstantFields& instant) {
     sampleLanes<true>(stack, d, prims, n, out, &instant);
@@ -352,7 +352,7 @@ sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* p
 
 namespace npr {
 
-__attribute__((target_clones("avx2", "default"))) bool
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool
 sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Primitive* prims,
            uint32_t n, const SampledFields& out, const InstantFields* instant,
            TileSamplerScratch& scratch) {
@@ -371,10 +371,9 @@ sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Pri
 
 namespace npr {
 
-__attribute__((target_clones("avx2", "default"))) void findChanged(const Primitive* __restrict p,
-                                                                   uint32_t n,
-                                                                   const SampledFields& sampled,
-                                                                   uint8_t* __restrict need) {
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
+findChanged(const Primitive* __restrict p, uint32_t n, const SampledFields& sampled,
+            uint8_t* __restrict need) {
     const float* __restrict size = sampled.size;
     const float* __restrict angle = sampled.angle;
     const float* __restrict shape = sampled.shape;

@@ -8,11 +8,44 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <span>
 #include <vector>
 
+#include <sys/mman.h>
+
 namespace npr {
+
+/// The allocator of a buffer's cells: a large buffer is put on 2 MB pages where the kernel
+/// allows it (transparent huge pages on request). A step reads 18 rows of every buffer per
+/// tile, each row on its own 4 KB page: with small pages most of those reads miss the TLB.
+template <class T> struct CellAllocator {
+    using value_type = T;
+    static constexpr size_t kHuge = size_t(2) << 20;
+    CellAllocator() = default;
+    template <class U> CellAllocator(const CellAllocator<U>&) {}
+    T* allocate(size_t n) {
+        const size_t bytes = n * sizeof(T);
+        if (bytes < 2 * kHuge)
+            return std::allocator<T>().allocate(n);
+        const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+        void* p = std::aligned_alloc(kHuge, rounded);
+        if (!p)
+            throw std::bad_alloc();
+        ::madvise(p, rounded, MADV_HUGEPAGE); // a hint: without it, small pages
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, size_t n) {
+        if (n * sizeof(T) < 2 * kHuge)
+            std::allocator<T>().deallocate(p, n);
+        else
+            std::free(p);
+    }
+    template <class U> bool operator==(const CellAllocator<U>&) const { return true; }
+};
 
 /// Buffers are split into square tiles of this many cells. A tile is the unit of change
 /// tracking: tools mark tiles dirty, the step revisits only primitives bucketed in dirty tiles.
@@ -254,7 +287,7 @@ template <class T> class Buffer {
 
   private:
     BufferGeometry geometry_;
-    std::vector<T> cells_;
+    std::vector<T, CellAllocator<T>> cells_;
     std::vector<uint8_t> dirty_;
     DirtyTileList* list_ = nullptr;
     TileLog<T>* log_ = nullptr;

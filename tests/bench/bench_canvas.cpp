@@ -55,7 +55,7 @@ void BM_StepMemoryFloor(benchmark::State& state) {
     const size_t records = size_t(state.range(0)) * sizeof(Primitive);
     const size_t words = (records + persistent + instant) / sizeof(uint64_t);
     const size_t instantWords = instant / sizeof(uint64_t);
-    std::vector<uint64_t> block(words, 1);
+    std::vector<uint64_t, CellAllocator<uint64_t>> block(words, 1); // on 2 MB pages, as the buffers
     const int threads = omp_get_max_threads();
     uint64_t total = 0;
     for (auto _ : state) {
