@@ -144,6 +144,17 @@ uint32_t packInstantRow(const BufferStack& s, size_t row, const BlockSpan& b, fl
     return any << 1;
 }
 
+/// The bits of n floats or'ed together, shifted past the sign (zero: all are zero).
+__attribute__((always_inline)) inline uint32_t bitsOf(const float* p, int n) {
+    uint32_t any = 0;
+    for (int i = 0; i < n; ++i) {
+        uint32_t v;
+        std::memcpy(&v, p + i, 4);
+        any |= v;
+    }
+    return any << 1;
+}
+
 /// Copies the cells tile t's records can reach into the scratch block (BlockSpan), with erase
 /// and motion when `instant`; returns whether any of those is not zero. packBlockAvx2 builds
 /// each cell from two 16-byte halves; this one copies float by float.
@@ -186,6 +197,7 @@ __attribute__((target("avx2"))) bool packBlockAvx2(const BufferStack& s, int t, 
         const float* z = &s.size.cells()[row];
         const float* o = &s.orientation.cells()[row].x;
         const float* h = &s.shape.cells()[row];
+        const float* e = &s.erase.cells()[row];
         float* out = &sc.cells[size_t(k * Scratch::kSide) * 8];
         // A 16-byte load of a cell's RYB reads the next cell's R too: not past the last cell.
         const int last = row + size_t(b.xs + b.m1) < cellCount ? b.m1 : b.m1 - 1;
@@ -196,11 +208,17 @@ __attribute__((target("avx2"))) bool packBlockAvx2(const BufferStack& s, int t, 
             const __m128 lo = _mm_blend_ps(ryb, _mm_broadcast_ss(z + x), 8);
             __m128 hi = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(o + 2 * x)));
             hi = _mm_insert_ps(hi, _mm_load_ss(h + x), 0x20);
+            if (instant) // the erase probability in the last lane
+                hi = _mm_insert_ps(hi, _mm_load_ss(e + x), 0x30);
             _mm256_store_ps(out + m * 8, _mm256_set_m128(hi, lo));
         }
         float* motion = &sc.motion[size_t(k * Scratch::kSide) * 2];
-        if (instant)
-            any |= packInstantRow(s, row, b, out, motion);
+        if (instant) {
+            const float* mo = &s.motion.cells()[row].x;
+            const int n = b.m1 - b.m0;
+            std::memcpy(motion + 2 * b.m0, mo + 2 * (b.xs + b.m0), size_t(n) * 2 * sizeof(float));
+            any |= bitsOf(e + b.xs + b.m0, n) | bitsOf(mo + 2 * (b.xs + b.m0), 2 * n);
+        }
         replicateEdges<8>(out, b);
         if (instant)
             replicateEdges<2>(motion, b);
