@@ -604,8 +604,12 @@ __attribute__((always_inline)) inline void Canvas::gatherStepResults(ChangeSet& 
 }
 
 const ChangeSet& Canvas::step() {
-    lastChanges_ = std::move(changes_);
-    changes_ = ChangeSet{};
+    // The two change sets trade places and the new pending one is emptied: their vectors keep
+    // their capacity, so a step allocates nothing once the canvas has warmed up.
+    std::swap(lastChanges_, changes_);
+    changes_.clear();
+    changes_.frame = 0;
+    changes_.layer = 0;
     ChangeSet& out = lastChanges_;
     out.frame = frame_;
     if (!active_) {
