@@ -125,25 +125,6 @@ template <int Floats> void replicateEdges(float* row, const BlockSpan& b) {
         std::memcpy(row + m * Floats, row + (b.m1 - 1) * Floats, Floats * sizeof(float));
 }
 
-/// Copies one block row of erase into lane 7 and of motion into the motion block; returns the
-/// bits of every value copied or'ed together, shifted past the sign (zero: all zero).
-uint32_t packInstantRow(const BufferStack& s, size_t row, const BlockSpan& b, float* cells,
-                        float* motion) {
-    const float* e = &s.erase.cells()[row];
-    const float* mo = &s.motion.cells()[row].x;
-    const int n = b.m1 - b.m0;
-    std::memcpy(motion + 2 * b.m0, mo + 2 * (b.xs + b.m0), size_t(n) * 2 * sizeof(float));
-    uint32_t any = 0;
-    for (int m = b.m0; m < b.m1; ++m) {
-        cells[m * 8 + 7] = e[b.xs + m];
-        uint32_t bits[3];
-        std::memcpy(&bits[0], &e[b.xs + m], 4);
-        std::memcpy(&bits[1], &mo[2 * (b.xs + m)], 8);
-        any |= bits[0] | bits[1] | bits[2];
-    }
-    return any << 1;
-}
-
 /// The bits of n floats or'ed together, shifted past the sign (zero: all are zero).
 __attribute__((always_inline)) inline uint32_t bitsOf(const float* p, int n) {
     uint32_t any = 0;
@@ -155,75 +136,89 @@ __attribute__((always_inline)) inline uint32_t bitsOf(const float* p, int n) {
     return any << 1;
 }
 
+/// One row k of a tile's block: where its channels start in the buffers (the row clamped to
+/// the buffer) and in the block.
+struct BlockRow {
+    size_t row; ///< the buffer row's first cell
+    const float *colour, *size, *orientation, *shape, *erase, *motion;
+    float *cells, *motionCells;
+    BlockRow(const BufferStack& s, const BlockSpan& b, int k, Scratch& sc)
+        : row(size_t(std::clamp(b.ys + k, 0, s.geometry().height - 1)) *
+              size_t(s.geometry().width)),
+          colour(&s.colour.cells()[row].x), size(&s.size.cells()[row]),
+          orientation(&s.orientation.cells()[row].x), shape(&s.shape.cells()[row]),
+          erase(&s.erase.cells()[row]), motion(&s.motion.cells()[row].x),
+          cells(&sc.cells[size_t(k * Scratch::kSide) * 8]),
+          motionCells(&sc.motion[size_t(k * Scratch::kSide) * 2]) {}
+};
+
+/// The rest of a block row once its cells of columns [m0, m1) are copied: the motion row when
+/// `instant`, and the edge columns. Returns the bits of erase and motion there (zero: all zero).
+__attribute__((always_inline)) inline uint32_t finishRow(const BlockRow& r, const BlockSpan& b,
+                                                         bool instant) {
+    uint32_t any = 0;
+    if (instant) {
+        const int n = b.m1 - b.m0, x = b.xs + b.m0;
+        std::memcpy(r.motionCells + 2 * b.m0, r.motion + 2 * x, size_t(n) * 2 * sizeof(float));
+        any = bitsOf(r.erase + x, n) | bitsOf(r.motion + 2 * x, 2 * n);
+        replicateEdges<2>(r.motionCells, b);
+    }
+    replicateEdges<8>(r.cells, b);
+    return any;
+}
+
 /// Copies the cells tile t's records can reach into the scratch block (BlockSpan), with erase
-/// and motion when `instant`; returns whether any of those is not zero. packBlockAvx2 builds
-/// each cell from two 16-byte halves; this one copies float by float.
+/// in the last lane and motion when `instant`; returns whether any of those is not zero.
+/// packBlockAvx2 builds each cell from two 16-byte halves; this one copies float by float.
 bool packBlockPlain(const BufferStack& s, int t, bool instant, Scratch& sc) {
-    const BufferGeometry& g = s.geometry();
-    const BlockSpan b(g, t);
+    const BlockSpan b(s.geometry(), t);
     uint32_t any = 0;
     for (int k = 0; k < Scratch::kSide; ++k) {
-        const size_t row = size_t(std::clamp(b.ys + k, 0, g.height - 1)) * size_t(g.width);
-        const float* c = &s.colour.cells()[row].x;
-        const float* z = &s.size.cells()[row];
-        const float* o = &s.orientation.cells()[row].x;
-        const float* h = &s.shape.cells()[row];
-        float* out = &sc.cells[size_t(k * Scratch::kSide) * 8];
+        const BlockRow r(s, b, k, sc);
         for (int m = b.m0; m < b.m1; ++m) {
             const int x = b.xs + m;
-            float* cell = out + m * 8;
-            cell[0] = c[3 * x], cell[1] = c[3 * x + 1], cell[2] = c[3 * x + 2], cell[3] = z[x];
-            cell[4] = o[2 * x], cell[5] = o[2 * x + 1], cell[6] = h[x], cell[7] = 0.0f;
+            float* cell = r.cells + m * 8;
+            cell[0] = r.colour[3 * x], cell[1] = r.colour[3 * x + 1];
+            cell[2] = r.colour[3 * x + 2], cell[3] = r.size[x];
+            cell[4] = r.orientation[2 * x], cell[5] = r.orientation[2 * x + 1];
+            cell[6] = r.shape[x], cell[7] = instant ? r.erase[x] : 0.0f;
         }
-        float* motion = &sc.motion[size_t(k * Scratch::kSide) * 2];
-        if (instant)
-            any |= packInstantRow(s, row, b, out, motion);
-        replicateEdges<8>(out, b);
-        if (instant)
-            replicateEdges<2>(motion, b);
+        any |= finishRow(r, b, instant);
     }
     return any != 0;
 }
 
 __attribute__((target("avx2"))) bool packBlockAvx2(const BufferStack& s, int t, bool instant,
                                                    Scratch& sc) {
-    const BufferGeometry& g = s.geometry();
-    const BlockSpan b(g, t);
-    const size_t cellCount = g.cellCount();
+    const BlockSpan b(s.geometry(), t);
+    const size_t cellCount = s.geometry().cellCount();
     uint32_t any = 0;
     for (int k = 0; k < Scratch::kSide; ++k) {
-        const size_t row = size_t(std::clamp(b.ys + k, 0, g.height - 1)) * size_t(g.width);
-        const float* c = &s.colour.cells()[row].x;
-        const float* z = &s.size.cells()[row];
-        const float* o = &s.orientation.cells()[row].x;
-        const float* h = &s.shape.cells()[row];
-        const float* e = &s.erase.cells()[row];
-        float* out = &sc.cells[size_t(k * Scratch::kSide) * 8];
+        const BlockRow r(s, b, k, sc);
         // A 16-byte load of a cell's RYB reads the next cell's R too: not past the last cell.
-        const int last = row + size_t(b.xs + b.m1) < cellCount ? b.m1 : b.m1 - 1;
+        const int last = r.row + size_t(b.xs + b.m1) < cellCount ? b.m1 : b.m1 - 1;
         for (int m = b.m0; m < b.m1; ++m) {
             const int x = b.xs + m;
-            const __m128 ryb = m < last ? _mm_loadu_ps(c + 3 * x)
-                                        : _mm_setr_ps(c[3 * x], c[3 * x + 1], c[3 * x + 2], 0);
-            const __m128 lo = _mm_blend_ps(ryb, _mm_broadcast_ss(z + x), 8);
-            __m128 hi = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(o + 2 * x)));
-            hi = _mm_insert_ps(hi, _mm_load_ss(h + x), 0x20);
+            const float* c = r.colour + 3 * x;
+            const __m128 ryb = m < last ? _mm_loadu_ps(c) : _mm_setr_ps(c[0], c[1], c[2], 0);
+            const __m128 lo = _mm_blend_ps(ryb, _mm_broadcast_ss(r.size + x), 8);
+            __m128 hi =
+                _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r.orientation + 2 * x)));
+            hi = _mm_insert_ps(hi, _mm_load_ss(r.shape + x), 0x20);
             if (instant) // the erase probability in the last lane
-                hi = _mm_insert_ps(hi, _mm_load_ss(e + x), 0x30);
-            _mm256_store_ps(out + m * 8, _mm256_set_m128(hi, lo));
+                hi = _mm_insert_ps(hi, _mm_load_ss(r.erase + x), 0x30);
+            _mm256_store_ps(r.cells + m * 8, _mm256_set_m128(hi, lo));
         }
-        float* motion = &sc.motion[size_t(k * Scratch::kSide) * 2];
-        if (instant) {
-            const float* mo = &s.motion.cells()[row].x;
-            const int n = b.m1 - b.m0;
-            std::memcpy(motion + 2 * b.m0, mo + 2 * (b.xs + b.m0), size_t(n) * 2 * sizeof(float));
-            any |= bitsOf(e + b.xs + b.m0, n) | bitsOf(mo + 2 * (b.xs + b.m0), 2 * n);
-        }
-        replicateEdges<8>(out, b);
-        if (instant)
-            replicateEdges<2>(motion, b);
+        any |= finishRow(r, b, instant);
     }
     return any != 0;
+}
+
+/// Which block copy runs: chosen by hand rather than by function multiversioning, which clang
+/// 14 (the fuzz builds) does not link here; tests switch it to check both.
+bool& avx2BlockCopy() {
+    static bool avx2 = __builtin_cpu_supports("avx2");
+    return avx2;
 }
 
 /// The taps of `n` records in the block whose top-left cell is buffer cell (xs, ys): each
@@ -330,11 +325,8 @@ sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primi
     const BufferGeometry& g = stack.geometry();
     const BlockSpan span(g, t);
     const int xs = span.xs, ys = span.ys;
-    // Chosen once by hand rather than by function multiversioning, which clang 14 (the fuzz
-    // builds) does not link here.
-    static const bool avx2 = __builtin_cpu_supports("avx2");
-    moving = avx2 ? packBlockAvx2(stack, t, instant != nullptr, sc)
-                  : packBlockPlain(stack, t, instant != nullptr, sc);
+    moving = avx2BlockCopy() ? packBlockAvx2(stack, t, instant != nullptr, sc)
+                             : packBlockPlain(stack, t, instant != nullptr, sc);
     for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
         const uint32_t m = std::min<uint32_t>(Scratch::kChunk, n - a);
         if (!blockTaps(g, xs, ys, prims + a, m, sc))
@@ -370,6 +362,11 @@ sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* p
 
 namespace npr {
 
+bool useAvx2TileCopy(bool on) {
+    avx2BlockCopy() = on && __builtin_cpu_supports("avx2");
+    return avx2BlockCopy();
+}
+
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool
 sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Primitive* prims,
            uint32_t n, const SampledFields& out, const InstantFields* instant,
@@ -398,9 +395,8 @@ findChanged(const Primitive* __restrict p, uint32_t n, const SampledFields& samp
     const uint32_t* __restrict rgba = sampled.rgba;
 #pragma omp simd
     for (uint32_t j = 0; j < n; ++j)
-        need[j] =
-            uint8_t((p[j].size != size[j]) | (p[j].angle != angle[j]) | (p[j].shape != shape[j]) |
-                    (p[j].rgba != rgba[j]) | ((p[j].flags & kPrimitiveDirect) != 0));
+        need[j] = uint8_t((changedFields(p[j], size[j], angle[j], shape[j], rgba[j]) != 0) |
+                          ((p[j].flags & kPrimitiveDirect) != 0));
 }
 
 } // namespace npr

@@ -35,6 +35,10 @@ void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
                  const Primitive* primitives, uint32_t count, const SampledFields& out,
                  const InstantFields& instant);
 
+/// Whether sampleTile copies blocks with AVX2 (the default where the CPU has it) or float by
+/// float; both give the same bits, and tests run both. Returns what is now in use.
+bool useAvx2TileCopy(bool on);
+
 /// need[j] = 1 for each of n records whose fields differ from the sampled ones, or that keep
 /// a directly set property (kPrimitiveDirect), else 0: the records a step must settle where
 /// nothing erases, moves or is set directly.

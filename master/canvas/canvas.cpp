@@ -376,10 +376,10 @@ __attribute__((always_inline)) inline void Canvas::prefetchSparseTiles(const Ste
 
 /// Samples the buffers for a tile's records into the thread's scratch; returns whether the
 /// instantaneous buffers (erase, motion) hold values there and so were sampled too.
-__attribute__((always_inline)) inline bool Canvas::sampleTile(const StepContext& step,
-                                                              ThreadScratch& sc,
-                                                              const Primitive* records, uint32_t n,
-                                                              int t) {
+__attribute__((always_inline)) inline bool Canvas::sampleDenseTile(const StepContext& step,
+                                                                   ThreadScratch& sc,
+                                                                   const Primitive* records,
+                                                                   uint32_t n, int t) {
     const BufferStack& stack = step.stack;
     sc.size.resize(n);
     sc.angle.resize(n);
@@ -387,14 +387,14 @@ __attribute__((always_inline)) inline bool Canvas::sampleTile(const StepContext&
     sc.rgba.resize(n);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
     if (!stack.erase.tileDirty(t) && !stack.motion.tileDirty(t))
-        return npr::sampleTile(stack, step.defaults, t, records, n, fields, nullptr, *sc.block);
+        return sampleTile(stack, step.defaults, t, records, n, fields, nullptr, *sc.block);
     // One pass samples everything at the current places; then the erase dice, and the few
     // primitives that move are sampled again where they land.
     sc.erase.resize(n);
     sc.motionX.resize(n);
     sc.motionY.resize(n);
     const InstantFields instant{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
-    return npr::sampleTile(stack, step.defaults, t, records, n, fields, &instant, *sc.block);
+    return sampleTile(stack, step.defaults, t, records, n, fields, &instant, *sc.block);
 }
 
 /// The sampled fields of one tile's records in a thread's scratch: from `base` on.
@@ -486,7 +486,7 @@ Canvas::settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t b
 __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext& step,
                                                                ThreadScratch& sc, int t) {
     const std::span<Primitive> list = step.store.tile(t);
-    const bool instant = sampleTile(step, sc, list.data(), uint32_t(list.size()), t);
+    const bool instant = sampleDenseTile(step, sc, list.data(), uint32_t(list.size()), t);
     settleTile(step, sc, t, 0, instant);
 }
 
@@ -551,6 +551,11 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
     }
 }
 
+/// From this many records a tile's records touch most of its cells, so its cells are loaded
+/// ahead whole; below it, only the cells under its records. (Measured: 16 is a little faster
+/// at a million primitives than the block path's own threshold, kTileBlockMinimum.)
+constexpr size_t kWholeTilePrefetch = 16;
+
 /// Revisits the tiles dirtyList_[begin, end) into one thread's scratch, loading ahead: a dense
 /// tile's cells and records two tiles ahead; for sparse ones (their records touch only the
 /// cells under them, and a tile takes a few hundred nanoseconds), the records eight tiles ahead
@@ -561,9 +566,9 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
     for (int k = begin; k < std::min(end, begin + 8); ++k)
         __builtin_prefetch(step.store.tile(tileAt(k)).data(), 0, 3);
     for (int k = begin; k < end; ++k) {
-        if (k + 2 < end && step.store.tile(tileAt(k + 2)).size() >= 16)
+        if (k + 2 < end && step.store.tile(tileAt(k + 2)).size() >= kWholeTilePrefetch)
             prefetchDirtyTile(step, tileAt(k + 2));
-        if (k + 4 < end && step.store.tile(tileAt(k + 4)).size() < 16)
+        if (k + 4 < end && step.store.tile(tileAt(k + 4)).size() < kWholeTilePrefetch)
             prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
         const int t = tileAt(k);
         const std::span<const Primitive> list = step.store.tile(t);

@@ -199,8 +199,8 @@ class Canvas {
     inline void revisitSparse(const StepContext& step, ThreadScratch& sc);
     inline void settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base,
                            bool instant);
-    inline bool sampleTile(const StepContext& step, ThreadScratch& sc, const Primitive* records,
-                           uint32_t n, int t);
+    inline bool sampleDenseTile(const StepContext& step, ThreadScratch& sc,
+                                const Primitive* records, uint32_t n, int t);
     inline void applyStoreOps(PrimitiveStore& store);
     inline void gatherStepResults(ChangeSet& out) const;
 

@@ -147,10 +147,9 @@ void Canvas::sampleLineTile(Layer& layer, int t, LineScratch& sc) {
     if (instant) {
         sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
         const InstantFields fieldsNow{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
-        instant =
-            npr::sampleTile(stack, defaults, t, &lp.probe[a], n, fields, &fieldsNow, *sc.block);
+        instant = sampleTile(stack, defaults, t, &lp.probe[a], n, fields, &fieldsNow, *sc.block);
     } else {
-        npr::sampleTile(stack, defaults, t, &lp.probe[a], n, fields, nullptr, *sc.block);
+        sampleTile(stack, defaults, t, &lp.probe[a], n, fields, nullptr, *sc.block);
     }
     const auto lines = layer.lines.lines();
     const float maxX = float(geometry_.canvasWidth), maxY = float(geometry_.canvasHeight);

@@ -134,14 +134,21 @@ void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter) {
 }
 
 TEST(TileSampler, SameBitsAsTheTapByTapSamplerInEveryTileAtEveryScale) {
-    // 300 records a tile take the block path in two chunks; 5 take the tap-by-tap one.
-    for (float scale : {1.0f, 0.5f, 0.25f})
-        for (uint32_t perTile : {300u, 5u}) {
-            SCOPED_TRACE(testing::Message() << "scale " << scale << ", " << perTile << " a tile");
-            checkEveryTile(scale, false, perTile, true);
-            checkEveryTile(scale, true, perTile, true);
-            checkEveryTile(scale, true, perTile, false); // no jitter: no hashes
-        }
+    // 300 records a tile take the block path in two chunks; 5 take the tap-by-tap one. The
+    // block is copied float by float, then with AVX2 where the CPU has it.
+    for (bool avx2 : {false, true}) {
+        if (useAvx2TileCopy(avx2) != avx2)
+            continue; // no AVX2 here: the plain copy was checked
+        for (float scale : {1.0f, 0.5f, 0.25f})
+            for (uint32_t perTile : {300u, 5u}) {
+                SCOPED_TRACE(testing::Message() << (avx2 ? "AVX2" : "plain") << " copy, scale "
+                                                << scale << ", " << perTile << " a tile");
+                checkEveryTile(scale, false, perTile, true);
+                checkEveryTile(scale, true, perTile, true);
+                checkEveryTile(scale, true, perTile, false); // no jitter: no hashes
+            }
+    }
+    useAvx2TileCopy(true);
 }
 
 TEST(TileSampler, ARecordOutsideItsTileIsStillSampledWhereItIs) {
