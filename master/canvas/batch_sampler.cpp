@@ -107,21 +107,32 @@ using Scratch = TileSamplerScratch;
 using v8f = float __attribute__((vector_size(32)));
 using v2f = float __attribute__((vector_size(8)));
 
-/// The block's geometry for tile t: block cell (m, k) is buffer cell (xs + m, ys + k) clamped to
-/// the buffer, so the right and bottom taps of a record at the last cell read that cell again,
-/// as a clamped tap does; buffer columns xs + [m0, m1) lie inside the buffer.
-struct BlockSpan {
-    int xs, ys, m0, m1;
-    BlockSpan(const BufferGeometry& g, int t)
-        : xs((t % g.tilesX) * kTileCells - 1), ys((t / g.tilesX) * kTileCells - 1),
-          m0(std::max(0, -xs)), m1(std::min(Scratch::kSide, g.width - xs)) {}
+/// Where copied cells go: a tile's block (TileSamplerScratch) or a band of tiles (TileBand),
+/// `side` cells a row, every channel of a cell side by side (erase in the eighth lane), and
+/// motion's two channels a cell beside them.
+struct BlockView {
+    float* cells;
+    float* motion;
+    int side;
 };
 
-/// Fills the block's columns left of m0 and from m1 on with the nearest inside column.
+/// The geometry of a block or band of `tiles` consecutive tiles of one tile row from tile t:
+/// its cell (m, k) is buffer cell (xs + m, ys + k) clamped to the buffer, so the right and
+/// bottom taps of a record at the last cell read that cell again, as a clamped tap does;
+/// buffer columns xs + [m0, m1) lie inside the buffer.
+struct BlockSpan {
+    int xs, ys, tiles, side, m0, m1;
+    BlockSpan(const BufferGeometry& g, int t, int tileCount = 1)
+        : xs((t % g.tilesX) * kTileCells - 1), ys((t / g.tilesX) * kTileCells - 1),
+          tiles(tileCount), side(kTileCells * tileCount + 2), m0(std::max(0, -xs)),
+          m1(std::min(side, g.width - xs)) {}
+};
+
+/// Fills the row's columns left of m0 and from m1 on with the nearest inside column.
 template <int Floats> void replicateEdges(float* row, const BlockSpan& b) {
     for (int m = 0; m < b.m0; ++m)
         std::memcpy(row + m * Floats, row + b.m0 * Floats, Floats * sizeof(float));
-    for (int m = b.m1; m < Scratch::kSide; ++m)
+    for (int m = b.m1; m < b.side; ++m)
         std::memcpy(row + m * Floats, row + (b.m1 - 1) * Floats, Floats * sizeof(float));
 }
 
@@ -136,45 +147,56 @@ __attribute__((always_inline)) inline uint32_t bitsOf(const float* p, int n) {
     return any << 1;
 }
 
-/// One row k of a tile's block: where its channels start in the buffers (the row clamped to
-/// the buffer) and in the block.
+/// One row k of a block or band: where its channels start in the buffers (the row clamped to
+/// the buffer) and in the copy.
 struct BlockRow {
     size_t row; ///< the buffer row's first cell
     const float *colour, *size, *orientation, *shape, *erase, *motion;
     float *cells, *motionCells;
-    BlockRow(const BufferStack& s, const BlockSpan& b, int k, Scratch& sc)
+    BlockRow(const BufferStack& s, const BlockSpan& b, int k, const BlockView& v)
         : row(size_t(std::clamp(b.ys + k, 0, s.geometry().height - 1)) *
               size_t(s.geometry().width)),
           colour(&s.colour.cells()[row].x), size(&s.size.cells()[row]),
           orientation(&s.orientation.cells()[row].x), shape(&s.shape.cells()[row]),
           erase(&s.erase.cells()[row]), motion(&s.motion.cells()[row].x),
-          cells(&sc.cells[size_t(k * Scratch::kSide) * 8]),
-          motionCells(&sc.motion[size_t(k * Scratch::kSide) * 2]) {}
+          cells(v.cells + size_t(k * b.side) * 8), motionCells(v.motion + size_t(k * b.side) * 2) {}
 };
 
-/// The rest of a block row once its cells of columns [m0, m1) are copied: the motion row when
-/// `instant`, and the edge columns. Returns the bits of erase and motion there (zero: all zero).
-__attribute__((always_inline)) inline uint32_t finishRow(const BlockRow& r, const BlockSpan& b,
-                                                         bool instant) {
-    uint32_t any = 0;
+/// The rest of a row once its cells of columns [m0, m1) are copied: the motion row when
+/// `instant`, and the edge columns. any[i] gets the bits of erase and motion in the columns
+/// of the span's tile i and its margin (zero: all zero there).
+/// Or's into any[i] the bits of erase and motion in row r's columns of the span's tile i and
+/// its margin.
+__attribute__((always_inline)) inline void instantBits(const BlockRow& r, const BlockSpan& b,
+                                                       uint32_t* any) {
+    for (int i = 0; i < b.tiles; ++i) {
+        const int from = std::max(b.m0, kTileCells * i),
+                  to = std::min(b.m1, kTileCells * i + kTileCells + 2);
+        if (from < to)
+            any[i] |= bitsOf(r.erase + b.xs + from, to - from) |
+                      bitsOf(r.motion + 2 * (b.xs + from), 2 * (to - from));
+    }
+}
+
+__attribute__((always_inline)) inline void finishRow(const BlockRow& r, const BlockSpan& b,
+                                                     bool instant, uint32_t* any) {
     if (instant) {
         const int n = b.m1 - b.m0, x = b.xs + b.m0;
         std::memcpy(r.motionCells + 2 * b.m0, r.motion + 2 * x, size_t(n) * 2 * sizeof(float));
-        any = bitsOf(r.erase + x, n) | bitsOf(r.motion + 2 * x, 2 * n);
+        instantBits(r, b, any);
         replicateEdges<2>(r.motionCells, b);
     }
     replicateEdges<8>(r.cells, b);
-    return any;
 }
 
-/// Copies the cells tile t's records can reach into the scratch block (BlockSpan), with erase
-/// in the last lane and motion when `instant`; returns whether any of those is not zero.
-/// packBlockAvx2 builds each cell from two 16-byte halves; this one copies float by float.
-bool packBlockPlain(const BufferStack& s, int t, bool instant, Scratch& sc) {
-    const BlockSpan b(s.geometry(), t);
-    uint32_t any = 0;
-    for (int k = 0; k < Scratch::kSide; ++k) {
-        const BlockRow r(s, b, k, sc);
+/// Copies the cells of span b into v, with erase in the last lane and motion when `instant`,
+/// and or's into any[i] whether erase or motion is not zero near the span's tile i.
+/// packAvx2 builds each cell from two 16-byte halves, packAvx512 sixteen cells at a time;
+/// this one copies float by float.
+void packPlain(const BufferStack& s, const BlockSpan& b, const BlockView& v, bool instant,
+               uint32_t* any) {
+    for (int k = 0; k < kTileCells + 2; ++k) {
+        const BlockRow r(s, b, k, v);
         for (int m = b.m0; m < b.m1; ++m) {
             const int x = b.xs + m;
             float* cell = r.cells + m * 8;
@@ -183,50 +205,132 @@ bool packBlockPlain(const BufferStack& s, int t, bool instant, Scratch& sc) {
             cell[4] = r.orientation[2 * x], cell[5] = r.orientation[2 * x + 1];
             cell[6] = r.shape[x], cell[7] = instant ? r.erase[x] : 0.0f;
         }
-        any |= finishRow(r, b, instant);
+        finishRow(r, b, instant, any);
     }
-    return any != 0;
 }
 
-__attribute__((target("avx2"))) bool packBlockAvx2(const BufferStack& s, int t, bool instant,
-                                                   Scratch& sc) {
-    const BlockSpan b(s.geometry(), t);
-    const size_t cellCount = s.geometry().cellCount();
-    uint32_t any = 0;
-    for (int k = 0; k < Scratch::kSide; ++k) {
-        const BlockRow r(s, b, k, sc);
-        // A 16-byte load of a cell's RYB reads the next cell's R too: not past the last cell.
-        const int last = r.row + size_t(b.xs + b.m1) < cellCount ? b.m1 : b.m1 - 1;
-        for (int m = b.m0; m < b.m1; ++m) {
-            const int x = b.xs + m;
-            const float* c = r.colour + 3 * x;
-            const __m128 ryb = m < last ? _mm_loadu_ps(c) : _mm_setr_ps(c[0], c[1], c[2], 0);
-            const __m128 lo = _mm_blend_ps(ryb, _mm_broadcast_ss(r.size + x), 8);
-            __m128 hi =
-                _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r.orientation + 2 * x)));
-            hi = _mm_insert_ps(hi, _mm_load_ss(r.shape + x), 0x20);
-            if (instant) // the erase probability in the last lane
-                hi = _mm_insert_ps(hi, _mm_load_ss(r.erase + x), 0x30);
-            _mm256_store_ps(r.cells + m * 8, _mm256_set_m128(hi, lo));
-        }
-        any |= finishRow(r, b, instant);
+/// Cells [from, to) of row r, each built from two 16-byte halves (RYB and size; the
+/// orientation, shape and erase).
+__attribute__((target("avx2"), always_inline)) inline void
+packCellsAvx2(const BlockRow& r, const BlockSpan& b, int from, int to, bool instant,
+              size_t cellCount) {
+    // A 16-byte load of a cell's RYB reads the next cell's R too: not past the last cell.
+    const int last = r.row + size_t(b.xs + b.m1) < cellCount ? b.m1 : b.m1 - 1;
+    for (int m = from; m < to; ++m) {
+        const int x = b.xs + m;
+        const float* c = r.colour + 3 * x;
+        const __m128 ryb = m < last ? _mm_loadu_ps(c) : _mm_setr_ps(c[0], c[1], c[2], 0);
+        const __m128 lo = _mm_blend_ps(ryb, _mm_broadcast_ss(r.size + x), 8);
+        __m128 hi =
+            _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r.orientation + 2 * x)));
+        hi = _mm_insert_ps(hi, _mm_load_ss(r.shape + x), 0x20);
+        if (instant) // the erase probability in the last lane
+            hi = _mm_insert_ps(hi, _mm_load_ss(r.erase + x), 0x30);
+        _mm256_storeu_ps(r.cells + m * 8, _mm256_set_m128(hi, lo));
     }
-    return any != 0;
+}
+
+__attribute__((target("avx2"))) void packAvx2(const BufferStack& s, const BlockSpan& b,
+                                              const BlockView& v, bool instant, uint32_t* any) {
+    const size_t cellCount = s.geometry().cellCount();
+    for (int k = 0; k < kTileCells + 2; ++k) {
+        const BlockRow r(s, b, k, v);
+        packCellsAvx2(r, b, b.m0, b.m1, instant, cellCount);
+        finishRow(r, b, instant, any);
+    }
+}
+
+#define NPR_AVX512 "avx512f,avx512vl,avx512dq,avx512bw,avx2"
+
+/// Sixteen cells from buffer column x of row r into its cells m.. m + 15: the channels loaded
+/// sixteen cells at a time and transposed in registers, 18 permutes for what packCellsAvx2
+/// does in about 100 instructions. Reads no float past the sixteen cells.
+__attribute__((target(NPR_AVX512), always_inline)) inline void
+packSixteenAvx512(const BlockRow& r, int x, int m, bool instant) {
+    // Lane l of group q's first half: the RYB of cell 4q + l / 4 from the colour load or, in
+    // lane 3 of each cell, its size (16 + the cell, from the size load). Group 3's colour load
+    // ends with cell 15, so its cells start at float 4.
+    alignas(64) static constexpr int32_t kLo[4][16] = {
+        {0, 1, 2, 16, 3, 4, 5, 17, 6, 7, 8, 18, 9, 10, 11, 19},
+        {0, 1, 2, 20, 3, 4, 5, 21, 6, 7, 8, 22, 9, 10, 11, 23},
+        {0, 1, 2, 24, 3, 4, 5, 25, 6, 7, 8, 26, 9, 10, 11, 27},
+        {4, 5, 6, 28, 7, 8, 9, 29, 10, 11, 12, 30, 13, 14, 15, 31}};
+    // Shape and erase of cells 0-7, then 8-15, side by side.
+    alignas(64) static constexpr int32_t kShapeErase[2][16] = {
+        {0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23},
+        {8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31}};
+    const __m512 size = _mm512_loadu_ps(r.size + x);
+    const __m512 shape = _mm512_loadu_ps(r.shape + x);
+    const __m512 erase = instant ? _mm512_loadu_ps(r.erase + x) : _mm512_setzero_ps();
+    const __m512d he[2] = {
+        _mm512_castps_pd(_mm512_permutex2var_ps(shape, _mm512_load_si512(kShapeErase[0]), erase)),
+        _mm512_castps_pd(_mm512_permutex2var_ps(shape, _mm512_load_si512(kShapeErase[1]), erase))};
+    // A group's second halves (orientation, shape, erase) as pairs of floats, then two cells
+    // a store: first halves and second halves alternating by 16 bytes.
+    const __m512i hiIndex[2] = {_mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11),
+                                _mm512_setr_epi64(0, 12, 1, 13, 2, 14, 3, 15)};
+    const __m512i pairIndex[2] = {_mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11),
+                                  _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15)};
+    float* out = r.cells + size_t(m) * 8;
+    for (int q = 0; q < 4; ++q) {
+        const __m512 ryb = _mm512_loadu_ps(r.colour + 3 * x + (q < 3 ? 12 * q : 32));
+        const __m512d lo =
+            _mm512_castps_pd(_mm512_permutex2var_ps(ryb, _mm512_load_si512(kLo[q]), size));
+        const __m512d ori = _mm512_castpd256_pd512(
+            _mm256_loadu_pd(reinterpret_cast<const double*>(r.orientation + 2 * (x + 4 * q))));
+        const __m512d hi = _mm512_permutex2var_pd(ori, hiIndex[q & 1], he[q >> 1]);
+        _mm512_storeu_pd(reinterpret_cast<double*>(out + 32 * q),
+                         _mm512_permutex2var_pd(lo, pairIndex[0], hi));
+        _mm512_storeu_pd(reinterpret_cast<double*>(out + 32 * q + 16),
+                         _mm512_permutex2var_pd(lo, pairIndex[1], hi));
+    }
+}
+
+__attribute__((target(NPR_AVX512))) void packAvx512(const BufferStack& s, const BlockSpan& b,
+                                                    const BlockView& v, bool instant,
+                                                    uint32_t* any) {
+    const size_t cellCount = s.geometry().cellCount();
+    for (int k = 0; k < kTileCells + 2; ++k) {
+        const BlockRow r(s, b, k, v);
+        int m = b.m0;
+        for (; b.m1 - m >= 16; m += 16)
+            packSixteenAvx512(r, b.xs + m, m, instant);
+        packCellsAvx2(r, b, m, b.m1, instant, cellCount);
+        finishRow(r, b, instant, any);
+    }
 }
 
 /// Which block copy runs: chosen by hand rather than by function multiversioning, which clang
-/// 14 (the fuzz builds) does not link here; tests switch it to check both.
-bool& avx2BlockCopy() {
-    static bool avx2 = __builtin_cpu_supports("avx2");
-    return avx2;
+/// 14 (the fuzz builds) does not link here; tests switch it to check each.
+TileCopy& blockCopy() {
+    static TileCopy copy =
+        __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw")
+            ? TileCopy::Avx512
+        : __builtin_cpu_supports("avx2") ? TileCopy::Avx2
+                                         : TileCopy::Plain;
+    return copy;
 }
 
-/// The taps of `n` records in the block whose top-left cell is buffer cell (xs, ys): each
-/// record's top-left block cell and its four weights, computed as sampleLanes does. False if a
-/// record lies outside the tile (its taps would leave the block).
+void pack(const BufferStack& s, const BlockSpan& b, const BlockView& v, bool instant,
+          uint32_t* any) {
+    switch (blockCopy()) {
+    case TileCopy::Avx512:
+        return packAvx512(s, b, v, instant, any);
+    case TileCopy::Avx2:
+        return packAvx2(s, b, v, instant, any);
+    case TileCopy::Plain:
+        break;
+    }
+    packPlain(s, b, v, instant, any);
+}
+
+/// The taps of `n` records of the tile whose block cell (0, 0) is buffer cell (xs, ys), in a
+/// copy `side` cells a row: each record's top-left cell there and its four weights, computed
+/// as sampleLanes does. False if a record lies outside the tile (its taps would leave it).
 __attribute__((always_inline)) inline bool blockTaps(const BufferGeometry& g, int xs, int ys,
-                                                     const Primitive* __restrict p, uint32_t n,
-                                                     Scratch& sc) {
+                                                     int side, const Primitive* __restrict p,
+                                                     uint32_t n, Scratch& sc) {
     const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
     int outside = 0;
 #pragma omp simd reduction(| : outside)
@@ -238,7 +342,7 @@ __attribute__((always_inline)) inline bool blockTaps(const BufferGeometry& g, in
         const int lx = x0 - xs, ly = y0 - ys;
         outside |=
             int(unsigned(lx) > unsigned(kTileCells)) | int(unsigned(ly) > unsigned(kTileCells));
-        sc.index[j] = ly * Scratch::kSide + lx;
+        sc.index[j] = ly * side + lx;
         sc.w00[j] = (1 - fx) * (1 - fy);
         sc.w10[j] = fx * (1 - fy);
         sc.w01[j] = (1 - fx) * fy;
@@ -260,10 +364,11 @@ __attribute__((always_inline)) inline v2f load2(const float* p) {
 
 /// Every channel of `n` records at once: four contiguous loads a record, summed in the order
 /// sampleLanes sums each channel.
-__attribute__((always_inline)) inline void blockSums(Scratch& sc, uint32_t n, bool motion) {
-    constexpr int kSide = Scratch::kSide;
+__attribute__((always_inline)) inline void blockSums(const BlockView& v, Scratch& sc, uint32_t n,
+                                                     bool motion) {
+    const int kSide = v.side;
     for (uint32_t j = 0; j < n; ++j) {
-        const float* c = &sc.cells[size_t(sc.index[j]) * 8];
+        const float* c = &v.cells[size_t(sc.index[j]) * 8];
         const v8f s = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
                       load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
         std::memcpy(&sc.sums[j * 8], &s, sizeof s);
@@ -271,7 +376,7 @@ __attribute__((always_inline)) inline void blockSums(Scratch& sc, uint32_t n, bo
     if (!motion)
         return;
     for (uint32_t j = 0; j < n; ++j) {
-        const float* c = &sc.motion[size_t(sc.index[j]) * 2];
+        const float* c = &v.motion[size_t(sc.index[j]) * 2];
         const v2f s = load2(c) * sc.w00[j] + load2(c + 2) * sc.w10[j] +
                       load2(c + 2 * kSide) * sc.w01[j] + load2(c + 2 * kSide + 2) * sc.w11[j];
         std::memcpy(&sc.motionSums[j * 2], &s, sizeof s);
@@ -317,21 +422,17 @@ __attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, c
     }
 }
 
-/// sampleTile's block path; false if a record lies outside the tile.
+/// The records of the tile whose block cell (0, 0) is buffer cell (xs, ys), sampled from copy
+/// v (a block or a band); false if a record lies outside the tile.
 __attribute__((always_inline)) inline bool
-sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primitive* prims,
-            uint32_t n, const SampledFields& out, const InstantFields* instant, Scratch& sc,
-            bool& moving) {
-    const BufferGeometry& g = stack.geometry();
-    const BlockSpan span(g, t);
-    const int xs = span.xs, ys = span.ys;
-    moving = avx2BlockCopy() ? packBlockAvx2(stack, t, instant != nullptr, sc)
-                             : packBlockPlain(stack, t, instant != nullptr, sc);
+sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const BlockView& v, int xs, int ys,
+           const Primitive* prims, uint32_t n, const SampledFields& out,
+           const InstantFields* instant, bool moving, Scratch& sc) {
     for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
         const uint32_t m = std::min<uint32_t>(Scratch::kChunk, n - a);
-        if (!blockTaps(g, xs, ys, prims + a, m, sc))
+        if (!blockTaps(g, xs, ys, v.side, prims + a, m, sc))
             return false;
-        blockSums(sc, m, moving);
+        blockSums(v, sc, m, moving);
         const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
         if (moving) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
@@ -342,6 +443,20 @@ sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primi
         }
     }
     return true;
+}
+
+/// sampleTile's block path; false if a record lies outside the tile.
+__attribute__((always_inline)) inline bool
+sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primitive* prims,
+            uint32_t n, const SampledFields& out, const InstantFields* instant, Scratch& sc,
+            bool& moving) {
+    const BufferGeometry& g = stack.geometry();
+    const BlockSpan span(g, t);
+    const BlockView view{sc.cells, sc.motion, Scratch::kSide};
+    uint32_t any = 0;
+    pack(stack, span, view, instant != nullptr, &any);
+    moving = any != 0;
+    return sampleCopy(g, d, view, span.xs, span.ys, prims, n, out, instant, moving, sc);
 }
 
 } // namespace
@@ -362,9 +477,36 @@ sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* p
 
 namespace npr {
 
-bool useAvx2TileCopy(bool on) {
-    avx2BlockCopy() = on && __builtin_cpu_supports("avx2");
-    return avx2BlockCopy();
+void packBand(const BufferStack& stack, int first, int count, bool instant, TileBand& band) {
+    const BlockSpan span(stack.geometry(), first, count);
+    const size_t cells = size_t(span.side) * size_t(kTileCells + 2);
+    if (band.cells.size() < cells * 8) {
+        band.cells.resize(cells * 8);
+        band.motion.resize(cells * 2);
+    }
+    band.first = first;
+    band.count = count;
+    band.any.assign(size_t(count), 0);
+    // Erase and motion are looked at first: where both are zero (the common case, even where
+    // they are marked) the band copies neither, and the sampler reads zero erase lanes.
+    const BlockView view{band.cells.data(), band.motion.data(), span.side};
+    uint32_t anywhere = 0;
+    if (instant) {
+        for (int k = 0; k < kTileCells + 2; ++k)
+            instantBits(BlockRow(stack, span, k, view), span, band.any.data());
+        for (uint32_t a : band.any)
+            anywhere |= a;
+    }
+    band.instant = anywhere != 0;
+    pack(stack, span, view, band.instant, band.any.data());
+}
+
+bool useTileCopy(TileCopy copy) {
+    static const TileCopy best = blockCopy();
+    if (int(copy) > int(best))
+        return false;
+    blockCopy() = copy;
+    return true;
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool
@@ -374,6 +516,27 @@ sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Pri
     bool moving = false;
     if (n >= kTileBlockMinimum &&
         sampleBlock(stack, d, tile, prims, n, out, instant, scratch, moving))
+        return moving;
+    if (instant)
+        sampleLanes<true>(stack, d, prims, n, out, instant);
+    else
+        sampleLanes<false>(stack, d, prims, n, out, nullptr);
+    return instant != nullptr;
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool
+sampleBandTile(const BufferStack& stack, const LayerDefaults& d, const TileBand& band, int i,
+               const Primitive* prims, uint32_t n, const SampledFields& out,
+               const InstantFields* instant, TileSamplerScratch& scratch) {
+    const BufferGeometry& g = stack.geometry();
+    const BlockSpan span(g, band.first, band.count);
+    const int side = span.side;
+    // A band is only ever written by packBand, through its own pointers.
+    float* cells = const_cast<float*>(band.cells.data()) + size_t(kTileCells * i) * 8;
+    float* motion = const_cast<float*>(band.motion.data()) + size_t(kTileCells * i) * 2;
+    const bool moving = instant && band.instant && band.any[size_t(i)] != 0;
+    if (sampleCopy(g, d, {cells, motion, side}, span.xs + kTileCells * i, span.ys, prims, n, out,
+                   instant, moving, scratch))
         return moving;
     if (instant)
         sampleLanes<true>(stack, d, prims, n, out, instant);

@@ -5,6 +5,7 @@
 #include "primitives/primitive.h"
 
 #include <cstdint>
+#include <vector>
 
 namespace npr {
 
@@ -35,9 +36,12 @@ void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
                  const Primitive* primitives, uint32_t count, const SampledFields& out,
                  const InstantFields& instant);
 
-/// Whether sampleTile copies blocks with AVX2 (the default where the CPU has it) or float by
-/// float; both give the same bits, and tests run both. Returns what is now in use.
-bool useAvx2TileCopy(bool on);
+/// How sampleTile copies a tile's cells into its block: float by float, a cell at a time with
+/// AVX2, or sixteen cells at a time with AVX-512. The best the CPU has is the default; all
+/// give the same bits, and tests run each.
+enum class TileCopy { Plain, Avx2, Avx512 };
+/// Switches the copy; false (and nothing changed) if the CPU lacks it.
+bool useTileCopy(TileCopy copy);
 
 /// need[j] = 1 for each of n records whose fields differ from the sampled ones, or that keep
 /// a directly set property (kPrimitiveDirect), else 0: the records a step must settle where
@@ -75,5 +79,25 @@ inline constexpr uint32_t kTileBlockMinimum = 24;
 bool sampleTile(const BufferStack& stack, const LayerDefaults& defaults, int tile,
                 const Primitive* primitives, uint32_t count, const SampledFields& out,
                 const InstantFields* instant, TileSamplerScratch& scratch);
+
+/// Consecutive tiles of one tile row copied as one block: 16 * count + 2 cells a row, 18 rows.
+/// A block's 18 short rows of every buffer sit a buffer row apart, out of the hardware
+/// prefetcher's reach; a band reads each buffer row in one long run, so it streams.
+struct TileBand {
+    int first = -1, count = 0;
+    bool instant = false; ///< erase and motion were copied
+    std::vector<float, CellAllocator<float>> cells, motion;
+    std::vector<uint32_t> any; ///< per tile: non-zero if erase or motion is near it
+};
+
+/// Copies tiles [first, first + count) (one tile row) into `band`, erase and motion too when
+/// `instant`.
+void packBand(const BufferStack& stack, int first, int count, bool instant, TileBand& band);
+
+/// sampleTile for the records of the band's tile i (tile band.first + i), sampled from the
+/// band rather than from a block of their own: the same bits, and the same answer.
+bool sampleBandTile(const BufferStack& stack, const LayerDefaults& defaults, const TileBand& band,
+                    int i, const Primitive* primitives, uint32_t count, const SampledFields& out,
+                    const InstantFields* instant, TileSamplerScratch& scratch);
 
 } // namespace npr

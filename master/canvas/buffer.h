@@ -195,20 +195,22 @@ template <class T> class Buffer {
     /// From now on every tile marked dirty is also noted in `list` (the stack's; null: none).
     void setDirtyList(DirtyTileList* list) { list_ = list; }
 
-    /// Asks the CPU to start loading a tile's cells (plus the one-cell margin a bilinear sample
-    /// reaches). Rows of a tile lie a whole buffer row apart, too far for the hardware prefetcher,
-    /// so the step requests the next tile while it works on the current one.
+    /// Asks the CPU to start loading a tile's cells and the one-cell margin around it that a
+    /// bilinear sample of its records reaches (every cache line of them). Rows of a tile lie a
+    /// whole buffer row apart, too far for the hardware prefetcher, so the step requests the
+    /// next tile while it works on the current one.
     void prefetchTile(int tile) const {
         const int tx = tile % geometry_.tilesX, ty = tile / geometry_.tilesX;
-        const int x0 = tx * kTileCells, x1 = std::min(geometry_.width, x0 + kTileCells + 1);
-        const int y0 = ty * kTileCells, y1 = std::min(geometry_.height, y0 + kTileCells + 1);
+        const int x0 = std::max(0, tx * kTileCells - 1),
+                  x1 = std::min(geometry_.width, tx * kTileCells + kTileCells + 1);
+        const int y0 = std::max(0, ty * kTileCells - 1),
+                  y1 = std::min(geometry_.height, ty * kTileCells + kTileCells + 1);
         for (int y = y0; y < y1; ++y) {
-            const char* begin = reinterpret_cast<const char*>(
-                cells_.data() + size_t(y) * size_t(geometry_.width) + size_t(x0));
-            const char* end = reinterpret_cast<const char*>(
-                cells_.data() + size_t(y) * size_t(geometry_.width) + size_t(x1));
-            for (const char* p = begin; p < end; p += 64)
-                __builtin_prefetch(p, 0, 3);
+            const T* rowStart = cells_.data() + size_t(y) * size_t(geometry_.width);
+            const uintptr_t begin = reinterpret_cast<uintptr_t>(rowStart + x0) & ~uintptr_t(63);
+            const uintptr_t end = reinterpret_cast<uintptr_t>(rowStart + x1);
+            for (uintptr_t p = begin; p < end; p += 64)
+                __builtin_prefetch(reinterpret_cast<const void*>(p), 0, 3);
         }
     }
     /// Zeroes one tile's cells and clears its flag (instantaneous buffers, after a step).

@@ -490,6 +490,60 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
     settleTile(step, sc, t, 0, instant);
 }
 
+/// From this many consecutive dense tiles of one tile row on, they are copied as a band.
+constexpr int kBandMinimum = 8;
+
+/// How many dirty tiles from dirtyList_[k] on (before `end`) are dense and consecutive in one
+/// tile row.
+__attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& step, int k,
+                                                           int end) const {
+    const int first = dirtyList_[size_t(k)], row = first / geometry_.tilesX;
+    int n = 0;
+    while (k + n < end && dirtyList_[size_t(k + n)] == first + n &&
+           (first + n) / geometry_.tilesX == row &&
+           step.store.tile(first + n).size() >= kTileBlockMinimum)
+        ++n;
+    return n;
+}
+
+/// Revisits `count` consecutive dense tiles of one tile row from dirtyList_[k]: their cells
+/// copied as one band (each buffer row read in one run, which the hardware prefetcher
+/// streams), then each tile sampled from it and settled, its records requested two ahead.
+__attribute__((always_inline)) inline void
+Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count) {
+    const BufferStack& stack = step.stack;
+    const int first = dirtyList_[size_t(k)];
+    bool instant = false;
+    for (int i = 0; i < count; ++i)
+        instant |= stack.erase.tileDirty(first + i) || stack.motion.tileDirty(first + i);
+    packBand(stack, first, count, instant, sc.band);
+    for (int i = 0; i < count; ++i) {
+        if (i + 2 < count) {
+            const auto ahead = step.store.tile(first + i + 2);
+            const char* bytes = reinterpret_cast<const char*>(ahead.data());
+            for (size_t off = 0; off < ahead.size_bytes(); off += 64)
+                __builtin_prefetch(bytes + off, 0, 3);
+        }
+        const int t = first + i;
+        const std::span<Primitive> list = step.store.tile(t);
+        const auto n = uint32_t(list.size());
+        sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
+        const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(),
+                                   sc.rgba.data()};
+        bool moving = false;
+        if (stack.erase.tileDirty(t) || stack.motion.tileDirty(t)) {
+            sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
+            const InstantFields now{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
+            moving = sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, &now,
+                                    *sc.block);
+        } else {
+            sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, nullptr,
+                           *sc.block);
+        }
+        settleTile(step, sc, t, 0, moving);
+    }
+}
+
 /// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
 /// few records each are sampled in one call, so the vector lanes are full and a tile costs no
 /// call of its own, then each tile is settled in order.
@@ -566,6 +620,13 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
     for (int k = begin; k < std::min(end, begin + 8); ++k)
         __builtin_prefetch(step.store.tile(tileAt(k)).data(), 0, 3);
     for (int k = begin; k < end; ++k) {
+        if (const int run = denseRun(step, k, end); run >= kBandMinimum) {
+            if (!sc.batchTiles.empty()) // in tile order: the sparse tiles before these first
+                revisitSparse(step, sc);
+            revisitBand(step, sc, k, run);
+            k += run - 1;
+            continue;
+        }
         if (k + 2 < end && step.store.tile(tileAt(k + 2)).size() >= kWholeTilePrefetch)
             prefetchDirtyTile(step, tileAt(k + 2));
         if (k + 4 < end && step.store.tile(tileAt(k + 4)).size() < kWholeTilePrefetch)

@@ -181,6 +181,7 @@ class Canvas {
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
         std::unique_ptr<TileSamplerScratch> block;
+        TileBand band;                ///< a run of dense tiles of one tile row, copied together
         std::vector<uint8_t> need;    ///< per record: 1 if it needs settling (padded to 8)
         std::vector<Primitive> batch; ///< copies of the records of the sparse tiles gathered
         std::vector<int> batchTiles;  ///< those tiles, in order
@@ -196,6 +197,8 @@ class Canvas {
     inline void prefetchDirtyTile(const StepContext& step, int ahead) const;
     inline void prefetchSparseTiles(const StepContext& step, int next, int later) const;
     inline void revisitTile(const StepContext& step, ThreadScratch& sc, int t);
+    inline int denseRun(const StepContext& step, int k, int end) const;
+    inline void revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count);
     inline void revisitSparse(const StepContext& step, ThreadScratch& sc);
     inline void settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base,
                            bool instant);

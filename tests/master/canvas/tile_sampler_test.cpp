@@ -87,7 +87,10 @@ struct Sampled {
     InstantFields instant() { return {erase.data(), mx.data(), my.data()}; }
 };
 
-void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter) {
+/// Samples every tile's records with sampleTile or, when `band` is not zero, from bands of
+/// that many tiles (the tile row's rest at its end) with sampleBandTile, and checks them
+/// against sampleBatch, tap by tap.
+void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter, int band = 0) {
     auto c = paintedCanvas(scale, instant);
     const BufferStack& s = c->activeStack();
     const BufferGeometry& g = s.geometry();
@@ -96,15 +99,24 @@ void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter) {
     d.sizeJitter = jitter ? 0.3f : 0.0f;
     d.opacity = 0.7f;
     auto scratch = std::make_unique<TileSamplerScratch>();
+    TileBand tiles;
     std::mt19937 rng(11);
     int moving = 0;
     for (int t = 0; t < g.tileCount(); ++t) {
         const auto ps = recordsIn(g, t, perTile, rng);
         const uint32_t n = uint32_t(ps.size());
+        const int tx = t % g.tilesX;
+        if (band && tx % band == 0)
+            packBand(s, t, std::min(band, g.tilesX - tx), true, tiles);
+        const auto sample = [&](Sampled& out, const InstantFields* now) {
+            return band ? sampleBandTile(s, d, tiles, tx % band, ps.data(), n, out.fields(), now,
+                                         *scratch)
+                        : sampleTile(s, d, t, ps.data(), n, out.fields(), now, *scratch);
+        };
         Sampled want(n), got(n);
         sampleBatch(s, d, ps.data(), n, want.fields(), want.instant());
         const InstantFields gotInstant = got.instant();
-        const bool any = sampleTile(s, d, t, ps.data(), n, got.fields(), &gotInstant, *scratch);
+        const bool any = sample(got, &gotInstant);
         expectSameBits("size", want.size.data(), got.size.data(), n, t);
         expectSameBits("angle", want.angle.data(), got.angle.data(), n, t);
         expectSameBits("shape", want.shape.data(), got.shape.data(), n, t);
@@ -122,7 +134,7 @@ void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter) {
         }
         // Without the instantaneous buffers the persistent fields are the same.
         Sampled plain(n);
-        sampleTile(s, d, t, ps.data(), n, plain.fields(), nullptr, *scratch);
+        sample(plain, nullptr);
         expectSameBits("size", want.size.data(), plain.size.data(), n, t);
         ASSERT_EQ(std::memcmp(want.rgba.data(), plain.rgba.data(), n * 4), 0) << "tile " << t;
     }
@@ -135,20 +147,32 @@ void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter) {
 
 TEST(TileSampler, SameBitsAsTheTapByTapSamplerInEveryTileAtEveryScale) {
     // 300 records a tile take the block path in two chunks; 5 take the tap-by-tap one. The
-    // block is copied float by float, then with AVX2 where the CPU has it.
-    for (bool avx2 : {false, true}) {
-        if (useAvx2TileCopy(avx2) != avx2)
-            continue; // no AVX2 here: the plain copy was checked
+    // block is copied float by float, then with AVX2 and AVX-512 where the CPU has them.
+    const char* const names[] = {"plain", "AVX2", "AVX-512"};
+    for (TileCopy copy : {TileCopy::Plain, TileCopy::Avx2, TileCopy::Avx512}) {
+        if (!useTileCopy(copy))
+            continue; // not on this CPU: the copies before were checked
         for (float scale : {1.0f, 0.5f, 0.25f})
             for (uint32_t perTile : {300u, 5u}) {
-                SCOPED_TRACE(testing::Message() << (avx2 ? "AVX2" : "plain") << " copy, scale "
-                                                << scale << ", " << perTile << " a tile");
+                SCOPED_TRACE(testing::Message() << names[int(copy)] << " copy, scale " << scale
+                                                << ", " << perTile << " a tile");
                 checkEveryTile(scale, false, perTile, true);
                 checkEveryTile(scale, true, perTile, true);
                 checkEveryTile(scale, true, perTile, false); // no jitter: no hashes
             }
+        // Tiles sampled from bands of three (inside a tile row and at its right edge) and of
+        // whole tile rows.
+        for (float scale : {1.0f, 0.5f})
+            for (int band : {3, 1000}) {
+                SCOPED_TRACE(testing::Message() << names[int(copy)] << " copy, bands of " << band
+                                                << ", scale " << scale);
+                checkEveryTile(scale, true, 300, true, band);
+                checkEveryTile(scale, false, 300, true, band);
+            }
     }
-    useAvx2TileCopy(true);
+    for (TileCopy best : {TileCopy::Avx512, TileCopy::Avx2, TileCopy::Plain})
+        if (useTileCopy(best))
+            break;
 }
 
 TEST(TileSampler, ARecordOutsideItsTileIsStillSampledWhereItIs) {
