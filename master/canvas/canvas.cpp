@@ -516,14 +516,18 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
     bool instant = false;
     for (int i = 0; i < count; ++i)
         instant |= stack.erase.tileDirty(first + i) || stack.motion.tileDirty(first + i);
+    const auto prefetchRecords = [&](int i) {
+        const auto records = step.store.tile(first + i);
+        const char* bytes = reinterpret_cast<const char*>(records.data());
+        for (size_t off = 0; off < records.size_bytes(); off += 64)
+            __builtin_prefetch(bytes + off, 0, 3);
+    };
+    prefetchRecords(0); // while the band is copied
     packBand(stack, first, count, instant, sc.band);
+    prefetchRecords(1);
     for (int i = 0; i < count; ++i) {
-        if (i + 2 < count) {
-            const auto ahead = step.store.tile(first + i + 2);
-            const char* bytes = reinterpret_cast<const char*>(ahead.data());
-            for (size_t off = 0; off < ahead.size_bytes(); off += 64)
-                __builtin_prefetch(bytes + off, 0, 3);
-        }
+        if (i + 2 < count)
+            prefetchRecords(i + 2);
         const int t = first + i;
         const std::span<Primitive> list = step.store.tile(t);
         const auto n = uint32_t(list.size());
