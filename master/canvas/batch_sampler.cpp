@@ -30,29 +30,132 @@ struct LaneConstants {
 /// From the bilinear sums of the persistent channels at a record to its fields: the arithmetic
 /// every sampler shares, so they give the same bits. Without `Jitter` the jitters must be zero,
 /// and the hashes are skipped: x (1 + 0 j) is x, and a + 0 j is a (fastAtan2 never gives -0).
+/// Each field has its own function, for samplers of some fields only.
+/// One RGB channel of the RYB cube's trilinear interpolation (a function, not a lambda:
+/// GCC may leave a lambda out of line in a vector loop, which then runs lane by lane).
+template <int C>
+__attribute__((always_inline)) inline float rybChannel(float r, float yl, float b) {
+    using ryb_detail::kCorners;
+    const float c00 = kCorners[0][C] + r * (kCorners[1][C] - kCorners[0][C]);
+    const float c10 = kCorners[2][C] + r * (kCorners[3][C] - kCorners[2][C]);
+    const float c01 = kCorners[4][C] + r * (kCorners[5][C] - kCorners[4][C]);
+    const float c11 = kCorners[6][C] + r * (kCorners[7][C] - kCorners[6][C]);
+    const float c0 = c00 + yl * (c10 - c00);
+    const float c1 = c01 + yl * (c11 - c01);
+    return c0 + b * (c1 - c0);
+}
+__attribute__((always_inline)) inline uint32_t finishColour(const LaneConstants& k, float sumR,
+                                                            float sumY, float sumB) {
+    const float r = clamp01(sumR), yl = clamp01(sumY), b = clamp01(sumB);
+    return quantise(rybChannel<0>(r, yl, b)) | quantise(rybChannel<1>(r, yl, b)) << 8 |
+           quantise(rybChannel<2>(r, yl, b)) << 16 | k.alpha;
+}
+template <bool Jitter = true>
+__attribute__((always_inline)) inline float finishSize(const LaneConstants& k, float sumSize,
+                                                       uint32_t id) {
+    return Jitter ? sumSize * (1.0f + k.sizeJitter * idJitter(id, 1)) : sumSize;
+}
+template <bool Jitter = true>
+__attribute__((always_inline)) inline float finishAngle(const LaneConstants& k, float ox, float oy,
+                                                        uint32_t id, float oldAngle) {
+    const float angle =
+        Jitter ? fastAtan2(oy, ox) + k.angleJitter * idJitter(id, 2) : fastAtan2(oy, ox);
+    return ox * ox + oy * oy > 1e-12f ? angle : oldAngle;
+}
+__attribute__((always_inline)) inline float finishShape(float sumShape) {
+    return clamp01(sumShape);
+}
+
 template <bool Jitter = true>
 __attribute__((always_inline)) inline void
 finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sumSize, float ox,
            float oy, float sumShape, uint32_t id, float oldAngle, float& outSize, float& outAngle,
            float& outShape, uint32_t& outRgba) {
-    using ryb_detail::kCorners;
-    const float r = clamp01(sumR), yl = clamp01(sumY), b = clamp01(sumB);
-    auto channel = [&](int c) {
-        const float c00 = kCorners[0][c] + r * (kCorners[1][c] - kCorners[0][c]);
-        const float c10 = kCorners[2][c] + r * (kCorners[3][c] - kCorners[2][c]);
-        const float c01 = kCorners[4][c] + r * (kCorners[5][c] - kCorners[4][c]);
-        const float c11 = kCorners[6][c] + r * (kCorners[7][c] - kCorners[6][c]);
-        const float c0 = c00 + yl * (c10 - c00);
-        const float c1 = c01 + yl * (c11 - c01);
-        return c0 + b * (c1 - c0);
-    };
-    const float rgb[3] = {channel(0), channel(1), channel(2)};
-    outRgba = quantise(rgb[0]) | quantise(rgb[1]) << 8 | quantise(rgb[2]) << 16 | k.alpha;
-    outSize = Jitter ? sumSize * (1.0f + k.sizeJitter * idJitter(id, 1)) : sumSize;
-    const float angle =
-        Jitter ? fastAtan2(oy, ox) + k.angleJitter * idJitter(id, 2) : fastAtan2(oy, ox);
-    outAngle = ox * ox + oy * oy > 1e-12f ? angle : oldAngle;
-    outShape = clamp01(sumShape);
+    outRgba = finishColour(k, sumR, sumY, sumB);
+    outSize = finishSize<Jitter>(k, sumSize, id);
+    outAngle = finishAngle<Jitter>(k, ox, oy, id, oldAngle);
+    outShape = finishShape(sumShape);
+}
+
+/// The four cells and weights of a record's bilinear sample, as BilinearTaps computes them.
+struct LaneTaps {
+    int i00, i10, i01, i11;
+    float w00, w10, w01, w11;
+    __attribute__((always_inline)) LaneTaps(const BufferGeometry& g, float x, float y) {
+        const float u = std::min(std::max(x * g.scale - 0.5f, 0.0f), float(g.width - 1));
+        const float v = std::min(std::max(y * g.scale - 0.5f, 0.0f), float(g.height - 1));
+        const int x0 = int(u), y0 = int(v);
+        const int x1 = std::min(x0 + 1, g.width - 1), y1 = std::min(y0 + 1, g.height - 1);
+        const float fx = u - float(x0), fy = v - float(y0);
+        i00 = y0 * g.width + x0, i10 = y0 * g.width + x1;
+        i01 = y1 * g.width + x0, i11 = y1 * g.width + x1;
+        w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+    }
+    /// Channel `channel` of cells `stride` floats wide.
+    __attribute__((always_inline)) float tap(const float* __restrict c, int stride,
+                                             int channel) const {
+        return c[stride * i00 + channel] * w00 + c[stride * i10 + channel] * w10 +
+               c[stride * i01 + channel] * w01 + c[stride * i11 + channel] * w11;
+    }
+};
+
+/// sampleSome's lanes: one pass per field asked for (each reads only its own buffer), the
+/// other fields copied from the records.
+template <bool Jitter>
+__attribute__((always_inline)) inline void
+sampleSomeLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* __restrict prims,
+                uint32_t n, const SampledFields& out, uint8_t fields) {
+    const BufferGeometry g = stack.geometry();
+    const LaneConstants k(d);
+    float* __restrict outSize = out.size;
+    float* __restrict outAngle = out.angle;
+    float* __restrict outShape = out.shape;
+    uint32_t* __restrict outRgba = out.rgba;
+    if (fields & kFieldColour) {
+        const float* __restrict col = &stack.colour.cells()[0].x;
+#pragma omp simd
+        for (uint32_t i = 0; i < n; ++i) {
+            const LaneTaps t(g, prims[i].x, prims[i].y);
+            outRgba[i] = finishColour(k, t.tap(col, 3, 0), t.tap(col, 3, 1), t.tap(col, 3, 2));
+        }
+    } else {
+        for (uint32_t i = 0; i < n; ++i)
+            outRgba[i] = prims[i].rgba;
+    }
+    if (fields & kFieldSize) {
+        const float* __restrict siz = stack.size.cells().data();
+#pragma omp simd
+        for (uint32_t i = 0; i < n; ++i) {
+            const LaneTaps t(g, prims[i].x, prims[i].y);
+            outSize[i] = finishSize<Jitter>(k, t.tap(siz, 1, 0), prims[i].id);
+        }
+    } else {
+        for (uint32_t i = 0; i < n; ++i)
+            outSize[i] = prims[i].size;
+    }
+    if (fields & kFieldAngle) {
+        const float* __restrict ori = &stack.orientation.cells()[0].x;
+#pragma omp simd
+        for (uint32_t i = 0; i < n; ++i) {
+            const LaneTaps t(g, prims[i].x, prims[i].y);
+            outAngle[i] = finishAngle<Jitter>(k, t.tap(ori, 2, 0), t.tap(ori, 2, 1), prims[i].id,
+                                              prims[i].angle);
+        }
+    } else {
+        for (uint32_t i = 0; i < n; ++i)
+            outAngle[i] = prims[i].angle;
+    }
+    if (fields & kFieldShape) {
+        const float* __restrict shp = stack.shape.cells().data();
+#pragma omp simd
+        for (uint32_t i = 0; i < n; ++i) {
+            const LaneTaps t(g, prims[i].x, prims[i].y);
+            outShape[i] = finishShape(t.tap(shp, 1, 0));
+        }
+    } else {
+        for (uint32_t i = 0; i < n; ++i)
+            outShape[i] = prims[i].shape;
+    }
 }
 
 /// The lanes of both entry points; inlined into each target clone so it compiles for each ISA.
@@ -499,6 +602,15 @@ void packBand(const BufferStack& stack, int first, int count, bool instant, Tile
     }
     band.instant = anywhere != 0;
     pack(stack, span, view, band.instant, band.any.data());
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
+sampleSome(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
+           const SampledFields& out, uint8_t fields) {
+    if (d.sizeJitter != 0.0f || d.angleJitter != 0.0f)
+        sampleSomeLanes<true>(stack, d, prims, n, out, fields);
+    else
+        sampleSomeLanes<false>(stack, d, prims, n, out, fields);
 }
 
 bool useTileCopy(TileCopy copy) {

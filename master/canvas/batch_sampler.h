@@ -36,6 +36,25 @@ void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
                  const Primitive* primitives, uint32_t count, const SampledFields& out,
                  const InstantFields& instant);
 
+/// The persistent fields a tile's records can have changed in: kFieldColour, kFieldSize,
+/// kFieldAngle and kFieldShape for each of colour, size, orientation and shape marked dirty
+/// there (a buffer's write marks the tiles a cell of margin around it, so a clean buffer holds
+/// what every record in the tile was last sampled from).
+inline uint8_t dirtyFields(const BufferStack& s, int tile) {
+    return uint8_t((s.colour.tileDirty(tile) ? kFieldColour : 0) |
+                   (s.size.tileDirty(tile) ? kFieldSize : 0) |
+                   (s.orientation.tileDirty(tile) ? kFieldAngle : 0) |
+                   (s.shape.tileDirty(tile) ? kFieldShape : 0));
+}
+inline constexpr uint8_t kSampledFields = kFieldColour | kFieldSize | kFieldAngle | kFieldShape;
+
+/// sampleBatch for only the fields in `fields` (of kSampledFields): each is read from its own
+/// buffer with the same bits, and the others are copied from the records. A colour dab so
+/// reads no cells of size, orientation or shape.
+void sampleSome(const BufferStack& stack, const LayerDefaults& defaults,
+                const Primitive* primitives, uint32_t count, const SampledFields& out,
+                uint8_t fields);
+
 /// How sampleTile copies a tile's cells into its block: float by float, a cell at a time with
 /// AVX2, or sixteen cells at a time with AVX-512. The best the CPU has is the default; all
 /// give the same bits, and tests run each.

@@ -361,13 +361,21 @@ __attribute__((always_inline)) inline void Canvas::prefetchSparseTiles(const Ste
                                                                        int next, int later) const {
     const BufferStack& stack = step.stack;
     const size_t w = size_t(geometry_.width);
+    // Only the buffers written there are read (revisitSparse), unless erase or motion is.
+    const uint8_t fields = stack.erase.tileDirty(next) || stack.motion.tileDirty(next)
+                               ? kSampledFields
+                               : dirtyFields(stack, next);
     for (const Primitive& p : step.store.tile(next)) {
         const size_t cell = geometry_.cellAt(p.x, p.y);
         for (const size_t c : {cell, std::min(cell + w, geometry_.cellCount() - 1)}) {
-            __builtin_prefetch(&stack.colour.cells()[c], 0, 3);
-            __builtin_prefetch(&stack.size.cells()[c], 0, 3);
-            __builtin_prefetch(&stack.orientation.cells()[c], 0, 3);
-            __builtin_prefetch(&stack.shape.cells()[c], 0, 3);
+            if (fields & kFieldColour)
+                __builtin_prefetch(&stack.colour.cells()[c], 0, 3);
+            if (fields & kFieldSize)
+                __builtin_prefetch(&stack.size.cells()[c], 0, 3);
+            if (fields & kFieldAngle)
+                __builtin_prefetch(&stack.orientation.cells()[c], 0, 3);
+            if (fields & kFieldShape)
+                __builtin_prefetch(&stack.shape.cells()[c], 0, 3);
         }
     }
     if (later >= 0)
@@ -555,11 +563,28 @@ __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepConte
                                                                  ThreadScratch& sc) {
     const BufferStack& stack = step.stack;
     const auto n = uint32_t(sc.batch.size());
-    bool instant = false;
-    for (int t : sc.batchTiles)
+    bool instant = false, direct = false;
+    uint8_t dirty = 0;
+    for (int t : sc.batchTiles) {
         instant |= stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
+        direct |= step.direct && step.direct->tileDirty(t);
+        dirty |= dirtyFields(stack, t);
+    }
     sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
+    // Where only some buffers were written (a colour dab: colour), only their fields can
+    // change: the others are not read, nor the cells under them.
+    if (!instant && !direct && dirty != kSampledFields) {
+        sampleSome(stack, step.defaults, sc.batch.data(), n, fields, dirty);
+        uint32_t base = 0;
+        for (int t : sc.batchTiles) {
+            settleTile(step, sc, t, base, false);
+            base += uint32_t(step.store.tile(t).size());
+        }
+        sc.batch.clear();
+        sc.batchTiles.clear();
+        return;
+    }
     // Erase and motion are zero under the records of a tile neither marks (a write marks the
     // tiles a cell of margin around it), so sampling them for the whole batch changes nothing.
     if (instant) {

@@ -13,8 +13,9 @@ namespace npr {
 
 /// atan2 to within 2e-5 radians with one division and a degree-11 odd polynomial, without
 /// branches so it runs in vector lanes; the step turns every revisited primitive's
-/// orientation vector into an angle.
-inline float fastAtan2(float y, float x) {
+/// orientation vector into an angle. Inlined by force: out of line (as GCC left it in the tile
+/// sampler) a vector loop calls it lane by lane.
+__attribute__((always_inline)) inline float fastAtan2(float y, float x) {
     const float ax = std::fabs(x), ay = std::fabs(y);
     const float mx = std::max(ax, ay), mn = std::min(ax, ay);
     const float a = mn / std::max(mx, 1e-30f), s = a * a;
@@ -29,7 +30,7 @@ inline float fastAtan2(float y, float x) {
 
 /// Per-primitive jitter in [-1, 1), fixed by the id so a primitive keeps its own character
 /// (murmur3's 32-bit finaliser: 32-bit lanes vectorise everywhere).
-inline float idJitter(uint32_t id, uint32_t salt) {
+__attribute__((always_inline)) inline float idJitter(uint32_t id, uint32_t salt) {
     uint32_t h = id * 0x9e3779b1u ^ salt;
     h ^= h >> 16;
     h *= 0x85ebca6bu;

@@ -1,4 +1,5 @@
 // The step: motion, erase dice, resampling only dirty tiles, create density, determinism.
+#include "canvas/batch_sampler.h"
 #include "canvas/canvas.h"
 #include "canvas/primitive_sampler.h"
 #include "color/ryb.h"
@@ -293,6 +294,95 @@ uint64_t paint(uint64_t seed) {
         c->step();
     }
     return c->stateHash();
+}
+
+TEST(StepFields, EachToolLeavesEveryPrimitiveAsAFreshSampleWouldSetIt) {
+    // Sparse primitives (a few a tile, the tap-by-tap path) under dabs of one buffer's tool
+    // at a time: the step reads only the fields of the buffers written, and must still leave
+    // every record as sampling all of them would, and change only what the tool writes.
+    LayerDefaults jitter;
+    jitter.angleJitter = 0.2f;
+    jitter.sizeJitter = 0.3f;
+    for (const LayerDefaults& d : {LayerDefaults{}, jitter}) {
+        CanvasConfig config;
+        config.width = 640, config.height = 480;
+        Canvas c(config);
+        c.addLayer("layer", d, true);
+        for (float y = 3; y < 480; y += 11)
+            for (float x = 7; x < 640; x += 13)
+                c.createPrimitive(PrimitiveKind::Stroke, 0, x, y);
+        c.step();
+        const uint8_t writes[] = {kFieldColour, kFieldSize, kFieldAngle, kFieldShape};
+        for (int round = 0; round < 8; ++round) {
+            ToolSettings t;
+            t.tool = ToolKind(round % 4);
+            t.radius = 60;
+            t.orientationMode = OrientationMode::Circular;
+            t.sizeMode = SizeMode::Set;
+            t.sizeAmount = 10.0f + float(round);
+            t.shapeTarget = 0.1f * float(round);
+            t.colour = {0.1f * float(round), 0.7f, 0.2f};
+            applyDab(c.activeStack(), t, {{90.0f + 70.0f * float(round), 200}, {1, 0}, {0, 0}},
+                     c.stencils());
+            const ChangeSet& changes = c.step();
+            SCOPED_TRACE(testing::Message() << "round " << round << ", tool " << round % 4);
+            ASSERT_FALSE(changes.updated.empty());
+            for (const PrimitiveUpdate& u : changes.updated)
+                ASSERT_EQ(u.mask, writes[round % 4]) << "primitive " << u.state.id;
+            c.activeLayer().primitives.forEach([&](const Primitive& p) {
+                Primitive fresh = p;
+                ASSERT_EQ(samplePrimitive(c.activeStack(), d, fresh), 0)
+                    << "primitive " << p.id << " at " << p.x << ", " << p.y;
+            });
+        }
+    }
+}
+
+TEST(BatchSampler, SomeFieldsAreTheSameBitsAsAllAndTheRestIsKept) {
+    auto c = test::smallCanvas(640, 480, 0.5f);
+    ToolSettings t;
+    t.radius = 200;
+    for (int i = 0; i < 4; ++i) {
+        t.tool = ToolKind(i);
+        t.orientationMode = OrientationMode::Circular;
+        t.colour = {0.3f, 0.8f, 0.1f};
+        applyDab(c->activeStack(), t, {{320.0f + 40.0f * float(i), 240}, {1, 0}, {0, 0}},
+                 c->stencils());
+    }
+    LayerDefaults d;
+    d.angleJitter = 0.2f;
+    d.sizeJitter = 0.3f;
+    std::vector<Primitive> ps(333);
+    for (size_t i = 0; i < ps.size(); ++i) {
+        ps[i].id = uint32_t(i * 7 + 1);
+        ps[i].x = 17.3f + 1.91f * float(i);
+        ps[i].y = 9.1f + 1.37f * float(i);
+        ps[i].size = -1, ps[i].angle = -2, ps[i].shape = -3, ps[i].rgba = 0x01020304;
+    }
+    const auto n = uint32_t(ps.size());
+    std::vector<float> size(n), angle(n), shape(n), someSize(n), someAngle(n), someShape(n);
+    std::vector<uint32_t> rgba(n), someRgba(n);
+    for (const LayerDefaults& defaults : {LayerDefaults{}, d}) {
+        sampleBatch(c->activeStack(), defaults, ps.data(), n,
+                    {size.data(), angle.data(), shape.data(), rgba.data()});
+        for (uint8_t fields = 1; fields < 16; ++fields) {
+            const uint8_t mask = uint8_t(fields << 1); // kFieldSize .. kFieldColour
+            sampleSome(c->activeStack(), defaults, ps.data(), n,
+                       {someSize.data(), someAngle.data(), someShape.data(), someRgba.data()},
+                       mask);
+            for (uint32_t i = 0; i < n; ++i) {
+                const Primitive& p = ps[i];
+                const float wantSize = mask & kFieldSize ? size[i] : p.size;
+                const float wantAngle = mask & kFieldAngle ? angle[i] : p.angle;
+                const float wantShape = mask & kFieldShape ? shape[i] : p.shape;
+                ASSERT_EQ(std::memcmp(&wantSize, &someSize[i], 4), 0) << int(mask) << " " << i;
+                ASSERT_EQ(std::memcmp(&wantAngle, &someAngle[i], 4), 0) << int(mask) << " " << i;
+                ASSERT_EQ(std::memcmp(&wantShape, &someShape[i], 4), 0) << int(mask) << " " << i;
+                ASSERT_EQ(someRgba[i], mask & kFieldColour ? rgba[i] : p.rgba)
+                    << int(mask) << " " << i;
+            }
+        }
+    }
 }
 
 TEST(Determinism, SameSessionSameHash) {
