@@ -210,14 +210,17 @@ using Scratch = TileSamplerScratch;
 using v8f = float __attribute__((vector_size(32)));
 using v2f = float __attribute__((vector_size(8)));
 
-/// Where copied cells go: a tile's block (TileSamplerScratch) or a band of tiles (TileBand),
-/// `side` cells a row, every channel of a cell side by side (erase in the eighth lane), and
-/// motion's two channels a cell beside them.
-struct BlockView {
-    float* cells;
-    float* motion;
+/// Copied cells: a tile's block (TileSamplerScratch) or a band of tiles (TileBand), `side`
+/// cells a row, every channel of a cell side by side (erase in the eighth lane), and motion's
+/// two channels a cell beside them. The copies write a BlockView; the samplers read a
+/// CellsView.
+template <class Float> struct CopyView {
+    Float* cells;
+    Float* motion;
     int side;
 };
+using BlockView = CopyView<float>;
+using CellsView = CopyView<const float>;
 
 /// The geometry of a block or band of `tiles` consecutive tiles of one tile row from tile t:
 /// its cell (m, k) is buffer cell (xs + m, ys + k) clamped to the buffer, so the right and
@@ -467,7 +470,7 @@ __attribute__((always_inline)) inline v2f load2(const float* p) {
 
 /// Every channel of `n` records at once: four contiguous loads a record, summed in the order
 /// sampleLanes sums each channel.
-__attribute__((always_inline)) inline void blockSums(const BlockView& v, Scratch& sc, uint32_t n,
+__attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch& sc, uint32_t n,
                                                      bool motion) {
     const int kSide = v.side;
     for (uint32_t j = 0; j < n; ++j) {
@@ -528,7 +531,7 @@ __attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, c
 /// The records of the tile whose block cell (0, 0) is buffer cell (xs, ys), sampled from copy
 /// v (a block or a band); false if a record lies outside the tile.
 __attribute__((always_inline)) inline bool
-sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const BlockView& v, int xs, int ys,
+sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, int xs, int ys,
            const Primitive* prims, uint32_t n, const SampledFields& out,
            const InstantFields* instant, bool moving, Scratch& sc) {
     for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
@@ -559,7 +562,8 @@ sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primi
     uint32_t any = 0;
     pack(stack, span, view, instant != nullptr, &any);
     moving = any != 0;
-    return sampleCopy(g, d, view, span.xs, span.ys, prims, n, out, instant, moving, sc);
+    return sampleCopy(g, d, {view.cells, view.motion, view.side}, span.xs, span.ys, prims, n, out,
+                      instant, moving, sc);
 }
 
 } // namespace
@@ -643,9 +647,8 @@ sampleBandTile(const BufferStack& stack, const LayerDefaults& d, const TileBand&
     const BufferGeometry& g = stack.geometry();
     const BlockSpan span(g, band.first, band.count);
     const int side = span.side;
-    // A band is only ever written by packBand, through its own pointers.
-    float* cells = const_cast<float*>(band.cells.data()) + size_t(kTileCells * i) * 8;
-    float* motion = const_cast<float*>(band.motion.data()) + size_t(kTileCells * i) * 2;
+    const float* cells = band.cells.data() + size_t(kTileCells * i) * 8;
+    const float* motion = band.motion.data() + size_t(kTileCells * i) * 2;
     const bool moving = instant && band.instant && band.any[size_t(i)] != 0;
     if (sampleCopy(g, d, {cells, motion, side}, span.xs + kTileCells * i, span.ys, prims, n, out,
                    instant, moving, scratch))
