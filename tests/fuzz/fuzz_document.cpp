@@ -2,6 +2,7 @@
 // document.json is replaced by the input. Anything but a canvas or an InputError is a bug.
 #include "canvas/document.h"
 #include "core/error.h"
+#include "scratch.h"
 
 #include <spdlog/spdlog.h>
 
@@ -9,8 +10,8 @@
 #include <unistd.h>
 
 namespace {
-std::filesystem::path folder() {
-    static const std::filesystem::path dir = [] {
+const std::filesystem::path& folder() {
+    static const npr::fuzz::ScratchPath dir{[] {
         spdlog::set_level(spdlog::level::off);
         auto d = std::filesystem::temp_directory_path() /
                  ("npr-fuzz-document-" + std::to_string(::getpid()));
@@ -24,8 +25,8 @@ std::filesystem::path folder() {
         canvas.addLayer("b");
         npr::saveDocument(canvas, d);
         return d;
-    }();
-    return dir;
+    }()};
+    return dir.path;
 }
 } // namespace
 

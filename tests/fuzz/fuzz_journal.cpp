@@ -2,6 +2,7 @@
 // input as its events file. Anything it cannot replay must be an InputError, never a crash.
 #include "core/error.h"
 #include "journal/journal.h"
+#include "scratch.h"
 
 #include <spdlog/spdlog.h>
 
@@ -9,7 +10,7 @@
 #include <unistd.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    static const std::filesystem::path dir = [] {
+    static const npr::fuzz::ScratchPath scratch{[] {
         spdlog::set_level(spdlog::level::off);
         const auto d = std::filesystem::temp_directory_path() /
                        ("npr-fuzz-journal-" + std::to_string(::getpid()));
@@ -19,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         std::ofstream(d / "checkpoint-0/contacts.json") << "{}";
         std::ofstream(d / "checkpoint-0/COMPLETE") << "0";
         return d;
-    }();
+    }()};
+    const std::filesystem::path& dir = scratch.path;
     std::ofstream(dir / "events-0.jsonl", std::ios::trunc | std::ios::binary)
         .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     try {

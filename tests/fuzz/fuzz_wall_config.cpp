@@ -1,6 +1,7 @@
 // Fuzz target: the wall config and the CURVE key files, read from a file holding the input.
 // Anything malformed must be an InputError naming the problem, never a crash.
 #include "core/error.h"
+#include "scratch.h"
 #include "transport/transport.h"
 #include "wall/wall_config.h"
 
@@ -8,9 +9,10 @@
 #include <unistd.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    static const std::filesystem::path file =
+    static const npr::fuzz::ScratchPath scratch{
         std::filesystem::temp_directory_path() /
-        ("npr-fuzz-wall-" + std::to_string(::getpid()) + ".json");
+        ("npr-fuzz-wall-" + std::to_string(::getpid()) + ".json")};
+    const std::filesystem::path& file = scratch.path;
     std::ofstream(file, std::ios::trunc | std::ios::binary)
         .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     try {

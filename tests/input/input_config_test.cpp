@@ -9,14 +9,32 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
+
+#include <unistd.h>
 
 namespace {
 
 using namespace npr::input;
 namespace fs = std::filesystem;
 
+/// A file the tests write, removed when the program ends (also after a failed test).
+fs::path scratchFile(const std::string& name) {
+    static struct Written {
+        std::vector<fs::path> files;
+        ~Written() {
+            std::error_code ec;
+            for (const fs::path& f : files)
+                fs::remove(f, ec);
+        }
+    } written;
+    written.files.push_back(fs::temp_directory_path() /
+                            ("npr-input-" + name + "-" + std::to_string(::getpid()) + ".json"));
+    return written.files.back();
+}
+
 fs::path write(const std::string& name, const std::string& input) {
-    const fs::path file = fs::temp_directory_path() / ("npr-input-" + name + ".json");
+    const fs::path file = scratchFile(name);
     std::ofstream(file)
         << R"({"format": "npr-config", "version": 1, "canvas": {"width": 1000, "height": 500}, "input": )"
         << input << "}";
@@ -69,7 +87,7 @@ TEST(InputConfig, MapsToTheCanvasARectangleOrTheTouchCalibration) {
     EXPECT_FLOAT_EQ(d.x, 0);
     EXPECT_FLOAT_EQ(d.y, 500);
     // A config without the section: windows only.
-    const fs::path none = fs::temp_directory_path() / "npr-input-none.json";
+    const fs::path none = scratchFile("none");
     std::ofstream(none) << R"({"format": "npr-config", "version": 1})";
     EXPECT_TRUE(loadInputConfig(none, {}, 10, 10).sources.empty());
 }

@@ -14,13 +14,6 @@
 namespace npr {
 namespace {
 
-std::filesystem::path scratch() {
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("npr-tile-calibration-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    return dir;
-}
-
 void writeConfig(const std::filesystem::path& file, const std::string& calibration) {
     std::ofstream(file)
         << R"({"format": "npr-config", "version": 1, "canvas": {"width": 2800, "height": 2100}, "wall": {)"
@@ -32,7 +25,8 @@ void writeConfig(const std::filesystem::path& file, const std::string& calibrati
 }
 
 TEST(TileCalibration, NoSectionNoPassLayoutOtherwise) {
-    const auto dir = scratch();
+    const test::TempDir scratch; // removed when the test ends, also after a failure
+    const std::filesystem::path& dir = scratch.path();
     writeConfig(dir / "plain.json", "");
     const WallConfig plain = loadWallConfig(dir / "plain.json");
     EXPECT_FALSE(TileCalibrationSource(plain, 0).initial()); // tiles stay bit-exact crops
@@ -47,7 +41,8 @@ TEST(TileCalibration, NoSectionNoPassLayoutOtherwise) {
 }
 
 TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
-    const auto dir = scratch();
+    const test::TempDir scratch; // removed when the test ends, also after a failure
+    const std::filesystem::path& dir = scratch.path();
     const auto file = dir / "wall.mpcdi";
     std::filesystem::copy_file(test::sourceDir() /
                                    "tests/data/fixtures/calibration/synthetic_2x2_tabletop.mpcdi",
@@ -102,7 +97,8 @@ TEST(TileCalibration, ABadFileKeepsTheCalibrationShown) {
 }
 
 TEST(TileCalibration, ConfigProblemsAreReportedTogether) {
-    const auto dir = scratch();
+    const test::TempDir scratch; // removed when the test ends, also after a failure
+    const std::filesystem::path& dir = scratch.path();
     writeConfig(
         dir / "bad.json",
         R"("calibration": {"blend": {"a": 3, "gamma": "x", "blackLevel": -1}, "mpcdi": 5, "lenient": "yes",
