@@ -572,25 +572,16 @@ __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepConte
     }
     sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
-    // Where only some buffers were written (a colour dab: colour), only their fields can
-    // change: the others are not read, nor the cells under them.
-    if (!instant && !direct && dirty != kSampledFields) {
-        sampleSome(stack, step.defaults, sc.batch.data(), n, fields, dirty);
-        uint32_t base = 0;
-        for (int t : sc.batchTiles) {
-            settleTile(step, sc, t, base, false);
-            base += uint32_t(step.store.tile(t).size());
-        }
-        sc.batch.clear();
-        sc.batchTiles.clear();
-        return;
-    }
     // Erase and motion are zero under the records of a tile neither marks (a write marks the
     // tiles a cell of margin around it), so sampling them for the whole batch changes nothing.
+    // Where only some buffers were written (a colour dab: colour), and nothing is set
+    // directly, only their fields can change: the others are not read, nor the cells under them.
     if (instant) {
         sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
         sampleBatch(stack, step.defaults, sc.batch.data(), n, fields,
                     {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
+    } else if (!direct && dirty != kSampledFields) {
+        sampleSome(stack, step.defaults, sc.batch.data(), n, fields, dirty);
     } else {
         sampleBatch(stack, step.defaults, sc.batch.data(), n, fields);
     }

@@ -296,14 +296,45 @@ uint64_t paint(uint64_t seed) {
     return c->stateHash();
 }
 
+/// A canvas painted by the first four tools (every persistent buffer varies), for the
+/// batch sampler's tests.
+std::unique_ptr<Canvas> paintedByFourTools() {
+    auto c = test::smallCanvas(640, 480, 0.5f);
+    ToolSettings t;
+    t.radius = 200;
+    for (int i = 0; i < 4; ++i) {
+        t.tool = ToolKind(i);
+        t.orientationMode = OrientationMode::Circular;
+        t.colour = {0.3f, 0.8f, 0.1f};
+        applyDab(c->activeStack(), t, {{320.0f + 40.0f * float(i), 240}, {1, 0}, {0, 0}},
+                 c->stencils());
+    }
+    return c;
+}
+
+/// 333 records on a diagonal across that canvas, with their own ids.
+std::vector<Primitive> diagonalRecords() {
+    std::vector<Primitive> ps(333);
+    for (size_t i = 0; i < ps.size(); ++i) {
+        ps[i].id = uint32_t(i * 7 + 1);
+        ps[i].x = 17.3f + 1.91f * float(i);
+        ps[i].y = 9.1f + 1.37f * float(i);
+    }
+    return ps;
+}
+
+LayerDefaults jittered() {
+    LayerDefaults d;
+    d.angleJitter = 0.2f;
+    d.sizeJitter = 0.3f;
+    return d;
+}
+
 TEST(StepFields, EachToolLeavesEveryPrimitiveAsAFreshSampleWouldSetIt) {
     // Sparse primitives (a few a tile, the tap-by-tap path) under dabs of one buffer's tool
     // at a time: the step reads only the fields of the buffers written, and must still leave
     // every record as sampling all of them would, and change only what the tool writes.
-    LayerDefaults jitter;
-    jitter.angleJitter = 0.2f;
-    jitter.sizeJitter = 0.3f;
-    for (const LayerDefaults& d : {LayerDefaults{}, jitter}) {
+    for (const LayerDefaults& d : {LayerDefaults{}, jittered()}) {
         CanvasConfig config;
         config.width = 640, config.height = 480;
         Canvas c(config);
@@ -339,26 +370,11 @@ TEST(StepFields, EachToolLeavesEveryPrimitiveAsAFreshSampleWouldSetIt) {
 }
 
 TEST(BatchSampler, SomeFieldsAreTheSameBitsAsAllAndTheRestIsKept) {
-    auto c = test::smallCanvas(640, 480, 0.5f);
-    ToolSettings t;
-    t.radius = 200;
-    for (int i = 0; i < 4; ++i) {
-        t.tool = ToolKind(i);
-        t.orientationMode = OrientationMode::Circular;
-        t.colour = {0.3f, 0.8f, 0.1f};
-        applyDab(c->activeStack(), t, {{320.0f + 40.0f * float(i), 240}, {1, 0}, {0, 0}},
-                 c->stencils());
-    }
-    LayerDefaults d;
-    d.angleJitter = 0.2f;
-    d.sizeJitter = 0.3f;
-    std::vector<Primitive> ps(333);
-    for (size_t i = 0; i < ps.size(); ++i) {
-        ps[i].id = uint32_t(i * 7 + 1);
-        ps[i].x = 17.3f + 1.91f * float(i);
-        ps[i].y = 9.1f + 1.37f * float(i);
-        ps[i].size = -1, ps[i].angle = -2, ps[i].shape = -3, ps[i].rgba = 0x01020304;
-    }
+    auto c = paintedByFourTools();
+    const LayerDefaults d = jittered();
+    std::vector<Primitive> ps = diagonalRecords();
+    for (Primitive& p : ps) // fields no sampler gives, so a kept field is told from a sampled one
+        p.size = -1, p.angle = -2, p.shape = -3, p.rgba = 0x01020304;
     const auto n = uint32_t(ps.size());
     std::vector<float> size(n), angle(n), shape(n), someSize(n), someAngle(n), someShape(n);
     std::vector<uint32_t> rgba(n), someRgba(n);
@@ -394,25 +410,9 @@ TEST(Determinism, SameSessionSameHash) {
 TEST(BatchSampler, VectorLanesMatchSingleLanes) {
     // A long batch runs through the vector body; one at a time runs the scalar path. Both
     // must give the same bits, or a replay would depend on the batch a primitive fell in.
-    auto c = test::smallCanvas(640, 480, 0.5f);
-    ToolSettings t;
-    t.radius = 200;
-    for (int i = 0; i < 4; ++i) {
-        t.tool = ToolKind(i);
-        t.orientationMode = OrientationMode::Circular;
-        t.colour = {0.3f, 0.8f, 0.1f};
-        applyDab(c->activeStack(), t, {{320.0f + 40.0f * float(i), 240}, {1, 0}, {0, 0}},
-                 c->stencils());
-    }
-    LayerDefaults d;
-    d.angleJitter = 0.2f;
-    d.sizeJitter = 0.3f;
-    std::vector<Primitive> ps(333);
-    for (size_t i = 0; i < ps.size(); ++i) {
-        ps[i].id = uint32_t(i * 7 + 1);
-        ps[i].x = 17.3f + 1.91f * float(i);
-        ps[i].y = 9.1f + 1.37f * float(i);
-    }
+    auto c = paintedByFourTools();
+    const LayerDefaults d = jittered();
+    const std::vector<Primitive> ps = diagonalRecords();
     std::vector<float> size(ps.size()), angle(ps.size()), shape(ps.size());
     std::vector<uint32_t> rgba(ps.size());
     sampleBatch(c->activeStack(), d, ps.data(), uint32_t(ps.size()),
