@@ -495,6 +495,8 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
                                                                ThreadScratch& sc, int t) {
     const std::span<Primitive> list = step.store.tile(t);
     const bool instant = sampleDenseTile(step, sc, list.data(), uint32_t(list.size()), t);
+    if (!instant && (step.stack.erase.tileDirty(t) || step.stack.motion.tileDirty(t)))
+        sc.instantZero.push_back(t); // the block's copy found both zero
     settleTile(step, sc, t, 0, instant);
 }
 
@@ -548,6 +550,8 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
             const InstantFields now{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
             moving = sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, &now,
                                     *sc.block);
+            if (!moving)
+                sc.instantZero.push_back(t); // the band's copy found both zero
         } else {
             sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, nullptr,
                            *sc.block);
@@ -556,19 +560,45 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
     }
 }
 
+/// Settles the whole sparse batch at once when no tile of it has erase, motion or direct cells:
+/// one findChanged over every record gathered, then only the records that changed are written
+/// back to the store (a tile of a few records would not fill the vector lanes on its own).
+__attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc) {
+    const auto n = uint32_t(sc.batch.size());
+    sc.visited += n;
+    sc.need.resize((n + 7) & ~7u, 0);
+    const SampledAt f(sc, 0, false);
+    findChanged(sc.batch.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
+    size_t k = 0; // the batch tile of record j: tiles are in batch order
+    for (uint32_t j = 0; j < n; j += 8) {
+        uint64_t eight;
+        std::memcpy(&eight, &sc.need[j], 8); // eight records at once: most need nothing
+        for (; eight; eight &= eight - 1) {
+            const uint32_t r = j + uint32_t(__builtin_ctzll(eight) / 8);
+            if (r >= n)
+                break;
+            while (k + 1 < sc.batchTiles.size() && sc.batchTiles[k + 1].base <= r)
+                ++k;
+            const ThreadScratch::BatchTile& b = sc.batchTiles[k];
+            settleRecord(b.records[r - b.base], f, r, 0, nullptr, geometry_, sc.updates);
+        }
+    }
+}
+
 /// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
 /// few records each are sampled in one call, so the vector lanes are full and a tile costs no
-/// call of its own, then each tile is settled in order.
+/// call of its own, then settled (each tile in order where erase, motion or direct mode may
+/// act there, else all at once).
 __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepContext& step,
                                                                  ThreadScratch& sc) {
     const BufferStack& stack = step.stack;
     const auto n = uint32_t(sc.batch.size());
     bool instant = false, direct = false;
     uint8_t dirty = 0;
-    for (int t : sc.batchTiles) {
-        instant |= stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
-        direct |= step.direct && step.direct->tileDirty(t);
-        dirty |= dirtyFields(stack, t);
+    for (const auto& b : sc.batchTiles) {
+        instant |= b.instant;
+        direct |= b.direct;
+        dirty |= b.fields;
     }
     sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
@@ -585,15 +615,19 @@ __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepConte
     } else {
         sampleBatch(stack, step.defaults, sc.batch.data(), n, fields);
     }
-    uint32_t base = 0;
-    for (int t : sc.batchTiles) {
-        settleTile(step, sc, t, base,
-                   instant && (stack.erase.tileDirty(t) || stack.motion.tileDirty(t)));
-        base += uint32_t(step.store.tile(t).size());
-    }
+    if (!instant && !direct)
+        settleBatch(sc);
+    else
+        for (const auto& b : sc.batchTiles)
+            settleTile(step, sc, b.tile, b.base, b.instant);
     sc.batch.clear();
     sc.batchTiles.clear();
 }
+
+/// From this many records a tile's records touch most of its cells, so its cells are loaded
+/// ahead whole; below it, only the cells under its records. (Measured: 16 is a little faster
+/// at a million primitives than the block path's own threshold, kTileBlockMinimum.)
+constexpr size_t kWholeTilePrefetch = 16;
 
 /// Revisits every tile of dirtyList_, in parallel when there is enough work; each thread's
 /// results go to its own scratch.
@@ -604,10 +638,17 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
         work += step.store.tile(t).size();
     const int threads = int(scratch_.size());
     for (auto& sc : scratch_)
-        sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.visited = 0;
+        sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.instantZero.clear(),
+            sc.visited = 0;
     // A few hundred primitives are done before a second thread would have started; without a
     // parallel region at all, a step after one small dab costs a few microseconds.
     if (work <= 2048) {
+        for (int t : dirtyList_) {
+            const auto records = step.store.tile(t);
+            const char* bytes = reinterpret_cast<const char*>(records.data());
+            for (size_t off = 0; off < records.size_bytes(); off += 64)
+                __builtin_prefetch(bytes + off, 0, 3);
+        }
         revisitRun(step, scratch_[0], 0, tiles);
         return;
     }
@@ -624,11 +665,6 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
                    int(int64_t(tiles) * (tid + 1) / nt));
     }
 }
-
-/// From this many records a tile's records touch most of its cells, so its cells are loaded
-/// ahead whole; below it, only the cells under its records. (Measured: 16 is a little faster
-/// at a million primitives than the block path's own threshold, kTileBlockMinimum.)
-constexpr size_t kWholeTilePrefetch = 16;
 
 /// Revisits the tiles dirtyList_[begin, end) into one thread's scratch, loading ahead: a dense
 /// tile's cells and records two tiles ahead; for sparse ones (their records touch only the
@@ -652,10 +688,14 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
         if (k + 4 < end && step.store.tile(tileAt(k + 4)).size() < kWholeTilePrefetch)
             prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
         const int t = tileAt(k);
-        const std::span<const Primitive> list = step.store.tile(t);
+        const std::span<Primitive> list = step.store.tile(t);
         if (list.size() < kTileBlockMinimum) {
+            const BufferStack& stack = step.stack;
+            sc.batchTiles.push_back({t, uint32_t(sc.batch.size()), list.data(),
+                                     dirtyFields(stack, t),
+                                     stack.erase.tileDirty(t) || stack.motion.tileDirty(t),
+                                     step.direct && step.direct->tileDirty(t)});
             sc.batch.insert(sc.batch.end(), list.begin(), list.end());
-            sc.batchTiles.push_back(t);
             if (sc.batch.size() >= 512)
                 revisitSparse(step, sc);
             continue;
@@ -677,6 +717,17 @@ __attribute__((always_inline)) inline void Canvas::applyStoreOps(PrimitiveStore&
                 store.moveAt(op->tile, op->slot);
             else
                 store.removeAt(op->tile, op->slot);
+        }
+}
+
+/// Erase and motion of the tiles the copies found zero are not zeroed again at the step's end
+/// (every buffer marked dirty holds zeros there in the all-dirty step, and after a tool that
+/// marks them but wrote nothing).
+__attribute__((always_inline)) inline void Canvas::skipZeroing(BufferStack& stack) {
+    for (const ThreadScratch& sc : scratch_)
+        for (int t : sc.instantZero) {
+            stack.erase.clearTile(t);
+            stack.motion.clearTile(t);
         }
 }
 
@@ -730,6 +781,7 @@ const ChangeSet& Canvas::step() {
     out.createdLayer.resize(out.created.size(), layer.id);
     stepLines(layer, out);
 
+    skipZeroing(stack);
     stack.finishStep();
     ++frame_;
     if (closeAfterStep_) {

@@ -184,7 +184,20 @@ class Canvas {
         TileBand band;                ///< a run of dense tiles of one tile row, copied together
         std::vector<uint8_t> need;    ///< per record: 1 if it needs settling (padded to 8)
         std::vector<Primitive> batch; ///< copies of the records of the sparse tiles gathered
-        std::vector<int> batchTiles;  ///< those tiles, in order
+        /// A sparse tile of the batch: where its records are in the store and in `batch`, and
+        /// what was written there.
+        struct BatchTile {
+            int tile;
+            uint32_t base;      ///< its first record's index in `batch`
+            Primitive* records; ///< in the store (which does not change until the step's end)
+            uint8_t fields;     ///< dirtyFields
+            bool instant;       ///< erase or motion marks it
+            bool direct;        ///< direct mode's buffers mark it
+        };
+        std::vector<BatchTile> batchTiles; ///< those tiles, in order
+        /// Tiles whose erase and motion were marked but the copy found zero: the step's end
+        /// need not zero them again.
+        std::vector<int> instantZero;
     };
     std::vector<ThreadScratch> scratch_;
 
@@ -200,12 +213,14 @@ class Canvas {
     inline int denseRun(const StepContext& step, int k, int end) const;
     inline void revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count);
     inline void revisitSparse(const StepContext& step, ThreadScratch& sc);
+    inline void settleBatch(ThreadScratch& sc);
     inline void settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base,
                            bool instant);
     inline bool sampleDenseTile(const StepContext& step, ThreadScratch& sc,
                                 const Primitive* records, uint32_t n, int t);
     inline void applyStoreOps(PrimitiveStore& store);
     inline void gatherStepResults(ChangeSet& out) const;
+    inline void skipZeroing(BufferStack& stack);
 
     // The step of the active layer's lines (canvas_lines.cpp): a line is revisited when a
     // tile under one of its points is dirty; it is erased whole, once per step, by the highest

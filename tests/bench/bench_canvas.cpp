@@ -130,11 +130,10 @@ BENCHMARK(BM_LineStep)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-/// BM_StepOneDab/<N>: the step after one colour dab somewhere new (and a colour that keeps
-/// changing), at N primitives on Figure 1's canvas. The step alone is timed: its cost should
-/// follow what the dab changed, so ns_per_changed_primitive stays flat as N grows (the dab
-/// itself is BM_Dab's).
-void BM_StepOneDab(benchmark::State& state) {
+/// The step after one colour dab somewhere new (and a colour that keeps changing), at N
+/// primitives on Figure 1's canvas; the step alone is timed. With `warm`, the same place was
+/// dabbed and stepped just before, so the step's records and cells are in cache.
+void stepOneDab(benchmark::State& state, bool warm) {
     auto canvas = populated(state.range(0));
     ToolSettings tool;
     tool.tool = ToolKind::Colour;
@@ -146,8 +145,13 @@ void BM_StepOneDab(benchmark::State& state) {
     double seconds = 0;
     for (auto _ : state) {
         tool.colour = {float(steps % 7) / 7.0f, 0.5f, 0.2f};
-        applyDab(canvas->activeStack(), tool, {{ux(rng), uy(rng)}, {0, 0}, {0, 0}},
-                 canvas->stencils());
+        const DabInput at{{ux(rng), uy(rng)}, {0, 0}, {0, 0}};
+        if (warm) {
+            applyDab(canvas->activeStack(), tool, at, canvas->stencils());
+            canvas->step();
+            tool.colour.y = 0.3f;
+        }
+        applyDab(canvas->activeStack(), tool, at, canvas->stencils());
         const auto begin = std::chrono::steady_clock::now();
         const ChangeSet& c = canvas->step();
         const double elapsed =
@@ -163,12 +167,31 @@ void BM_StepOneDab(benchmark::State& state) {
     state.counters["visited_per_step"] = double(visited) / n;
     state.counters["updated_per_step"] = double(updated) / n;
     state.counters["dirty_tiles_per_step"] = double(tiles) / n;
-    state.counters["ns_per_changed_primitive"] =
-        seconds * 1e9 / double(std::max<uint64_t>(updated, 1));
-    state.counters["ns_per_visited_primitive"] =
-        seconds * 1e9 / double(std::max<uint64_t>(visited, 1));
+    if (updated > 0) // none with no records under the dab
+        state.counters["ns_per_changed_primitive"] = seconds * 1e9 / double(updated);
+    if (visited > 0)
+        state.counters["ns_per_visited_primitive"] = seconds * 1e9 / double(visited);
+}
+
+/// BM_StepOneDab/<N>: its cost should follow what the dab changed, so ns_per_changed_primitive
+/// stays flat as N grows (the dab itself is BM_Dab's).
+void BM_StepOneDab(benchmark::State& state) {
+    stepOneDab(state, false);
 }
 BENCHMARK(BM_StepOneDab)
+    ->Arg(16000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime();
+
+/// BM_StepOneDabWarm/<N>: the same with the step's records and cells in cache (/0: the cost of
+/// a step with no records under the dab), which tells cache misses from the work per tile.
+void BM_StepOneDabWarm(benchmark::State& state) {
+    stepOneDab(state, true);
+}
+BENCHMARK(BM_StepOneDabWarm)
+    ->Arg(0)
     ->Arg(16000)
     ->Arg(100000)
     ->Arg(1000000)

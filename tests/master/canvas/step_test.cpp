@@ -104,6 +104,42 @@ TEST_F(StepFixture, InstantaneousBuffersAreZeroAfterAStep) {
         ASSERT_FALSE(s.tileDirty(t));
 }
 
+/// Over dense tiles (each copied as a block, or with its neighbours as a band), a step
+/// zeroes the instantaneous buffers where they hold values, and where they were only marked.
+TEST(Step, InstantaneousBuffersAreZeroAfterAStepOverDenseTiles) {
+    auto canvas = test::smallCanvas(320, 96, 1.0f); // 20 x 6 tiles
+    for (int y = 0; y < 96; y += 3)
+        for (int x = 0; x < 320; x += 3) // 36 records a tile: dense
+            canvas->createPrimitive(PrimitiveKind::Dot, 0, float(x) + 0.5f, float(y) + 0.5f);
+    canvas->step();
+    BufferStack& s = canvas->activeStack();
+    // First everything marked (whole tile rows: bands), then the dabs' few tiles (blocks).
+    for (const bool everything : {true, false}) {
+        SCOPED_TRACE(everything ? "bands" : "blocks");
+        ToolSettings tool;
+        tool.tool = ToolKind::Motion;
+        tool.motionMode = MotionMode::Repel;
+        tool.radius = 12;
+        applyDab(s, tool, {{100, 40}, {0, 0}, {0, 0}}, canvas->stencils());
+        tool.tool = ToolKind::Eraser;
+        tool.eraseProbability = 0.0001f;
+        applyDab(s, tool, {{250, 60}, {0, 0}, {0, 0}}, canvas->stencils());
+        if (everything)
+            s.markAllDirty(); // every other tile's erase and motion marked, and zero
+        else
+            s.erase.markTileDirty(5); // marked, and zero
+        ASSERT_GT(glm::length(s.motion.at(108, 40)), 0.0f);
+        ASSERT_GT(s.erase.at(250, 60), 0.0f);
+        canvas->step();
+        for (const glm::vec2& m : s.motion.cells())
+            ASSERT_EQ(m, glm::vec2(0));
+        for (float e : s.erase.cells())
+            ASSERT_EQ(e, 0.0f);
+        for (int t = 0; t < s.geometry().tileCount(); ++t)
+            ASSERT_FALSE(s.tileDirty(t) || s.erase.tileDirty(t) || s.motion.tileDirty(t)) << t;
+    }
+}
+
 TEST_F(StepFixture, MovedPrimitivesChangeTile) {
     const uint32_t a = place(30.5f, 30.5f);
     canvas->step();
