@@ -323,15 +323,19 @@ struct Canvas::StepContext {
     const DirectBuffers* direct; ///< direct mode's buffers, or null
 };
 
-/// The dirty tiles that hold records go into dirtyList_, in tile order; returns how many tiles
-/// are dirty, empty ones included (the change set counts them).
+/// The dirty tiles that hold records go into dirtyList_, in tile order, and how many records
+/// they hold into dirtyRecords_; returns how many tiles are dirty, empty ones included (the
+/// change set counts them).
 __attribute__((always_inline)) inline uint32_t
 Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store) {
     dirtyList_.clear();
+    dirtyRecords_ = 0;
     const std::span<const int> dirty = stack.dirtyTiles();
     for (int t : dirty)
-        if (!store.tile(t).empty())
+        if (const size_t n = store.tile(t).size(); n > 0) {
             dirtyList_.push_back(t);
+            dirtyRecords_ += n;
+        }
     // In tile order, so each thread's run of tiles, and so the change set, is the same on
     // every run (the list is in the order tools marked them).
     if (!std::is_sorted(dirtyList_.begin(), dirtyList_.end()))
@@ -633,23 +637,22 @@ constexpr size_t kWholeTilePrefetch = 16;
 /// results go to its own scratch.
 __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepContext& step) {
     const int tiles = int(dirtyList_.size());
-    size_t work = 0;
-    for (int t : dirtyList_)
-        work += step.store.tile(t).size();
     const int threads = int(scratch_.size());
     for (auto& sc : scratch_)
         sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.instantZero.clear(),
             sc.visited = 0;
     // A few hundred primitives are done before a second thread would have started; without a
-    // parallel region at all, a step after one small dab costs a few microseconds.
-    if (work <= 2048) {
+    // parallel region at all, a step after one small dab costs a few microseconds. All their
+    // records are requested at once, and nothing more ahead: per tile, loading the cells under
+    // a sparse tile's records ahead cost more than it saved.
+    if (dirtyRecords_ <= 2048) {
         for (int t : dirtyList_) {
             const auto records = step.store.tile(t);
             const char* bytes = reinterpret_cast<const char*>(records.data());
             for (size_t off = 0; off < records.size_bytes(); off += 64)
                 __builtin_prefetch(bytes + off, 0, 3);
         }
-        revisitRun(step, scratch_[0], 0, tiles);
+        revisitRun(step, scratch_[0], 0, tiles, false);
         return;
     }
     // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
@@ -662,19 +665,20 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
         const StepContext own = step;
         const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
         revisitRun(own, scratch_[size_t(tid)], int(int64_t(tiles) * tid / nt),
-                   int(int64_t(tiles) * (tid + 1) / nt));
+                   int(int64_t(tiles) * (tid + 1) / nt), true);
     }
 }
 
 /// Revisits the tiles dirtyList_[begin, end) into one thread's scratch, loading ahead: a dense
-/// tile's cells and records two tiles ahead; for sparse ones (their records touch only the
-/// cells under them, and a tile takes a few hundred nanoseconds), the records eight tiles ahead
-/// and the cells under the records four ahead.
+/// tile's cells and records two tiles ahead; with `ahead`, for sparse ones (their records touch
+/// only the cells under them, and a tile takes a few hundred nanoseconds), the records eight
+/// tiles ahead and the cells under the records four ahead.
 __attribute__((always_inline)) inline void
-Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end) {
+Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end, bool ahead) {
     const auto tileAt = [&](int k) { return dirtyList_[size_t(k)]; };
-    for (int k = begin; k < std::min(end, begin + 8); ++k)
-        __builtin_prefetch(step.store.tile(tileAt(k)).data(), 0, 3);
+    if (ahead)
+        for (int k = begin; k < std::min(end, begin + 8); ++k)
+            __builtin_prefetch(step.store.tile(tileAt(k)).data(), 0, 3);
     for (int k = begin; k < end; ++k) {
         if (const int run = denseRun(step, k, end); run >= kBandMinimum) {
             if (!sc.batchTiles.empty()) // in tile order: the sparse tiles before these first
@@ -685,7 +689,7 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
         }
         if (k + 2 < end && step.store.tile(tileAt(k + 2)).size() >= kWholeTilePrefetch)
             prefetchDirtyTile(step, tileAt(k + 2));
-        if (k + 4 < end && step.store.tile(tileAt(k + 4)).size() < kWholeTilePrefetch)
+        if (ahead && k + 4 < end && step.store.tile(tileAt(k + 4)).size() < kWholeTilePrefetch)
             prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
         const int t = tileAt(k);
         const std::span<Primitive> list = step.store.tile(t);

@@ -167,6 +167,7 @@ class Canvas {
 
     // Step scratch, kept to avoid reallocating every frame.
     std::vector<int> dirtyList_;
+    size_t dirtyRecords_ = 0; ///< records in the tiles of dirtyList_
     struct StoreOp {
         int tile;
         uint32_t slot;
@@ -206,7 +207,8 @@ class Canvas {
     struct StepContext;
     inline uint32_t collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store);
     inline void revisitDirtyTiles(const StepContext& step);
-    inline void revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end);
+    inline void revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end,
+                           bool ahead);
     inline void prefetchDirtyTile(const StepContext& step, int ahead) const;
     inline void prefetchSparseTiles(const StepContext& step, int next, int later) const;
     inline void revisitTile(const StepContext& step, ThreadScratch& sc, int t);
