@@ -443,6 +443,41 @@ TEST(Determinism, SameSessionSameHash) {
     EXPECT_NE(a, other); // the seed matters (erase dice and create placement)
 }
 
+TEST(BatchSampler, WithAndWithoutTheInstantaneousBuffersTheSameBits) {
+    // sampleBatch with and without erase and motion: records everywhere, the buffer's edges
+    // and its last cell among them, in batches of every length (the vector body and the
+    // remainder): the same bits.
+    auto c = paintedByFourTools();
+    const BufferStack& s = c->activeStack();
+    std::vector<Primitive> ps = diagonalRecords();
+    for (float y : {0.0f, 1.3f, 240.0f, 478.9f, 479.99f, 480.0f})
+        for (float x : {0.0f, 0.7f, 320.0f, 638.6f, 639.99f, 640.0f}) {
+            ps.push_back({});
+            ps.back().x = x, ps.back().y = y, ps.back().id = uint32_t(ps.size() * 3);
+        }
+    const auto n = uint32_t(ps.size());
+    std::vector<float> size(n), angle(n), shape(n), wantSize(n), wantAngle(n), wantShape(n);
+    std::vector<float> erase(n), mx(n), my(n);
+    std::vector<uint32_t> rgba(n), wantRgba(n);
+    for (const LayerDefaults& d : {LayerDefaults{}, jittered()}) {
+        sampleBatch(s, d, ps.data(), n,
+                    {wantSize.data(), wantAngle.data(), wantShape.data(), wantRgba.data()},
+                    {erase.data(), mx.data(), my.data()});
+        for (const uint32_t from : {0u, 5u, 200u, n - 1}) { // the last one alone, at the end
+            const uint32_t m = n - from;
+            sampleBatch(
+                s, d, ps.data() + from, m,
+                {size.data() + from, angle.data() + from, shape.data() + from, rgba.data() + from});
+            for (uint32_t i = from; i < n; ++i) {
+                ASSERT_EQ(std::memcmp(&size[i], &wantSize[i], 4), 0) << i;
+                ASSERT_EQ(std::memcmp(&angle[i], &wantAngle[i], 4), 0) << i;
+                ASSERT_EQ(std::memcmp(&shape[i], &wantShape[i], 4), 0) << i;
+                ASSERT_EQ(rgba[i], wantRgba[i]) << i;
+            }
+        }
+    }
+}
+
 TEST(BatchSampler, VectorLanesMatchSingleLanes) {
     // A long batch runs through the vector body; one at a time runs the scalar path. Both
     // must give the same bits, or a replay would depend on the batch a primitive fell in.
