@@ -28,6 +28,7 @@ add_library(npr_canvas STATIC
   canvas/batch_sampler.cpp
   canvas/buffer_stack.cpp
   canvas/canvas.cpp
+  canvas/canvas_step.cpp
   canvas/canvas_undo.cpp
   canvas/canvas_lines.cpp
   canvas/line_store.cpp

@@ -202,7 +202,7 @@ class Canvas {
     };
     std::vector<ThreadScratch> scratch_;
 
-    // The step's phases, defined in canvas.cpp and inlined into step(): the hot path keeps
+    // The step's phases, defined in canvas_step.cpp and inlined into step(): the hot path keeps
     // the code it had as one function.
     struct StepContext;
     inline uint32_t collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store);

@@ -84,6 +84,16 @@ TEST_F(StepFixture, MotionFollowsTheTool) {
     EXPECT_NEAR(findById(*canvas, a)->y, 98.5f, 1e-3f);
 }
 
+/// After a step: erase and motion zero everywhere, and no tile of any buffer dirty.
+void expectInstantaneousZero(const BufferStack& s) {
+    for (const glm::vec2& m : s.motion.cells())
+        ASSERT_EQ(m, glm::vec2(0));
+    for (float e : s.erase.cells())
+        ASSERT_EQ(e, 0.0f);
+    for (int t = 0; t < s.geometry().tileCount(); ++t)
+        ASSERT_FALSE(s.tileDirty(t) || s.erase.tileDirty(t) || s.motion.tileDirty(t)) << t;
+}
+
 TEST_F(StepFixture, InstantaneousBuffersAreZeroAfterAStep) {
     place(100, 100);
     tool.tool = ToolKind::Motion;
@@ -96,12 +106,7 @@ TEST_F(StepFixture, InstantaneousBuffersAreZeroAfterAStep) {
     BufferStack& s = canvas->activeStack();
     ASSERT_GT(glm::length(s.motion.at(120, 100)), 0.0f);
     canvas->step();
-    for (const glm::vec2& m : s.motion.cells())
-        ASSERT_EQ(m, glm::vec2(0));
-    for (float e : s.erase.cells())
-        ASSERT_EQ(e, 0.0f);
-    for (int t = 0; t < s.geometry().tileCount(); ++t)
-        ASSERT_FALSE(s.tileDirty(t));
+    expectInstantaneousZero(s);
 }
 
 /// Over dense tiles (each copied as a block, or with its neighbours as a band), a step
@@ -131,12 +136,7 @@ TEST(Step, InstantaneousBuffersAreZeroAfterAStepOverDenseTiles) {
         ASSERT_GT(glm::length(s.motion.at(108, 40)), 0.0f);
         ASSERT_GT(s.erase.at(250, 60), 0.0f);
         canvas->step();
-        for (const glm::vec2& m : s.motion.cells())
-            ASSERT_EQ(m, glm::vec2(0));
-        for (float e : s.erase.cells())
-            ASSERT_EQ(e, 0.0f);
-        for (int t = 0; t < s.geometry().tileCount(); ++t)
-            ASSERT_FALSE(s.tileDirty(t) || s.erase.tileDirty(t) || s.motion.tileDirty(t)) << t;
+        expectInstantaneousZero(s);
     }
 }
 

@@ -1,0 +1,499 @@
+// The step of the active layer's primitives: its dirty tiles revisited (in parallel over runs
+// of tiles), sampled from blocks, bands or batches, and settled into the change set.
+#include "canvas/canvas.h"
+#include "canvas/direct_mode.h"
+#include "canvas/primitive_sampler.h"
+#include "core/hash.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace npr {
+
+/// What every thread of a step reads: the active layer's buffers, records and defaults, and the
+/// frame's constants.
+struct Canvas::StepContext {
+    const BufferStack& stack;
+    PrimitiveStore& store;
+    const LayerDefaults& defaults;
+    uint64_t seed, frame;
+    float maxX, maxY;
+    const DirectBuffers* direct; ///< direct mode's buffers, or null
+};
+
+/// The dirty tiles that hold records go into dirtyList_, in tile order, and how many records
+/// they hold into dirtyRecords_; returns how many tiles are dirty, empty ones included (the
+/// change set counts them).
+__attribute__((always_inline)) inline uint32_t
+Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store) {
+    dirtyList_.clear();
+    dirtyRecords_ = 0;
+    const std::span<const int> dirty = stack.dirtyTiles();
+    for (int t : dirty)
+        if (const size_t n = store.tile(t).size(); n > 0) {
+            dirtyList_.push_back(t);
+            dirtyRecords_ += n;
+        }
+    // In tile order, so each thread's run of tiles, and so the change set, is the same on
+    // every run (the list is in the order tools marked them).
+    if (!std::is_sorted(dirtyList_.begin(), dirtyList_.end()))
+        std::sort(dirtyList_.begin(), dirtyList_.end());
+    return uint32_t(dirty.size());
+}
+
+/// Prefetches a tile the thread will revisit soon: its buffer cells (the instantaneous ones
+/// too where they were written) and its records.
+__attribute__((always_inline)) inline void Canvas::prefetchDirtyTile(const StepContext& step,
+                                                                     int ahead) const {
+    const BufferStack& stack = step.stack;
+    stack.prefetchTile(ahead);
+    if (stack.erase.tileDirty(ahead) || stack.motion.tileDirty(ahead)) {
+        stack.erase.prefetchTile(ahead);
+        stack.motion.prefetchTile(ahead);
+    }
+    const auto records = step.store.tile(ahead);
+    const char* bytes = reinterpret_cast<const char*>(records.data());
+    for (size_t off = 0; off < records.size_bytes(); off += 64)
+        __builtin_prefetch(bytes + off, 0, 3);
+}
+
+/// For sparse tiles: the cells under the records of tile `next` (its records were requested two
+/// tiles ago), and the records of tile `later` (or none if negative).
+__attribute__((always_inline)) inline void Canvas::prefetchSparseTiles(const StepContext& step,
+                                                                       int next, int later) const {
+    const BufferStack& stack = step.stack;
+    const size_t w = size_t(geometry_.width);
+    // Only the buffers written there are read (revisitSparse), unless erase or motion is.
+    const uint8_t fields = stack.erase.tileDirty(next) || stack.motion.tileDirty(next)
+                               ? kSampledFields
+                               : dirtyFields(stack, next);
+    for (const Primitive& p : step.store.tile(next)) {
+        const size_t cell = geometry_.cellAt(p.x, p.y);
+        for (const size_t c : {cell, std::min(cell + w, geometry_.cellCount() - 1)}) {
+            if (fields & kFieldColour)
+                __builtin_prefetch(&stack.colour.cells()[c], 0, 3);
+            if (fields & kFieldSize)
+                __builtin_prefetch(&stack.size.cells()[c], 0, 3);
+            if (fields & kFieldAngle)
+                __builtin_prefetch(&stack.orientation.cells()[c], 0, 3);
+            if (fields & kFieldShape)
+                __builtin_prefetch(&stack.shape.cells()[c], 0, 3);
+        }
+    }
+    if (later >= 0)
+        __builtin_prefetch(step.store.tile(later).data(), 0, 3);
+}
+
+/// Samples the buffers for a tile's records into the thread's scratch; returns whether the
+/// instantaneous buffers (erase, motion) hold values there and so were sampled too.
+__attribute__((always_inline)) inline bool Canvas::sampleDenseTile(const StepContext& step,
+                                                                   ThreadScratch& sc,
+                                                                   const Primitive* records,
+                                                                   uint32_t n, int t) {
+    const BufferStack& stack = step.stack;
+    sc.size.resize(n);
+    sc.angle.resize(n);
+    sc.shape.resize(n);
+    sc.rgba.resize(n);
+    const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
+    if (!stack.erase.tileDirty(t) && !stack.motion.tileDirty(t))
+        return sampleTile(stack, step.defaults, t, records, n, fields, nullptr, *sc.block);
+    // One pass samples everything at the current places; then the erase dice, and the few
+    // primitives that move are sampled again where they land.
+    sc.erase.resize(n);
+    sc.motionX.resize(n);
+    sc.motionY.resize(n);
+    const InstantFields instant{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
+    return sampleTile(stack, step.defaults, t, records, n, fields, &instant, *sc.block);
+}
+
+/// The sampled fields of one tile's records in a thread's scratch: from `base` on.
+struct SampledAt {
+    float *size, *angle, *shape;
+    uint32_t* rgba;
+    const float *erase, *motionX, *motionY;
+    template <class Scratch>
+    SampledAt(Scratch& sc, uint32_t base, bool instant)
+        : size(sc.size.data() + base), angle(sc.angle.data() + base), shape(sc.shape.data() + base),
+          rgba(sc.rgba.data() + base), erase(instant ? sc.erase.data() + base : nullptr),
+          motionX(instant ? sc.motionX.data() + base : nullptr),
+          motionY(instant ? sc.motionY.data() + base : nullptr) {}
+};
+
+/// Record j of a revisited tile after its erase dice and motion: direct mode, then what
+/// changed into the record and the thread's updates.
+__attribute__((always_inline)) inline void settleRecord(Primitive& p, const SampledAt& f,
+                                                        uint32_t j, uint8_t moved,
+                                                        const DirectBuffers* direct,
+                                                        const BufferGeometry& g,
+                                                        std::vector<PrimitiveUpdate>& updates) {
+    if (direct || (p.flags & kPrimitiveDirect))
+        applyDirect(direct, g.cellAt(p.x, p.y), p, f.size[j], f.angle[j], f.shape[j], f.rgba[j]);
+    const uint8_t mask =
+        uint8_t(changedFields(p, f.size[j], f.angle[j], f.shape[j], f.rgba[j]) | moved);
+    if (!mask)
+        return;
+    p.size = f.size[j];
+    p.angle = f.angle[j];
+    p.shape = f.shape[j];
+    p.rgba = f.rgba[j];
+    if (!(p.flags & kPrimitiveNew))
+        updates.push_back({mask, p});
+}
+
+/// Revisits one dirty tile's records: the sampled fields are in the thread's scratch from
+/// `base` on (with erase and motion if `instant`). The erase dice and motion, then the
+/// sampled fields; what changed goes to the thread's scratch.
+__attribute__((always_inline)) inline void
+Canvas::settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base, bool instant) {
+    const std::span<Primitive> list = step.store.tile(t);
+    const auto n = uint32_t(list.size());
+    sc.visited += n;
+    const SampledAt f(sc, base, instant);
+    const DirectBuffers* direct = step.direct && step.direct->tileDirty(t) ? step.direct : nullptr;
+    if (!instant && !direct) {
+        sc.need.resize((n + 7) & ~7u, 0);
+        // Most records of a revisited tile keep every field: vector lanes find the others.
+        findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
+        for (uint32_t j = 0; j < n; j += 8) {
+            uint64_t eight;
+            std::memcpy(&eight, &sc.need[j], 8); // eight records at once: most need nothing
+            for (; eight; eight &= eight - 1) {
+                const uint32_t k = j + uint32_t(__builtin_ctzll(eight) / 8);
+                if (k < n)
+                    settleRecord(list[k], f, k, 0, nullptr, geometry_, sc.updates);
+            }
+        }
+        return;
+    }
+    for (uint32_t j = 0; j < n; ++j) {
+        Primitive& p = list[j];
+        uint8_t moved = 0;
+        if (instant && (f.erase[j] != 0.0f || f.motionX[j] != 0.0f || f.motionY[j] != 0.0f)) {
+            if (f.erase[j] > 0.0f && hashUnit(step.seed, step.frame, p.id) < f.erase[j]) {
+                sc.ops.push_back({t, j, false});
+                if (!(p.flags & kPrimitiveNew))
+                    sc.removed.push_back(p.id);
+                continue;
+            }
+            const float nx = std::clamp(p.x + f.motionX[j], 0.0f, step.maxX);
+            const float ny = std::clamp(p.y + f.motionY[j], 0.0f, step.maxY);
+            if (nx != p.x || ny != p.y) {
+                p.x = nx;
+                p.y = ny;
+                moved = kFieldPosition;
+                if (geometry_.tileAt(nx, ny) != t)
+                    sc.ops.push_back({t, j, true});
+                sampleBatch(step.stack, step.defaults, &p, 1,
+                            {&f.size[j], &f.angle[j], &f.shape[j], &f.rgba[j]});
+            }
+        }
+        settleRecord(p, f, j, moved, direct, geometry_, sc.updates);
+    }
+}
+
+/// Revisits one dense tile: sampled from its block (sampleTile), then settled.
+__attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext& step,
+                                                               ThreadScratch& sc, int t) {
+    const std::span<Primitive> list = step.store.tile(t);
+    const bool instant = sampleDenseTile(step, sc, list.data(), uint32_t(list.size()), t);
+    if (!instant && (step.stack.erase.tileDirty(t) || step.stack.motion.tileDirty(t)))
+        sc.instantZero.push_back(t); // the block's copy found both zero
+    settleTile(step, sc, t, 0, instant);
+}
+
+/// From this many consecutive dense tiles of one tile row on, they are copied as a band.
+constexpr int kBandMinimum = 8;
+
+/// How many dirty tiles from dirtyList_[k] on (before `end`) are dense and consecutive in one
+/// tile row.
+__attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& step, int k,
+                                                           int end) const {
+    const int first = dirtyList_[size_t(k)], row = first / geometry_.tilesX;
+    int n = 0;
+    while (k + n < end && dirtyList_[size_t(k + n)] == first + n &&
+           (first + n) / geometry_.tilesX == row &&
+           step.store.tile(first + n).size() >= kTileBlockMinimum)
+        ++n;
+    return n;
+}
+
+/// Revisits `count` consecutive dense tiles of one tile row from dirtyList_[k]: their cells
+/// copied as one band (each buffer row read in one run, which the hardware prefetcher
+/// streams), then each tile sampled from it and settled, its records requested two ahead.
+__attribute__((always_inline)) inline void
+Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count) {
+    const BufferStack& stack = step.stack;
+    const int first = dirtyList_[size_t(k)];
+    bool instant = false;
+    for (int i = 0; i < count; ++i)
+        instant |= stack.erase.tileDirty(first + i) || stack.motion.tileDirty(first + i);
+    const auto prefetchRecords = [&](int i) {
+        const auto records = step.store.tile(first + i);
+        const char* bytes = reinterpret_cast<const char*>(records.data());
+        for (size_t off = 0; off < records.size_bytes(); off += 64)
+            __builtin_prefetch(bytes + off, 0, 3);
+    };
+    prefetchRecords(0); // while the band is copied
+    packBand(stack, first, count, instant, sc.band);
+    prefetchRecords(1);
+    for (int i = 0; i < count; ++i) {
+        if (i + 2 < count)
+            prefetchRecords(i + 2);
+        const int t = first + i;
+        const std::span<Primitive> list = step.store.tile(t);
+        const auto n = uint32_t(list.size());
+        sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
+        const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(),
+                                   sc.rgba.data()};
+        bool moving = false;
+        if (stack.erase.tileDirty(t) || stack.motion.tileDirty(t)) {
+            sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
+            const InstantFields now{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
+            moving = sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, &now,
+                                    *sc.block);
+            if (!moving)
+                sc.instantZero.push_back(t); // the band's copy found both zero
+        } else {
+            sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, nullptr,
+                           *sc.block);
+        }
+        settleTile(step, sc, t, 0, moving);
+    }
+}
+
+/// Settles the whole sparse batch at once when no tile of it has erase, motion or direct cells:
+/// one findChanged over every record gathered, then only the records that changed are written
+/// back to the store (a tile of a few records would not fill the vector lanes on its own).
+__attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc) {
+    const auto n = uint32_t(sc.batch.size());
+    sc.visited += n;
+    sc.need.resize((n + 7) & ~7u, 0);
+    const SampledAt f(sc, 0, false);
+    findChanged(sc.batch.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
+    size_t k = 0; // the batch tile of record j: tiles are in batch order
+    for (uint32_t j = 0; j < n; j += 8) {
+        uint64_t eight;
+        std::memcpy(&eight, &sc.need[j], 8); // eight records at once: most need nothing
+        for (; eight; eight &= eight - 1) {
+            const uint32_t r = j + uint32_t(__builtin_ctzll(eight) / 8);
+            if (r >= n)
+                break;
+            while (k + 1 < sc.batchTiles.size() && sc.batchTiles[k + 1].base <= r)
+                ++k;
+            const ThreadScratch::BatchTile& b = sc.batchTiles[k];
+            settleRecord(b.records[r - b.base], f, r, 0, nullptr, geometry_, sc.updates);
+        }
+    }
+}
+
+/// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
+/// few records each are sampled in one call, so the vector lanes are full and a tile costs no
+/// call of its own, then settled (each tile in order where erase, motion or direct mode may
+/// act there, else all at once).
+__attribute__((always_inline)) inline void Canvas::revisitSparse(const StepContext& step,
+                                                                 ThreadScratch& sc) {
+    const BufferStack& stack = step.stack;
+    const auto n = uint32_t(sc.batch.size());
+    bool instant = false, direct = false;
+    uint8_t dirty = 0;
+    for (const auto& b : sc.batchTiles) {
+        instant |= b.instant;
+        direct |= b.direct;
+        dirty |= b.fields;
+    }
+    sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
+    const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
+    // Erase and motion are zero under the records of a tile neither marks (a write marks the
+    // tiles a cell of margin around it), so sampling them for the whole batch changes nothing.
+    // Where only some buffers were written (a colour dab: colour), and nothing is set
+    // directly, only their fields can change: the others are not read, nor the cells under them.
+    if (instant) {
+        sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
+        sampleBatch(stack, step.defaults, sc.batch.data(), n, fields,
+                    {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
+    } else if (!direct && dirty != kSampledFields) {
+        sampleSome(stack, step.defaults, sc.batch.data(), n, fields, dirty);
+    } else {
+        sampleBatch(stack, step.defaults, sc.batch.data(), n, fields);
+    }
+    if (!instant && !direct)
+        settleBatch(sc);
+    else
+        for (const auto& b : sc.batchTiles)
+            settleTile(step, sc, b.tile, b.base, b.instant);
+    sc.batch.clear();
+    sc.batchTiles.clear();
+}
+
+/// From this many records a tile's records touch most of its cells, so its cells are loaded
+/// ahead whole; below it, only the cells under its records. (Measured: 16 is a little faster
+/// at a million primitives than the block path's own threshold, kTileBlockMinimum.)
+constexpr size_t kWholeTilePrefetch = 16;
+
+/// Revisits every tile of dirtyList_, in parallel when there is enough work; each thread's
+/// results go to its own scratch.
+__attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepContext& step) {
+    const int tiles = int(dirtyList_.size());
+    const int threads = int(scratch_.size());
+    for (auto& sc : scratch_)
+        sc.ops.clear(), sc.removed.clear(), sc.updates.clear(), sc.instantZero.clear(),
+            sc.visited = 0;
+    // A few hundred primitives are done before a second thread would have started; without a
+    // parallel region at all, a step after one small dab costs a few microseconds. All their
+    // records are requested at once, and nothing more ahead: per tile, loading the cells under
+    // a sparse tile's records ahead cost more than it saved.
+    if (dirtyRecords_ <= 2048) {
+        for (int t : dirtyList_) {
+            const auto records = step.store.tile(t);
+            const char* bytes = reinterpret_cast<const char*>(records.data());
+            for (size_t off = 0; off < records.size_bytes(); off += 64)
+                __builtin_prefetch(bytes + off, 0, 3);
+        }
+        revisitRun(step, scratch_[0], 0, tiles, false);
+        return;
+    }
+    // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
+    // thread order gives tile order whatever the thread count, so change sets are
+    // deterministic.
+#pragma omp parallel num_threads(threads)
+    {
+        // A copy private to the thread: the compiler keeps its constants in registers across
+        // the sampler's calls, as it kept the step's locals (shared, it reloads them per tile).
+        const StepContext own = step;
+        const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+        revisitRun(own, scratch_[size_t(tid)], int(int64_t(tiles) * tid / nt),
+                   int(int64_t(tiles) * (tid + 1) / nt), true);
+    }
+}
+
+/// Revisits the tiles dirtyList_[begin, end) into one thread's scratch, loading ahead: a dense
+/// tile's cells and records two tiles ahead; with `ahead`, for sparse ones (their records touch
+/// only the cells under them, and a tile takes a few hundred nanoseconds), the records eight
+/// tiles ahead and the cells under the records four ahead.
+__attribute__((always_inline)) inline void
+Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end, bool ahead) {
+    const auto tileAt = [&](int k) { return dirtyList_[size_t(k)]; };
+    if (ahead)
+        for (int k = begin; k < std::min(end, begin + 8); ++k)
+            __builtin_prefetch(step.store.tile(tileAt(k)).data(), 0, 3);
+    for (int k = begin; k < end; ++k) {
+        if (const int run = denseRun(step, k, end); run >= kBandMinimum) {
+            if (!sc.batchTiles.empty()) // in tile order: the sparse tiles before these first
+                revisitSparse(step, sc);
+            revisitBand(step, sc, k, run);
+            k += run - 1;
+            continue;
+        }
+        if (k + 2 < end && step.store.tile(tileAt(k + 2)).size() >= kWholeTilePrefetch)
+            prefetchDirtyTile(step, tileAt(k + 2));
+        if (ahead && k + 4 < end && step.store.tile(tileAt(k + 4)).size() < kWholeTilePrefetch)
+            prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
+        const int t = tileAt(k);
+        const std::span<Primitive> list = step.store.tile(t);
+        if (list.size() < kTileBlockMinimum) {
+            const BufferStack& stack = step.stack;
+            sc.batchTiles.push_back({t, uint32_t(sc.batch.size()), list.data(),
+                                     dirtyFields(stack, t),
+                                     stack.erase.tileDirty(t) || stack.motion.tileDirty(t),
+                                     step.direct && step.direct->tileDirty(t)});
+            sc.batch.insert(sc.batch.end(), list.begin(), list.end());
+            if (sc.batch.size() >= 512)
+                revisitSparse(step, sc);
+            continue;
+        }
+        if (!sc.batchTiles.empty()) // in tile order: the sparse tiles before this one first
+            revisitSparse(step, sc);
+        revisitTile(step, sc, t);
+    }
+    if (!sc.batchTiles.empty())
+        revisitSparse(step, sc);
+}
+
+/// The threads' removals and moves, last first: within a tile that is descending slot order,
+/// so a swap-removal never disturbs a slot still to be visited.
+__attribute__((always_inline)) inline void Canvas::applyStoreOps(PrimitiveStore& store) {
+    for (auto sc = scratch_.rbegin(); sc != scratch_.rend(); ++sc)
+        for (auto op = sc->ops.rbegin(); op != sc->ops.rend(); ++op) {
+            if (op->move)
+                store.moveAt(op->tile, op->slot);
+            else
+                store.removeAt(op->tile, op->slot);
+        }
+}
+
+/// Erase and motion of the tiles the copies found zero are not zeroed again at the step's end
+/// (every buffer marked dirty holds zeros there in the all-dirty step, and after a tool that
+/// marks them but wrote nothing).
+__attribute__((always_inline)) inline void Canvas::skipZeroing(BufferStack& stack) {
+    for (const ThreadScratch& sc : scratch_)
+        for (int t : sc.instantZero) {
+            stack.erase.clearTile(t);
+            stack.motion.clearTile(t);
+        }
+}
+
+/// The threads' results into the change set, in thread order (which is tile order).
+__attribute__((always_inline)) inline void Canvas::gatherStepResults(ChangeSet& out) const {
+    for (const ThreadScratch& sc : scratch_) {
+        out.removed.insert(out.removed.end(), sc.removed.begin(), sc.removed.end());
+        out.updated.insert(out.updated.end(), sc.updates.begin(), sc.updates.end());
+        out.visited += sc.visited;
+    }
+}
+
+const ChangeSet& Canvas::step() {
+    // The two change sets trade places and the new pending one is emptied: their vectors keep
+    // their capacity, so a step allocates nothing once the canvas has warmed up.
+    std::swap(lastChanges_, changes_);
+    changes_.clear();
+    changes_.frame = 0;
+    changes_.layer = 0;
+    ChangeSet& out = lastChanges_;
+    out.frame = frame_;
+    if (!active_) {
+        ++frame_;
+        return out;
+    }
+    Layer& layer = *active_;
+    BufferStack& stack = *layer.stack;
+    PrimitiveStore& store = layer.primitives;
+    out.layer = layer.id;
+
+    out.dirtyTiles = collectDirtyTiles(stack, store);
+    // An open undo record keeps every tile the step is about to revisit as it was.
+    if (undo_ && undo_->open())
+        for (int t : dirtyList_)
+            store.beforeWrite(t);
+
+    const LayerDefaults defaults = layer.defaults;
+    const StepContext context{stack,
+                              store,
+                              defaults,
+                              config_.seed,
+                              frame_,
+                              float(geometry_.canvasWidth),
+                              float(geometry_.canvasHeight),
+                              stack.direct()};
+    revisitDirtyTiles(context);
+    applyStoreOps(store);
+    gatherStepResults(out);
+    // New records, as they are now, sorted by id; one erased in its first step is never reported.
+    store.takeNew(out.created);
+    out.createdLayer.resize(out.created.size(), layer.id);
+    stepLines(layer, out);
+
+    skipZeroing(stack);
+    stack.finishStep();
+    ++frame_;
+    if (closeAfterStep_) {
+        closeAfterStep_ = false;
+        if (gestures_ == 0 && undo_)
+            undo_->end();
+    }
+    return out;
+}
+
+} // namespace npr
