@@ -474,11 +474,16 @@ __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch
                                                      bool motion) {
     const int kSide = v.side;
     for (uint32_t j = 0; j < n; ++j) {
+        if (size_t(j) * 64 < sc.aheadBytes)
+            __builtin_prefetch(sc.ahead + size_t(j) * 64, 0, 3);
         const float* c = &v.cells[size_t(sc.index[j]) * 8];
         const v8f s = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
                       load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
         std::memcpy(&sc.sums[j * 8], &s, sizeof s);
     }
+    const size_t requested = std::min(sc.aheadBytes, size_t(n) * 64);
+    sc.ahead += requested;
+    sc.aheadBytes -= requested;
     if (!motion)
         return;
     for (uint32_t j = 0; j < n; ++j) {

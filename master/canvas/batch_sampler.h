@@ -82,6 +82,18 @@ struct TileSamplerScratch {
     alignas(64) float w00[kChunk], w10[kChunk], w01[kChunk], w11[kChunk];
     alignas(64) float sums[kChunk * 8];
     alignas(64) float motionSums[kChunk * 2];
+    /// What the block sums request as they go, a cache line a record (the caller sets it to the
+    /// next tile's records): requested all at once before the tile, most of a tile's 80 or so
+    /// requests found no free miss buffer and were dropped, and the records came from memory
+    /// when they were sampled.
+    const char* ahead = nullptr;
+    size_t aheadBytes = 0;
+    /// Requests the rest of `ahead` at once (what a tile of fewer records than the next left).
+    void requestRest() {
+        for (size_t off = 0; off < aheadBytes; off += 64)
+            __builtin_prefetch(ahead + off, 0, 3);
+        aheadBytes = 0;
+    }
 };
 
 /// A tile of fewer records than this is sampled tap by tap: copying its block would cost more.

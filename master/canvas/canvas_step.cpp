@@ -222,7 +222,8 @@ __attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& st
 
 /// Revisits `count` consecutive dense tiles of one tile row from dirtyList_[k]: their cells
 /// copied as one band (each buffer row read in one run, which the hardware prefetcher
-/// streams), then each tile sampled from it and settled, its records requested two ahead.
+/// streams), then each tile sampled from it and settled; the sampler requests the next tile's
+/// records as it goes.
 __attribute__((always_inline)) inline void
 Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count) {
     const BufferStack& stack = step.stack;
@@ -230,18 +231,18 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
     bool instant = false;
     for (int i = 0; i < count; ++i)
         instant |= stack.erase.tileDirty(first + i) || stack.motion.tileDirty(first + i);
-    const auto prefetchRecords = [&](int i) {
+    TileSamplerScratch& block = *sc.block;
+    const auto requestRecords = [&](int i) {
         const auto records = step.store.tile(first + i);
-        const char* bytes = reinterpret_cast<const char*>(records.data());
-        for (size_t off = 0; off < records.size_bytes(); off += 64)
-            __builtin_prefetch(bytes + off, 0, 3);
+        block.ahead = reinterpret_cast<const char*>(records.data());
+        block.aheadBytes = records.size_bytes();
     };
-    prefetchRecords(0); // while the band is copied
+    requestRecords(0);
+    block.requestRest(); // the first tile's records while the band is copied
     packBand(stack, first, count, instant, sc.band);
-    prefetchRecords(1);
     for (int i = 0; i < count; ++i) {
-        if (i + 2 < count)
-            prefetchRecords(i + 2);
+        if (i + 1 < count)
+            requestRecords(i + 1);
         const int t = first + i;
         const std::span<Primitive> list = step.store.tile(t);
         const auto n = uint32_t(list.size());
@@ -260,6 +261,7 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
             sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, nullptr,
                            *sc.block);
         }
+        block.requestRest();
         settleTile(step, sc, t, 0, moving);
     }
 }
