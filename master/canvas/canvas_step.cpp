@@ -211,7 +211,10 @@ constexpr int kBandMinimum = 8;
 /// tile row.
 __attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& step, int k,
                                                            int end) const {
-    const int first = dirtyList_[size_t(k)], row = first / geometry_.tilesX;
+    const int first = dirtyList_[size_t(k)];
+    if (step.store.tile(first).size() < kTileBlockMinimum)
+        return 0; // sparse: no division
+    const int row = first / geometry_.tilesX;
     int n = 0;
     while (k + n < end && dirtyList_[size_t(k + n)] == first + n &&
            (first + n) / geometry_.tilesX == row &&

@@ -193,5 +193,37 @@ TEST(TileSampler, ARecordOutsideItsTileIsStillSampledWhereItIs) {
     EXPECT_NE(got.mx[50], 0.0f);
 }
 
+TEST(TileSampler, RequestsTheNextRecordsAsItSumsInsideThemAndAllOfThem) {
+    // A tile of 300 records requests a line a record of what the caller set ahead: a shorter
+    // range whole (and nothing past it), a longer one up to 300 lines, its rest by requestRest.
+    auto c = paintedCanvas(0.5f, false);
+    const BufferStack& s = c->activeStack();
+    std::mt19937 rng(5);
+    const auto ps = recordsIn(s.geometry(), 40, 300, rng);
+    const uint32_t n = uint32_t(ps.size());
+    const LayerDefaults d;
+    auto scratch = std::make_unique<TileSamplerScratch>();
+    Sampled want(n);
+    ASSERT_FALSE(sampleTile(s, d, 40, ps.data(), n, want.fields(), nullptr, *scratch));
+    for (const size_t nextRecords : {size_t(200), size_t(1000)}) {
+        SCOPED_TRACE(testing::Message() << nextRecords << " records ahead");
+        const std::vector<Primitive> next(nextRecords);
+        const char* begin = reinterpret_cast<const char*>(next.data());
+        const size_t bytes = nextRecords * sizeof(Primitive);
+        scratch->ahead = begin;
+        scratch->aheadBytes = bytes;
+        Sampled got(n);
+        ASSERT_FALSE(sampleTile(s, d, 40, ps.data(), n, got.fields(), nullptr, *scratch));
+        const size_t requested = std::min(bytes, size_t(n) * 64);
+        EXPECT_EQ(scratch->ahead, begin + requested);
+        EXPECT_EQ(scratch->aheadBytes, bytes - requested);
+        scratch->requestRest();
+        EXPECT_EQ(scratch->aheadBytes, 0u);
+        expectSameBits("size", want.size.data(), got.size.data(), n, 40);
+        expectSameBits("angle", want.angle.data(), got.angle.data(), n, 40);
+        ASSERT_EQ(std::memcmp(want.rgba.data(), got.rgba.data(), n * 4), 0);
+    }
+}
+
 } // namespace
 } // namespace npr
