@@ -206,19 +206,25 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
 
 /// From this many consecutive dense tiles of one tile row on, they are copied as a band.
 constexpr int kBandMinimum = 8;
+/// A tile of a band is dense from this many records on, fewer than a block of its own needs
+/// (kTileBlockMinimum): a band's copy streams, and tap by tap, the records of a sparse tile
+/// wait on cells scattered over 18 buffer rows. (Measured: BM_StepAllDirty/100000, about 17
+/// records a tile, 3.6 to 2.3 ms; /16000, about 3 a tile, stays in batches: with bands from 1
+/// record on it took 2.2 ms instead of 0.85.)
+constexpr size_t kBandTileMinimum = 8;
 
-/// How many dirty tiles from dirtyList_[k] on (before `end`) are dense and consecutive in one
-/// tile row.
+/// How many dirty tiles from dirtyList_[k] on (before `end`) are dense enough for a band and
+/// consecutive in one tile row.
 __attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& step, int k,
                                                            int end) const {
     const int first = dirtyList_[size_t(k)];
-    if (step.store.tile(first).size() < kTileBlockMinimum)
+    if (step.store.tile(first).size() < kBandTileMinimum)
         return 0; // sparse: no division
     const int row = first / geometry_.tilesX;
     int n = 0;
     while (k + n < end && dirtyList_[size_t(k + n)] == first + n &&
            (first + n) / geometry_.tilesX == row &&
-           step.store.tile(first + n).size() >= kTileBlockMinimum)
+           step.store.tile(first + n).size() >= kBandTileMinimum)
         ++n;
     return n;
 }

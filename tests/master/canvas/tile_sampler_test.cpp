@@ -168,6 +168,7 @@ TEST(TileSampler, SameBitsAsTheTapByTapSamplerInEveryTileAtEveryScale) {
                                                 << ", scale " << scale);
                 checkEveryTile(scale, true, 300, true, band);
                 checkEveryTile(scale, false, 300, true, band);
+                checkEveryTile(scale, true, 8, true, band); // as few as a band tile holds
             }
     }
     for (TileCopy best : {TileCopy::Avx512, TileCopy::Avx2, TileCopy::Plain})
