@@ -83,9 +83,9 @@ struct TileSamplerScratch {
     alignas(64) float sums[kChunk * 8];
     alignas(64) float motionSums[kChunk * 2];
     /// What the block sums request as they go, a cache line a record (the caller sets it to the
-    /// next tile's records): requested all at once before the tile, most of a tile's 80 or so
-    /// requests found no free miss buffer and were dropped, and the records came from memory
-    /// when they were sampled.
+    /// next tile's records). Requested all at once before the tile, the records were still
+    /// being loaded when they were sampled and the step at a million took about a fifth longer
+    /// (perhaps a burst of 80 or so requests outruns the core's miss buffers; not measured).
     const char* ahead = nullptr;
     size_t aheadBytes = 0;
     /// Requests the rest of `ahead` at once (what a tile of fewer records than the next left).
