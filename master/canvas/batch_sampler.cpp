@@ -5,6 +5,7 @@
 #include "color/ryb.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 #include <immintrin.h>
 
@@ -494,6 +495,38 @@ __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch
     }
 }
 
+/// blockFinish where the records are compared with what was sampled as it is finished:
+/// changed[j] as findChanged's need[j]. The record's words are read as words (its id, rgba and
+/// the word of its flags), so the loop's loads are all 32 bits wide and it fills the vector
+/// lanes (with a byte of flags among them GCC vectorised it four lanes wide).
+template <bool Jitter>
+__attribute__((always_inline)) inline void
+blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
+                   const Primitive* __restrict p, uint32_t n, const SampledFields& out) {
+    using Word = uint32_t __attribute__((may_alias));
+    static_assert(offsetof(Primitive, rgba) == 20 && offsetof(Primitive, id) == 24 &&
+                  offsetof(Primitive, flags) == 29);
+    constexpr uint32_t kDirectBits = uint32_t(kPrimitiveDirect) << 8; // flags: byte 1 of word 7
+    const Word* __restrict words = reinterpret_cast<const Word*>(p);
+    float* __restrict outSize = out.size;
+    float* __restrict outAngle = out.angle;
+    float* __restrict outShape = out.shape;
+    uint32_t* __restrict outRgba = out.rgba;
+    uint32_t* __restrict changed = out.changed;
+#pragma omp simd
+    for (uint32_t j = 0; j < n; ++j) {
+        const float* s = sums + j * 8;
+        float size, angle, shape;
+        uint32_t rgba;
+        finishLane<Jitter>(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], words[8 * j + 6],
+                           p[j].angle, size, angle, shape, rgba);
+        outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
+        changed[j] = uint32_t(rgba != words[8 * j + 5]) | uint32_t(size != p[j].size) |
+                     uint32_t(angle != p[j].angle) | uint32_t(shape != p[j].shape) |
+                     uint32_t((words[8 * j + 7] & kDirectBits) != 0);
+    }
+}
+
 /// The block's sums into the records' fields (and erase and motion when `motion`).
 __attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, const Scratch& sc,
                                                        const Primitive* __restrict p, uint32_t n,
@@ -505,7 +538,15 @@ __attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, c
     float* __restrict outAngle = out.angle;
     float* __restrict outShape = out.shape;
     uint32_t* __restrict outRgba = out.rgba;
-    if (k.sizeJitter != 0.0f || k.angleJitter != 0.0f) {
+    const bool jitter = k.sizeJitter != 0.0f || k.angleJitter != 0.0f;
+    if (out.changed && !instant) {
+        if (jitter)
+            blockFinishChanged<true>(k, sums, p, n, out);
+        else
+            blockFinishChanged<false>(k, sums, p, n, out);
+        return;
+    }
+    if (jitter) {
 #pragma omp simd
         for (uint32_t j = 0; j < n; ++j) {
             const float* s = sums + j * 8;
@@ -544,7 +585,8 @@ sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, 
         if (!blockTaps(g, xs, ys, v.side, prims + a, m, sc))
             return false;
         blockSums(v, sc, m, moving);
-        const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
+        const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a,
+                                 out.changed ? out.changed + a : nullptr};
         if (moving) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
                                       instant->motionY + a};
@@ -635,9 +677,12 @@ sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Pri
            uint32_t n, const SampledFields& out, const InstantFields* instant,
            TileSamplerScratch& scratch) {
     bool moving = false;
+    scratch.changedFound = false;
     if (n >= kTileBlockMinimum &&
-        sampleBlock(stack, d, tile, prims, n, out, instant, scratch, moving))
+        sampleBlock(stack, d, tile, prims, n, out, instant, scratch, moving)) {
+        scratch.changedFound = out.changed && !moving;
         return moving;
+    }
     if (instant)
         sampleLanes<true>(stack, d, prims, n, out, instant);
     else
@@ -655,9 +700,12 @@ sampleBandTile(const BufferStack& stack, const LayerDefaults& d, const TileBand&
     const float* cells = band.cells.data() + size_t(kTileCells * i) * 8;
     const float* motion = band.motion.data() + size_t(kTileCells * i) * 2;
     const bool moving = instant && band.instant && band.any[size_t(i)] != 0;
+    scratch.changedFound = false;
     if (sampleCopy(g, d, {cells, motion, side}, span.xs + kTileCells * i, span.ys, prims, n, out,
-                   instant, moving, scratch))
+                   instant, moving, scratch)) {
+        scratch.changedFound = out.changed && !moving;
         return moving;
+    }
     if (instant)
         sampleLanes<true>(stack, d, prims, n, out, instant);
     else

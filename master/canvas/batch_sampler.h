@@ -19,6 +19,10 @@ struct SampledFields {
     float* angle;
     float* shape;
     uint32_t* rgba;
+    /// Where set, sampleTile and sampleBandTile also give findChanged's answer here, a lane a
+    /// record (non-zero: settle it), when TileSamplerScratch::changedFound says so after the
+    /// call: the records are compared as their fields are finished, not in a pass of their own.
+    uint32_t* changed = nullptr;
 };
 void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
                  const Primitive* primitives, uint32_t count, const SampledFields& out);
@@ -88,6 +92,9 @@ struct TileSamplerScratch {
     /// (perhaps a burst of 80 or so requests outruns the core's miss buffers; not measured).
     const char* ahead = nullptr;
     size_t aheadBytes = 0;
+    /// Whether the last sampleTile or sampleBandTile wrote SampledFields::changed (not where
+    /// erase or motion act, nor where it sampled tap by tap).
+    bool changedFound = false;
     /// Requests the rest of `ahead` at once (what a tile of fewer records than the next left).
     void requestRest() {
         for (size_t off = 0; off < aheadBytes; off += 64)

@@ -182,9 +182,10 @@ class Canvas {
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
         std::unique_ptr<TileSamplerScratch> block;
-        TileBand band;                ///< a run of dense tiles of one tile row, copied together
-        std::vector<uint8_t> need;    ///< per record: 1 if it needs settling (padded to 8)
-        std::vector<Primitive> batch; ///< copies of the records of the sparse tiles gathered
+        TileBand band;                 ///< a run of dense tiles of one tile row, copied together
+        std::vector<uint8_t> need;     ///< per record: 1 if it needs settling (padded to 8)
+        std::vector<uint32_t> changed; ///< the same, as the block and band samplers give it
+        std::vector<Primitive> batch;  ///< copies of the records of the sparse tiles gathered
         /// A sparse tile of the batch: where its records are in the store and in `batch`, and
         /// what was written there.
         struct BatchTile {
@@ -217,7 +218,7 @@ class Canvas {
     inline void revisitSparse(const StepContext& step, ThreadScratch& sc);
     inline void settleBatch(ThreadScratch& sc);
     inline void settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base,
-                           bool instant);
+                           bool instant, bool changedFound);
     inline bool sampleDenseTile(const StepContext& step, ThreadScratch& sc,
                                 const Primitive* records, uint32_t n, int t);
     inline void applyStoreOps(PrimitiveStore& store);

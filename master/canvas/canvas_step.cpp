@@ -97,7 +97,9 @@ __attribute__((always_inline)) inline bool Canvas::sampleDenseTile(const StepCon
     sc.angle.resize(n);
     sc.shape.resize(n);
     sc.rgba.resize(n);
-    const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
+    sc.changed.resize(n);
+    const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data(),
+                               sc.changed.data()};
     if (!stack.erase.tileDirty(t) && !stack.motion.tileDirty(t))
         return sampleTile(stack, step.defaults, t, records, n, fields, nullptr, *sc.block);
     // One pass samples everything at the current places; then the erase dice, and the few
@@ -143,16 +145,39 @@ __attribute__((always_inline)) inline void settleRecord(Primitive& p, const Samp
         updates.push_back({mask, p});
 }
 
-/// Revisits one dirty tile's records: the sampled fields are in the thread's scratch from
-/// `base` on (with erase and motion if `instant`). The erase dice and motion, then the
-/// sampled fields; what changed goes to the thread's scratch.
+/// The records of a tile whose sampler found which changed (sc.changed): settled, sixteen
+/// looked at at once (most need nothing).
 __attribute__((always_inline)) inline void
-Canvas::settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base, bool instant) {
+settleChanged(std::span<Primitive> list, const SampledAt& f, const uint32_t* changed,
+              const BufferGeometry& g, std::vector<PrimitiveUpdate>& updates) {
+    const auto n = uint32_t(list.size());
+    for (uint32_t j = 0; j < n; j += 16) {
+        const uint32_t m = std::min(16u, n - j);
+        uint32_t any = 0;
+        for (uint32_t i = 0; i < m; ++i)
+            any |= changed[j + i];
+        if (any)
+            for (uint32_t i = 0; i < m; ++i)
+                if (changed[j + i])
+                    settleRecord(list[j + i], f, j + i, 0, nullptr, g, updates);
+    }
+}
+
+/// Revisits one dirty tile's records: the sampled fields are in the thread's scratch from
+/// `base` on (with erase and motion if `instant`; with which changed in sc.changed if
+/// `changedFound`). The erase dice and motion, then the sampled fields; what changed goes to
+/// the thread's scratch.
+__attribute__((always_inline)) inline void Canvas::settleTile(const StepContext& step,
+                                                              ThreadScratch& sc, int t,
+                                                              uint32_t base, bool instant,
+                                                              bool changedFound) {
     const std::span<Primitive> list = step.store.tile(t);
     const auto n = uint32_t(list.size());
     sc.visited += n;
     const SampledAt f(sc, base, instant);
     const DirectBuffers* direct = step.direct && step.direct->tileDirty(t) ? step.direct : nullptr;
+    if (!instant && !direct && changedFound)
+        return settleChanged(list, f, sc.changed.data(), geometry_, sc.updates);
     if (!instant && !direct) {
         sc.need.resize((n + 7) & ~7u, 0);
         // Most records of a revisited tile keep every field: vector lanes find the others.
@@ -201,7 +226,7 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
     const bool instant = sampleDenseTile(step, sc, list.data(), uint32_t(list.size()), t);
     if (!instant && (step.stack.erase.tileDirty(t) || step.stack.motion.tileDirty(t)))
         sc.instantZero.push_back(t); // the block's copy found both zero
-    settleTile(step, sc, t, 0, instant);
+    settleTile(step, sc, t, 0, instant, sc.block->changedFound);
 }
 
 /// From this many consecutive dense tiles of one tile row on, they are copied as a band.
@@ -256,8 +281,9 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
         const std::span<Primitive> list = step.store.tile(t);
         const auto n = uint32_t(list.size());
         sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
-        const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(),
-                                   sc.rgba.data()};
+        sc.changed.resize(n);
+        const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data(),
+                                   sc.changed.data()};
         bool moving = false;
         if (stack.erase.tileDirty(t) || stack.motion.tileDirty(t)) {
             sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
@@ -271,7 +297,7 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
                            *sc.block);
         }
         block.requestRest();
-        settleTile(step, sc, t, 0, moving);
+        settleTile(step, sc, t, 0, moving, block.changedFound);
     }
 }
 
@@ -334,7 +360,7 @@ __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepConte
         settleBatch(sc);
     else
         for (const auto& b : sc.batchTiles)
-            settleTile(step, sc, b.tile, b.base, b.instant);
+            settleTile(step, sc, b.tile, b.base, b.instant, false);
     sc.batch.clear();
     sc.batchTiles.clear();
 }

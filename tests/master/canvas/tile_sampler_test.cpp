@@ -226,5 +226,81 @@ TEST(TileSampler, RequestsTheNextRecordsAsItSumsInsideThemAndAllOfThem) {
     }
 }
 
+/// Records of every tile sampled once and set to what was sampled, then one field changed in
+/// four of every six and a property set directly in every fifth; sampled again with
+/// SampledFields::changed (from bands of `band` tiles, or blocks if 0), the records it says
+/// changed are findChanged's wherever it says it found them, which is everywhere but where
+/// erase or motion act or the tile samples tap by tap.
+void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
+    auto c = paintedCanvas(0.5f, true);
+    const BufferStack& s = c->activeStack();
+    const BufferGeometry& g = s.geometry();
+    LayerDefaults d;
+    d.angleJitter = jitter ? 0.2f : 0.0f;
+    d.sizeJitter = jitter ? 0.3f : 0.0f;
+    auto scratch = std::make_unique<TileSamplerScratch>();
+    TileBand tiles;
+    std::mt19937 rng(17);
+    int found = 0, notFound = 0, settle = 0, keep = 0;
+    for (int t = 0; t < g.tileCount(); ++t) {
+        auto ps = recordsIn(g, t, perTile, rng);
+        const auto n = uint32_t(ps.size());
+        Sampled first(n);
+        sampleBatch(s, d, ps.data(), n, first.fields());
+        for (uint32_t j = 0; j < n; ++j) {
+            Primitive& p = ps[j];
+            p.size = first.size[j], p.angle = first.angle[j], p.shape = first.shape[j];
+            p.rgba = first.rgba[j];
+            p.size += j % 6 == 1 ? 1.0f : 0.0f;
+            p.angle += j % 6 == 2 ? 0.5f : 0.0f;
+            p.shape += j % 6 == 3 ? 0.25f : 0.0f;
+            p.rgba ^= j % 6 == 4 ? 1u : 0u;
+            p.flags = j % 5 == 0 ? kPrimitiveDirectSize : 0;
+        }
+        const int tx = t % g.tilesX;
+        if (band && tx % band == 0)
+            packBand(s, t, std::min(band, g.tilesX - tx), true, tiles);
+        Sampled got(n);
+        std::vector<uint32_t> changed(n, 7);
+        SampledFields fields = got.fields();
+        fields.changed = changed.data();
+        const InstantFields now = got.instant();
+        const bool moving =
+            band ? sampleBandTile(s, d, tiles, tx % band, ps.data(), n, fields, &now, *scratch)
+                 : sampleTile(s, d, t, ps.data(), n, fields, &now, *scratch);
+        std::vector<uint8_t> need(n);
+        findChanged(ps.data(), n, got.fields(), need.data());
+        if (!scratch->changedFound) {
+            ++notFound;
+            ASSERT_TRUE(moving || perTile < kTileBlockMinimum) << "tile " << t;
+            continue;
+        }
+        ++found;
+        ASSERT_FALSE(moving) << "tile " << t;
+        for (uint32_t j = 0; j < n; ++j) {
+            ASSERT_EQ(changed[j] != 0, need[j] != 0) << "record " << j << " of tile " << t;
+            (need[j] ? settle : keep) += 1;
+        }
+    }
+    if (perTile < kTileBlockMinimum && !band) {
+        EXPECT_EQ(found, 0); // tap by tap: no answer
+    } else {
+        EXPECT_GT(found, 0);
+        EXPECT_GT(notFound, 0); // where erase or motion act
+        EXPECT_GT(settle, 0);
+        EXPECT_GT(keep, 0);
+    }
+}
+
+TEST(TileSampler, TheRecordsItFindsChangedAreFindChangedsInBlocksAndBands) {
+    for (const bool jitter : {false, true}) {
+        SCOPED_TRACE(jitter ? "jittered" : "no jitter");
+        checkChangedEveryTile(300, jitter, 0);
+        checkChangedEveryTile(5, jitter, 0);
+        checkChangedEveryTile(300, jitter, 3);
+        checkChangedEveryTile(8, jitter, 1000);
+    }
+}
+
 } // namespace
 } // namespace npr
