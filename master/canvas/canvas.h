@@ -185,7 +185,16 @@ class Canvas {
         TileBand band;                 ///< a run of dense tiles of one tile row, copied together
         std::vector<uint8_t> need;     ///< per record: 1 if it needs settling (padded to 8)
         std::vector<uint32_t> changed; ///< the same, as the block and band samplers give it
-        std::vector<Primitive> batch;  ///< copies of the records of the sparse tiles gathered
+        /// Makes the per-record fields hold at least n records, and erase and motion too with
+        /// `instant`: they only grow, so once a canvas is warm a tile's call is a compare (a
+        /// resize to each tile's count was a call and a fill of what it grew by).
+        void fit(uint32_t n, bool instant) {
+            if (size.size() < n)
+                size.resize(n), angle.resize(n), shape.resize(n), rgba.resize(n), changed.resize(n);
+            if (instant && erase.size() < n)
+                erase.resize(n), motionX.resize(n), motionY.resize(n);
+        }
+        std::vector<Primitive> batch; ///< copies of the records of the sparse tiles gathered
         /// A sparse tile of the batch: where its records are in the store and in `batch`, and
         /// what was written there.
         struct BatchTile {

@@ -93,20 +93,14 @@ __attribute__((always_inline)) inline bool Canvas::sampleDenseTile(const StepCon
                                                                    const Primitive* records,
                                                                    uint32_t n, int t) {
     const BufferStack& stack = step.stack;
-    sc.size.resize(n);
-    sc.angle.resize(n);
-    sc.shape.resize(n);
-    sc.rgba.resize(n);
-    sc.changed.resize(n);
+    sc.fit(n, false);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data(),
                                sc.changed.data()};
     if (!stack.erase.tileDirty(t) && !stack.motion.tileDirty(t))
         return sampleTile(stack, step.defaults, t, records, n, fields, nullptr, *sc.block);
     // One pass samples everything at the current places; then the erase dice, and the few
     // primitives that move are sampled again where they land.
-    sc.erase.resize(n);
-    sc.motionX.resize(n);
-    sc.motionY.resize(n);
+    sc.fit(n, true);
     const InstantFields instant{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
     return sampleTile(stack, step.defaults, t, records, n, fields, &instant, *sc.block);
 }
@@ -179,7 +173,9 @@ __attribute__((always_inline)) inline void Canvas::settleTile(const StepContext&
     if (!instant && !direct && changedFound)
         return settleChanged(list, f, sc.changed.data(), geometry_, sc.updates);
     if (!instant && !direct) {
-        sc.need.resize((n + 7) & ~7u, 0);
+        if (sc.need.size() < ((n + 7) & ~7u)) // only grows: what lies past n is not read
+            if (sc.need.size() < ((n + 7) & ~7u))
+                sc.need.resize((n + 7) & ~7u, 0);
         // Most records of a revisited tile keep every field: vector lanes find the others.
         findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
         for (uint32_t j = 0; j < n; j += 8) {
@@ -280,13 +276,12 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
         const int t = first + i;
         const std::span<Primitive> list = step.store.tile(t);
         const auto n = uint32_t(list.size());
-        sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
-        sc.changed.resize(n);
+        sc.fit(n, false);
         const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data(),
                                    sc.changed.data()};
         bool moving = false;
         if (stack.erase.tileDirty(t) || stack.motion.tileDirty(t)) {
-            sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
+            sc.fit(n, true);
             const InstantFields now{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
             moving = sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, &now,
                                     *sc.block);
@@ -307,7 +302,8 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
 __attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc) {
     const auto n = uint32_t(sc.batch.size());
     sc.visited += n;
-    sc.need.resize((n + 7) & ~7u, 0);
+    if (sc.need.size() < ((n + 7) & ~7u))
+        sc.need.resize((n + 7) & ~7u, 0);
     const SampledAt f(sc, 0, false);
     findChanged(sc.batch.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
     size_t k = 0; // the batch tile of record j: tiles are in batch order
@@ -341,14 +337,14 @@ __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepConte
         direct |= b.direct;
         dirty |= b.fields;
     }
-    sc.size.resize(n), sc.angle.resize(n), sc.shape.resize(n), sc.rgba.resize(n);
+    sc.fit(n, false);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
     // Erase and motion are zero under the records of a tile neither marks (a write marks the
     // tiles a cell of margin around it), so sampling them for the whole batch changes nothing.
     // Where only some buffers were written (a colour dab: colour), and nothing is set
     // directly, only their fields can change: the others are not read, nor the cells under them.
     if (instant) {
-        sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
+        sc.fit(n, true);
         sampleBatch(stack, step.defaults, sc.batch.data(), n, fields,
                     {sc.erase.data(), sc.motionX.data(), sc.motionY.data()});
     } else if (!direct && dirty != kSampledFields) {
