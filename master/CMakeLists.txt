@@ -29,6 +29,7 @@ add_library(npr_canvas STATIC
   canvas/buffer_stack.cpp
   canvas/canvas.cpp
   canvas/canvas_step.cpp
+  canvas/thread_split.cpp
   canvas/canvas_undo.cpp
   canvas/canvas_lines.cpp
   canvas/line_store.cpp

@@ -57,6 +57,10 @@ Canvas::Canvas(const CanvasConfig& config)
     scratch_.resize(size_t(std::max(1, omp_get_max_threads())));
     for (ThreadScratch& sc : scratch_)
         sc.block = std::make_unique<TileSamplerScratch>();
+    split_ = ThreadSplit(int(scratch_.size()));
+    runBounds_.resize(scratch_.size() + 1);
+    runRecords_.resize(scratch_.size());
+    runSeconds_.resize(scratch_.size());
 }
 
 Canvas::~Canvas() {

@@ -7,6 +7,7 @@
 #include "canvas/parameter_buffer.h"
 #include "canvas/stencil.h"
 #include "canvas/texture_library.h"
+#include "canvas/thread_split.h"
 #include "canvas/undo.h"
 
 #include <cstdint>
@@ -167,7 +168,12 @@ class Canvas {
 
     // Step scratch, kept to avoid reallocating every frame.
     std::vector<int> dirtyList_;
-    size_t dirtyRecords_ = 0; ///< records in the tiles of dirtyList_
+    std::vector<size_t> dirtyUpTo_; ///< records in the tiles of dirtyList_ up to each
+    size_t dirtyRecords_ = 0;       ///< records in the tiles of dirtyList_
+    ThreadSplit split_{1};          ///< how the step's threads share dirtyList_
+    std::vector<int> runBounds_;    ///< this step's runs of dirtyList_, one a thread
+    std::vector<size_t> runRecords_;
+    std::vector<double> runSeconds_; ///< how long each thread's run took
     struct StoreOp {
         int tile;
         uint32_t slot;
@@ -217,6 +223,7 @@ class Canvas {
     struct StepContext;
     inline uint32_t collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store);
     inline void revisitDirtyTiles(const StepContext& step);
+    inline void learnSplit();
     inline void revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end,
                            bool ahead);
     inline void prefetchDirtyTile(const StepContext& step, int ahead) const;

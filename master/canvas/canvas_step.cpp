@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 
 namespace npr {
@@ -29,17 +30,20 @@ struct Canvas::StepContext {
 __attribute__((always_inline)) inline uint32_t
 Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store) {
     dirtyList_.clear();
+    dirtyUpTo_.clear();
     dirtyRecords_ = 0;
     const std::span<const int> dirty = stack.dirtyTiles();
     for (int t : dirty)
-        if (const size_t n = store.tile(t).size(); n > 0) {
+        if (store.tile(t).size() > 0)
             dirtyList_.push_back(t);
-            dirtyRecords_ += n;
-        }
-    // In tile order, so each thread's run of tiles, and so the change set, is the same on
-    // every run (the list is in the order tools marked them).
+    // In tile order, so the change set gathered from the threads' runs is the same on every
+    // run (the list is in the order tools marked them).
     if (!std::is_sorted(dirtyList_.begin(), dirtyList_.end()))
         std::sort(dirtyList_.begin(), dirtyList_.end());
+    for (int t : dirtyList_) {
+        dirtyRecords_ += store.tile(t).size();
+        dirtyUpTo_.push_back(dirtyRecords_);
+    }
     return uint32_t(dirty.size());
 }
 
@@ -388,18 +392,40 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
         revisitRun(step, scratch_[0], 0, tiles, false);
         return;
     }
-    // Each thread takes a contiguous run of dirty tiles: concatenating the threads' results in
-    // thread order gives tile order whatever the thread count, so change sets are
-    // deterministic.
+    // Each thread takes a contiguous run of dirty tiles, as long as split_ says: concatenating
+    // the threads' results in thread order gives tile order whatever the thread count and the
+    // runs' lengths, so change sets are deterministic.
+    split_.bounds(dirtyUpTo_, runBounds_);
+    bool timed = true;
 #pragma omp parallel num_threads(threads)
     {
         // A copy private to the thread: the compiler keeps its constants in registers across
         // the sampler's calls, as it kept the step's locals (shared, it reloads them per tile).
         const StepContext own = step;
         const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
-        revisitRun(own, scratch_[size_t(tid)], int(int64_t(tiles) * tid / nt),
-                   int(int64_t(tiles) * (tid + 1) / nt), true);
+        const auto start = std::chrono::steady_clock::now();
+        if (nt == threads) {
+            revisitRun(own, scratch_[size_t(tid)], runBounds_[size_t(tid)],
+                       runBounds_[size_t(tid) + 1], true);
+        } else { // fewer threads than asked for: even runs, and nothing to learn from
+            revisitRun(own, scratch_[size_t(tid)], int(int64_t(tiles) * tid / nt),
+                       int(int64_t(tiles) * (tid + 1) / nt), true);
+#pragma omp atomic write
+            timed = false;
+        }
+        runSeconds_[size_t(tid)] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
+    if (timed)
+        learnSplit();
+}
+
+/// What each thread's run held and took, into split_ for the next step.
+inline void Canvas::learnSplit() {
+    const auto upTo = [&](int k) { return k > 0 ? dirtyUpTo_[size_t(k) - 1] : size_t(0); };
+    for (size_t i = 0; i < runRecords_.size(); ++i)
+        runRecords_[i] = upTo(runBounds_[i + 1]) - upTo(runBounds_[i]);
+    split_.measured(runRecords_, runSeconds_);
 }
 
 /// Revisits the tiles dirtyList_[begin, end) into one thread's scratch, loading ahead: a dense
