@@ -474,13 +474,17 @@ __attribute__((always_inline)) inline v2f load2(const float* p) {
 __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch& sc, uint32_t n,
                                                      bool motion) {
     const int kSide = v.side;
+    // In locals, and the sums stored as float vectors (a memcpy may write any object, so the
+    // compiler reloaded these every record).
+    const char* const ahead = sc.ahead;
+    const size_t aheadBytes = sc.aheadBytes;
+    v8f* __restrict sums = reinterpret_cast<v8f*>(sc.sums);
     for (uint32_t j = 0; j < n; ++j) {
-        if (size_t(j) * 64 < sc.aheadBytes)
-            __builtin_prefetch(sc.ahead + size_t(j) * 64, 0, 3);
+        if (size_t(j) * 64 < aheadBytes)
+            __builtin_prefetch(ahead + size_t(j) * 64, 0, 3);
         const float* c = &v.cells[size_t(sc.index[j]) * 8];
-        const v8f s = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
-                      load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
-        std::memcpy(&sc.sums[j * 8], &s, sizeof s);
+        sums[j] = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
+                  load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
     }
     const size_t requested = std::min(sc.aheadBytes, size_t(n) * 64);
     sc.ahead += requested;
