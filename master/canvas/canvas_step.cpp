@@ -178,8 +178,7 @@ __attribute__((always_inline)) inline void Canvas::settleTile(const StepContext&
         return settleChanged(list, f, sc.changed.data(), geometry_, sc.updates);
     if (!instant && !direct) {
         if (sc.need.size() < ((n + 7) & ~7u)) // only grows: what lies past n is not read
-            if (sc.need.size() < ((n + 7) & ~7u))
-                sc.need.resize((n + 7) & ~7u, 0);
+            sc.need.resize((n + 7) & ~7u, 0);
         // Most records of a revisited tile keep every field: vector lanes find the others.
         findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
         for (uint32_t j = 0; j < n; j += 8) {
