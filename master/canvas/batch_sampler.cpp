@@ -499,18 +499,30 @@ __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch
     }
 }
 
+/// Non-zero where record j of p differs from its sampled fields or keeps a directly set
+/// property (kPrimitiveDirect): the record read as 32-bit words (rgba, and the word holding
+/// its flags), so a vector loop calling it has only 32-bit lanes and fills them (with the
+/// flags byte among them GCC vectorised in 16-byte vectors).
+__attribute__((always_inline)) inline uint32_t differs(const Primitive* __restrict p, uint32_t j,
+                                                       float size, float angle, float shape,
+                                                       uint32_t rgba) {
+    using Word = uint32_t __attribute__((may_alias));
+    static_assert(offsetof(Primitive, rgba) == 20 && offsetof(Primitive, flags) == 29);
+    constexpr uint32_t kDirectBits = uint32_t(kPrimitiveDirect) << 8; // flags: byte 1 of word 7
+    const Word* __restrict words = reinterpret_cast<const Word*>(p);
+    return uint32_t(rgba != words[8 * j + 5]) | uint32_t(size != p[j].size) |
+           uint32_t(angle != p[j].angle) | uint32_t(shape != p[j].shape) |
+           uint32_t((words[8 * j + 7] & kDirectBits) != 0);
+}
+
 /// blockFinish where the records are compared with what was sampled as it is finished:
-/// changed[j] as findChanged's need[j]. The record's words are read as words (its id, rgba and
-/// the word of its flags), so the loop's loads are all 32 bits wide and it fills the vector
-/// lanes (with a byte of flags among them GCC vectorised it four lanes wide).
+/// changed[j] as findChanged gives it. The id is read as a word too, for the same reason.
 template <bool Jitter>
 __attribute__((always_inline)) inline void
 blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
                    const Primitive* __restrict p, uint32_t n, const SampledFields& out) {
     using Word = uint32_t __attribute__((may_alias));
-    static_assert(offsetof(Primitive, rgba) == 20 && offsetof(Primitive, id) == 24 &&
-                  offsetof(Primitive, flags) == 29);
-    constexpr uint32_t kDirectBits = uint32_t(kPrimitiveDirect) << 8; // flags: byte 1 of word 7
+    static_assert(offsetof(Primitive, id) == 24);
     const Word* __restrict words = reinterpret_cast<const Word*>(p);
     float* __restrict outSize = out.size;
     float* __restrict outAngle = out.angle;
@@ -525,9 +537,7 @@ blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
         finishLane<Jitter>(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], words[8 * j + 6],
                            p[j].angle, size, angle, shape, rgba);
         outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
-        changed[j] = uint32_t(rgba != words[8 * j + 5]) | uint32_t(size != p[j].size) |
-                     uint32_t(angle != p[j].angle) | uint32_t(shape != p[j].shape) |
-                     uint32_t((words[8 * j + 7] & kDirectBits) != 0);
+        changed[j] = differs(p, j, size, angle, shape, rgba);
     }
 }
 
@@ -723,15 +733,14 @@ namespace npr {
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
 findChanged(const Primitive* __restrict p, uint32_t n, const SampledFields& sampled,
-            uint8_t* __restrict need) {
+            uint32_t* __restrict changed) {
     const float* __restrict size = sampled.size;
     const float* __restrict angle = sampled.angle;
     const float* __restrict shape = sampled.shape;
     const uint32_t* __restrict rgba = sampled.rgba;
 #pragma omp simd
     for (uint32_t j = 0; j < n; ++j)
-        need[j] = uint8_t((changedFields(p[j], size[j], angle[j], shape[j], rgba[j]) != 0) |
-                          ((p[j].flags & kPrimitiveDirect) != 0));
+        changed[j] = differs(p, j, size[j], angle[j], shape[j], rgba[j]);
 }
 
 } // namespace npr

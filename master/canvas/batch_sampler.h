@@ -19,9 +19,9 @@ struct SampledFields {
     float* angle;
     float* shape;
     uint32_t* rgba;
-    /// Where set, sampleTile and sampleBandTile also give findChanged's answer here, a lane a
-    /// record (non-zero: settle it), when TileSamplerScratch::changedFound says so after the
-    /// call: the records are compared as their fields are finished, not in a pass of their own.
+    /// Where set, sampleTile and sampleBandTile also give findChanged's answer here, when
+    /// TileSamplerScratch::changedFound says so after the call: the records are compared as their
+    /// fields are finished, not in a pass of their own.
     uint32_t* changed = nullptr;
 };
 void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
@@ -66,11 +66,11 @@ enum class TileCopy { Plain, Avx2, Avx512 };
 /// Switches the copy; false (and nothing changed) if the CPU lacks it.
 bool useTileCopy(TileCopy copy);
 
-/// need[j] = 1 for each of n records whose fields differ from the sampled ones, or that keep
-/// a directly set property (kPrimitiveDirect), else 0: the records a step must settle where
-/// nothing erases, moves or is set directly.
+/// changed[j] non-zero for each of n records whose fields differ from the sampled ones (as
+/// changedFields compares them), or that keep a directly set property (kPrimitiveDirect), else
+/// 0: the records a step must settle where nothing erases, moves or is set directly.
 void findChanged(const Primitive* records, uint32_t count, const SampledFields& sampled,
-                 uint8_t* need);
+                 uint32_t* changed);
 
 /// The scratch of sampleTile, one per thread (about 30 KB, so it stays in the first-level
 /// cache): one tile's cells and the one-cell margin its records reach, every channel of a

@@ -58,9 +58,6 @@ Canvas::Canvas(const CanvasConfig& config)
     for (ThreadScratch& sc : scratch_)
         sc.block = std::make_unique<TileSamplerScratch>();
     split_ = ThreadSplit(int(scratch_.size()));
-    runBounds_.resize(scratch_.size() + 1);
-    runRecords_.resize(scratch_.size());
-    runSeconds_.resize(scratch_.size());
 }
 
 Canvas::~Canvas() {

@@ -169,11 +169,7 @@ class Canvas {
     // Step scratch, kept to avoid reallocating every frame.
     std::vector<int> dirtyList_;
     std::vector<size_t> dirtyUpTo_; ///< records in the tiles of dirtyList_ up to each
-    size_t dirtyRecords_ = 0;       ///< records in the tiles of dirtyList_
     ThreadSplit split_{1};          ///< how the step's threads share dirtyList_
-    std::vector<int> runBounds_;    ///< this step's runs of dirtyList_, one a thread
-    std::vector<size_t> runRecords_;
-    std::vector<double> runSeconds_; ///< how long each thread's run took
     struct StoreOp {
         int tile;
         uint32_t slot;
@@ -188,9 +184,10 @@ class Canvas {
         std::vector<float> size, angle, shape, erase, motionX, motionY;
         std::vector<uint32_t> rgba;
         std::unique_ptr<TileSamplerScratch> block;
-        TileBand band;                 ///< a run of dense tiles of one tile row, copied together
-        std::vector<uint8_t> need;     ///< per record: 1 if it needs settling (padded to 8)
-        std::vector<uint32_t> changed; ///< the same, as the block and band samplers give it
+        TileBand band; ///< a run of dense tiles of one tile row, copied together
+        /// Per record: not zero if it needs settling (findChanged's, or the block and band
+        /// samplers' answer).
+        std::vector<uint32_t> changed;
         /// Makes the per-record fields hold at least n records, and erase and motion too with
         /// `instant`: they only grow, so once a canvas is warm a tile's call is a compare (a
         /// resize to each tile's count was a call and a fill of what it grew by).
@@ -223,7 +220,6 @@ class Canvas {
     struct StepContext;
     inline uint32_t collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store);
     inline void revisitDirtyTiles(const StepContext& step);
-    inline void learnSplit();
     inline void revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int end,
                            bool ahead);
     inline void prefetchDirtyTile(const StepContext& step, int ahead) const;

@@ -25,13 +25,12 @@ struct Canvas::StepContext {
 };
 
 /// The dirty tiles that hold records go into dirtyList_, in tile order, and how many records
-/// they hold into dirtyRecords_; returns how many tiles are dirty, empty ones included (the
-/// change set counts them).
+/// they hold, up to each, into dirtyUpTo_; returns how many tiles are dirty, empty ones included
+/// (the change set counts them).
 __attribute__((always_inline)) inline uint32_t
 Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store) {
     dirtyList_.clear();
     dirtyUpTo_.clear();
-    dirtyRecords_ = 0;
     const std::span<const int> dirty = stack.dirtyTiles();
     for (int t : dirty)
         if (store.tile(t).size() > 0)
@@ -40,10 +39,9 @@ Canvas::collectDirtyTiles(const BufferStack& stack, const PrimitiveStore& store)
     // run (the list is in the order tools marked them).
     if (!std::is_sorted(dirtyList_.begin(), dirtyList_.end()))
         std::sort(dirtyList_.begin(), dirtyList_.end());
-    for (int t : dirtyList_) {
-        dirtyRecords_ += store.tile(t).size();
-        dirtyUpTo_.push_back(dirtyRecords_);
-    }
+    size_t records = 0;
+    for (int t : dirtyList_)
+        dirtyUpTo_.push_back(records += store.tile(t).size());
     return uint32_t(dirty.size());
 }
 
@@ -143,12 +141,11 @@ __attribute__((always_inline)) inline void settleRecord(Primitive& p, const Samp
         updates.push_back({mask, p});
 }
 
-/// The records of a tile whose sampler found which changed (sc.changed): settled, sixteen
-/// looked at at once (most need nothing).
-__attribute__((always_inline)) inline void
-settleChanged(std::span<Primitive> list, const SampledAt& f, const uint32_t* changed,
-              const BufferGeometry& g, std::vector<PrimitiveUpdate>& updates) {
-    const auto n = uint32_t(list.size());
+/// Calls settle(j) for each j < n whose changed[j] is not zero, sixteen looked at at once
+/// (most records of a revisited tile keep every field).
+template <class Settle>
+__attribute__((always_inline)) inline void forEachChanged(const uint32_t* changed, uint32_t n,
+                                                          Settle&& settle) {
     for (uint32_t j = 0; j < n; j += 16) {
         const uint32_t m = std::min(16u, n - j);
         uint32_t any = 0;
@@ -157,7 +154,7 @@ settleChanged(std::span<Primitive> list, const SampledAt& f, const uint32_t* cha
         if (any)
             for (uint32_t i = 0; i < m; ++i)
                 if (changed[j + i])
-                    settleRecord(list[j + i], f, j + i, 0, nullptr, g, updates);
+                    settle(j + i);
     }
 }
 
@@ -174,22 +171,12 @@ __attribute__((always_inline)) inline void Canvas::settleTile(const StepContext&
     sc.visited += n;
     const SampledAt f(sc, base, instant);
     const DirectBuffers* direct = step.direct && step.direct->tileDirty(t) ? step.direct : nullptr;
-    if (!instant && !direct && changedFound)
-        return settleChanged(list, f, sc.changed.data(), geometry_, sc.updates);
     if (!instant && !direct) {
-        if (sc.need.size() < ((n + 7) & ~7u)) // only grows: what lies past n is not read
-            sc.need.resize((n + 7) & ~7u, 0);
-        // Most records of a revisited tile keep every field: vector lanes find the others.
-        findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
-        for (uint32_t j = 0; j < n; j += 8) {
-            uint64_t eight;
-            std::memcpy(&eight, &sc.need[j], 8); // eight records at once: most need nothing
-            for (; eight; eight &= eight - 1) {
-                const uint32_t k = j + uint32_t(__builtin_ctzll(eight) / 8);
-                if (k < n)
-                    settleRecord(list[k], f, k, 0, nullptr, geometry_, sc.updates);
-            }
-        }
+        if (!changedFound) // vector lanes find the records to settle
+            findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
+        forEachChanged(sc.changed.data(), n, [&](uint32_t j) {
+            settleRecord(list[j], f, j, 0, nullptr, geometry_, sc.updates);
+        });
         return;
     }
     for (uint32_t j = 0; j < n; ++j) {
@@ -305,24 +292,15 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
 __attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc) {
     const auto n = uint32_t(sc.batch.size());
     sc.visited += n;
-    if (sc.need.size() < ((n + 7) & ~7u))
-        sc.need.resize((n + 7) & ~7u, 0);
     const SampledAt f(sc, 0, false);
-    findChanged(sc.batch.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.need.data());
-    size_t k = 0; // the batch tile of record j: tiles are in batch order
-    for (uint32_t j = 0; j < n; j += 8) {
-        uint64_t eight;
-        std::memcpy(&eight, &sc.need[j], 8); // eight records at once: most need nothing
-        for (; eight; eight &= eight - 1) {
-            const uint32_t r = j + uint32_t(__builtin_ctzll(eight) / 8);
-            if (r >= n)
-                break;
-            while (k + 1 < sc.batchTiles.size() && sc.batchTiles[k + 1].base <= r)
-                ++k;
-            const ThreadScratch::BatchTile& b = sc.batchTiles[k];
-            settleRecord(b.records[r - b.base], f, r, 0, nullptr, geometry_, sc.updates);
-        }
-    }
+    findChanged(sc.batch.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
+    size_t k = 0; // the batch tile of record r: tiles are in batch order
+    forEachChanged(sc.changed.data(), n, [&](uint32_t r) {
+        while (k + 1 < sc.batchTiles.size() && sc.batchTiles[k + 1].base <= r)
+            ++k;
+        const ThreadScratch::BatchTile& b = sc.batchTiles[k];
+        settleRecord(b.records[r - b.base], f, r, 0, nullptr, geometry_, sc.updates);
+    });
 }
 
 /// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
@@ -381,7 +359,7 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
     // parallel region at all, a step after one small dab costs a few microseconds. All their
     // records are requested at once, and nothing more ahead: per tile, loading the cells under
     // a sparse tile's records ahead cost more than it saved.
-    if (dirtyRecords_ <= 2048) {
+    if (dirtyUpTo_.empty() || dirtyUpTo_.back() <= 2048) {
         for (int t : dirtyList_) {
             const auto records = step.store.tile(t);
             const char* bytes = reinterpret_cast<const char*>(records.data());
@@ -394,7 +372,7 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
     // Each thread takes a contiguous run of dirty tiles, as long as split_ says: concatenating
     // the threads' results in thread order gives tile order whatever the thread count and the
     // runs' lengths, so change sets are deterministic.
-    split_.bounds(dirtyUpTo_, runBounds_);
+    split_.split(dirtyUpTo_);
     bool timed = true;
 #pragma omp parallel num_threads(threads)
     {
@@ -404,27 +382,18 @@ __attribute__((always_inline)) inline void Canvas::revisitDirtyTiles(const StepC
         const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
         const auto start = std::chrono::steady_clock::now();
         if (nt == threads) {
-            revisitRun(own, scratch_[size_t(tid)], runBounds_[size_t(tid)],
-                       runBounds_[size_t(tid) + 1], true);
+            revisitRun(own, scratch_[size_t(tid)], split_.begin(tid), split_.end(tid), true);
         } else { // fewer threads than asked for: even runs, and nothing to learn from
             revisitRun(own, scratch_[size_t(tid)], int(int64_t(tiles) * tid / nt),
                        int(int64_t(tiles) * (tid + 1) / nt), true);
 #pragma omp atomic write
             timed = false;
         }
-        runSeconds_[size_t(tid)] =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        split_.took(
+            tid, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     if (timed)
-        learnSplit();
-}
-
-/// What each thread's run held and took, into split_ for the next step.
-inline void Canvas::learnSplit() {
-    const auto upTo = [&](int k) { return k > 0 ? dirtyUpTo_[size_t(k) - 1] : size_t(0); };
-    for (size_t i = 0; i < runRecords_.size(); ++i)
-        runRecords_[i] = upTo(runBounds_[i + 1]) - upTo(runBounds_[i]);
-    split_.measured(runRecords_, runSeconds_);
+        split_.learn(dirtyUpTo_);
 }
 
 /// Revisits the tiles dirtyList_[begin, end) into one thread's scratch, loading ahead: a dense

@@ -16,8 +16,15 @@ constexpr double kLeast = 0.25;
 
 } // namespace
 
-ThreadSplit::ThreadSplit(int threads) : share_(size_t(std::max(1, threads)), 0.0) {
-    std::fill(share_.begin(), share_.end(), 1.0 / double(share_.size()));
+ThreadSplit::ThreadSplit(int threads)
+    : share_(size_t(std::max(1, threads)), 1.0 / double(std::max(1, threads))),
+      bounds_(share_.size() + 1, 0), records_(share_.size(), 0), seconds_(share_.size(), 0.0) {}
+
+void ThreadSplit::learn(std::span<const size_t> upTo) {
+    const auto before = [&](int k) { return k > 0 ? upTo[size_t(k) - 1] : size_t(0); };
+    for (size_t i = 0; i < records_.size(); ++i)
+        records_[i] = before(bounds_[i + 1]) - before(bounds_[i]);
+    measured(records_, seconds_);
 }
 
 void ThreadSplit::bounds(std::span<const size_t> upTo, std::span<int> out) const {

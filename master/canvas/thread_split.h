@@ -30,8 +30,19 @@ class ThreadSplit {
 
     static constexpr size_t kMinimumRecords = 4096;
 
+    /// A step's use of the above, its state kept here: split the list, time each thread's run
+    /// [begin, end), then learn from what each run held and took.
+    void split(std::span<const size_t> upTo) { bounds(upTo, bounds_); }
+    int begin(int thread) const { return bounds_[size_t(thread)]; }
+    int end(int thread) const { return bounds_[size_t(thread) + 1]; }
+    void took(int thread, double seconds) { seconds_[size_t(thread)] = seconds; }
+    void learn(std::span<const size_t> upTo);
+
   private:
     std::vector<double> share_;
+    std::vector<int> bounds_;     ///< the last split
+    std::vector<size_t> records_; ///< records in each run of the last split
+    std::vector<double> seconds_; ///< how long each run took
 };
 
 } // namespace npr

@@ -58,6 +58,23 @@ TEST(ThreadSplit, ASlowerThreadGetsFewerRecordsUntilTheyEndTogether) {
     EXPECT_NEAR(bounds[1], 667, 10);
 }
 
+TEST(ThreadSplit, AStepSplitTimedAndLearnedFromGivesTheSlowerThreadLess) {
+    ThreadSplit split(2);
+    const auto upTo = evenTiles(1000, 100);
+    split.split(upTo);
+    EXPECT_EQ(split.begin(0), 0);
+    EXPECT_EQ(split.end(0), 500);
+    EXPECT_EQ(split.begin(1), 500);
+    EXPECT_EQ(split.end(1), 1000);
+    split.took(0, 1e-3);
+    split.took(1, 3e-3); // the same records at a third of the speed: fair is 3/4 and 1/4
+    split.learn(upTo);
+    EXPECT_NEAR(split.shares()[0], 0.5 + 0.5 * (0.75 - 0.5), 1e-9);
+    split.split(upTo);
+    EXPECT_EQ(split.end(0), 625);
+    EXPECT_EQ(split.begin(1), 625);
+}
+
 TEST(ThreadSplit, SmallStepsAreNotTimedAndNoThreadIsStarved) {
     ThreadSplit split(2);
     const std::vector<size_t> few{100, 100};

@@ -1,6 +1,7 @@
 // The tile sampler: the same bits as the tap-by-tap sampler for every record of every tile.
 #include "canvas/batch_sampler.h"
 #include "canvas/canvas.h"
+#include "canvas/primitive_sampler.h"
 #include "test_util.h"
 #include "tools/dab.h"
 
@@ -229,8 +230,9 @@ TEST(TileSampler, RequestsTheNextRecordsAsItSumsInsideThemAndAllOfThem) {
 /// Records of every tile sampled once and set to what was sampled, then one field changed in
 /// four of every six and a property set directly in every fifth; sampled again with
 /// SampledFields::changed (from bands of `band` tiles, or blocks if 0), the records it says
-/// changed are findChanged's wherever it says it found them, which is everywhere but where
-/// erase or motion act or the tile samples tap by tap.
+/// changed (and those findChanged finds) are those changedFields and the flags name, wherever
+/// it says it found them, which is everywhere but where erase or motion act or the tile
+/// samples tap by tap.
 void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
     auto c = paintedCanvas(0.5f, true);
     const BufferStack& s = c->activeStack();
@@ -268,8 +270,17 @@ void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
         const bool moving =
             band ? sampleBandTile(s, d, tiles, tx % band, ps.data(), n, fields, &now, *scratch)
                  : sampleTile(s, d, t, ps.data(), n, fields, &now, *scratch);
-        std::vector<uint8_t> need(n);
-        findChanged(ps.data(), n, got.fields(), need.data());
+        // What the step must settle, by changedFields and the record's flags (not by the
+        // samplers' own word-wise comparison), and findChanged's answer.
+        std::vector<bool> need(n);
+        for (uint32_t j = 0; j < n; ++j)
+            need[j] = changedFields(ps[j], got.size[j], got.angle[j], got.shape[j], got.rgba[j]) ||
+                      (ps[j].flags & kPrimitiveDirect);
+        std::vector<uint32_t> byFindChanged(n, 7);
+        findChanged(ps.data(), n, got.fields(), byFindChanged.data());
+        for (uint32_t j = 0; j < n; ++j)
+            ASSERT_EQ(byFindChanged[j] != 0, need[j])
+                << "findChanged, record " << j << " of tile " << t;
         if (!scratch->changedFound) {
             ++notFound;
             ASSERT_TRUE(moving || perTile < kTileBlockMinimum) << "tile " << t;
@@ -278,7 +289,7 @@ void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
         ++found;
         ASSERT_FALSE(moving) << "tile " << t;
         for (uint32_t j = 0; j < n; ++j) {
-            ASSERT_EQ(changed[j] != 0, need[j] != 0) << "record " << j << " of tile " << t;
+            ASSERT_EQ(changed[j] != 0, need[j]) << "record " << j << " of tile " << t;
             (need[j] ? settle : keep) += 1;
         }
     }
