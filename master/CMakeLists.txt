@@ -27,6 +27,7 @@ target_link_libraries(npr-input PRIVATE npr_input CLI11::CLI11 npr_warnings)
 add_library(npr_canvas STATIC
   canvas/batch_sampler.cpp
   canvas/buffer_stack.cpp
+  canvas/half.cpp
   canvas/canvas.cpp
   canvas/canvas_step.cpp
   canvas/thread_split.cpp

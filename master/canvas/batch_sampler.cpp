@@ -176,8 +176,8 @@ sampleLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* _
     const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
     const int w = g.width, lastX = g.width - 1, lastY = g.height - 1;
     const LaneConstants k(d);
-    const float* __restrict er = stack.erase.cells().data();
-    const float* __restrict mo = &stack.motion.cells()[0].x;
+    const uint16_t* __restrict er = halfBits(stack.erase.cells().data());
+    const uint16_t* __restrict mo = halfBits(stack.motion.cells().data());
     float* __restrict outErase = Instant ? instant->erase : nullptr;
     float* __restrict outMx = Instant ? instant->motionX : nullptr;
     float* __restrict outMy = Instant ? instant->motionY : nullptr;
@@ -200,9 +200,15 @@ sampleLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* _
                    tap(ori, 2, 0), tap(ori, 2, 1), tap(shp, 1, 0), prims[i].id, prims[i].angle,
                    outSize[i], outAngle[i], outShape[i], outRgba[i]);
         if constexpr (Instant) {
-            outErase[i] = tap(er, 1, 0);
-            outMx[i] = tap(mo, 2, 0);
-            outMy[i] = tap(mo, 2, 1);
+            auto tapHalf = [&](const uint16_t* c, int stride, int channel) {
+                return halfToFloat(c[stride * i00 + channel]) * w00 +
+                       halfToFloat(c[stride * i10 + channel]) * w10 +
+                       halfToFloat(c[stride * i01 + channel]) * w01 +
+                       halfToFloat(c[stride * i11 + channel]) * w11;
+            };
+            outErase[i] = tapHalf(er, 1, 0);
+            outMx[i] = tapHalf(mo, 2, 0);
+            outMy[i] = tapHalf(mo, 2, 1);
         }
     }
 }
@@ -243,29 +249,27 @@ template <int Floats> void replicateEdges(float* row, const BlockSpan& b) {
         std::memcpy(row + m * Floats, row + (b.m1 - 1) * Floats, Floats * sizeof(float));
 }
 
-/// The bits of n floats or'ed together, shifted past the sign (zero: all are zero).
-__attribute__((always_inline)) inline uint32_t bitsOf(const float* p, int n) {
+/// The bits of n halves or'ed together, without the sign (zero: all are zero).
+__attribute__((always_inline)) inline uint32_t bitsOf(const uint16_t* p, int n) {
     uint32_t any = 0;
-    for (int i = 0; i < n; ++i) {
-        uint32_t v;
-        std::memcpy(&v, p + i, 4);
-        any |= v;
-    }
-    return any << 1;
+    for (int i = 0; i < n; ++i)
+        any |= p[i];
+    return any & 0x7fffu;
 }
 
 /// One row k of a block or band: where its channels start in the buffers (the row clamped to
 /// the buffer) and in the copy.
 struct BlockRow {
     size_t row; ///< the buffer row's first cell
-    const float *colour, *size, *orientation, *shape, *erase, *motion;
+    const float *colour, *size, *orientation, *shape;
+    const uint16_t *erase, *motion; ///< binary16 bits
     float *cells, *motionCells;
     BlockRow(const BufferStack& s, const BlockSpan& b, int k, const BlockView& v)
         : row(size_t(std::clamp(b.ys + k, 0, s.geometry().height - 1)) *
               size_t(s.geometry().width)),
           colour(&s.colour.cells()[row].x), size(&s.size.cells()[row]),
           orientation(&s.orientation.cells()[row].x), shape(&s.shape.cells()[row]),
-          erase(&s.erase.cells()[row]), motion(&s.motion.cells()[row].x),
+          erase(halfBits(&s.erase.cells()[row])), motion(halfBits(&s.motion.cells()[row])),
           cells(v.cells + size_t(k * b.side) * 8), motionCells(v.motion + size_t(k * b.side) * 2) {}
 };
 
@@ -289,7 +293,10 @@ __attribute__((always_inline)) inline void finishRow(const BlockRow& r, const Bl
                                                      bool instant, uint32_t* any) {
     if (instant) {
         const int n = b.m1 - b.m0, x = b.xs + b.m0;
-        std::memcpy(r.motionCells + 2 * b.m0, r.motion + 2 * x, size_t(n) * 2 * sizeof(float));
+        float* __restrict to = r.motionCells + 2 * b.m0;
+        const uint16_t* __restrict from = r.motion + 2 * x;
+        for (int i = 0; i < 2 * n; ++i)
+            to[i] = halfToFloat(from[i]);
         instantBits(r, b, any);
         replicateEdges<2>(r.motionCells, b);
     }
@@ -310,7 +317,7 @@ void packPlain(const BufferStack& s, const BlockSpan& b, const BlockView& v, boo
             cell[0] = r.colour[3 * x], cell[1] = r.colour[3 * x + 1];
             cell[2] = r.colour[3 * x + 2], cell[3] = r.size[x];
             cell[4] = r.orientation[2 * x], cell[5] = r.orientation[2 * x + 1];
-            cell[6] = r.shape[x], cell[7] = instant ? r.erase[x] : 0.0f;
+            cell[6] = r.shape[x], cell[7] = instant ? halfToFloat(r.erase[x]) : 0.0f;
         }
         finishRow(r, b, instant, any);
     }
@@ -332,7 +339,7 @@ packCellsAvx2(const BlockRow& r, const BlockSpan& b, int from, int to, bool inst
             _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r.orientation + 2 * x)));
         hi = _mm_insert_ps(hi, _mm_load_ss(r.shape + x), 0x20);
         if (instant) // the erase probability in the last lane
-            hi = _mm_insert_ps(hi, _mm_load_ss(r.erase + x), 0x30);
+            hi = _mm_insert_ps(hi, _mm_set_ss(halfToFloat(r.erase[x])), 0x30);
         _mm256_storeu_ps(r.cells + m * 8, _mm256_set_m128(hi, lo));
     }
 }
@@ -368,7 +375,11 @@ packSixteenAvx512(const BlockRow& r, int x, int m, bool instant) {
         {8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31}};
     const __m512 size = _mm512_loadu_ps(r.size + x);
     const __m512 shape = _mm512_loadu_ps(r.shape + x);
-    const __m512 erase = instant ? _mm512_loadu_ps(r.erase + x) : _mm512_setzero_ps();
+    // (maskz: GCC 12 warns that the unmasked form's undefined source is uninitialised)
+    const __m512 erase =
+        instant ? _mm512_maskz_cvtph_ps(
+                      0xffff, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.erase + x)))
+                : _mm512_setzero_ps();
     const __m512d he[2] = {
         _mm512_castps_pd(_mm512_permutex2var_ps(shape, _mm512_load_si512(kShapeErase[0]), erase)),
         _mm512_castps_pd(_mm512_permutex2var_ps(shape, _mm512_load_si512(kShapeErase[1]), erase))};

@@ -2,6 +2,8 @@
 // tiles.
 #pragma once
 
+#include "canvas/half.h"
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -298,5 +300,9 @@ template <class T> class Buffer {
 using ScalarBuffer = Buffer<float>;
 using Vec2Buffer = Buffer<glm::vec2>;
 using RybBuffer = Buffer<glm::vec3>;
+/// The instantaneous buffers' cells: binary16 (a step reads every cell of every tile they
+/// mark, and a displacement or an erase probability needs no more than 11 bits of mantissa).
+using HalfBuffer = Buffer<Half>;
+using HalfVec2Buffer = Buffer<HalfVec2>;
 
 } // namespace npr

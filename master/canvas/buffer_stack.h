@@ -53,8 +53,8 @@ class BufferStack {
     ScalarBuffer size;      ///< persistent: primitive size in canvas pixels
     Vec2Buffer orientation; ///< persistent: direction vector (magnitude is mixing weight)
     ScalarBuffer shape;     ///< persistent: 0..1
-    Vec2Buffer motion;      ///< instantaneous: displacement in canvas pixels for this step
-    ScalarBuffer erase;     ///< instantaneous: probability of deletion in this step
+    HalfVec2Buffer motion;  ///< instantaneous: displacement in canvas pixels for this step
+    HalfBuffer erase;       ///< instantaneous: probability of deletion in this step
 
     /// Direct mode's buffers, or null before the layer's first direct dab.
     const DirectBuffers* direct() const { return direct_.get(); }

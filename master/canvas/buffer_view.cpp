@@ -205,8 +205,9 @@ Image renderBufferView(const BufferStack& stack, BufferView view, int width, int
     case BufferView::Motion: {
         const auto cells = stack.motion.cells();
         return vectorField(g, width, height, spacing, true, [&](size_t i, glm::vec2& d, float& l) {
-            const float m = glm::length(cells[i]);
-            d = m > 0.0f ? cells[i] / m : glm::vec2(1, 0);
+            const glm::vec2 v = cells[i];
+            const float m = glm::length(v);
+            d = m > 0.0f ? v / m : glm::vec2(1, 0);
             l = 4.0f * m / (0.9f * float(std::max(4, spacing))); // 4x the step's pixels long
         });
     }

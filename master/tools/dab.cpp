@@ -34,16 +34,44 @@ void forDiscRows(Buffer<T>& buffer, const Stencil& s, int cx, int cy, RowOp&& ro
         buffer.markDirtyCells(minX, y0, maxX, y1);
 }
 
-/// Runs op(cell, weight, dx, dy) over every cell of the disc inside the buffer.
+/// forDisc for a half buffer: each row's cells converted to floats (or glm::vec2), op run on
+/// them as on a float buffer's, then each rounded back once (F16C's conversions where the CPU
+/// has them).
 template <class T, class Op>
-void forDisc(Buffer<T>& buffer, const Stencil& s, int cx, int cy, Op&& op) {
+void forDiscHalf(Buffer<T>& buffer, const Stencil& s, int cx, int cy, Op&& op) {
+    using Value = typename CellValue<T>::type;
+    constexpr int kHalves = int(sizeof(T) / sizeof(Half));
     const int side = 2 * s.extent + 1;
+    thread_local std::vector<Value> values; // only grows: no allocation once warm
+    values.resize(std::max(values.size(), size_t(side)));
     forDiscRows(buffer, s, cx, cy, [&](int y, int dy, int x0, int x1) {
-        T* row = buffer.row(y);
+        const size_t n = size_t(x1 - x0 + 1) * kHalves;
+        uint16_t* bits = halfBits(buffer.row(y) + x0);
+        Value* cells = values.data(); // a local: the loop does not reload the vector's pointer
+        float* floats = reinterpret_cast<float*>(cells);
+        halvesToFloats(bits, floats, n);
         const float* weights = &s.weights[size_t((dy + s.extent) * side + s.extent - cx)];
         for (int x = x0; x <= x1; ++x)
-            op(row[x], weights[x], x - cx, dy);
+            op(cells[x - x0], weights[x], x - cx, dy);
+        floatsToHalves(floats, bits, n);
     });
+}
+
+/// Runs op(cell, weight, dx, dy) over every cell of the disc inside the buffer (a half
+/// buffer's cells as floats, forDiscHalf).
+template <class T, class Op>
+void forDisc(Buffer<T>& buffer, const Stencil& s, int cx, int cy, Op&& op) {
+    if constexpr (!std::is_same_v<typename CellValue<T>::type, T>) {
+        forDiscHalf(buffer, s, cx, cy, op);
+    } else {
+        const int side = 2 * s.extent + 1;
+        forDiscRows(buffer, s, cx, cy, [&](int y, int dy, int x0, int x1) {
+            T* row = buffer.row(y);
+            const float* weights = &s.weights[size_t((dy + s.extent) * side + s.extent - cx)];
+            for (int x = x0; x <= x1; ++x)
+                op(row[x], weights[x], x - cx, dy);
+        });
+    }
 }
 
 /// A colour dab as flat runs of floats: cell channels and their tripled weights side by side,

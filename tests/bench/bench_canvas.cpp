@@ -46,7 +46,8 @@ BENCHMARK(BM_StepAllDirty)
 /// BM_StepMemoryFloor/<N>: the least a step over N primitives with every buffer dirty could
 /// take on this machine: one read of a block as large as N records plus every buffer of the
 /// layout the issue that set the goal measured against (fp32 cells: 28 bytes persistent, 12
-/// instantaneous, at buffer scale 0.5 of Figure 1's canvas; about 91 MB for a million), then
+/// instantaneous, at buffer scale 0.5 of Figure 1's canvas; about 91 MB for a million; the
+/// instantaneous buffers have since become binary16, 6 bytes, and the floor stays put), then
 /// one write of the instantaneous part, with the step's threads. BM_StepAllDirty/N is compared
 /// with it (goal: at most 2 times).
 void BM_StepMemoryFloor(benchmark::State& state) {
@@ -267,6 +268,24 @@ void BM_DabRadial(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_DabRadial)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+
+/// The tools of the instantaneous buffers, whose cells are halves: each cell read as a float,
+/// blended, and rounded back (motion: away from the centre; erase: a probability).
+void BM_DabMotion(benchmark::State& state) {
+    ToolSettings tool;
+    tool.tool = ToolKind::Motion;
+    tool.motionMode = MotionMode::Repel;
+    tool.motionStep = 4;
+    dabBench(state, tool);
+}
+void BM_DabErase(benchmark::State& state) {
+    ToolSettings tool;
+    tool.tool = ToolKind::Eraser;
+    tool.eraseProbability = 0.01f;
+    dabBench(state, tool);
+}
+BENCHMARK(BM_DabMotion)->Arg(128)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DabErase)->Arg(128)->Unit(benchmark::kMicrosecond);
 
 /// BM_LoadImageInto<Buffer>: the photograph into one buffer of Figure 1's canvas (2800x2100 at
 /// buffer scale 0.5: 1400x1050 cells), all of loadImage: the file read, fitted, resized and,

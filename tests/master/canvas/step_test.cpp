@@ -86,10 +86,10 @@ TEST_F(StepFixture, MotionFollowsTheTool) {
 
 /// After a step: erase and motion zero everywhere, and no tile of any buffer dirty.
 void expectInstantaneousZero(const BufferStack& s) {
-    for (const glm::vec2& m : s.motion.cells())
-        ASSERT_EQ(m, glm::vec2(0));
-    for (float e : s.erase.cells())
-        ASSERT_EQ(e, 0.0f);
+    for (const HalfVec2 m : s.motion.cells())
+        ASSERT_EQ(glm::vec2(m), glm::vec2(0));
+    for (const Half e : s.erase.cells())
+        ASSERT_EQ(float(e), 0.0f);
     for (int t = 0; t < s.geometry().tileCount(); ++t)
         ASSERT_FALSE(s.tileDirty(t) || s.erase.tileDirty(t) || s.motion.tileDirty(t)) << t;
 }
@@ -104,7 +104,7 @@ TEST_F(StepFixture, InstantaneousBuffersAreZeroAfterAStep) {
     tool.eraseProbability = 0.0001f;
     dab({300, 300});
     BufferStack& s = canvas->activeStack();
-    ASSERT_GT(glm::length(s.motion.at(120, 100)), 0.0f);
+    ASSERT_GT(glm::length(glm::vec2(s.motion.at(120, 100))), 0.0f);
     canvas->step();
     expectInstantaneousZero(s);
 }
@@ -133,8 +133,8 @@ TEST(Step, InstantaneousBuffersAreZeroAfterAStepOverDenseTiles) {
             s.markAllDirty(); // every other tile's erase and motion marked, and zero
         else
             s.erase.markTileDirty(5); // marked, and zero
-        ASSERT_GT(glm::length(s.motion.at(108, 40)), 0.0f);
-        ASSERT_GT(s.erase.at(250, 60), 0.0f);
+        ASSERT_GT(glm::length(glm::vec2(s.motion.at(108, 40))), 0.0f);
+        ASSERT_GT(float(s.erase.at(250, 60)), 0.0f);
         canvas->step();
         expectInstantaneousZero(s);
     }
