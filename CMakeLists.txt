@@ -16,7 +16,6 @@ option(NPR_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # Every dependency is a Debian 12 package; nothing is vendored or fetched.
 find_package(glm REQUIRED)
 find_package(OpenImageIO REQUIRED)
-find_package(Imath CONFIG REQUIRED) # the binary16 cells' test reads halves through Imath::half too
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -54,6 +53,7 @@ add_subdirectory(master)
 add_subdirectory(render_node)
 
 if(NPR_BUILD_TESTS)
+  find_package(Imath CONFIG REQUIRED) # the binary16 cells' test reads halves through Imath::half too
   enable_testing()
   add_subdirectory(tests)
 endif()

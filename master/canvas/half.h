@@ -10,23 +10,29 @@
 
 namespace npr {
 
-/// The float a binary16 holds, exactly (every half is a float): the exponent and mantissa
-/// moved into a float's places and scaled by 2^112, which is exact for normal and subnormal
-/// halves alike, infinities and NaNs by their exponent. Branch-free, so sampler loops that read
-/// halves vectorise; the same bits as the CPU's vcvtph2ps for everything a Half stores.
+/// The float a binary16 holds, exactly (every half is a float): a normal half's exponent and
+/// mantissa moved into a float's places and rebiased, a subnormal one's mantissa times 2^-24
+/// (no float subnormal on the way, so a CPU that treats those as zero reads the same),
+/// infinities and NaNs by their exponent. Branch-free, so sampler loops that read halves
+/// vectorise; the same bits as the CPU's vcvtph2ps for everything a Half stores.
 inline float halfToFloat(uint16_t h) {
     const uint32_t magnitude = uint32_t(h & 0x7fffu) << 13;
     const uint32_t sign = uint32_t(h & 0x8000u) << 16;
-    const uint32_t scaled = std::bit_cast<uint32_t>(std::bit_cast<float>(magnitude) * 0x1p112f);
-    const uint32_t special = 0u - uint32_t(magnitude >= (0x7c00u << 13)); // all ones: inf, NaN
-    return std::bit_cast<float>((scaled & ~special) | ((magnitude | 0x7f800000u) & special) | sign);
+    const uint32_t normal = magnitude + (112u << 23);
+    const uint32_t subnormal = std::bit_cast<uint32_t>(float(h & 0x3ffu) * 0x1p-24f);
+    // Masks, not selects (which GCC may leave as control flow in a loop).
+    const uint32_t special = 0u - uint32_t(magnitude >= (0x7c00u << 13)); // inf, NaN
+    const uint32_t isNormal = 0u - uint32_t(magnitude >= (0x0400u << 13));
+    const uint32_t finite = (normal & isNormal) | (subnormal & ~isNormal);
+    return std::bit_cast<float>((finite & ~special) | ((magnitude | 0x7f800000u) & special) | sign);
 }
 
 /// The binary16 nearest v, ties to even; beyond the largest half, infinity; every NaN becomes
 /// the one quiet NaN 0x7e00, so no reader can tell payloads apart (vcvtph2ps quiets a
 /// signalling one). Branch-free, so the tools' row conversions vectorise: normal halves by
 /// rebiasing the exponent and rounding the mantissa in integers, subnormal ones by letting a
-/// float addition round (0.5 puts the half's last mantissa bit at the float's last).
+/// float addition round (0.5 puts the half's last mantissa bit at the float's last; the
+/// project never changes the rounding mode from nearest).
 inline uint16_t floatToHalf(float v) {
     const uint32_t bits = std::bit_cast<uint32_t>(v);
     const uint32_t sign = (bits >> 16) & 0x8000u;
@@ -60,7 +66,7 @@ struct HalfVec2 {
     HalfVec2(glm::vec2 v) : x(v.x), y(v.y) {}
     operator glm::vec2() const { return {float(x), float(y)}; }
 };
-static_assert(sizeof(HalfVec2) == 4);
+static_assert(sizeof(HalfVec2) == 4 && offsetof(HalfVec2, y) == 2); // read as bits, x then y
 
 /// A half buffer's cells as their bits (for the samplers' loads and the tools' row conversions).
 inline const uint16_t* halfBits(const Half* cells) {
@@ -78,11 +84,11 @@ inline uint16_t* halfBits(HalfVec2* cells) {
 
 /// n halves into floats, and n floats rounded into halves: a row of a tool's cells. With the
 /// CPU's conversions where it has them (F16C), the same bits as halfToFloat and floatToHalf.
-void halvesToFloats(const uint16_t* in, float* out, size_t n);
-void floatsToHalves(const float* in, uint16_t* out, size_t n);
+void halvesToFloats(const uint16_t* in, float* out, std::size_t n);
+void floatsToHalves(const float* in, uint16_t* out, std::size_t n);
 /// The same without the CPU's conversions (tests compare the two).
-void halvesToFloatsLaneByLane(const uint16_t* in, float* out, size_t n);
-void floatsToHalvesLaneByLane(const float* in, uint16_t* out, size_t n);
+void halvesToFloatsLaneByLane(const uint16_t* in, float* out, std::size_t n);
+void floatsToHalvesLaneByLane(const float* in, uint16_t* out, std::size_t n);
 
 /// What tools compute a cell of buffer type T in: T itself, or float and glm::vec2 for halves.
 template <class T> struct CellValue { using type = T; };

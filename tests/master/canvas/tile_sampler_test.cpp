@@ -45,6 +45,17 @@ std::unique_ptr<Canvas> paintedCanvas(float scale, bool instant) {
         t.tool = ToolKind::Eraser;
         t.strength = 0.4f;
         applyDab(c->activeStack(), t, {{600, 450}, {1, 0}, {0, 0}}, c->stencils());
+        // Halves at the ends of their range, which every path must read alike: subnormal
+        // (the least, the largest, negative), negative zero, the least normal, the largest.
+        const uint16_t ends[] = {0x0001, 0x03ff, 0x8001, 0x8000, 0x0400, 0x7bff};
+        for (int y = 20; y < 60; ++y)
+            for (int x = 20; x < 60; ++x) {
+                s.erase.at(x, y).bits = ends[(x + y) % 6];
+                s.motion.at(x, y).x.bits = ends[(3 * x + y) % 6];
+                s.motion.at(x, y).y.bits = ends[(x + 2 * y) % 6];
+            }
+        s.erase.markDirtyCells(20, 20, 59, 59);
+        s.motion.markDirtyCells(20, 20, 59, 59);
     }
     return c;
 }
