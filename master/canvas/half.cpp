@@ -2,6 +2,7 @@
 // else halfToFloat and floatToHalf lane by lane (the same bits either way).
 #include "canvas/half.h"
 
+#include <cpuid.h>
 #include <immintrin.h>
 
 namespace npr {
@@ -45,22 +46,28 @@ __attribute__((target("avx2,f16c"))) void floatsToHalvesF16c(const float* __rest
         out[i] = floatToHalf(in[i]);
 }
 
-bool useF16c() {
-    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("f16c");
+} // namespace
+
+bool halfConversionsInHardware() {
+    // F16C from cpuid (clang 14, the fuzz builds' compiler, knows no "f16c" for
+    // __builtin_cpu_supports); AVX2 says the OS keeps the vector registers it needs.
+    static const bool has = [] {
+        unsigned a = 0, b = 0, c = 0, d = 0;
+        return __get_cpuid(1, &a, &b, &c, &d) && (c & bit_F16C) != 0 &&
+               __builtin_cpu_supports("avx2");
+    }();
     return has;
 }
 
-} // namespace
-
 void halvesToFloats(const uint16_t* in, float* out, size_t n) {
-    if (useF16c())
+    if (halfConversionsInHardware())
         halvesToFloatsF16c(in, out, n);
     else
         halvesToFloatsPortable(in, out, n);
 }
 
 void floatsToHalves(const float* in, uint16_t* out, size_t n) {
-    if (useF16c())
+    if (halfConversionsInHardware())
         floatsToHalvesF16c(in, out, n);
     else
         floatsToHalvesPortable(in, out, n);

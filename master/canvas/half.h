@@ -86,6 +86,8 @@ inline uint16_t* halfBits(HalfVec2* cells) {
 /// CPU's conversions where it has them (F16C), the same bits as halfToFloat and floatToHalf.
 void halvesToFloats(const uint16_t* in, float* out, std::size_t n);
 void floatsToHalves(const float* in, uint16_t* out, std::size_t n);
+/// Whether this CPU converts halves itself (F16C, with AVX2's registers).
+bool halfConversionsInHardware();
 /// The same without the CPU's conversions (tests compare the two).
 void halvesToFloatsLaneByLane(const uint16_t* in, float* out, std::size_t n);
 void floatsToHalvesLaneByLane(const float* in, uint16_t* out, std::size_t n);

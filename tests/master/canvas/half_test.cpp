@@ -23,7 +23,7 @@ __attribute__((target("f16c"))) uint16_t cpuFloatToHalf(float v) {
     return uint16_t(_cvtss_sh(v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
 }
 bool cpuHasF16c() {
-    return __builtin_cpu_supports("f16c");
+    return halfConversionsInHardware();
 }
 
 float imathHalfToFloat(uint16_t h) {
