@@ -159,6 +159,13 @@ sampleSomeLanes(const BufferStack& stack, const LayerDefaults& d, const Primitiv
     }
 }
 
+__attribute__((always_inline)) inline float asFloat(float v) {
+    return v;
+}
+__attribute__((always_inline)) inline float asFloat(uint16_t half) {
+    return halfToFloat(half);
+}
+
 /// The lanes of both entry points; inlined into each target clone so it compiles for each ISA.
 template <bool Instant>
 __attribute__((always_inline)) inline void
@@ -192,23 +199,20 @@ sampleLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* _
         const int i00 = y0 * w + x0, i10 = y0 * w + x1, i01 = y1 * w + x0, i11 = y1 * w + x1;
         const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy,
                     w11 = fx * fy;
-        auto tap = [&](const float* c, int stride, int channel) {
-            return c[stride * i00 + channel] * w00 + c[stride * i10 + channel] * w10 +
-                   c[stride * i01 + channel] * w01 + c[stride * i11 + channel] * w11;
+        // Cells of floats, or of halves (erase and motion) read exactly as floats.
+        auto tap = [&](const auto* c, int stride, int channel) {
+            return asFloat(c[stride * i00 + channel]) * w00 +
+                   asFloat(c[stride * i10 + channel]) * w10 +
+                   asFloat(c[stride * i01 + channel]) * w01 +
+                   asFloat(c[stride * i11 + channel]) * w11;
         };
         finishLane(k, tap(col, 3, 0), tap(col, 3, 1), tap(col, 3, 2), tap(siz, 1, 0),
                    tap(ori, 2, 0), tap(ori, 2, 1), tap(shp, 1, 0), prims[i].id, prims[i].angle,
                    outSize[i], outAngle[i], outShape[i], outRgba[i]);
         if constexpr (Instant) {
-            auto tapHalf = [&](const uint16_t* c, int stride, int channel) {
-                return halfToFloat(c[stride * i00 + channel]) * w00 +
-                       halfToFloat(c[stride * i10 + channel]) * w10 +
-                       halfToFloat(c[stride * i01 + channel]) * w01 +
-                       halfToFloat(c[stride * i11 + channel]) * w11;
-            };
-            outErase[i] = tapHalf(er, 1, 0);
-            outMx[i] = tapHalf(mo, 2, 0);
-            outMy[i] = tapHalf(mo, 2, 1);
+            outErase[i] = tap(er, 1, 0);
+            outMx[i] = tap(mo, 2, 0);
+            outMy[i] = tap(mo, 2, 1);
         }
     }
 }
@@ -293,10 +297,7 @@ __attribute__((always_inline)) inline void finishRow(const BlockRow& r, const Bl
                                                      bool instant, uint32_t* any) {
     if (instant) {
         const int n = b.m1 - b.m0, x = b.xs + b.m0;
-        float* __restrict to = r.motionCells + 2 * b.m0;
-        const uint16_t* __restrict from = r.motion + 2 * x;
-        for (int i = 0; i < 2 * n; ++i)
-            to[i] = halfToFloat(from[i]);
+        halvesToFloats(r.motion + 2 * x, r.motionCells + 2 * b.m0, size_t(n) * 2);
         instantBits(r, b, any);
         replicateEdges<2>(r.motionCells, b);
     }

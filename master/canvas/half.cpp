@@ -73,12 +73,4 @@ void floatsToHalves(const float* in, uint16_t* out, size_t n) {
         floatsToHalvesPortable(in, out, n);
 }
 
-void halvesToFloatsLaneByLane(const uint16_t* in, float* out, size_t n) {
-    halvesToFloatsPortable(in, out, n);
-}
-
-void floatsToHalvesLaneByLane(const float* in, uint16_t* out, size_t n) {
-    floatsToHalvesPortable(in, out, n);
-}
-
 } // namespace npr

@@ -88,9 +88,6 @@ void halvesToFloats(const uint16_t* in, float* out, std::size_t n);
 void floatsToHalves(const float* in, uint16_t* out, std::size_t n);
 /// Whether this CPU converts halves itself (F16C, with AVX2's registers).
 bool halfConversionsInHardware();
-/// The same without the CPU's conversions (tests compare the two).
-void halvesToFloatsLaneByLane(const uint16_t* in, float* out, std::size_t n);
-void floatsToHalvesLaneByLane(const float* in, uint16_t* out, std::size_t n);
 
 /// What tools compute a cell of buffer type T in: T itself, or float and glm::vec2 for halves.
 template <class T> struct CellValue { using type = T; };

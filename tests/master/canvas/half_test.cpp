@@ -118,7 +118,8 @@ TEST(Half, RowsConvertWithTheSameBitsWithAndWithoutTheCpusConversions) {
         halves[h] = uint16_t(h);
     std::vector<float> fast(halves.size()), slow(halves.size());
     halvesToFloats(halves.data(), fast.data(), halves.size());
-    halvesToFloatsLaneByLane(halves.data(), slow.data(), halves.size());
+    for (size_t i = 0; i < halves.size(); ++i)
+        slow[i] = halfToFloat(halves[i]);
     // (A signalling NaN comes back quiet from the CPU: no Half holds one, floatToHalf gives
     // 0x7e00.)
     for (uint32_t h = 0; h <= 0xffff; ++h) {
@@ -143,7 +144,8 @@ TEST(Half, RowsConvertWithTheSameBitsWithAndWithoutTheCpusConversions) {
     floats.resize(floats.size() / 1001 * 1001 + 1001, std::bit_cast<float>(0xffc00001u));
     std::vector<uint16_t> fastH(floats.size()), slowH(floats.size());
     floatsToHalves(floats.data(), fastH.data(), floats.size());
-    floatsToHalvesLaneByLane(floats.data(), slowH.data(), floats.size());
+    for (size_t i = 0; i < floats.size(); ++i)
+        slowH[i] = floatToHalf(floats[i]);
     for (size_t i = 0; i < floats.size(); ++i)
         ASSERT_EQ(fastH[i], slowH[i])
             << floats[i] << " (bits " << std::hex << std::bit_cast<uint32_t>(floats[i]) << ")";
