@@ -78,145 +78,6 @@ finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sum
     outShape = finishShape(sumShape);
 }
 
-/// The four cells and weights of a record's bilinear sample, as BilinearTaps computes them.
-struct LaneTaps {
-    int i00, i10, i01, i11;
-    float w00, w10, w01, w11;
-    __attribute__((always_inline)) LaneTaps(const BufferGeometry& g, float x, float y) {
-        const float u = std::min(std::max(x * g.scale - 0.5f, 0.0f), float(g.width - 1));
-        const float v = std::min(std::max(y * g.scale - 0.5f, 0.0f), float(g.height - 1));
-        const int x0 = int(u), y0 = int(v);
-        const int x1 = std::min(x0 + 1, g.width - 1), y1 = std::min(y0 + 1, g.height - 1);
-        const float fx = u - float(x0), fy = v - float(y0);
-        i00 = y0 * g.width + x0, i10 = y0 * g.width + x1;
-        i01 = y1 * g.width + x0, i11 = y1 * g.width + x1;
-        w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
-    }
-    /// Channel `channel` of cells `stride` floats wide.
-    __attribute__((always_inline)) float tap(const float* __restrict c, int stride,
-                                             int channel) const {
-        return c[stride * i00 + channel] * w00 + c[stride * i10 + channel] * w10 +
-               c[stride * i01 + channel] * w01 + c[stride * i11 + channel] * w11;
-    }
-};
-
-/// sampleSome's lanes: one pass per field asked for (each reads only its own buffer), the
-/// other fields copied from the records.
-template <bool Jitter>
-__attribute__((always_inline)) inline void
-sampleSomeLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* __restrict prims,
-                uint32_t n, const SampledFields& out, uint8_t fields) {
-    const BufferGeometry g = stack.geometry();
-    const LaneConstants k(d);
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
-    if (fields & kFieldColour) {
-        const float* __restrict col = &stack.colour.cells()[0].x;
-#pragma omp simd
-        for (uint32_t i = 0; i < n; ++i) {
-            const LaneTaps t(g, prims[i].x, prims[i].y);
-            outRgba[i] = finishColour(k, t.tap(col, 3, 0), t.tap(col, 3, 1), t.tap(col, 3, 2));
-        }
-    } else {
-        for (uint32_t i = 0; i < n; ++i)
-            outRgba[i] = prims[i].rgba;
-    }
-    if (fields & kFieldSize) {
-        const float* __restrict siz = stack.size.cells().data();
-#pragma omp simd
-        for (uint32_t i = 0; i < n; ++i) {
-            const LaneTaps t(g, prims[i].x, prims[i].y);
-            outSize[i] = finishSize<Jitter>(k, t.tap(siz, 1, 0), prims[i].id);
-        }
-    } else {
-        for (uint32_t i = 0; i < n; ++i)
-            outSize[i] = prims[i].size;
-    }
-    if (fields & kFieldAngle) {
-        const float* __restrict ori = &stack.orientation.cells()[0].x;
-#pragma omp simd
-        for (uint32_t i = 0; i < n; ++i) {
-            const LaneTaps t(g, prims[i].x, prims[i].y);
-            outAngle[i] = finishAngle<Jitter>(k, t.tap(ori, 2, 0), t.tap(ori, 2, 1), prims[i].id,
-                                              prims[i].angle);
-        }
-    } else {
-        for (uint32_t i = 0; i < n; ++i)
-            outAngle[i] = prims[i].angle;
-    }
-    if (fields & kFieldShape) {
-        const float* __restrict shp = stack.shape.cells().data();
-#pragma omp simd
-        for (uint32_t i = 0; i < n; ++i) {
-            const LaneTaps t(g, prims[i].x, prims[i].y);
-            outShape[i] = finishShape(t.tap(shp, 1, 0));
-        }
-    } else {
-        for (uint32_t i = 0; i < n; ++i)
-            outShape[i] = prims[i].shape;
-    }
-}
-
-__attribute__((always_inline)) inline float asFloat(float v) {
-    return v;
-}
-__attribute__((always_inline)) inline float asFloat(uint16_t half) {
-    return halfToFloat(half);
-}
-
-/// The lanes of both entry points; inlined into each target clone so it compiles for each ISA.
-template <bool Instant>
-__attribute__((always_inline)) inline void
-sampleLanes(const BufferStack& stack, const LayerDefaults& d, const Primitive* __restrict prims,
-            uint32_t n, const SampledFields& out, const InstantFields* instant) {
-    const BufferGeometry& g = stack.geometry();
-    const float* __restrict col = &stack.colour.cells()[0].x;
-    const float* __restrict siz = stack.size.cells().data();
-    const float* __restrict ori = &stack.orientation.cells()[0].x;
-    const float* __restrict shp = stack.shape.cells().data();
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
-    const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
-    const int w = g.width, lastX = g.width - 1, lastY = g.height - 1;
-    const LaneConstants k(d);
-    const uint16_t* __restrict er = halfBits(stack.erase.cells().data());
-    const uint16_t* __restrict mo = halfBits(stack.motion.cells().data());
-    float* __restrict outErase = Instant ? instant->erase : nullptr;
-    float* __restrict outMx = Instant ? instant->motionX : nullptr;
-    float* __restrict outMy = Instant ? instant->motionY : nullptr;
-
-#pragma omp simd
-    for (uint32_t i = 0; i < n; ++i) {
-        const float u = std::min(std::max(prims[i].x * scale - 0.5f, 0.0f), maxU);
-        const float v = std::min(std::max(prims[i].y * scale - 0.5f, 0.0f), maxV);
-        const int x0 = int(u), y0 = int(v);
-        const int x1 = std::min(x0 + 1, lastX), y1 = std::min(y0 + 1, lastY);
-        const float fx = u - float(x0), fy = v - float(y0);
-        const int i00 = y0 * w + x0, i10 = y0 * w + x1, i01 = y1 * w + x0, i11 = y1 * w + x1;
-        const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy,
-                    w11 = fx * fy;
-        // Cells of floats, or of halves (erase and motion) read exactly as floats.
-        auto tap = [&](const auto* c, int stride, int channel) {
-            return asFloat(c[stride * i00 + channel]) * w00 +
-                   asFloat(c[stride * i10 + channel]) * w10 +
-                   asFloat(c[stride * i01 + channel]) * w01 +
-                   asFloat(c[stride * i11 + channel]) * w11;
-        };
-        finishLane(k, tap(col, 3, 0), tap(col, 3, 1), tap(col, 3, 2), tap(siz, 1, 0),
-                   tap(ori, 2, 0), tap(ori, 2, 1), tap(shp, 1, 0), prims[i].id, prims[i].angle,
-                   outSize[i], outAngle[i], outShape[i], outRgba[i]);
-        if constexpr (Instant) {
-            outErase[i] = tap(er, 1, 0);
-            outMx[i] = tap(mo, 2, 0);
-            outMy[i] = tap(mo, 2, 1);
-        }
-    }
-}
-
 using Scratch = TileSamplerScratch;
 using v8f = float __attribute__((vector_size(32)));
 using v2f = float __attribute__((vector_size(8)));
@@ -254,8 +115,8 @@ template <int Floats> void replicateEdges(float* row, const BlockSpan& b) {
 }
 
 /// The bits of n halves or'ed together, without the sign (zero: all are zero).
-__attribute__((always_inline)) inline uint32_t bitsOf(const uint16_t* p, int n) {
-    uint32_t any = 0;
+__attribute__((always_inline)) inline uint32_t bitsOf(const uint16_t* __restrict p, int n) {
+    uint16_t any = 0; // in 16-bit lanes, eight or more a vector
     for (int i = 0; i < n; ++i)
         any |= p[i];
     return any & 0x7fffu;
@@ -277,13 +138,14 @@ struct BlockRow {
           cells(v.cells + size_t(k * b.side) * 8), motionCells(v.motion + size_t(k * b.side) * 2) {}
 };
 
-/// The rest of a row once its cells of columns [m0, m1) are copied: the motion row when
-/// `instant`, and the edge columns. any[i] gets the bits of erase and motion in the columns
-/// of the span's tile i and its margin (zero: all zero there).
 /// Or's into any[i] the bits of erase and motion in row r's columns of the span's tile i and
 /// its margin.
 __attribute__((always_inline)) inline void instantBits(const BlockRow& r, const BlockSpan& b,
                                                        uint32_t* any) {
+    // Zero along the whole row, the common case, in one long pass rather than one per tile.
+    if (!(bitsOf(r.erase + b.xs + b.m0, b.m1 - b.m0) |
+          bitsOf(r.motion + 2 * (b.xs + b.m0), 2 * (b.m1 - b.m0))))
+        return;
     for (int i = 0; i < b.tiles; ++i) {
         const int from = std::max(b.m0, kTileCells * i),
                   to = std::min(b.m1, kTileCells * i + kTileCells + 2);
@@ -293,6 +155,9 @@ __attribute__((always_inline)) inline void instantBits(const BlockRow& r, const 
     }
 }
 
+/// The rest of a row once its cells of columns [m0, m1) are copied: the motion row when
+/// `instant`, and the edge columns. any[i] gets the bits of erase and motion in the columns
+/// of the span's tile i and its margin (zero: all zero there).
 __attribute__((always_inline)) inline void finishRow(const BlockRow& r, const BlockSpan& b,
                                                      bool instant, uint32_t* any) {
     if (instant) {
@@ -446,7 +311,7 @@ void pack(const BufferStack& s, const BlockSpan& b, const BlockView& v, bool ins
 
 /// The taps of `n` records of the tile whose block cell (0, 0) is buffer cell (xs, ys), in a
 /// copy `side` cells a row: each record's top-left cell there and its four weights, computed
-/// as sampleLanes does. False if a record lies outside the tile (its taps would leave it).
+/// as scatteredTaps does. False if a record lies outside the tile (its taps would leave it).
 __attribute__((always_inline)) inline bool blockTaps(const BufferGeometry& g, int xs, int ys,
                                                      int side, const Primitive* __restrict p,
                                                      uint32_t n, Scratch& sc) {
@@ -482,7 +347,7 @@ __attribute__((always_inline)) inline v2f load2(const float* p) {
 }
 
 /// Every channel of `n` records at once: four contiguous loads a record, summed in the order
-/// sampleLanes sums each channel.
+/// tapSum sums each channel.
 __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch& sc, uint32_t n,
                                                      bool motion) {
     const int kSide = v.side;
@@ -528,9 +393,10 @@ __attribute__((always_inline)) inline uint32_t differs(const Primitive* __restri
 }
 
 /// blockFinish where the records are compared with what was sampled as it is finished:
-/// changed[j] as findChanged gives it. The id is read as a word too, for the same reason.
+/// changed[j] as findChanged gives it, and non-zero returned if any is. The id is read as a
+/// word too, for the same reason.
 template <bool Jitter>
-__attribute__((always_inline)) inline void
+__attribute__((always_inline)) inline uint32_t
 blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
                    const Primitive* __restrict p, uint32_t n, const SampledFields& out) {
     using Word = uint32_t __attribute__((may_alias));
@@ -541,7 +407,8 @@ blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
     float* __restrict outShape = out.shape;
     uint32_t* __restrict outRgba = out.rgba;
     uint32_t* __restrict changed = out.changed;
-#pragma omp simd
+    uint32_t any = 0;
+#pragma omp simd reduction(| : any)
     for (uint32_t j = 0; j < n; ++j) {
         const float* s = sums + j * 8;
         float size, angle, shape;
@@ -550,27 +417,27 @@ blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
                            p[j].angle, size, angle, shape, rgba);
         outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
         changed[j] = differs(p, j, size, angle, shape, rgba);
+        any |= changed[j];
     }
+    return any;
 }
 
-/// The block's sums into the records' fields (and erase and motion when `motion`).
-__attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, const Scratch& sc,
-                                                       const Primitive* __restrict p, uint32_t n,
-                                                       const SampledFields& out,
-                                                       const InstantFields* instant) {
+/// The sums of n records (eight floats a record as blockSums lays them out, and motion's two)
+/// into their fields, and erase and motion when `instant`; with
+/// out.changed and no `instant`, which records changed too, and whether any did (returned).
+__attribute__((always_inline)) inline bool
+finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __restrict motionSums,
+           const Primitive* __restrict p, uint32_t n, const SampledFields& out,
+           const InstantFields* instant) {
     const LaneConstants k(d);
-    const float* __restrict sums = sc.sums;
     float* __restrict outSize = out.size;
     float* __restrict outAngle = out.angle;
     float* __restrict outShape = out.shape;
     uint32_t* __restrict outRgba = out.rgba;
     const bool jitter = k.sizeJitter != 0.0f || k.angleJitter != 0.0f;
     if (out.changed && !instant) {
-        if (jitter)
-            blockFinishChanged<true>(k, sums, p, n, out);
-        else
-            blockFinishChanged<false>(k, sums, p, n, out);
-        return;
+        return jitter ? blockFinishChanged<true>(k, sums, p, n, out) != 0
+                      : blockFinishChanged<false>(k, sums, p, n, out) != 0;
     }
     if (jitter) {
 #pragma omp simd
@@ -588,16 +455,17 @@ __attribute__((always_inline)) inline void blockFinish(const LayerDefaults& d, c
         }
     }
     if (!instant)
-        return;
+        return true;
     float* __restrict outErase = instant->erase;
     float* __restrict outMx = instant->motionX;
     float* __restrict outMy = instant->motionY;
 #pragma omp simd
     for (uint32_t j = 0; j < n; ++j) {
         outErase[j] = sums[j * 8 + 7];
-        outMx[j] = sc.motionSums[j * 2];
-        outMy[j] = sc.motionSums[j * 2 + 1];
+        outMx[j] = motionSums[j * 2];
+        outMy[j] = motionSums[j * 2 + 1];
     }
+    return true;
 }
 
 /// The records of the tile whose block cell (0, 0) is buffer cell (xs, ys), sampled from copy
@@ -616,9 +484,9 @@ sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, 
         if (moving) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
                                       instant->motionY + a};
-            blockFinish(d, sc, prims + a, m, part, &ipart);
+            finishSums(d, sc.sums, sc.motionSums, prims + a, m, part, &ipart);
         } else {
-            blockFinish(d, sc, prims + a, m, part, nullptr);
+            sc.anyChanged |= finishSums(d, sc.sums, sc.motionSums, prims + a, m, part, nullptr);
         }
     }
     return true;
@@ -639,18 +507,204 @@ sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primi
                       instant, moving, sc);
 }
 
+/// The taps of a chunk of scattered records, read straight from the buffers: each record's
+/// top-left cell, the steps to the cell right of it and below it (0 at the last column or
+/// row: a clamped tap reads its cell again), and its four weights, then the bilinear sums of
+/// every channel a record as blockSums lays them out. A record's four taps are a few
+/// contiguous loads each, where a vector loop over records needs a gather per channel and tap
+/// (which GCC's generic tuning builds from single loads).
+struct ScatteredTaps {
+    static constexpr uint32_t kChunk = 64;
+    alignas(64) int32_t cell[kChunk], right[kChunk], down[kChunk];
+    alignas(64) float w00[kChunk], w10[kChunk], w01[kChunk], w11[kChunk];
+    alignas(64) float sums[kChunk * 8];
+    alignas(64) float motionSums[kChunk * 2];
+};
+
+/// The taps of n records (at most a chunk).
+__attribute__((always_inline)) inline void scatteredTaps(const BufferGeometry& g,
+                                                         const Primitive* __restrict p, uint32_t n,
+                                                         ScatteredTaps& t) {
+    const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
+    const int w = g.width, lastX = g.width - 1, lastY = g.height - 1;
+#pragma omp simd
+    for (uint32_t j = 0; j < n; ++j) {
+        const float u = std::min(std::max(p[j].x * scale - 0.5f, 0.0f), maxU);
+        const float v = std::min(std::max(p[j].y * scale - 0.5f, 0.0f), maxV);
+        const int x0 = int(u), y0 = int(v);
+        const float fx = u - float(x0), fy = v - float(y0);
+        t.cell[j] = y0 * w + x0;
+        t.right[j] = x0 < lastX ? 1 : 0;
+        t.down[j] = y0 < lastY ? w : 0;
+        t.w00[j] = (1 - fx) * (1 - fy);
+        t.w10[j] = fx * (1 - fy);
+        t.w01[j] = (1 - fx) * fy;
+        t.w11[j] = fx * fy;
+    }
+}
+
+using v4f = float __attribute__((vector_size(16)));
+
+__attribute__((always_inline)) inline float asFloat(float v) {
+    return v;
+}
+__attribute__((always_inline)) inline float asFloat(uint16_t half) {
+    return halfToFloat(half);
+}
+
+/// Cell i's three colour channels in lanes 0-2: one 16-byte load (whose last lane is the next
+/// cell's first channel) but at the buffer's last cell.
+__attribute__((always_inline)) inline v4f colourAt(const float* __restrict c, size_t i,
+                                                   size_t last) {
+    if (__builtin_expect(i < last, 1)) {
+        v4f v;
+        std::memcpy(&v, c + 3 * i, sizeof v);
+        return v;
+    }
+    return v4f{c[3 * i], c[3 * i + 1], c[3 * i + 2], 0.0f};
+}
+
+/// One channel of `stride` values a cell at the four taps, summed as every sampler sums.
+template <class Cell>
+__attribute__((always_inline)) inline float
+tapSum(const Cell* __restrict c, int stride, int channel, size_t i00, size_t i10, size_t i01,
+       size_t i11, float w00, float w10, float w01, float w11) {
+    return asFloat(c[stride * i00 + channel]) * w00 + asFloat(c[stride * i10 + channel]) * w10 +
+           asFloat(c[stride * i01 + channel]) * w01 + asFloat(c[stride * i11 + channel]) * w11;
+}
+
+/// The sums of n records (at most a chunk) of the buffers in `fields` (of kSampledFields; the
+/// lanes of the others are left as they were), with erase and motion when `instant`.
+__attribute__((always_inline)) inline void
+scatteredSums(const BufferStack& s, uint32_t n, uint8_t fields, bool instant, ScatteredTaps& t) {
+    const float* __restrict col = &s.colour.cells()[0].x;
+    const float* __restrict siz = s.size.cells().data();
+    const float* __restrict ori = &s.orientation.cells()[0].x;
+    const float* __restrict shp = s.shape.cells().data();
+    const uint16_t* __restrict er = halfBits(s.erase.cells().data());
+    const uint16_t* __restrict mo = halfBits(s.motion.cells().data());
+    const size_t last = s.geometry().cellCount() - 1;
+    for (uint32_t j = 0; j < n; ++j) {
+        const size_t i00 = size_t(t.cell[j]), i10 = i00 + size_t(t.right[j]),
+                     i01 = i00 + size_t(t.down[j]), i11 = i01 + size_t(t.right[j]);
+        const float w00 = t.w00[j], w10 = t.w10[j], w01 = t.w01[j], w11 = t.w11[j];
+        float* sum = t.sums + 8 * j;
+        if (fields & kFieldColour) {
+            const v4f v = colourAt(col, i00, last) * w00 + colourAt(col, i10, last) * w10 +
+                          colourAt(col, i01, last) * w01 + colourAt(col, i11, last) * w11;
+            std::memcpy(sum, &v, sizeof v); // lane 3 is size's, written next
+        }
+        const auto tap = [&](const auto* c, int stride, int channel) {
+            return tapSum(c, stride, channel, i00, i10, i01, i11, w00, w10, w01, w11);
+        };
+        if (fields & kFieldSize)
+            sum[3] = tap(siz, 1, 0);
+        if (fields & kFieldAngle)
+            sum[4] = tap(ori, 2, 0), sum[5] = tap(ori, 2, 1);
+        if (fields & kFieldShape)
+            sum[6] = tap(shp, 1, 0);
+        if (instant) {
+            sum[7] = tap(er, 1, 0);
+            t.motionSums[2 * j] = tap(mo, 2, 0);
+            t.motionSums[2 * j + 1] = tap(mo, 2, 1);
+        }
+    }
+}
+
+/// sampleBatch's lanes, a chunk at a time; with `instant`, erase and motion too.
+__attribute__((always_inline)) inline void
+sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims,
+                uint32_t n, const SampledFields& out, const InstantFields* instant) {
+    ScatteredTaps t;
+    for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
+        const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
+        scatteredTaps(stack.geometry(), prims + a, m, t);
+        scatteredSums(stack, m, kSampledFields, instant != nullptr, t);
+        const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
+        if (instant) {
+            const InstantFields ipart{instant->erase + a, instant->motionX + a,
+                                      instant->motionY + a};
+            finishSums(d, t.sums, t.motionSums, prims + a, m, part, &ipart);
+        } else {
+            finishSums(d, t.sums, t.motionSums, prims + a, m, part, nullptr);
+        }
+    }
+}
+
+/// sampleSome's lanes for a chunk whose sums of `fields` are in t: each field finished from
+/// its sums in a loop of its own (a vector loop computes both sides of a choice), or copied
+/// from the records.
+template <bool Jitter>
+__attribute__((always_inline)) inline void
+finishSome(const LaneConstants& k, const ScatteredTaps& t, const Primitive* __restrict p,
+           uint32_t n, const SampledFields& out, uint8_t fields) {
+    const float* __restrict sums = t.sums;
+    float* __restrict outSize = out.size;
+    float* __restrict outAngle = out.angle;
+    float* __restrict outShape = out.shape;
+    uint32_t* __restrict outRgba = out.rgba;
+    if (fields & kFieldColour) {
+#pragma omp simd
+        for (uint32_t j = 0; j < n; ++j)
+            outRgba[j] = finishColour(k, sums[8 * j], sums[8 * j + 1], sums[8 * j + 2]);
+    } else {
+        for (uint32_t j = 0; j < n; ++j)
+            outRgba[j] = p[j].rgba;
+    }
+    if (fields & kFieldSize) {
+#pragma omp simd
+        for (uint32_t j = 0; j < n; ++j)
+            outSize[j] = finishSize<Jitter>(k, sums[8 * j + 3], p[j].id);
+    } else {
+        for (uint32_t j = 0; j < n; ++j)
+            outSize[j] = p[j].size;
+    }
+    if (fields & kFieldAngle) {
+#pragma omp simd
+        for (uint32_t j = 0; j < n; ++j)
+            outAngle[j] =
+                finishAngle<Jitter>(k, sums[8 * j + 4], sums[8 * j + 5], p[j].id, p[j].angle);
+    } else {
+        for (uint32_t j = 0; j < n; ++j)
+            outAngle[j] = p[j].angle;
+    }
+    if (fields & kFieldShape) {
+#pragma omp simd
+        for (uint32_t j = 0; j < n; ++j)
+            outShape[j] = finishShape(sums[8 * j + 6]);
+    } else {
+        for (uint32_t j = 0; j < n; ++j)
+            outShape[j] = p[j].shape;
+    }
+}
+
+template <bool Jitter>
+__attribute__((always_inline)) inline void
+sampleSomeScattered(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims,
+                    uint32_t n, const SampledFields& out, uint8_t fields) {
+    const LaneConstants k(d);
+    ScatteredTaps t;
+    for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
+        const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
+        scatteredTaps(stack.geometry(), prims + a, m, t);
+        scatteredSums(stack, m, fields, false, t);
+        finishSome<Jitter>(k, t, prims + a, m,
+                           {out.size + a, out.angle + a, out.shape + a, out.rgba + a}, fields);
+    }
+}
+
 } // namespace
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
 sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
             const SampledFields& out) {
-    sampleLanes<false>(stack, d, prims, n, out, nullptr);
+    sampleScattered(stack, d, prims, n, out, nullptr);
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
 sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
             const SampledFields& out, const InstantFields& instant) {
-    sampleLanes<true>(stack, d, prims, n, out, &instant);
+    sampleScattered(stack, d, prims, n, out, &instant);
 }
 
 } // namespace npr
@@ -685,9 +739,9 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
 sampleSome(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
            const SampledFields& out, uint8_t fields) {
     if (d.sizeJitter != 0.0f || d.angleJitter != 0.0f)
-        sampleSomeLanes<true>(stack, d, prims, n, out, fields);
+        sampleSomeScattered<true>(stack, d, prims, n, out, fields);
     else
-        sampleSomeLanes<false>(stack, d, prims, n, out, fields);
+        sampleSomeScattered<false>(stack, d, prims, n, out, fields);
 }
 
 bool useTileCopy(TileCopy copy) {
@@ -704,15 +758,13 @@ sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Pri
            TileSamplerScratch& scratch) {
     bool moving = false;
     scratch.changedFound = false;
+    scratch.anyChanged = false;
     if (n >= kTileBlockMinimum &&
         sampleBlock(stack, d, tile, prims, n, out, instant, scratch, moving)) {
         scratch.changedFound = out.changed && !moving;
         return moving;
     }
-    if (instant)
-        sampleLanes<true>(stack, d, prims, n, out, instant);
-    else
-        sampleLanes<false>(stack, d, prims, n, out, nullptr);
+    sampleScattered(stack, d, prims, n, out, instant);
     return instant != nullptr;
 }
 
@@ -727,15 +779,13 @@ sampleBandTile(const BufferStack& stack, const LayerDefaults& d, const TileBand&
     const float* motion = band.motion.data() + size_t(kTileCells * i) * 2;
     const bool moving = instant && band.instant && band.any[size_t(i)] != 0;
     scratch.changedFound = false;
+    scratch.anyChanged = false;
     if (sampleCopy(g, d, {cells, motion, side}, span.xs + kTileCells * i, span.ys, prims, n, out,
                    instant, moving, scratch)) {
         scratch.changedFound = out.changed && !moving;
         return moving;
     }
-    if (instant)
-        sampleLanes<true>(stack, d, prims, n, out, instant);
-    else
-        sampleLanes<false>(stack, d, prims, n, out, nullptr);
+    sampleScattered(stack, d, prims, n, out, instant);
     return instant != nullptr;
 }
 

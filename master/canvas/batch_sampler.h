@@ -95,6 +95,8 @@ struct TileSamplerScratch {
     /// Whether the last sampleTile or sampleBandTile wrote SampledFields::changed (not where
     /// erase or motion act, nor where it sampled tap by tap).
     bool changedFound = false;
+    /// Where changedFound: whether any record changed (if not, there is nothing to settle).
+    bool anyChanged = false;
     /// Requests the rest of `ahead` at once (what a tile of fewer records than the next left).
     void requestRest() {
         for (size_t off = 0; off < aheadBytes; off += 64)

@@ -230,7 +230,7 @@ class Canvas {
     inline void revisitSparse(const StepContext& step, ThreadScratch& sc);
     inline void settleBatch(ThreadScratch& sc);
     inline void settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base,
-                           bool instant, bool changedFound);
+                           bool instant, bool changedFound, bool anyChanged = true);
     inline bool sampleDenseTile(const StepContext& step, ThreadScratch& sc,
                                 const Primitive* records, uint32_t n, int t);
     inline void applyStoreOps(PrimitiveStore& store);

@@ -160,12 +160,12 @@ __attribute__((always_inline)) inline void forEachChanged(const uint32_t* change
 
 /// Revisits one dirty tile's records: the sampled fields are in the thread's scratch from
 /// `base` on (with erase and motion if `instant`; with which changed in sc.changed if
-/// `changedFound`). The erase dice and motion, then the sampled fields; what changed goes to
-/// the thread's scratch.
+/// `changedFound`, and none did unless `anyChanged`). The erase dice and motion, then the
+/// sampled fields; what changed goes to the thread's scratch.
 __attribute__((always_inline)) inline void Canvas::settleTile(const StepContext& step,
                                                               ThreadScratch& sc, int t,
                                                               uint32_t base, bool instant,
-                                                              bool changedFound) {
+                                                              bool changedFound, bool anyChanged) {
     const std::span<Primitive> list = step.store.tile(t);
     const auto n = uint32_t(list.size());
     sc.visited += n;
@@ -174,6 +174,8 @@ __attribute__((always_inline)) inline void Canvas::settleTile(const StepContext&
     if (!instant && !direct) {
         if (!changedFound) // vector lanes find the records to settle
             findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
+        else if (!anyChanged)
+            return;
         forEachChanged(sc.changed.data(), n, [&](uint32_t j) {
             settleRecord(list[j], f, j, 0, nullptr, geometry_, sc.updates);
         });
@@ -212,7 +214,7 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
     const bool instant = sampleDenseTile(step, sc, list.data(), uint32_t(list.size()), t);
     if (!instant && (step.stack.erase.tileDirty(t) || step.stack.motion.tileDirty(t)))
         sc.instantZero.push_back(t); // the block's copy found both zero
-    settleTile(step, sc, t, 0, instant, sc.block->changedFound);
+    settleTile(step, sc, t, 0, instant, sc.block->changedFound, sc.block->anyChanged);
 }
 
 /// From this many consecutive dense tiles of one tile row on, they are copied as a band.
@@ -282,7 +284,7 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
                            *sc.block);
         }
         block.requestRest();
-        settleTile(step, sc, t, 0, moving, block.changedFound);
+        settleTile(step, sc, t, 0, moving, block.changedFound, block.anyChanged);
     }
 }
 

@@ -478,6 +478,52 @@ TEST(BatchSampler, WithAndWithoutTheInstantaneousBuffersTheSameBits) {
     }
 }
 
+TEST(BatchSampler, ReadsWhatTheBuffersSampleReadsToTheLastCell) {
+    // Each field from the bilinear sample Buffer::sample takes at the record, at the buffer's
+    // edges and its last cells too (there the sampler loads a cell's colour on its own rather
+    // than with the next cell's first channel), with cells of their own values.
+    auto c = paintedByFourTools();
+    BufferStack& s = c->activeStack();
+    const size_t last = s.geometry().cellCount() - 1;
+    s.colour.cells()[last] = {0.9f, 0.1f, 0.4f};
+    s.colour.cells()[last - 1] = {0.2f, 0.7f, 0.6f};
+    s.size.cells()[last] = 37.0f;
+    s.orientation.cells()[last] = {-0.3f, 0.8f};
+    s.shape.cells()[last - 1] = 0.85f;
+    std::vector<Primitive> ps = diagonalRecords();
+    for (float y : {0.0f, 240.0f, 479.0f, 479.99f, 480.0f})
+        for (float x : {0.0f, 320.0f, 638.6f, 639.0f, 639.99f, 640.0f}) {
+            ps.push_back({});
+            ps.back().x = x, ps.back().y = y, ps.back().id = uint32_t(ps.size());
+        }
+    const auto n = uint32_t(ps.size());
+    std::vector<float> size(n), angle(n), shape(n);
+    std::vector<uint32_t> rgba(n);
+    const LayerDefaults d; // no jitter
+    sampleBatch(s, d, ps.data(), n, {size.data(), angle.data(), shape.data(), rgba.data()});
+    int atLastCell = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        const float x = ps[i].x, y = ps[i].y;
+        const BilinearTaps t = BilinearTaps::at(s.geometry(), x, y);
+        atLastCell += t.i00 == last; // clamped: every tap there
+        const float wantSize = s.size.sample(t);
+        ASSERT_EQ(std::memcmp(&size[i], &wantSize, 4), 0) << x << ", " << y;
+        const float wantShape = std::clamp(s.shape.sample(t), 0.0f, 1.0f);
+        ASSERT_EQ(std::memcmp(&shape[i], &wantShape, 4), 0) << x << ", " << y;
+        const glm::vec2 o = s.orientation.sample(t);
+        if (glm::dot(o, o) > 1e-12f) {
+            const float wantAngle = fastAtan2(o.y, o.x);
+            ASSERT_EQ(std::memcmp(&angle[i], &wantAngle, 4), 0) << x << ", " << y;
+        }
+        const glm::vec3 rgb = rybToRgb(glm::clamp(s.colour.sample(t), 0.0f, 1.0f));
+        for (int k = 0; k < 3; ++k) {
+            const int want = int(std::clamp(rgb[k], 0.0f, 1.0f) * 255.0f + 0.5f);
+            EXPECT_NEAR(int(rgba[i] >> (8 * k) & 0xffu), want, 1) << x << ", " << y << " " << k;
+        }
+    }
+    EXPECT_GT(atLastCell, 0);
+}
+
 TEST(BatchSampler, VectorLanesMatchSingleLanes) {
     // A long batch runs through the vector body; one at a time runs the scalar path. Both
     // must give the same bits, or a replay would depend on the batch a primitive fell in.

@@ -239,7 +239,8 @@ TEST(TileSampler, RequestsTheNextRecordsAsItSumsInsideThemAndAllOfThem) {
 }
 
 /// Records of every tile sampled once and set to what was sampled, then one field changed in
-/// four of every six and a property set directly in every fifth; sampled again with
+/// four of every six and a property set directly in every fifth (but in every seventh tile,
+/// which keeps every record as sampled); sampled again with
 /// SampledFields::changed (from bands of `band` tiles, or blocks if 0), the records it says
 /// changed (and those findChanged finds) are those changedFields and the flags name, wherever
 /// it says it found them, which is everywhere but where erase or motion act or the tile
@@ -254,16 +255,19 @@ void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
     auto scratch = std::make_unique<TileSamplerScratch>();
     TileBand tiles;
     std::mt19937 rng(17);
-    int found = 0, notFound = 0, settle = 0, keep = 0;
+    int found = 0, notFound = 0, settle = 0, keep = 0, quiet = 0;
     for (int t = 0; t < g.tileCount(); ++t) {
         auto ps = recordsIn(g, t, perTile, rng);
         const auto n = uint32_t(ps.size());
         Sampled first(n);
         sampleBatch(s, d, ps.data(), n, first.fields());
+        const bool untouched = t % 7 == 3;
         for (uint32_t j = 0; j < n; ++j) {
             Primitive& p = ps[j];
             p.size = first.size[j], p.angle = first.angle[j], p.shape = first.shape[j];
             p.rgba = first.rgba[j];
+            if (untouched)
+                continue;
             p.size += j % 6 == 1 ? 1.0f : 0.0f;
             p.angle += j % 6 == 2 ? 0.5f : 0.0f;
             p.shape += j % 6 == 3 ? 0.25f : 0.0f;
@@ -299,10 +303,14 @@ void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
         }
         ++found;
         ASSERT_FALSE(moving) << "tile " << t;
+        bool anyNeeded = false;
         for (uint32_t j = 0; j < n; ++j) {
             ASSERT_EQ(changed[j] != 0, need[j]) << "record " << j << " of tile " << t;
             (need[j] ? settle : keep) += 1;
+            anyNeeded |= need[j];
         }
+        ASSERT_EQ(scratch->anyChanged, anyNeeded) << "tile " << t;
+        quiet += !anyNeeded;
     }
     if (perTile < kTileBlockMinimum && !band) {
         EXPECT_EQ(found, 0); // tap by tap: no answer
@@ -311,6 +319,7 @@ void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
         EXPECT_GT(notFound, 0); // where erase or motion act
         EXPECT_GT(settle, 0);
         EXPECT_GT(keep, 0);
+        EXPECT_GT(quiet, 0); // tiles where nothing changed, and anyChanged says so
     }
 }
 
