@@ -141,20 +141,19 @@ __attribute__((always_inline)) inline void settleRecord(Primitive& p, const Samp
         updates.push_back({mask, p});
 }
 
-/// Calls settle(j) for each j < n whose changed[j] is not zero, sixteen looked at at once
-/// (most records of a revisited tile keep every field).
+/// Calls settle(j) for each j < n whose changed[j] is not zero, in order: sixteen at a time
+/// turned into the bits of a mask, then its set bits visited (a branch per changed record
+/// that the CPU cannot guess costs more than the settling; most records keep every field).
 template <class Settle>
 __attribute__((always_inline)) inline void forEachChanged(const uint32_t* changed, uint32_t n,
                                                           Settle&& settle) {
     for (uint32_t j = 0; j < n; j += 16) {
         const uint32_t m = std::min(16u, n - j);
-        uint32_t any = 0;
+        uint32_t bits = 0;
         for (uint32_t i = 0; i < m; ++i)
-            any |= changed[j + i];
-        if (any)
-            for (uint32_t i = 0; i < m; ++i)
-                if (changed[j + i])
-                    settle(j + i);
+            bits |= uint32_t(changed[j + i] != 0) << i;
+        for (; bits != 0; bits &= bits - 1)
+            settle(j + uint32_t(__builtin_ctz(bits)));
     }
 }
 
