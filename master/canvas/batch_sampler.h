@@ -10,10 +10,11 @@
 namespace npr {
 
 /// New field values for n primitives, read from the persistent buffers at each primitive's
-/// position: the same arithmetic as samplePrimitive, lane by lane. The loop is written for the
-/// compiler to vectorise (gathers for the bilinear taps); an AVX2 clone is chosen at run time
-/// where the CPU has it. Floating-point contraction is off project-wide, so every clone gives
-/// the same bits and a replay matches on any machine.
+/// position: the same arithmetic as samplePrimitive. The taps and the finishing arithmetic run
+/// in vector lanes; each record's four taps are summed from contiguous loads of a cell's
+/// channels (a vector loop would need a gather per channel and tap). AVX-512 and AVX2 clones
+/// are chosen at run time where the CPU has them. Floating-point contraction is off
+/// project-wide, so every clone gives the same bits and a replay matches on any machine.
 struct SampledFields {
     float* size;
     float* angle;
