@@ -392,7 +392,7 @@ __attribute__((always_inline)) inline uint32_t differs(const Primitive* __restri
            uint32_t((words[8 * j + 7] & kDirectBits) != 0);
 }
 
-/// blockFinish where the records are compared with what was sampled as it is finished:
+/// finishSums where the records are compared with what was sampled as it is finished:
 /// changed[j] as findChanged gives it, and non-zero returned if any is. The id is read as a
 /// word too, for the same reason.
 template <bool Jitter>

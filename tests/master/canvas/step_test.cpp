@@ -479,7 +479,8 @@ TEST(BatchSampler, WithAndWithoutTheInstantaneousBuffersTheSameBits) {
 }
 
 TEST(BatchSampler, ReadsWhatTheBuffersSampleReadsToTheLastCell) {
-    // Each field from the bilinear sample Buffer::sample takes at the record, at the buffer's
+    // Each field from the bilinear sample Buffer::sample takes at the record (jittered as the
+    // layer says), at the buffer's
     // edges and its last cells too (there the sampler loads a cell's colour on its own rather
     // than with the next cell's first channel), with cells of their own values.
     auto c = paintedByFourTools();
@@ -499,20 +500,20 @@ TEST(BatchSampler, ReadsWhatTheBuffersSampleReadsToTheLastCell) {
     const auto n = uint32_t(ps.size());
     std::vector<float> size(n), angle(n), shape(n);
     std::vector<uint32_t> rgba(n);
-    const LayerDefaults d; // no jitter
+    const LayerDefaults d = jittered();
     sampleBatch(s, d, ps.data(), n, {size.data(), angle.data(), shape.data(), rgba.data()});
     int atLastCell = 0;
     for (uint32_t i = 0; i < n; ++i) {
         const float x = ps[i].x, y = ps[i].y;
         const BilinearTaps t = BilinearTaps::at(s.geometry(), x, y);
         atLastCell += t.i00 == last; // clamped: every tap there
-        const float wantSize = s.size.sample(t);
+        const float wantSize = s.size.sample(t) * (1.0f + d.sizeJitter * idJitter(ps[i].id, 1));
         ASSERT_EQ(std::memcmp(&size[i], &wantSize, 4), 0) << x << ", " << y;
         const float wantShape = std::clamp(s.shape.sample(t), 0.0f, 1.0f);
         ASSERT_EQ(std::memcmp(&shape[i], &wantShape, 4), 0) << x << ", " << y;
         const glm::vec2 o = s.orientation.sample(t);
         if (glm::dot(o, o) > 1e-12f) {
-            const float wantAngle = fastAtan2(o.y, o.x);
+            const float wantAngle = fastAtan2(o.y, o.x) + d.angleJitter * idJitter(ps[i].id, 2);
             ASSERT_EQ(std::memcmp(&angle[i], &wantAngle, 4), 0) << x << ", " << y;
         }
         const glm::vec3 rgb = rybToRgb(glm::clamp(s.colour.sample(t), 0.0f, 1.0f));
@@ -522,6 +523,19 @@ TEST(BatchSampler, ReadsWhatTheBuffersSampleReadsToTheLastCell) {
         }
     }
     EXPECT_GT(atLastCell, 0);
+    // Colour alone (sampleSome: the colour load's fourth lane is not overwritten by size
+    // there), to the last cell: the bits of the whole sample, the other fields kept.
+    std::vector<float> someSize(n), someAngle(n), someShape(n);
+    std::vector<uint32_t> someRgba(n);
+    sampleSome(s, d, ps.data(), n,
+               {someSize.data(), someAngle.data(), someShape.data(), someRgba.data()},
+               kFieldColour);
+    for (uint32_t i = 0; i < n; ++i) {
+        ASSERT_EQ(someRgba[i], rgba[i]) << ps[i].x << ", " << ps[i].y;
+        ASSERT_EQ(std::memcmp(&someSize[i], &ps[i].size, 4), 0) << i;
+        ASSERT_EQ(std::memcmp(&someAngle[i], &ps[i].angle, 4), 0) << i;
+        ASSERT_EQ(std::memcmp(&someShape[i], &ps[i].shape, 4), 0) << i;
+    }
 }
 
 TEST(BatchSampler, VectorLanesMatchSingleLanes) {
