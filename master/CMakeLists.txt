@@ -26,6 +26,7 @@ target_link_libraries(npr-input PRIVATE npr_input CLI11::CLI11 npr_warnings)
 # undo; dabs and creation). No GL, no window, no devices, no sockets: its tests link nothing else.
 add_library(npr_canvas STATIC
   canvas/batch_sampler.cpp
+  canvas/scattered_sampler.cpp
   canvas/buffer_stack.cpp
   canvas/half.cpp
   canvas/canvas.cpp
@@ -113,10 +114,11 @@ target_link_libraries(npr_master
 add_executable(npr-master main.cpp)
 target_link_libraries(npr-master PRIVATE npr_master CLI11::CLI11 npr_warnings)
 
-# The batch sampler's selects (?:) may only become vector blends if the compiler need not keep
+# The batch samplers' selects (?:) may only become vector blends if the compiler need not keep
 # floating-point traps exact; the computed values are the same either way. Its helpers pass
 # vectors only inside always-inlined code, so the psABI note on them never applies.
-set_source_files_properties(canvas/batch_sampler.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-Wno-psabi")
+set_source_files_properties(canvas/batch_sampler.cpp canvas/scattered_sampler.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-Wno-psabi")
 
 # npr_supervisor: npr-wall's work, the wall's processes on one machine (start, restart, stop
 # deadlines) and wall.png from the tiles' last frames. No canvas and no GL of its own.

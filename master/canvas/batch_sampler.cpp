@@ -2,7 +2,7 @@
 #include "canvas/batch_sampler.h"
 
 #include "canvas/primitive_sampler.h"
-#include "color/ryb.h"
+#include "canvas/sampler_lanes.h"
 
 #include <algorithm>
 #include <cstddef>
@@ -12,71 +12,7 @@
 namespace npr {
 namespace {
 
-inline float clamp01(float v) {
-    return std::min(std::max(v, 0.0f), 1.0f);
-}
-
-inline uint32_t quantise(float v) {
-    return uint32_t(int(clamp01(v) * 255.0f + 0.5f));
-}
-
-/// What every lane needs besides its taps: the layer's opacity and jitters.
-struct LaneConstants {
-    uint32_t alpha;
-    float sizeJitter, angleJitter;
-    explicit LaneConstants(const LayerDefaults& d)
-        : alpha(quantise(d.opacity) << 24), sizeJitter(d.sizeJitter), angleJitter(d.angleJitter) {}
-};
-
-/// From the bilinear sums of the persistent channels at a record to its fields: the arithmetic
-/// every sampler shares, so they give the same bits. Without `Jitter` the jitters must be zero,
-/// and the hashes are skipped: x (1 + 0 j) is x, and a + 0 j is a (fastAtan2 never gives -0).
-/// Each field has its own function, for samplers of some fields only.
-/// One RGB channel of the RYB cube's trilinear interpolation (a function, not a lambda:
-/// GCC may leave a lambda out of line in a vector loop, which then runs lane by lane).
-template <int C>
-__attribute__((always_inline)) inline float rybChannel(float r, float yl, float b) {
-    using ryb_detail::kCorners;
-    const float c00 = kCorners[0][C] + r * (kCorners[1][C] - kCorners[0][C]);
-    const float c10 = kCorners[2][C] + r * (kCorners[3][C] - kCorners[2][C]);
-    const float c01 = kCorners[4][C] + r * (kCorners[5][C] - kCorners[4][C]);
-    const float c11 = kCorners[6][C] + r * (kCorners[7][C] - kCorners[6][C]);
-    const float c0 = c00 + yl * (c10 - c00);
-    const float c1 = c01 + yl * (c11 - c01);
-    return c0 + b * (c1 - c0);
-}
-__attribute__((always_inline)) inline uint32_t finishColour(const LaneConstants& k, float sumR,
-                                                            float sumY, float sumB) {
-    const float r = clamp01(sumR), yl = clamp01(sumY), b = clamp01(sumB);
-    return quantise(rybChannel<0>(r, yl, b)) | quantise(rybChannel<1>(r, yl, b)) << 8 |
-           quantise(rybChannel<2>(r, yl, b)) << 16 | k.alpha;
-}
-template <bool Jitter = true>
-__attribute__((always_inline)) inline float finishSize(const LaneConstants& k, float sumSize,
-                                                       uint32_t id) {
-    return Jitter ? sumSize * (1.0f + k.sizeJitter * idJitter(id, 1)) : sumSize;
-}
-template <bool Jitter = true>
-__attribute__((always_inline)) inline float finishAngle(const LaneConstants& k, float ox, float oy,
-                                                        uint32_t id, float oldAngle) {
-    const float angle =
-        Jitter ? fastAtan2(oy, ox) + k.angleJitter * idJitter(id, 2) : fastAtan2(oy, ox);
-    return ox * ox + oy * oy > 1e-12f ? angle : oldAngle;
-}
-__attribute__((always_inline)) inline float finishShape(float sumShape) {
-    return clamp01(sumShape);
-}
-
-template <bool Jitter = true>
-__attribute__((always_inline)) inline void
-finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sumSize, float ox,
-           float oy, float sumShape, uint32_t id, float oldAngle, float& outSize, float& outAngle,
-           float& outShape, uint32_t& outRgba) {
-    outRgba = finishColour(k, sumR, sumY, sumB);
-    outSize = finishSize<Jitter>(k, sumSize, id);
-    outAngle = finishAngle<Jitter>(k, ox, oy, id, oldAngle);
-    outShape = finishShape(sumShape);
-}
+using namespace lanes;
 
 using Scratch = TileSamplerScratch;
 using v8f = float __attribute__((vector_size(32)));
@@ -376,98 +312,6 @@ __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch
     }
 }
 
-/// Non-zero where record j of p differs from its sampled fields or keeps a directly set
-/// property (kPrimitiveDirect): the record read as 32-bit words (rgba, and the word holding
-/// its flags), so a vector loop calling it has only 32-bit lanes and fills them (with the
-/// flags byte among them GCC vectorised in 16-byte vectors).
-__attribute__((always_inline)) inline uint32_t differs(const Primitive* __restrict p, uint32_t j,
-                                                       float size, float angle, float shape,
-                                                       uint32_t rgba) {
-    using Word = uint32_t __attribute__((may_alias));
-    static_assert(offsetof(Primitive, rgba) == 20 && offsetof(Primitive, flags) == 29);
-    constexpr uint32_t kDirectBits = uint32_t(kPrimitiveDirect) << 8; // flags: byte 1 of word 7
-    const Word* __restrict words = reinterpret_cast<const Word*>(p);
-    return uint32_t(rgba != words[8 * j + 5]) | uint32_t(size != p[j].size) |
-           uint32_t(angle != p[j].angle) | uint32_t(shape != p[j].shape) |
-           uint32_t((words[8 * j + 7] & kDirectBits) != 0);
-}
-
-/// finishSums where the records are compared with what was sampled as it is finished:
-/// changed[j] as findChanged gives it, and non-zero returned if any is. The id is read as a
-/// word too, for the same reason.
-template <bool Jitter>
-__attribute__((always_inline)) inline uint32_t
-blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
-                   const Primitive* __restrict p, uint32_t n, const SampledFields& out) {
-    using Word = uint32_t __attribute__((may_alias));
-    static_assert(offsetof(Primitive, id) == 24);
-    const Word* __restrict words = reinterpret_cast<const Word*>(p);
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
-    uint32_t* __restrict changed = out.changed;
-    uint32_t any = 0;
-#pragma omp simd reduction(| : any)
-    for (uint32_t j = 0; j < n; ++j) {
-        const float* s = sums + j * 8;
-        float size, angle, shape;
-        uint32_t rgba;
-        finishLane<Jitter>(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], words[8 * j + 6],
-                           p[j].angle, size, angle, shape, rgba);
-        outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
-        changed[j] = differs(p, j, size, angle, shape, rgba);
-        any |= changed[j];
-    }
-    return any;
-}
-
-/// The sums of n records (eight floats a record as blockSums lays them out, and motion's two)
-/// into their fields, and erase and motion when `instant`; with
-/// out.changed and no `instant`, which records changed too, and whether any did (returned).
-__attribute__((always_inline)) inline bool
-finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __restrict motionSums,
-           const Primitive* __restrict p, uint32_t n, const SampledFields& out,
-           const InstantFields* instant) {
-    const LaneConstants k(d);
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
-    const bool jitter = k.sizeJitter != 0.0f || k.angleJitter != 0.0f;
-    if (out.changed && !instant) {
-        return jitter ? blockFinishChanged<true>(k, sums, p, n, out) != 0
-                      : blockFinishChanged<false>(k, sums, p, n, out) != 0;
-    }
-    if (jitter) {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j) {
-            const float* s = sums + j * 8;
-            finishLane(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle, outSize[j],
-                       outAngle[j], outShape[j], outRgba[j]);
-        }
-    } else {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j) {
-            const float* s = sums + j * 8;
-            finishLane<false>(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle,
-                              outSize[j], outAngle[j], outShape[j], outRgba[j]);
-        }
-    }
-    if (!instant)
-        return true;
-    float* __restrict outErase = instant->erase;
-    float* __restrict outMx = instant->motionX;
-    float* __restrict outMy = instant->motionY;
-#pragma omp simd
-    for (uint32_t j = 0; j < n; ++j) {
-        outErase[j] = sums[j * 8 + 7];
-        outMx[j] = motionSums[j * 2];
-        outMy[j] = motionSums[j * 2 + 1];
-    }
-    return true;
-}
-
 /// The records of the tile whose block cell (0, 0) is buffer cell (xs, ys), sampled from copy
 /// v (a block or a band); false if a record lies outside the tile.
 __attribute__((always_inline)) inline bool
@@ -507,209 +351,7 @@ sampleBlock(const BufferStack& stack, const LayerDefaults& d, int t, const Primi
                       instant, moving, sc);
 }
 
-/// The taps of a chunk of scattered records, read straight from the buffers: each record's
-/// top-left cell, the steps to the cell right of it and below it (0 at the last column or
-/// row: a clamped tap reads its cell again), and its four weights, then the bilinear sums of
-/// every channel a record as blockSums lays them out. A record's four taps are a few
-/// contiguous loads each, where a vector loop over records needs a gather per channel and tap
-/// (which GCC's generic tuning builds from single loads).
-struct ScatteredTaps {
-    static constexpr uint32_t kChunk = 64;
-    alignas(64) int32_t cell[kChunk], right[kChunk], down[kChunk];
-    alignas(64) float w00[kChunk], w10[kChunk], w01[kChunk], w11[kChunk];
-    alignas(64) float sums[kChunk * 8];
-    alignas(64) float motionSums[kChunk * 2];
-};
-
-/// The taps of n records (at most a chunk).
-__attribute__((always_inline)) inline void scatteredTaps(const BufferGeometry& g,
-                                                         const Primitive* __restrict p, uint32_t n,
-                                                         ScatteredTaps& t) {
-    const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
-    const int w = g.width, lastX = g.width - 1, lastY = g.height - 1;
-#pragma omp simd
-    for (uint32_t j = 0; j < n; ++j) {
-        const float u = std::min(std::max(p[j].x * scale - 0.5f, 0.0f), maxU);
-        const float v = std::min(std::max(p[j].y * scale - 0.5f, 0.0f), maxV);
-        const int x0 = int(u), y0 = int(v);
-        const float fx = u - float(x0), fy = v - float(y0);
-        t.cell[j] = y0 * w + x0;
-        t.right[j] = x0 < lastX ? 1 : 0;
-        t.down[j] = y0 < lastY ? w : 0;
-        t.w00[j] = (1 - fx) * (1 - fy);
-        t.w10[j] = fx * (1 - fy);
-        t.w01[j] = (1 - fx) * fy;
-        t.w11[j] = fx * fy;
-    }
-}
-
-using v4f = float __attribute__((vector_size(16)));
-
-__attribute__((always_inline)) inline float asFloat(float v) {
-    return v;
-}
-__attribute__((always_inline)) inline float asFloat(uint16_t half) {
-    return halfToFloat(half);
-}
-
-/// Cell i's three colour channels in lanes 0-2: one 16-byte load (whose last lane is the next
-/// cell's first channel) but at the buffer's last cell.
-__attribute__((always_inline)) inline v4f colourAt(const float* __restrict c, size_t i,
-                                                   size_t last) {
-    if (__builtin_expect(i < last, 1)) {
-        v4f v;
-        std::memcpy(&v, c + 3 * i, sizeof v);
-        return v;
-    }
-    return v4f{c[3 * i], c[3 * i + 1], c[3 * i + 2], 0.0f};
-}
-
-/// One channel of `stride` values a cell at the four taps, summed as every sampler sums.
-template <class Cell>
-__attribute__((always_inline)) inline float
-tapSum(const Cell* __restrict c, int stride, int channel, size_t i00, size_t i10, size_t i01,
-       size_t i11, float w00, float w10, float w01, float w11) {
-    return asFloat(c[stride * i00 + channel]) * w00 + asFloat(c[stride * i10 + channel]) * w10 +
-           asFloat(c[stride * i01 + channel]) * w01 + asFloat(c[stride * i11 + channel]) * w11;
-}
-
-/// The sums of n records (at most a chunk) of the buffers in `fields` (of kSampledFields; the
-/// lanes of the others are left as they were), with erase and motion when `instant`.
-__attribute__((always_inline)) inline void
-scatteredSums(const BufferStack& s, uint32_t n, uint8_t fields, bool instant, ScatteredTaps& t) {
-    const float* __restrict col = &s.colour.cells()[0].x;
-    const float* __restrict siz = s.size.cells().data();
-    const float* __restrict ori = &s.orientation.cells()[0].x;
-    const float* __restrict shp = s.shape.cells().data();
-    const uint16_t* __restrict er = halfBits(s.erase.cells().data());
-    const uint16_t* __restrict mo = halfBits(s.motion.cells().data());
-    const size_t last = s.geometry().cellCount() - 1;
-    for (uint32_t j = 0; j < n; ++j) {
-        const size_t i00 = size_t(t.cell[j]), i10 = i00 + size_t(t.right[j]),
-                     i01 = i00 + size_t(t.down[j]), i11 = i01 + size_t(t.right[j]);
-        const float w00 = t.w00[j], w10 = t.w10[j], w01 = t.w01[j], w11 = t.w11[j];
-        float* sum = t.sums + 8 * j;
-        if (fields & kFieldColour) {
-            const v4f v = colourAt(col, i00, last) * w00 + colourAt(col, i10, last) * w10 +
-                          colourAt(col, i01, last) * w01 + colourAt(col, i11, last) * w11;
-            std::memcpy(sum, &v, sizeof v); // lane 3 is size's, written next
-        }
-        const auto tap = [&](const auto* c, int stride, int channel) {
-            return tapSum(c, stride, channel, i00, i10, i01, i11, w00, w10, w01, w11);
-        };
-        if (fields & kFieldSize)
-            sum[3] = tap(siz, 1, 0);
-        if (fields & kFieldAngle)
-            sum[4] = tap(ori, 2, 0), sum[5] = tap(ori, 2, 1);
-        if (fields & kFieldShape)
-            sum[6] = tap(shp, 1, 0);
-        if (instant) {
-            sum[7] = tap(er, 1, 0);
-            t.motionSums[2 * j] = tap(mo, 2, 0);
-            t.motionSums[2 * j + 1] = tap(mo, 2, 1);
-        }
-    }
-}
-
-/// sampleBatch's lanes, a chunk at a time; with `instant`, erase and motion too.
-__attribute__((always_inline)) inline void
-sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims,
-                uint32_t n, const SampledFields& out, const InstantFields* instant) {
-    ScatteredTaps t;
-    for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
-        const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
-        scatteredTaps(stack.geometry(), prims + a, m, t);
-        scatteredSums(stack, m, kSampledFields, instant != nullptr, t);
-        const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
-        if (instant) {
-            const InstantFields ipart{instant->erase + a, instant->motionX + a,
-                                      instant->motionY + a};
-            finishSums(d, t.sums, t.motionSums, prims + a, m, part, &ipart);
-        } else {
-            finishSums(d, t.sums, t.motionSums, prims + a, m, part, nullptr);
-        }
-    }
-}
-
-/// sampleSome's lanes for a chunk whose sums of `fields` are in t: each field finished from
-/// its sums in a loop of its own (a vector loop computes both sides of a choice), or copied
-/// from the records.
-template <bool Jitter>
-__attribute__((always_inline)) inline void
-finishSome(const LaneConstants& k, const ScatteredTaps& t, const Primitive* __restrict p,
-           uint32_t n, const SampledFields& out, uint8_t fields) {
-    const float* __restrict sums = t.sums;
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
-    if (fields & kFieldColour) {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outRgba[j] = finishColour(k, sums[8 * j], sums[8 * j + 1], sums[8 * j + 2]);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outRgba[j] = p[j].rgba;
-    }
-    if (fields & kFieldSize) {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outSize[j] = finishSize<Jitter>(k, sums[8 * j + 3], p[j].id);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outSize[j] = p[j].size;
-    }
-    if (fields & kFieldAngle) {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outAngle[j] =
-                finishAngle<Jitter>(k, sums[8 * j + 4], sums[8 * j + 5], p[j].id, p[j].angle);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outAngle[j] = p[j].angle;
-    }
-    if (fields & kFieldShape) {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outShape[j] = finishShape(sums[8 * j + 6]);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outShape[j] = p[j].shape;
-    }
-}
-
-template <bool Jitter>
-__attribute__((always_inline)) inline void
-sampleSomeScattered(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims,
-                    uint32_t n, const SampledFields& out, uint8_t fields) {
-    const LaneConstants k(d);
-    ScatteredTaps t;
-    for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
-        const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
-        scatteredTaps(stack.geometry(), prims + a, m, t);
-        scatteredSums(stack, m, fields, false, t);
-        finishSome<Jitter>(k, t, prims + a, m,
-                           {out.size + a, out.angle + a, out.shape + a, out.rgba + a}, fields);
-    }
-}
-
 } // namespace
-
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
-sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
-            const SampledFields& out) {
-    sampleScattered(stack, d, prims, n, out, nullptr);
-}
-
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
-sampleBatch(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
-            const SampledFields& out, const InstantFields& instant) {
-    sampleScattered(stack, d, prims, n, out, &instant);
-}
-
-} // namespace npr
-
-namespace npr {
 
 void packBand(const BufferStack& stack, int first, int count, bool instant, TileBand& band) {
     const BlockSpan span(stack.geometry(), first, count);
@@ -735,15 +377,6 @@ void packBand(const BufferStack& stack, int first, int count, bool instant, Tile
     pack(stack, span, view, band.instant, band.any.data());
 }
 
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void
-sampleSome(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims, uint32_t n,
-           const SampledFields& out, uint8_t fields) {
-    if (d.sizeJitter != 0.0f || d.angleJitter != 0.0f)
-        sampleSomeScattered<true>(stack, d, prims, n, out, fields);
-    else
-        sampleSomeScattered<false>(stack, d, prims, n, out, fields);
-}
-
 bool useTileCopy(TileCopy copy) {
     static const TileCopy best = blockCopy();
     if (int(copy) > int(best))
@@ -764,7 +397,10 @@ sampleTile(const BufferStack& stack, const LayerDefaults& d, int tile, const Pri
         scratch.changedFound = out.changed && !moving;
         return moving;
     }
-    sampleScattered(stack, d, prims, n, out, instant);
+    if (instant)
+        sampleBatch(stack, d, prims, n, out, *instant);
+    else
+        sampleBatch(stack, d, prims, n, out);
     return instant != nullptr;
 }
 
@@ -785,7 +421,10 @@ sampleBandTile(const BufferStack& stack, const LayerDefaults& d, const TileBand&
         scratch.changedFound = out.changed && !moving;
         return moving;
     }
-    sampleScattered(stack, d, prims, n, out, instant);
+    if (instant)
+        sampleBatch(stack, d, prims, n, out, *instant);
+    else
+        sampleBatch(stack, d, prims, n, out);
     return instant != nullptr;
 }
 
