@@ -1,5 +1,6 @@
 // Canvas benchmarks: the step with everything dirty, the step after one dab, and single dabs.
 #include "bench_util.h"
+#include "canvas/batch_sampler.h"
 #include "canvas/canvas.h"
 #include "image/image_io.h"
 #include "tools/dab.h"
@@ -82,6 +83,47 @@ void BM_StepMemoryFloor(benchmark::State& state) {
     state.counters["threads"] = threads;
 }
 BENCHMARK(BM_StepMemoryFloor)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// BM_SampleBand/<records a tile>: packBand and sampleBandTile over one band of 16 tiles, one
+/// thread, everything in the second-level cache: the band sampler's own arithmetic, which the
+/// memory traffic of other work on a shared machine moves less than it moves
+/// BM_StepAllDirty/1000000 (whose density is /174; /160 and /176 are whole groups of the
+/// sixteen vector lanes, /174 leaves fourteen records to the loops' remainders).
+void BM_SampleBand(benchmark::State& state) {
+    const BufferGeometry g = BufferGeometry::make(2800, 2100, 0.5f);
+    BufferStack stack(g);
+    fillVaried(stack);
+    constexpr int kTiles = 16;
+    const int first = 10 * g.tilesX + 20;
+    const auto perTile = uint32_t(state.range(0));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> within(0.0f, g.tileSpan());
+    std::vector<std::vector<Primitive>> records(kTiles);
+    for (int i = 0; i < kTiles; ++i) {
+        const float x0 = float((first + i) % g.tilesX) * g.tileSpan();
+        const float y0 = float((first + i) / g.tilesX) * g.tileSpan();
+        for (uint32_t j = 0; j < perTile; ++j) {
+            Primitive p;
+            p.x = x0 + within(rng), p.y = y0 + within(rng);
+            p.id = uint32_t(i) * perTile + j;
+            records[size_t(i)].push_back(p);
+        }
+    }
+    std::vector<float> size(perTile), angle(perTile), shape(perTile);
+    std::vector<uint32_t> rgba(perTile), changed(perTile);
+    const SampledFields out{size.data(), angle.data(), shape.data(), rgba.data(), changed.data()};
+    TileBand band;
+    auto scratch = std::make_unique<TileSamplerScratch>();
+    for (auto _ : state) {
+        packBand(stack, first, kTiles, false, band);
+        for (int i = 0; i < kTiles; ++i)
+            sampleBandTile(stack, {}, band, i, records[size_t(i)].data(), perTile, out, nullptr,
+                           *scratch);
+        benchmark::DoNotOptimize(changed.data());
+    }
+    state.SetItemsProcessed(state.iterations() * kTiles * int64_t(perTile));
+}
+BENCHMARK(BM_SampleBand)->Arg(160)->Arg(174)->Arg(176)->Unit(benchmark::kMicrosecond);
 
 /// The same at 1M primitives for each buffer resolution: /1 full, /2 (the default), /4.
 void BM_StepAllDirtyScale(benchmark::State& state) {
