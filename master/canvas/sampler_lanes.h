@@ -47,11 +47,17 @@ __attribute__((always_inline)) inline float rybChannel(float r, float yl, float 
     const float c1 = c01 + yl * (c11 - c01);
     return c0 + b * (c1 - c0);
 }
+/// quantise for a value of [0, 1] give or take rounding: clamping it first gives the same
+/// byte from -0.5 / 255 to 1 + 0.5 / 255 (and a NaN the same too).
+inline uint32_t quantiseUnit(float v) {
+    return uint32_t(int(v * 255.0f + 0.5f));
+}
 __attribute__((always_inline)) inline uint32_t finishColour(const LaneConstants& k, float sumR,
                                                             float sumY, float sumB) {
+    // The corners are of [0, 1] and r, y and b too, so each channel is, to a few ulps.
     const float r = clamp01(sumR), yl = clamp01(sumY), b = clamp01(sumB);
-    return quantise(rybChannel<0>(r, yl, b)) | quantise(rybChannel<1>(r, yl, b)) << 8 |
-           quantise(rybChannel<2>(r, yl, b)) << 16 | k.alpha;
+    return quantiseUnit(rybChannel<0>(r, yl, b)) | quantiseUnit(rybChannel<1>(r, yl, b)) << 8 |
+           quantiseUnit(rybChannel<2>(r, yl, b)) << 16 | k.alpha;
 }
 template <bool Jitter = true>
 __attribute__((always_inline)) inline float finishSize(const LaneConstants& k, float sumSize,
