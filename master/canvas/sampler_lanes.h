@@ -34,18 +34,33 @@ struct LaneConstants {
 /// every sampler shares, so they give the same bits. Without `Jitter` the jitters must be zero,
 /// and the hashes are skipped: x (1 + 0 j) is x, and a + 0 j is a (fastAtan2 never gives -0).
 /// Each field has its own function, for samplers of some fields only.
-/// One RGB channel of the RYB cube's trilinear interpolation (a function, not a lambda:
+/// One edge of the RYB cube along r, from corner a to corner b: a + r (b - a), or a where both
+/// corners agree (for r of [0, 1], a + r 0 is a exactly; a NaN r makes the channel NaN either
+/// way, through the other edges).
+template <int C, int A, int B> __attribute__((always_inline)) inline float rybEdge(float r) {
+    using ryb_detail::kCorners;
+    if constexpr (kCorners[A][C] == kCorners[B][C])
+        return kCorners[A][C];
+    else
+        return kCorners[A][C] + r * (kCorners[B][C] - kCorners[A][C]);
+}
+/// One RGB channel of the RYB cube's trilinear interpolation, as rybToRgb computes it, with the
+/// edges where corners agree folded (red's whole y = 0 face is 1; a function, not a lambda:
 /// GCC may leave a lambda out of line in a vector loop, which then runs lane by lane).
 template <int C>
 __attribute__((always_inline)) inline float rybChannel(float r, float yl, float b) {
     using ryb_detail::kCorners;
-    const float c00 = kCorners[0][C] + r * (kCorners[1][C] - kCorners[0][C]);
-    const float c10 = kCorners[2][C] + r * (kCorners[3][C] - kCorners[2][C]);
-    const float c01 = kCorners[4][C] + r * (kCorners[5][C] - kCorners[4][C]);
-    const float c11 = kCorners[6][C] + r * (kCorners[7][C] - kCorners[6][C]);
-    const float c0 = c00 + yl * (c10 - c00);
+    const float c01 = rybEdge<C, 4, 5>(r), c11 = rybEdge<C, 6, 7>(r);
     const float c1 = c01 + yl * (c11 - c01);
-    return c0 + b * (c1 - c0);
+    if constexpr (kCorners[0][C] == kCorners[1][C] && kCorners[2][C] == kCorners[3][C] &&
+                  kCorners[0][C] == kCorners[2][C]) {
+        constexpr float c0 = kCorners[0][C];
+        return c0 + b * (c1 - c0);
+    } else {
+        const float c00 = rybEdge<C, 0, 1>(r), c10 = rybEdge<C, 2, 3>(r);
+        const float c0 = c00 + yl * (c10 - c00);
+        return c0 + b * (c1 - c0);
+    }
 }
 /// quantise for a value of [0, 1] give or take rounding: clamping it first gives the same
 /// byte from -0.5 / 255 to 1 + 0.5 / 255 (and a NaN the same too).

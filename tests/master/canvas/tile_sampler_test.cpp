@@ -2,8 +2,12 @@
 #include "canvas/batch_sampler.h"
 #include "canvas/canvas.h"
 #include "canvas/primitive_sampler.h"
+#include "canvas/sampler_lanes.h"
+#include "color/ryb.h"
 #include "test_util.h"
 #include "tools/dab.h"
+
+#include <glm/glm.hpp>
 
 #include <cstring>
 #include <memory>
@@ -331,6 +335,30 @@ TEST(TileSampler, TheRecordsItFindsChangedAreFindChangedsInBlocksAndBands) {
         checkChangedEveryTile(300, jitter, 3);
         checkChangedEveryTile(8, jitter, 1000);
     }
+}
+
+// The samplers' colour lanes (sampler_lanes.h) fold the RYB cube's edges whose corners agree
+// and quantise without a second clamp: the bits must stay those of rybToRgb and packRgba, on a
+// grid of the cube with its faces, beyond them (clamped first), and at random.
+TEST(ColourLanes, GiveTheBitsOfRybToRgbAndPackRgba) {
+    LayerDefaults d;
+    d.opacity = 0.75f;
+    const lanes::LaneConstants k(d);
+    const auto expectSame = [&](glm::vec3 ryb) {
+        const glm::vec3 rgb = rybToRgb(glm::clamp(ryb, 0.0f, 1.0f));
+        ASSERT_EQ(lanes::finishColour(k, ryb.x, ryb.y, ryb.z),
+                  packRgba(rgb.x, rgb.y, rgb.z, d.opacity))
+            << ryb.x << ", " << ryb.y << ", " << ryb.z;
+    };
+    constexpr int kSteps = 40;
+    for (int r = -2; r <= kSteps + 2; ++r)
+        for (int y = -2; y <= kSteps + 2; ++y)
+            for (int b = -2; b <= kSteps + 2; ++b)
+                expectSame(glm::vec3(float(r), float(y), float(b)) / float(kSteps));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (int i = 0; i < 100000; ++i)
+        expectSame({unit(rng), unit(rng), unit(rng)});
 }
 
 } // namespace
