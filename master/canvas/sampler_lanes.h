@@ -30,10 +30,11 @@ struct LaneConstants {
         : alpha(quantise(d.opacity) << 24), sizeJitter(d.sizeJitter), angleJitter(d.angleJitter) {}
 };
 
-/// From the bilinear sums of the persistent channels at a record to its fields: the arithmetic
-/// every sampler shares, so they give the same bits. Without `Jitter` the jitters must be zero,
-/// and the hashes are skipped: x (1 + 0 j) is x, and a + 0 j is a (fastAtan2 never gives -0).
-/// Each field has its own function, for samplers of some fields only.
+// From the bilinear sums of the persistent channels at a record to its fields: the arithmetic
+// every sampler shares, so they give the same bits. Without `Jitter` the jitters must be zero,
+// and the hashes are skipped: x (1 + 0 j) is x, and a + 0 j is a (fastAtan2 never gives -0).
+// Each field has its own function, for samplers of some fields only.
+
 /// One edge of the RYB cube along r, from corner a to corner b: a + r (b - a), or a where both
 /// corners agree (for r of [0, 1], a + r 0 is a exactly; a NaN r makes the channel NaN either
 /// way, through the other edges).

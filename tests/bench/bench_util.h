@@ -21,7 +21,7 @@ inline void fillVaried(BufferStack& s) {
 
 /// A 2800x2100 canvas (the paper's tabletop) with n primitives at uniformly random places
 /// (the worst case for memory locality: creation order says nothing about position) over
-/// buffers holding a colour gradient and varied sizes and orientations.
+/// fillVaried's buffers.
 inline std::unique_ptr<Canvas> populated(int64_t n, float scale = 0.5f) {
     CanvasConfig config;
     config.width = 2800;

@@ -5,9 +5,6 @@
 
 #include <glm/glm.hpp>
 
-#include <algorithm>
-#include <random>
-
 namespace npr {
 namespace {
 
@@ -26,30 +23,6 @@ TEST(Ryb, CornersAreGossettChen) {
     expectNear(rybToRgb({1, 0, 1}), {0.5f, 0, 0.5f}, 1e-6f);
     expectNear(rybToRgb({0, 1, 1}), {0, 0.66f, 0.2f}, 1e-6f);
     expectNear(rybToRgb({1, 1, 1}), {0.2f, 0.094f, 0.0f}, 1e-6f);
-}
-
-// The samplers quantise the cube's colours without clamping them again (sampler_lanes.h's
-// finishColour): every channel of a clamped RYB must stay within half a step of [0, 1].
-TEST(Ryb, ColoursOfTheCubeNeedNoClampBeforeQuantising) {
-    float lo = 1.0f, hi = 0.0f;
-    const auto look = [&](glm::vec3 ryb) {
-        const glm::vec3 rgb = rybToRgb(ryb);
-        for (int k = 0; k < 3; ++k)
-            lo = std::min(lo, rgb[k]), hi = std::max(hi, rgb[k]);
-    };
-    constexpr int kSteps = 64;
-    for (int r = 0; r <= kSteps; ++r)
-        for (int y = 0; y <= kSteps; ++y)
-            for (int b = 0; b <= kSteps; ++b)
-                look(glm::vec3(float(r), float(y), float(b)) / float(kSteps));
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    for (int i = 0; i < 200000; ++i)
-        look({unit(rng), unit(rng), unit(rng)});
-    EXPECT_GE(lo * 255.0f + 0.5f, 0.0f);
-    EXPECT_LT(hi * 255.0f + 0.5f, 256.0f);
-    EXPECT_EQ(lo, 0.0f); // the corners' own zeros and ones are reached exactly
-    EXPECT_EQ(hi, 1.0f);
 }
 
 TEST(Ryb, InteriorValues) {

@@ -338,8 +338,9 @@ TEST(TileSampler, TheRecordsItFindsChangedAreFindChangedsInBlocksAndBands) {
 }
 
 // The samplers' colour lanes (sampler_lanes.h) fold the RYB cube's edges whose corners agree
-// and quantise without a second clamp: the bits must stay those of rybToRgb and packRgba, on a
-// grid of the cube with its faces, beyond them (clamped first), and at random.
+// and quantise without the second clamp packRgba makes (the cube's colours stay in [0, 1] to a
+// few ulps): the bits must stay those of rybToRgb and packRgba, on a grid of the cube with its
+// faces, beyond them (clamped first), and at random.
 TEST(ColourLanes, GiveTheBitsOfRybToRgbAndPackRgba) {
     LayerDefaults d;
     d.opacity = 0.75f;
@@ -350,14 +351,14 @@ TEST(ColourLanes, GiveTheBitsOfRybToRgbAndPackRgba) {
                   packRgba(rgb.x, rgb.y, rgb.z, d.opacity))
             << ryb.x << ", " << ryb.y << ", " << ryb.z;
     };
-    constexpr int kSteps = 40;
+    constexpr int kSteps = 64;
     for (int r = -2; r <= kSteps + 2; ++r)
         for (int y = -2; y <= kSteps + 2; ++y)
             for (int b = -2; b <= kSteps + 2; ++b)
                 expectSame(glm::vec3(float(r), float(y), float(b)) / float(kSteps));
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    for (int i = 0; i < 100000; ++i)
+    for (int i = 0; i < 200000; ++i)
         expectSame({unit(rng), unit(rng), unit(rng)});
 }
 
