@@ -36,8 +36,6 @@ void BufferStack::markAllDirty() {
     size.markAllDirty();
     orientation.markAllDirty();
     shape.markAllDirty();
-    motion.markAllDirty();
-    erase.markAllDirty();
 }
 
 void BufferStack::finishTile(int t) {

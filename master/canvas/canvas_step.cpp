@@ -453,8 +453,8 @@ __attribute__((always_inline)) inline void Canvas::applyStoreOps(PrimitiveStore&
 }
 
 /// Erase and motion of the tiles the copies found zero are not zeroed again at the step's end
-/// (every buffer marked dirty holds zeros there in the all-dirty step, and after a tool that
-/// marks them but wrote nothing).
+/// (they hold zeros where a tool marked them but wrote nothing, or where a test or benchmark
+/// marked them all).
 __attribute__((always_inline)) inline void Canvas::skipZeroing(BufferStack& stack) {
     for (const ThreadScratch& sc : scratch_)
         for (int t : sc.instantZero) {

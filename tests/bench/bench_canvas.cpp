@@ -23,11 +23,18 @@
 namespace npr {
 namespace {
 
-/// Marks every buffer dirty and steps, N times: every primitive is revisited each step.
-void stepAllDirty(benchmark::State& state, int64_t n, float scale) {
+/// Marks every persistent buffer dirty and steps, N times: every primitive is revisited each
+/// step. With `instant`, erase and motion are marked too (and hold zeros, as they do between
+/// steps), so the step also reads them to find that out.
+void stepAllDirty(benchmark::State& state, int64_t n, float scale, bool instant = false) {
     auto canvas = populated(n, scale);
     for (auto _ : state) {
-        canvas->activeStack().markAllDirty();
+        BufferStack& stack = canvas->activeStack();
+        stack.markAllDirty();
+        if (instant) {
+            stack.erase.markAllDirty();
+            stack.motion.markAllDirty();
+        }
         benchmark::DoNotOptimize(canvas->step().visited);
     }
     state.SetItemsProcessed(state.iterations() * n);
@@ -43,6 +50,13 @@ BENCHMARK(BM_StepAllDirty)
     ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// BM_StepAllDirtyInstant/<N>: the same with erase and motion marked everywhere and zero (what
+/// every all-dirty step read before markAllDirty left them alone): the cost of their scan.
+void BM_StepAllDirtyInstant(benchmark::State& state) {
+    stepAllDirty(state, state.range(0), 0.5f, true);
+}
+BENCHMARK(BM_StepAllDirtyInstant)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// BM_StepMemoryFloor/<N>: the least a step over N primitives with every buffer dirty could
 /// take on this machine: one read of a block as large as N records plus every buffer of the

@@ -129,9 +129,11 @@ TEST(Step, InstantaneousBuffersAreZeroAfterAStepOverDenseTiles) {
         tool.tool = ToolKind::Eraser;
         tool.eraseProbability = 0.0001f;
         applyDab(s, tool, {{250, 60}, {0, 0}, {0, 0}}, canvas->stencils());
-        if (everything)
-            s.markAllDirty(); // every other tile's erase and motion marked, and zero
-        else
+        if (everything) { // every other tile's erase and motion marked, and zero
+            s.markAllDirty();
+            s.erase.markAllDirty();
+            s.motion.markAllDirty();
+        } else
             s.erase.markTileDirty(5); // marked, and zero
         ASSERT_GT(glm::length(glm::vec2(s.motion.at(108, 40))), 0.0f);
         ASSERT_GT(float(s.erase.at(250, 60)), 0.0f);
@@ -226,6 +228,41 @@ TEST_F(StepFixture, StepRevisitsOnlyDirtyTiles) {
     }
 }
 
+/// Marking everything dirty (an opened document, a guide over the whole canvas) makes every
+/// primitive sample the persistent buffers again, and marks no tile of erase or motion, which
+/// hold zeros between steps: a step over a million primitives would read them only to find
+/// zeros. What a tool wrote there before is still marked and still acts.
+TEST_F(StepFixture, MarkingEverythingDirtyRevisitsEveryPrimitiveButNoZeroInstantaneousTile) {
+    uint32_t count = 0;
+    for (float y = 5; y < 384; y += 10)
+        for (float x = 5; x < 512; x += 10)
+            place(x, y), ++count;
+    canvas->step();
+    const uint32_t erased = place(300.5f, 200.5f);
+    ++count;
+    canvas->step();
+    tool.tool = ToolKind::Eraser;
+    tool.eraseProbability = 1;
+    tool.radius = 3;
+    dab({300.5f, 200.5f});
+    BufferStack& s = canvas->activeStack();
+    s.markAllDirty();
+    const BufferGeometry& g = s.geometry();
+    int eraseMarked = 0;
+    for (int t = 0; t < g.tileCount(); ++t) {
+        ASSERT_TRUE(s.colour.tileDirty(t) && s.size.tileDirty(t) && s.orientation.tileDirty(t) &&
+                    s.shape.tileDirty(t))
+            << t;
+        ASSERT_FALSE(s.motion.tileDirty(t)) << t;
+        eraseMarked += s.erase.tileDirty(t);
+    }
+    EXPECT_TRUE(s.erase.tileDirty(g.tileAt(300.5f, 200.5f)));
+    EXPECT_LE(eraseMarked, 4); // the dab's tile and its neighbours within a cell of it
+    const ChangeSet& c = canvas->step();
+    EXPECT_EQ(c.visited, count);
+    EXPECT_EQ(c.removed, std::vector<uint32_t>{erased});
+    expectInstantaneousZero(s);
+}
 TEST_F(StepFixture, CreatedPrimitivesTakeTheirPropertiesFromTheBuffers) {
     BufferStack& s = canvas->activeStack();
     tool.tool = ToolKind::Size;
