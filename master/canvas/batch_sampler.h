@@ -45,10 +45,13 @@ void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
 /// kFieldAngle and kFieldShape for each of colour, size, orientation and shape marked dirty
 /// there (a buffer's write marks the tiles a cell of margin around it, so a clean buffer holds
 /// what every record in the tile was last sampled from).
-inline constexpr uint8_t kSampledFields = kFieldColour | kFieldSize | kFieldAngle | kFieldShape;
 inline uint8_t dirtyFields(const BufferStack& s, int tile) {
-    return uint8_t(s.tileMarks(tile) & kSampledFields);
+    return uint8_t((s.colour.tileDirty(tile) ? kFieldColour : 0) |
+                   (s.size.tileDirty(tile) ? kFieldSize : 0) |
+                   (s.orientation.tileDirty(tile) ? kFieldAngle : 0) |
+                   (s.shape.tileDirty(tile) ? kFieldShape : 0));
 }
+inline constexpr uint8_t kSampledFields = kFieldColour | kFieldSize | kFieldAngle | kFieldShape;
 
 /// sampleBatch for only the fields in `fields` (of kSampledFields): each is read from its own
 /// buffer with the same bits, and the others are copied from the records. A colour dab so

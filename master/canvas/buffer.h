@@ -121,18 +121,17 @@ struct BilinearTaps {
 };
 
 /// The tiles any buffer of a stack marked dirty since the last step, in the order first
-/// marked, and per tile which buffers marked it (each buffer's bit, or'ed): the step and its
-/// clearing visit these, so their cost follows what was painted, not the size of the canvas,
-/// and the step learns what to sample in a tile from one byte.
+/// marked: the step and its clearing visit these, so their cost follows what was painted, not
+/// the size of the canvas.
 struct DirtyTileList {
-    std::vector<uint8_t> listed; ///< per tile: the bits of the buffers that marked it
+    std::vector<uint8_t> listed; ///< per tile: 1 once in `tiles`
     std::vector<int> tiles;
     explicit DirtyTileList(int tileCount) : listed(size_t(tileCount), 0) {}
-    void add(int t, uint8_t bit) {
-        const uint8_t was = listed[size_t(t)];
-        listed[size_t(t)] = uint8_t(was | bit);
-        if (!was)
-            tiles.push_back(t);
+    void add(int t) {
+        if (listed[size_t(t)])
+            return;
+        listed[size_t(t)] = 1;
+        tiles.push_back(t);
     }
     void clear() {
         for (int t : tiles)
@@ -195,12 +194,8 @@ template <class T> class Buffer {
         for (int t = 0; t < geometry_.tileCount(); ++t)
             markTileDirty(t);
     }
-    /// From now on every tile marked dirty is also noted in `list` (the stack's; null: none),
-    /// with `bit` (not zero) for this buffer.
-    void setDirtyList(DirtyTileList* list, uint8_t bit) {
-        list_ = list;
-        listBit_ = bit;
-    }
+    /// From now on every tile marked dirty is also noted in `list` (the stack's; null: none).
+    void setDirtyList(DirtyTileList* list) { list_ = list; }
 
     /// Asks the CPU to start loading a tile's cells and the one-cell margin around it that a
     /// bilinear sample of its records reaches (every cache line of them). Rows of a tile lie a
@@ -239,7 +234,7 @@ template <class T> class Buffer {
             return;
         d = 1;
         if (list_)
-            list_->add(tile, listBit_);
+            list_->add(tile);
     }
     /// Clears one tile's flag (persistent buffers, after a step).
     void clearTile(int tile) { dirty_[size_t(tile)] = 0; }
@@ -299,7 +294,6 @@ template <class T> class Buffer {
     std::vector<T, CellAllocator<T>> cells_;
     std::vector<uint8_t> dirty_;
     DirtyTileList* list_ = nullptr;
-    uint8_t listBit_ = 1;
     TileLog<T>* log_ = nullptr;
 };
 

@@ -12,21 +12,21 @@ BufferStack::BufferStack(const BufferGeometry& geometry, const LayerDefaults& de
     : colour(geometry, defaults.colour), size(geometry, defaults.size),
       orientation(geometry, defaults.orientation), shape(geometry, defaults.shape),
       motion(geometry), erase(geometry), geometry_(geometry), dirty_(geometry.tileCount()) {
-    colour.setDirtyList(&dirty_, kMarkColour);
-    size.setDirtyList(&dirty_, kMarkSize);
-    orientation.setDirtyList(&dirty_, kMarkOrientation);
-    shape.setDirtyList(&dirty_, kMarkShape);
-    motion.setDirtyList(&dirty_, kMarkMotion);
-    erase.setDirtyList(&dirty_, kMarkErase);
+    colour.setDirtyList(&dirty_);
+    size.setDirtyList(&dirty_);
+    orientation.setDirtyList(&dirty_);
+    shape.setDirtyList(&dirty_);
+    motion.setDirtyList(&dirty_);
+    erase.setDirtyList(&dirty_);
 }
 
 DirectBuffers& BufferStack::makeDirect() {
     if (!direct_) {
         direct_ = std::make_unique<DirectBuffers>(geometry_);
-        direct_->colour.setDirtyList(&dirty_, kMarkDirect);
-        direct_->size.setDirtyList(&dirty_, kMarkDirect);
-        direct_->orientation.setDirtyList(&dirty_, kMarkDirect);
-        direct_->shape.setDirtyList(&dirty_, kMarkDirect);
+        direct_->colour.setDirtyList(&dirty_);
+        direct_->size.setDirtyList(&dirty_);
+        direct_->orientation.setDirtyList(&dirty_);
+        direct_->shape.setDirtyList(&dirty_);
     }
     return *direct_;
 }

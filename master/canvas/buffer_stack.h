@@ -2,7 +2,6 @@
 #pragma once
 
 #include "canvas/buffer.h"
-#include "primitives/primitive.h"
 
 #include <glm/vec4.hpp>
 
@@ -63,12 +62,6 @@ class BufferStack {
 
     /// Whether any buffer marks tile t dirty.
     bool tileDirty(int t) const { return dirty_.listed[size_t(t)] != 0; }
-    /// Which buffers mark tile t dirty: the kMark bits of those that do (a persistent buffer's
-    /// is the field it feeds, kFieldColour and so on; direct mode's four buffers share one).
-    uint8_t tileMarks(int t) const { return dirty_.listed[size_t(t)]; }
-    static constexpr uint8_t kMarkColour = kFieldColour, kMarkSize = kFieldSize,
-                             kMarkOrientation = kFieldAngle, kMarkShape = kFieldShape,
-                             kMarkErase = 1 << 5, kMarkMotion = 1 << 6, kMarkDirect = 1 << 7;
     /// Every tile some buffer marked dirty since the last step, in the order first marked.
     std::span<const int> dirtyTiles() const { return dirty_.tiles; }
     /// Marks every tile of the persistent buffers dirty: every primitive samples them again at

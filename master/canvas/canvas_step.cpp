@@ -68,10 +68,9 @@ __attribute__((always_inline)) inline void Canvas::prefetchSparseTiles(const Ste
     const BufferStack& stack = step.stack;
     const size_t w = size_t(geometry_.width);
     // Only the buffers written there are read (revisitSparse), unless erase or motion is.
-    const uint8_t marks = stack.tileMarks(next);
-    const uint8_t fields = marks & (BufferStack::kMarkErase | BufferStack::kMarkMotion)
+    const uint8_t fields = stack.erase.tileDirty(next) || stack.motion.tileDirty(next)
                                ? kSampledFields
-                               : uint8_t(marks & kSampledFields);
+                               : dirtyFields(stack, next);
     for (const Primitive& p : step.store.tile(next)) {
         const size_t cell = geometry_.cellAt(p.x, p.y);
         for (const size_t c : {cell, std::min(cell + w, geometry_.cellCount() - 1)}) {
@@ -176,10 +175,9 @@ __attribute__((always_inline)) inline void Canvas::settleTile(const StepContext&
             findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
         else if (!anyChanged)
             return;
-        forEachChanged(
-            sc.changed.data(), n, [&](uint32_t j) __attribute__((always_inline)) {
-                settleRecord(list[j], f, j, 0, nullptr, geometry_, sc.updates);
-            });
+        forEachChanged(sc.changed.data(), n, [&](uint32_t j) {
+            settleRecord(list[j], f, j, 0, nullptr, geometry_, sc.updates);
+        });
         return;
     }
     for (uint32_t j = 0; j < n; ++j) {
@@ -298,13 +296,12 @@ __attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc
     const SampledAt f(sc, 0, false);
     findChanged(sc.batch.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
     size_t k = 0; // the batch tile of record r: tiles are in batch order
-    forEachChanged(
-        sc.changed.data(), n, [&](uint32_t r) __attribute__((always_inline)) {
-            while (k + 1 < sc.batchTiles.size() && sc.batchTiles[k + 1].base <= r)
-                ++k;
-            const ThreadScratch::BatchTile& b = sc.batchTiles[k];
-            settleRecord(b.records[r - b.base], f, r, 0, nullptr, geometry_, sc.updates);
-        });
+    forEachChanged(sc.changed.data(), n, [&](uint32_t r) {
+        while (k + 1 < sc.batchTiles.size() && sc.batchTiles[k + 1].base <= r)
+            ++k;
+        const ThreadScratch::BatchTile& b = sc.batchTiles[k];
+        settleRecord(b.records[r - b.base], f, r, 0, nullptr, geometry_, sc.updates);
+    });
 }
 
 /// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
@@ -425,11 +422,11 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
         const int t = tileAt(k);
         const std::span<Primitive> list = step.store.tile(t);
         if (list.size() < kTileBlockMinimum) {
-            const uint8_t marks = step.stack.tileMarks(t); // one byte says what to sample
-            sc.batchTiles.push_back(
-                {t, uint32_t(sc.batch.size()), list.data(), uint8_t(marks & kSampledFields),
-                 (marks & (BufferStack::kMarkErase | BufferStack::kMarkMotion)) != 0,
-                 (marks & BufferStack::kMarkDirect) != 0});
+            const BufferStack& stack = step.stack;
+            sc.batchTiles.push_back({t, uint32_t(sc.batch.size()), list.data(),
+                                     dirtyFields(stack, t),
+                                     stack.erase.tileDirty(t) || stack.motion.tileDirty(t),
+                                     step.direct && step.direct->tileDirty(t)});
             sc.batch.insert(sc.batch.end(), list.begin(), list.end());
             if (sc.batch.size() >= 512)
                 revisitSparse(step, sc);

@@ -228,10 +228,10 @@ TEST_F(StepFixture, StepRevisitsOnlyDirtyTiles) {
     }
 }
 
-/// Marking everything dirty (an opened document, a guide over the whole canvas) makes every
-/// primitive sample the persistent buffers again, and marks no tile of erase or motion, which
-/// hold zeros between steps: a step over a million primitives would read them only to find
-/// zeros. What a tool wrote there before is still marked and still acts.
+/// Marking everything dirty (as an opened document does) makes every primitive sample the
+/// persistent buffers again, and marks no tile of erase or motion, which hold zeros between
+/// steps: a step over a million primitives would read them only to find zeros. What a tool
+/// wrote there before is still marked and still acts.
 TEST_F(StepFixture, MarkingEverythingDirtyRevisitsEveryPrimitiveButNoZeroInstantaneousTile) {
     uint32_t count = 0;
     for (float y = 5; y < 384; y += 10)
@@ -263,6 +263,7 @@ TEST_F(StepFixture, MarkingEverythingDirtyRevisitsEveryPrimitiveButNoZeroInstant
     EXPECT_EQ(c.removed, std::vector<uint32_t>{erased});
     expectInstantaneousZero(s);
 }
+
 TEST_F(StepFixture, CreatedPrimitivesTakeTheirPropertiesFromTheBuffers) {
     BufferStack& s = canvas->activeStack();
     tool.tool = ToolKind::Size;

@@ -139,48 +139,5 @@ TEST_F(ToolFixture, DabsMarkOnlyTheirTiles) {
     EXPECT_FALSE(stack.colour.tileDirty(g.tileAt(200, 200)));
 }
 
-/// The stack keeps, per tile, which buffers marked it (the step reads that one byte to know
-/// what to sample there): each buffer's bit exactly where that buffer's own flag is set.
-TEST_F(ToolFixture, TheStackMarksEachTileWithTheBitsOfTheBuffersThatMarkedIt) {
-    const std::pair<ToolKind, glm::vec2> dabs[] = {
-        {ToolKind::Colour, {60, 60}},       {ToolKind::Size, {90, 70}},
-        {ToolKind::Orientation, {300, 80}}, {ToolKind::Shape, {320, 300}},
-        {ToolKind::Eraser, {70, 80}},       {ToolKind::Motion, {400, 200}}};
-    for (const auto& [kind, at] : dabs) {
-        tool = {};
-        tool.tool = kind;
-        tool.radius = 30;
-        tool.orientationMode = OrientationMode::Fixed;
-        tool.eraseProbability = 0.5f;
-        dab(at, {1, 0}, {4, 0});
-    }
-    tool = {};
-    tool.tool = ToolKind::Size;
-    tool.direct = true;
-    tool.radius = 20;
-    dab({200, 300});
-    ASSERT_NE(stack.direct(), nullptr);
-    using S = BufferStack;
-    for (int t = 0; t < stack.geometry().tileCount(); ++t) {
-        const uint8_t expected =
-            uint8_t((stack.colour.tileDirty(t) ? S::kMarkColour : 0) |
-                    (stack.size.tileDirty(t) ? S::kMarkSize : 0) |
-                    (stack.orientation.tileDirty(t) ? S::kMarkOrientation : 0) |
-                    (stack.shape.tileDirty(t) ? S::kMarkShape : 0) |
-                    (stack.erase.tileDirty(t) ? S::kMarkErase : 0) |
-                    (stack.motion.tileDirty(t) ? S::kMarkMotion : 0) |
-                    (stack.direct()->tileDirty(t) ? S::kMarkDirect : 0));
-        ASSERT_EQ(stack.tileMarks(t), expected) << t;
-        ASSERT_EQ(stack.tileDirty(t), expected != 0) << t;
-    }
-    // Every kind of mark is there somewhere, and the colour and size dabs overlap.
-    uint8_t all = 0;
-    for (int t = 0; t < stack.geometry().tileCount(); ++t)
-        all |= stack.tileMarks(t);
-    EXPECT_EQ(all, 0xfe);
-    EXPECT_EQ(stack.tileMarks(stack.geometry().tileAt(75, 65)) & (S::kMarkColour | S::kMarkSize),
-              S::kMarkColour | S::kMarkSize);
-}
-
 } // namespace
 } // namespace npr
