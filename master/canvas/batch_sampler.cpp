@@ -245,29 +245,43 @@ void pack(const BufferStack& s, const BlockSpan& b, const BlockView& v, bool ins
     packPlain(s, b, v, instant, any);
 }
 
+/// The chunk's records in columns (ByChannel), the taps' and the finishing lanes' vector
+/// loops then load whole.
+using Columns = ByChannel<Scratch::kChunk>;
+
 /// The taps of `n` records of the tile whose block cell (0, 0) is buffer cell (xs, ys), in a
-/// copy `side` cells a row: each record's top-left cell there and its four weights, computed
-/// as scatteredTaps does. False if a record lies outside the tile (its taps would leave it).
+/// copy `side` cells a row, the records' words in sc.words: each record's top-left cell there
+/// and its four weights, computed as scatteredTaps does. False if a record lies outside the
+/// tile (its taps would leave it).
 __attribute__((always_inline)) inline bool blockTaps(const BufferGeometry& g, int xs, int ys,
-                                                     int side, const Primitive* __restrict p,
-                                                     uint32_t n, Scratch& sc) {
+                                                     int side, uint32_t n, Scratch& sc) {
     const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
     int outside = 0;
+    inGroups<Columns>(
+        n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
+            const Word* __restrict px = sc.words + Columns::at(b, kWordX);
+            const Word* __restrict py = sc.words + Columns::at(b, kWordY);
+            int32_t* __restrict index = sc.index + b;
+            float* __restrict w00 = sc.w00 + b;
+            float* __restrict w10 = sc.w10 + b;
+            float* __restrict w01 = sc.w01 + b;
+            float* __restrict w11 = sc.w11 + b;
 #pragma omp simd reduction(| : outside)
-    for (uint32_t j = 0; j < n; ++j) {
-        const float u = std::min(std::max(p[j].x * scale - 0.5f, 0.0f), maxU);
-        const float v = std::min(std::max(p[j].y * scale - 0.5f, 0.0f), maxV);
-        const int x0 = int(u), y0 = int(v);
-        const float fx = u - float(x0), fy = v - float(y0);
-        const int lx = x0 - xs, ly = y0 - ys;
-        outside |=
-            int(unsigned(lx) > unsigned(kTileCells)) | int(unsigned(ly) > unsigned(kTileCells));
-        sc.index[j] = ly * side + lx;
-        sc.w00[j] = (1 - fx) * (1 - fy);
-        sc.w10[j] = fx * (1 - fy);
-        sc.w01[j] = (1 - fx) * fy;
-        sc.w11[j] = fx * fy;
-    }
+            for (uint32_t j = 0; j < m; ++j) {
+                const float u = std::min(std::max(floatOf(px[j]) * scale - 0.5f, 0.0f), maxU);
+                const float v = std::min(std::max(floatOf(py[j]) * scale - 0.5f, 0.0f), maxV);
+                const int x0 = int(u), y0 = int(v);
+                const float fx = u - float(x0), fy = v - float(y0);
+                const int lx = x0 - xs, ly = y0 - ys;
+                outside |= int(unsigned(lx) > unsigned(kTileCells)) |
+                           int(unsigned(ly) > unsigned(kTileCells));
+                index[j] = ly * side + lx;
+                w00[j] = (1 - fx) * (1 - fy);
+                w10[j] = fx * (1 - fy);
+                w01[j] = (1 - fx) * fy;
+                w11[j] = fx * fy;
+            }
+        });
     return outside == 0;
 }
 
@@ -282,22 +296,56 @@ __attribute__((always_inline)) inline v2f load2(const float* p) {
     return v;
 }
 
+/// Eight records' eight values (a record a vector: its words, or its channels' sums) turned
+/// into eight columns (a value of the eight records a vector): unpacks, shuffles and lane
+/// swaps of 32-byte vectors, single cycles each, where a vector loop over the records side by
+/// side transposed them in 64-byte permutes.
+__attribute__((always_inline)) inline void transpose8(v8f (&r)[8]) {
+    v8f t[8], u[8];
+    for (int i = 0; i < 8; i += 2) {
+        t[i] = __builtin_shufflevector(r[i], r[i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[i + 1] = __builtin_shufflevector(r[i], r[i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int i = 0; i < 8; i += 4)
+        for (int h = 0; h < 2; ++h) {
+            u[i + 2 * h] =
+                __builtin_shufflevector(t[i + h], t[i + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+            u[i + 2 * h + 1] =
+                __builtin_shufflevector(t[i + h], t[i + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        }
+    for (int c = 0; c < 4; ++c) {
+        r[c] = __builtin_shufflevector(u[c], u[c + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+        r[c + 4] = __builtin_shufflevector(u[c], u[c + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+    }
+}
+
 /// Every channel of `n` records at once: four contiguous loads a record, summed in the order
-/// tapSum sums each channel.
+/// tapSum sums each channel, then stored a channel at a time (ByChannel), eight records a
+/// vector; the records past n of the last eight get zero sums.
 __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch& sc, uint32_t n,
                                                      bool motion) {
     const int kSide = v.side;
-    // In locals, and the sums stored as float vectors (a memcpy may write any object, so the
-    // compiler reloaded these every record).
+    // In locals (a memcpy may write any object, so the compiler reloaded these every record).
     const char* const ahead = sc.ahead;
     const size_t aheadBytes = sc.aheadBytes;
-    v8f* __restrict sums = reinterpret_cast<v8f*>(sc.sums);
-    for (uint32_t j = 0; j < n; ++j) {
-        if (size_t(j) * 64 < aheadBytes)
-            __builtin_prefetch(ahead + size_t(j) * 64, 0, 3);
-        const float* c = &v.cells[size_t(sc.index[j]) * 8];
-        sums[j] = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
-                  load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
+    float* __restrict sums = sc.sums;
+    for (uint32_t j0 = 0; j0 < n; j0 += 8) {
+        v8f r[8];
+        for (uint32_t i = 0; i < 8; ++i) {
+            const uint32_t j = j0 + i;
+            if (j >= n) {
+                r[i] = v8f{};
+                continue;
+            }
+            if (size_t(j) * 64 < aheadBytes)
+                __builtin_prefetch(ahead + size_t(j) * 64, 0, 3);
+            const float* c = &v.cells[size_t(sc.index[j]) * 8];
+            r[i] = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
+                   load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
+        }
+        transpose8(r);
+        for (int c = 0; c < 8; ++c)
+            std::memcpy(sums + Columns::at(j0, c), &r[c], sizeof(v8f));
     }
     const size_t requested = std::min(sc.aheadBytes, size_t(n) * 64);
     sc.ahead += requested;
@@ -312,6 +360,24 @@ __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch
     }
 }
 
+/// n records (at most a chunk) into sc.words, a column a word (Columns), eight records at a
+/// time transposed in registers; the words of the records past n of the last eight are zero.
+__attribute__((always_inline)) inline void recordColumns(const Primitive* __restrict p, uint32_t n,
+                                                         Scratch& sc) {
+    static_assert(sizeof(Primitive) == sizeof(v8f));
+    for (uint32_t j0 = 0; j0 < n; j0 += 8) {
+        v8f r[8];
+        for (uint32_t i = 0; i < 8; ++i) {
+            r[i] = v8f{};
+            if (j0 + i < n)
+                std::memcpy(&r[i], p + j0 + i, sizeof(v8f));
+        }
+        transpose8(r);
+        for (int c = 0; c < 8; ++c)
+            std::memcpy(sc.words + Columns::at(j0, c), &r[c], sizeof(v8f));
+    }
+}
+
 /// The records of the tile whose block cell (0, 0) is buffer cell (xs, ys), sampled from copy
 /// v (a block or a band); false if a record lies outside the tile.
 __attribute__((always_inline)) inline bool
@@ -320,7 +386,8 @@ sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, 
            const InstantFields* instant, bool moving, Scratch& sc) {
     for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
         const uint32_t m = std::min<uint32_t>(Scratch::kChunk, n - a);
-        if (!blockTaps(g, xs, ys, v.side, prims + a, m, sc))
+        recordColumns(prims + a, m, sc);
+        if (!blockTaps(g, xs, ys, v.side, m, sc))
             return false;
         blockSums(v, sc, m, moving);
         const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a,
@@ -328,9 +395,10 @@ sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, 
         if (moving) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
                                       instant->motionY + a};
-            finishSums(d, sc.sums, sc.motionSums, prims + a, m, part, &ipart);
+            finishSums<Columns, Columns>(d, sc.sums, sc.motionSums, sc.words, m, part, &ipart);
         } else {
-            sc.anyChanged |= finishSums(d, sc.sums, sc.motionSums, prims + a, m, part, nullptr);
+            sc.anyChanged |=
+                finishSums<Columns, Columns>(d, sc.sums, sc.motionSums, sc.words, m, part, nullptr);
         }
     }
     return true;
@@ -441,7 +509,7 @@ findChanged(const Primitive* __restrict p, uint32_t n, const SampledFields& samp
     const uint32_t* __restrict rgba = sampled.rgba;
 #pragma omp simd
     for (uint32_t j = 0; j < n; ++j)
-        changed[j] = differs(p, j, size[j], angle[j], shape[j], rgba[j]);
+        changed[j] = differs(wordsOf(p), j, size[j], angle[j], shape[j], rgba[j]);
 }
 
 } // namespace npr

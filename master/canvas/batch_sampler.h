@@ -73,9 +73,10 @@ bool useTileCopy(TileCopy copy);
 void findChanged(const Primitive* records, uint32_t count, const SampledFields& sampled,
                  uint32_t* changed);
 
-/// The scratch of sampleTile, one per thread (about 30 KB, so it stays in the first-level
-/// cache): one tile's cells and the one-cell margin its records reach, every channel of a
-/// cell side by side, and the per-record work of one chunk.
+/// The scratch of sampleTile and sampleBandTile, one per thread: one tile's cells and the
+/// one-cell margin its records reach, every channel of a cell side by side (13 KB, for
+/// sampleTile), and the per-record work of one chunk (23 KB, which with a band tile's cells
+/// mostly stays in the first-level cache).
 struct TileSamplerScratch {
     static constexpr int kSide = kTileCells + 2; ///< the tile and a cell of margin each side
     static constexpr int kCells = kSide * kSide;
@@ -85,6 +86,9 @@ struct TileSamplerScratch {
     alignas(64) float motion[kCells * 2];
     alignas(64) int32_t index[kChunk]; ///< the record's top-left tap in `cells`
     alignas(64) float w00[kChunk], w10[kChunk], w01[kChunk], w11[kChunk];
+    /// The chunk's records a column a word (x, y, size, angle, shape, rgba, id, flags), and
+    /// their sums a column a channel (RYB, size, orientation x and y, shape, erase).
+    alignas(64) uint32_t words[kChunk * 8];
     alignas(64) float sums[kChunk * 8];
     alignas(64) float motionSums[kChunk * 2];
     /// What the block sums request as they go, a cache line a record (the caller sets it to the

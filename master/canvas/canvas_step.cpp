@@ -241,10 +241,15 @@ __attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& st
     return n;
 }
 
+/// How many tiles ahead a band's sampler requests records: the first this many before the band
+/// is copied, then, as it samples tile i, tile i + this. (Measured: BM_StepAllDirty/1000000
+/// 6-7 % faster at three than at one, in alternating runs; four is no better.)
+constexpr int kBandRecordLead = 3;
+
 /// Revisits `count` consecutive dense tiles of one tile row from dirtyList_[k]: their cells
 /// copied as one band (each buffer row read in one run, which the hardware prefetcher
-/// streams), then each tile sampled from it and settled; the sampler requests the next tile's
-/// records as it goes.
+/// streams), then each tile sampled from it and settled; the sampler requests records
+/// kBandRecordLead tiles ahead as it goes.
 __attribute__((always_inline)) inline void
 Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count) {
     const BufferStack& stack = step.stack;
@@ -258,12 +263,14 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
         block.ahead = reinterpret_cast<const char*>(records.data());
         block.aheadBytes = records.size_bytes();
     };
-    requestRecords(0);
-    block.requestRest(); // the first tile's records while the band is copied
+    for (int i = 0; i < std::min(kBandRecordLead, count); ++i) {
+        requestRecords(i);
+        block.requestRest(); // the first tiles' records while the band is copied
+    }
     packBand(stack, first, count, instant, sc.band);
     for (int i = 0; i < count; ++i) {
-        if (i + 1 < count)
-            requestRecords(i + 1);
+        if (i + kBandRecordLead < count)
+            requestRecords(i + kBandRecordLead);
         const int t = first + i;
         const std::span<Primitive> list = step.store.tile(t);
         const auto n = uint32_t(list.size());

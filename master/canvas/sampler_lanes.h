@@ -102,84 +102,154 @@ finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sum
     outShape = finishShape(sumShape);
 }
 
-/// Non-zero where record j of p differs from its sampled fields or keeps a directly set
-/// property (kPrimitiveDirect): the record read as 32-bit words (rgba, and the word holding
-/// its flags), so a vector loop calling it has only 32-bit lanes and fills them (with the
-/// flags byte among them GCC vectorised in 16-byte vectors).
-__attribute__((always_inline)) inline uint32_t differs(const Primitive* __restrict p, uint32_t j,
+/// Where value c of record j lies in a chunk's sums or its records' words: a record's values
+/// side by side (SideBySide: the records themselves, eight 32-bit words, and the scattered
+/// sampler's sums, eight floats), or each value's run of the chunk's records (ByChannel: the
+/// block samplers' columns of records and sums). A vector loop loads a run whole; side by side
+/// it transposes what it loads in permutes, and where a record's last values go unread (a
+/// gap) GCC leaves the loop's last records to a scalar remainder.
+template <size_t RecordStride, size_t ValueStride> struct Layout {
+    static constexpr bool kByChannel = RecordStride == 1;
+    static constexpr size_t at(uint32_t j, int c) {
+        return size_t(j) * RecordStride + size_t(c) * ValueStride;
+    }
+};
+using SideBySide = Layout<8, 1>;
+template <size_t Chunk> using ByChannel = Layout<1, Chunk>;
+
+/// A record's 32-bit words (Primitive's fields in order: x, y, size, angle, shape, rgba, id,
+/// and the word of kind, flags and texture), read as words so a vector loop has only 32-bit
+/// lanes and fills them (with the flags byte among them GCC vectorised in 16-byte vectors).
+using Word = uint32_t __attribute__((may_alias));
+enum RecordWord {
+    kWordX,
+    kWordY,
+    kWordSize,
+    kWordAngle,
+    kWordShape,
+    kWordRgba,
+    kWordId,
+    kWordFlags
+};
+static_assert(offsetof(Primitive, size) == 4 * kWordSize &&
+              offsetof(Primitive, angle) == 4 * kWordAngle &&
+              offsetof(Primitive, shape) == 4 * kWordShape &&
+              offsetof(Primitive, rgba) == 4 * kWordRgba &&
+              offsetof(Primitive, id) == 4 * kWordId &&
+              offsetof(Primitive, flags) == 4 * kWordFlags + 1);
+inline const Word* wordsOf(const Primitive* p) {
+    return reinterpret_cast<const Word*>(p);
+}
+__attribute__((always_inline)) inline float floatOf(uint32_t word) {
+    return __builtin_bit_cast(float, word);
+}
+
+/// Non-zero where record j (of `words`, laid out as R) differs from its sampled fields or keeps
+/// a directly set property (kPrimitiveDirect).
+template <class R = SideBySide>
+__attribute__((always_inline)) inline uint32_t differs(const Word* __restrict words, uint32_t j,
                                                        float size, float angle, float shape,
                                                        uint32_t rgba) {
-    using Word = uint32_t __attribute__((may_alias));
-    static_assert(offsetof(Primitive, rgba) == 20 && offsetof(Primitive, flags) == 29);
-    constexpr uint32_t kDirectBits = uint32_t(kPrimitiveDirect) << 8; // flags: byte 1 of word 7
-    const Word* __restrict words = reinterpret_cast<const Word*>(p);
-    return uint32_t(rgba != words[8 * j + 5]) | uint32_t(size != p[j].size) |
-           uint32_t(angle != p[j].angle) | uint32_t(shape != p[j].shape) |
-           uint32_t((words[8 * j + 7] & kDirectBits) != 0);
+    constexpr uint32_t kDirectBits = uint32_t(kPrimitiveDirect) << 8; // flags: the word's byte 1
+    return uint32_t(rgba != words[R::at(j, kWordRgba)]) |
+           uint32_t(size != floatOf(words[R::at(j, kWordSize)])) |
+           uint32_t(angle != floatOf(words[R::at(j, kWordAngle)])) |
+           uint32_t(shape != floatOf(words[R::at(j, kWordShape)])) |
+           uint32_t((words[R::at(j, kWordFlags)] & kDirectBits) != 0);
+}
+
+/// The vector loops over the n records of a chunk laid out ByChannel run in groups of kGroup
+/// lanes, the last group moved back to end at n: it overlaps the one before, whose records it
+/// finishes again to the same bits, and no record is left to a scalar remainder (which took
+/// about as long for the 14 records past 160 of a band tile of 174 as the lanes for the 160).
+/// Side by side (where GCC keeps a remainder anyway) one run of all n. run(b, m) does
+/// records [b, b + m).
+inline constexpr uint32_t kGroup = 16;
+template <class L, class Run>
+__attribute__((always_inline)) inline void inGroups(uint32_t n, Run run) {
+    if constexpr (!L::kByChannel) {
+        run(0, n);
+    } else {
+        for (uint32_t group = 0; group < n; group += kGroup) {
+            const uint32_t b = n >= kGroup ? std::min(group, n - kGroup) : group;
+            run(b, std::min(kGroup, n - b));
+        }
+    }
 }
 
 /// finishSums where the records are compared with what was sampled as it is finished:
-/// changed[j] as findChanged gives it, and non-zero returned if any is. The id is read as a
-/// word too, for the same reason.
-template <bool Jitter>
+/// changed[j] as findChanged gives it, and non-zero returned if any is. Sums laid out as S,
+/// record words as R.
+template <bool Jitter, class S, class R>
 __attribute__((always_inline)) inline uint32_t
 blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
-                   const Primitive* __restrict p, uint32_t n, const SampledFields& out) {
-    using Word = uint32_t __attribute__((may_alias));
-    static_assert(offsetof(Primitive, id) == 24);
-    const Word* __restrict words = reinterpret_cast<const Word*>(p);
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
-    uint32_t* __restrict changed = out.changed;
+                   const Word* __restrict words, uint32_t n, const SampledFields& out) {
     uint32_t any = 0;
+    inGroups<S>(
+        n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
+            const float* __restrict s = sums + S::at(b, 0);
+            const Word* __restrict w = words + R::at(b, 0);
+            float* __restrict outSize = out.size + b;
+            float* __restrict outAngle = out.angle + b;
+            float* __restrict outShape = out.shape + b;
+            uint32_t* __restrict outRgba = out.rgba + b;
+            uint32_t* __restrict changed = out.changed + b;
 #pragma omp simd reduction(| : any)
-    for (uint32_t j = 0; j < n; ++j) {
-        const float* s = sums + j * 8;
-        float size, angle, shape;
-        uint32_t rgba;
-        finishLane<Jitter>(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], words[8 * j + 6],
-                           p[j].angle, size, angle, shape, rgba);
-        outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
-        changed[j] = differs(p, j, size, angle, shape, rgba);
-        any |= changed[j];
-    }
+            for (uint32_t j = 0; j < m; ++j) {
+                float size, angle, shape;
+                uint32_t rgba;
+                finishLane<Jitter>(k, s[S::at(j, 0)], s[S::at(j, 1)], s[S::at(j, 2)],
+                                   s[S::at(j, 3)], s[S::at(j, 4)], s[S::at(j, 5)], s[S::at(j, 6)],
+                                   w[R::at(j, kWordId)], floatOf(w[R::at(j, kWordAngle)]), size,
+                                   angle, shape, rgba);
+                outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
+                changed[j] = differs<R>(w, j, size, angle, shape, rgba);
+                any |= changed[j];
+            }
+        });
     return any;
 }
 
-/// The sums of n records (eight floats a record as blockSums lays them out, and motion's two)
-/// into their fields, and erase and motion when `instant`; with
+/// The lanes of finishSums without the comparison.
+template <bool Jitter, class S, class R>
+__attribute__((always_inline)) inline void
+finishRecords(const LaneConstants& k, const float* __restrict sums, const Word* __restrict words,
+              uint32_t n, const SampledFields& out) {
+    inGroups<S>(
+        n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
+            const float* __restrict s = sums + S::at(b, 0);
+            const Word* __restrict w = words + R::at(b, 0);
+            float* __restrict outSize = out.size + b;
+            float* __restrict outAngle = out.angle + b;
+            float* __restrict outShape = out.shape + b;
+            uint32_t* __restrict outRgba = out.rgba + b;
+#pragma omp simd
+            for (uint32_t j = 0; j < m; ++j)
+                finishLane<Jitter>(k, s[S::at(j, 0)], s[S::at(j, 1)], s[S::at(j, 2)],
+                                   s[S::at(j, 3)], s[S::at(j, 4)], s[S::at(j, 5)], s[S::at(j, 6)],
+                                   w[R::at(j, kWordId)], floatOf(w[R::at(j, kWordAngle)]),
+                                   outSize[j], outAngle[j], outShape[j], outRgba[j]);
+        });
+}
+
+/// The sums of n records (laid out as S, and motion's two a record side by side) into their
+/// fields, the records' words laid out as R; erase and motion too when `instant`; with
 /// out.changed and no `instant`, which records changed too, and whether any did (returned).
+template <class S = SideBySide, class R = SideBySide>
 __attribute__((always_inline)) inline bool
 finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __restrict motionSums,
-           const Primitive* __restrict p, uint32_t n, const SampledFields& out,
+           const Word* __restrict words, uint32_t n, const SampledFields& out,
            const InstantFields* instant) {
     const LaneConstants k(d);
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
     const bool jitter = k.sizeJitter != 0.0f || k.angleJitter != 0.0f;
     if (out.changed && !instant) {
-        return jitter ? blockFinishChanged<true>(k, sums, p, n, out) != 0
-                      : blockFinishChanged<false>(k, sums, p, n, out) != 0;
+        return jitter ? blockFinishChanged<true, S, R>(k, sums, words, n, out) != 0
+                      : blockFinishChanged<false, S, R>(k, sums, words, n, out) != 0;
     }
-    if (jitter) {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j) {
-            const float* s = sums + j * 8;
-            finishLane(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle, outSize[j],
-                       outAngle[j], outShape[j], outRgba[j]);
-        }
-    } else {
-#pragma omp simd
-        for (uint32_t j = 0; j < n; ++j) {
-            const float* s = sums + j * 8;
-            finishLane<false>(k, s[0], s[1], s[2], s[3], s[4], s[5], s[6], p[j].id, p[j].angle,
-                              outSize[j], outAngle[j], outShape[j], outRgba[j]);
-        }
-    }
+    if (jitter)
+        finishRecords<true, S, R>(k, sums, words, n, out);
+    else
+        finishRecords<false, S, R>(k, sums, words, n, out);
     if (!instant)
         return true;
     float* __restrict outErase = instant->erase;
@@ -187,7 +257,7 @@ finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __
     float* __restrict outMy = instant->motionY;
 #pragma omp simd
     for (uint32_t j = 0; j < n; ++j) {
-        outErase[j] = sums[j * 8 + 7];
+        outErase[j] = sums[S::at(j, 7)];
         outMx[j] = motionSums[j * 2];
         outMy[j] = motionSums[j * 2 + 1];
     }

@@ -128,9 +128,9 @@ sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitiv
         if (instant) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
                                       instant->motionY + a};
-            finishSums(d, t.sums, t.motionSums, prims + a, m, part, &ipart);
+            finishSums(d, t.sums, t.motionSums, wordsOf(prims + a), m, part, &ipart);
         } else {
-            finishSums(d, t.sums, t.motionSums, prims + a, m, part, nullptr);
+            finishSums(d, t.sums, t.motionSums, wordsOf(prims + a), m, part, nullptr);
         }
     }
 }

@@ -103,6 +103,13 @@ struct Sampled {
     InstantFields instant() { return {erase.data(), mx.data(), my.data()}; }
 };
 
+/// How many records checkEveryTile and checkChangedEveryTile put in tile t: perTile, or where
+/// it is 0 from 8 to 307 as t goes, so the samplers' vector lanes meet every count of their
+/// last group of sixteen, with one chunk of records and two.
+uint32_t recordsFor(uint32_t perTile, int t) {
+    return perTile ? perTile : 8 + uint32_t(t * 37) % 300;
+}
+
 /// Samples every tile's records with sampleTile or, when `band` is not zero, from bands of
 /// that many tiles (the tile row's rest at its end) with sampleBandTile, and checks them
 /// against sampleBatch, tap by tap.
@@ -119,7 +126,7 @@ void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter, in
     std::mt19937 rng(11);
     int moving = 0;
     for (int t = 0; t < g.tileCount(); ++t) {
-        const auto ps = recordsIn(g, t, perTile, rng);
+        const auto ps = recordsIn(g, t, recordsFor(perTile, t), rng);
         const uint32_t n = uint32_t(ps.size());
         const int tx = t % g.tilesX;
         if (band && tx % band == 0)
@@ -162,14 +169,15 @@ void checkEveryTile(float scale, bool instant, uint32_t perTile, bool jitter, in
 }
 
 TEST(TileSampler, SameBitsAsTheTapByTapSamplerInEveryTileAtEveryScale) {
-    // 300 records a tile take the block path in two chunks; 5 take the tap-by-tap one. The
-    // block is copied float by float, then with AVX2 and AVX-512 where the CPU has them.
+    // 300 records a tile take the block path in two chunks; 5 take the tap-by-tap one; 0, from
+    // 8 to 307 as the tile goes. The block is copied float by float, then with AVX2 and AVX-512
+    // where the CPU has them.
     const char* const names[] = {"plain", "AVX2", "AVX-512"};
     for (TileCopy copy : {TileCopy::Plain, TileCopy::Avx2, TileCopy::Avx512}) {
         if (!useTileCopy(copy))
             continue; // not on this CPU: the copies before were checked
         for (float scale : {1.0f, 0.5f, 0.25f})
-            for (uint32_t perTile : {300u, 5u}) {
+            for (uint32_t perTile : {300u, 5u, 0u}) {
                 SCOPED_TRACE(testing::Message() << names[int(copy)] << " copy, scale " << scale
                                                 << ", " << perTile << " a tile");
                 checkEveryTile(scale, false, perTile, true);
@@ -185,6 +193,7 @@ TEST(TileSampler, SameBitsAsTheTapByTapSamplerInEveryTileAtEveryScale) {
                 checkEveryTile(scale, true, 300, true, band);
                 checkEveryTile(scale, false, 300, true, band);
                 checkEveryTile(scale, true, 8, true, band); // as few as a band tile holds
+                checkEveryTile(scale, false, 0, false, band);
             }
     }
     for (TileCopy best : {TileCopy::Avx512, TileCopy::Avx2, TileCopy::Plain})
@@ -261,7 +270,7 @@ void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
     std::mt19937 rng(17);
     int found = 0, notFound = 0, settle = 0, keep = 0, quiet = 0;
     for (int t = 0; t < g.tileCount(); ++t) {
-        auto ps = recordsIn(g, t, perTile, rng);
+        auto ps = recordsIn(g, t, recordsFor(perTile, t), rng);
         const auto n = uint32_t(ps.size());
         Sampled first(n);
         sampleBatch(s, d, ps.data(), n, first.fields());
@@ -302,7 +311,7 @@ void checkChangedEveryTile(uint32_t perTile, bool jitter, int band) {
                 << "findChanged, record " << j << " of tile " << t;
         if (!scratch->changedFound) {
             ++notFound;
-            ASSERT_TRUE(moving || perTile < kTileBlockMinimum) << "tile " << t;
+            ASSERT_TRUE(moving || recordsFor(perTile, t) < kTileBlockMinimum) << "tile " << t;
             continue;
         }
         ++found;
@@ -334,6 +343,7 @@ TEST(TileSampler, TheRecordsItFindsChangedAreFindChangedsInBlocksAndBands) {
         checkChangedEveryTile(5, jitter, 0);
         checkChangedEveryTile(300, jitter, 3);
         checkChangedEveryTile(8, jitter, 1000);
+        checkChangedEveryTile(0, jitter, 1000);
     }
 }
 
