@@ -15,7 +15,6 @@ namespace {
 using namespace lanes;
 
 using Scratch = TileSamplerScratch;
-using v8f = float __attribute__((vector_size(32)));
 using v2f = float __attribute__((vector_size(8)));
 
 /// Copied cells: a tile's block (TileSamplerScratch) or a band of tiles (TileBand), `side`
@@ -257,7 +256,7 @@ __attribute__((always_inline)) inline bool blockTaps(const BufferGeometry& g, in
                                                      int side, uint32_t n, Scratch& sc) {
     const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
     int outside = 0;
-    inGroups<Columns>(
+    inGroups(
         n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
             const Word* __restrict px = sc.words + Columns::at(b, kWordX);
             const Word* __restrict py = sc.words + Columns::at(b, kWordY);
@@ -294,29 +293,6 @@ __attribute__((always_inline)) inline v2f load2(const float* p) {
     v2f v;
     std::memcpy(&v, p, sizeof v);
     return v;
-}
-
-/// Eight records' eight values (a record a vector: its words, or its channels' sums) turned
-/// into eight columns (a value of the eight records a vector): unpacks, shuffles and lane
-/// swaps of 32-byte vectors, single cycles each, where a vector loop over the records side by
-/// side transposed them in 64-byte permutes.
-__attribute__((always_inline)) inline void transpose8(v8f (&r)[8]) {
-    v8f t[8], u[8];
-    for (int i = 0; i < 8; i += 2) {
-        t[i] = __builtin_shufflevector(r[i], r[i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
-        t[i + 1] = __builtin_shufflevector(r[i], r[i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
-    }
-    for (int i = 0; i < 8; i += 4)
-        for (int h = 0; h < 2; ++h) {
-            u[i + 2 * h] =
-                __builtin_shufflevector(t[i + h], t[i + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
-            u[i + 2 * h + 1] =
-                __builtin_shufflevector(t[i + h], t[i + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
-        }
-    for (int c = 0; c < 4; ++c) {
-        r[c] = __builtin_shufflevector(u[c], u[c + 4], 0, 1, 2, 3, 8, 9, 10, 11);
-        r[c + 4] = __builtin_shufflevector(u[c], u[c + 4], 4, 5, 6, 7, 12, 13, 14, 15);
-    }
 }
 
 /// Every channel of `n` records at once: four contiguous loads a record, summed in the order
@@ -360,24 +336,6 @@ __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch
     }
 }
 
-/// n records (at most a chunk) into sc.words, a column a word (Columns), eight records at a
-/// time transposed in registers; the words of the records past n of the last eight are zero.
-__attribute__((always_inline)) inline void recordColumns(const Primitive* __restrict p, uint32_t n,
-                                                         Scratch& sc) {
-    static_assert(sizeof(Primitive) == sizeof(v8f));
-    for (uint32_t j0 = 0; j0 < n; j0 += 8) {
-        v8f r[8];
-        for (uint32_t i = 0; i < 8; ++i) {
-            r[i] = v8f{};
-            if (j0 + i < n)
-                std::memcpy(&r[i], p + j0 + i, sizeof(v8f));
-        }
-        transpose8(r);
-        for (int c = 0; c < 8; ++c)
-            std::memcpy(sc.words + Columns::at(j0, c), &r[c], sizeof(v8f));
-    }
-}
-
 /// The records of the tile whose block cell (0, 0) is buffer cell (xs, ys), sampled from copy
 /// v (a block or a band); false if a record lies outside the tile.
 __attribute__((always_inline)) inline bool
@@ -386,7 +344,7 @@ sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, 
            const InstantFields* instant, bool moving, Scratch& sc) {
     for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
         const uint32_t m = std::min<uint32_t>(Scratch::kChunk, n - a);
-        recordColumns(prims + a, m, sc);
+        recordColumns<Scratch::kChunk>(prims + a, m, sc.words);
         if (!blockTaps(g, xs, ys, v.side, m, sc))
             return false;
         blockSums(v, sc, m, moving);
@@ -395,10 +353,10 @@ sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, 
         if (moving) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
                                       instant->motionY + a};
-            finishSums<Columns, Columns>(d, sc.sums, sc.motionSums, sc.words, m, part, &ipart);
+            finishSums<Scratch::kChunk>(d, sc.sums, sc.motionSums, sc.words, m, part, &ipart);
         } else {
             sc.anyChanged |=
-                finishSums<Columns, Columns>(d, sc.sums, sc.motionSums, sc.words, m, part, nullptr);
+                finishSums<Scratch::kChunk>(d, sc.sums, sc.motionSums, sc.words, m, part, nullptr);
         }
     }
     return true;

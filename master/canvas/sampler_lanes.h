@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace npr::lanes {
 
@@ -104,18 +105,79 @@ finishLane(const LaneConstants& k, float sumR, float sumY, float sumB, float sum
 
 /// Where value c of record j lies in a chunk's sums or its records' words: a record's values
 /// side by side (SideBySide: the records themselves, eight 32-bit words, and the scattered
-/// sampler's sums, eight floats), or each value's run of the chunk's records (ByChannel: the
-/// block samplers' columns of records and sums). A vector loop loads a run whole; side by side
-/// it transposes what it loads in permutes, and where a record's last values go unread (a
-/// gap) GCC leaves the loop's last records to a scalar remainder.
+/// sampler's sums, eight floats, as they are gathered), or each value's run of the chunk's
+/// records (ByChannel: the columns the finishing lanes read). A vector loop loads a run whole;
+/// side by side it transposes what it loads in 64-byte permutes, and where a record's last
+/// values go unread (a gap) GCC leaves the loop's last records to a scalar remainder.
 template <size_t RecordStride, size_t ValueStride> struct Layout {
-    static constexpr bool kByChannel = RecordStride == 1;
     static constexpr size_t at(uint32_t j, int c) {
         return size_t(j) * RecordStride + size_t(c) * ValueStride;
     }
 };
 using SideBySide = Layout<8, 1>;
 template <size_t Chunk> using ByChannel = Layout<1, Chunk>;
+
+using v8f = float __attribute__((vector_size(32)));
+
+/// Eight records' eight values (a record a vector: its words, or its channels' sums) turned
+/// into eight columns (a value of the eight records a vector): unpacks, shuffles and lane
+/// swaps of 32-byte vectors, single cycles each, where a vector loop over the records side by
+/// side transposed them in 64-byte permutes.
+__attribute__((always_inline)) inline void transpose8(v8f (&r)[8]) {
+    v8f t[8], u[8];
+    for (int i = 0; i < 8; i += 2) {
+        t[i] = __builtin_shufflevector(r[i], r[i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[i + 1] = __builtin_shufflevector(r[i], r[i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int i = 0; i < 8; i += 4)
+        for (int h = 0; h < 2; ++h) {
+            u[i + 2 * h] =
+                __builtin_shufflevector(t[i + h], t[i + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+            u[i + 2 * h + 1] =
+                __builtin_shufflevector(t[i + h], t[i + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        }
+    for (int c = 0; c < 4; ++c) {
+        r[c] = __builtin_shufflevector(u[c], u[c + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+        r[c + 4] = __builtin_shufflevector(u[c], u[c + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+    }
+}
+
+/// The words of n records (at most a chunk of Chunk) into columns (ByChannel<Chunk>), eight
+/// records at a time transposed in registers; the words of the records past n of the last
+/// eight are zero.
+template <size_t Chunk>
+__attribute__((always_inline)) inline void recordColumns(const Primitive* __restrict p, uint32_t n,
+                                                         uint32_t* __restrict words) {
+    static_assert(sizeof(Primitive) == sizeof(v8f));
+    for (uint32_t j0 = 0; j0 < n; j0 += 8) {
+        v8f r[8];
+        for (uint32_t i = 0; i < 8; ++i) {
+            r[i] = v8f{};
+            if (j0 + i < n)
+                std::memcpy(&r[i], p + j0 + i, sizeof(v8f));
+        }
+        transpose8(r);
+        for (int c = 0; c < 8; ++c)
+            std::memcpy(words + ByChannel<Chunk>::at(j0, c), &r[c], sizeof(v8f));
+    }
+}
+
+/// n records' sums side by side (SideBySide) into columns (ByChannel<Chunk>), the same way.
+template <size_t Chunk>
+__attribute__((always_inline)) inline void sumColumns(const float* __restrict sums, uint32_t n,
+                                                      float* __restrict columns) {
+    for (uint32_t j0 = 0; j0 < n; j0 += 8) {
+        v8f r[8];
+        for (uint32_t i = 0; i < 8; ++i) {
+            r[i] = v8f{};
+            if (j0 + i < n)
+                std::memcpy(&r[i], sums + SideBySide::at(j0 + i, 0), sizeof(v8f));
+        }
+        transpose8(r);
+        for (int c = 0; c < 8; ++c)
+            std::memcpy(columns + ByChannel<Chunk>::at(j0, c), &r[c], sizeof(v8f));
+    }
+}
 
 /// A record's 32-bit words (Primitive's fields in order: x, y, size, angle, shape, rgba, id,
 /// and the word of kind, flags and texture), read as words so a vector loop has only 32-bit
@@ -158,37 +220,31 @@ __attribute__((always_inline)) inline uint32_t differs(const Word* __restrict wo
            uint32_t((words[R::at(j, kWordFlags)] & kDirectBits) != 0);
 }
 
-/// The vector loops over the n records of a chunk laid out ByChannel run in groups of kGroup
-/// lanes, the last group moved back to end at n: it overlaps the one before, whose records it
+/// The vector loops over the n records of a chunk in columns run in groups of kGroup lanes,
+/// the last group moved back to end at n: it overlaps the one before, whose records it
 /// finishes again to the same bits, and no record is left to a scalar remainder (which took
 /// about as long for the 14 records past 160 of a band tile of 174 as the lanes for the 160).
-/// Side by side (where GCC keeps a remainder anyway) one run of all n. run(b, m) does
-/// records [b, b + m).
+/// run(b, m) does records [b, b + m).
 inline constexpr uint32_t kGroup = 16;
-template <class L, class Run>
-__attribute__((always_inline)) inline void inGroups(uint32_t n, Run run) {
-    if constexpr (!L::kByChannel) {
-        run(0, n);
-    } else {
-        for (uint32_t group = 0; group < n; group += kGroup) {
-            const uint32_t b = n >= kGroup ? std::min(group, n - kGroup) : group;
-            run(b, std::min(kGroup, n - b));
-        }
+template <class Run> __attribute__((always_inline)) inline void inGroups(uint32_t n, Run run) {
+    for (uint32_t group = 0; group < n; group += kGroup) {
+        const uint32_t b = n >= kGroup ? std::min(group, n - kGroup) : group;
+        run(b, std::min(kGroup, n - b));
     }
 }
 
 /// finishSums where the records are compared with what was sampled as it is finished:
-/// changed[j] as findChanged gives it, and non-zero returned if any is. Sums laid out as S,
-/// record words as R.
-template <bool Jitter, class S, class R>
+/// changed[j] as findChanged gives it, and non-zero returned if any is.
+template <bool Jitter, size_t Chunk>
 __attribute__((always_inline)) inline uint32_t
 blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
                    const Word* __restrict words, uint32_t n, const SampledFields& out) {
+    using C = ByChannel<Chunk>;
     uint32_t any = 0;
-    inGroups<S>(
+    inGroups(
         n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
-            const float* __restrict s = sums + S::at(b, 0);
-            const Word* __restrict w = words + R::at(b, 0);
+            const float* __restrict s = sums + C::at(b, 0);
+            const Word* __restrict w = words + C::at(b, 0);
             float* __restrict outSize = out.size + b;
             float* __restrict outAngle = out.angle + b;
             float* __restrict outShape = out.shape + b;
@@ -198,12 +254,12 @@ blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
             for (uint32_t j = 0; j < m; ++j) {
                 float size, angle, shape;
                 uint32_t rgba;
-                finishLane<Jitter>(k, s[S::at(j, 0)], s[S::at(j, 1)], s[S::at(j, 2)],
-                                   s[S::at(j, 3)], s[S::at(j, 4)], s[S::at(j, 5)], s[S::at(j, 6)],
-                                   w[R::at(j, kWordId)], floatOf(w[R::at(j, kWordAngle)]), size,
+                finishLane<Jitter>(k, s[C::at(j, 0)], s[C::at(j, 1)], s[C::at(j, 2)],
+                                   s[C::at(j, 3)], s[C::at(j, 4)], s[C::at(j, 5)], s[C::at(j, 6)],
+                                   w[C::at(j, kWordId)], floatOf(w[C::at(j, kWordAngle)]), size,
                                    angle, shape, rgba);
                 outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
-                changed[j] = differs<R>(w, j, size, angle, shape, rgba);
+                changed[j] = differs<C>(w, j, size, angle, shape, rgba);
                 any |= changed[j];
             }
         });
@@ -211,31 +267,33 @@ blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
 }
 
 /// The lanes of finishSums without the comparison.
-template <bool Jitter, class S, class R>
+template <bool Jitter, size_t Chunk>
 __attribute__((always_inline)) inline void
 finishRecords(const LaneConstants& k, const float* __restrict sums, const Word* __restrict words,
               uint32_t n, const SampledFields& out) {
-    inGroups<S>(
+    using C = ByChannel<Chunk>;
+    inGroups(
         n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
-            const float* __restrict s = sums + S::at(b, 0);
-            const Word* __restrict w = words + R::at(b, 0);
+            const float* __restrict s = sums + C::at(b, 0);
+            const Word* __restrict w = words + C::at(b, 0);
             float* __restrict outSize = out.size + b;
             float* __restrict outAngle = out.angle + b;
             float* __restrict outShape = out.shape + b;
             uint32_t* __restrict outRgba = out.rgba + b;
 #pragma omp simd
             for (uint32_t j = 0; j < m; ++j)
-                finishLane<Jitter>(k, s[S::at(j, 0)], s[S::at(j, 1)], s[S::at(j, 2)],
-                                   s[S::at(j, 3)], s[S::at(j, 4)], s[S::at(j, 5)], s[S::at(j, 6)],
-                                   w[R::at(j, kWordId)], floatOf(w[R::at(j, kWordAngle)]),
+                finishLane<Jitter>(k, s[C::at(j, 0)], s[C::at(j, 1)], s[C::at(j, 2)],
+                                   s[C::at(j, 3)], s[C::at(j, 4)], s[C::at(j, 5)], s[C::at(j, 6)],
+                                   w[C::at(j, kWordId)], floatOf(w[C::at(j, kWordAngle)]),
                                    outSize[j], outAngle[j], outShape[j], outRgba[j]);
         });
 }
 
-/// The sums of n records (laid out as S, and motion's two a record side by side) into their
-/// fields, the records' words laid out as R; erase and motion too when `instant`; with
-/// out.changed and no `instant`, which records changed too, and whether any did (returned).
-template <class S = SideBySide, class R = SideBySide>
+/// The sums of n records and their words, each in columns of a chunk of Chunk (ByChannel), and
+/// motion's two sums a record side by side, into their fields; erase and motion too when
+/// `instant`; with out.changed and no `instant`, which records changed too, and whether any
+/// did (returned).
+template <size_t Chunk>
 __attribute__((always_inline)) inline bool
 finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __restrict motionSums,
            const Word* __restrict words, uint32_t n, const SampledFields& out,
@@ -243,13 +301,13 @@ finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __
     const LaneConstants k(d);
     const bool jitter = k.sizeJitter != 0.0f || k.angleJitter != 0.0f;
     if (out.changed && !instant) {
-        return jitter ? blockFinishChanged<true, S, R>(k, sums, words, n, out) != 0
-                      : blockFinishChanged<false, S, R>(k, sums, words, n, out) != 0;
+        return jitter ? blockFinishChanged<true, Chunk>(k, sums, words, n, out) != 0
+                      : blockFinishChanged<false, Chunk>(k, sums, words, n, out) != 0;
     }
     if (jitter)
-        finishRecords<true, S, R>(k, sums, words, n, out);
+        finishRecords<true, Chunk>(k, sums, words, n, out);
     else
-        finishRecords<false, S, R>(k, sums, words, n, out);
+        finishRecords<false, Chunk>(k, sums, words, n, out);
     if (!instant)
         return true;
     float* __restrict outErase = instant->erase;
@@ -257,7 +315,7 @@ finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __
     float* __restrict outMy = instant->motionY;
 #pragma omp simd
     for (uint32_t j = 0; j < n; ++j) {
-        outErase[j] = sums[S::at(j, 7)];
+        outErase[j] = sums[ByChannel<Chunk>::at(j, 7)];
         outMx[j] = motionSums[j * 2];
         outMy[j] = motionSums[j * 2 + 1];
     }

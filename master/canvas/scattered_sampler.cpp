@@ -23,28 +23,43 @@ struct ScatteredTaps {
     alignas(64) float w00[kChunk], w10[kChunk], w01[kChunk], w11[kChunk];
     alignas(64) float sums[kChunk * 8];
     alignas(64) float motionSums[kChunk * 2];
+    /// The chunk's records and sums in columns (ByChannel), for the vector loops.
+    alignas(64) uint32_t words[kChunk * 8];
+    alignas(64) float columns[kChunk * 8];
 };
+using Columns = ByChannel<ScatteredTaps::kChunk>;
 
-/// The taps of n records (at most a chunk).
-__attribute__((always_inline)) inline void scatteredTaps(const BufferGeometry& g,
-                                                         const Primitive* __restrict p, uint32_t n,
+/// The taps of n records (at most a chunk), whose words are in t.words.
+__attribute__((always_inline)) inline void scatteredTaps(const BufferGeometry& g, uint32_t n,
                                                          ScatteredTaps& t) {
     const float scale = g.scale, maxU = float(g.width - 1), maxV = float(g.height - 1);
     const int w = g.width, lastX = g.width - 1, lastY = g.height - 1;
+    inGroups(
+        n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
+            const Word* __restrict px = t.words + Columns::at(b, kWordX);
+            const Word* __restrict py = t.words + Columns::at(b, kWordY);
+            int32_t* __restrict cell = t.cell + b;
+            int32_t* __restrict right = t.right + b;
+            int32_t* __restrict down = t.down + b;
+            float* __restrict w00 = t.w00 + b;
+            float* __restrict w10 = t.w10 + b;
+            float* __restrict w01 = t.w01 + b;
+            float* __restrict w11 = t.w11 + b;
 #pragma omp simd
-    for (uint32_t j = 0; j < n; ++j) {
-        const float u = std::min(std::max(p[j].x * scale - 0.5f, 0.0f), maxU);
-        const float v = std::min(std::max(p[j].y * scale - 0.5f, 0.0f), maxV);
-        const int x0 = int(u), y0 = int(v);
-        const float fx = u - float(x0), fy = v - float(y0);
-        t.cell[j] = y0 * w + x0;
-        t.right[j] = x0 < lastX ? 1 : 0;
-        t.down[j] = y0 < lastY ? w : 0;
-        t.w00[j] = (1 - fx) * (1 - fy);
-        t.w10[j] = fx * (1 - fy);
-        t.w01[j] = (1 - fx) * fy;
-        t.w11[j] = fx * fy;
-    }
+            for (uint32_t j = 0; j < m; ++j) {
+                const float u = std::min(std::max(floatOf(px[j]) * scale - 0.5f, 0.0f), maxU);
+                const float v = std::min(std::max(floatOf(py[j]) * scale - 0.5f, 0.0f), maxV);
+                const int x0 = int(u), y0 = int(v);
+                const float fx = u - float(x0), fy = v - float(y0);
+                cell[j] = y0 * w + x0;
+                right[j] = x0 < lastX ? 1 : 0;
+                down[j] = y0 < lastY ? w : 0;
+                w00[j] = (1 - fx) * (1 - fy);
+                w10[j] = fx * (1 - fy);
+                w01[j] = (1 - fx) * fy;
+                w11[j] = fx * fy;
+            }
+        });
 }
 
 using v4f = float __attribute__((vector_size(16)));
@@ -122,64 +137,73 @@ sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitiv
     ScatteredTaps t;
     for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
         const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
-        scatteredTaps(stack.geometry(), prims + a, m, t);
+        recordColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
+        scatteredTaps(stack.geometry(), m, t);
         scatteredSums(stack, m, kSampledFields, instant != nullptr, t);
+        sumColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
         const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
         if (instant) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
                                       instant->motionY + a};
-            finishSums(d, t.sums, t.motionSums, wordsOf(prims + a), m, part, &ipart);
+            finishSums<ScatteredTaps::kChunk>(d, t.columns, t.motionSums, t.words, m, part, &ipart);
         } else {
-            finishSums(d, t.sums, t.motionSums, wordsOf(prims + a), m, part, nullptr);
+            finishSums<ScatteredTaps::kChunk>(d, t.columns, t.motionSums, t.words, m, part,
+                                              nullptr);
         }
     }
 }
 
-/// sampleSome's lanes for a chunk whose sums of `fields` are in t: each field finished from
-/// its sums in a loop of its own (a vector loop computes both sides of a choice), or copied
-/// from the records.
+/// sampleSome's lanes for a chunk whose sums of `fields` are in t's columns: each field
+/// finished from its sums in a loop of its own (a vector loop computes both sides of a
+/// choice), or copied from the records.
 template <bool Jitter>
-__attribute__((always_inline)) inline void
-finishSome(const LaneConstants& k, const ScatteredTaps& t, const Primitive* __restrict p,
-           uint32_t n, const SampledFields& out, uint8_t fields) {
-    const float* __restrict sums = t.sums;
-    float* __restrict outSize = out.size;
-    float* __restrict outAngle = out.angle;
-    float* __restrict outShape = out.shape;
-    uint32_t* __restrict outRgba = out.rgba;
-    if (fields & kFieldColour) {
+__attribute__((always_inline)) inline void finishSome(const LaneConstants& k,
+                                                      const ScatteredTaps& t, uint32_t n,
+                                                      const SampledFields& out, uint8_t fields) {
+    inGroups(
+        n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
+            const float* __restrict s = t.columns + Columns::at(b, 0);
+            const Word* __restrict w = t.words + Columns::at(b, 0);
+            float* __restrict outSize = out.size + b;
+            float* __restrict outAngle = out.angle + b;
+            float* __restrict outShape = out.shape + b;
+            uint32_t* __restrict outRgba = out.rgba + b;
+            const auto at = [](uint32_t j, int c) { return Columns::at(j, c); };
+            if (fields & kFieldColour) {
 #pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outRgba[j] = finishColour(k, sums[8 * j], sums[8 * j + 1], sums[8 * j + 2]);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outRgba[j] = p[j].rgba;
-    }
-    if (fields & kFieldSize) {
+                for (uint32_t j = 0; j < m; ++j)
+                    outRgba[j] = finishColour(k, s[at(j, 0)], s[at(j, 1)], s[at(j, 2)]);
+            } else {
+                for (uint32_t j = 0; j < m; ++j)
+                    outRgba[j] = w[at(j, kWordRgba)];
+            }
+            if (fields & kFieldSize) {
 #pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outSize[j] = finishSize<Jitter>(k, sums[8 * j + 3], p[j].id);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outSize[j] = p[j].size;
-    }
-    if (fields & kFieldAngle) {
+                for (uint32_t j = 0; j < m; ++j)
+                    outSize[j] = finishSize<Jitter>(k, s[at(j, 3)], w[at(j, kWordId)]);
+            } else {
+                for (uint32_t j = 0; j < m; ++j)
+                    outSize[j] = floatOf(w[at(j, kWordSize)]);
+            }
+            if (fields & kFieldAngle) {
 #pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outAngle[j] =
-                finishAngle<Jitter>(k, sums[8 * j + 4], sums[8 * j + 5], p[j].id, p[j].angle);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outAngle[j] = p[j].angle;
-    }
-    if (fields & kFieldShape) {
+                for (uint32_t j = 0; j < m; ++j)
+                    outAngle[j] =
+                        finishAngle<Jitter>(k, s[at(j, 4)], s[at(j, 5)], w[at(j, kWordId)],
+                                            floatOf(w[at(j, kWordAngle)]));
+            } else {
+                for (uint32_t j = 0; j < m; ++j)
+                    outAngle[j] = floatOf(w[at(j, kWordAngle)]);
+            }
+            if (fields & kFieldShape) {
 #pragma omp simd
-        for (uint32_t j = 0; j < n; ++j)
-            outShape[j] = finishShape(sums[8 * j + 6]);
-    } else {
-        for (uint32_t j = 0; j < n; ++j)
-            outShape[j] = p[j].shape;
-    }
+                for (uint32_t j = 0; j < m; ++j)
+                    outShape[j] = finishShape(s[at(j, 6)]);
+            } else {
+                for (uint32_t j = 0; j < m; ++j)
+                    outShape[j] = floatOf(w[at(j, kWordShape)]);
+            }
+        });
 }
 
 template <bool Jitter>
@@ -190,10 +214,12 @@ sampleSomeScattered(const BufferStack& stack, const LayerDefaults& d, const Prim
     ScatteredTaps t;
     for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
         const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
-        scatteredTaps(stack.geometry(), prims + a, m, t);
+        recordColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
+        scatteredTaps(stack.geometry(), m, t);
         scatteredSums(stack, m, fields, false, t);
-        finishSome<Jitter>(k, t, prims + a, m,
-                           {out.size + a, out.angle + a, out.shape + a, out.rgba + a}, fields);
+        sumColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
+        finishSome<Jitter>(k, t, m, {out.size + a, out.angle + a, out.shape + a, out.rgba + a},
+                           fields);
     }
 }
 

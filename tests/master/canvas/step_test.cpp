@@ -595,6 +595,20 @@ TEST(BatchSampler, VectorLanesMatchSingleLanes) {
         ASSERT_EQ(std::memcmp(&h1, &shape[i], 4), 0) << i;
         ASSERT_EQ(c1, rgba[i]) << i;
     }
+    // In pieces of every length up to two chunks and a half of the vector lanes' groups: the
+    // last group of each piece moved back over the one before gives the same bits.
+    for (uint32_t piece = 2; piece <= 160; piece += piece < 40 ? 1 : 13) {
+        std::vector<float> s2(ps.size()), a2(ps.size()), h2(ps.size());
+        std::vector<uint32_t> c2(ps.size());
+        for (size_t a = 0; a < ps.size(); a += piece) {
+            const auto m = uint32_t(std::min<size_t>(piece, ps.size() - a));
+            sampleBatch(c->activeStack(), d, &ps[a], m, {&s2[a], &a2[a], &h2[a], &c2[a]});
+        }
+        ASSERT_EQ(std::memcmp(s2.data(), size.data(), 4 * ps.size()), 0) << piece;
+        ASSERT_EQ(std::memcmp(a2.data(), angle.data(), 4 * ps.size()), 0) << piece;
+        ASSERT_EQ(std::memcmp(h2.data(), shape.data(), 4 * ps.size()), 0) << piece;
+        ASSERT_EQ(c2, rgba) << piece;
+    }
 }
 
 TEST(FastAtan2, MatchesStd) {
