@@ -233,12 +233,12 @@ template <class Run> __attribute__((always_inline)) inline void inGroups(uint32_
     }
 }
 
-/// finishSums where the records are compared with what was sampled as it is finished:
-/// changed[j] as findChanged gives it, and non-zero returned if any is.
-template <bool Jitter, size_t Chunk>
+/// The lanes of finishSums; with `Compare`, the records are compared with what was sampled as
+/// it is finished: changed[j] as findChanged gives it, and non-zero returned if any is.
+template <bool Jitter, bool Compare, size_t Chunk>
 __attribute__((always_inline)) inline uint32_t
-blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
-                   const Word* __restrict words, uint32_t n, const SampledFields& out) {
+finishRecords(const LaneConstants& k, const float* __restrict sums, const Word* __restrict words,
+              uint32_t n, const SampledFields& out) {
     using C = ByChannel<Chunk>;
     uint32_t any = 0;
     inGroups(
@@ -249,7 +249,7 @@ blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
             float* __restrict outAngle = out.angle + b;
             float* __restrict outShape = out.shape + b;
             uint32_t* __restrict outRgba = out.rgba + b;
-            uint32_t* __restrict changed = out.changed + b;
+            uint32_t* __restrict changed = Compare ? out.changed + b : nullptr;
 #pragma omp simd reduction(| : any)
             for (uint32_t j = 0; j < m; ++j) {
                 float size, angle, shape;
@@ -259,34 +259,13 @@ blockFinishChanged(const LaneConstants& k, const float* __restrict sums,
                                    w[C::at(j, kWordId)], floatOf(w[C::at(j, kWordAngle)]), size,
                                    angle, shape, rgba);
                 outSize[j] = size, outAngle[j] = angle, outShape[j] = shape, outRgba[j] = rgba;
-                changed[j] = differs<C>(w, j, size, angle, shape, rgba);
-                any |= changed[j];
+                if constexpr (Compare) {
+                    changed[j] = differs<C>(w, j, size, angle, shape, rgba);
+                    any |= changed[j];
+                }
             }
         });
     return any;
-}
-
-/// The lanes of finishSums without the comparison.
-template <bool Jitter, size_t Chunk>
-__attribute__((always_inline)) inline void
-finishRecords(const LaneConstants& k, const float* __restrict sums, const Word* __restrict words,
-              uint32_t n, const SampledFields& out) {
-    using C = ByChannel<Chunk>;
-    inGroups(
-        n, [&](uint32_t b, uint32_t m) __attribute__((always_inline)) {
-            const float* __restrict s = sums + C::at(b, 0);
-            const Word* __restrict w = words + C::at(b, 0);
-            float* __restrict outSize = out.size + b;
-            float* __restrict outAngle = out.angle + b;
-            float* __restrict outShape = out.shape + b;
-            uint32_t* __restrict outRgba = out.rgba + b;
-#pragma omp simd
-            for (uint32_t j = 0; j < m; ++j)
-                finishLane<Jitter>(k, s[C::at(j, 0)], s[C::at(j, 1)], s[C::at(j, 2)],
-                                   s[C::at(j, 3)], s[C::at(j, 4)], s[C::at(j, 5)], s[C::at(j, 6)],
-                                   w[C::at(j, kWordId)], floatOf(w[C::at(j, kWordAngle)]),
-                                   outSize[j], outAngle[j], outShape[j], outRgba[j]);
-        });
 }
 
 /// The sums of n records and their words, each in columns of a chunk of Chunk (ByChannel), and
@@ -301,13 +280,13 @@ finishSums(const LayerDefaults& d, const float* __restrict sums, const float* __
     const LaneConstants k(d);
     const bool jitter = k.sizeJitter != 0.0f || k.angleJitter != 0.0f;
     if (out.changed && !instant) {
-        return jitter ? blockFinishChanged<true, Chunk>(k, sums, words, n, out) != 0
-                      : blockFinishChanged<false, Chunk>(k, sums, words, n, out) != 0;
+        return jitter ? finishRecords<true, true, Chunk>(k, sums, words, n, out) != 0
+                      : finishRecords<false, true, Chunk>(k, sums, words, n, out) != 0;
     }
     if (jitter)
-        finishRecords<true, Chunk>(k, sums, words, n, out);
+        finishRecords<true, false, Chunk>(k, sums, words, n, out);
     else
-        finishRecords<false, Chunk>(k, sums, words, n, out);
+        finishRecords<false, false, Chunk>(k, sums, words, n, out);
     if (!instant)
         return true;
     float* __restrict outErase = instant->erase;
