@@ -319,9 +319,7 @@ __attribute__((always_inline)) inline void blockSums(const CellsView& v, Scratch
             r[i] = load8(c) * sc.w00[j] + load8(c + 8) * sc.w10[j] +
                    load8(c + 8 * kSide) * sc.w01[j] + load8(c + 8 * kSide + 8) * sc.w11[j];
         }
-        transpose8(r);
-        for (int c = 0; c < 8; ++c)
-            std::memcpy(sums + Columns::at(j0, c), &r[c], sizeof(v8f));
+        storeColumns<Scratch::kChunk>(r, j0, sums);
     }
     const size_t requested = std::min(sc.aheadBytes, size_t(n) * 64);
     sc.ahead += requested;
@@ -344,7 +342,7 @@ sampleCopy(const BufferGeometry& g, const LayerDefaults& d, const CellsView& v, 
            const InstantFields* instant, bool moving, Scratch& sc) {
     for (uint32_t a = 0; a < n; a += Scratch::kChunk) {
         const uint32_t m = std::min<uint32_t>(Scratch::kChunk, n - a);
-        recordColumns<Scratch::kChunk>(prims + a, m, sc.words);
+        toColumns<Scratch::kChunk>(prims + a, m, sc.words);
         if (!blockTaps(g, xs, ys, v.side, m, sc))
             return false;
         blockSums(v, sc, m, moving);

@@ -142,40 +142,32 @@ __attribute__((always_inline)) inline void transpose8(v8f (&r)[8]) {
     }
 }
 
-/// The words of n records (at most a chunk of Chunk) into columns (ByChannel<Chunk>), eight
-/// records at a time transposed in registers; the words of the records past n of the last
-/// eight are zero.
-template <size_t Chunk>
-__attribute__((always_inline)) inline void recordColumns(const Primitive* __restrict p, uint32_t n,
-                                                         uint32_t* __restrict words) {
-    static_assert(sizeof(Primitive) == sizeof(v8f));
-    for (uint32_t j0 = 0; j0 < n; j0 += 8) {
-        v8f r[8];
-        for (uint32_t i = 0; i < 8; ++i) {
-            r[i] = v8f{};
-            if (j0 + i < n)
-                std::memcpy(&r[i], p + j0 + i, sizeof(v8f));
-        }
-        transpose8(r);
-        for (int c = 0; c < 8; ++c)
-            std::memcpy(words + ByChannel<Chunk>::at(j0, c), &r[c], sizeof(v8f));
-    }
+/// Eight transposed vectors (transpose8) stored as columns j0 to j0 + 7 of a chunk of Chunk.
+template <size_t Chunk, class T>
+__attribute__((always_inline)) inline void storeColumns(v8f (&r)[8], uint32_t j0,
+                                                        T* __restrict columns) {
+    static_assert(sizeof(T) == sizeof(float));
+    transpose8(r);
+    for (int c = 0; c < 8; ++c)
+        std::memcpy(columns + ByChannel<Chunk>::at(j0, c), &r[c], sizeof(v8f));
 }
 
-/// n records' sums side by side (SideBySide) into columns (ByChannel<Chunk>), the same way.
-template <size_t Chunk>
-__attribute__((always_inline)) inline void sumColumns(const float* __restrict sums, uint32_t n,
-                                                      float* __restrict columns) {
+/// n rows of eight 32-bit values side by side (32 bytes: records, or the scattered sampler's
+/// sums; at most a chunk of Chunk) into columns (ByChannel<Chunk>), eight rows at a time transposed
+/// in registers; the columns' values past n of the last eight are zero.
+template <size_t Chunk, class T>
+__attribute__((always_inline)) inline void toColumns(const void* __restrict rows, uint32_t n,
+                                                     T* __restrict columns) {
+    static_assert(sizeof(Primitive) == sizeof(v8f)); // a record is a row
+    const auto* bytes = static_cast<const unsigned char*>(rows);
     for (uint32_t j0 = 0; j0 < n; j0 += 8) {
         v8f r[8];
         for (uint32_t i = 0; i < 8; ++i) {
             r[i] = v8f{};
             if (j0 + i < n)
-                std::memcpy(&r[i], sums + SideBySide::at(j0 + i, 0), sizeof(v8f));
+                std::memcpy(&r[i], bytes + size_t(j0 + i) * sizeof(v8f), sizeof(v8f));
         }
-        transpose8(r);
-        for (int c = 0; c < 8; ++c)
-            std::memcpy(columns + ByChannel<Chunk>::at(j0, c), &r[c], sizeof(v8f));
+        storeColumns<Chunk>(r, j0, columns);
     }
 }
 

@@ -130,6 +130,13 @@ scatteredSums(const BufferStack& s, uint32_t n, uint8_t fields, bool instant, Sc
     }
 }
 
+/// Zeroes the sums of n records: the lanes of the buffers a chunk does not sample (erase's
+/// without `instant`, the fields sampleSome leaves) are then zero, not uninitialised, when
+/// toColumns copies them all.
+__attribute__((always_inline)) inline void clearSums(uint32_t n, ScatteredTaps& t) {
+    std::memset(t.sums, 0, size_t(n) * 8 * sizeof(float));
+}
+
 /// sampleBatch's lanes, a chunk at a time; with `instant`, erase and motion too.
 __attribute__((always_inline)) inline void
 sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims,
@@ -137,10 +144,11 @@ sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitiv
     ScatteredTaps t;
     for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
         const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
-        recordColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
+        toColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
         scatteredTaps(stack.geometry(), m, t);
+        clearSums(m, t);
         scatteredSums(stack, m, kSampledFields, instant != nullptr, t);
-        sumColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
+        toColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
         const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
         if (instant) {
             const InstantFields ipart{instant->erase + a, instant->motionX + a,
@@ -168,7 +176,7 @@ __attribute__((always_inline)) inline void finishSome(const LaneConstants& k,
             float* __restrict outAngle = out.angle + b;
             float* __restrict outShape = out.shape + b;
             uint32_t* __restrict outRgba = out.rgba + b;
-            const auto at = [](uint32_t j, int c) { return Columns::at(j, c); };
+            constexpr auto at = Columns::at;
             if (fields & kFieldColour) {
 #pragma omp simd
                 for (uint32_t j = 0; j < m; ++j)
@@ -214,10 +222,11 @@ sampleSomeScattered(const BufferStack& stack, const LayerDefaults& d, const Prim
     ScatteredTaps t;
     for (uint32_t a = 0; a < n; a += ScatteredTaps::kChunk) {
         const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
-        recordColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
+        toColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
         scatteredTaps(stack.geometry(), m, t);
+        clearSums(m, t);
         scatteredSums(stack, m, fields, false, t);
-        sumColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
+        toColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
         finishSome<Jitter>(k, t, m, {out.size + a, out.angle + a, out.shape + a, out.rgba + a},
                            fields);
     }
