@@ -120,18 +120,38 @@ struct BilinearTaps {
     }
 };
 
+/// Cells of one tile, [x0, x1] x [y0, y1] counted from its corner (0 to kTileCells - 1).
+struct TileCells {
+    uint8_t x0 = 0, y0 = 0, x1 = kTileCells - 1, y1 = kTileCells - 1; ///< the whole tile
+    bool whole() const {
+        return x0 == 0 && y0 == 0 && x1 == kTileCells - 1 && y1 == kTileCells - 1;
+    }
+    /// Whether the cell (cx, cy), counted from the tile's corner, is inside.
+    bool holds(int cx, int cy) const { return cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1; }
+};
+
 /// The tiles any buffer of a stack marked dirty since the last step, in the order first
 /// marked: the step and its clearing visit these, so their cost follows what was painted, not
-/// the size of the canvas.
+/// the size of the canvas. With each, the bounds of the cells marked in it (by any buffer),
+/// grown by the cell of margin a bilinear sample reaches: only the records over those cells
+/// can sample anything new.
 struct DirtyTileList {
-    std::vector<uint8_t> listed; ///< per tile: 1 once in `tiles`
+    std::vector<uint8_t> listed;  ///< per tile: 1 once in `tiles`
+    std::vector<TileCells> cells; ///< per listed tile: the bounds of its cells marked
     std::vector<int> tiles;
-    explicit DirtyTileList(int tileCount) : listed(size_t(tileCount), 0) {}
-    void add(int t) {
-        if (listed[size_t(t)])
+    explicit DirtyTileList(int tileCount)
+        : listed(size_t(tileCount), 0), cells(size_t(tileCount)) {}
+    void add(int t) { add(t, TileCells{}); }
+    void add(int t, TileCells c) {
+        TileCells& u = cells[size_t(t)];
+        if (!listed[size_t(t)]) {
+            listed[size_t(t)] = 1;
+            tiles.push_back(t);
+            u = c;
             return;
-        listed[size_t(t)] = 1;
-        tiles.push_back(t);
+        }
+        u.x0 = std::min(u.x0, c.x0), u.y0 = std::min(u.y0, c.y0);
+        u.x1 = std::max(u.x1, c.x1), u.y1 = std::max(u.y1, c.y1);
     }
     void clear() {
         for (int t : tiles)
@@ -180,15 +200,21 @@ template <class T> class Buffer {
     T sample(float x, float y) const { return sample(BilinearTaps::at(geometry_, x, y)); }
 
     /// Marks the tiles holding cells [x0, x1] x [y0, y1] (inclusive) dirty, grown by one cell:
-    /// a primitive near a tile edge samples the neighbouring tile's cells bilinearly.
+    /// a primitive near a tile edge samples the neighbouring tile's cells bilinearly. The
+    /// stack's list keeps, per tile, the bounds of those grown cells in it: a record whose
+    /// cell lies outside samples none of the cells written.
     void markDirtyCells(int x0, int y0, int x1, int y1) {
-        const int tx0 = std::max(0, (x0 - 1) / kTileCells),
-                  ty0 = std::max(0, (y0 - 1) / kTileCells);
-        const int tx1 = std::min(geometry_.tilesX - 1, (x1 + 1) / kTileCells);
-        const int ty1 = std::min(geometry_.tilesY - 1, (y1 + 1) / kTileCells);
-        for (int ty = ty0; ty <= ty1; ++ty)
-            for (int tx = tx0; tx <= tx1; ++tx)
-                markTileDirty(ty * geometry_.tilesX + tx);
+        const int gx0 = std::max(0, x0 - 1), gy0 = std::max(0, y0 - 1);
+        const int gx1 = std::min(geometry_.width - 1, x1 + 1),
+                  gy1 = std::min(geometry_.height - 1, y1 + 1);
+        for (int ty = gy0 / kTileCells; ty <= gy1 / kTileCells; ++ty)
+            for (int tx = gx0 / kTileCells; tx <= gx1 / kTileCells; ++tx) {
+                const int cx = tx * kTileCells, cy = ty * kTileCells;
+                const TileCells c{uint8_t(std::max(gx0 - cx, 0)), uint8_t(std::max(gy0 - cy, 0)),
+                                  uint8_t(std::min(gx1 - cx, kTileCells - 1)),
+                                  uint8_t(std::min(gy1 - cy, kTileCells - 1))};
+                markTileCells(ty * geometry_.tilesX + tx, c);
+            }
     }
     void markAllDirty() {
         for (int t = 0; t < geometry_.tileCount(); ++t)
@@ -228,13 +254,13 @@ template <class T> class Buffer {
             std::fill(row(y) + x0, row(y) + x1, T(0));
     }
     bool tileDirty(int tile) const { return dirty_[size_t(tile)] != 0; }
-    void markTileDirty(int tile) {
-        uint8_t& d = dirty_[size_t(tile)];
-        if (d)
-            return;
-        d = 1;
+    /// Marks a whole tile dirty (every record in it samples again).
+    void markTileDirty(int tile) { markTileCells(tile, TileCells{}); }
+    /// Marks tile `tile` dirty, and cells `c` of it in the stack's list.
+    void markTileCells(int tile, TileCells c) {
+        dirty_[size_t(tile)] = 1;
         if (list_)
-            list_->add(tile);
+            list_->add(tile, c);
     }
     /// Clears one tile's flag (persistent buffers, after a step).
     void clearTile(int tile) { dirty_[size_t(tile)] = 0; }

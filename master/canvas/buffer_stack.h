@@ -64,6 +64,9 @@ class BufferStack {
     bool tileDirty(int t) const { return dirty_.listed[size_t(t)] != 0; }
     /// Every tile some buffer marked dirty since the last step, in the order first marked.
     std::span<const int> dirtyTiles() const { return dirty_.tiles; }
+    /// The cells of dirty tile t that any buffer marked (grown by a cell of margin): the
+    /// records over the rest sample nothing new.
+    TileCells dirtyCells(int t) const { return dirty_.cells[size_t(t)]; }
     /// Marks every tile of the persistent buffers dirty: every primitive samples them again at
     /// the next step. Erase and motion hold zeros between steps (a tool that writes them marks
     /// what it wrote), so nothing of theirs is marked: a step would only find them zero.

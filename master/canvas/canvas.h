@@ -197,18 +197,33 @@ class Canvas {
             if (instant && erase.size() < n)
                 erase.resize(n), motionX.resize(n), motionY.resize(n);
         }
-        std::vector<Primitive> batch; ///< copies of the records of the sparse tiles gathered
+        /// A sparse batch is sampled once it holds this many records.
+        static constexpr uint32_t kBatchRecords = 512;
+        /// Copies of the records of the sparse tiles gathered: the first batchCount (the vector
+        /// keeps room for a batch and a tile, so a tile's copy is no call).
+        std::vector<Primitive> batch;
+        uint32_t batchCount = 0;
         /// A sparse tile of the batch: where its records are in the store and in `batch`, and
         /// what was written there.
         struct BatchTile {
+            static constexpr uint32_t kEveryRecord = ~0u;
             int tile;
             uint32_t base;      ///< its first record's index in `batch`
             Primitive* records; ///< in the store (which does not change until the step's end)
-            uint8_t fields;     ///< dirtyFields
-            bool instant;       ///< erase or motion marks it
-            bool direct;        ///< direct mode's buffers mark it
+            /// kEveryRecord: the tile's records are in `batch` in slot order; else only those
+            /// over the cells marked, their slots in batchSlots from here on.
+            uint32_t slots;
+            uint8_t fields; ///< dirtyFields
+            bool instant;   ///< erase or motion marks it
+            bool direct;    ///< direct mode's buffers mark it
+            /// The slot in the store of record r of `batch` (one of this tile's).
+            uint32_t slotOf(uint32_t r, const std::vector<uint32_t>& batchSlots) const {
+                return slots == kEveryRecord ? r - base : batchSlots[slots + (r - base)];
+            }
         };
         std::vector<BatchTile> batchTiles; ///< those tiles, in order
+        std::vector<uint32_t> batchSlots;  ///< the slots of the culled tiles' records (as batch)
+        uint32_t slotCount = 0;
         /// Tiles whose erase and motion were marked but the copy found zero: the step's end
         /// need not zero them again.
         std::vector<int> instantZero;
@@ -227,8 +242,9 @@ class Canvas {
     inline void revisitTile(const StepContext& step, ThreadScratch& sc, int t);
     inline int denseRun(const StepContext& step, int k, int end) const;
     inline void revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count);
+    inline void batchTile(const StepContext& step, ThreadScratch& sc, int t);
     inline void revisitSparse(const StepContext& step, ThreadScratch& sc);
-    inline void settleBatch(ThreadScratch& sc);
+    inline void settleBatch(ThreadScratch& sc, size_t first, size_t end);
     inline void settleTile(const StepContext& step, ThreadScratch& sc, int t, uint32_t base,
                            bool instant, bool changedFound, bool anyChanged = true);
     inline bool sampleDenseTile(const StepContext& step, ThreadScratch& sc,

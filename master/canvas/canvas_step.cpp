@@ -294,21 +294,72 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
     }
 }
 
-/// Settles the whole sparse batch at once when no tile of it has erase, motion or direct cells:
-/// one findChanged over every record gathered, then only the records that changed are written
-/// back to the store (a tile of a few records would not fill the vector lanes on its own).
-__attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc) {
-    const auto n = uint32_t(sc.batch.size());
+/// Settles the batch tiles [first, end) of the thread's sparse batch at once when none of them
+/// has erase, motion or direct cells: one findChanged over their records, then only the records
+/// that changed are written back to the store (a tile of a few records would not fill the
+/// vector lanes on its own).
+__attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc, size_t first,
+                                                               size_t end) {
+    const uint32_t from = sc.batchTiles[first].base;
+    const uint32_t to = end < sc.batchTiles.size() ? sc.batchTiles[end].base : sc.batchCount;
+    const uint32_t n = to - from;
     sc.visited += n;
-    const SampledAt f(sc, 0, false);
-    findChanged(sc.batch.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
-    size_t k = 0; // the batch tile of record r: tiles are in batch order
-    forEachChanged(sc.changed.data(), n, [&](uint32_t r) {
-        while (k + 1 < sc.batchTiles.size() && sc.batchTiles[k + 1].base <= r)
+    const SampledAt f(sc, from, false);
+    findChanged(sc.batch.data() + from, n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
+    size_t k = first; // the batch tile of record from + i: tiles are in batch order
+    forEachChanged(sc.changed.data(), n, [&](uint32_t i) {
+        const uint32_t r = from + i;
+        while (k + 1 < end && sc.batchTiles[k + 1].base <= r)
             ++k;
         const ThreadScratch::BatchTile& b = sc.batchTiles[k];
-        settleRecord(b.records[r - b.base], f, r, 0, nullptr, geometry_, sc.updates);
+        settleRecord(b.records[b.slotOf(r, sc.batchSlots)], f, i, 0, nullptr, geometry_,
+                     sc.updates);
     });
+}
+
+/// Adds sparse tile t's records to the thread's batch: only those over the cells marked there
+/// (BufferStack::dirtyCells; the others would sample what they hold), unless erase, motion or
+/// direct mode may act in the tile, which settleTile then takes whole. A tile with none over
+/// them is not revisited.
+__attribute__((always_inline)) inline void Canvas::batchTile(const StepContext& step,
+                                                             ThreadScratch& sc, int t) {
+    using BatchTile = ThreadScratch::BatchTile;
+    const BufferStack& stack = step.stack;
+    const std::span<Primitive> list = step.store.tile(t);
+    const bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
+    const bool direct = step.direct && step.direct->tileDirty(t);
+    const TileCells cells = stack.dirtyCells(t);
+    const uint32_t base = sc.batchCount, slots = sc.slotCount;
+    if (sc.batch.size() < base + list.size()) {
+        sc.batch.resize(ThreadScratch::kBatchRecords + kTileBlockMinimum);
+        sc.batchSlots.resize(sc.batch.size());
+    }
+    Primitive* out = sc.batch.data() + base;
+    if (instant || direct || cells.whole()) {
+        sc.batchTiles.push_back({t, base, list.data(), BatchTile::kEveryRecord,
+                                 dirtyFields(stack, t), instant, direct});
+        std::copy(list.begin(), list.end(), out);
+        sc.batchCount += uint32_t(list.size());
+        return;
+    }
+    // Every record is copied and the count moves on past those over the cells: a branch on
+    // the record's place would wait for its load and be guessed wrong half the time.
+    uint32_t* outSlot = sc.batchSlots.data() + slots;
+    const BufferGeometry& g = geometry_;
+    const int cx0 = (t % g.tilesX) * kTileCells, cy0 = (t / g.tilesX) * kTileCells;
+    uint32_t kept = 0;
+    for (uint32_t j = 0; j < list.size(); ++j) {
+        const Primitive& p = list[j];
+        const int cx = std::clamp(int(p.x * g.scale), 0, g.width - 1) - cx0,
+                  cy = std::clamp(int(p.y * g.scale), 0, g.height - 1) - cy0;
+        out[kept] = p;
+        outSlot[kept] = j;
+        kept += uint32_t(cells.holds(cx, cy));
+    }
+    sc.batchCount += kept;
+    sc.slotCount += kept;
+    if (kept > 0)
+        sc.batchTiles.push_back({t, base, list.data(), slots, dirtyFields(stack, t), false, false});
 }
 
 /// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
@@ -318,7 +369,7 @@ __attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc
 __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepContext& step,
                                                                  ThreadScratch& sc) {
     const BufferStack& stack = step.stack;
-    const auto n = uint32_t(sc.batch.size());
+    const uint32_t n = sc.batchCount;
     bool instant = false, direct = false;
     uint8_t dirty = 0;
     for (const auto& b : sc.batchTiles) {
@@ -342,11 +393,17 @@ __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepConte
         sampleBatch(stack, step.defaults, sc.batch.data(), n, fields);
     }
     if (!instant && !direct)
-        settleBatch(sc);
+        settleBatch(sc, 0, sc.batchTiles.size());
     else
-        for (const auto& b : sc.batchTiles)
-            settleTile(step, sc, b.tile, b.base, b.instant, false);
-    sc.batch.clear();
+        for (size_t k = 0; k < sc.batchTiles.size(); ++k) {
+            const auto& b = sc.batchTiles[k];
+            if (b.slots != ThreadScratch::BatchTile::kEveryRecord)
+                settleBatch(sc, k, k + 1); // culled: neither instant nor direct
+            else
+                settleTile(step, sc, b.tile, b.base, b.instant, false);
+        }
+    sc.batchCount = 0;
+    sc.slotCount = 0;
     sc.batchTiles.clear();
 }
 
@@ -429,13 +486,8 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
         const int t = tileAt(k);
         const std::span<Primitive> list = step.store.tile(t);
         if (list.size() < kTileBlockMinimum) {
-            const BufferStack& stack = step.stack;
-            sc.batchTiles.push_back({t, uint32_t(sc.batch.size()), list.data(),
-                                     dirtyFields(stack, t),
-                                     stack.erase.tileDirty(t) || stack.motion.tileDirty(t),
-                                     step.direct && step.direct->tileDirty(t)});
-            sc.batch.insert(sc.batch.end(), list.begin(), list.end());
-            if (sc.batch.size() >= 512)
+            batchTile(step, sc, t);
+            if (sc.batchCount >= ThreadScratch::kBatchRecords)
                 revisitSparse(step, sc);
             continue;
         }

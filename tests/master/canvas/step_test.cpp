@@ -443,6 +443,116 @@ TEST(StepFields, EachToolLeavesEveryPrimitiveAsAFreshSampleWouldSetIt) {
     }
 }
 
+TEST(DirtyCells, EachTileKeepsTheBoundsOfTheCellsMarkedGrownByOne) {
+    BufferStack s(BufferGeometry::make(200, 100, 1.0f)); // 13 x 7 tiles of 16 cells
+    const auto expectCells = [&](int tile, TileCells want) {
+        const TileCells c = s.dirtyCells(tile);
+        EXPECT_TRUE(s.tileDirty(tile)) << "tile " << tile;
+        EXPECT_EQ(std::vector<int>({c.x0, c.y0, c.x1, c.y1}),
+                  std::vector<int>({want.x0, want.y0, want.x1, want.y1}))
+            << "tile " << tile;
+    };
+    // Cells 20..33 x 5..9, grown to 19..34 x 4..10: tiles 1 and 2 of the first row.
+    s.colour.markDirtyCells(20, 5, 33, 9);
+    expectCells(1, {3, 4, 15, 10});
+    expectCells(2, {0, 4, 2, 10});
+    EXPECT_EQ(s.dirtyTiles().size(), 2u);
+    // Another buffer's mark in tile 2 widens its bounds to cover both.
+    s.size.markDirtyCells(44, 0, 45, 1);
+    expectCells(2, {0, 0, 14, 10});
+    // At the buffer's far corner the grown cells stop at its edge.
+    s.shape.markDirtyCells(199, 99, 199, 99);
+    expectCells(6 * 13 + 12, {6, 2, 7, 3});
+    // A tile marked whole (undo's restore) is whole, whatever was marked in it before.
+    s.orientation.markTileDirty(1);
+    EXPECT_TRUE(s.dirtyCells(1).whole());
+    // After a step's end a tile starts again from what is marked next.
+    s.finishStep();
+    EXPECT_FALSE(s.tileDirty(2));
+    s.colour.markDirtyCells(40, 8, 40, 8);
+    expectCells(2, {7, 7, 9, 9});
+}
+
+TEST_F(StepFixture, ADabRevisitsTheRecordsWithinACellOfItsCellsNotItsWholeTiles) {
+    // Records a few cells apart (sparse tiles, under kTileBlockMinimum each) in the tiles
+    // around a tile corner; a small colour dab on the corner writes a few cells of four tiles.
+    for (float y = 40.125f; y < 88; y += 3.5f)
+        for (float x = 40.375f; x < 88; x += 3.5f)
+            place(x, y);
+    canvas->step();
+    const BufferStack& s = canvas->activeStack();
+    std::vector<glm::vec3> before(s.colour.cells().begin(), s.colour.cells().end());
+    tool.tool = ToolKind::Colour;
+    tool.radius = 3;
+    tool.strength = 1;
+    tool.colour = {0.1f, 0.9f, 0.4f};
+    dab({64, 64});
+    // The cells the dab wrote, and the records within a cell of one (their bilinear taps
+    // reach it) or anywhere in a tile the dab marked.
+    const BufferGeometry& g = s.geometry();
+    std::vector<int> near(g.cellCount(), 0);
+    for (int y = 0; y < g.height; ++y)
+        for (int x = 0; x < g.width; ++x)
+            if (s.colour.at(x, y) != before[size_t(y) * size_t(g.width) + size_t(x)])
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx)
+                        if (x + dx >= 0 && x + dx < g.width && y + dy >= 0 && y + dy < g.height)
+                            near[size_t(y + dy) * size_t(g.width) + size_t(x + dx)] = 1;
+    uint32_t nearWritten = 0, inMarkedTiles = 0;
+    canvas->activeLayer().primitives.forEach([&](const Primitive& p) {
+        nearWritten += uint32_t(near[g.cellAt(p.x, p.y)]);
+        inMarkedTiles += uint32_t(s.tileDirty(g.tileAt(p.x, p.y)));
+    });
+    ASSERT_GT(nearWritten, 0u);
+    const ChangeSet& c = canvas->step();
+    EXPECT_GE(c.visited, nearWritten);
+    EXPECT_LT(c.visited, inMarkedTiles / 2) << "the marked tiles hold " << inMarkedTiles;
+    EXPECT_FALSE(c.updated.empty());
+}
+
+TEST(StepFields, SmallDabsOfEveryToolAtTileCornersLeaveEveryRecordFresh) {
+    // The step revisits only the records within a cell of the cells a dab marked: small dabs
+    // of every tool that writes the persistent buffers, at tile corners and edges and on the
+    // canvas's edge, must still leave every record as a fresh sample of the buffers sets it.
+    auto c = test::smallCanvas(256, 160, 0.5f);
+    for (float y = 0.3f; y < 160; y += 3.7f)
+        for (float x = 0.6f; x < 256; x += 3.1f)
+            c->createPrimitive(PrimitiveKind::Dot, 0, x, y);
+    c->step();
+    const ToolKind tools[] = {ToolKind::Colour, ToolKind::Size, ToolKind::Orientation,
+                              ToolKind::Shape,  ToolKind::Blur, ToolKind::Sharpen,
+                              ToolKind::Smear};
+    const glm::vec2 places[] = {{64, 64}, {63, 33}, {96.5f, 31}, {0.5f, 80}, {255, 159}, {130, 1}};
+    int round = 0;
+    for (const ToolKind kind : tools)
+        for (const glm::vec2 at : places)
+            for (const float radius : {1.5f, 3.0f, 7.0f}) {
+                ToolSettings t;
+                t.tool = kind;
+                t.radius = radius;
+                t.strength = 1;
+                t.falloff = 0;
+                t.buffer = ProcessBuffer::All;
+                t.orientationMode = OrientationMode::Circular;
+                t.sizeMode = SizeMode::Set;
+                t.sizeAmount = 4.0f + float(round % 9);
+                t.shapeTarget = 0.1f * float(round % 10);
+                t.colour = {0.1f * float(round % 10), 0.6f, 0.3f};
+                const glm::vec2 drag{3, 2};
+                applyDab(c->activeStack(), t, {at, {1, 0}, drag}, c->stencils());
+                c->step();
+                ++round;
+                SCOPED_TRACE(testing::Message() << toString(kind) << " at " << at.x << ", " << at.y
+                                                << ", radius " << radius);
+                c->activeLayer().primitives.forEach([&](const Primitive& p) {
+                    Primitive fresh = p;
+                    ASSERT_EQ(samplePrimitive(c->activeStack(), c->activeLayer().defaults, fresh),
+                              0)
+                        << "primitive " << p.id << " at " << p.x << ", " << p.y;
+                });
+            }
+}
+
 TEST(BatchSampler, SomeFieldsAreTheSameBitsAsAllAndTheRestIsKept) {
     auto c = paintedByFourTools();
     const LayerDefaults d = jittered();
