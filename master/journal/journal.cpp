@@ -12,6 +12,7 @@
 #include <fcntl.h>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <unistd.h>
 
 namespace npr {
@@ -350,6 +351,21 @@ std::unique_ptr<Canvas> loadCheckpointCanvas(const fs::path& cp) {
     return canvas;
 }
 
+/// e[key] as an integer of type T; throws, naming the key, where it is not an integer in T's
+/// range (a fraction or one too large, converted, would be undefined behaviour).
+template <class T> T integerAt(const json& e, const char* key) {
+    const json& v = e.at(key);
+    using Limits = std::numeric_limits<T>;
+    if (v.is_number_unsigned() && v.get<uint64_t>() <= uint64_t(Limits::max()))
+        return T(v.get<uint64_t>());
+    if (v.is_number_integer() && !v.is_number_unsigned() &&
+        v.get<int64_t>() >= int64_t(Limits::min()))
+        return T(v.get<int64_t>()); // negative here: within a signed T's range from its minimum
+    throw std::runtime_error(std::string("\"") + key + "\" is not an integer from " +
+                             std::to_string(Limits::min()) + " to " +
+                             std::to_string(Limits::max()) + ": " + v.dump());
+}
+
 /// The contacts that were down at the checkpoint, per source (contacts.json).
 void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
     std::ifstream in(cp / "contacts.json");
@@ -361,14 +377,14 @@ void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
             auto& map = out[std::stoi(it.key())];
             for (const auto& c : it.value()) {
                 ContactTools::Contact contact;
-                contact.user = c.at("u").get<int>();
+                contact.user = integerAt<int>(c, "u");
                 contact.last = {c.at("last").at(0).get<float>(), c.at("last").at(1).get<float>()};
                 contact.carry = c.at("carry").get<float>();
                 contact.line = c.value("line", uint32_t(0));
                 if (c.contains("start"))
                     contact.start = {c.at("start").at(0).get<float>(),
                                      c.at("start").at(1).get<float>()};
-                map[c.at("c").get<uint32_t>()] = contact;
+                map[integerAt<uint32_t>(c, "c")] = contact;
             }
         }
     } catch (const std::exception& e) {
@@ -468,17 +484,17 @@ class JournalReplay {
             if (onStep_)
                 onStep_(canvas_, changes);
         } else if (op == "down") {
-            const int s = e.at("s").get<int>();
-            ui_.down(toolsOf(s), s, e.at("c").get<uint32_t>(),
+            const int s = integerAt<int>(e, "s");
+            ui_.down(toolsOf(s), s, integerAt<uint32_t>(e, "c"),
                      {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()},
-                     e.at("u").get<int>());
+                     integerAt<int>(e, "u"));
         } else if (op == "move") {
-            const int s = e.at("s").get<int>();
-            ui_.move(toolsOf(s), s, e.at("c").get<uint32_t>(),
+            const int s = integerAt<int>(e, "s");
+            ui_.move(toolsOf(s), s, integerAt<uint32_t>(e, "c"),
                      {e.at("p").at(0).get<float>(), e.at("p").at(1).get<float>()});
         } else if (op == "up") {
-            const int s = e.at("s").get<int>();
-            ui_.up(toolsOf(s), s, e.at("c").get<uint32_t>());
+            const int s = integerAt<int>(e, "s");
+            ui_.up(toolsOf(s), s, integerAt<uint32_t>(e, "c"));
         } else if (op == "parameters") {
             std::vector<uint8_t> bytes;
             std::string error;
@@ -494,13 +510,13 @@ class JournalReplay {
                 throw std::runtime_error(errors.front());
             canvas_.addLayer(e.at("name").get<std::string>(), defaults);
         } else if (op == "removeLayer") {
-            canvas_.removeLayer(e.at("layer").get<uint32_t>());
+            canvas_.removeLayer(integerAt<uint32_t>(e, "layer"));
         } else if (op == "activateLayer") {
-            canvas_.activateLayer(e.at("layer").get<uint32_t>());
+            canvas_.activateLayer(integerAt<uint32_t>(e, "layer"));
         } else if (op == "showLayer" || op == "hideLayer") {
-            canvas_.setLayerVisible(e.at("layer").get<uint32_t>(), op == "showLayer");
+            canvas_.setLayerVisible(integerAt<uint32_t>(e, "layer"), op == "showLayer");
         } else if (op == "moveLayer") {
-            canvas_.moveLayer(e.at("layer").get<uint32_t>(), e.at("to").get<int>());
+            canvas_.moveLayer(integerAt<uint32_t>(e, "layer"), integerAt<int>(e, "to"));
         } else if (op == "texture") {
             texture(e);
         } else if (op == "loadImage") {
@@ -515,7 +531,7 @@ class JournalReplay {
     /// may have put it there already), its bytes from the journal's textures folder.
     void texture(const json& e) {
         const TextureKind kind = e.at("kind") == "image" ? TextureKind::Image : TextureKind::Stroke;
-        const size_t index = e.at("index").get<size_t>();
+        const size_t index = integerAt<size_t>(e, "index");
         const std::string hash = e.at("hash").get<std::string>();
         TextureLibrary& library = canvas_.textures();
         const auto& list = library.list(kind);

@@ -26,6 +26,12 @@ struct StepFixture : ::testing::Test {
     uint32_t place(float x, float y) {
         return canvas->createPrimitive(PrimitiveKind::Dot, 0, x, y);
     }
+    /// A record every `step` pixels from `from` up to (not at) `to`, row by row.
+    void placeGrid(glm::vec2 from, glm::vec2 to, float step) {
+        for (float y = from.y; y < to.y; y += step)
+            for (float x = from.x; x < to.x; x += step)
+                place(x, y);
+    }
     void dab(glm::vec2 at, glm::vec2 dir = {0, 0}, glm::vec2 delta = {0, 0}) {
         applyDab(canvas->activeStack(), tool, {at, dir, delta}, canvas->stencils());
     }
@@ -206,9 +212,7 @@ TEST_F(StepFixture, EraserOfOneHalfRemovesAboutHalf) {
 }
 
 TEST_F(StepFixture, StepRevisitsOnlyDirtyTiles) {
-    for (float y = 5; y < 384; y += 10)
-        for (float x = 5; x < 512; x += 10)
-            place(x, y);
+    placeGrid({5, 5}, {512, 384}, 10);
     canvas->step();
     const ChangeSet& idle = canvas->step();
     EXPECT_EQ(idle.visited, 0u);
@@ -476,9 +480,7 @@ TEST(DirtyCells, EachTileKeepsTheBoundsOfTheCellsMarkedGrownByOne) {
 TEST_F(StepFixture, ADabRevisitsTheRecordsWithinACellOfItsCellsNotItsWholeTiles) {
     // Records a few cells apart (sparse tiles, under kTileBlockMinimum each) in the tiles
     // around a tile corner; a small colour dab on the corner writes a few cells of four tiles.
-    for (float y = 40.125f; y < 88; y += 3.5f)
-        for (float x = 40.375f; x < 88; x += 3.5f)
-            place(x, y);
+    placeGrid({40.375f, 40.125f}, {88, 88}, 3.5f);
     canvas->step();
     const BufferStack& s = canvas->activeStack();
     std::vector<glm::vec3> before(s.colour.cells().begin(), s.colour.cells().end());

@@ -388,5 +388,46 @@ TEST(Journal, ATornLastLineIsDroppedAndDamageIsNamed) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(Journal, AnIntegerThatIsAFractionOrOutOfRangeIsNamedNotConverted) {
+    // A contact id of 1.5e36 or 2.5, or a negative one, converted to an unsigned would be
+    // undefined behaviour (the journal's fuzz target found the first): each is an error that
+    // names the file, the line and the field.
+    const auto dir = freshDir("integers");
+    playJournaled(dir, 1e6, 50);
+    const auto events = dir / "events-0.jsonl";
+    std::vector<std::string> lines;
+    {
+        std::ifstream in(events);
+        for (std::string l; std::getline(in, l);)
+            lines.push_back(l);
+    }
+    size_t at = 0;
+    while (at < lines.size() && lines[at].find(R"("e":"move")") == std::string::npos)
+        ++at;
+    ASSERT_LT(at, lines.size()) << "the session journaled no move";
+    const std::string original = lines[at];
+    const size_t c = original.find(R"("c":)");
+    ASSERT_NE(c, std::string::npos) << original;
+    const size_t end = original.find_first_of(",}", c);
+    for (const std::string bad : {"1.5e36", "2.5", "-3", "4294967296"}) {
+        lines[at] = original.substr(0, c) + R"("c":)" + bad + original.substr(end);
+        {
+            std::ofstream out(events, std::ios::trunc);
+            for (const auto& l : lines)
+                out << l << "\n";
+        }
+        try {
+            resumeJournal(dir);
+            ADD_FAILURE() << "a contact id of " << bad << " was accepted";
+        } catch (const InputError& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("events-0.jsonl"), std::string::npos) << what;
+            EXPECT_NE(what.find("line " + std::to_string(at + 1)), std::string::npos) << what;
+            EXPECT_NE(what.find(R"("c" is not an integer)"), std::string::npos) << what;
+        }
+    }
+    std::filesystem::remove_all(dir);
+}
+
 } // namespace
 } // namespace npr
