@@ -141,7 +141,6 @@ struct DirtyTileList {
     std::vector<int> tiles;
     explicit DirtyTileList(int tileCount)
         : listed(size_t(tileCount), 0), cells(size_t(tileCount)) {}
-    void add(int t) { add(t, TileCells{}); }
     void add(int t, TileCells c) {
         TileCells& u = cells[size_t(t)];
         if (!listed[size_t(t)]) {

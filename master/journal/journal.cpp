@@ -356,11 +356,14 @@ std::unique_ptr<Canvas> loadCheckpointCanvas(const fs::path& cp) {
 template <class T> T integerAt(const json& e, const char* key) {
     const json& v = e.at(key);
     using Limits = std::numeric_limits<T>;
-    if (v.is_number_unsigned() && v.get<uint64_t>() <= uint64_t(Limits::max()))
-        return T(v.get<uint64_t>());
-    if (v.is_number_integer() && !v.is_number_unsigned() &&
-        v.get<int64_t>() >= int64_t(Limits::min()))
-        return T(v.get<int64_t>()); // negative here: within a signed T's range from its minimum
+    if (v.is_number_unsigned()) {
+        if (v.get<uint64_t>() <= uint64_t(Limits::max()))
+            return T(v.get<uint64_t>());
+    } else if (v.is_number_integer()) {
+        const int64_t i = v.get<int64_t>();
+        if (i >= int64_t(Limits::min()) && (i < 0 || uint64_t(i) <= uint64_t(Limits::max())))
+            return T(i);
+    }
     throw std::runtime_error(std::string("\"") + key + "\" is not an integer from " +
                              std::to_string(Limits::min()) + " to " +
                              std::to_string(Limits::max()) + ": " + v.dump());
@@ -380,7 +383,7 @@ void readCheckpointContacts(const fs::path& cp, ContactsBySource& out) {
                 contact.user = integerAt<int>(c, "u");
                 contact.last = {c.at("last").at(0).get<float>(), c.at("last").at(1).get<float>()};
                 contact.carry = c.at("carry").get<float>();
-                contact.line = c.value("line", uint32_t(0));
+                contact.line = c.contains("line") ? integerAt<uint32_t>(c, "line") : 0;
                 if (c.contains("start"))
                     contact.start = {c.at("start").at(0).get<float>(),
                                      c.at("start").at(1).get<float>()};

@@ -426,6 +426,19 @@ TEST(Journal, AnIntegerThatIsAFractionOrOutOfRangeIsNamedNotConverted) {
             EXPECT_NE(what.find(R"("c" is not an integer)"), std::string::npos) << what;
         }
     }
+    // The same in a checkpoint's contacts: a contact's line of 2.5 is named with its file.
+    std::filesystem::remove_all(dir);
+    playJournaled(dir, 1e6, 50);
+    std::ofstream(dir / "checkpoint-0" / "contacts.json", std::ios::trunc)
+        << R"({"0": [{"c": 1, "u": 0, "last": [1, 2], "carry": 0, "line": 2.5}]})";
+    try {
+        resumeJournal(dir);
+        ADD_FAILURE() << "a contact's line of 2.5 was accepted";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("contacts.json"), std::string::npos) << what;
+        EXPECT_NE(what.find(R"("line" is not an integer)"), std::string::npos) << what;
+    }
     std::filesystem::remove_all(dir);
 }
 
