@@ -224,19 +224,44 @@ constexpr int kBandMinimum = 8;
 /// records a tile, 3.6 to 2.3 ms; /16000, about 3 a tile, stays in batches: with bands from 1
 /// record on it took 2.2 ms instead of 0.85.)
 constexpr size_t kBandTileMinimum = 8;
+/// Where only some buffers were written (a colour dab: colour) and neither erase, motion nor
+/// direct mode acts, a tile is copied as a block or in a band only from this many records:
+/// a block or band copies the cells of every buffer, a sparse batch reads only the written
+/// buffers' cells under its records. (Measured in alternating runs, minima: BM_StepWideDab/
+/// 100000, about 17 records a tile, 0.52 of blocks and bands from 24 and 8; BM_StepOneDab/
+/// 100000 0.77; at a million, 172 a tile, no change.)
+constexpr size_t kFewFieldsDenseMinimum = 96;
+
+/// Whether a sparse batch would sample only some fields of tile t's records (fewer buffers
+/// than all were written there, and nothing erases, moves or is set directly).
+__attribute__((always_inline)) inline bool fewFields(const BufferStack& stack,
+                                                     const DirectBuffers* direct, int t) {
+    return dirtyFields(stack, t) != kSampledFields && !stack.erase.tileDirty(t) &&
+           !stack.motion.tileDirty(t) && !(direct && direct->tileDirty(t));
+}
+
+/// The records tile t needs for a block, a band or its cells loaded ahead whole (`minimum`
+/// of those), or kFewFieldsDenseMinimum where a sparse batch samples few fields.
+__attribute__((always_inline)) inline size_t
+denseMinimum(const BufferStack& stack, const DirectBuffers* direct, int t, size_t minimum) {
+    return fewFields(stack, direct, t) ? std::max(minimum, kFewFieldsDenseMinimum) : minimum;
+}
 
 /// How many dirty tiles from dirtyList_[k] on (before `end`) are dense enough for a band and
 /// consecutive in one tile row.
 __attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& step, int k,
                                                            int end) const {
     const int first = dirtyList_[size_t(k)];
-    if (step.store.tile(first).size() < kBandTileMinimum)
+    const auto dense = [&](int t) {
+        const size_t n = step.store.tile(t).size();
+        return n >= kBandTileMinimum && n >= denseMinimum(step.stack, step.direct, t, 0);
+    };
+    if (!dense(first))
         return 0; // sparse: no division
     const int row = first / geometry_.tilesX;
     int n = 0;
     while (k + n < end && dirtyList_[size_t(k + n)] == first + n &&
-           (first + n) / geometry_.tilesX == row &&
-           step.store.tile(first + n).size() >= kBandTileMinimum)
+           (first + n) / geometry_.tilesX == row && dense(first + n))
         ++n;
     return n;
 }
@@ -330,8 +355,8 @@ __attribute__((always_inline)) inline void Canvas::batchTile(const StepContext& 
     const bool direct = step.direct && step.direct->tileDirty(t);
     const TileCells cells = stack.dirtyCells(t);
     const uint32_t base = sc.batchCount, slots = sc.slotCount;
-    if (sc.batch.size() < base + list.size()) {
-        sc.batch.resize(ThreadScratch::kBatchRecords + kTileBlockMinimum);
+    if (sc.batch.size() < base + list.size()) { // a batch and a tile fit
+        sc.batch.resize(ThreadScratch::kBatchRecords + kFewFieldsDenseMinimum);
         sc.batchSlots.resize(sc.batch.size());
     }
     Primitive* out = sc.batch.data() + base;
@@ -479,13 +504,17 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
             k += run - 1;
             continue;
         }
-        if (k + 2 < end && step.store.tile(tileAt(k + 2)).size() >= kWholeTilePrefetch)
+        const auto loadsWhole = [&](int later) {
+            return step.store.tile(later).size() >=
+                   denseMinimum(step.stack, step.direct, later, kWholeTilePrefetch);
+        };
+        if (k + 2 < end && loadsWhole(tileAt(k + 2)))
             prefetchDirtyTile(step, tileAt(k + 2));
-        if (ahead && k + 4 < end && step.store.tile(tileAt(k + 4)).size() < kWholeTilePrefetch)
+        if (ahead && k + 4 < end && !loadsWhole(tileAt(k + 4)))
             prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
         const int t = tileAt(k);
         const std::span<Primitive> list = step.store.tile(t);
-        if (list.size() < kTileBlockMinimum) {
+        if (list.size() < denseMinimum(step.stack, step.direct, t, kTileBlockMinimum)) {
             batchTile(step, sc, t);
             if (sc.batchCount >= ThreadScratch::kBatchRecords)
                 revisitSparse(step, sc);

@@ -187,14 +187,14 @@ BENCHMARK(BM_LineStep)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-/// The step after one colour dab somewhere new (and a colour that keeps changing), at N
-/// primitives on Figure 1's canvas; the step alone is timed. With `warm`, the same place was
-/// dabbed and stepped just before, so the step's records and cells are in cache.
-void stepOneDab(benchmark::State& state, bool warm) {
+/// The step after one colour dab of `radius` somewhere new (and a colour that keeps changing),
+/// at N primitives on Figure 1's canvas; the step alone is timed. With `warm`, the same place
+/// was dabbed and stepped just before, so the step's records and cells are in cache.
+void stepOneDab(benchmark::State& state, bool warm, float radius = 64.0f) {
     auto canvas = populated(state.range(0));
     ToolSettings tool;
     tool.tool = ToolKind::Colour;
-    tool.radius = 64;
+    tool.radius = radius;
     tool.strength = 0.5f;
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> ux(100.0f, 2700.0f), uy(100.0f, 2000.0f);
@@ -249,6 +249,20 @@ void BM_StepOneDabWarm(benchmark::State& state) {
 }
 BENCHMARK(BM_StepOneDabWarm)
     ->Arg(0)
+    ->Arg(16000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime();
+
+/// BM_StepWideDab/<N>: BM_StepOneDab with the dab's radius grown as N falls (64 px at a
+/// million, 506 at 16k), so every N changes about as many primitives (about 1.9 thousand):
+/// its ns_per_changed_primitive against BM_StepOneDab's at the same N tells the work per step
+/// and per tile from the work per record.
+void BM_StepWideDab(benchmark::State& state) {
+    stepOneDab(state, false, 64.0f * std::sqrt(1e6f / float(state.range(0))));
+}
+BENCHMARK(BM_StepWideDab)
     ->Arg(16000)
     ->Arg(100000)
     ->Arg(1000000)

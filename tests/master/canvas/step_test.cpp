@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -477,39 +478,74 @@ TEST(DirtyCells, EachTileKeepsTheBoundsOfTheCellsMarkedGrownByOne) {
     expectCells(2, {7, 7, 9, 9});
 }
 
-TEST_F(StepFixture, ADabRevisitsTheRecordsWithinACellOfItsCellsNotItsWholeTiles) {
-    // Records a few cells apart (sparse tiles, under kTileBlockMinimum each) in the tiles
-    // around a tile corner; a small colour dab on the corner writes a few cells of four tiles.
-    placeGrid({40.375f, 40.125f}, {88, 88}, 3.5f);
-    canvas->step();
-    const BufferStack& s = canvas->activeStack();
-    std::vector<glm::vec3> before(s.colour.cells().begin(), s.colour.cells().end());
-    tool.tool = ToolKind::Colour;
-    tool.radius = 3;
-    tool.strength = 1;
-    tool.colour = {0.1f, 0.9f, 0.4f};
-    dab({64, 64});
-    // The cells the dab wrote, and the records within a cell of one (their bilinear taps
-    // reach it) or anywhere in a tile the dab marked.
+/// 1 for each cell of the stack within a cell of one whose persistent channels differ from
+/// `before` (BufferStack::toInterleaved's layout), else 0.
+std::vector<int> cellsNearWrites(const BufferStack& s, const std::vector<float>& before) {
+    std::vector<float> now;
+    s.toInterleaved(now);
     const BufferGeometry& g = s.geometry();
+    constexpr size_t k = BufferStack::kChannelCount;
     std::vector<int> near(g.cellCount(), 0);
     for (int y = 0; y < g.height; ++y)
-        for (int x = 0; x < g.width; ++x)
-            if (s.colour.at(x, y) != before[size_t(y) * size_t(g.width) + size_t(x)])
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx)
-                        if (x + dx >= 0 && x + dx < g.width && y + dy >= 0 && y + dy < g.height)
-                            near[size_t(y + dy) * size_t(g.width) + size_t(x + dx)] = 1;
-    uint32_t nearWritten = 0, inMarkedTiles = 0;
-    canvas->activeLayer().primitives.forEach([&](const Primitive& p) {
-        nearWritten += uint32_t(near[g.cellAt(p.x, p.y)]);
-        inMarkedTiles += uint32_t(s.tileDirty(g.tileAt(p.x, p.y)));
-    });
-    ASSERT_GT(nearWritten, 0u);
-    const ChangeSet& c = canvas->step();
-    EXPECT_GE(c.visited, nearWritten);
-    EXPECT_LT(c.visited, inMarkedTiles / 2) << "the marked tiles hold " << inMarkedTiles;
-    EXPECT_FALSE(c.updated.empty());
+        for (int x = 0; x < g.width; ++x) {
+            const size_t i = (size_t(y) * size_t(g.width) + size_t(x)) * k;
+            if (std::equal(now.begin() + long(i), now.begin() + long(i + k),
+                           before.begin() + long(i)))
+                continue;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (x + dx >= 0 && x + dx < g.width && y + dy >= 0 && y + dy < g.height)
+                        near[size_t(y + dy) * size_t(g.width) + size_t(x + dx)] = 1;
+        }
+    return near;
+}
+
+TEST_F(StepFixture, ADabRevisitsTheRecordsWithinACellOfItsCellsNotItsWholeTiles) {
+    // Records a few cells apart in the tiles around a tile corner; a small dab on the corner
+    // writes a few cells of four tiles. At 3.5 px apart a tile holds fewer records than a
+    // block needs (kTileBlockMinimum); at 2.5 px, about 41, which one buffer's dab still
+    // leaves to the sparse batch (kFewFieldsDenseMinimum). Each of the four tools that write
+    // one buffer.
+    for (const float spacing : {3.5f, 2.5f})
+        for (const ToolKind kind :
+             {ToolKind::Colour, ToolKind::Size, ToolKind::Orientation, ToolKind::Shape}) {
+            SCOPED_TRACE(testing::Message() << toString(kind) << ", " << spacing << " px apart");
+            canvas = test::smallCanvas(512, 384, 1.0f);
+            placeGrid({40.375f, 40.125f}, {88, 88}, spacing);
+            canvas->step();
+            const BufferStack& s = canvas->activeStack();
+            std::vector<float> before;
+            s.toInterleaved(before);
+            tool = ToolSettings{};
+            tool.tool = kind;
+            tool.radius = 3;
+            tool.strength = 1;
+            tool.sizeMode = SizeMode::Set;
+            tool.sizeAmount = 30;
+            tool.shapeTarget = 0.8f;
+            tool.orientationMode = OrientationMode::Circular;
+            tool.colour = {0.1f, 0.9f, 0.4f};
+            dab({64, 64});
+            // The records within a cell of a written cell (their bilinear taps reach it), and
+            // those anywhere in a tile the dab marked.
+            const std::vector<int> near = cellsNearWrites(s, before);
+            const BufferGeometry& g = s.geometry();
+            uint32_t nearWritten = 0, inMarkedTiles = 0;
+            canvas->activeLayer().primitives.forEach([&](const Primitive& p) {
+                nearWritten += uint32_t(near[g.cellAt(p.x, p.y)]);
+                inMarkedTiles += uint32_t(s.tileDirty(g.tileAt(p.x, p.y)));
+            });
+            ASSERT_GT(nearWritten, 0u);
+            const ChangeSet& c = canvas->step();
+            EXPECT_GE(c.visited, nearWritten);
+            EXPECT_LT(c.visited, inMarkedTiles / 2) << "the marked tiles hold " << inMarkedTiles;
+            EXPECT_FALSE(c.updated.empty());
+            canvas->activeLayer().primitives.forEach([&](const Primitive& p) {
+                Primitive fresh = p;
+                ASSERT_EQ(samplePrimitive(s, canvas->activeLayer().defaults, fresh), 0)
+                    << "primitive " << p.id << " at " << p.x << ", " << p.y;
+            });
+        }
 }
 
 TEST(StepFields, SmallDabsOfEveryToolAtTileCornersLeaveEveryRecordFresh) {
