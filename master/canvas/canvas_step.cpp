@@ -232,19 +232,19 @@ constexpr size_t kBandTileMinimum = 8;
 /// 100000 0.77; at a million, 172 a tile, no change.)
 constexpr size_t kFewFieldsDenseMinimum = 96;
 
-/// Whether a sparse batch would sample only some fields of tile t's records (fewer buffers
-/// than all were written there, and nothing erases, moves or is set directly).
-__attribute__((always_inline)) inline bool fewFields(const BufferStack& stack,
-                                                     const DirectBuffers* direct, int t) {
-    return dirtyFields(stack, t) != kSampledFields && !stack.erase.tileDirty(t) &&
-           !stack.motion.tileDirty(t) && !(direct && direct->tileDirty(t));
-}
-
-/// The records tile t needs for a block, a band or its cells loaded ahead whole (`minimum`
-/// of those), or kFewFieldsDenseMinimum where a sparse batch samples few fields.
-__attribute__((always_inline)) inline size_t
-denseMinimum(const BufferStack& stack, const DirectBuffers* direct, int t, size_t minimum) {
-    return fewFields(stack, direct, t) ? std::max(minimum, kFewFieldsDenseMinimum) : minimum;
+/// Whether tile t's n records are enough for a block, a band or its cells loaded ahead whole
+/// (`minimum` of them), counting from kFewFieldsDenseMinimum instead where a sparse batch
+/// would sample only some fields there (fewer buffers than all were written, and nothing
+/// erases, moves or is set directly). The flags are read only for counts in between.
+__attribute__((always_inline)) inline bool denseEnough(const BufferStack& stack,
+                                                       const DirectBuffers* direct, int t, size_t n,
+                                                       size_t minimum) {
+    if (n < minimum)
+        return false;
+    if (n >= kFewFieldsDenseMinimum)
+        return true;
+    return dirtyFields(stack, t) == kSampledFields || stack.erase.tileDirty(t) ||
+           stack.motion.tileDirty(t) || (direct && direct->tileDirty(t));
 }
 
 /// How many dirty tiles from dirtyList_[k] on (before `end`) are dense enough for a band and
@@ -253,8 +253,7 @@ __attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& st
                                                            int end) const {
     const int first = dirtyList_[size_t(k)];
     const auto dense = [&](int t) {
-        const size_t n = step.store.tile(t).size();
-        return n >= kBandTileMinimum && n >= denseMinimum(step.stack, step.direct, t, 0);
+        return denseEnough(step.stack, step.direct, t, step.store.tile(t).size(), kBandTileMinimum);
     };
     if (!dense(first))
         return 0; // sparse: no division
@@ -355,8 +354,9 @@ __attribute__((always_inline)) inline void Canvas::batchTile(const StepContext& 
     const bool direct = step.direct && step.direct->tileDirty(t);
     const TileCells cells = stack.dirtyCells(t);
     const uint32_t base = sc.batchCount, slots = sc.slotCount;
-    if (sc.batch.size() < base + list.size()) { // a batch and a tile fit
-        sc.batch.resize(ThreadScratch::kBatchRecords + kFewFieldsDenseMinimum);
+    if (sc.batch.size() < base + list.size()) { // room for a batch and a tile from now on
+        sc.batch.resize(std::max<size_t>(ThreadScratch::kBatchRecords + kFewFieldsDenseMinimum,
+                                         base + list.size()));
         sc.batchSlots.resize(sc.batch.size());
     }
     Primitive* out = sc.batch.data() + base;
@@ -505,8 +505,8 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
             continue;
         }
         const auto loadsWhole = [&](int later) {
-            return step.store.tile(later).size() >=
-                   denseMinimum(step.stack, step.direct, later, kWholeTilePrefetch);
+            return denseEnough(step.stack, step.direct, later, step.store.tile(later).size(),
+                               kWholeTilePrefetch);
         };
         if (k + 2 < end && loadsWhole(tileAt(k + 2)))
             prefetchDirtyTile(step, tileAt(k + 2));
@@ -514,7 +514,7 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
             prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
         const int t = tileAt(k);
         const std::span<Primitive> list = step.store.tile(t);
-        if (list.size() < denseMinimum(step.stack, step.direct, t, kTileBlockMinimum)) {
+        if (!denseEnough(step.stack, step.direct, t, list.size(), kTileBlockMinimum)) {
             batchTile(step, sc, t);
             if (sc.batchCount >= ThreadScratch::kBatchRecords)
                 revisitSparse(step, sc);
