@@ -46,10 +46,7 @@ void sampleBatch(const BufferStack& stack, const LayerDefaults& defaults,
 /// there (a buffer's write marks the tiles a cell of margin around it, so a clean buffer holds
 /// what every record in the tile was last sampled from).
 inline uint8_t dirtyFields(const BufferStack& s, int tile) {
-    return uint8_t((s.colour.tileDirty(tile) ? kFieldColour : 0) |
-                   (s.size.tileDirty(tile) ? kFieldSize : 0) |
-                   (s.orientation.tileDirty(tile) ? kFieldAngle : 0) |
-                   (s.shape.tileDirty(tile) ? kFieldShape : 0));
+    return uint8_t(s.marks(tile) & (kMarkColour | kMarkSize | kMarkOrientation | kMarkShape));
 }
 inline constexpr uint8_t kSampledFields = kFieldColour | kFieldSize | kFieldAngle | kFieldShape;
 

@@ -132,29 +132,33 @@ struct TileCells {
 
 /// The tiles any buffer of a stack marked dirty since the last step, in the order first
 /// marked: the step and its clearing visit these, so their cost follows what was painted, not
-/// the size of the canvas. With each, the bounds of the cells marked in it (by any buffer),
-/// grown by the cell of margin a bilinear sample reaches: only the records over those cells
-/// can sample anything new.
+/// the size of the canvas. With each, which buffers marked it (each buffer's own bit, one byte
+/// a tile: a step asks this of every tile it revisits, and the byte was written by the dab, so
+/// it is in cache where seven flag arrays of their own were not), and the bounds of the cells
+/// marked in it (by any buffer), grown by the cell of margin a bilinear sample reaches: only
+/// the records over those cells can sample anything new.
 struct DirtyTileList {
-    std::vector<uint8_t> listed;  ///< per tile: 1 once in `tiles`
+    std::vector<uint8_t> marks;   ///< per tile: the bits of the buffers that marked it (0: none)
     std::vector<TileCells> cells; ///< per listed tile: the bounds of its cells marked
     std::vector<int> tiles;
-    explicit DirtyTileList(int tileCount)
-        : listed(size_t(tileCount), 0), cells(size_t(tileCount)) {}
-    void add(int t, TileCells c) {
+    explicit DirtyTileList(int tileCount) : marks(size_t(tileCount), 0), cells(size_t(tileCount)) {}
+    /// Buffer `mark` (not zero) marked cells c of tile t.
+    void add(int t, TileCells c, uint8_t mark) {
         TileCells& u = cells[size_t(t)];
-        if (!listed[size_t(t)]) {
-            listed[size_t(t)] = 1;
+        uint8_t& m = marks[size_t(t)];
+        if (!m) {
+            m = mark;
             tiles.push_back(t);
             u = c;
             return;
         }
+        m |= mark;
         u.x0 = std::min(u.x0, c.x0), u.y0 = std::min(u.y0, c.y0);
         u.x1 = std::max(u.x1, c.x1), u.y1 = std::max(u.y1, c.y1);
     }
     void clear() {
         for (int t : tiles)
-            listed[size_t(t)] = 0;
+            marks[size_t(t)] = 0;
         tiles.clear();
     }
 };
@@ -219,8 +223,12 @@ template <class T> class Buffer {
         for (int t = 0; t < geometry_.tileCount(); ++t)
             markTileDirty(t);
     }
-    /// From now on every tile marked dirty is also noted in `list` (the stack's; null: none).
-    void setDirtyList(DirtyTileList* list) { list_ = list; }
+    /// From now on every tile marked dirty is also noted in `list` (the stack's; null: none),
+    /// with this buffer's bit `mark` (not zero).
+    void setDirtyList(DirtyTileList* list, uint8_t mark) {
+        list_ = list;
+        mark_ = mark;
+    }
 
     /// Asks the CPU to start loading a tile's cells and the one-cell margin around it that a
     /// bilinear sample of its records reaches (every cache line of them). Rows of a tile lie a
@@ -259,7 +267,7 @@ template <class T> class Buffer {
     void markTileCells(int tile, TileCells c) {
         dirty_[size_t(tile)] = 1;
         if (list_)
-            list_->add(tile, c);
+            list_->add(tile, c, mark_);
     }
     /// Clears one tile's flag (persistent buffers, after a step).
     void clearTile(int tile) { dirty_[size_t(tile)] = 0; }
@@ -319,6 +327,7 @@ template <class T> class Buffer {
     std::vector<T, CellAllocator<T>> cells_;
     std::vector<uint8_t> dirty_;
     DirtyTileList* list_ = nullptr;
+    uint8_t mark_ = 0;
     TileLog<T>* log_ = nullptr;
 };
 

@@ -12,21 +12,21 @@ BufferStack::BufferStack(const BufferGeometry& geometry, const LayerDefaults& de
     : colour(geometry, defaults.colour), size(geometry, defaults.size),
       orientation(geometry, defaults.orientation), shape(geometry, defaults.shape),
       motion(geometry), erase(geometry), geometry_(geometry), dirty_(geometry.tileCount()) {
-    colour.setDirtyList(&dirty_);
-    size.setDirtyList(&dirty_);
-    orientation.setDirtyList(&dirty_);
-    shape.setDirtyList(&dirty_);
-    motion.setDirtyList(&dirty_);
-    erase.setDirtyList(&dirty_);
+    colour.setDirtyList(&dirty_, kMarkColour);
+    size.setDirtyList(&dirty_, kMarkSize);
+    orientation.setDirtyList(&dirty_, kMarkOrientation);
+    shape.setDirtyList(&dirty_, kMarkShape);
+    motion.setDirtyList(&dirty_, kMarkMotion);
+    erase.setDirtyList(&dirty_, kMarkErase);
 }
 
 DirectBuffers& BufferStack::makeDirect() {
     if (!direct_) {
         direct_ = std::make_unique<DirectBuffers>(geometry_);
-        direct_->colour.setDirtyList(&dirty_);
-        direct_->size.setDirtyList(&dirty_);
-        direct_->orientation.setDirtyList(&dirty_);
-        direct_->shape.setDirtyList(&dirty_);
+        direct_->colour.setDirtyList(&dirty_, kMarkDirect);
+        direct_->size.setDirtyList(&dirty_, kMarkDirect);
+        direct_->orientation.setDirtyList(&dirty_, kMarkDirect);
+        direct_->shape.setDirtyList(&dirty_, kMarkDirect);
     }
     return *direct_;
 }
@@ -38,14 +38,22 @@ void BufferStack::markAllDirty() {
     shape.markAllDirty();
 }
 
-void BufferStack::finishTile(int t) {
-    colour.clearTile(t);
-    size.clearTile(t);
-    orientation.clearTile(t);
-    shape.clearTile(t);
-    motion.zeroTile(t);
-    erase.zeroTile(t);
-    if (direct_) {
+[[gnu::always_inline]] inline void BufferStack::finishTile(int t) {
+    // Only the buffers that marked the tile hold a flag there (each mark sets both).
+    const uint8_t m = marks(t);
+    if (m & kMarkColour)
+        colour.clearTile(t);
+    if (m & kMarkSize)
+        size.clearTile(t);
+    if (m & kMarkOrientation)
+        orientation.clearTile(t);
+    if (m & kMarkShape)
+        shape.clearTile(t);
+    if (m & kMarkMotion)
+        motion.zeroTile(t);
+    if (m & kMarkErase)
+        erase.zeroTile(t);
+    if (m & kMarkDirect) {
         direct_->colour.zeroTile(t);
         direct_->size.zeroTile(t);
         direct_->orientation.zeroTile(t);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "canvas/buffer.h"
+#include "primitives/primitive.h"
 
 #include <glm/vec4.hpp>
 
@@ -40,6 +41,20 @@ struct DirectBuffers {
     }
 };
 
+/// The bit each buffer of a stack sets in a tile's marks (BufferStack::marks): a persistent
+/// buffer's is the record field it sets (kField*), so marks & kSampledFields are the fields
+/// that can have changed in the tile; direct mode's four buffers share one.
+enum TileMark : uint8_t {
+    kMarkSize = kFieldSize,
+    kMarkOrientation = kFieldAngle,
+    kMarkShape = kFieldShape,
+    kMarkColour = kFieldColour,
+    kMarkMotion = 1 << 5,
+    kMarkErase = 1 << 6,
+    kMarkDirect = 1 << 7,
+    kMarkInstant = kMarkMotion | kMarkErase,
+};
+
 class BufferStack {
   public:
     /// Persistent buffers keep their values; instantaneous ones are zeroed after every step.
@@ -61,7 +76,9 @@ class BufferStack {
     DirectBuffers& makeDirect();
 
     /// Whether any buffer marks tile t dirty.
-    bool tileDirty(int t) const { return dirty_.listed[size_t(t)] != 0; }
+    bool tileDirty(int t) const { return dirty_.marks[size_t(t)] != 0; }
+    /// Which buffers marked tile t since the last step (TileMark bits; 0: none).
+    uint8_t marks(int t) const { return dirty_.marks[size_t(t)]; }
     /// Every tile some buffer marked dirty since the last step, in the order first marked.
     std::span<const int> dirtyTiles() const { return dirty_.tiles; }
     /// The cells of dirty tile t that any buffer marked (grown by a cell of margin): the

@@ -200,30 +200,24 @@ class Canvas {
         /// A sparse batch is sampled once it holds this many records.
         static constexpr uint32_t kBatchRecords = 512;
         /// Copies of the records of the sparse tiles gathered: the first batchCount (the vector
-        /// keeps room for a batch and a tile, so a tile's copy is no call).
+        /// keeps room for a batch and a tile, so a tile's copy is no call), and each copy's
+        /// record in the store (which does not move until the step's end), where it settles.
         std::vector<Primitive> batch;
+        std::vector<Primitive*> batchSource;
         uint32_t batchCount = 0;
-        /// A sparse tile of the batch: where its records are in the store and in `batch`, and
-        /// what was written there.
+        /// A sparse tile of the batch: where its records are in `batch`, and what was written
+        /// there.
         struct BatchTile {
-            static constexpr uint32_t kEveryRecord = ~0u;
             int tile;
-            uint32_t base;      ///< its first record's index in `batch`
-            Primitive* records; ///< in the store (which does not change until the step's end)
-            /// kEveryRecord: the tile's records are in `batch` in slot order; else only those
-            /// over the cells marked, their slots in batchSlots from here on.
-            uint32_t slots;
+            uint32_t base;  ///< its first record's index in `batch`
             uint8_t fields; ///< dirtyFields
             bool instant;   ///< erase or motion marks it
             bool direct;    ///< direct mode's buffers mark it
-            /// The slot in the store of record r of `batch` (one of this tile's).
-            uint32_t slotOf(uint32_t r, const std::vector<uint32_t>& batchSlots) const {
-                return slots == kEveryRecord ? r - base : batchSlots[slots + (r - base)];
-            }
+            /// Only the records over the cells marked are in `batch` (else all, in slot order:
+            /// settleTile takes the tile whole where erase, motion or direct mode may act).
+            bool culled;
         };
         std::vector<BatchTile> batchTiles; ///< those tiles, in order
-        std::vector<uint32_t> batchSlots;  ///< the slots of the culled tiles' records (as batch)
-        uint32_t slotCount = 0;
         /// Tiles whose erase and motion were marked but the copy found zero: the step's end
         /// need not zero them again.
         std::vector<int> instantZero;

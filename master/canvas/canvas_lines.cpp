@@ -143,7 +143,7 @@ void Canvas::sampleLineTile(Layer& layer, int t, LineScratch& sc) {
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data()};
     if (!sc.block)
         sc.block = std::make_unique<TileSamplerScratch>();
-    bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
+    bool instant = (stack.marks(t) & kMarkInstant) != 0;
     if (instant) {
         sc.erase.resize(n), sc.motionX.resize(n), sc.motionY.resize(n);
         const InstantFields fieldsNow{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};

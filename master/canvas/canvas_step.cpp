@@ -51,7 +51,7 @@ __attribute__((always_inline)) inline void Canvas::prefetchDirtyTile(const StepC
                                                                      int ahead) const {
     const BufferStack& stack = step.stack;
     stack.prefetchTile(ahead);
-    if (stack.erase.tileDirty(ahead) || stack.motion.tileDirty(ahead)) {
+    if (stack.marks(ahead) & kMarkInstant) {
         stack.erase.prefetchTile(ahead);
         stack.motion.prefetchTile(ahead);
     }
@@ -68,9 +68,8 @@ __attribute__((always_inline)) inline void Canvas::prefetchSparseTiles(const Ste
     const BufferStack& stack = step.stack;
     const size_t w = size_t(geometry_.width);
     // Only the buffers written there are read (revisitSparse), unless erase or motion is.
-    const uint8_t fields = stack.erase.tileDirty(next) || stack.motion.tileDirty(next)
-                               ? kSampledFields
-                               : dirtyFields(stack, next);
+    const uint8_t fields =
+        stack.marks(next) & kMarkInstant ? kSampledFields : dirtyFields(stack, next);
     for (const Primitive& p : step.store.tile(next)) {
         const size_t cell = geometry_.cellAt(p.x, p.y);
         for (const size_t c : {cell, std::min(cell + w, geometry_.cellCount() - 1)}) {
@@ -98,7 +97,7 @@ __attribute__((always_inline)) inline bool Canvas::sampleDenseTile(const StepCon
     sc.fit(n, false);
     const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data(),
                                sc.changed.data()};
-    if (!stack.erase.tileDirty(t) && !stack.motion.tileDirty(t))
+    if (!(stack.marks(t) & kMarkInstant))
         return sampleTile(stack, step.defaults, t, records, n, fields, nullptr, *sc.block);
     // One pass samples everything at the current places; then the erase dice, and the few
     // primitives that move are sampled again where they land.
@@ -169,7 +168,8 @@ __attribute__((always_inline)) inline void Canvas::settleTile(const StepContext&
     const auto n = uint32_t(list.size());
     sc.visited += n;
     const SampledAt f(sc, base, instant);
-    const DirectBuffers* direct = step.direct && step.direct->tileDirty(t) ? step.direct : nullptr;
+    const DirectBuffers* direct =
+        step.direct && (step.stack.marks(t) & kMarkDirect) ? step.direct : nullptr;
     if (!instant && !direct) {
         if (!changedFound) // vector lanes find the records to settle
             findChanged(list.data(), n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
@@ -211,7 +211,7 @@ __attribute__((always_inline)) inline void Canvas::revisitTile(const StepContext
                                                                ThreadScratch& sc, int t) {
     const std::span<Primitive> list = step.store.tile(t);
     const bool instant = sampleDenseTile(step, sc, list.data(), uint32_t(list.size()), t);
-    if (!instant && (step.stack.erase.tileDirty(t) || step.stack.motion.tileDirty(t)))
+    if (!instant && (step.stack.marks(t) & kMarkInstant))
         sc.instantZero.push_back(t); // the block's copy found both zero
     settleTile(step, sc, t, 0, instant, sc.block->changedFound, sc.block->anyChanged);
 }
@@ -235,16 +235,15 @@ constexpr size_t kFewFieldsDenseMinimum = 96;
 /// Whether tile t's n records are enough for a block, a band or its cells loaded ahead whole
 /// (`minimum` of them), counting from kFewFieldsDenseMinimum instead where a sparse batch
 /// would sample only some fields there (fewer buffers than all were written, and nothing
-/// erases, moves or is set directly). The flags are read only for counts in between.
-__attribute__((always_inline)) inline bool denseEnough(const BufferStack& stack,
-                                                       const DirectBuffers* direct, int t, size_t n,
+/// erases, moves or is set directly). The marks are read only for counts in between.
+__attribute__((always_inline)) inline bool denseEnough(const BufferStack& stack, int t, size_t n,
                                                        size_t minimum) {
     if (n < minimum)
         return false;
     if (n >= kFewFieldsDenseMinimum)
         return true;
-    return dirtyFields(stack, t) == kSampledFields || stack.erase.tileDirty(t) ||
-           stack.motion.tileDirty(t) || (direct && direct->tileDirty(t));
+    const uint8_t marks = stack.marks(t);
+    return (marks & kSampledFields) == kSampledFields || (marks & (kMarkInstant | kMarkDirect));
 }
 
 /// How many dirty tiles from dirtyList_[k] on (before `end`) are dense enough for a band and
@@ -253,7 +252,7 @@ __attribute__((always_inline)) inline int Canvas::denseRun(const StepContext& st
                                                            int end) const {
     const int first = dirtyList_[size_t(k)];
     const auto dense = [&](int t) {
-        return denseEnough(step.stack, step.direct, t, step.store.tile(t).size(), kBandTileMinimum);
+        return denseEnough(step.stack, t, step.store.tile(t).size(), kBandTileMinimum);
     };
     if (!dense(first))
         return 0; // sparse: no division
@@ -280,7 +279,7 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
     const int first = dirtyList_[size_t(k)];
     bool instant = false;
     for (int i = 0; i < count; ++i)
-        instant |= stack.erase.tileDirty(first + i) || stack.motion.tileDirty(first + i);
+        instant |= (stack.marks(first + i) & kMarkInstant) != 0;
     TileSamplerScratch& block = *sc.block;
     const auto requestRecords = [&](int i) {
         const auto records = step.store.tile(first + i);
@@ -302,7 +301,7 @@ Canvas::revisitBand(const StepContext& step, ThreadScratch& sc, int k, int count
         const SampledFields fields{sc.size.data(), sc.angle.data(), sc.shape.data(), sc.rgba.data(),
                                    sc.changed.data()};
         bool moving = false;
-        if (stack.erase.tileDirty(t) || stack.motion.tileDirty(t)) {
+        if (stack.marks(t) & kMarkInstant) {
             sc.fit(n, true);
             const InstantFields now{sc.erase.data(), sc.motionX.data(), sc.motionY.data()};
             moving = sampleBandTile(stack, step.defaults, sc.band, i, list.data(), n, fields, &now,
@@ -330,14 +329,9 @@ __attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc
     sc.visited += n;
     const SampledAt f(sc, from, false);
     findChanged(sc.batch.data() + from, n, {f.size, f.angle, f.shape, f.rgba}, sc.changed.data());
-    size_t k = first; // the batch tile of record from + i: tiles are in batch order
+    Primitive* const* source = sc.batchSource.data() + from;
     forEachChanged(sc.changed.data(), n, [&](uint32_t i) {
-        const uint32_t r = from + i;
-        while (k + 1 < end && sc.batchTiles[k + 1].base <= r)
-            ++k;
-        const ThreadScratch::BatchTile& b = sc.batchTiles[k];
-        settleRecord(b.records[b.slotOf(r, sc.batchSlots)], f, i, 0, nullptr, geometry_,
-                     sc.updates);
+        settleRecord(*source[i], f, i, 0, nullptr, geometry_, sc.updates);
     });
 }
 
@@ -347,44 +341,45 @@ __attribute__((always_inline)) inline void Canvas::settleBatch(ThreadScratch& sc
 /// them is not revisited.
 __attribute__((always_inline)) inline void Canvas::batchTile(const StepContext& step,
                                                              ThreadScratch& sc, int t) {
-    using BatchTile = ThreadScratch::BatchTile;
     const BufferStack& stack = step.stack;
     const std::span<Primitive> list = step.store.tile(t);
-    const bool instant = stack.erase.tileDirty(t) || stack.motion.tileDirty(t);
-    const bool direct = step.direct && step.direct->tileDirty(t);
+    const auto n = uint32_t(list.size());
+    const uint8_t marks = stack.marks(t);
+    const bool instant = marks & kMarkInstant;
+    const bool direct = step.direct && (marks & kMarkDirect);
+    const uint8_t fields = dirtyFields(stack, t);
     const TileCells cells = stack.dirtyCells(t);
-    const uint32_t base = sc.batchCount, slots = sc.slotCount;
-    if (sc.batch.size() < base + list.size()) { // room for a batch and a tile from now on
-        sc.batch.resize(std::max<size_t>(ThreadScratch::kBatchRecords + kFewFieldsDenseMinimum,
-                                         base + list.size()));
-        sc.batchSlots.resize(sc.batch.size());
+    const uint32_t base = sc.batchCount;
+    if (sc.batch.size() < base + n) { // room for a batch and a tile from now on
+        sc.batch.resize(
+            std::max<size_t>(ThreadScratch::kBatchRecords + kFewFieldsDenseMinimum, base + n));
+        sc.batchSource.resize(sc.batch.size());
     }
     Primitive* out = sc.batch.data() + base;
+    Primitive** source = sc.batchSource.data() + base;
     if (instant || direct || cells.whole()) {
-        sc.batchTiles.push_back({t, base, list.data(), BatchTile::kEveryRecord,
-                                 dirtyFields(stack, t), instant, direct});
-        std::copy(list.begin(), list.end(), out);
-        sc.batchCount += uint32_t(list.size());
+        sc.batchTiles.push_back({t, base, fields, instant, direct, false});
+        for (uint32_t j = 0; j < n; ++j) // a few records: no call to memmove
+            out[j] = list[j], source[j] = &list[j];
+        sc.batchCount += n;
         return;
     }
     // Every record is copied and the count moves on past those over the cells: a branch on
     // the record's place would wait for its load and be guessed wrong half the time.
-    uint32_t* outSlot = sc.batchSlots.data() + slots;
     const BufferGeometry& g = geometry_;
     const int cx0 = (t % g.tilesX) * kTileCells, cy0 = (t / g.tilesX) * kTileCells;
     uint32_t kept = 0;
-    for (uint32_t j = 0; j < list.size(); ++j) {
+    for (uint32_t j = 0; j < n; ++j) {
         const Primitive& p = list[j];
         const int cx = std::clamp(int(p.x * g.scale), 0, g.width - 1) - cx0,
                   cy = std::clamp(int(p.y * g.scale), 0, g.height - 1) - cy0;
         out[kept] = p;
-        outSlot[kept] = j;
+        source[kept] = &list[j];
         kept += uint32_t(cells.holds(cx, cy));
     }
     sc.batchCount += kept;
-    sc.slotCount += kept;
     if (kept > 0)
-        sc.batchTiles.push_back({t, base, list.data(), slots, dirtyFields(stack, t), false, false});
+        sc.batchTiles.push_back({t, base, fields, false, false, true});
 }
 
 /// Revisits the sparse tiles gathered in the thread's batch (consecutive in its run): their
@@ -422,13 +417,12 @@ __attribute__((always_inline)) inline void Canvas::revisitSparse(const StepConte
     else
         for (size_t k = 0; k < sc.batchTiles.size(); ++k) {
             const auto& b = sc.batchTiles[k];
-            if (b.slots != ThreadScratch::BatchTile::kEveryRecord)
-                settleBatch(sc, k, k + 1); // culled: neither instant nor direct
+            if (b.culled)
+                settleBatch(sc, k, k + 1); // neither instant nor direct
             else
                 settleTile(step, sc, b.tile, b.base, b.instant, false);
         }
     sc.batchCount = 0;
-    sc.slotCount = 0;
     sc.batchTiles.clear();
 }
 
@@ -505,7 +499,7 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
             continue;
         }
         const auto loadsWhole = [&](int later) {
-            return denseEnough(step.stack, step.direct, later, step.store.tile(later).size(),
+            return denseEnough(step.stack, later, step.store.tile(later).size(),
                                kWholeTilePrefetch);
         };
         if (k + 2 < end && loadsWhole(tileAt(k + 2)))
@@ -514,7 +508,7 @@ Canvas::revisitRun(const StepContext& step, ThreadScratch& sc, int begin, int en
             prefetchSparseTiles(step, tileAt(k + 4), k + 8 < end ? tileAt(k + 8) : -1);
         const int t = tileAt(k);
         const std::span<Primitive> list = step.store.tile(t);
-        if (!denseEnough(step.stack, step.direct, t, list.size(), kTileBlockMinimum)) {
+        if (!denseEnough(step.stack, t, list.size(), kTileBlockMinimum)) {
             batchTile(step, sc, t);
             if (sc.batchCount >= ThreadScratch::kBatchRecords)
                 revisitSparse(step, sc);

@@ -55,8 +55,11 @@ class PrimitiveStore {
     /// Replaces a tile's records wholesale (undo and redo); flags become alive only.
     void replaceTile(int tile, const std::vector<Primitive>& records);
 
-    std::span<Primitive> tile(int t) { return tiles_[size_t(t)]; }
-    std::span<const Primitive> tile(int t) const { return tiles_[size_t(t)]; }
+    // Inlined by force: GCC otherwise calls them from the step's loops over tiles.
+    [[gnu::always_inline]] std::span<Primitive> tile(int t) { return tiles_[size_t(t)]; }
+    [[gnu::always_inline]] std::span<const Primitive> tile(int t) const {
+        return tiles_[size_t(t)];
+    }
     int tileCount() const { return int(tiles_.size()); }
     size_t liveCount() const { return live_; }
 

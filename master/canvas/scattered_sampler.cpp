@@ -130,6 +130,39 @@ scatteredSums(const BufferStack& s, uint32_t n, uint8_t fields, bool instant, Sc
     }
 }
 
+/// The sums of n records (at most a chunk) of the buffers in `fields` (of kSampledFields)
+/// straight into t.columns, which is all finishSome reads of them: summed as scatteredSums
+/// sums, with no sums side by side to clear and transpose for a few records.
+__attribute__((always_inline)) inline void scatteredColumns(const BufferStack& s, uint32_t n,
+                                                            uint8_t fields, ScatteredTaps& t) {
+    const float* __restrict col = &s.colour.cells()[0].x;
+    const float* __restrict siz = s.size.cells().data();
+    const float* __restrict ori = &s.orientation.cells()[0].x;
+    const float* __restrict shp = s.shape.cells().data();
+    const size_t last = s.geometry().cellCount() - 1;
+    float* __restrict out = t.columns;
+    constexpr auto at = Columns::at;
+    for (uint32_t j = 0; j < n; ++j) {
+        const size_t i00 = size_t(t.cell[j]), i10 = i00 + size_t(t.right[j]),
+                     i01 = i00 + size_t(t.down[j]), i11 = i01 + size_t(t.right[j]);
+        const float w00 = t.w00[j], w10 = t.w10[j], w01 = t.w01[j], w11 = t.w11[j];
+        if (fields & kFieldColour) {
+            const v4f v = colourAt(col, i00, last) * w00 + colourAt(col, i10, last) * w10 +
+                          colourAt(col, i01, last) * w01 + colourAt(col, i11, last) * w11;
+            out[at(j, 0)] = v[0], out[at(j, 1)] = v[1], out[at(j, 2)] = v[2];
+        }
+        const auto tap = [&](const auto* c, int stride, int channel) {
+            return tapSum(c, stride, channel, i00, i10, i01, i11, w00, w10, w01, w11);
+        };
+        if (fields & kFieldSize)
+            out[at(j, 3)] = tap(siz, 1, 0);
+        if (fields & kFieldAngle)
+            out[at(j, 4)] = tap(ori, 2, 0), out[at(j, 5)] = tap(ori, 2, 1);
+        if (fields & kFieldShape)
+            out[at(j, 6)] = tap(shp, 1, 0);
+    }
+}
+
 /// Zeroes the sums of n records: the lanes of the buffers a chunk does not sample (erase's
 /// without `instant`, the fields sampleSome leaves) are then zero, not uninitialised, when
 /// toColumns copies them all.
@@ -224,9 +257,7 @@ sampleSomeScattered(const BufferStack& stack, const LayerDefaults& d, const Prim
         const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
         toColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
         scatteredTaps(stack.geometry(), m, t);
-        clearSums(m, t);
-        scatteredSums(stack, m, fields, false, t);
-        toColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
+        scatteredColumns(stack, m, fields, t);
         finishSome<Jitter>(k, t, m, {out.size + a, out.angle + a, out.shape + a, out.rgba + a},
                            fields);
     }

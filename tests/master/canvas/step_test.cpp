@@ -480,6 +480,48 @@ TEST(DirtyCells, EachTileKeepsTheBoundsOfTheCellsMarkedGrownByOne) {
 
 /// 1 for each cell of the stack within a cell of one whose persistent channels differ from
 /// `before` (BufferStack::toInterleaved's layout), else 0.
+
+TEST(DirtyCells, ATilesMarksNameTheBuffersThatMarkedItAndNoOthers) {
+    BufferStack s(BufferGeometry::make(200, 100, 1.0f)); // 13 x 7 tiles of 16 cells
+    DirectBuffers& direct = s.makeDirect();
+    // The buffers that mark each tile's bit, as the step reads them: by the field they set.
+    const auto flags = [&](int t) {
+        return uint8_t(
+            (s.colour.tileDirty(t) ? kMarkColour : 0) | (s.size.tileDirty(t) ? kMarkSize : 0) |
+            (s.orientation.tileDirty(t) ? kMarkOrientation : 0) |
+            (s.shape.tileDirty(t) ? kMarkShape : 0) | (s.motion.tileDirty(t) ? kMarkMotion : 0) |
+            (s.erase.tileDirty(t) ? kMarkErase : 0) | (direct.tileDirty(t) ? kMarkDirect : 0));
+    };
+    const auto expectMarks = [&](std::initializer_list<std::pair<int, uint8_t>> want) {
+        for (int t = 0; t < s.geometry().tileCount(); ++t) {
+            uint8_t expected = 0;
+            for (const auto& [tile, marks] : want)
+                expected = tile == t ? marks : expected;
+            EXPECT_EQ(int(s.marks(t)), int(expected)) << "tile " << t;
+            EXPECT_EQ(int(s.marks(t)), int(flags(t))) << "tile " << t;
+        }
+    };
+    s.colour.markDirtyCells(20, 5, 20, 5);  // tile 1
+    s.erase.markDirtyCells(22, 5, 22, 5);   // tile 1
+    s.shape.markDirtyCells(40, 40, 40, 40); // tile 2 * 13 + 2
+    direct.size.markDirtyCells(40, 40, 40, 40);
+    s.motion.markTileDirty(5);
+    s.orientation.markTileDirty(5);
+    s.size.markDirtyCells(199, 99, 199, 99); // the last tile
+    expectMarks({{1, kMarkColour | kMarkErase},
+                 {28, kMarkShape | kMarkDirect},
+                 {5, kMarkMotion | kMarkOrientation},
+                 {6 * 13 + 12, kMarkSize}});
+    EXPECT_EQ(dirtyFields(s, 1), kFieldColour);
+    // A step's end clears every buffer's flag with the marks (instantaneous ones zeroed).
+    s.erase.at(22, 5) = Half(0.5f);
+    s.finishStep();
+    expectMarks({});
+    EXPECT_EQ(float(s.erase.at(22, 5)), 0.0f);
+    s.markAllDirty();
+    EXPECT_EQ(dirtyFields(s, 40), kSampledFields);
+    EXPECT_EQ(int(s.marks(40)), int(flags(40)));
+}
 std::vector<int> cellsNearWrites(const BufferStack& s, const std::vector<float>& before) {
     std::vector<float> now;
     s.toInterleaved(now);
