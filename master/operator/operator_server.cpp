@@ -9,6 +9,7 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -57,6 +58,12 @@ nlohmann::json logJson(const std::vector<LogLine>& lines) {
 
 std::string event(const char* name, const nlohmann::json& data) {
     return std::string("event: ") + name + "\ndata: " + text(data) + "\n\n";
+}
+
+/// Whether a Content-Length value is what HTTP allows: one or more decimal digits.
+bool decimalLength(const std::string& value) {
+    return !value.empty() &&
+           std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 } // namespace
@@ -167,6 +174,12 @@ void OperatorServer::routes() {
         res.set_header("X-Content-Type-Options", "nosniff");
         res.set_header("Referrer-Policy", "no-referrer");
         res.set_header("Cache-Control", "no-store");
+        // httplib reads no body of a GET and would serve it whatever its Content-Length says.
+        if (req.has_header("Content-Length") &&
+            !decimalLength(req.get_header_value("Content-Length"))) {
+            jsonReply(res, 400, {{"error", "a malformed request: Content-Length is not a number"}});
+            return httplib::Server::HandlerResponse::Handled;
+        }
         const bool api = req.path.rfind("/api/", 0) == 0 || req.path == "/metrics";
         if (!api || authorised(req))
             return httplib::Server::HandlerResponse::Unhandled;

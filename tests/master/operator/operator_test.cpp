@@ -233,7 +233,10 @@ class Server : public ::testing::Test {
         return {{"Authorization", "Bearer " + token}};
     }
     /// Sends `text` as it is and returns everything the server answers.
-    std::string raw(const std::string& text) {
+    /// The server's answer to `text` sent on a connection of its own; with `halfClose` the
+    /// client's side is shut after it (httplib then often sees a closed peer and answers
+    /// nothing), else the request should say Connection: close.
+    std::string raw(const std::string& text, bool halfClose = true) {
         const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
         sockaddr_in a{};
         a.sin_family = AF_INET;
@@ -244,7 +247,8 @@ class Server : public ::testing::Test {
             return "";
         }
         ::send(fd, text.data(), text.size(), 0);
-        ::shutdown(fd, SHUT_WR);
+        if (halfClose)
+            ::shutdown(fd, SHUT_WR);
         timeval tv{5, 0};
         ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
         std::string out;
@@ -356,6 +360,16 @@ TEST_F(Server, MalformedRequestsAndTraversalGetNothing) {
         const std::string answer = raw(line);
         EXPECT_TRUE(answer.empty() || answer.rfind("HTTP/1.1 4", 0) == 0)
             << line << " -> " << answer.substr(0, 80);
+    }
+    // A GET whose Content-Length is no number, on a connection left open so the server answers
+    // (httplib reads no body of a GET: it served the page until the length was checked).
+    for (const char* length : {"-5", "12abc", "0x10", "+7"}) {
+        const std::string answer = raw(std::string("GET / HTTP/1.1\r\nHost: x\r\nConnection: "
+                                                   "close\r\nContent-Length: ") +
+                                           length + "\r\n\r\n",
+                                       false);
+        EXPECT_EQ(answer.rfind("HTTP/1.1 400", 0), 0u)
+            << "Content-Length: " << length << " -> " << answer.substr(0, 80);
     }
     for (const char* path :
          {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/..%2f..%2f..%2fetc%2fpasswd",
