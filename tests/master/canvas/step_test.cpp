@@ -478,9 +478,6 @@ TEST(DirtyCells, EachTileKeepsTheBoundsOfTheCellsMarkedGrownByOne) {
     expectCells(2, {7, 7, 9, 9});
 }
 
-/// 1 for each cell of the stack within a cell of one whose persistent channels differ from
-/// `before` (BufferStack::toInterleaved's layout), else 0.
-
 TEST(DirtyCells, ATilesMarksNameTheBuffersThatMarkedItAndNoOthers) {
     BufferStack s(BufferGeometry::make(200, 100, 1.0f)); // 13 x 7 tiles of 16 cells
     DirectBuffers& direct = s.makeDirect();
@@ -522,6 +519,9 @@ TEST(DirtyCells, ATilesMarksNameTheBuffersThatMarkedItAndNoOthers) {
     EXPECT_EQ(dirtyFields(s, 40), kSampledFields);
     EXPECT_EQ(int(s.marks(40)), int(flags(40)));
 }
+
+/// 1 for each cell of the stack within a cell of one whose persistent channels differ from
+/// `before` (BufferStack::toInterleaved's layout), else 0.
 std::vector<int> cellsNearWrites(const BufferStack& s, const std::vector<float>& before) {
     std::vector<float> now;
     s.toInterleaved(now);
