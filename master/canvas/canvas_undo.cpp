@@ -272,8 +272,14 @@ void Canvas::swapPaint(Layer& layer, UndoRecord& r, bool toBefore) {
         swapLines(layer, toBefore ? r.linesBefore : r.linesAfter);
     // Tiles the step had not revisited when the record closed: revisited now (after undo the
     // records already agree with the buffers, so nothing changes; after redo they catch up).
-    for (int t : r.pendingTiles)
+    // Marked in every persistent buffer: a tile marked in some samples only their fields
+    // (dirtyFields), and the record does not say which buffers the pending dabs wrote.
+    for (int t : r.pendingTiles) {
         s.colour.markTileDirty(t);
+        s.size.markTileDirty(t);
+        s.orientation.markTileDirty(t);
+        s.shape.markTileDirty(t);
+    }
 }
 
 } // namespace npr

@@ -194,6 +194,30 @@ TEST(Undo, AnUndoWhilePaintingTakesBackWhatWasPaintedSoFar) {
     EXPECT_EQ(p.wallHash(), replicatedHash(p.canvas));
 }
 
+TEST(Undo, ARedoneDabTheStepHadNotSeenResamplesTheFieldItWrote) {
+    Painted p(config(800, 600));
+    ToolSettings& t = p.tool();
+    t.tool = ToolKind::Create, t.radius = 80, t.density = 4; // a few records a tile
+    p.stroke({200, 300}, {600, 300});
+    ASSERT_GT(p.canvas.activeLayer().primitives.liveCount(), 0u);
+    // A size dab, and a layer operation that closes its record before the step shows it: its
+    // tiles are pending in the record.
+    t.tool = ToolKind::Size, t.radius = 120, t.strength = 1, t.sizeAmount = 20;
+    p.canvas.markParametersChanged();
+    p.hands.down(7, {400, 300}, 0);
+    p.hands.up(7);
+    p.canvas.addLayer("second", LayerDefaults{}, false);
+    p.step();
+    const uint64_t painted = p.canvas.contentHash();
+    while (p.canvas.undo())
+        p.step();
+    while (p.canvas.redo())
+        p.step();
+    p.step();
+    EXPECT_EQ(p.canvas.contentHash(), painted) << "the redone dab's records keep their old size";
+    EXPECT_EQ(p.wallHash(), replicatedHash(p.canvas));
+}
+
 TEST(Undo, KeepsItsLevelsAndTwoHandsMakeOneRecord) {
     Canvas canvas(config(400, 300));
     canvas.addLayer("a");
