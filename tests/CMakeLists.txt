@@ -35,7 +35,7 @@ npr_test_binary(npr_shared_tests LABEL unit LIBS npr_shared
 # The canvas and its tools link npr_canvas alone: no GL, no window, no devices, no sockets.
 # OpenMP: tile_sampler_test.cpp compiles the samplers' lanes (omp simd loops) itself.
 npr_test_binary(npr_canvas_tests LABEL unit LIBS npr_canvas Imath::Imath OpenMP::OpenMP_CXX
-  SOURCES master/canvas/step_test.cpp master/canvas/layer_test.cpp master/canvas/document_test.cpp
+  SOURCES master/canvas/step_test.cpp master/canvas/dirty_tiles_test.cpp master/canvas/layer_test.cpp master/canvas/document_test.cpp
           master/canvas/parameter_buffer_test.cpp master/canvas/line_test.cpp master/canvas/tile_sampler_test.cpp master/canvas/half_test.cpp master/canvas/thread_split_test.cpp master/canvas/texture_library_test.cpp master/canvas/texture_folder_test.cpp master/tools/tools_test.cpp
           master/tools/source_image_test.cpp master/tools/image_guides_test.cpp master/tools/process_tools_test.cpp
           master/tools/direct_mode_test.cpp)

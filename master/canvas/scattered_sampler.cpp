@@ -92,10 +92,10 @@ tapSum(const Cell* __restrict c, int stride, int channel, size_t i00, size_t i10
            asFloat(c[stride * i01 + channel]) * w01 + asFloat(c[stride * i11 + channel]) * w11;
 }
 
-/// The sums of n records (at most a chunk) of the buffers in `fields` (of kSampledFields; the
-/// lanes of the others are left as they were), with erase and motion when `instant`.
-__attribute__((always_inline)) inline void
-scatteredSums(const BufferStack& s, uint32_t n, uint8_t fields, bool instant, ScatteredTaps& t) {
+/// The sums of n records (at most a chunk) of every persistent buffer, and of erase and motion
+/// when `instant` (erase's lane zero otherwise; sampleSome's few fields go to scatteredColumns).
+__attribute__((always_inline)) inline void scatteredSums(const BufferStack& s, uint32_t n,
+                                                         bool instant, ScatteredTaps& t) {
     const float* __restrict col = &s.colour.cells()[0].x;
     const float* __restrict siz = s.size.cells().data();
     const float* __restrict ori = &s.orientation.cells()[0].x;
@@ -108,20 +108,16 @@ scatteredSums(const BufferStack& s, uint32_t n, uint8_t fields, bool instant, Sc
                      i01 = i00 + size_t(t.down[j]), i11 = i01 + size_t(t.right[j]);
         const float w00 = t.w00[j], w10 = t.w10[j], w01 = t.w01[j], w11 = t.w11[j];
         float* sum = t.sums + 8 * j;
-        if (fields & kFieldColour) {
-            const v4f v = colourAt(col, i00, last) * w00 + colourAt(col, i10, last) * w10 +
-                          colourAt(col, i01, last) * w01 + colourAt(col, i11, last) * w11;
-            std::memcpy(sum, &v, sizeof v); // lane 3 is size's, written next
-        }
+        const v4f v = colourAt(col, i00, last) * w00 + colourAt(col, i10, last) * w10 +
+                      colourAt(col, i01, last) * w01 + colourAt(col, i11, last) * w11;
+        std::memcpy(sum, &v, sizeof v); // lane 3 is size's, written next
         const auto tap = [&](const auto* c, int stride, int channel) {
             return tapSum(c, stride, channel, i00, i10, i01, i11, w00, w10, w01, w11);
         };
-        if (fields & kFieldSize)
-            sum[3] = tap(siz, 1, 0);
-        if (fields & kFieldAngle)
-            sum[4] = tap(ori, 2, 0), sum[5] = tap(ori, 2, 1);
-        if (fields & kFieldShape)
-            sum[6] = tap(shp, 1, 0);
+        sum[3] = tap(siz, 1, 0);
+        sum[4] = tap(ori, 2, 0), sum[5] = tap(ori, 2, 1);
+        sum[6] = tap(shp, 1, 0);
+        sum[7] = 0.0f; // erase's lane, zero unless sampled
         if (instant) {
             sum[7] = tap(er, 1, 0);
             t.motionSums[2 * j] = tap(mo, 2, 0);
@@ -163,13 +159,6 @@ __attribute__((always_inline)) inline void scatteredColumns(const BufferStack& s
     }
 }
 
-/// Zeroes the sums of n records: the lanes of the buffers a chunk does not sample (erase's
-/// without `instant`, the fields sampleSome leaves) are then zero, not uninitialised, when
-/// toColumns copies them all.
-__attribute__((always_inline)) inline void clearSums(uint32_t n, ScatteredTaps& t) {
-    std::memset(t.sums, 0, size_t(n) * 8 * sizeof(float));
-}
-
 /// sampleBatch's lanes, a chunk at a time; with `instant`, erase and motion too.
 __attribute__((always_inline)) inline void
 sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitive* prims,
@@ -179,8 +168,7 @@ sampleScattered(const BufferStack& stack, const LayerDefaults& d, const Primitiv
         const uint32_t m = std::min(ScatteredTaps::kChunk, n - a);
         toColumns<ScatteredTaps::kChunk>(prims + a, m, t.words);
         scatteredTaps(stack.geometry(), m, t);
-        clearSums(m, t);
-        scatteredSums(stack, m, kSampledFields, instant != nullptr, t);
+        scatteredSums(stack, m, instant != nullptr, t);
         toColumns<ScatteredTaps::kChunk>(t.sums, m, t.columns);
         const SampledFields part{out.size + a, out.angle + a, out.shape + a, out.rgba + a};
         if (instant) {
